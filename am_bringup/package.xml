@@ -1,0 +1,16 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>am_bringup</name>
+  <version>0.1.0</version>
+  <description>Launch files, per-nodelet YAML configuration and RViz configs of the am_planner stack (simulation, headless and real hardware).</description>
+  <maintainer email="dev@am-planner.org">am_planner developers</maintainer>
+  <license>BSD</license>
+  <buildtool_depend>catkin</buildtool_depend>
+  <exec_depend>am_msgs</exec_depend>
+  <exec_depend>am_mapping</exec_depend>
+  <exec_depend>am_planning</exec_depend>
+  <exec_depend>nodelet</exec_depend>
+  <exec_depend>rviz</exec_depend>
+  <exec_depend>tf2_ros</exec_depend>
+  <test_depend>rostest</test_depend>
+</package>

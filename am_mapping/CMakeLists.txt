@@ -1,0 +1,98 @@
+cmake_minimum_required(VERSION 3.10)
+project(am_mapping)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+set(ROS_DEPS roscpp nodelet pluginlib std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs
+    visualization_msgs tf2 tf2_ros tf2_eigen tf2_sensor_msgs am_msgs)
+find_package(catkin REQUIRED COMPONENTS ${ROS_DEPS})
+find_package(Eigen3 REQUIRED)
+find_package(octomap REQUIRED)
+find_package(ompl REQUIRED)
+find_package(yaml-cpp REQUIRED)
+if(NOT YAML_CPP_LIBRARIES)
+  set(YAML_CPP_LIBRARIES yaml-cpp)
+endif()
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES am_mapping_core am_mapping_io am_mapping_nodelets
+  CATKIN_DEPENDS ${ROS_DEPS}
+  DEPENDS OCTOMAP)
+
+# Our own code only: warnings as the project's bar, third-party headers as SYSTEM.
+set(AM_WARNINGS -Wall -Wextra)
+
+# ---- ROS-free core: Eigen + OctoMap + OMPL only ----
+file(GLOB AM_MAPPING_CORE_SRC CONFIGURE_DEPENDS src/core/*.cpp)
+add_library(am_mapping_core ${AM_MAPPING_CORE_SRC})
+target_include_directories(am_mapping_core PUBLIC include)
+target_include_directories(am_mapping_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
+target_link_libraries(am_mapping_core PUBLIC Eigen3::Eigen ${OCTOMAP_LIBRARIES} ${OMPL_LIBRARIES})
+target_compile_options(am_mapping_core PRIVATE ${AM_WARNINGS})
+
+# ---- ROS-free file I/O: scenario map sections (yaml-cpp) ----
+file(GLOB AM_MAPPING_IO_SRC CONFIGURE_DEPENDS src/io/*.cpp)
+add_library(am_mapping_io ${AM_MAPPING_IO_SRC})
+target_include_directories(am_mapping_io PUBLIC include)
+target_link_libraries(am_mapping_io PUBLIC am_mapping_core ${YAML_CPP_LIBRARIES})
+target_compile_options(am_mapping_io PRIVATE ${AM_WARNINGS})
+
+# ---- Nodelets: thin ROS adapters around the core ----
+file(GLOB AM_MAPPING_NODELET_SRC CONFIGURE_DEPENDS src/nodelets/*.cpp)
+add_library(am_mapping_nodelets ${AM_MAPPING_NODELET_SRC})
+target_include_directories(am_mapping_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(am_mapping_nodelets am_mapping_io am_mapping_core ${catkin_LIBRARIES})
+target_compile_options(am_mapping_nodelets PRIVATE ${AM_WARNINGS})
+add_dependencies(am_mapping_nodelets ${catkin_EXPORTED_TARGETS})
+
+# ---- Tools and benchmarks (ROS-free) ----
+file(GLOB AM_MAPPING_TOOLS CONFIGURE_DEPENDS src/tools/*.cpp)
+foreach(tool_src ${AM_MAPPING_TOOLS})
+  get_filename_component(tool ${tool_src} NAME_WE)
+  add_executable(${tool} ${tool_src})
+  target_link_libraries(${tool} am_mapping_io am_mapping_core)
+  target_compile_options(${tool} PRIVATE ${AM_WARNINGS})
+  install(TARGETS ${tool} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endforeach()
+
+install(TARGETS am_mapping_core am_mapping_io am_mapping_nodelets
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # Every test/core/<name>_test.cpp is one gtest of the ROS-free core.
+  file(GLOB AM_MAPPING_CORE_TESTS CONFIGURE_DEPENDS test/core/*_test.cpp)
+  foreach(test_src ${AM_MAPPING_CORE_TESTS})
+    get_filename_component(test_name ${test_src} NAME_WE)
+    catkin_add_gtest(am_mapping_${test_name} ${test_src}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
+    target_link_libraries(am_mapping_${test_name} am_mapping_io am_mapping_core ${GTEST_MAIN_LIBRARIES})
+    target_compile_options(am_mapping_${test_name} PRIVATE ${AM_WARNINGS})
+    target_compile_definitions(am_mapping_${test_name} PRIVATE
+      AM_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../shared"
+      AM_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config")
+  endforeach()
+  # Every test/*.test is a rostest of the real nodelets.
+  find_package(rostest REQUIRED)
+  file(GLOB AM_MAPPING_ROSTESTS CONFIGURE_DEPENDS test/*.test)
+  foreach(t ${AM_MAPPING_ROSTESTS})
+    add_rostest(${t})
+  endforeach()
+  file(GLOB AM_MAPPING_ROSTEST_GTESTS CONFIGURE_DEPENDS test/ros/*_rostest.cpp)
+  foreach(test_src ${AM_MAPPING_ROSTEST_GTESTS})
+    get_filename_component(test_name ${test_src} NAME_WE)
+    add_executable(am_mapping_${test_name} ${test_src})
+    target_include_directories(am_mapping_${test_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${GTEST_INCLUDE_DIRS})
+    target_link_libraries(am_mapping_${test_name} am_mapping_io am_mapping_core ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+    add_dependencies(am_mapping_${test_name} ${catkin_EXPORTED_TARGETS})
+  endforeach()
+endif()

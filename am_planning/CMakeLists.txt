@@ -1,0 +1,119 @@
+cmake_minimum_required(VERSION 3.10)
+project(am_planning)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+set(ROS_DEPS roscpp nodelet pluginlib std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs
+    visualization_msgs trajectory_msgs interactive_markers tf2 tf2_ros tf2_eigen am_msgs am_mapping)
+find_package(catkin REQUIRED COMPONENTS ${ROS_DEPS})
+find_package(Eigen3 REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(yaml-cpp REQUIRED)
+if(NOT YAML_CPP_LIBRARIES)
+  set(YAML_CPP_LIBRARIES yaml-cpp)
+endif()
+# NLopt 2.6 (Noetic) exports NLopt::nlopt too; fall back to the plain variable otherwise.
+if(TARGET NLopt::nlopt)
+  set(AM_NLOPT NLopt::nlopt)
+else()
+  set(AM_NLOPT ${NLOPT_LIBRARIES})
+endif()
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES am_planning_core am_planning_io am_planning_nodelets
+  CATKIN_DEPENDS ${ROS_DEPS})
+
+set(AM_WARNINGS -Wall -Wextra)
+# am_mapping's ROS-free libraries, found through catkin but linked without any ROS library.
+set(AM_MAPPING_CORE_LIBS)
+foreach(lib ${am_mapping_LIBRARIES})
+  if(lib MATCHES "am_mapping_core|am_mapping_io|octomap|octomath|ompl|yaml")
+    list(APPEND AM_MAPPING_CORE_LIBS ${lib})
+  endif()
+endforeach()
+
+# ---- ROS-free core: Eigen + NLopt (+ am_mapping's core types) only ----
+file(GLOB AM_PLANNING_CORE_SRC CONFIGURE_DEPENDS src/core/*.cpp)
+add_library(am_planning_core ${AM_PLANNING_CORE_SRC})
+target_include_directories(am_planning_core PUBLIC include)
+target_include_directories(am_planning_core SYSTEM PUBLIC ${am_mapping_INCLUDE_DIRS})
+target_link_libraries(am_planning_core PUBLIC Eigen3::Eigen ${AM_NLOPT} ${AM_MAPPING_CORE_LIBS})
+target_compile_options(am_planning_core PRIVATE ${AM_WARNINGS})
+
+# ---- ROS-free file I/O: robot config and scenario files (yaml-cpp) ----
+file(GLOB AM_PLANNING_IO_SRC CONFIGURE_DEPENDS src/io/*.cpp)
+add_library(am_planning_io ${AM_PLANNING_IO_SRC})
+target_include_directories(am_planning_io PUBLIC include)
+target_link_libraries(am_planning_io PUBLIC am_planning_core ${YAML_CPP_LIBRARIES})
+target_compile_options(am_planning_io PRIVATE ${AM_WARNINGS})
+
+# ---- Nodelets: thin ROS adapters around the core ----
+file(GLOB AM_PLANNING_NODELET_SRC CONFIGURE_DEPENDS src/nodelets/*.cpp)
+add_library(am_planning_nodelets ${AM_PLANNING_NODELET_SRC})
+target_include_directories(am_planning_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(am_planning_nodelets am_planning_io am_planning_core ${catkin_LIBRARIES})
+target_compile_options(am_planning_nodelets PRIVATE ${AM_WARNINGS})
+add_dependencies(am_planning_nodelets ${catkin_EXPORTED_TARGETS})
+
+# ---- Command-line tools and benchmarks (ROS-free): am_plan, am_bench_* ----
+file(GLOB AM_PLANNING_TOOLS CONFIGURE_DEPENDS src/tools/*.cpp)
+foreach(tool_src ${AM_PLANNING_TOOLS})
+  get_filename_component(tool ${tool_src} NAME_WE)
+  add_executable(${tool} ${tool_src})
+  target_link_libraries(${tool} am_planning_io am_planning_core)
+  target_compile_options(${tool} PRIVATE ${AM_WARNINGS})
+  install(TARGETS ${tool} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endforeach()
+
+install(TARGETS am_planning_core am_planning_io am_planning_nodelets
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # Every test/core/<name>_test.cpp is one gtest of the ROS-free core.
+  file(GLOB AM_PLANNING_CORE_TESTS CONFIGURE_DEPENDS test/core/*_test.cpp)
+  foreach(test_src ${AM_PLANNING_CORE_TESTS})
+    get_filename_component(test_name ${test_src} NAME_WE)
+    catkin_add_gtest(am_planning_${test_name} ${test_src}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
+    target_link_libraries(am_planning_${test_name} am_planning_io am_planning_core ${GTEST_MAIN_LIBRARIES})
+    target_compile_options(am_planning_${test_name} PRIVATE ${AM_WARNINGS})
+    target_compile_definitions(am_planning_${test_name} PRIVATE
+      AM_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../shared"
+      AM_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config"
+      AM_PLAN_EXE="${CATKIN_DEVEL_PREFIX}/lib/am_planning/am_plan")
+  endforeach()
+  # ROS-side gtests without roscore (message round trips, wire MD5s): test/ros/*_msgtest.cpp
+  file(GLOB AM_PLANNING_MSG_TESTS CONFIGURE_DEPENDS test/ros/*_msgtest.cpp)
+  foreach(test_src ${AM_PLANNING_MSG_TESTS})
+    get_filename_component(test_name ${test_src} NAME_WE)
+    catkin_add_gtest(am_planning_${test_name} ${test_src})
+    target_include_directories(am_planning_${test_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+    target_link_libraries(am_planning_${test_name} am_planning_io am_planning_core ${catkin_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
+    add_dependencies(am_planning_${test_name} ${catkin_EXPORTED_TARGETS})
+  endforeach()
+  # Rostests of the real nodelets: test/*.test, with gtest clients test/ros/*_rostest.cpp.
+  find_package(rostest REQUIRED)
+  file(GLOB AM_PLANNING_ROSTEST_GTESTS CONFIGURE_DEPENDS test/ros/*_rostest.cpp)
+  foreach(test_src ${AM_PLANNING_ROSTEST_GTESTS})
+    get_filename_component(test_name ${test_src} NAME_WE)
+    add_executable(am_planning_${test_name} ${test_src})
+    target_include_directories(am_planning_${test_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${GTEST_INCLUDE_DIRS})
+    target_link_libraries(am_planning_${test_name} am_planning_io am_planning_core ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+    target_compile_options(am_planning_${test_name} PRIVATE ${AM_WARNINGS})
+    add_dependencies(am_planning_${test_name} ${catkin_EXPORTED_TARGETS})
+  endforeach()
+  file(GLOB AM_PLANNING_ROSTESTS CONFIGURE_DEPENDS test/*.test)
+  foreach(t ${AM_PLANNING_ROSTESTS})
+    add_rostest(${t})
+  endforeach()
+endif()

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Runs every test of am_planner: the ROS-free-core check, all gtests, all rostests (which
+# include the off-screen RViz tests). Prints 'N passed, N failed' last; exits 1 on any failure.
+set -o pipefail
+repo="$(cd "$(dirname "$0")/.." && pwd)"
+WS="${WS:-$repo/.ws}"
+JOBS="${JOBS:-2}"
+export PYENV_VERSION=system
+export ROS_HOME="$WS/ros_home" ROS_LOG_DIR="$WS/ros_home/log"
+mkdir -p "$ROS_LOG_DIR"
+[ -f /opt/ros/noetic/setup.bash ] && source /opt/ros/noetic/setup.bash
+results="$WS/build/test_results"
+rm -rf "$results"
+mkdir -p "$results/checks"
+
+bash "$repo/tools/check_core_is_ros_free.sh" "$results/checks/core_is_ros_free.xml"
+
+cd "$WS" || exit 1
+source devel/setup.bash
+# Build the test executables, then run them; run_tests exits 0 even on failures, so the
+# verdict comes from the result XML alone.
+catkin_make -j"$JOBS" tests > "$WS/tests_build.log" 2>&1 || { tail -50 "$WS/tests_build.log"; echo "0 passed, 1 failed"; exit 1; }
+catkin_make -j"$JOBS" run_tests 2>&1 | grep -E '^\[ROSTEST\]|^\[ RUN|^\[  (FAILED|PASSED)|FAILURE|Error|^-- run_tests|SUMMARY|^ \* RESULT' || true
+python3 "$repo/tools/summarize_tests.py" "$results"
