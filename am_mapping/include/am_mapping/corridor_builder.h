@@ -1,0 +1,71 @@
+// Path search (JPS or OMPL) plus convex decomposition into a safe flight corridor.
+// ROS-free; Eigen + OctoMap + OMPL. Units: metres, milliseconds.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "am_mapping/occupancy_map.h"
+#include "am_mapping/polyhedron.h"
+
+namespace am_mapping {
+
+enum class SearchMethod { kJps, kOmplRrtConnect, kOmplInformedRrtStar };
+
+enum class CorridorStatus {
+  kSuccess = 0,
+  kStartOutOfBounds,
+  kGoalOutOfBounds,
+  kStartOccupied,
+  kGoalOccupied,
+  kUnreachable,
+  kTimeout,
+  kDecompositionFailed,
+};
+const char* toString(CorridorStatus status);
+
+struct CorridorConfig {
+  SearchMethod method{SearchMethod::kJps};
+  /// m; the path search keeps the path this far from occupied voxels (robot radius + margin).
+  double inflation_radius{0.40};
+  /// m; each polyhedron is clipped to a box of this half-size around its path segment.
+  double local_box_half_size{2.0};
+  /// m; faces are pulled in by this much after the decomposition (safety "shrink").
+  double shrink_distance{0.0};
+  double ompl_time_limit_s{0.5};  ///< s, for the OMPL planners
+  /// Validates; empty when fine, else the reason naming the field and value.
+  std::string validate() const;
+};
+
+struct CorridorRequest {
+  Eigen::Vector3d start{Eigen::Vector3d::Zero()};  ///< m, multirotor start
+  Eigen::Vector3d goal{Eigen::Vector3d::Zero()};   ///< m, multirotor goal
+  /// Points (m) that must lie inside the FIRST polyhedron, e.g. the start robot hull.
+  std::vector<Eigen::Vector3d> start_keep_points;
+  /// Points (m) that must lie inside the LAST polyhedron, e.g. the goal robot hull and
+  /// the end-effector goal, so the whole robot fits where the arm reaches the goal.
+  std::vector<Eigen::Vector3d> goal_keep_points;
+};
+
+struct CorridorResult {
+  CorridorStatus status{CorridorStatus::kDecompositionFailed};
+  std::string reason;                 ///< human-readable, names the failing point
+  Corridor polyhedra;                 ///< start to goal, consecutive ones overlap
+  std::vector<Eigen::Vector3d> path;  ///< pruned multirotor path (m), start .. goal
+  double search_time_ms{0.0};
+  double decomposition_time_ms{0.0};
+  bool ok() const { return status == CorridorStatus::kSuccess; }
+};
+
+class CorridorBuilder {
+ public:
+  explicit CorridorBuilder(const CorridorConfig& config);
+  CorridorResult build(const OccupancyMap& map, const CorridorRequest& request) const;
+  const CorridorConfig& config() const { return config_; }
+
+ private:
+  CorridorConfig config_;
+};
+
+}  // namespace am_mapping

@@ -1,0 +1,67 @@
+// The occupancy map: an octomap::OcTree plus bounds, with the queries the planner needs.
+// ROS-free; Eigen + OctoMap only. Units: metres. Not thread-safe by itself: see SharedMap.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "am_mapping/map_spec.h"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace am_mapping {
+
+/// Parameters of point-cloud insertion.
+struct CloudInsertConfig {
+  double max_range{5.0};        ///< m; beyond it a ray clears free space up to max_range only
+  double downsample_voxel{0.0};  ///< m; voxel-grid filter edge before insertion, 0 = map resolution
+};
+
+class OccupancyMap {
+ public:
+  OccupancyMap(const Eigen::Vector3d& bounds_min, const Eigen::Vector3d& bounds_max, double resolution);
+  ~OccupancyMap();
+  OccupancyMap(const OccupancyMap& other);
+  OccupancyMap& operator=(const OccupancyMap&) = delete;
+
+  /// Rasterises spec.boxes (yaw honoured) at spec.resolution and loads spec.octomap_file if set.
+  /// Throws std::runtime_error naming the file when a .bt cannot be read.
+  static std::unique_ptr<OccupancyMap> fromSpec(const MapSpec& spec);
+  /// Loads a .bt file; the bounds are the tree's bounding box. Throws std::runtime_error.
+  static std::unique_ptr<OccupancyMap> loadBt(const std::string& path);
+  bool saveBt(const std::string& path) const;
+
+  const Eigen::Vector3d& boundsMin() const { return bounds_min_; }
+  const Eigen::Vector3d& boundsMax() const { return bounds_max_; }
+  double resolution() const;
+  bool inBounds(const Eigen::Vector3d& p) const;
+
+  /// True when the voxel holding p is occupied (unknown counts as free).
+  bool isOccupied(const Eigen::Vector3d& p) const;
+  /// Distance (m) from p to the nearest occupied voxel's surface, capped at max_distance.
+  double distanceToObstacle(const Eigen::Vector3d& p, double max_distance = 2.0) const;
+  /// Centres of every occupied leaf voxel at full resolution (m).
+  std::vector<Eigen::Vector3d> occupiedVoxelCentres() const;
+
+  /// Marks every voxel whose centre lies in the (rotated) box as occupied.
+  void addBox(const BoxObstacle& box);
+  /// Ray-cast insertion of points (map frame) seen from sensor_origin (map frame).
+  void insertCloud(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& sensor_origin,
+                   const CloudInsertConfig& config);
+  void clear();
+  /// Increments on every change; lets adapters publish only when the map changed.
+  uint64_t revision() const { return revision_; }
+
+  const octomap::OcTree& tree() const { return *tree_; }
+
+ private:
+  std::unique_ptr<octomap::OcTree> tree_;
+  Eigen::Vector3d bounds_min_, bounds_max_;
+  uint64_t revision_{0};
+};
+
+}  // namespace am_mapping

@@ -1,0 +1,129 @@
+// The coupled planner: end-effector goal -> corridor -> one NLP (NLopt SLSQP) over the flat
+// outputs of multirotor and arm -> verified trajectory. ROS-free; Eigen + NLopt + am_mapping core.
+// Units: metres, radians, seconds (times in the stats: milliseconds).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+
+#include "am_mapping/corridor_builder.h"
+#include "am_mapping/occupancy_map.h"
+#include "am_planning/coupled_trajectory.h"
+#include "am_planning/robot_model.h"
+
+namespace am_planning {
+
+/// Outcome of a plan. The numeric values equal the am_msgs/PlanResult status constants.
+enum class PlanStatus {
+  kSuccess = 0,
+  kInvalidRequest = 1,
+  kGoalOutOfWorkspace = 2,
+  kGoalInCollision = 3,
+  kStartInCollision = 4,
+  kNoCorridor = 5,
+  kSolverFailure = 6,
+  kIterationLimit = 7,
+  kTimeLimit = 8,
+};
+const char* toString(PlanStatus status);
+
+enum class Envelope { kPolyhedron = 0, kSphere = 1 };  ///< = am_msgs/EeGoal ENVELOPE_*
+enum class DirectionMode { kNone = 0, kFixed = 1, kRange = 2 };  ///< = am_msgs/EeGoal DIRECTION_*
+
+/// Dynamic limits (paper eq. 20g,h), per axis / per joint.
+struct DynamicLimits {
+  Eigen::Vector3d v_max{1.5, 1.5, 1.5};       ///< m/s
+  Eigen::Vector3d a_max{1.0, 1.0, 1.0};       ///< m/s^2
+  double yaw_rate_max{0.1};                   ///< rad/s
+  Eigen::Vector2d joint_rate_max{0.2, 0.2};   ///< rad/s
+};
+
+/// Cost weights of paper eq. (20a): l1 on |jerk|^2, l2 on yaw_rate^2, l3 on |joint_rate|^2, l4 on T.
+struct CostWeights {
+  double jerk{10.0};
+  double yaw_rate{10.0};
+  double joint_rate{10.0};
+  double time{1.0};
+};
+
+struct PlannerConfig {
+  DynamicLimits limits;
+  CostWeights weights;
+  Envelope envelope{Envelope::kPolyhedron};
+  double sphere_radius{0.60};       ///< m, baseline envelope around the CoM
+  double safety_margin{0.0};        ///< m, extra clearance required of the hull to every face
+  int position_degree{5};
+  int yaw_degree{3};
+  int joint_degree{3};
+  int max_iterations{500};          ///< SLSQP evaluations per solve
+  double max_solve_time_s{2.0};     ///< s, wall-clock cap of one planning call
+  int max_extra_segments{3};        ///< retries with more segments when infeasible
+  am_mapping::CorridorConfig corridor;
+  /// Empty when valid, else the reason naming the field and value.
+  std::string validate() const;
+};
+
+/// The state planning starts from: at rest for a fresh plan, or the current reference
+/// state for a replan while flying (so the command stays continuous).
+struct StartState {
+  Eigen::Vector3d position{Eigen::Vector3d::Zero()};      ///< m
+  Eigen::Vector3d velocity{Eigen::Vector3d::Zero()};      ///< m/s
+  Eigen::Vector3d acceleration{Eigen::Vector3d::Zero()};  ///< m/s^2
+  double yaw{0.0};                                        ///< rad
+  double yaw_rate{0.0};                                   ///< rad/s
+  Eigen::Vector2d joints{0.6, -0.9};                      ///< rad
+  Eigen::Vector2d joint_rates{Eigen::Vector2d::Zero()};   ///< rad/s
+};
+
+struct EeGoal {
+  Eigen::Vector3d position{Eigen::Vector3d::Zero()};  ///< m, x_ed
+  DirectionMode mode{DirectionMode::kNone};
+  Eigen::Vector3d direction{Eigen::Vector3d::UnitX()};  ///< unit a_ed (kFixed)
+  Eigen::Vector3d direction_min{-Eigen::Vector3d::Ones()};  ///< per component (kRange)
+  Eigen::Vector3d direction_max{Eigen::Vector3d::Ones()};
+};
+
+struct PlanRequest {
+  StartState start;
+  EeGoal goal;
+};
+
+struct PlanStats {
+  double corridor_time_ms{0.0};
+  double nlp_time_ms{0.0};
+  double total_time_ms{0.0};
+  int iterations{0};     ///< SLSQP evaluations over all rounds
+  int segments{0};
+  int refinements{0};    ///< dense-check refinement rounds
+  double cost_x{0.0};      ///< integral |jerk|^2 dt (unweighted)
+  double cost_psi{0.0};    ///< integral yaw_rate^2 dt
+  double cost_theta{0.0};  ///< integral |joint_rate|^2 dt
+  double arrival_time_s{0.0};
+  double path_length_m{0.0};
+  double min_clearance_m{0.0};  ///< smallest signed distance of the hull to the corridor faces
+  double max_violation{0.0};    ///< largest violation of any constraint of the result
+};
+
+struct PlanResult {
+  PlanStatus status{PlanStatus::kSolverFailure};
+  std::string reason;
+  CoupledTrajectory trajectory;          ///< valid only when ok()
+  am_mapping::CorridorResult corridor;   ///< the corridor used (or the failed attempt)
+  PlanStats stats;
+  bool ok() const { return status == PlanStatus::kSuccess; }
+};
+
+class CoupledPlanner {
+ public:
+  CoupledPlanner(const RobotConfig& robot, const PlannerConfig& config);
+  /// Plans on `map` (read-only; the caller keeps it alive and unchanged during the call).
+  PlanResult plan(const PlanRequest& request, const am_mapping::OccupancyMap& map) const;
+  const RobotConfig& robot() const { return robot_; }
+  const PlannerConfig& config() const { return config_; }
+
+ private:
+  RobotConfig robot_;
+  PlannerConfig config_;
+};
+
+}  // namespace am_planning
