@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Prints the speed figures of the stack (Release build): mapping/corridor and planner benchmarks.
+# Timings live here, never in unit tests (these machines are noisy).
+set -eo pipefail
+repo="$(cd "$(dirname "$0")/.." && pwd)"
+WS="${WS:-$repo/.ws}"
+status=0
+for exe in "$WS/devel/lib/am_mapping/am_bench_mapping" "$WS/devel/lib/am_planning/am_bench_planner"; do
+  if [ -x "$exe" ]; then
+    echo "== $(basename "$exe")"
+    "$exe" --config-dir "$repo/config" --shared-dir "$repo/../shared" || status=1
+  else
+    echo "== $(basename "$exe"): not built"; status=1
+  fi
+done
+exit $status
