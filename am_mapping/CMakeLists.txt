@@ -51,6 +51,11 @@ target_link_libraries(am_mapping_nodelets am_mapping_io am_mapping_core ${catkin
 target_compile_options(am_mapping_nodelets PRIVATE ${AM_WARNINGS})
 add_dependencies(am_mapping_nodelets ${catkin_EXPORTED_TARGETS})
 
+# The shared data folder beside the repository; packages are symlinked into the
+# workspace, so resolve the real source path first.
+get_filename_component(AM_MAPPING_REAL_DIR "${CMAKE_CURRENT_SOURCE_DIR}" REALPATH)
+get_filename_component(AM_SHARED_DIR "${AM_MAPPING_REAL_DIR}/../../shared" ABSOLUTE)
+
 # ---- Tools and benchmarks (ROS-free) ----
 file(GLOB AM_MAPPING_TOOLS CONFIGURE_DEPENDS src/tools/*.cpp)
 foreach(tool_src ${AM_MAPPING_TOOLS})
@@ -58,6 +63,7 @@ foreach(tool_src ${AM_MAPPING_TOOLS})
   add_executable(${tool} ${tool_src})
   target_link_libraries(${tool} am_mapping_io am_mapping_core)
   target_compile_options(${tool} PRIVATE ${AM_WARNINGS})
+  target_compile_definitions(${tool} PRIVATE AM_BENCH_SHARED_DIR="${AM_SHARED_DIR}")
   install(TARGETS ${tool} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endforeach()
 

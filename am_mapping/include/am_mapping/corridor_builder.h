@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,10 @@
 namespace am_mapping {
 
 enum class SearchMethod { kJps, kOmplRrtConnect, kOmplInformedRrtStar };
+/// "jps", "rrt_connect", "informed_rrt_star".
+const char* toString(SearchMethod method);
+/// Parses the names above; false (out untouched) for anything else.
+bool searchMethodFromString(const std::string& name, SearchMethod* out);
 
 enum class CorridorStatus {
   kSuccess = 0,
@@ -58,14 +63,19 @@ struct CorridorResult {
   bool ok() const { return status == CorridorStatus::kSuccess; }
 };
 
+/// Thread-safe: build() may run concurrently from several threads on one builder (the
+/// inflated grid cache is guarded). Copies share the cache.
 class CorridorBuilder {
  public:
+  /// Throws std::invalid_argument with CorridorConfig::validate()'s reason.
   explicit CorridorBuilder(const CorridorConfig& config);
   CorridorResult build(const OccupancyMap& map, const CorridorRequest& request) const;
   const CorridorConfig& config() const { return config_; }
 
  private:
+  struct Cache;
   CorridorConfig config_;
+  std::shared_ptr<Cache> cache_;
 };
 
 }  // namespace am_mapping

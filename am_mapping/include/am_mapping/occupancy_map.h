@@ -3,11 +3,14 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
 #include "am_mapping/map_spec.h"
+#include "am_mapping/voxel_grid.h"
 
 namespace octomap {
 class OcTree;
@@ -53,8 +56,16 @@ class OccupancyMap {
   void insertCloud(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& sensor_origin,
                    const CloudInsertConfig& config);
   void clear();
-  /// Increments on every change; lets adapters publish only when the map changed.
+  /// Changes on every modification; lets adapters publish only when the map changed.
+  /// Values are unique process-wide (a copy keeps its source's value until modified), so
+  /// a revision identifies map content for caches keyed by it.
   uint64_t revision() const { return revision_; }
+
+  /// The occupied cells inside the bounds as a dense grid (cells whose centres lie in
+  /// the bounds, aligned with the OcTree voxels). Built once per revision, then shared.
+  std::shared_ptr<const VoxelGrid> occupancyGrid() const;
+  /// Number of occupied leaf voxels at full resolution.
+  std::size_t numOccupied() const;
 
   const octomap::OcTree& tree() const { return *tree_; }
 
@@ -62,6 +73,11 @@ class OccupancyMap {
   std::unique_ptr<octomap::OcTree> tree_;
   Eigen::Vector3d bounds_min_, bounds_max_;
   uint64_t revision_{0};
+  void touch();  // new revision after a change
+
+  mutable std::mutex cache_mutex_;
+  mutable std::shared_ptr<const VoxelGrid> grid_cache_;
+  mutable uint64_t grid_cache_revision_{0};
 };
 
 }  // namespace am_mapping

@@ -1,0 +1,241 @@
+#include "am_mapping/occupancy_map.h"
+
+#include <octomap/OcTree.h>
+
+#include <atomic>
+#include <cmath>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace am_mapping {
+namespace {
+
+// Process-wide so that a revision number identifies one map content (see revision()).
+std::atomic<uint64_t> g_revision_counter{0};
+
+constexpr int kKeyCentre = 32768;  // octomap::OcTreeKey of global cell index 0
+
+}  // namespace
+
+OccupancyMap::OccupancyMap(const Eigen::Vector3d& bounds_min, const Eigen::Vector3d& bounds_max, double resolution)
+    : tree_(std::make_unique<octomap::OcTree>(resolution)), bounds_min_(bounds_min), bounds_max_(bounds_max) {
+  if (!(resolution > 0.0)) throw std::invalid_argument("OccupancyMap: resolution must be > 0");
+  if ((bounds_min.array() >= bounds_max.array()).any())
+    throw std::invalid_argument("OccupancyMap: bounds min must be < max per axis");
+  touch();
+}
+
+OccupancyMap::~OccupancyMap() = default;
+
+OccupancyMap::OccupancyMap(const OccupancyMap& other)
+    : tree_(std::make_unique<octomap::OcTree>(*other.tree_)),
+      bounds_min_(other.bounds_min_),
+      bounds_max_(other.bounds_max_),
+      revision_(other.revision_) {
+  std::lock_guard<std::mutex> lock(other.cache_mutex_);
+  grid_cache_ = other.grid_cache_;
+  grid_cache_revision_ = other.grid_cache_revision_;
+}
+
+void OccupancyMap::touch() { revision_ = ++g_revision_counter; }
+
+double OccupancyMap::resolution() const { return tree_->getResolution(); }
+
+bool OccupancyMap::inBounds(const Eigen::Vector3d& p) const {
+  return (p.array() >= bounds_min_.array()).all() && (p.array() <= bounds_max_.array()).all();
+}
+
+std::unique_ptr<OccupancyMap> OccupancyMap::fromSpec(const MapSpec& spec) {
+  const std::string why = spec.validate();
+  if (!why.empty()) throw std::invalid_argument("MapSpec: " + why);
+  auto map = std::make_unique<OccupancyMap>(spec.bounds_min, spec.bounds_max, spec.resolution);
+  for (const auto& box : spec.boxes) map->addBox(box);
+  if (!spec.octomap_file.empty()) {
+    // Resample the file's occupied leaves onto this map's voxels (the file may use
+    // another resolution): every voxel whose centre lies in an occupied leaf.
+    const auto file_map = loadBt(spec.octomap_file);
+    const double res = spec.resolution;
+    const VoxelGrid g = VoxelGrid::covering(spec.bounds_min, spec.bounds_max, res);
+    const octomap::OcTree& ft = file_map->tree();
+    for (auto it = ft.begin_leafs(), end = ft.end_leafs(); it != end; ++it) {
+      if (!ft.isNodeOccupied(*it)) continue;
+      const double s = it.getSize();
+      const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
+      Eigen::Vector3i lo, hi;
+      for (int a = 0; a < 3; ++a) {
+        lo(a) = std::max(int(std::ceil((c(a) - 0.5 * s) / res - 0.5 - 1e-9)), g.offset(a));
+        hi(a) = std::min(int(std::floor((c(a) + 0.5 * s) / res - 0.5 + 1e-9)), g.offset(a) + g.size(a) - 1);
+      }
+      for (int z = lo.z(); z <= hi.z(); ++z)
+        for (int y = lo.y(); y <= hi.y(); ++y)
+          for (int x = lo.x(); x <= hi.x(); ++x) {
+            const octomap::OcTreeKey key(x + kKeyCentre, y + kKeyCentre, z + kKeyCentre);
+            map->tree_->setNodeValue(key, map->tree_->getClampingThresMaxLog(), true);
+          }
+    }
+    map->tree_->updateInnerOccupancy();
+    map->touch();
+  }
+  return map;
+}
+
+std::unique_ptr<OccupancyMap> OccupancyMap::loadBt(const std::string& path) {
+  auto tree = std::make_unique<octomap::OcTree>(0.1);
+  if (!tree->readBinary(path)) throw std::runtime_error("cannot read OctoMap file '" + path + "'");
+  double x0, y0, z0, x1, y1, z1;
+  tree->getMetricMin(x0, y0, z0);
+  tree->getMetricMax(x1, y1, z1);
+  if (!(x1 > x0 && y1 > y0 && z1 > z0)) throw std::runtime_error("OctoMap file '" + path + "' is empty");
+  auto map = std::make_unique<OccupancyMap>(Eigen::Vector3d(x0, y0, z0), Eigen::Vector3d(x1, y1, z1),
+                                            tree->getResolution());
+  map->tree_ = std::move(tree);
+  map->touch();
+  return map;
+}
+
+bool OccupancyMap::saveBt(const std::string& path) const { return tree_->writeBinaryConst(path); }
+
+bool OccupancyMap::isOccupied(const Eigen::Vector3d& p) const {
+  octomap::OcTreeKey key;
+  if (!tree_->coordToKeyChecked(octomap::point3d(float(p.x()), float(p.y()), float(p.z())), key)) return false;
+  const octomap::OcTreeNode* node = tree_->search(key);
+  return node != nullptr && tree_->isNodeOccupied(node);
+}
+
+double OccupancyMap::distanceToObstacle(const Eigen::Vector3d& p, double max_distance) const {
+  const octomap::point3d lo(float(p.x() - max_distance), float(p.y() - max_distance), float(p.z() - max_distance));
+  const octomap::point3d hi(float(p.x() + max_distance), float(p.y() + max_distance), float(p.z() + max_distance));
+  double best2 = max_distance * max_distance;
+  for (auto it = tree_->begin_leafs_bbx(lo, hi), end = tree_->end_leafs_bbx(); it != end; ++it) {
+    if (!tree_->isNodeOccupied(*it)) continue;
+    const double h = 0.5 * it.getSize();
+    const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
+    // Distance from p to the leaf cube (0 inside).
+    const Eigen::Vector3d d = ((p - c).cwiseAbs().array() - h).max(0.0).matrix();
+    best2 = std::min(best2, d.squaredNorm());
+    if (best2 == 0.0) return 0.0;
+  }
+  return std::sqrt(best2);
+}
+
+std::vector<Eigen::Vector3d> OccupancyMap::occupiedVoxelCentres() const {
+  std::vector<Eigen::Vector3d> out;
+  const double res = resolution();
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
+    if (!tree_->isNodeOccupied(*it)) continue;
+    const double s = it.getSize();
+    const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
+    const int n = std::max(1, int(std::lround(s / res)));
+    const Eigen::Vector3d lo = c - Eigen::Vector3d::Constant(0.5 * s);
+    for (int z = 0; z < n; ++z)
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) out.push_back(lo + (Eigen::Vector3d(x, y, z).array() + 0.5).matrix() * res);
+  }
+  return out;
+}
+
+std::size_t OccupancyMap::numOccupied() const {
+  std::size_t count = 0;
+  const double res = resolution();
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
+    if (!tree_->isNodeOccupied(*it)) continue;
+    const long n = std::max(1L, std::lround(it.getSize() / res));
+    count += std::size_t(n * n * n);
+  }
+  return count;
+}
+
+void OccupancyMap::addBox(const BoxObstacle& box) {
+  const double res = resolution();
+  // Axis-aligned hull of the rotated box, then test every voxel centre in it.
+  const Eigen::Vector3d centre = 0.5 * (box.min + box.max);
+  const Eigen::Vector3d half = 0.5 * (box.max - box.min);
+  const double c = std::abs(std::cos(box.yaw)), s = std::abs(std::sin(box.yaw));
+  const Eigen::Vector3d ext(c * half.x() + s * half.y(), s * half.x() + c * half.y(), half.z());
+  const Eigen::Vector3d lo = (centre - ext).cwiseMax(bounds_min_);
+  const Eigen::Vector3d hi = (centre + ext).cwiseMin(bounds_max_);
+  if ((lo.array() > hi.array()).any()) return;
+  const VoxelGrid g = VoxelGrid::covering(lo, hi, res);
+  bool changed = false;
+  for (int z = 0; z < g.size.z(); ++z)
+    for (int y = 0; y < g.size.y(); ++y)
+      for (int x = 0; x < g.size.x(); ++x) {
+        const Eigen::Vector3i cell(x, y, z);
+        if (!box.contains(g.centre(cell))) continue;
+        const Eigen::Vector3i k = cell + g.offset;
+        const octomap::OcTreeKey key(k.x() + kKeyCentre, k.y() + kKeyCentre, k.z() + kKeyCentre);
+        tree_->setNodeValue(key, tree_->getClampingThresMaxLog(), true);
+        changed = true;
+      }
+  if (changed) {
+    tree_->updateInnerOccupancy();
+    touch();
+  }
+}
+
+void OccupancyMap::insertCloud(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& sensor_origin,
+                               const CloudInsertConfig& config) {
+  const double leaf = config.downsample_voxel > 0.0 ? config.downsample_voxel : resolution();
+  // Voxel-grid filter: one centroid per leaf-sized cell, so dense clouds cost per cell,
+  // not per point, in the ray casting below.
+  struct Acc {
+    Eigen::Vector3d sum{Eigen::Vector3d::Zero()};
+    int n{0};
+  };
+  std::unordered_map<uint64_t, Acc> cells;
+  cells.reserve(points.size());
+  for (const auto& p : points) {
+    if (!p.allFinite()) continue;
+    const uint64_t kx = uint64_t(int64_t(std::floor(p.x() / leaf)) + (1 << 20)) & 0x1FFFFF;
+    const uint64_t ky = uint64_t(int64_t(std::floor(p.y() / leaf)) + (1 << 20)) & 0x1FFFFF;
+    const uint64_t kz = uint64_t(int64_t(std::floor(p.z() / leaf)) + (1 << 20)) & 0x1FFFFF;
+    Acc& a = cells[(kx << 42) | (ky << 21) | kz];
+    a.sum += p;
+    ++a.n;
+  }
+  octomap::Pointcloud cloud;
+  cloud.reserve(cells.size());
+  for (const auto& kv : cells) {
+    const Eigen::Vector3d c = kv.second.sum / kv.second.n;
+    cloud.push_back(float(c.x()), float(c.y()), float(c.z()));
+  }
+  const octomap::point3d origin(float(sensor_origin.x()), float(sensor_origin.y()), float(sensor_origin.z()));
+  // Beyond max_range a beam only clears free space up to max_range (OctoMap semantics).
+  tree_->insertPointCloud(cloud, origin, config.max_range > 0.0 ? config.max_range : -1.0, false, false);
+  touch();
+}
+
+void OccupancyMap::clear() {
+  tree_->clear();
+  touch();
+}
+
+std::shared_ptr<const VoxelGrid> OccupancyMap::occupancyGrid() const {
+  std::lock_guard<std::mutex> lock(cache_mutex_);
+  if (grid_cache_ && grid_cache_revision_ == revision_) return grid_cache_;
+  auto g = std::make_shared<VoxelGrid>(VoxelGrid::covering(bounds_min_, bounds_max_, resolution()));
+  const double res = resolution();
+  if (g->numCells() > 0) {
+    const octomap::point3d lo(float(bounds_min_.x()), float(bounds_min_.y()), float(bounds_min_.z()));
+    const octomap::point3d hi(float(bounds_max_.x()), float(bounds_max_.y()), float(bounds_max_.z()));
+    for (auto it = tree_->begin_leafs_bbx(lo, hi), end = tree_->end_leafs_bbx(); it != end; ++it) {
+      if (!tree_->isNodeOccupied(*it)) continue;
+      const double s = it.getSize();
+      const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
+      Eigen::Vector3i a, b;
+      for (int k = 0; k < 3; ++k) {
+        // Global indices of the voxels this leaf covers, clipped to the grid.
+        a(k) = std::max(int(std::lround((c(k) - 0.5 * s) / res)) - g->offset(k), 0);
+        b(k) = std::min(int(std::lround((c(k) + 0.5 * s) / res)) - g->offset(k), g->size(k)) - 1;
+      }
+      for (int z = a.z(); z <= b.z(); ++z)
+        for (int y = a.y(); y <= b.y(); ++y)
+          for (int x = a.x(); x <= b.x(); ++x) g->cells[size_t(g->index({x, y, z}))] = 1;
+    }
+  }
+  grid_cache_ = g;
+  grid_cache_revision_ = revision_;
+  return grid_cache_;
+}
+
+}  // namespace am_mapping

@@ -1,0 +1,190 @@
+// Benchmark of the am_mapping core (Release build): prints median timings.
+//   am_bench_mapping [--repeat N] [--geb079 PATH]
+// Figures: corridor time for the S1 and S2 maps (REFERENCE.md section 3), load + corridor
+// on geb079.bt between its two far ends, insertion of a 20,000-point cloud at 5 m range.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "am_mapping/corridor_builder.h"
+#include "am_mapping/occupancy_map.h"
+
+using namespace am_mapping;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+std::string fmtv(const Eigen::Vector3d& p) {
+  char buf[96];
+  std::snprintf(buf, sizeof(buf), "(%.2f, %.2f, %.2f)", p.x(), p.y(), p.z());
+  return buf;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+MapSpec s1Spec() {
+  MapSpec s;
+  s.boxes.push_back({{0.0, -1.2, -0.6}, {0.6, 1.2, 1.2}, 0.0});
+  return s;
+}
+
+MapSpec s2Spec() {
+  MapSpec s;
+  s.boxes.push_back({{1.0, 1.0, -0.6}, {2.2, 1.6, 1.2}, 0.3});
+  s.boxes.push_back({{0.4, -1.6, -0.6}, {1.6, -1.0, 1.2}, 0.0});
+  s.boxes.push_back({{-2.2, -0.8, -0.6}, {-1.6, 0.4, 1.2}, 0.0});
+  s.boxes.push_back({{-0.3, -0.3, -0.6}, {0.3, 0.3, 0.6}, 0.0});
+  return s;
+}
+
+// The robot hull (rotor tips, shoulder, elbow, end-effector at theta = [0.6, -0.9]) at a
+// body position, level, yaw 0: what the planner passes as keep points.
+std::vector<Eigen::Vector3d> hullAt(const Eigen::Vector3d& x) {
+  return {x + Eigen::Vector3d(0.345, 0, 0), x + Eigen::Vector3d(-0.345, 0, 0), x + Eigen::Vector3d(0, 0.345, 0),
+          x + Eigen::Vector3d(0, -0.345, 0), x + Eigen::Vector3d(0, 0, -0.09), x + Eigen::Vector3d(0.19, 0, -0.22),
+          x + Eigen::Vector3d(0.4478, 0, -0.1401)};
+}
+
+void corridorCase(const char* name, const MapSpec& spec, const Eigen::Vector3d& s, const Eigen::Vector3d& g,
+                  int repeat) {
+  const auto map = OccupancyMap::fromSpec(spec);
+  CorridorRequest req;
+  req.start = s;
+  req.goal = g;
+  req.start_keep_points = hullAt(s);
+  req.goal_keep_points = hullAt(g);
+  std::vector<double> cold, warm;
+  CorridorResult r;
+  for (int i = 0; i < repeat; ++i) {
+    const CorridorBuilder builder{CorridorConfig{}};  // fresh cache: inflation included
+    auto t0 = Clock::now();
+    r = builder.build(*map, req);
+    auto t1 = Clock::now();
+    r = builder.build(*map, req);  // same map revision: cached inflated grid
+    auto t2 = Clock::now();
+    cold.push_back(ms(t0, t1));
+    warm.push_back(ms(t1, t2));
+  }
+  std::printf("%-8s corridor: status=%s polyhedra=%zu path_points=%zu  median cold %.2f ms, cached %.2f ms"
+              " (search %.2f, decomposition %.2f)  [target <= 5 ms]\n",
+              name, toString(r.status), r.polyhedra.size(), r.path.size(), median(cold), median(warm),
+              r.search_time_ms, r.decomposition_time_ms);
+  if (!r.ok()) std::printf("         reason: %s\n", r.reason.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int repeat = 11;
+  std::string geb = std::string(AM_BENCH_SHARED_DIR) + "/data/geb079.bt";
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--geb079") && i + 1 < argc) geb = argv[++i];
+    else {
+      std::fprintf(stderr, "usage: %s [--repeat N] [--geb079 PATH]\n", argv[0]);
+      return 2;
+    }
+  }
+  corridorCase("S1", s1Spec(), {-1.0, 0.0, 0.6}, {1.2, 0.0, 1.4}, repeat);
+  corridorCase("S2", s2Spec(), {1.2, 2.4, 0.6}, {-1.6, -1.6, 1.2}, repeat);
+
+  // geb079: load + corridor between the two far ends of the building.
+  {
+    // Far ends (not timed; it stands for the user picking the points): the cells with the
+    // smallest and the largest x of the largest free component of the inflated grid.
+    const auto map0 = OccupancyMap::loadBt(geb);
+    const VoxelGrid infl = inflate(*map0->occupancyGrid(), CorridorConfig{}.inflation_radius);
+    std::vector<int> label(infl.cells.size(), -1);
+    int best_label = -1;
+    size_t best_size = 0;
+    int64_t best_lo = 0, best_hi = 0;
+    std::vector<int64_t> queue;
+    for (int64_t seed = 0; seed < infl.numCells(); ++seed) {
+      if (infl.cells[size_t(seed)] || label[size_t(seed)] >= 0) continue;
+      const int l = int(seed);
+      queue.assign(1, seed);
+      label[size_t(seed)] = l;
+      int64_t lo = seed, hi = seed;
+      for (size_t qi = 0; qi < queue.size(); ++qi) {
+        const Eigen::Vector3i c = infl.cellOf(queue[qi]);
+        if (c.x() < infl.cellOf(lo).x()) lo = queue[qi];
+        if (c.x() > infl.cellOf(hi).x()) hi = queue[qi];
+        for (int dz = -1; dz <= 1; ++dz)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              const Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
+              if (infl.blocked(n)) continue;
+              const int64_t ni = infl.index(n);
+              if (label[size_t(ni)] >= 0) continue;
+              label[size_t(ni)] = l;
+              queue.push_back(ni);
+            }
+      }
+      if (queue.size() > best_size) {
+        best_size = queue.size();
+        best_label = l;
+        best_lo = lo;
+        best_hi = hi;
+      }
+    }
+    (void)best_label;
+    const Eigen::Vector3d s = infl.centre(infl.cellOf(best_lo)), g = infl.centre(infl.cellOf(best_hi));
+    std::vector<double> total, load;
+    CorridorResult r;
+    for (int i = 0; i < std::max(3, repeat / 2); ++i) {
+      auto t0 = Clock::now();
+      const auto map = OccupancyMap::loadBt(geb);
+      auto t1 = Clock::now();
+      const CorridorBuilder builder{CorridorConfig{}};
+      CorridorRequest req;
+      req.start = s;
+      req.goal = g;
+      r = builder.build(*map, req);
+      auto t2 = Clock::now();
+      load.push_back(ms(t0, t1));
+      total.push_back(ms(t0, t2));
+    }
+    std::printf("geb079   %s -> %s (%.1f m apart): status=%s polyhedra=%zu path_points=%zu  median load %.1f ms,"
+                " load + corridor %.1f ms (search %.1f, decomposition %.1f)  [target <= 200 ms]\n",
+                fmtv(s).c_str(), fmtv(g).c_str(), (g - s).norm(), toString(r.status), r.polyhedra.size(),
+                r.path.size(), median(load), median(total), r.search_time_ms, r.decomposition_time_ms);
+    if (!r.ok()) std::printf("         reason: %s\n", r.reason.c_str());
+  }
+
+  // Cloud insertion: 20,000 points on a 5 m sphere around the sensor, max range 5 m.
+  {
+    std::mt19937 rng(7);
+    std::normal_distribution<double> n01;
+    std::vector<Eigen::Vector3d> cloud;
+    for (int i = 0; i < 20000; ++i) {
+      Eigen::Vector3d d(n01(rng), n01(rng), n01(rng));
+      cloud.push_back(d.normalized() * 4.99);
+    }
+    std::vector<double> t;
+    size_t occupied = 0;
+    for (int i = 0; i < std::max(3, repeat / 2); ++i) {
+      OccupancyMap map(Eigen::Vector3d::Constant(-6.0), Eigen::Vector3d::Constant(6.0), 0.1);
+      CloudInsertConfig cfg;
+      cfg.max_range = 5.0;
+      auto t0 = Clock::now();
+      map.insertCloud(cloud, Eigen::Vector3d::Zero(), cfg);
+      t.push_back(ms(t0, Clock::now()));
+      occupied = map.numOccupied();
+    }
+    std::printf("cloud    20000 points at 5 m, res 0.1 m, voxel-grid filter 0.1 m: median insertion %.1f ms"
+                " (%zu occupied voxels)\n",
+                median(t), occupied);
+  }
+  return 0;
+}
