@@ -98,7 +98,15 @@ if(CATKIN_ENABLE_TESTING)
     get_filename_component(test_name ${test_src} NAME_WE)
     catkin_add_gtest(am_planning_${test_name} ${test_src})
     target_include_directories(am_planning_${test_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-    target_link_libraries(am_planning_${test_name} am_planning_io am_planning_core ${catkin_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
+    # Message tests exercise the ROS-side helpers (trajectory conversions, wire-compatible
+    # mavros messages) that live in the nodelet library.
+    target_link_libraries(am_planning_${test_name} am_planning_nodelets am_planning_io am_planning_core ${catkin_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
+    target_compile_options(am_planning_${test_name} PRIVATE ${AM_WARNINGS})
+    # .msg sources for recomputing wire MD5 sums (mavros_msgs: official text kept as test data).
+    target_compile_definitions(am_planning_${test_name} PRIVATE
+      AM_STD_MSGS_MSG_DIR="${std_msgs_DIR}/../msg"
+      AM_GEOMETRY_MSGS_MSG_DIR="${geometry_msgs_DIR}/../msg"
+      AM_MAVROS_MSGS_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/ros/mavros_msgs")
     add_dependencies(am_planning_${test_name} ${catkin_EXPORTED_TARGETS})
   endforeach()
   # Rostests of the real nodelets: test/*.test, with gtest clients test/ros/*_rostest.cpp.
