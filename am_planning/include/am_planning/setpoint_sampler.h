@@ -1,0 +1,108 @@
+// Setpoint sampler of the bridge: turns the active coupled trajectory into the setpoint to
+// stream now, or a hold setpoint with the reason. ROS-free; every time is passed in (s, on
+// one clock, e.g. ROS time in seconds), nothing reads a clock here.
+// Frames: positions in the world frame (`map`, ENU), yaw from +x counter-clockwise.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+
+#include "am_planning/coupled_trajectory.h"
+
+namespace am_planning {
+
+struct SamplerConfig {
+  /// s: a trajectory whose start (tau = 0) already lies further in the past than this when
+  /// it is offered is refused (its beginning would be skipped with a jump).
+  double max_start_lag_s{0.5};
+  /// s: odometry older than this is stale: hold, drop the active trajectory, refuse new ones.
+  double odom_timeout_s{0.5};
+  /// m: a trajectory whose start position is further than this from the odometry is refused.
+  double max_start_offset_m{0.5};
+  /// rad: joint limits (robot/joint_min, robot/joint_max); a trajectory leaving them by more
+  /// than joint_limit_tolerance is refused, joint setpoints are clamped to them.
+  Eigen::Vector2d joint_min{0.40, -1.0};
+  Eigen::Vector2d joint_max{3.14, 1.57};
+  double joint_limit_tolerance{1e-3};  ///< rad
+
+  /// Empty when valid, else the reason naming the field and value.
+  std::string validate() const;
+};
+
+/// What to stream this cycle.
+struct Setpoint {
+  bool valid{false};     ///< false: nothing is known to hold yet (no odometry) -> publish nothing
+  bool tracking{false};  ///< true: sampled from the active trajectory; false: hold
+  std::string status;    ///< "tracking plan <id> (t = a / T s)" or "hold: <reason>"
+  uint32_t plan_id{0};   ///< of the trajectory tracked (or last tracked)
+  Eigen::Vector3d position{Eigen::Vector3d::Zero()};      ///< m
+  Eigen::Vector3d velocity{Eigen::Vector3d::Zero()};      ///< m/s
+  Eigen::Vector3d acceleration{Eigen::Vector3d::Zero()};  ///< m/s^2
+  double yaw{0.0};       ///< rad
+  double yaw_rate{0.0};  ///< rad/s
+  bool has_joints{false};  ///< false until a joint state or a trajectory gave the arm a pose
+  Eigen::Vector2d joints{Eigen::Vector2d::Zero()};       ///< rad
+  Eigen::Vector2d joint_rates{Eigen::Vector2d::Zero()};  ///< rad/s
+};
+
+/// Arm command at one instant (for the streamed short joint trajectories).
+struct JointPoint {
+  Eigen::Vector2d position{Eigen::Vector2d::Zero()};  ///< rad
+  Eigen::Vector2d velocity{Eigen::Vector2d::Zero()};  ///< rad/s
+};
+
+class SetpointSampler {
+ public:
+  explicit SetpointSampler(SamplerConfig config);
+
+  /// Offers a trajectory whose tau = 0 is at `start` (s). Returns "" when it becomes the
+  /// active trajectory (replacing any other), else the reason it was refused (the sampler
+  /// keeps doing what it did).
+  std::string offerTrajectory(CoupledTrajectory trajectory, uint32_t plan_id, double start, double now);
+
+  /// Latest multirotor odometry: position (m) and yaw (rad), measured at `stamp` (s).
+  void updateOdometry(const Eigen::Vector3d& position, double yaw, double stamp);
+  /// Latest arm joint angles (rad) measured at `stamp` (s).
+  void updateJoints(const Eigen::Vector2d& joints, double stamp);
+
+  /// The setpoint for time `now`; ends the active trajectory when now is past its end and
+  /// drops it when the odometry has gone stale. Call once per cycle.
+  Setpoint sample(double now);
+
+  /// The arm command at time t (s) consistent with the last sample(): the active trajectory
+  /// (clamped to its end) or the hold joints. False when no arm pose is known yet.
+  bool jointsAt(double t, JointPoint* point) const;
+
+  bool tracking() const { return active_; }
+  const SamplerConfig& config() const { return config_; }
+
+ private:
+  void holdAt(const CoupledState& s);
+  bool odometryFresh(double now, std::string* why) const;
+  Eigen::Vector2d clampJoints(const Eigen::Vector2d& q) const;
+
+  SamplerConfig config_;
+  RobotConfig robot_;  ///< only for CoupledTrajectory::sample (attitude / end-effector unused)
+
+  bool has_odom_{false};
+  Eigen::Vector3d odom_position_{Eigen::Vector3d::Zero()};
+  double odom_yaw_{0.0};
+  double odom_stamp_{0.0};
+  bool has_joint_state_{false};
+  Eigen::Vector2d joint_state_{Eigen::Vector2d::Zero()};
+
+  bool active_{false};
+  CoupledTrajectory trajectory_;
+  double start_{0.0};
+  uint32_t plan_id_{0};
+
+  bool has_hold_{false};         ///< hold pose known (first odometry or last command)
+  bool has_hold_joints_{false};
+  Eigen::Vector3d hold_position_{Eigen::Vector3d::Zero()};
+  double hold_yaw_{0.0};
+  Eigen::Vector2d hold_joints_{Eigen::Vector2d::Zero()};
+  std::string hold_reason_{"no trajectory yet"};
+};
+
+}  // namespace am_planning

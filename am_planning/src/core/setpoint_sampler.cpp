@@ -1,0 +1,177 @@
+#include "am_planning/setpoint_sampler.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace am_planning {
+
+std::string SamplerConfig::validate() const {
+  std::ostringstream why;
+  if (!(max_start_lag_s >= 0.0 && max_start_lag_s < 10.0))
+    why << "max_start_lag_s must be in [0, 10) s (got " << max_start_lag_s << "); ";
+  if (!(odom_timeout_s > 0.0 && odom_timeout_s <= 5.0))
+    why << "odom_timeout_s must be in (0, 5] s (got " << odom_timeout_s << "); ";
+  if (!(max_start_offset_m > 0.0)) why << "max_start_offset_m must be > 0 m (got " << max_start_offset_m << "); ";
+  for (int j = 0; j < 2; ++j)
+    if (!(joint_min(j) < joint_max(j)))
+      why << "joint_min[" << j << "] must be < joint_max[" << j << "] (got " << joint_min(j) << ", " << joint_max(j)
+          << "); ";
+  if (!(joint_limit_tolerance >= 0.0)) why << "joint_limit_tolerance must be >= 0 (got " << joint_limit_tolerance << "); ";
+  return why.str();
+}
+
+SetpointSampler::SetpointSampler(SamplerConfig config) : config_(std::move(config)) {}
+
+void SetpointSampler::updateOdometry(const Eigen::Vector3d& position, double yaw, double stamp) {
+  odom_position_ = position;
+  odom_yaw_ = yaw;
+  odom_stamp_ = stamp;
+  if (!has_odom_ && !has_hold_) {
+    // The first odometry defines the initial hold pose.
+    hold_position_ = position;
+    hold_yaw_ = yaw;
+    has_hold_ = true;
+  }
+  has_odom_ = true;
+}
+
+void SetpointSampler::updateJoints(const Eigen::Vector2d& joints, double stamp) {
+  (void)stamp;
+  joint_state_ = joints;
+  if (!has_joint_state_ && !has_hold_joints_) {
+    hold_joints_ = clampJoints(joints);
+    has_hold_joints_ = true;
+  }
+  has_joint_state_ = true;
+}
+
+bool SetpointSampler::odometryFresh(double now, std::string* why) const {
+  char buf[128];
+  if (!has_odom_) {
+    *why = "no odometry yet";
+    return false;
+  }
+  const double age = now - odom_stamp_;
+  if (age > config_.odom_timeout_s) {
+    std::snprintf(buf, sizeof(buf), "odometry stale (%.2f s old, timeout %.2f s)", age, config_.odom_timeout_s);
+    *why = buf;
+    return false;
+  }
+  return true;
+}
+
+Eigen::Vector2d SetpointSampler::clampJoints(const Eigen::Vector2d& q) const {
+  return q.cwiseMax(config_.joint_min).cwiseMin(config_.joint_max);
+}
+
+std::string SetpointSampler::offerTrajectory(CoupledTrajectory trajectory, uint32_t plan_id, double start, double now) {
+  char buf[192];
+  if (trajectory.empty() || trajectory.position.dimension() != 3 || trajectory.yaw.dimension() != 1 ||
+      trajectory.joints.dimension() != 2)
+    return "trajectory is empty or has the wrong dimensions";
+  if (!(std::isfinite(start) && trajectory.duration() > 0.0)) return "trajectory start time or duration invalid";
+  std::string why;
+  if (!odometryFresh(now, &why)) return "refused: " + why;
+  const double lag = now - start;
+  if (lag > config_.max_start_lag_s) {
+    std::snprintf(buf, sizeof(buf), "trajectory start lies %.2f s in the past (tolerance %.2f s)", lag,
+                  config_.max_start_lag_s);
+    return buf;
+  }
+  const CoupledState s0 = trajectory.sample(robot_, 0.0);
+  const double offset = (s0.position - odom_position_).norm();
+  if (offset > config_.max_start_offset_m) {
+    std::snprintf(buf, sizeof(buf), "trajectory starts %.2f m from the odometry position (tolerance %.2f m)", offset,
+                  config_.max_start_offset_m);
+    return buf;
+  }
+  const double T = trajectory.duration();
+  const int n = std::max(2, static_cast<int>(std::ceil(T / 0.02)) + 1);
+  for (int i = 0; i < n; ++i) {
+    const double t = T * i / (n - 1);
+    const Eigen::VectorXd q = trajectory.joints.evaluate(t, 0);
+    for (int j = 0; j < 2; ++j)
+      if (!std::isfinite(q(j)) || q(j) < config_.joint_min(j) - config_.joint_limit_tolerance ||
+          q(j) > config_.joint_max(j) + config_.joint_limit_tolerance) {
+        std::snprintf(buf, sizeof(buf), "joint %d = %.3f rad at t = %.2f s leaves its limits [%.3f, %.3f]", j + 1,
+                      q(j), t, config_.joint_min(j), config_.joint_max(j));
+        return buf;
+      }
+    if (!trajectory.position.evaluate(t, 0).allFinite()) return "trajectory position is not finite";
+  }
+  trajectory_ = std::move(trajectory);
+  start_ = start;
+  plan_id_ = plan_id;
+  active_ = true;
+  return "";
+}
+
+void SetpointSampler::holdAt(const CoupledState& s) {
+  hold_position_ = s.position;
+  hold_yaw_ = s.yaw;
+  hold_joints_ = clampJoints(s.joints);
+  has_hold_ = true;
+  has_hold_joints_ = true;
+}
+
+Setpoint SetpointSampler::sample(double now) {
+  Setpoint sp;
+  std::string why;
+  const bool fresh = odometryFresh(now, &why);
+  if (active_ && !fresh) {
+    // Freeze where the command was; the trajectory is abandoned (a replan must follow).
+    holdAt(trajectory_.sample(robot_, now - start_));
+    active_ = false;
+    hold_reason_ = why + ", trajectory of plan " + std::to_string(plan_id_) + " abandoned";
+  } else if (active_ && now - start_ > trajectory_.duration()) {
+    holdAt(trajectory_.sample(robot_, trajectory_.duration()));
+    active_ = false;
+    hold_reason_ = "trajectory of plan " + std::to_string(plan_id_) + " finished";
+  }
+  sp.plan_id = plan_id_;
+  if (active_) {
+    const double t = now - start_;
+    const CoupledState s = trajectory_.sample(robot_, t);
+    sp.valid = true;
+    sp.tracking = true;
+    sp.position = s.position;
+    sp.velocity = s.velocity;
+    sp.acceleration = s.acceleration;
+    sp.yaw = s.yaw;
+    sp.yaw_rate = s.yaw_rate;
+    sp.has_joints = true;
+    sp.joints = clampJoints(s.joints);
+    sp.joint_rates = s.joint_rates;
+    char buf[96];
+    if (t < 0.0)
+      std::snprintf(buf, sizeof(buf), "tracking plan %u (starts in %.2f s, T = %.2f s)", plan_id_, -t,
+                    trajectory_.duration());
+    else
+      std::snprintf(buf, sizeof(buf), "tracking plan %u (t = %.2f / %.2f s)", plan_id_, t, trajectory_.duration());
+    sp.status = buf;
+    return sp;
+  }
+  sp.valid = has_hold_;
+  sp.position = hold_position_;
+  sp.yaw = hold_yaw_;
+  sp.has_joints = has_hold_joints_;
+  sp.joints = hold_joints_;
+  sp.status = "hold: " + (fresh ? hold_reason_ : why);
+  return sp;
+}
+
+bool SetpointSampler::jointsAt(double t, JointPoint* point) const {
+  if (active_) {
+    const double tau = t - start_;
+    point->position = clampJoints(trajectory_.joints.evaluate(tau, 0));
+    point->velocity = trajectory_.joints.evaluate(tau, 1);
+    return true;
+  }
+  if (!has_hold_joints_) return false;
+  point->position = hold_joints_;
+  point->velocity.setZero();
+  return true;
+}
+
+}  // namespace am_planning
