@@ -222,7 +222,7 @@ std::string growPolyhedron(const VoxelGrid& surface, const Eigen::Vector3d& bmin
     }
     if (!placed) {
       const bool on_path = (v.c - closestOnSegment(a, b, v.c)).cwiseAbs().maxCoeff() <= h + 1e-9;
-      return std::string(on_path ? "path segment " : "keep points near segment ") + fmt(a) + " - " + fmt(b) +
+      return std::string(on_path ? "path segment " : "keep points with segment ") + fmt(a) + " - " + fmt(b) +
              " cannot be separated from the occupied voxel at " + fmt(v.c);
     }
   }
@@ -393,6 +393,18 @@ CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorReq
   const auto t1 = Clock::now();
   std::vector<Eigen::Vector3d> entry;  // per polyhedron: the path point it shares with the previous one
   const size_t nseg = path.size() - 1;
+  // Grows one polyhedron and appends it; `shared` is the point it shares with the previous one.
+  auto grow = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const std::vector<Eigen::Vector3d>& keep,
+                  const Eigen::Vector3d& shared) -> std::string {
+    Polyhedron poly;
+    const std::string why = growPolyhedron(*surf, map.boundsMin(), map.boundsMax(), a, b, keep,
+                                           config_.local_box_half_size, &poly);
+    if (!why.empty()) return why;
+    if (config_.shrink_distance > 0.0) poly.b.array() -= config_.shrink_distance;
+    res.polyhedra.push_back(std::move(poly));
+    entry.push_back(shared);
+    return "";
+  };
   for (size_t i = 0; i < nseg; ++i) {
     const bool last = i + 1 == nseg;
     if (!res.polyhedra.empty()) {
@@ -404,19 +416,28 @@ CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorReq
         for (const auto& k : req.goal_keep_points) covers = covers && prev.contains(k, 1e-4);
       if (covers) continue;
     }
-    std::vector<Eigen::Vector3d> keep;
-    if (i == 0) keep = req.start_keep_points;
-    if (last) keep.insert(keep.end(), req.goal_keep_points.begin(), req.goal_keep_points.end());
-    Polyhedron poly;
-    const std::string why = growPolyhedron(*surf, map.boundsMin(), map.boundsMax(), path[i], path[i + 1], keep,
-                                           config_.local_box_half_size, &poly);
+    // Keep points ride on the segment's polyhedron when they fit; otherwise (the hull of
+    // segment and keep points grazes an obstacle) they get a polyhedron of their own
+    // grown around the path end point, which overlaps the segment's one around that point.
+    const std::vector<Eigen::Vector3d> none;
+    const auto& skeep = i == 0 ? req.start_keep_points : none;
+    const auto& gkeep = last ? req.goal_keep_points : none;
+    std::vector<Eigen::Vector3d> both = skeep;
+    both.insert(both.end(), gkeep.begin(), gkeep.end());
+    std::string why = grow(path[i], path[i + 1], both, path[i]);
+    if (!why.empty() && !both.empty()) {
+      why.clear();
+      if (!skeep.empty()) why = grow(path[i], path[i], skeep, path[i]);
+      if (why.empty()) why = grow(path[i], path[i + 1], gkeep, path[i]);
+      if (!why.empty() && !gkeep.empty()) {
+        why = grow(path[i], path[i + 1], none, path[i]);
+        if (why.empty()) why = grow(path[i + 1], path[i + 1], gkeep, path[i + 1]);
+      }
+    }
     if (!why.empty()) {
       res.decomposition_time_ms = msSince(t1);
       return fail(CorridorStatus::kDecompositionFailed, why);
     }
-    if (config_.shrink_distance > 0.0) poly.b.array() -= config_.shrink_distance;
-    res.polyhedra.push_back(std::move(poly));
-    entry.push_back(path[i]);
   }
   // Certify what the planner relies on.
   for (const auto& k : req.start_keep_points)

@@ -1,0 +1,246 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "am_mapping/corridor_builder.h"
+#include "am_mapping/shared_map.h"
+
+using namespace am_mapping;
+
+namespace {
+
+MapSpec s1Spec() {
+  MapSpec s;
+  s.boxes.push_back({{0.0, -1.2, -0.6}, {0.6, 1.2, 1.2}, 0.0});
+  return s;
+}
+
+// Robot hull at a level body pose (rotor tips, shoulder, elbow, end-effector).
+std::vector<Eigen::Vector3d> hullAt(const Eigen::Vector3d& x) {
+  return {x + Eigen::Vector3d(0.345, 0, 0), x + Eigen::Vector3d(-0.345, 0, 0), x + Eigen::Vector3d(0, 0.345, 0),
+          x + Eigen::Vector3d(0, -0.345, 0), x + Eigen::Vector3d(0, 0, -0.09), x + Eigen::Vector3d(0.19, 0, -0.22),
+          x + Eigen::Vector3d(0.4478, 0, -0.1401)};
+}
+
+// Every property the planner relies on; returns the first one violated, empty if none.
+std::string checkCorridor(const OccupancyMap& map, const CorridorRequest& req, const CorridorResult& r) {
+  if (r.polyhedra.empty()) return "no polyhedra";
+  if (r.path.size() < 2) return "path too short";
+  if ((r.path.front() - req.start).norm() > 1e-9 || (r.path.back() - req.goal).norm() > 1e-9)
+    return "path does not join start and goal";
+  const double h = 0.5 * map.resolution();
+  const auto occupied = map.occupiedVoxelCentres();
+  for (size_t i = 0; i < r.polyhedra.size(); ++i) {
+    const Polyhedron& p = r.polyhedra[i];
+    for (int f = 0; f < p.numFaces(); ++f)
+      if (std::abs(p.A.row(f).norm() - 1.0) > 1e-9) return "normal not unit";
+    if (!p.contains(p.seed)) return "seed outside";
+    // No occupied voxel: its centre and 8 points near its corners are all outside.
+    for (const auto& c : occupied) {
+      if (p.maxViolation(c) > 0.5 * std::sqrt(3.0) * map.resolution() + 1e-9) continue;  // far: cheap skip
+      for (int k = 0; k < 9; ++k) {
+        Eigen::Vector3d q = c;
+        if (k < 8)
+          for (int a = 0; a < 3; ++a) q(a) += ((k >> a) & 1 ? 0.98 : -0.98) * h;
+        if (p.maxViolation(q) < -1e-9) return "polyhedron " + std::to_string(i) + " contains an occupied voxel";
+      }
+    }
+  }
+  // Bounds: the corners of each polyhedron's box are what limit it; sample the outside.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::Vector3d c = 0.5 * (map.boundsMin() + map.boundsMax()), e = map.boundsMax() - map.boundsMin();
+  for (int k = 0; k < 3000; ++k) {
+    const Eigen::Vector3d q = c + Eigen::Vector3d(u(rng) * e.x(), u(rng) * e.y(), u(rng) * e.z());
+    if (map.inBounds(q)) continue;
+    for (const auto& p : r.polyhedra)
+      if (p.contains(q)) return "polyhedron reaches outside the bounds";
+  }
+  for (size_t i = 1; i < r.polyhedra.size(); ++i) {
+    // Overlap with an interior: some point on the path strictly inside both.
+    bool overlap = false;
+    for (size_t s = 0; s + 1 < r.path.size() && !overlap; ++s)
+      for (int k = 0; k <= 50 && !overlap; ++k) {
+        const Eigen::Vector3d q = r.path[s] + (r.path[s + 1] - r.path[s]) * (k / 50.0);
+        overlap = r.polyhedra[i - 1].contains(q, 1e-4) && r.polyhedra[i].contains(q, 1e-4);
+      }
+    if (!overlap) return "polyhedra " + std::to_string(i - 1) + " and " + std::to_string(i) + " do not overlap";
+  }
+  for (const auto& k : req.start_keep_points)
+    if (!r.polyhedra.front().contains(k)) return "start keep point outside the first polyhedron";
+  for (const auto& k : req.goal_keep_points)
+    if (!r.polyhedra.back().contains(k)) return "goal keep point outside the last polyhedron";
+  for (size_t s = 0; s + 1 < r.path.size(); ++s)
+    for (int k = 0; k <= 50; ++k) {
+      const Eigen::Vector3d q = r.path[s] + (r.path[s + 1] - r.path[s]) * (k / 50.0);
+      bool in = false;
+      for (const auto& p : r.polyhedra) in = in || p.contains(q);
+      if (!in) return "path point outside every polyhedron";
+    }
+  return "";
+}
+
+}  // namespace
+
+TEST(CorridorBuilder, S1CorridorHoldsTheRobot) {
+  const auto map = OccupancyMap::fromSpec(s1Spec());
+  CorridorRequest req;
+  req.start = {-1.0, 0.0, 0.6};
+  req.goal = {1.2, 0.0, 1.4};
+  req.start_keep_points = hullAt(req.start);
+  req.goal_keep_points = hullAt(req.goal);
+  req.goal_keep_points.push_back({1.6, 0.0, 1.2});  // the end-effector goal
+  const CorridorBuilder builder{CorridorConfig{}};
+  const CorridorResult r = builder.build(*map, req);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_EQ(checkCorridor(*map, req, r), "");
+  EXPECT_LE(r.polyhedra.size(), 4u);
+  // Path stays inflation_radius (minus the grid's discretisation) from the wall.
+  for (size_t s = 0; s + 1 < r.path.size(); ++s)
+    for (int k = 0; k <= 20; ++k)
+      EXPECT_GT(map->distanceToObstacle(r.path[s] + (r.path[s + 1] - r.path[s]) * (k / 20.0)), 0.25);
+}
+
+TEST(CorridorBuilder, OmplPlannersGiveValidCorridors) {
+  const auto map = OccupancyMap::fromSpec(s1Spec());
+  for (SearchMethod m : {SearchMethod::kOmplRrtConnect, SearchMethod::kOmplInformedRrtStar}) {
+    CorridorConfig cfg;
+    cfg.method = m;
+    cfg.ompl_time_limit_s = 0.2;
+    CorridorRequest req;
+    req.start = {-1.0, 0.0, 0.6};
+    req.goal = {1.2, 0.0, 1.4};
+    const CorridorResult r = CorridorBuilder(cfg).build(*map, req);
+    ASSERT_TRUE(r.ok()) << toString(m) << ": " << r.reason;
+    EXPECT_EQ(checkCorridor(*map, req, r), "") << toString(m);
+  }
+  SearchMethod m;
+  EXPECT_TRUE(searchMethodFromString("informed_rrt_star", &m));
+  EXPECT_EQ(m, SearchMethod::kOmplInformedRrtStar);
+  EXPECT_FALSE(searchMethodFromString("rrt*", &m));
+}
+
+TEST(CorridorBuilder, RandomBoxWorldsManySeeds) {
+  int successes = 0;
+  for (int seed = 0; seed < 60; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> ux(-2.3, 2.3), uy(-3.3, 3.3), uz(-0.4, 2.8), us(0.2, 1.2), uyaw(-1.5, 1.5);
+    MapSpec spec;
+    spec.resolution = seed % 3 == 0 ? 0.08 : 0.1;
+    const int nbox = 3 + seed % 6;
+    for (int b = 0; b < nbox; ++b) {
+      const Eigen::Vector3d c(ux(rng), uy(rng), uz(rng)), s(us(rng), us(rng), us(rng) * 2.0);
+      spec.boxes.push_back({c - s / 2, c + s / 2, seed % 2 ? uyaw(rng) : 0.0});
+    }
+    const auto map = OccupancyMap::fromSpec(spec);
+    auto freePoint = [&]() {
+      for (int k = 0; k < 1000; ++k) {
+        // Far enough inside the bounds for the whole hull.
+        const Eigen::Vector3d p(0.8 * ux(rng), 0.85 * uy(rng), std::uniform_real_distribution<double>(0.2, 2.4)(rng));
+        if (map->distanceToObstacle(p) > 0.7) return p;
+      }
+      return Eigen::Vector3d(0, 0, 0);
+    };
+    CorridorRequest req;
+    req.start = freePoint();
+    req.goal = freePoint();
+    req.start_keep_points = hullAt(req.start);
+    req.goal_keep_points = hullAt(req.goal);
+    CorridorConfig cfg;
+    cfg.local_box_half_size = 1.0 + 0.5 * (seed % 4);
+    cfg.shrink_distance = seed % 5 == 0 ? 0.02 : 0.0;
+    const CorridorResult r = CorridorBuilder(cfg).build(*map, req);
+    if (r.status == CorridorStatus::kUnreachable) continue;  // a wall of boxes can cut the map
+    ASSERT_TRUE(r.ok()) << "seed " << seed << ": " << toString(r.status) << ": " << r.reason;
+    ++successes;
+    EXPECT_EQ(checkCorridor(*map, req, r), "") << "seed " << seed;
+  }
+  EXPECT_GE(successes, 45);
+}
+
+TEST(CorridorBuilder, EachFailureStatus) {
+  MapSpec spec = s1Spec();
+  // A closed hollow shell around (-1.5, 2.5, 1.5): its inside is free but unreachable.
+  spec.boxes.push_back({{-2.3, 1.7, 0.7}, {-0.7, 1.9, 2.3}, 0.0});
+  spec.boxes.push_back({{-2.3, 3.1, 0.7}, {-0.7, 3.3, 2.3}, 0.0});
+  spec.boxes.push_back({{-2.3, 1.7, 0.7}, {-2.1, 3.3, 2.3}, 0.0});
+  spec.boxes.push_back({{-0.9, 1.7, 0.7}, {-0.7, 3.3, 2.3}, 0.0});
+  spec.boxes.push_back({{-2.3, 1.7, 0.7}, {-0.7, 3.3, 0.9}, 0.0});
+  spec.boxes.push_back({{-2.3, 1.7, 2.1}, {-0.7, 3.3, 2.3}, 0.0});
+  const auto map = OccupancyMap::fromSpec(spec);
+  const CorridorBuilder jps{CorridorConfig{}};
+  auto status = [&](const CorridorBuilder& b, Eigen::Vector3d s, Eigen::Vector3d g,
+                    std::vector<Eigen::Vector3d> goal_keep = {}) {
+    CorridorRequest req;
+    req.start = s;
+    req.goal = g;
+    req.goal_keep_points = goal_keep;
+    const CorridorResult r = b.build(*map, req);
+    EXPECT_FALSE(r.reason.empty());
+    if (!r.ok()) {
+      EXPECT_TRUE(r.polyhedra.empty());
+    }
+    return r.status;
+  };
+  const Eigen::Vector3d s(-1.0, 0.0, 0.6), g(1.2, 0.0, 1.4);
+  EXPECT_EQ(status(jps, s, g), CorridorStatus::kSuccess);
+  EXPECT_EQ(status(jps, {-3.0, 0, 0.6}, g), CorridorStatus::kStartOutOfBounds);
+  EXPECT_EQ(status(jps, s, {1.2, 0, 3.5}), CorridorStatus::kGoalOutOfBounds);
+  EXPECT_EQ(status(jps, {0.3, 0, 0.5}, g), CorridorStatus::kStartOccupied);
+  EXPECT_EQ(status(jps, s, {0.3, 0.5, 1.0}), CorridorStatus::kGoalOccupied);
+  EXPECT_EQ(status(jps, s, {-1.5, 2.5, 1.5}), CorridorStatus::kUnreachable);
+  CorridorConfig ompl;
+  ompl.method = SearchMethod::kOmplRrtConnect;
+  ompl.ompl_time_limit_s = 0.05;
+  EXPECT_EQ(status(CorridorBuilder(ompl), s, {-1.5, 2.5, 1.5}), CorridorStatus::kTimeout);
+  // The end-effector goal inside the wall cannot be held by any obstacle-free polyhedron.
+  EXPECT_EQ(status(jps, s, g, {Eigen::Vector3d(0.55, 0.0, 1.1)}), CorridorStatus::kDecompositionFailed);
+  CorridorConfig bad;
+  bad.inflation_radius = -1.0;
+  EXPECT_THROW(CorridorBuilder{bad}, std::invalid_argument);
+}
+
+TEST(CorridorBuilder, StartInsideTheInflationMarginEscapes) {
+  const auto map = OccupancyMap::fromSpec(s1Spec());
+  CorridorRequest req;
+  req.start = {-0.25, 0.0, 0.6};  // 0.25 m from the wall, inflation 0.4 m
+  req.goal = {1.2, 0.0, 1.4};
+  const CorridorResult r = CorridorBuilder(CorridorConfig{}).build(*map, req);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_EQ(checkCorridor(*map, req, r), "");
+}
+
+TEST(CorridorBuilder, CacheFollowsMapChanges) {
+  MapSpec spec;
+  // A full-height wall at x in [0, 0.4] with one opening around y = 0.
+  spec.boxes.push_back({{0.0, -3.5, -0.5}, {0.4, -0.8, 3.0}, 0.0});
+  spec.boxes.push_back({{0.0, 0.8, -0.5}, {0.4, 3.5, 3.0}, 0.0});
+  spec.boxes.push_back({{0.0, -0.8, -0.5}, {0.4, 0.8, 0.5}, 0.0});
+  spec.boxes.push_back({{0.0, -0.8, 1.5}, {0.4, 0.8, 3.0}, 0.0});
+  auto map = OccupancyMap::fromSpec(spec);
+  const CorridorBuilder builder{CorridorConfig{}};
+  CorridorRequest req;
+  req.start = {-1.5, 0.0, 1.0};
+  req.goal = {1.5, 0.0, 1.0};
+  ASSERT_TRUE(builder.build(*map, req).ok());
+  map->addBox({{0.0, -0.8, 0.5}, {0.4, 0.8, 1.5}, 0.0});  // close the opening
+  EXPECT_EQ(builder.build(*map, req).status, CorridorStatus::kUnreachable);
+}
+
+TEST(SharedMap, RegistryAndLocking) {
+  auto a = SharedMap::registry("test_map");
+  EXPECT_EQ(a, SharedMap::registry("test_map"));
+  EXPECT_NE(a, SharedMap::registry("other_map"));
+  EXPECT_FALSE(a->read());
+  EXPECT_FALSE(a->modify([](OccupancyMap&) {}));
+  a->reset(OccupancyMap::fromSpec(s1Spec()));
+  {
+    auto r1 = a->read();
+    auto r2 = a->read();  // shared: two readers at once
+    ASSERT_TRUE(r1 && r2);
+    EXPECT_EQ(&*r1, &*r2);
+  }
+  EXPECT_TRUE(a->modify([](OccupancyMap& m) { m.clear(); }));
+  EXPECT_EQ(a->read()->numOccupied(), 0u);
+}

@@ -1,0 +1,132 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <queue>
+#include <random>
+#include <set>
+#include <tuple>
+
+#include "am_mapping/jps.h"
+
+using namespace am_mapping;
+
+namespace {
+
+// Brute force: Dijkstra over every free cell of the same 26-connected grid.
+double dijkstra(const VoxelGrid& g, const Eigen::Vector3i& s, const Eigen::Vector3i& t) {
+  if (g.blocked(s) || g.blocked(t)) return -1.0;
+  std::vector<double> dist(g.cells.size(), 1e18);
+  using E = std::pair<double, int64_t>;
+  std::priority_queue<E, std::vector<E>, std::greater<E>> q;
+  dist[size_t(g.index(s))] = 0.0;
+  q.push({0.0, g.index(s)});
+  while (!q.empty()) {
+    auto [d, i] = q.top();
+    q.pop();
+    if (d > dist[size_t(i)]) continue;
+    const Eigen::Vector3i c = g.cellOf(i);
+    if (c == t) return d;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Eigen::Vector3i m(dx, dy, dz);
+          if (m.isZero() || g.blocked(c + m)) continue;
+          const int64_t j = g.index(c + m);
+          const double nd = d + std::sqrt(double(m.cwiseAbs().sum()));
+          if (nd < dist[size_t(j)] - 1e-12) {
+            dist[size_t(j)] = nd;
+            q.push({nd, j});
+          }
+        }
+  }
+  return -1.0;
+}
+
+// The jump-point path is a chain of straight 26-connected runs through free cells;
+// returns its length in cells, or -1 when a run is not straight or crosses a blocked cell.
+double walk(const VoxelGrid& g, const std::vector<Eigen::Vector3i>& cells) {
+  double len = 0.0;
+  for (size_t i = 1; i < cells.size(); ++i) {
+    const Eigen::Vector3i d = cells[i] - cells[i - 1];
+    const int steps = d.cwiseAbs().maxCoeff();
+    if (steps == 0) return -1.0;
+    const Eigen::Vector3i u = d / steps;
+    if (u * steps != d) return -1.0;
+    for (int k = 1; k <= steps; ++k)
+      if (g.blocked(cells[i - 1] + u * k)) return -1.0;
+    len += steps * std::sqrt(double(u.cwiseAbs().sum()));
+  }
+  return len;
+}
+
+}  // namespace
+
+TEST(Jps, NaturalNeighboursAreTheSubMoves) {
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Eigen::Vector3i d(dx, dy, dz);
+        if (d.isZero()) continue;
+        std::set<std::tuple<int, int, int>> expect, got;
+        for (int mask = 1; mask < 8; ++mask) {
+          const Eigen::Vector3i m(mask & 1 ? dx : 0, mask & 2 ? dy : 0, mask & 4 ? dz : 0);
+          if (!m.isZero()) expect.insert({m.x(), m.y(), m.z()});
+        }
+        for (const auto& m : jpsNaturalDirections(d)) got.insert({m.x(), m.y(), m.z()});
+        EXPECT_EQ(got, expect) << d.transpose();
+      }
+}
+
+TEST(Jps, EmptyGridStraightAndDiagonal) {
+  const VoxelGrid g = VoxelGrid::covering({0, 0, 0}, {2.0, 2.0, 2.0}, 0.1);
+  const auto r = jpsSearch(g, {0, 0, 0}, {19, 19, 19});
+  ASSERT_TRUE(r.found);
+  EXPECT_NEAR(r.cost, 19 * std::sqrt(3.0), 1e-9);
+  EXPECT_EQ(r.cells.size(), 2u);  // pruned: start and goal only
+  const auto r2 = jpsSearch(g, {0, 0, 0}, {19, 5, 0});
+  ASSERT_TRUE(r2.found);
+  EXPECT_NEAR(r2.cost, 5 * std::sqrt(2.0) + 14, 1e-9);
+}
+
+TEST(Jps, OptimalAgainstDijkstraOnRandomGrids) {
+  std::mt19937 rng(1234);
+  int found = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = 6 + trial % 10;
+    VoxelGrid g = VoxelGrid::covering({0, 0, 0}, {0.1 * n - 0.01, 0.1 * (n + 2) - 0.01, 0.1 * (3 + trial % 6) - 0.01}, 0.1);
+    std::bernoulli_distribution occ(0.1 + 0.3 * ((trial * 7) % 10) / 10.0);
+    for (auto& c : g.cells) c = occ(rng);
+    // Some walls with holes, the case where forced neighbours matter.
+    if (trial % 3 == 0) {
+      const int x = g.size.x() / 2;
+      for (int z = 0; z < g.size.z(); ++z)
+        for (int y = 0; y < g.size.y(); ++y) g.cells[size_t(g.index({x, y, z}))] = (y + z) % 5 != 0;
+    }
+    std::uniform_int_distribution<int> ux(0, g.size.x() - 1), uy(0, g.size.y() - 1), uz(0, g.size.z() - 1);
+    const Eigen::Vector3i s(ux(rng), uy(rng), uz(rng)), t(ux(rng), uy(rng), uz(rng));
+    g.cells[size_t(g.index(s))] = 0;
+    g.cells[size_t(g.index(t))] = 0;
+    const double best = dijkstra(g, s, t);
+    const auto r = jpsSearch(g, s, t);
+    ASSERT_EQ(r.found, best >= 0.0) << "trial " << trial;
+    if (!r.found) continue;
+    ++found;
+    EXPECT_NEAR(r.cost, best, 1e-6) << "trial " << trial;
+    EXPECT_NEAR(walk(g, r.cells), r.cost, 1e-6) << "trial " << trial;
+    EXPECT_EQ(r.cells.front(), s);
+    EXPECT_EQ(r.cells.back(), t);
+  }
+  EXPECT_GT(found, 150);
+}
+
+TEST(Jps, BlockedEndsAndEnclosedGoal) {
+  VoxelGrid g = VoxelGrid::covering({0, 0, 0}, {1.0, 1.0, 1.0}, 0.1);
+  for (int z = 3; z <= 7; ++z)
+    for (int y = 3; y <= 7; ++y)
+      for (int x = 3; x <= 7; ++x) g.cells[size_t(g.index({x, y, z}))] = 1;
+  g.cells[size_t(g.index({5, 5, 5}))] = 0;  // a hollow inside a closed shell
+  EXPECT_FALSE(jpsSearch(g, {0, 0, 0}, {5, 5, 5}).found);
+  EXPECT_FALSE(jpsSearch(g, {0, 0, 0}, {4, 4, 4}).found);   // goal blocked
+  EXPECT_FALSE(jpsSearch(g, {0, 0, 0}, {20, 0, 0}).found);  // goal outside the grid
+  EXPECT_TRUE(jpsSearch(g, {0, 0, 0}, {9, 9, 9}).found);
+}
