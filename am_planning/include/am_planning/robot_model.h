@@ -39,7 +39,20 @@ ArmKinematics armForwardKinematics(const RobotConfig& robot, const Eigen::Vector
 /// Attitude R_W_B from differential flatness: thrust axis along (acc + g e3), heading yaw.
 Eigen::Matrix3d attitudeFromFlatOutputs(const Eigen::Vector3d& acc_W, double yaw);
 
+/// R_W_B and its partial derivatives w.r.t. the acceleration components and the yaw,
+/// for analytic gradients of hull-vertex constraints through the tilt.
+struct AttitudeJacobian {
+  Eigen::Matrix3d R;
+  Eigen::Matrix3d dR_dacc[3];
+  Eigen::Matrix3d dR_dyaw;
+};
+AttitudeJacobian attitudeWithJacobian(const Eigen::Vector3d& acc_W, double yaw);
+
 /// Body-frame vertices of the dynamic robot polyhedron: body vertices, shoulder, elbow, end-effector.
 std::vector<Eigen::Vector3d> robotHullVerticesBody(const RobotConfig& robot, const Eigen::Vector2d& theta);
+
+/// The same vertices (same order) with d vertex / d theta (3 x 2 each; zero for body points).
+std::vector<Eigen::Vector3d> robotHullVerticesBody(const RobotConfig& robot, const Eigen::Vector2d& theta,
+                                                   std::vector<Eigen::Matrix<double, 3, 2>>* d_dtheta);
 
 }  // namespace am_planning

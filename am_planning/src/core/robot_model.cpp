@@ -53,4 +53,50 @@ std::vector<Eigen::Vector3d> robotHullVerticesBody(const RobotConfig& robot, con
   return v;
 }
 
+AttitudeJacobian attitudeWithJacobian(const Eigen::Vector3d& acc_W, double yaw) {
+  AttitudeJacobian J;
+  const Eigen::Vector3d thrust = acc_W + Eigen::Vector3d(0.0, 0.0, kGravity);
+  const double nt = thrust.norm();
+  const Eigen::Vector3d z = thrust / nt;
+  const Eigen::Matrix3d Dz = (Eigen::Matrix3d::Identity() - z * z.transpose()) / nt;
+  const Eigen::Vector3d xc(std::cos(yaw), std::sin(yaw), 0.0);
+  const Eigen::Vector3d dxc(-std::sin(yaw), std::cos(yaw), 0.0);
+  const Eigen::Vector3d w = z.cross(xc);
+  const double nw = w.norm();
+  const Eigen::Vector3d y = w / nw;
+  const Eigen::Matrix3d Dy = (Eigen::Matrix3d::Identity() - y * y.transpose()) / nw;
+  const Eigen::Vector3d x = y.cross(z);
+  J.R.col(0) = x;
+  J.R.col(1) = y;
+  J.R.col(2) = z;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d dz = Dz.col(k);
+    const Eigen::Vector3d dy = Dy * dz.cross(xc);
+    J.dR_dacc[k].col(0) = dy.cross(z) + y.cross(dz);
+    J.dR_dacc[k].col(1) = dy;
+    J.dR_dacc[k].col(2) = dz;
+  }
+  const Eigen::Vector3d dy = Dy * z.cross(dxc);
+  J.dR_dyaw.col(0) = dy.cross(z);
+  J.dR_dyaw.col(1) = dy;
+  J.dR_dyaw.col(2).setZero();
+  return J;
+}
+
+std::vector<Eigen::Vector3d> robotHullVerticesBody(const RobotConfig& robot, const Eigen::Vector2d& theta,
+                                                   std::vector<Eigen::Matrix<double, 3, 2>>* d_dtheta) {
+  std::vector<Eigen::Vector3d> v = robotHullVerticesBody(robot, theta);
+  if (d_dtheta) {
+    d_dtheta->assign(v.size(), Eigen::Matrix<double, 3, 2>::Zero());
+    const double t12 = theta(0) + theta(1);
+    const Eigen::Vector3d du1(-std::sin(theta(0)), 0.0, -std::cos(theta(0)));
+    const Eigen::Vector3d du2(-std::sin(t12), 0.0, -std::cos(t12));
+    const size_t elbow = v.size() - 2, ee = v.size() - 1;
+    (*d_dtheta)[elbow].col(0) = robot.link1_length * du1;
+    (*d_dtheta)[ee].col(0) = robot.link1_length * du1 + robot.link2_length * du2;
+    (*d_dtheta)[ee].col(1) = robot.link2_length * du2;
+  }
+  return v;
+}
+
 }  // namespace am_planning

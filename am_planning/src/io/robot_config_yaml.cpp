@@ -1,3 +1,48 @@
-// Placeholder translation unit so the io library exists from the first build;
-// the scenario and robot.yaml readers live here.
-namespace am_planning::io {}
+#include "am_planning/io/robot_config_yaml.h"
+
+#include "yaml_helpers.h"
+
+namespace am_planning::io {
+
+using namespace detail;
+
+RobotConfig parseRobotConfig(const YAML::Node& node, const std::string& where, const std::string& prefix) {
+  rejectUnknownKeys(node,
+                    {"shoulder_offset", "link1_length", "link2_length", "body_vertices", "joint_min", "joint_max",
+                     "multirotor_mass", "arm_mass"},
+                    where, prefix);
+  RobotConfig r;
+  auto num = [&](const char* key, double* out) {
+    if (node[key]) *out = number(node[key], where, join(prefix, key));
+  };
+  num("shoulder_offset", &r.shoulder_offset);
+  num("link1_length", &r.link1_length);
+  num("link2_length", &r.link2_length);
+  num("multirotor_mass", &r.multirotor_mass);
+  num("arm_mass", &r.arm_mass);
+  if (node["joint_min"]) r.joint_min = vec(node["joint_min"], 2, where, join(prefix, "joint_min"));
+  if (node["joint_max"]) r.joint_max = vec(node["joint_max"], 2, where, join(prefix, "joint_max"));
+  if (node["body_vertices"]) {
+    const YAML::Node bv = node["body_vertices"];
+    const std::string key = join(prefix, "body_vertices");
+    if (!bv.IsSequence() || bv.size() == 0) fail(where, key, "must be a non-empty list of [x, y, z] (got " + show(bv) + ")");
+    r.body_vertices.clear();
+    for (size_t i = 0; i < bv.size(); ++i)
+      r.body_vertices.push_back(vec(bv[i], 3, where, key + "[" + std::to_string(i) + "]"));
+  }
+  const std::string why = r.validate();
+  if (!why.empty()) throw ConfigError(where + ": " + (prefix.empty() ? "" : prefix + ": ") + why);
+  return r;
+}
+
+RobotConfig loadRobotConfig(const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(file + ": cannot read: " + e.what());
+  }
+  return parseRobotConfig(root, file, "");
+}
+
+}  // namespace am_planning::io

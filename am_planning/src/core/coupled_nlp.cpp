@@ -1,0 +1,342 @@
+#include "am_planning/coupled_nlp.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace am_planning {
+
+namespace {
+// Degree 2s-1 <-> minimised derivative s.
+int orderFromDegree(int degree) { return (degree + 1) / 2; }
+
+Eigen::Matrix3d rotZ(double yaw) {
+  Eigen::Matrix3d R;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  R << c, -s, 0, s, c, 0, 0, 0, 1;
+  return R;
+}
+Eigen::Matrix3d rotZDerivative(double yaw) {
+  Eigen::Matrix3d R;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  R << -s, -c, 0, c, -s, 0, 0, 0, 0;
+  return R;
+}
+
+constexpr int kLimitRows = 22;  // 6 velocity, 6 acceleration, 2 yaw rate, 4 joint rate, 4 joint limit
+}  // namespace
+
+CoupledNlp::CoupledNlp(NlpSetup setup)
+    : setup_(std::move(setup)),
+      n_(static_cast<int>(setup_.polyhedra.size())),
+      np_(setup_.final_map.numParams()),
+      nz_(n_ + 6 * (n_ - 1) + np_),
+      s_pos_(orderFromDegree(setup_.config.position_degree)),
+      s_yaw_(orderFromDegree(setup_.config.yaw_degree)),
+      s_joint_(orderFromDegree(setup_.config.joint_degree)),
+      pos_(s_pos_, 3),
+      yaw_(s_yaw_, 1),
+      joint_(s_joint_, 2) {
+  if (n_ < 1) throw std::invalid_argument("CoupledNlp: no segments");
+  // The position spline must reach acceleration (s >= 3) so the start acceleration and the
+  // end-at-rest acceleration are imposed; yaw and joints need their rates (s >= 2).
+  if (s_pos_ < 3 || s_yaw_ < 2 || s_joint_ < 2) throw std::invalid_argument("CoupledNlp: degrees too low");
+}
+
+Eigen::Vector3d CoupledNlp::endPosition(const Eigen::VectorXd& z, Eigen::Matrix<double, 3, Eigen::Dynamic>* dp) const {
+  const Eigen::VectorXd p = z.tail(np_);
+  const Eigen::Vector3d cfg = setup_.final_map.config(p);
+  const Eigen::Vector2d th(cfg(1), cfg(2));
+  std::vector<Eigen::Matrix<double, 3, 2>> dv;
+  const std::vector<Eigen::Vector3d> v = robotHullVerticesBody(setup_.robot, th, &dv);
+  const Eigen::Vector3d& pee = v.back();
+  const Eigen::Matrix3d Rz = rotZ(cfg(0));
+  if (dp) {
+    Eigen::Matrix3d dcfg;
+    dcfg.col(0) = -rotZDerivative(cfg(0)) * pee;
+    dcfg.rightCols<2>() = -Rz * dv.back();
+    *dp = dcfg * setup_.final_map.J;
+  }
+  return setup_.goal.position - Rz * pee;
+}
+
+void CoupledNlp::update(const Eigen::VectorXd& z, bool with_gradient) {
+  if (z.size() != nz_) throw std::invalid_argument("CoupledNlp: wrong variable count");
+  if (cached_z_.size() == nz_ && (cached_grad_ || !with_gradient) && cached_z_ == z) return;
+  const StartState& st = setup_.start;
+  const Eigen::VectorXd T = z.head(n_);
+  for (int i = 0; i < n_; ++i)
+    if (!(T(i) > 0.0) || !std::isfinite(T(i))) throw std::domain_error("CoupledNlp: non-positive duration");
+  Eigen::MatrixXd wp(n_ - 1, 3), wy(n_ - 1, 1), wj(n_ - 1, 2);
+  for (int j = 0; j + 1 < n_; ++j) {
+    for (int d = 0; d < 3; ++d) wp(j, d) = z(idxPos(j, d));
+    wy(j, 0) = z(idxYaw(j));
+    for (int d = 0; d < 2; ++d) wj(j, d) = z(idxJoint(j, d));
+  }
+  const Eigen::Vector3d cfg = setup_.final_map.config(z.tail(np_));
+  Eigen::Matrix<double, 3, Eigen::Dynamic> dxT;
+  const Eigen::Vector3d xT = endPosition(z, &dxT);
+  dtail_pos_ = dxT;
+  dtail_yaw_ = setup_.final_map.J.topRows(1);
+  dtail_joint_ = setup_.final_map.J.bottomRows(2);
+
+  Eigen::MatrixXd hp = Eigen::MatrixXd::Zero(s_pos_, 3), tp = Eigen::MatrixXd::Zero(s_pos_, 3);
+  hp.row(0) = st.position.transpose();
+  hp.row(1) = st.velocity.transpose();
+  hp.row(2) = st.acceleration.transpose();
+  tp.row(0) = xT.transpose();
+  Eigen::MatrixXd hy = Eigen::MatrixXd::Zero(s_yaw_, 1), ty = Eigen::MatrixXd::Zero(s_yaw_, 1);
+  hy(0, 0) = st.yaw;
+  hy(1, 0) = st.yaw_rate;
+  ty(0, 0) = cfg(0);
+  Eigen::MatrixXd hj = Eigen::MatrixXd::Zero(s_joint_, 2), tj = Eigen::MatrixXd::Zero(s_joint_, 2);
+  hj.row(0) = st.joints.transpose();
+  hj.row(1) = st.joint_rates.transpose();
+  tj(0, 0) = cfg(1);
+  tj(0, 1) = cfg(2);
+  pos_.build(hp, tp, wp, T, with_gradient);
+  yaw_.build(hy, ty, wy, T, with_gradient);
+  joint_.build(hj, tj, wj, T, with_gradient);
+  cached_z_ = z;
+  cached_grad_ = with_gradient;
+}
+
+void CoupledNlp::channel(const MincoSpline& sp, int which, int seg, double frac, int k, bool grad,
+                         ChannelEval* out) const {
+  const int N = sp.numCoeffs();
+  const double Ti = sp.durations()(seg);
+  const double tau = frac * Ti;
+  const Eigen::RowVectorXd beta = monomialBasis(N, tau, k);
+  const auto Ci = sp.coeffs().middleRows(N * seg, N);
+  out->value = (beta * Ci).transpose();
+  if (!grad) return;
+  const int dim = sp.dim();
+  out->jac = Eigen::MatrixXd::Zero(dim, nz_);
+  const Eigen::MatrixXd& dtail = which == 0 ? dtail_pos_ : which == 1 ? dtail_yaw_ : dtail_joint_;
+  const double g_tail = beta.dot(sp.dCdTailValue().segment(N * seg, N));
+  const Eigen::RowVectorXd beta1 = monomialBasis(N, tau, k + 1);
+  const Eigen::RowVectorXd dval_dT = beta1 * Ci;  // direct dependence through tau = frac * T_seg
+  Eigen::RowVectorXd gq;
+  if (n_ > 1) gq = beta * sp.dCdWaypoint().middleRows(N * seg, N);
+  for (int d = 0; d < dim; ++d) {
+    for (int j = 0; j + 1 < n_; ++j) {
+      const int idx = which == 0 ? idxPos(j, d) : which == 1 ? idxYaw(j) : idxJoint(j, d);
+      out->jac(d, idx) = gq(j);
+    }
+    if (np_ > 0) out->jac.row(d).segment(idxParam(0), np_) += g_tail * dtail.row(d);
+    for (int l = 0; l < n_; ++l) out->jac(d, idxT(l)) += beta.dot(sp.dCdDuration(l).block(N * seg, d, N, 1).col(0));
+    out->jac(d, idxT(seg)) += frac * dval_dT(d);
+  }
+}
+
+double CoupledNlp::cost(const Eigen::VectorXd& z, Eigen::VectorXd* grad, double* c_x, double* c_psi,
+                        double* c_theta) {
+  update(z, grad != nullptr);
+  const CostWeights& w = setup_.config.weights;
+  // l1 penalises the jerk x''' (3rd derivative of position), l2 the yaw rate psi' (1st
+  // derivative), l3 the joint rates theta' (1st derivative), l4 the arrival time.
+  Eigen::MatrixXd dCx, dCy, dCj;
+  Eigen::VectorXd dTx, dTy, dTj;
+  const double ex = pos_.effort(3, grad ? &dCx : nullptr, grad ? &dTx : nullptr);
+  const double ey = yaw_.effort(1, grad ? &dCy : nullptr, grad ? &dTy : nullptr);
+  const double ej = joint_.effort(1, grad ? &dCj : nullptr, grad ? &dTj : nullptr);
+  if (c_x) *c_x = ex;
+  if (c_psi) *c_psi = ey;
+  if (c_theta) *c_theta = ej;
+  const double Ttot = z.head(n_).sum();
+  const double J = w.jerk * ex + w.yaw_rate * ey + w.joint_rate * ej + w.time * Ttot;
+  if (!grad) return J;
+  grad->setZero(nz_);
+  auto accumulate = [&](const MincoSpline& sp, int which, double weight, const Eigen::MatrixXd& dJdC,
+                        const Eigen::VectorXd& dJdT) {
+    const Eigen::MatrixXd& dtail = which == 0 ? dtail_pos_ : which == 1 ? dtail_yaw_ : dtail_joint_;
+    for (int d = 0; d < sp.dim(); ++d) {
+      const auto g = dJdC.col(d);
+      for (int j = 0; j + 1 < n_; ++j) {
+        const int idx = which == 0 ? idxPos(j, d) : which == 1 ? idxYaw(j) : idxJoint(j, d);
+        (*grad)(idx) += weight * g.dot(sp.dCdWaypoint().col(j));
+      }
+      if (np_ > 0) grad->segment(idxParam(0), np_) += weight * g.dot(sp.dCdTailValue()) * dtail.row(d).transpose();
+      for (int l = 0; l < n_; ++l) (*grad)(idxT(l)) += weight * g.dot(sp.dCdDuration(l).col(d));
+    }
+    grad->head(n_) += weight * dJdT;
+  };
+  accumulate(pos_, 0, w.jerk, dCx, dTx);
+  accumulate(yaw_, 1, w.yaw_rate, dCy, dTy);
+  accumulate(joint_, 2, w.joint_rate, dCj, dTj);
+  grad->head(n_).array() += w.time;
+  return J;
+}
+
+int CoupledNlp::rowsPerSample(int segment) const {
+  const int nf = setup_.polyhedra[segment].numFaces();
+  const int nv = static_cast<int>(setup_.robot.body_vertices.size()) + 3;
+  return (setup_.config.envelope == Envelope::kPolyhedron ? nv * nf : nf) + kLimitRows;
+}
+
+RowKind CoupledNlp::rowKind(int segment, int r) const {
+  const int geo = rowsPerSample(segment) - kLimitRows;
+  if (r < geo) return RowKind::kHull;
+  r -= geo;
+  if (r < 6) return RowKind::kVelocity;
+  if (r < 12) return RowKind::kAcceleration;
+  if (r < 14) return RowKind::kYawRate;
+  if (r < 18) return RowKind::kJointRate;
+  return RowKind::kJointLimit;
+}
+
+void CoupledNlp::sampleRows(const Eigen::VectorXd& z, const SamplePoint& sp, Eigen::VectorXd* values,
+                            Eigen::MatrixXd* jac) {
+  const bool g = jac != nullptr;
+  update(z, g);
+  const PlannerConfig& cf = setup_.config;
+  const am_mapping::Polyhedron& poly = setup_.polyhedra[sp.segment];
+  ChannelEval x, v, a, y, yd, th, thd;
+  channel(pos_, 0, sp.segment, sp.fraction, 0, g, &x);
+  channel(pos_, 0, sp.segment, sp.fraction, 1, g, &v);
+  channel(pos_, 0, sp.segment, sp.fraction, 2, g, &a);
+  channel(yaw_, 1, sp.segment, sp.fraction, 0, g, &y);
+  channel(yaw_, 1, sp.segment, sp.fraction, 1, g, &yd);
+  channel(joint_, 2, sp.segment, sp.fraction, 0, g, &th);
+  channel(joint_, 2, sp.segment, sp.fraction, 1, g, &thd);
+  const int m = rowsPerSample(sp.segment);
+  values->resize(m);
+  if (g) jac->setZero(m, nz_);
+  const double margin = cf.safety_margin + setup_.sample_margin;
+  const int nf = poly.numFaces();
+  int r = 0;
+  if (cf.envelope == Envelope::kPolyhedron) {
+    const Eigen::Vector2d theta = th.value;
+    std::vector<Eigen::Matrix<double, 3, 2>> dv;
+    const std::vector<Eigen::Vector3d> verts = robotHullVerticesBody(setup_.robot, theta, g ? &dv : nullptr);
+    const AttitudeJacobian att = attitudeWithJacobian(a.value, y.value(0));
+    for (size_t k = 0; k < verts.size(); ++k) {
+      const Eigen::Vector3d w = x.value + att.R * verts[k];
+      Eigen::MatrixXd Jw;
+      if (g) {
+        Jw = x.jac;
+        for (int c = 0; c < 3; ++c) Jw += (att.dR_dacc[c] * verts[k]) * a.jac.row(c);
+        Jw += (att.dR_dyaw * verts[k]) * y.jac;
+        Jw += (att.R * dv[k]) * th.jac;
+      }
+      for (int f = 0; f < nf; ++f, ++r) {
+        (*values)(r) = poly.A.row(f).dot(w) - (poly.b(f) - margin);
+        if (g) jac->row(r) = poly.A.row(f) * Jw;
+      }
+    }
+  } else {
+    for (int f = 0; f < nf; ++f, ++r) {
+      (*values)(r) = poly.A.row(f).dot(x.value) - (poly.b(f) - cf.sphere_radius - margin);
+      if (g) jac->row(r) = poly.A.row(f) * x.jac;
+    }
+  }
+  // Limits, normalised by the limit so that every row is dimensionless and of order one.
+  auto bound2 = [&](double val, const Eigen::RowVectorXd* grow, double lim) {
+    (*values)(r) = (val - lim) / lim;
+    if (g) jac->row(r) = *grow / lim;
+    ++r;
+    (*values)(r) = (-val - lim) / lim;
+    if (g) jac->row(r) = -*grow / lim;
+    ++r;
+  };
+  Eigen::RowVectorXd row;
+  const DynamicLimits& L = cf.limits;
+  for (int d = 0; d < 3; ++d) {
+    if (g) row = v.jac.row(d);
+    bound2(v.value(d), &row, L.v_max(d));
+  }
+  for (int d = 0; d < 3; ++d) {
+    if (g) row = a.jac.row(d);
+    bound2(a.value(d), &row, L.a_max(d));
+  }
+  if (g) row = yd.jac.row(0);
+  bound2(yd.value(0), &row, L.yaw_rate_max);
+  for (int d = 0; d < 2; ++d) {
+    if (g) row = thd.jac.row(d);
+    bound2(thd.value(d), &row, L.joint_rate_max(d));
+  }
+  for (int d = 0; d < 2; ++d) {
+    (*values)(r) = th.value(d) - setup_.robot.joint_max(d);
+    if (g) jac->row(r) = th.jac.row(d);
+    ++r;
+    (*values)(r) = setup_.robot.joint_min(d) - th.value(d);
+    if (g) jac->row(r) = -th.jac.row(d);
+    ++r;
+  }
+}
+
+int CoupledNlp::numTerminalRows() const { return setup_.goal.mode == DirectionMode::kRange ? 6 : 0; }
+
+void CoupledNlp::terminalRows(const Eigen::VectorXd& z, Eigen::VectorXd* values, Eigen::MatrixXd* jac) const {
+  const int m = numTerminalRows();
+  values->resize(m);
+  if (jac) jac->setZero(m, nz_);
+  if (m == 0) return;
+  const Eigen::Vector3d cfg = setup_.final_map.config(z.tail(np_));
+  const double psi = cfg(0), t12 = cfg(1) + cfg(2);
+  // At rest R(T) = Rz(psi), so a_e(T) = [cos psi cos t12, sin psi cos t12, -sin t12].
+  const Eigen::Vector3d ae(std::cos(psi) * std::cos(t12), std::sin(psi) * std::cos(t12), -std::sin(t12));
+  Eigen::Matrix3d dae_dcfg;  // columns: d/dpsi, d/dtheta1, d/dtheta2
+  dae_dcfg.col(0) << -std::sin(psi) * std::cos(t12), std::cos(psi) * std::cos(t12), 0.0;
+  dae_dcfg.col(1) << -std::cos(psi) * std::sin(t12), -std::sin(psi) * std::sin(t12), -std::cos(t12);
+  dae_dcfg.col(2) = dae_dcfg.col(1);
+  const Eigen::MatrixXd dae = dae_dcfg * setup_.final_map.J;
+  // A small tolerance keeps a zero-width range (e.g. a_z = 0, enforced through p) from
+  // leaving a numerically-positive constant row.
+  const double tol = 1e-9;
+  for (int c = 0; c < 3; ++c) {
+    (*values)(2 * c) = ae(c) - setup_.goal.direction_max(c) - tol;
+    (*values)(2 * c + 1) = setup_.goal.direction_min(c) - ae(c) - tol;
+    if (jac) {
+      jac->row(2 * c).segment(idxParam(0), np_) = dae.row(c);
+      jac->row(2 * c + 1).segment(idxParam(0), np_) = -dae.row(c);
+    }
+  }
+}
+
+DenseCheck CoupledNlp::denseCheck(const Eigen::VectorXd& z, double dt) {
+  update(z, false);
+  DenseCheck out;
+  const double sm = setup_.sample_margin;
+  Eigen::VectorXd vals;
+  Eigen::Vector3d prev = setup_.start.position;
+  for (int i = 0; i < n_; ++i) {
+    const double Ti = z(idxT(i));
+    const int steps = std::max(1, static_cast<int>(std::ceil(Ti / dt)));
+    double worst = 0.0, worst_frac = -1.0;
+    const int geo = rowsPerSample(i) - kLimitRows;
+    for (int k = 0; k <= steps; ++k) {
+      const double frac = static_cast<double>(k) / steps;
+      sampleRows(z, {i, frac}, &vals, nullptr);
+      // Hull rows carry the sampling margin; the requirement itself is safety_margin only.
+      const double hull_viol = geo > 0 ? vals.head(geo).maxCoeff() - sm : -1e9;
+      const double lim_viol = vals.tail(kLimitRows).maxCoeff();
+      out.min_clearance = std::min(out.min_clearance, setup_.config.safety_margin - hull_viol);
+      const double viol = std::max(hull_viol, lim_viol);
+      out.max_violation = std::max(out.max_violation, viol);
+      if (viol > worst) {
+        worst = viol;
+        worst_frac = frac;
+      }
+      const double tau = frac * Ti;
+      Eigen::Vector3d p;
+      for (int d = 0; d < 3; ++d)
+        p(d) = evaluatePolynomial(pos_.coeffs().block(pos_.numCoeffs() * i, d, pos_.numCoeffs(), 1).transpose(),
+                                  tau, 0);
+      out.path_length += (p - prev).norm();
+      prev = p;
+    }
+    if (worst_frac >= 0.0) out.worst.push_back({i, worst_frac});
+  }
+  return out;
+}
+
+CoupledTrajectory CoupledNlp::trajectory(const Eigen::VectorXd& z) {
+  update(z, false);
+  CoupledTrajectory traj;
+  traj.position = pos_.toPolynomial();
+  traj.yaw = yaw_.toPolynomial();
+  traj.joints = joint_.toPolynomial();
+  return traj;
+}
+
+}  // namespace am_planning

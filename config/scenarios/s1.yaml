@@ -1,0 +1,13 @@
+# Scenario 1 (paper Table I): one wall; end-effector position goal only.
+name: s1
+robot: ../robot.yaml
+map:
+  bounds: {min: [-2.5, -3.5, -0.5], max: [2.5, 3.5, 3.0]}
+  resolution: 0.1
+  boxes:
+    - {min: [0.0, -1.2, -0.6], max: [0.6, 1.2, 1.2]}
+start: {position: [-1.0, 0.0, 0.6], yaw: 0.0, joints: [0.6, -0.9]}
+goal:
+  ee_position: [1.6, 0.0, 1.2]
+limits: {v_max: [1.5, 1.5, 1.5], a_max: [1.0, 1.0, 1.0], yaw_rate_max: 0.1, joint_rate_max: [0.2, 0.2]}
+weights: [10, 10, 10, 1]

@@ -1,0 +1,17 @@
+# Scenario 2-B (paper Table II): four boxes; end-effector position and direction range (21).
+name: s2b
+robot: ../robot.yaml
+map:
+  bounds: {min: [-2.5, -3.5, -0.5], max: [2.5, 3.5, 3.0]}
+  resolution: 0.1
+  boxes:
+    - {min: [1.0, 1.0, -0.6], max: [2.2, 1.6, 1.2], yaw: 0.3}
+    - {min: [0.4, -1.6, -0.6], max: [1.6, -1.0, 1.2]}
+    - {min: [-2.2, -0.8, -0.6], max: [-1.6, 0.4, 1.2]}
+    - {min: [-0.3, -0.3, -0.6], max: [0.3, 0.3, 0.6]}
+start: {position: [1.2, 2.4, 0.6], yaw: -1.57, joints: [0.6, -0.9]}
+goal:
+  ee_position: [-1.6, -2.0, 1.1]
+  ee_direction_range: {min: [-0.6, -0.9, 0.0], max: [-0.4, -0.8, 0.0]}
+limits: {v_max: [1.5, 1.5, 1.5], a_max: [1.0, 1.0, 1.0], yaw_rate_max: 0.1, joint_rate_max: [0.2, 0.2]}
+weights: [10, 10, 10, 1]
