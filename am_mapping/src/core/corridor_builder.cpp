@@ -165,7 +165,7 @@ struct Voxel {
 // One polyhedron around segment a-b that also contains `keep`. Empty reason on success.
 std::string growPolyhedron(const VoxelGrid& surface, const Eigen::Vector3d& bmin, const Eigen::Vector3d& bmax,
                            const Eigen::Vector3d& a, const Eigen::Vector3d& b, const std::vector<Eigen::Vector3d>& keep,
-                           double box_half, Polyhedron* out) {
+                           double box_half, double keep_margin, Polyhedron* out) {
   std::vector<Eigen::Vector3d> seeds = {a, b};
   seeds.insert(seeds.end(), keep.begin(), keep.end());
   Eigen::Vector3d lo = a.cwiseMin(b), hi = a.cwiseMax(b);
@@ -177,7 +177,7 @@ std::string growPolyhedron(const VoxelGrid& surface, const Eigen::Vector3d& bmin
   hi = (hi.array() + box_half).matrix().cwiseMin(bmax);
   Polyhedron poly = Polyhedron::fromBox(lo, hi);
   for (const auto& s : seeds)
-    if (!poly.contains(s, -1e-9)) return "point " + fmt(s) + " lies outside the map bounds";
+    if (!poly.contains(s, keep_margin)) return "point " + fmt(s) + " lies outside the map bounds (or within the shrink distance of them)";
 
   const double h = 0.5 * surface.resolution;
   const Eigen::Vector3i c0 = surface.cellAt((lo.array() - h).matrix()).cwiseMax(Eigen::Vector3i::Zero());
@@ -194,7 +194,6 @@ std::string growPolyhedron(const VoxelGrid& surface, const Eigen::Vector3d& bmin
     }
   std::sort(voxels.begin(), voxels.end(), [](const Voxel& u, const Voxel& v) { return u.d2 < v.d2; });
 
-  const double keep_margin = 1e-4;
   for (const Voxel& v : voxels) {
     // Already cut off when a single face leaves the whole cube outside.
     bool excluded = false;
@@ -398,7 +397,8 @@ CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorReq
                   const Eigen::Vector3d& shared) -> std::string {
     Polyhedron poly;
     const std::string why = growPolyhedron(*surf, map.boundsMin(), map.boundsMax(), a, b, keep,
-                                           config_.local_box_half_size, &poly);
+                                           config_.local_box_half_size,
+                                           config_.shrink_distance + 1e-4, &poly);
     if (!why.empty()) return why;
     if (config_.shrink_distance > 0.0) poly.b.array() -= config_.shrink_distance;
     res.polyhedra.push_back(std::move(poly));

@@ -123,7 +123,7 @@ TEST(CorridorBuilder, OmplPlannersGiveValidCorridors) {
 
 TEST(CorridorBuilder, RandomBoxWorldsManySeeds) {
   int successes = 0;
-  for (int seed = 0; seed < 60; ++seed) {
+  for (int seed = 0; seed < 120; ++seed) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> ux(-2.3, 2.3), uy(-3.3, 3.3), uz(-0.4, 2.8), us(0.2, 1.2), uyaw(-1.5, 1.5);
     MapSpec spec;
@@ -156,7 +156,7 @@ TEST(CorridorBuilder, RandomBoxWorldsManySeeds) {
     ++successes;
     EXPECT_EQ(checkCorridor(*map, req, r), "") << "seed " << seed;
   }
-  EXPECT_GE(successes, 45);
+  EXPECT_GE(successes, 90);
 }
 
 TEST(CorridorBuilder, EachFailureStatus) {
