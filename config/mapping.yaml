@@ -1,4 +1,22 @@
-# Mapping nodelet (am_mapping/MappingNodelet). Units: metres.
-frame_id: map
-bounds_min: [-2.5, -3.5, -0.5]
-bounds_max: [2.5, 3.5, 3.0]
+# Mapping nodelet (am_mapping/MappingNodelet). Units: metres, seconds.
+# Map source, in this order: `scenario` (its map: section; `map_file`, if also set, is
+# merged in), else `map_file` (its bounding box becomes the bounds), else an empty map
+# of `bounds_min`..`bounds_max` at `resolution` filled from ~cloud_in.
+frame_id: map                     # frame of the map and every output (required)
+bounds_min: [-2.5, -3.5, -0.5]    # m, empty-map bounds
+bounds_max: [2.5, 3.5, 3.0]       # m
+resolution: 0.1                   # m, empty-map voxel edge
+map_file: ""                      # absolute path of a .bt to load at start
+scenario: ""                      # absolute path of a scenario .yaml (boxes)
+shared_map_name: am_map           # in-process SharedMap the planning nodelet reads
+# Point clouds (~cloud_in, transformed into frame_id with tf2)
+max_range: 5.0                    # m; longer beams only clear free space up to this range
+downsample_voxel: 0.0             # m, voxel-grid filter before insertion; 0 = resolution
+insert_period: 0.2                # s, insertion timer (callbacks only queue clouds)
+tf_timeout: 0.2                   # s, wait for a cloud's transform
+# Corridor (~compute_corridor)
+search_method: jps                # jps | rrt_connect | informed_rrt_star
+inflation_radius: 0.4             # m, path clearance from obstacles (robot radius + margin)
+local_box_half_size: 2.0          # m, each polyhedron is clipped to this box around its segment
+shrink_distance: 0.0              # m, faces pulled inwards after the decomposition
+ompl_time_limit: 0.5              # s, for the OMPL planners

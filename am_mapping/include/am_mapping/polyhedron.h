@@ -25,6 +25,14 @@ struct Polyhedron {
   /// True when p lies inside with margin: A p <= b - margin.
   bool contains(const Eigen::Vector3d& p, double margin = 0.0) const { return maxViolation(p) <= -margin; }
 
+  /// Corner points (m) of the bounded polyhedron: every intersection of three face planes
+  /// that satisfies all faces within `eps`. O(faces^4); meant for display and tests.
+  std::vector<Eigen::Vector3d> vertices(double eps = 1e-7) const;
+
+  /// Per face with a non-degenerate area: its vertices ordered counter-clockwise as seen
+  /// from outside (around the outward normal). For display (faces and edges).
+  std::vector<std::vector<Eigen::Vector3d>> faceLoops(double eps = 1e-7) const;
+
   /// Axis-aligned box [lo, hi] as a polyhedron with 6 faces.
   static Polyhedron fromBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
 };

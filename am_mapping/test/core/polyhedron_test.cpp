@@ -20,3 +20,16 @@ TEST(Polyhedron, AddHalfSpaceNormalises) {
   EXPECT_NEAR(p.b(0), 2.0, 1e-12);
   EXPECT_NEAR(p.maxViolation(Eigen::Vector3d(0, 0, 3)), 1.0, 1e-12);
 }
+
+TEST(Polyhedron, VerticesAndFaceLoopsOfACutBox) {
+  Polyhedron p = Polyhedron::fromBox(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1));
+  EXPECT_EQ(p.vertices().size(), 8u);
+  p.addHalfSpace(Eigen::Vector3d(1, 1, 1), 2.5);  // cuts off the (1,1,1) corner
+  EXPECT_EQ(p.vertices().size(), 10u);
+  const auto loops = p.faceLoops();
+  EXPECT_EQ(loops.size(), 7u);
+  for (const auto& loop : loops) {
+    ASSERT_GE(loop.size(), 3u);
+    for (const auto& v : loop) EXPECT_LE(p.maxViolation(v), 1e-9);
+  }
+}

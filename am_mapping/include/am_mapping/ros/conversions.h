@@ -1,0 +1,47 @@
+// ROS <-> am_mapping core conversions, shared by the mapping and planning nodelets.
+// ROS side only (compiled into libam_mapping_nodelets); the core never includes this.
+#pragma once
+
+#include <am_msgs/Corridor.h>
+#include <am_msgs/Polyhedron.h>
+#include <nav_msgs/Path.h>
+#include <ros/time.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "am_mapping/corridor_builder.h"
+#include "am_mapping/occupancy_map.h"
+#include "am_mapping/polyhedron.h"
+
+namespace am_mapping::ros_util {
+
+/// Face i: normals[i] = A.row(i), points[i] = the seed projected onto that face's plane.
+am_msgs::Polyhedron polyhedronToMsg(const Polyhedron& poly);
+/// Inverse of polyhedronToMsg (normals are re-normalised).
+Polyhedron polyhedronFromMsg(const am_msgs::Polyhedron& msg);
+
+/// The corridor and the path it was grown along, in `frame_id`.
+am_msgs::Corridor corridorToMsg(const Corridor& corridor, const std::vector<Eigen::Vector3d>& path,
+                                const std::string& frame_id, const ros::Time& stamp);
+Corridor corridorFromMsg(const am_msgs::Corridor& msg);
+std::vector<Eigen::Vector3d> pathFromMsg(const am_msgs::Corridor& msg);
+
+/// RViz markers of the polyhedra: a DELETEALL first (so old polyhedra vanish), then per
+/// polyhedron one TRIANGLE_LIST of its faces (translucent, id 2i) and one LINE_LIST of
+/// its edges (id 2i+1), in namespace `ns`.
+visualization_msgs::MarkerArray corridorToMarkers(const Corridor& corridor, const std::string& frame_id,
+                                                  const ros::Time& stamp, const std::string& ns = "corridor");
+
+nav_msgs::Path pathToMsg(const std::vector<Eigen::Vector3d>& path, const std::string& frame_id,
+                         const ros::Time& stamp);
+
+/// octomap_server's occupied_cells_vis_array convention: one CUBE_LIST per tree depth
+/// (id = depth, ns "map", cube edge = node size at that depth, coloured by height),
+/// DELETE for depths without occupied leaves; only leaves inside the map bounds.
+visualization_msgs::MarkerArray occupiedCellsToMarkers(const OccupancyMap& map, const std::string& frame_id,
+                                                       const ros::Time& stamp);
+
+}  // namespace am_mapping::ros_util
