@@ -280,12 +280,12 @@ void CoupledNlp::terminalRows(const Eigen::VectorXd& z, Eigen::VectorXd* values,
   dae_dcfg.col(1) << -std::cos(psi) * std::sin(t12), -std::sin(psi) * std::sin(t12), -std::cos(t12);
   dae_dcfg.col(2) = dae_dcfg.col(1);
   const Eigen::MatrixXd dae = dae_dcfg * setup_.final_map.J;
-  // A small tolerance keeps a zero-width range (e.g. a_z = 0, enforced through p) from
-  // leaving a numerically-positive constant row.
-  const double tol = 1e-9;
+  // Aim a hair inside the range, so that rounding never leaves a_e(T) just outside it; a
+  // zero-width component (enforced exactly through p, e.g. a_z = 0) gets no inner margin.
   for (int c = 0; c < 3; ++c) {
-    (*values)(2 * c) = ae(c) - setup_.goal.direction_max(c) - tol;
-    (*values)(2 * c + 1) = setup_.goal.direction_min(c) - ae(c) - tol;
+    const double inner = std::min(1e-8, 0.25 * (setup_.goal.direction_max(c) - setup_.goal.direction_min(c)));
+    (*values)(2 * c) = ae(c) - (setup_.goal.direction_max(c) - inner);
+    (*values)(2 * c + 1) = (setup_.goal.direction_min(c) + inner) - ae(c);
     if (jac) {
       jac->row(2 * c).segment(idxParam(0), np_) = dae.row(c);
       jac->row(2 * c + 1).segment(idxParam(0), np_) = -dae.row(c);
@@ -296,34 +296,76 @@ void CoupledNlp::terminalRows(const Eigen::VectorXd& z, Eigen::VectorXd* values,
 DenseCheck CoupledNlp::denseCheck(const Eigen::VectorXd& z, double dt) {
   update(z, false);
   DenseCheck out;
-  const double sm = setup_.sample_margin;
-  Eigen::VectorXd vals;
+  const PlannerConfig& cf = setup_.config;
+  const DynamicLimits& L = cf.limits;
+  const bool poly_env = cf.envelope == Envelope::kPolyhedron;
   Eigen::Vector3d prev = setup_.start.position;
+  // Lean value-only evaluation (Horner, no allocation in the loop): this runs at 1 ms.
+  auto horner = [](const double* c, int nc, double tau, int k) {
+    double v = 0.0;
+    for (int j = nc - 1; j >= k; --j) {
+      double f = 1.0;
+      for (int m = 0; m < k; ++m) f *= static_cast<double>(j - m);
+      v = v * tau + f * c[j];
+    }
+    return v;
+  };
+  const int Np = pos_.numCoeffs(), Ny = yaw_.numCoeffs(), Nj = joint_.numCoeffs();
+  std::vector<Eigen::Vector3d> verts(setup_.robot.body_vertices.size() + 3);
   for (int i = 0; i < n_; ++i) {
     const double Ti = z(idxT(i));
+    const am_mapping::Polyhedron& poly = setup_.polyhedra[i];
     const int steps = std::max(1, static_cast<int>(std::ceil(Ti / dt)));
+    Eigen::MatrixXd cp = pos_.coeffs().middleRows(Np * i, Np);  // column-major: column d is contiguous
+    Eigen::MatrixXd cy = yaw_.coeffs().middleRows(Ny * i, Ny);
+    Eigen::MatrixXd cj = joint_.coeffs().middleRows(Nj * i, Nj);
     double worst = 0.0, worst_frac = -1.0;
-    const int geo = rowsPerSample(i) - kLimitRows;
     for (int k = 0; k <= steps; ++k) {
       const double frac = static_cast<double>(k) / steps;
-      sampleRows(z, {i, frac}, &vals, nullptr);
-      // Hull rows carry the sampling margin; the requirement itself is safety_margin only.
-      const double hull_viol = geo > 0 ? vals.head(geo).maxCoeff() - sm : -1e9;
-      const double lim_viol = vals.tail(kLimitRows).maxCoeff();
-      out.min_clearance = std::min(out.min_clearance, setup_.config.safety_margin - hull_viol);
-      const double viol = std::max(hull_viol, lim_viol);
+      const double tau = frac * Ti;
+      Eigen::Vector3d x, v, a;
+      for (int d = 0; d < 3; ++d) {
+        x(d) = horner(cp.col(d).data(), Np, tau, 0);
+        v(d) = horner(cp.col(d).data(), Np, tau, 1);
+        a(d) = horner(cp.col(d).data(), Np, tau, 2);
+      }
+      const double yaw = horner(cy.data(), Ny, tau, 0), yawd = horner(cy.data(), Ny, tau, 1);
+      Eigen::Vector2d th, thd;
+      for (int d = 0; d < 2; ++d) {
+        th(d) = horner(cj.col(d).data(), Nj, tau, 0);
+        thd(d) = horner(cj.col(d).data(), Nj, tau, 1);
+      }
+      double slack = 1e9;  // smallest distance of the envelope to a face (m)
+      if (poly_env) {
+        const Eigen::Matrix3d R = attitudeFromFlatOutputs(a, yaw);
+        const ArmKinematics arm = armForwardKinematics(setup_.robot, th);
+        size_t nv = 0;
+        for (const auto& bv : setup_.robot.body_vertices) verts[nv++] = x + R * bv;
+        verts[nv++] = x + R * arm.shoulder;
+        verts[nv++] = x + R * arm.elbow;
+        verts[nv++] = x + R * arm.end_effector;
+        for (const auto& w : verts) slack = std::min(slack, (poly.b - poly.A * w).minCoeff());
+      } else {
+        slack = (poly.b - poly.A * x).minCoeff() - cf.sphere_radius;
+      }
+      out.min_clearance = std::min(out.min_clearance, slack);
+      double viol = cf.safety_margin - slack;
+      for (int d = 0; d < 3; ++d) {
+        viol = std::max(viol, std::abs(v(d)) / L.v_max(d) - 1.0);
+        viol = std::max(viol, std::abs(a(d)) / L.a_max(d) - 1.0);
+      }
+      viol = std::max(viol, std::abs(yawd) / L.yaw_rate_max - 1.0);
+      for (int d = 0; d < 2; ++d) {
+        viol = std::max(viol, std::abs(thd(d)) / L.joint_rate_max(d) - 1.0);
+        viol = std::max({viol, th(d) - setup_.robot.joint_max(d), setup_.robot.joint_min(d) - th(d)});
+      }
       out.max_violation = std::max(out.max_violation, viol);
       if (viol > worst) {
         worst = viol;
         worst_frac = frac;
       }
-      const double tau = frac * Ti;
-      Eigen::Vector3d p;
-      for (int d = 0; d < 3; ++d)
-        p(d) = evaluatePolynomial(pos_.coeffs().block(pos_.numCoeffs() * i, d, pos_.numCoeffs(), 1).transpose(),
-                                  tau, 0);
-      out.path_length += (p - prev).norm();
-      prev = p;
+      out.path_length += (x - prev).norm();
+      prev = x;
     }
     if (worst_frac >= 0.0) out.worst.push_back({i, worst_frac});
   }

@@ -16,7 +16,11 @@ double falling(int j, int k) {
 
 Eigen::RowVectorXd monomialBasis(int num_coeffs, double tau, int derivative) {
   Eigen::RowVectorXd b = Eigen::RowVectorXd::Zero(num_coeffs);
-  for (int j = derivative; j < num_coeffs; ++j) b(j) = falling(j, derivative) * std::pow(tau, j - derivative);
+  double p = 1.0;  // tau^(j - derivative), built up by multiplication (pow is slow here)
+  for (int j = derivative; j < num_coeffs; ++j) {
+    b(j) = falling(j, derivative) * p;
+    p *= tau;
+  }
   return b;
 }
 

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -216,8 +218,8 @@ SolveOutcome runSlsqp(CoupledNlp& nlp, const std::vector<SamplePoint>& samples, 
     std::vector<double> tol(m, 1e-7);
     nlopt_add_inequality_mconstraint(opt, m, constraintCb, &ctx, tol.data());
   }
-  nlopt_set_ftol_rel(opt, 1e-8);
-  nlopt_set_xtol_rel(opt, 1e-7);
+  nlopt_set_ftol_rel(opt, 1e-6);
+  nlopt_set_xtol_rel(opt, 1e-6);
   nlopt_set_maxeval(opt, std::max(1, max_evals));
   nlopt_set_maxtime(opt, std::max(1e-3, max_time_s));
   for (int i = 0; i < z->size(); ++i) (*z)(i) = std::clamp((*z)(i), lb(i), ub(i));
@@ -662,7 +664,7 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
     }
     return added;
   };
-  screen(0.25, 0.85, 0);
+  screen(0.5, 0.85, 0);
 
   DenseCheck dc;
   const int max_rounds = 8;
@@ -702,6 +704,10 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
     // check finds the continuous trajectory violating between samples.
     const int added_screen = screen(0.05, 0.1, 0);
     dc = nlp.denseCheck(z, 0.01);
+    if (std::getenv("AM_PLANNER_DEBUG"))
+      std::fprintf(stderr, "[planner] n=%d round %d: code %d evals %d rows %zu -> +%d rows, dense viol %.3g clr %.3g T %.3f\n", n,
+                   round, static_cast<int>(so.code), so.evals, active.size(), added_screen, dc.max_violation,
+                   dc.min_clearance, z.head(n).sum());
     int added_dense = 0;
     if (dc.max_violation > 1e-3 || dc.min_clearance < cfg_.safety_margin) {
       const int before = static_cast<int>(samples.size());
@@ -713,16 +719,24 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
       added_dense = screen(0.05, 0.1, before);
       ++result_.stats.refinements;
     }
-    if (added_screen == 0 && added_dense == 0) {
-      if (dc.max_violation > 1e-3 || dc.min_clearance < cfg_.safety_margin) {
-        *fail_status = PlanStatus::kSolverFailure;
-        std::ostringstream w;
-        w << "SLSQP ended infeasible (max normalised violation " << dc.max_violation << ", min clearance "
-          << dc.min_clearance << " m)";
-        *fail_reason = w.str();
-        return false;
+    // Rows added while strictly satisfied do not change a KKT point, so re-solve only when
+    // a sampled row or the dense check is actually violated.
+    bool violated = dc.max_violation > 1e-3 || dc.min_clearance < cfg_.safety_margin;
+    {
+      Eigen::VectorXd vals;
+      for (size_t s = 0; s < samples.size() && !violated; ++s) {
+        nlp.sampleRows(z, samples[s], &vals, nullptr);
+        violated = vals.maxCoeff() > 1e-6;
       }
-      break;
+    }
+    if (!violated) break;
+    if (added_screen == 0 && added_dense == 0) {
+      *fail_status = PlanStatus::kSolverFailure;
+      std::ostringstream w;
+      w << "SLSQP ended infeasible (max normalised violation " << dc.max_violation << ", min clearance "
+        << dc.min_clearance << " m)";
+      *fail_reason = w.str();
+      return false;
     }
     if (round == max_rounds - 1) {
       *fail_status = PlanStatus::kSolverFailure;
@@ -783,7 +797,10 @@ PlanResult PlanRun::run() {
     creq.goal_keep_points.push_back(req_.goal.position);
   }
   const auto t_c = Clock::now();
-  result_.corridor = am_mapping::CorridorBuilder(cfg_.corridor).build(map_, creq);
+  am_mapping::CorridorConfig ccfg = cfg_.corridor;
+  // The sphere baseline needs passages wide enough for the whole sphere: search with it.
+  if (cfg_.envelope == Envelope::kSphere) ccfg.inflation_radius = std::max(ccfg.inflation_radius, cfg_.sphere_radius);
+  result_.corridor = am_mapping::CorridorBuilder(ccfg).build(map_, creq);
   result_.stats.corridor_time_ms = msSince(t_c);
   if (!result_.corridor.ok()) {
     const auto cs = result_.corridor.status;

@@ -1,0 +1,243 @@
+// Analytic gradients of the spline map, the cost and every constraint row against central
+// finite differences (the only place finite differences are used).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "am_planning/coupled_nlp.h"
+#include "am_planning/minco_spline.h"
+#include "am_planning/robot_model.h"
+
+using namespace am_planning;
+
+namespace {
+
+NlpSetup makeSetup(DirectionMode mode, Envelope env, int n) {
+  NlpSetup s;
+  s.config.envelope = env;
+  s.start.position = {0.0, 0.0, 1.0};
+  s.start.velocity = {0.2, -0.1, 0.05};
+  s.start.acceleration = {0.1, 0.2, -0.1};
+  s.start.yaw = 0.3;
+  s.start.yaw_rate = 0.02;
+  s.start.joints = {0.6, -0.9};
+  s.start.joint_rates = {0.05, -0.03};
+  s.goal.position = {3.0, 1.0, 1.2};
+  s.goal.mode = mode;
+  s.goal.direction_min = {-0.6, -0.9, -0.1};
+  s.goal.direction_max = {-0.4, -0.8, 0.1};
+  FinalConfigMap& fm = s.final_map;
+  if (mode == DirectionMode::kFixed) {
+    fm.offset = {0.4, 0.0, 0.2};
+    fm.J = Eigen::MatrixXd(3, 1);
+    fm.J << 0, 1, -1;
+  } else {
+    fm.J = Eigen::MatrixXd::Identity(3, 3);
+    if (mode == DirectionMode::kRange) fm.J(2, 1) = -1.0, fm.J(2, 2) = 1.0;
+  }
+  fm.p_lower = Eigen::VectorXd::Constant(fm.J.cols(), -10);
+  fm.p_upper = Eigen::VectorXd::Constant(fm.J.cols(), 10);
+  for (int i = 0; i < n; ++i) {
+    am_mapping::Polyhedron p = am_mapping::Polyhedron::fromBox(Eigen::Vector3d(-1.0 + i, -1.5, 0.0),
+                                                               Eigen::Vector3d(2.0 + i, 1.5 + 0.2 * i, 2.5));
+    p.addHalfSpace(Eigen::Vector3d(1.0, 1.0, 0.3), 4.0 + i);  // a slanted face
+    s.polyhedra.push_back(p);
+  }
+  return s;
+}
+
+Eigen::VectorXd randomZ(const CoupledNlp& nlp, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  const int n = nlp.numSegments();
+  Eigen::VectorXd z(nlp.numVariables());
+  for (int i = 0; i < n; ++i) z(nlp.idxT(i)) = 1.5 + u(rng) + 0.4 * i;
+  for (int j = 0; j + 1 < n; ++j) {
+    for (int d = 0; d < 3; ++d) z(nlp.idxPos(j, d)) = (d == 0 ? 1.0 + j : 0.5) + u(rng);
+    z(nlp.idxYaw(j)) = 0.3 + u(rng);
+    z(nlp.idxJoint(j, 0)) = 0.8 + u(rng);
+    z(nlp.idxJoint(j, 1)) = -0.5 + u(rng);
+  }
+  const int np = nlp.setup().final_map.numParams();
+  for (int m = 0; m < np; ++m) z(nlp.idxParam(m)) = (np == 1 ? 0.7 : (m == 0 ? -2.0 : 0.7)) + u(rng);
+  return z;
+}
+
+}  // namespace
+
+TEST(MincoSpline, InterpolatesAndIsSmooth) {
+  for (int s : {2, 3}) {
+    MincoSpline sp(s, 2);
+    const int n = 4;
+    Eigen::MatrixXd head = Eigen::MatrixXd::Random(s, 2), tail = Eigen::MatrixXd::Random(s, 2);
+    Eigen::MatrixXd wp = Eigen::MatrixXd::Random(n - 1, 2);
+    Eigen::VectorXd T(n);
+    T << 1.0, 0.7, 1.3, 2.0;
+    sp.build(head, tail, wp, T, false);
+    const PiecewisePolynomial p = sp.toPolynomial();
+    for (int k = 0; k < s; ++k) {
+      EXPECT_TRUE(p.evaluate(0.0, k).isApprox(head.row(k).transpose(), 1e-9)) << "s " << s << " k " << k;
+      // At T the last segment, not the hold-still extension.
+      double tau;
+      const int last = p.locate(T.sum(), &tau);
+      for (int d = 0; d < 2; ++d)
+        EXPECT_NEAR(evaluatePolynomial(p.segments()[last].coeffs.row(d), tau, k), tail(k, d), 1e-8);
+    }
+    double t = 0.0;
+    for (int j = 0; j + 1 < n; ++j) {
+      t += T(j);
+      EXPECT_TRUE(p.evaluate(t - 1e-12).isApprox(wp.row(j).transpose(), 1e-8));
+      for (int k = 0; k <= 2 * s - 2; ++k)  // C^(2s-2) at the waypoints
+        EXPECT_NEAR((p.evaluate(t - 1e-9, k) - p.evaluate(t + 1e-9, k)).norm(), 0.0, 1e-5) << "k " << k;
+    }
+  }
+}
+
+TEST(MincoSpline, SensitivitiesMatchFiniteDifferences) {
+  const int s = 3, n = 3;
+  MincoSpline sp(s, 3);
+  Eigen::MatrixXd head = Eigen::MatrixXd::Random(s, 3), tail = Eigen::MatrixXd::Random(s, 3);
+  Eigen::MatrixXd wp = Eigen::MatrixXd::Random(n - 1, 3);
+  Eigen::VectorXd T(n);
+  T << 1.2, 0.8, 1.7;
+  sp.build(head, tail, wp, T, true);
+  const double h = 1e-6;
+  for (int l = 0; l < n; ++l) {
+    Eigen::VectorXd Tp = T, Tm = T;
+    Tp(l) += h;
+    Tm(l) -= h;
+    MincoSpline a(s, 3), b(s, 3);
+    a.build(head, tail, wp, Tp, false);
+    b.build(head, tail, wp, Tm, false);
+    const Eigen::MatrixXd fd = (a.coeffs() - b.coeffs()) / (2 * h);
+    EXPECT_LT((fd - sp.dCdDuration(l)).norm(), 1e-5 * (1.0 + fd.norm())) << "T" << l;
+  }
+  for (int j = 0; j + 1 < n; ++j) {
+    Eigen::MatrixXd wpp = wp;
+    wpp(j, 1) += 1.0;  // linear in the waypoints: a unit step is exact
+    MincoSpline a(s, 3);
+    a.build(head, tail, wpp, T, false);
+    EXPECT_LT((a.coeffs().col(1) - sp.coeffs().col(1) - sp.dCdWaypoint().col(j)).norm(), 1e-9);
+  }
+  Eigen::MatrixXd tp = tail;
+  tp(0, 2) += 1.0;
+  MincoSpline a(s, 3);
+  a.build(head, tp, wp, T, false);
+  EXPECT_LT((a.coeffs().col(2) - sp.coeffs().col(2) - sp.dCdTailValue()).norm(), 1e-9);
+}
+
+TEST(RobotModel, AttitudeJacobianMatchesFiniteDifferences) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Vector3d a(u(rng), u(rng), u(rng));
+    const double yaw = 2.0 * u(rng);
+    const AttitudeJacobian J = attitudeWithJacobian(a, yaw);
+    EXPECT_TRUE(J.R.isApprox(attitudeFromFlatOutputs(a, yaw), 1e-12));
+    const double h = 1e-6;
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d ap = a, am = a;
+      ap(k) += h;
+      am(k) -= h;
+      const Eigen::Matrix3d fd = (attitudeFromFlatOutputs(ap, yaw) - attitudeFromFlatOutputs(am, yaw)) / (2 * h);
+      EXPECT_LT((fd - J.dR_dacc[k]).norm(), 1e-7);
+    }
+    const Eigen::Matrix3d fd = (attitudeFromFlatOutputs(a, yaw + h) - attitudeFromFlatOutputs(a, yaw - h)) / (2 * h);
+    EXPECT_LT((fd - J.dR_dyaw).norm(), 1e-7);
+  }
+}
+
+TEST(RobotModel, HullVertexJacobianMatchesFiniteDifferences) {
+  const RobotConfig robot;
+  const Eigen::Vector2d th(0.9, -0.4);
+  std::vector<Eigen::Matrix<double, 3, 2>> d;
+  const auto v = robotHullVerticesBody(robot, th, &d);
+  const double h = 1e-6;
+  for (int j = 0; j < 2; ++j) {
+    Eigen::Vector2d tp = th, tm = th;
+    tp(j) += h;
+    tm(j) -= h;
+    const auto vp = robotHullVerticesBody(robot, tp), vm = robotHullVerticesBody(robot, tm);
+    for (size_t k = 0; k < v.size(); ++k) EXPECT_LT(((vp[k] - vm[k]) / (2 * h) - d[k].col(j)).norm(), 1e-8);
+  }
+}
+
+class NlpGradient : public ::testing::TestWithParam<std::tuple<DirectionMode, Envelope, int>> {};
+
+TEST_P(NlpGradient, CostAndRowsMatchFiniteDifferences) {
+  const auto [mode, env, n] = GetParam();
+  CoupledNlp nlp(makeSetup(mode, env, n));
+  std::mt19937 rng(42 + n);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Eigen::VectorXd z = randomZ(nlp, rng);
+    const int nz = nlp.numVariables();
+    const double h = 1e-6;
+    // Cost.
+    Eigen::VectorXd g;
+    nlp.cost(z, &g);
+    for (int i = 0; i < nz; ++i) {
+      Eigen::VectorXd zp = z, zm = z;
+      zp(i) += h;
+      zm(i) -= h;
+      const double fd = (nlp.cost(zp, nullptr) - nlp.cost(zm, nullptr)) / (2 * h);
+      EXPECT_NEAR(g(i), fd, 1e-5 * (1.0 + std::abs(fd))) << "cost d/dz" << i;
+    }
+    // Every sampled row, at interior and end samples of every segment.
+    for (int seg = 0; seg < n; ++seg)
+      for (double frac : {0.0, 0.37, 1.0}) {
+        Eigen::VectorXd v;
+        Eigen::MatrixXd J;
+        nlp.sampleRows(z, {seg, frac}, &v, &J);
+        Eigen::MatrixXd fd(v.size(), nz);
+        for (int i = 0; i < nz; ++i) {
+          Eigen::VectorXd zp = z, zm = z, vp, vm;
+          zp(i) += h;
+          zm(i) -= h;
+          nlp.sampleRows(zp, {seg, frac}, &vp, nullptr);
+          nlp.sampleRows(zm, {seg, frac}, &vm, nullptr);
+          fd.col(i) = (vp - vm) / (2 * h);
+        }
+        EXPECT_GT(J.cwiseAbs().maxCoeff(), 1e-6);  // the check is not vacuous
+        const double err = (fd - J).cwiseAbs().maxCoeff();
+        EXPECT_LT(err, 1e-5 * (1.0 + fd.cwiseAbs().maxCoeff())) << "seg " << seg << " frac " << frac;
+      }
+    // Terminal (direction range) rows.
+    Eigen::VectorXd v;
+    Eigen::MatrixXd J;
+    nlp.terminalRows(z, &v, &J);
+    for (int i = 0; i < nz && v.size() > 0; ++i) {
+      Eigen::VectorXd zp = z, zm = z, vp, vm;
+      zp(i) += h;
+      zm(i) -= h;
+      nlp.terminalRows(zp, &vp, nullptr);
+      nlp.terminalRows(zm, &vm, nullptr);
+      EXPECT_LT(((vp - vm) / (2 * h) - J.col(i)).cwiseAbs().maxCoeff(), 1e-6);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Modes, NlpGradient,
+                         ::testing::Values(std::make_tuple(DirectionMode::kNone, Envelope::kPolyhedron, 1),
+                                           std::make_tuple(DirectionMode::kNone, Envelope::kPolyhedron, 3),
+                                           std::make_tuple(DirectionMode::kFixed, Envelope::kPolyhedron, 2),
+                                           std::make_tuple(DirectionMode::kRange, Envelope::kPolyhedron, 3),
+                                           std::make_tuple(DirectionMode::kNone, Envelope::kSphere, 3)));
+
+TEST(CoupledNlp, EndStateEliminatesTheGoal) {
+  // For any z the trajectory ends at rest with the end effector exactly on the goal.
+  for (DirectionMode mode : {DirectionMode::kNone, DirectionMode::kFixed, DirectionMode::kRange}) {
+    NlpSetup s = makeSetup(mode, Envelope::kPolyhedron, 3);
+    CoupledNlp nlp(s);
+    std::mt19937 rng(7);
+    const Eigen::VectorXd z = randomZ(nlp, rng);
+    const CoupledTrajectory traj = nlp.trajectory(z);
+    const CoupledState e = traj.sample(s.robot, traj.duration());
+    EXPECT_LT((e.ee_position - s.goal.position).norm(), 1e-9);
+    EXPECT_LT(e.acceleration.norm(), 1e-9);
+    const CoupledState b = traj.sample(s.robot, 0.0);
+    EXPECT_LT((b.position - s.start.position).norm(), 1e-12);
+    EXPECT_LT((b.velocity - s.start.velocity).norm(), 1e-12);
+    EXPECT_LT((b.acceleration - s.start.acceleration).norm(), 1e-12);
+    EXPECT_NEAR(b.yaw_rate, s.start.yaw_rate, 1e-12);
+    EXPECT_LT((b.joint_rates - s.start.joint_rates).norm(), 1e-12);
+  }
+}
