@@ -2,4 +2,10 @@
   <class name="am_planning/PlanningNodelet" type="am_planning::PlanningNodelet" base_class_type="nodelet::Nodelet">
     <description>Plans coupled multirotor + arm trajectories to end-effector goals on a worker thread.</description>
   </class>
+  <class name="am_planning/BridgeNodelet" type="am_planning::BridgeNodelet" base_class_type="nodelet::Nodelet">
+    <description>Streams the active coupled trajectory as mavros setpoints (setpoint_raw/local or setpoint_position/local) and short Dynamixel joint trajectories at a fixed rate on its own thread; holds before, after and on stale odometry.</description>
+  </class>
+  <class name="am_planning/SimulatorNodelet" type="am_planning::SimulatorNodelet" base_class_type="nodelet::Nodelet">
+    <description>Stands in for PX4 + mavros + Dynamixel servos: multirotor dynamics under a cascaded controller, rate-limited servos; publishes mavros odometry/pose/state, joint states and TF.</description>
+  </class>
 </library>

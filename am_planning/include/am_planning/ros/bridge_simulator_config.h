@@ -1,0 +1,64 @@
+// Parameters of the bridge and simulator nodelets, read in one place each with the
+// fail-fast ParamLoader (documented, with units, in config/bridge.yaml and
+// config/simulator.yaml; the robot/ sub-namespace is config/robot.yaml).
+// ROS side only (never included by a core library).
+#pragma once
+
+#include <ros/node_handle.h>
+
+#include <string>
+#include <vector>
+
+#include "am_planning/robot_model.h"
+#include "am_planning/setpoint_sampler.h"
+#include "am_planning/simulator.h"
+
+namespace am_planning::ros_adapter {
+
+enum class SetpointMode { kRaw = 0, kPosition = 1 };  ///< setpoint_raw/local or setpoint_position/local
+
+struct BridgeConfig {
+  std::string frame_id{"map"};  ///< frame of the trajectories and setpoints
+  double rate_hz{50.0};         ///< Hz, setpoint stream rate (PX4 needs > 2 Hz)
+  SetpointMode setpoint_mode{SetpointMode::kRaw};
+  std::string odom_topic{"/mavros/local_position/odom"};
+  std::string joint_state_topic{"/dynamixel_workbench/joint_states"};
+  std::string setpoint_raw_topic{"/mavros/setpoint_raw/local"};
+  std::string setpoint_position_topic{"/mavros/setpoint_position/local"};
+  std::string joint_trajectory_topic{"/dynamixel_workbench/joint_trajectory"};
+  std::vector<std::string> joint_names{"joint1", "joint2"};
+  int arm_points{2};          ///< points per streamed joint trajectory
+  double arm_point_dt{0.0};   ///< s between those points; 0 = one stream period
+  double status_rate_hz{2.0}; ///< Hz, ~status is also published on every change
+  SamplerConfig sampler;      ///< tolerances; joint limits from robot/
+};
+
+struct SimulatorNodeConfig {
+  std::string frame_id{"map"};
+  std::string base_frame{"base_link"};
+  std::string shoulder_frame{"shoulder_link"};
+  std::string elbow_frame{"elbow_link"};
+  std::string end_effector_frame{"end_effector"};
+  std::string setpoint_raw_topic{"/mavros/setpoint_raw/local"};
+  std::string setpoint_position_topic{"/mavros/setpoint_position/local"};
+  std::string joint_trajectory_topic{"/dynamixel_workbench/joint_trajectory"};
+  std::string odom_topic{"/mavros/local_position/odom"};
+  std::string pose_topic{"/mavros/local_position/pose"};
+  std::string state_topic{"/mavros/state"};
+  std::string joint_state_topic{"/dynamixel_workbench/joint_states"};
+  std::vector<std::string> joint_names{"joint1", "joint2"};
+  double physics_rate_hz{100.0};  ///< Hz, integration timer (fixed steps of sim.physics_dt inside)
+  double output_rate_hz{50.0};    ///< Hz, odometry / pose / joint states / TF
+  double state_rate_hz{5.0};      ///< Hz, /mavros/state (also on every change)
+  SimulatorConfig sim;            ///< robot/ + dynamics, initial pose
+};
+
+/// Reads robot/ (keys of config/robot.yaml, all required) as the planning nodelet does.
+void loadRobotConfig(const ros::NodeHandle& pnh, const std::string& owner, RobotConfig* robot);
+
+/// Throw std::invalid_argument (after a FATAL log naming every bad parameter) on a missing,
+/// mistyped or invalid parameter.
+BridgeConfig loadBridgeConfig(const ros::NodeHandle& pnh, const std::string& owner);
+SimulatorNodeConfig loadSimulatorConfig(const ros::NodeHandle& pnh, const std::string& owner);
+
+}  // namespace am_planning::ros_adapter

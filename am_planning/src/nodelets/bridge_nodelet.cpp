@@ -1,0 +1,222 @@
+// Bridge nodelet: streams the active coupled trajectory to PX4 (through mavros) and to the
+// arm's Dynamixel servos. Thin adapter around am_planning::SetpointSampler.
+//
+// Threading: every subscription and the sampling timer live on this nodelet's OWN callback
+// queue, served by its own single-threaded AsyncSpinner, so nothing in the manager's shared
+// queue (a planning solve, a slow callback of another nodelet) can delay a setpoint. One
+// thread means the sampler needs no lock. Callbacks only store the latest message; the
+// timer does the work.
+#include <geometry_msgs/PoseStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <std_msgs/String.h>
+#include <trajectory_msgs/JointTrajectory.h>
+
+#include <am_msgs/CoupledTrajectory.h>
+
+#include <cmath>
+#include <memory>
+
+#include "am_planning/ros/bridge_simulator_config.h"
+#include "am_planning/ros/mavros_position_target.h"
+#include "am_planning/ros/trajectory_conversions.h"
+#include "am_planning/setpoint_sampler.h"
+
+namespace am_planning {
+
+using mavros_wire::PositionTarget;
+
+class BridgeNodelet : public nodelet::Nodelet {
+ public:
+  ~BridgeNodelet() override {
+    if (spinner_) spinner_->stop();
+    timer_.stop();
+  }
+
+ private:
+  void onInit() override {
+    // Handles on our own queue: subscriptions and timer never touch the manager's queue.
+    nh_ = ros::NodeHandle(getNodeHandle());
+    pnh_ = ros::NodeHandle(getPrivateNodeHandle());
+    nh_.setCallbackQueue(&queue_);
+    pnh_.setCallbackQueue(&queue_);
+    config_ = ros_adapter::loadBridgeConfig(pnh_, getName());
+    sampler_ = std::make_unique<SetpointSampler>(config_.sampler);
+    arm_dt_ = config_.arm_point_dt > 0.0 ? config_.arm_point_dt : 1.0 / config_.rate_hz;
+
+    if (config_.setpoint_mode == ros_adapter::SetpointMode::kRaw)
+      setpoint_pub_ = nh_.advertise<PositionTarget>(config_.setpoint_raw_topic, 10);
+    else
+      setpoint_pub_ = nh_.advertise<geometry_msgs::PoseStamped>(config_.setpoint_position_topic, 10);
+    arm_pub_ = nh_.advertise<trajectory_msgs::JointTrajectory>(config_.joint_trajectory_topic, 10);
+    status_pub_ = pnh_.advertise<std_msgs::String>("status", 10, true);
+
+    traj_sub_ = pnh_.subscribe("trajectory", 5, &BridgeNodelet::onTrajectory, this);
+    odom_sub_ = nh_.subscribe(config_.odom_topic, 5, &BridgeNodelet::onOdometry, this,
+                              ros::TransportHints().tcpNoDelay());
+    joint_sub_ = nh_.subscribe(config_.joint_state_topic, 5, &BridgeNodelet::onJointState, this,
+                               ros::TransportHints().tcpNoDelay());
+    timer_ = pnh_.createSteadyTimer(ros::WallDuration(1.0 / config_.rate_hz), &BridgeNodelet::onTimer, this);
+    spinner_ = std::make_unique<ros::AsyncSpinner>(1, &queue_);
+    spinner_->start();
+    NODELET_INFO_STREAM(getName() << ": streaming at " << config_.rate_hz << " Hz to "
+                                  << (config_.setpoint_mode == ros_adapter::SetpointMode::kRaw
+                                          ? config_.setpoint_raw_topic
+                                          : config_.setpoint_position_topic)
+                                  << " and " << config_.joint_trajectory_topic);
+  }
+
+  // ---- callbacks: store only ----
+  void onTrajectory(const am_msgs::CoupledTrajectory::ConstPtr& msg) { pending_traj_ = msg; }
+  void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) { odom_ = msg; }
+  void onJointState(const sensor_msgs::JointState::ConstPtr& msg) { joints_ = msg; }
+
+  // ---- the stream ----
+  void onTimer(const ros::SteadyTimerEvent&) {
+    const ros::Time stamp = ros::Time::now();
+    const double now = stamp.toSec();
+    absorbInputs(now);
+    const Setpoint sp = sampler_->sample(now);
+    if (sp.valid) publishMultirotor(sp, stamp);
+    publishArm(now, stamp);
+    publishStatus(sp.status, now);
+  }
+
+  void absorbInputs(double now) {
+    if (odom_) {
+      const auto& p = odom_->pose.pose.position;
+      const auto& q = odom_->pose.pose.orientation;
+      const double yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+      const double t = odom_->header.stamp.isZero() ? now : odom_->header.stamp.toSec();
+      sampler_->updateOdometry(Eigen::Vector3d(p.x, p.y, p.z), yaw, t);
+      odom_.reset();
+    }
+    if (joints_) {
+      Eigen::Vector2d q;
+      int found = 0;
+      for (std::size_t i = 0; i < joints_->name.size() && i < joints_->position.size(); ++i)
+        for (int j = 0; j < 2; ++j)
+          if (joints_->name[i] == config_.joint_names[j]) {
+            q(j) = joints_->position[i];
+            ++found;
+          }
+      if (found == 2)
+        sampler_->updateJoints(q, joints_->header.stamp.isZero() ? now : joints_->header.stamp.toSec());
+      else
+        NODELET_WARN_THROTTLE(5.0, "joint state without joints %s and %s: ignored", config_.joint_names[0].c_str(),
+                              config_.joint_names[1].c_str());
+      joints_.reset();
+    }
+    if (pending_traj_) {
+      const am_msgs::CoupledTrajectory& m = *pending_traj_;
+      CoupledTrajectory traj;
+      std::string why;
+      if (m.header.frame_id != config_.frame_id) {
+        why = "frame '" + m.header.frame_id + "' is not '" + config_.frame_id + "'";
+      } else if (!m.joint_names.empty() && (m.joint_names[0] != config_.joint_names[0] ||
+                                            m.joint_names[1] != config_.joint_names[1])) {
+        why = "joint names do not match the configured " + config_.joint_names[0] + ", " + config_.joint_names[1];
+      } else if (ros_conv::fromMsg(m, &traj, &why)) {
+        why = sampler_->offerTrajectory(std::move(traj), m.plan_id, m.header.stamp.toSec(), now);
+      }
+      if (why.empty())
+        NODELET_INFO("plan %u accepted: %.2f s, starts in %.2f s", m.plan_id, trajectoryDuration(m),
+                     m.header.stamp.toSec() - now);
+      else
+        NODELET_WARN("plan %u refused: %s", m.plan_id, why.c_str());
+      last_status_.clear();  // report the outcome at once
+      refusal_ = why.empty() ? "" : "plan " + std::to_string(m.plan_id) + " refused: " + why;
+      pending_traj_.reset();
+    }
+  }
+
+  static double trajectoryDuration(const am_msgs::CoupledTrajectory& m) {
+    double T = 0.0;
+    for (double d : m.durations) T += d;
+    return T;
+  }
+
+  void publishMultirotor(const Setpoint& sp, const ros::Time& stamp) {
+    if (config_.setpoint_mode == ros_adapter::SetpointMode::kRaw) {
+      PositionTarget m;
+      m.header.stamp = stamp;
+      m.header.frame_id = config_.frame_id;
+      m.coordinate_frame = PositionTarget::FRAME_LOCAL_NED;  // mavros: values are ENU, it converts
+      m.type_mask = mavros_wire::kMaskPosVelAccYawYawRate;
+      m.position.x = sp.position.x();
+      m.position.y = sp.position.y();
+      m.position.z = sp.position.z();
+      m.velocity.x = sp.velocity.x();
+      m.velocity.y = sp.velocity.y();
+      m.velocity.z = sp.velocity.z();
+      m.acceleration_or_force.x = sp.acceleration.x();
+      m.acceleration_or_force.y = sp.acceleration.y();
+      m.acceleration_or_force.z = sp.acceleration.z();
+      m.yaw = static_cast<float>(sp.yaw);
+      m.yaw_rate = static_cast<float>(sp.yaw_rate);
+      setpoint_pub_.publish(m);
+    } else {
+      geometry_msgs::PoseStamped m;
+      m.header.stamp = stamp;
+      m.header.frame_id = config_.frame_id;
+      m.pose.position.x = sp.position.x();
+      m.pose.position.y = sp.position.y();
+      m.pose.position.z = sp.position.z();
+      m.pose.orientation.z = std::sin(sp.yaw / 2.0);
+      m.pose.orientation.w = std::cos(sp.yaw / 2.0);
+      setpoint_pub_.publish(m);
+    }
+  }
+
+  /// A short trajectory of arm_points points, arm_dt apart, starting one step ahead of now.
+  void publishArm(double now, const ros::Time& stamp) {
+    trajectory_msgs::JointTrajectory m;
+    m.header.stamp = stamp;
+    m.joint_names = config_.joint_names;
+    for (int k = 1; k <= config_.arm_points; ++k) {
+      JointPoint jp;
+      if (!sampler_->jointsAt(now + k * arm_dt_, &jp)) return;  // no arm pose known yet
+      trajectory_msgs::JointTrajectoryPoint pt;
+      pt.positions = {jp.position(0), jp.position(1)};
+      pt.velocities = {jp.velocity(0), jp.velocity(1)};
+      pt.time_from_start = ros::Duration(k * arm_dt_);
+      m.points.push_back(pt);
+    }
+    arm_pub_.publish(m);
+  }
+
+  void publishStatus(const std::string& status, double now) {
+    const std::string text = refusal_.empty() || status.rfind("tracking", 0) == 0 ? status : status + " (" + refusal_ + ")";
+    if (text == last_status_ && now - last_status_time_ < 1.0 / config_.status_rate_hz) return;
+    if (text != last_status_) NODELET_INFO_STREAM(getName() << ": " << text);
+    std_msgs::String m;
+    m.data = text;
+    status_pub_.publish(m);
+    last_status_ = text;
+    last_status_time_ = now;
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  ros::CallbackQueue queue_;
+  std::unique_ptr<ros::AsyncSpinner> spinner_;
+  ros_adapter::BridgeConfig config_;
+  std::unique_ptr<SetpointSampler> sampler_;
+  double arm_dt_{0.02};
+  ros::Publisher setpoint_pub_, arm_pub_, status_pub_;
+  ros::Subscriber traj_sub_, odom_sub_, joint_sub_;
+  ros::SteadyTimer timer_;
+  // Latest inputs, written by the callbacks, consumed by the timer (same thread).
+  am_msgs::CoupledTrajectory::ConstPtr pending_traj_;
+  nav_msgs::Odometry::ConstPtr odom_;
+  sensor_msgs::JointState::ConstPtr joints_;
+  std::string last_status_, refusal_;
+  double last_status_time_{0.0};
+};
+
+}  // namespace am_planning
+
+PLUGINLIB_EXPORT_CLASS(am_planning::BridgeNodelet, nodelet::Nodelet)

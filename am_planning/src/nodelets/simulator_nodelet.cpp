@@ -1,0 +1,220 @@
+// Simulator nodelet: stands in for PX4 + mavros + dynamixel_workbench with the real topic
+// names. Thin adapter around am_planning::Simulator. Like the bridge, it runs on its own
+// callback queue and thread (physics timer + subscriptions), so loaded managers do not
+// stall the simulated vehicle.
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <trajectory_msgs/JointTrajectory.h>
+
+#include <cmath>
+#include <memory>
+
+#include "am_planning/ros/bridge_simulator_config.h"
+#include "am_planning/ros/mavros_position_target.h"
+#include "am_planning/ros/mavros_state.h"
+#include "am_planning/simulator.h"
+
+namespace am_planning {
+
+using mavros_wire::PositionTarget;
+
+class SimulatorNodelet : public nodelet::Nodelet {
+ public:
+  ~SimulatorNodelet() override {
+    if (spinner_) spinner_->stop();
+  }
+
+ private:
+  void onInit() override {
+    nh_ = ros::NodeHandle(getNodeHandle());
+    pnh_ = ros::NodeHandle(getPrivateNodeHandle());
+    nh_.setCallbackQueue(&queue_);
+    pnh_.setCallbackQueue(&queue_);
+    config_ = ros_adapter::loadSimulatorConfig(pnh_, getName());
+    sim_ = std::make_unique<Simulator>(config_.sim, ros::Time::now().toSec());
+
+    odom_pub_ = nh_.advertise<nav_msgs::Odometry>(config_.odom_topic, 10);
+    pose_pub_ = nh_.advertise<geometry_msgs::PoseStamped>(config_.pose_topic, 10);
+    state_pub_ = nh_.advertise<mavros_wire::State>(config_.state_topic, 10, true);
+    joint_pub_ = nh_.advertise<sensor_msgs::JointState>(config_.joint_state_topic, 10);
+    tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
+    const auto hints = ros::TransportHints().tcpNoDelay();
+    raw_sub_ = nh_.subscribe(config_.setpoint_raw_topic, 20, &SimulatorNodelet::onRaw, this, hints);
+    pos_sub_ = nh_.subscribe(config_.setpoint_position_topic, 20, &SimulatorNodelet::onPose, this, hints);
+    joint_sub_ = nh_.subscribe(config_.joint_trajectory_topic, 20, &SimulatorNodelet::onJoints, this, hints);
+    output_every_ = std::max(1, static_cast<int>(std::lround(config_.physics_rate_hz / config_.output_rate_hz)));
+    state_every_ = std::max(1, static_cast<int>(std::lround(config_.physics_rate_hz / config_.state_rate_hz)));
+    timer_ = pnh_.createSteadyTimer(ros::WallDuration(1.0 / config_.physics_rate_hz), &SimulatorNodelet::onTimer, this);
+    spinner_ = std::make_unique<ros::AsyncSpinner>(1, &queue_);
+    spinner_->start();
+    NODELET_INFO_STREAM(getName() << ": simulating from [" << config_.sim.initial_position.transpose() << "], yaw "
+                                  << config_.sim.initial_yaw << ", joints [" << config_.sim.initial_joints.transpose()
+                                  << "]");
+  }
+
+  // Setpoint callbacks hand the command to the core at its arrival time (cheap copies).
+  void onRaw(const PositionTarget::ConstPtr& m) {
+    if (m->coordinate_frame != PositionTarget::FRAME_LOCAL_NED || (m->type_mask & PositionTarget::FORCE)) {
+      NODELET_WARN_THROTTLE(2.0, "setpoint_raw: only FRAME_LOCAL_NED with acceleration (no FORCE) is simulated; ignored");
+      return;
+    }
+    MultirotorSetpoint sp;
+    const uint16_t mask = m->type_mask;
+    sp.use_position = !(mask & (PositionTarget::IGNORE_PX | PositionTarget::IGNORE_PY | PositionTarget::IGNORE_PZ));
+    sp.use_velocity = !(mask & (PositionTarget::IGNORE_VX | PositionTarget::IGNORE_VY | PositionTarget::IGNORE_VZ));
+    sp.use_acceleration =
+        !(mask & (PositionTarget::IGNORE_AFX | PositionTarget::IGNORE_AFY | PositionTarget::IGNORE_AFZ));
+    sp.use_yaw = !(mask & PositionTarget::IGNORE_YAW);
+    sp.use_yaw_rate = !(mask & PositionTarget::IGNORE_YAW_RATE);
+    sp.position = Eigen::Vector3d(m->position.x, m->position.y, m->position.z);
+    sp.velocity = Eigen::Vector3d(m->velocity.x, m->velocity.y, m->velocity.z);
+    sp.acceleration = Eigen::Vector3d(m->acceleration_or_force.x, m->acceleration_or_force.y, m->acceleration_or_force.z);
+    sp.yaw = m->yaw;
+    sp.yaw_rate = m->yaw_rate;
+    if (!sp.position.allFinite() || !sp.velocity.allFinite() || !sp.acceleration.allFinite()) return;
+    sim_->commandMultirotor(sp, ros::Time::now().toSec());
+  }
+
+  void onPose(const geometry_msgs::PoseStamped::ConstPtr& m) {
+    MultirotorSetpoint sp;  // position + yaw
+    sp.position = Eigen::Vector3d(m->pose.position.x, m->pose.position.y, m->pose.position.z);
+    const auto& q = m->pose.orientation;
+    sp.yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+    if (!sp.position.allFinite()) return;
+    sim_->commandMultirotor(sp, ros::Time::now().toSec());
+  }
+
+  void onJoints(const trajectory_msgs::JointTrajectory::ConstPtr& m) {
+    int idx[2] = {-1, -1};
+    for (std::size_t i = 0; i < m->joint_names.size(); ++i)
+      for (int j = 0; j < 2; ++j)
+        if (m->joint_names[i] == config_.joint_names[j]) idx[j] = static_cast<int>(i);
+    if (idx[0] < 0 || idx[1] < 0) {
+      NODELET_WARN_THROTTLE(2.0, "joint_trajectory without joints %s and %s: ignored", config_.joint_names[0].c_str(),
+                            config_.joint_names[1].c_str());
+      return;
+    }
+    JointCommand cmd;
+    cmd.start = m->header.stamp.toSec();
+    bool with_vel = true;
+    for (const auto& pt : m->points) {
+      if (pt.positions.size() != m->joint_names.size()) return;
+      cmd.times.push_back(pt.time_from_start.toSec());
+      cmd.positions.emplace_back(pt.positions[idx[0]], pt.positions[idx[1]]);
+      with_vel = with_vel && pt.velocities.size() == m->joint_names.size();
+      if (with_vel) cmd.velocities.emplace_back(pt.velocities[idx[0]], pt.velocities[idx[1]]);
+    }
+    if (!with_vel) cmd.velocities.clear();
+    if (!sim_->commandJoints(cmd, ros::Time::now().toSec()))
+      NODELET_WARN_THROTTLE(2.0, "malformed joint_trajectory (times must increase from > 0): ignored");
+  }
+
+  void onTimer(const ros::SteadyTimerEvent&) {
+    const ros::Time now = ros::Time::now();
+    sim_->advance(now.toSec());
+    const SimState& s = sim_->state();
+    if (++ticks_ % output_every_ == 0) publishOutputs(s, now);
+    if (ticks_ % state_every_ == 0 || s.offboard != last_offboard_) publishState(s, now);
+    last_offboard_ = s.offboard;
+  }
+
+  void publishOutputs(const SimState& s, const ros::Time& stamp) {
+    nav_msgs::Odometry odom;
+    odom.header.stamp = stamp;
+    odom.header.frame_id = config_.frame_id;
+    odom.child_frame_id = config_.base_frame;
+    odom.pose.pose.position.x = s.position.x();
+    odom.pose.pose.position.y = s.position.y();
+    odom.pose.pose.position.z = s.position.z();
+    odom.pose.pose.orientation.x = s.orientation.x();
+    odom.pose.pose.orientation.y = s.orientation.y();
+    odom.pose.pose.orientation.z = s.orientation.z();
+    odom.pose.pose.orientation.w = s.orientation.w();
+    const Eigen::Vector3d v_body = s.orientation.conjugate() * s.velocity;  // mavros: twist in the body frame
+    odom.twist.twist.linear.x = v_body.x();
+    odom.twist.twist.linear.y = v_body.y();
+    odom.twist.twist.linear.z = v_body.z();
+    odom.twist.twist.angular.x = s.angular_velocity_body.x();
+    odom.twist.twist.angular.y = s.angular_velocity_body.y();
+    odom.twist.twist.angular.z = s.angular_velocity_body.z();
+    odom_pub_.publish(odom);
+
+    geometry_msgs::PoseStamped pose;
+    pose.header = odom.header;
+    pose.pose = odom.pose.pose;
+    pose_pub_.publish(pose);
+
+    sensor_msgs::JointState js;
+    js.header.stamp = stamp;
+    js.name = config_.joint_names;
+    js.position = {s.joints(0), s.joints(1)};
+    js.velocity = {s.joint_rates(0), s.joint_rates(1)};
+    joint_pub_.publish(js);
+
+    const RobotConfig& r = config_.sim.robot;
+    std::vector<geometry_msgs::TransformStamped> tfs;
+    tfs.push_back(transform(stamp, config_.frame_id, config_.base_frame, s.position, s.orientation));
+    auto pitch = [](double a) { return Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY())); };
+    // Arm angles rotate about body +y, from +x towards -z: exactly a right-handed rotation about y.
+    tfs.push_back(transform(stamp, config_.base_frame, config_.shoulder_frame, Eigen::Vector3d(0, 0, -r.shoulder_offset),
+                            pitch(s.joints(0))));
+    tfs.push_back(transform(stamp, config_.shoulder_frame, config_.elbow_frame, Eigen::Vector3d(r.link1_length, 0, 0),
+                            pitch(s.joints(1))));
+    tfs.push_back(transform(stamp, config_.elbow_frame, config_.end_effector_frame,
+                            Eigen::Vector3d(r.link2_length, 0, 0), Eigen::Quaterniond::Identity()));
+    tf_->sendTransform(tfs);
+  }
+
+  static geometry_msgs::TransformStamped transform(const ros::Time& stamp, const std::string& parent,
+                                                   const std::string& child, const Eigen::Vector3d& t,
+                                                   const Eigen::Quaterniond& q) {
+    geometry_msgs::TransformStamped m;
+    m.header.stamp = stamp;
+    m.header.frame_id = parent;
+    m.child_frame_id = child;
+    m.transform.translation.x = t.x();
+    m.transform.translation.y = t.y();
+    m.transform.translation.z = t.z();
+    m.transform.rotation.x = q.x();
+    m.transform.rotation.y = q.y();
+    m.transform.rotation.z = q.z();
+    m.transform.rotation.w = q.w();
+    return m;
+  }
+
+  void publishState(const SimState& s, const ros::Time& stamp) {
+    mavros_wire::State m;
+    m.header.stamp = stamp;
+    m.connected = 1;
+    m.armed = 1;  // the simulated vehicle starts in the air
+    m.guided = s.offboard ? 1 : 0;
+    m.manual_input = 0;
+    m.mode = s.offboard ? mavros_wire::State::MODE_PX4_OFFBOARD : mavros_wire::State::MODE_PX4_LOITER;
+    m.system_status = 4;  // MAV_STATE_ACTIVE
+    state_pub_.publish(m);
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  ros::CallbackQueue queue_;
+  std::unique_ptr<ros::AsyncSpinner> spinner_;
+  ros_adapter::SimulatorNodeConfig config_;
+  std::unique_ptr<Simulator> sim_;
+  std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
+  ros::Publisher odom_pub_, pose_pub_, state_pub_, joint_pub_;
+  ros::Subscriber raw_sub_, pos_sub_, joint_sub_;
+  ros::SteadyTimer timer_;
+  int output_every_{2}, state_every_{20};
+  long ticks_{0};
+  bool last_offboard_{false};
+};
+
+}  // namespace am_planning
+
+PLUGINLIB_EXPORT_CLASS(am_planning::SimulatorNodelet, nodelet::Nodelet)

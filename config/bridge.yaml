@@ -1,0 +1,22 @@
+# Bridge nodelet (am_planning/BridgeNodelet): trajectory -> mavros + Dynamixel setpoints.
+# Also needs robot/ (config/robot.yaml, loaded with ns="robot"): joint_min / joint_max.
+# Units: metres, radians, seconds, Hz. Input ~trajectory (am_msgs/CoupledTrajectory; its
+# header.stamp is when tau = 0 is flown); output ~status (std_msgs/String, latched):
+# "tracking plan <id> (...)" or "hold: <reason>".
+frame_id: map              # frame of trajectories and setpoints (trajectories in another frame are refused)
+rate_hz: 50.0              # setpoint stream rate [10, 500]; PX4 leaves OFFBOARD below 2 Hz
+setpoint_mode: raw         # raw: mavros_msgs/PositionTarget on topics/setpoint_raw (pos+vel+acc+yaw+yaw rate)
+                           # position: geometry_msgs/PoseStamped on topics/setpoint_position (pos+yaw)
+topics:
+  odometry: /mavros/local_position/odom              # nav_msgs/Odometry (freshness, initial hold pose)
+  joint_states: /dynamixel_workbench/joint_states    # sensor_msgs/JointState (initial arm hold pose)
+  setpoint_raw: /mavros/setpoint_raw/local
+  setpoint_position: /mavros/setpoint_position/local
+  joint_trajectory: /dynamixel_workbench/joint_trajectory  # trajectory_msgs/JointTrajectory, radians
+joint_names: [joint1, joint2]  # the arm joints as the servos name them (trajectories naming others are refused)
+arm_points: 2              # points per streamed short joint trajectory
+arm_point_dt: 0.0          # s between them (0: one stream period); the first lies one step ahead
+status_rate_hz: 2.0        # ~status repeat rate (also published on every change)
+max_start_lag_s: 0.5       # s: refuse a trajectory whose start already lies further in the past
+odom_timeout_s: 0.5        # s: older odometry is stale -> hold, abandon the trajectory, refuse new ones
+max_start_offset_m: 0.5    # m: refuse a trajectory starting further from the odometry position
