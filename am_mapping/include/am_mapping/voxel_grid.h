@@ -54,4 +54,8 @@ VoxelGrid inflate(const VoxelGrid& grid, double radius);
 /// set that contains a free point and no surface cell contains no blocked cell at all.
 VoxelGrid surfaceCells(const VoxelGrid& grid);
 
+/// 26-connected components of the free cells: labels[i] = component id (0, 1, ...) or -1
+/// for blocked cells. Returns the size (cells) of each component.
+std::vector<int64_t> labelFreeComponents(const VoxelGrid& grid, std::vector<int>* labels);
+
 }  // namespace am_mapping

@@ -192,37 +192,58 @@ std::string growPolyhedron(const VoxelGrid& surface, const Eigen::Vector3d& bmin
         voxels.push_back({(q - closestOnSegment(a, b, q)).squaredNorm(), q});
       }
     }
-  std::sort(voxels.begin(), voxels.end(), [](const Voxel& u, const Voxel& v) { return u.d2 < v.d2; });
-
-  for (const Voxel& v : voxels) {
-    // Already cut off when a single face leaves the whole cube outside.
-    bool excluded = false;
-    for (int f = 0; f < poly.numFaces() && !excluded; ++f) {
-      const Eigen::Vector3d n = poly.A.row(f).transpose();
-      excluded = n.dot(v.c) - h * n.cwiseAbs().sum() >= poly.b(f) - 1e-9;
+  auto excludedBy = [h](const Polyhedron& p, int first_face, const Eigen::Vector3d& c) {
+    // Cut off when a single face leaves the whole voxel cube outside.
+    for (int f = first_face; f < p.numFaces(); ++f) {
+      const Eigen::Vector3d n = p.A.row(f).transpose();
+      if (n.dot(c) - h * n.cwiseAbs().sum() >= p.b(f) - 1e-9) return true;
     }
-    if (excluded) continue;
-    bool placed = false;
-    for (int attempt = 0; attempt < 2 && !placed; ++attempt) {
-      const Eigen::Vector3d foot = attempt == 0 ? closestOnSegment(a, b, v.c) : closestOnHull(seeds, v.c);
-      Eigen::Vector3d n = v.c - foot;
-      if (n.norm() < 1e-9) continue;
-      n.normalize();
-      const double d = n.dot(v.c) - h * n.cwiseAbs().sum();  // the cube's support towards the seeds
-      bool ok = true;
-      for (const auto& s : seeds)
-        if (n.dot(s) > d - keep_margin) {
-          ok = false;
-          break;
-        }
-      if (!ok) continue;
-      poly.addHalfSpace(n, d);
-      placed = true;
+    return false;
+  };
+  // Nearest first, in chunks: after each chunk the voxels that the new planes already cut
+  // off are dropped, so only a small part of a large box is ever sorted.
+  const size_t kChunk = 1024;
+  size_t begin = 0;
+  int faces_seen = 0;
+  while (begin < voxels.size()) {
+    size_t end = std::min(voxels.size(), begin + kChunk);
+    auto by_d2 = [](const Voxel& u, const Voxel& v) { return u.d2 < v.d2; };
+    if (end < voxels.size()) std::nth_element(voxels.begin() + long(begin), voxels.begin() + long(end), voxels.end(), by_d2);
+    std::sort(voxels.begin() + long(begin), voxels.begin() + long(end), by_d2);
+    for (size_t vi = begin; vi < end; ++vi) {
+      const Voxel& v = voxels[vi];
+      if (excludedBy(poly, 0, v.c)) continue;
+      bool placed = false;
+      for (int attempt = 0; attempt < 2 && !placed; ++attempt) {
+        const Eigen::Vector3d foot = attempt == 0 ? closestOnSegment(a, b, v.c) : closestOnHull(seeds, v.c);
+        Eigen::Vector3d n = v.c - foot;
+        if (n.norm() < 1e-9) continue;
+        n.normalize();
+        const double d = n.dot(v.c) - h * n.cwiseAbs().sum();  // the cube's support towards the seeds
+        bool ok = true;
+        for (const auto& s : seeds)
+          if (n.dot(s) > d - keep_margin) {
+            ok = false;
+            break;
+          }
+        if (!ok) continue;
+        poly.addHalfSpace(n, d);
+        placed = true;
+      }
+      if (!placed) {
+        const bool on_path = (v.c - closestOnSegment(a, b, v.c)).cwiseAbs().maxCoeff() <= h + 1e-9;
+        return std::string(on_path ? "path segment " : "keep points with segment ") + fmt(a) + " - " + fmt(b) +
+               " cannot be separated from the occupied voxel at " + fmt(v.c);
+      }
     }
-    if (!placed) {
-      const bool on_path = (v.c - closestOnSegment(a, b, v.c)).cwiseAbs().maxCoeff() <= h + 1e-9;
-      return std::string(on_path ? "path segment " : "keep points with segment ") + fmt(a) + " - " + fmt(b) +
-             " cannot be separated from the occupied voxel at " + fmt(v.c);
+    begin = end;
+    if (poly.numFaces() > faces_seen && begin < voxels.size()) {
+      // Drop what the planes added since the last filtering already exclude.
+      const int from = faces_seen;
+      auto keep_end = std::remove_if(voxels.begin() + long(begin), voxels.end(),
+                                     [&](const Voxel& v) { return excludedBy(poly, from, v.c); });
+      voxels.erase(keep_end, voxels.end());
+      faces_seen = poly.numFaces();
     }
   }
   poly.seed = 0.5 * (a + b);

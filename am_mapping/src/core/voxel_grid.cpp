@@ -115,39 +115,169 @@ std::vector<float> squaredDistanceCells(const VoxelGrid& grid) {
   return dist;
 }
 
+namespace {
+
+// Rows along x packed 64 cells per word: dilations and erosions become word operations.
+struct BitRows {
+  int nx{0}, ny{0}, nz{0}, words{0};
+  std::vector<uint64_t> bits;  // row (y, z) at ((z * ny + y) * words)
+
+  explicit BitRows(const VoxelGrid& g)
+      : nx(g.size.x()), ny(g.size.y()), nz(g.size.z()), words((g.size.x() + 63) / 64),
+        bits(size_t(int64_t(words) * ny * nz), 0) {
+    for (int z = 0; z < nz; ++z)
+      for (int y = 0; y < ny; ++y) {
+        const uint8_t* src = &g.cells[size_t(g.index({0, y, z}))];
+        uint64_t* dst = row(y, z);
+        for (int x = 0; x < nx; ++x)
+          if (src[x]) dst[x >> 6] |= uint64_t(1) << (x & 63);
+      }
+  }
+  uint64_t* row(int y, int z) { return &bits[size_t((int64_t(z) * ny + y) * words)]; }
+  const uint64_t* row(int y, int z) const { return &bits[size_t((int64_t(z) * ny + y) * words)]; }
+  void unpack(VoxelGrid* g) const {
+    for (int z = 0; z < nz; ++z)
+      for (int y = 0; y < ny; ++y) {
+        const uint64_t* src = row(y, z);
+        uint8_t* dst = &g->cells[size_t(g->index({0, y, z}))];
+        for (int x = 0; x < nx; ++x) dst[x] = uint8_t((src[x >> 6] >> (x & 63)) & 1);
+      }
+  }
+};
+
+// out = in shifted by k cells towards +x (k > 0) or -x (k < 0), zero fill.
+void shiftRow(const uint64_t* in, int words, int k, uint64_t* out) {
+  const int ws = std::abs(k) / 64, bs = std::abs(k) % 64;
+  for (int i = 0; i < words; ++i) {
+    uint64_t v = 0;
+    if (k >= 0) {
+      const int j = i - ws;
+      if (j >= 0) v = in[j] << bs;
+      if (bs && j - 1 >= 0) v |= in[j - 1] >> (64 - bs);
+    } else {
+      const int j = i + ws;
+      if (j < words) v = in[j] >> bs;
+      if (bs && j + 1 < words) v |= in[j + 1] << (64 - bs);
+    }
+    out[i] = v;
+  }
+}
+
+}  // namespace
+
 VoxelGrid inflate(const VoxelGrid& grid, double radius) {
   VoxelGrid out = grid;
-  if (radius <= 0.0) return out;
-  const std::vector<float> d2 = squaredDistanceCells(grid);
-  // Squared distances between cell centres are integers; the tolerance keeps a radius
-  // that is an exact multiple of the resolution inclusive.
+  if (radius <= 0.0 || grid.numCells() == 0) return out;
+  // Ball dilation, exact on cell centres: (x,y,z) is blocked when some blocked cell lies at
+  // (dx,dy,dz) with dx^2+dy^2+dz^2 <= r^2. For each (dy,dz) of the disc that is a 1-D
+  // dilation of the row (y+dy, z+dz) by w = floor(sqrt(r^2-dy^2-dz^2)) cells.
   const double r = radius / grid.resolution;
-  const float limit = float(r * r + 1e-6);
-  for (size_t i = 0; i < d2.size(); ++i) out.cells[i] = d2[i] <= limit ? 1 : 0;
+  const double r2 = r * r + 1e-6;  // squared distances are integers: keep r inclusive
+  const int R = int(std::floor(r + 1e-9));
+  const BitRows in(grid);
+  const int W = in.words;
+  // dil[w]: every row dilated along x by w cells.
+  std::vector<BitRows> dil(size_t(R) + 1, in);
+  std::vector<uint64_t> tmp(static_cast<size_t>(W));
+  for (int w = 1; w <= R; ++w) {
+    dil[size_t(w)] = dil[size_t(w) - 1];
+    for (int z = 0; z < in.nz; ++z)
+      for (int y = 0; y < in.ny; ++y) {
+        uint64_t* d = dil[size_t(w)].row(y, z);
+        for (int k : {w, -w}) {
+          shiftRow(in.row(y, z), W, k, tmp.data());
+          for (int i = 0; i < W; ++i) d[i] |= tmp[size_t(i)];
+        }
+      }
+  }
+  struct Off {
+    int dy, dz, w;
+  };
+  std::vector<Off> disc;
+  for (int dz = -R; dz <= R; ++dz)
+    for (int dy = -R; dy <= R; ++dy) {
+      const double rest = r2 - double(dy * dy + dz * dz);
+      if (rest >= 0.0) disc.push_back({dy, dz, int(std::floor(std::sqrt(rest)))});
+    }
+  BitRows res = in;
+  for (int z = 0; z < in.nz; ++z)
+    for (int y = 0; y < in.ny; ++y) {
+      uint64_t* o = res.row(y, z);
+      for (const Off& f : disc) {
+        const int yy = y + f.dy, zz = z + f.dz;
+        if (yy < 0 || yy >= in.ny || zz < 0 || zz >= in.nz) continue;
+        const uint64_t* src = dil[size_t(f.w)].row(yy, zz);
+        for (int i = 0; i < W; ++i) o[i] |= src[i];
+      }
+    }
+  res.unpack(&out);
   return out;
 }
 
 VoxelGrid surfaceCells(const VoxelGrid& grid) {
   // A blocked cell is interior when its whole 3x3x3 neighbourhood is blocked (out-of-grid
-  // counts as blocked): a separable erosion, one 3-wide AND per axis.
-  const int nx = grid.size.x(), ny = grid.size.y(), nz = grid.size.z();
-  std::vector<uint8_t> a = grid.cells, b(a.size());
-  const int64_t sx = 1, sy = nx, sz = int64_t(nx) * ny;
-  const int n[3] = {nx, ny, nz};
-  const int64_t stride[3] = {sx, sy, sz};
-  for (int axis = 0; axis < 3; ++axis) {
-    for (int64_t i = 0; i < int64_t(a.size()); ++i) {
-      const Eigen::Vector3i c = grid.cellOf(i);
-      uint8_t v = a[size_t(i)];
-      if (v && c(axis) > 0) v = a[size_t(i - stride[axis])];
-      if (v && c(axis) + 1 < n[axis]) v = a[size_t(i + stride[axis])];
-      b[size_t(i)] = v;
-    }
-    std::swap(a, b);
-  }
+  // counts as blocked); surface = blocked and not interior.
   VoxelGrid out = grid;
-  for (size_t i = 0; i < a.size(); ++i) out.cells[i] = (grid.cells[i] && !a[i]) ? 1 : 0;
+  if (grid.numCells() == 0) return out;
+  const BitRows in(grid);
+  const int W = in.words;
+  // Erode along x: a cell survives when it and both x-neighbours are blocked; beyond the
+  // row ends counts as blocked, hence the padding bits.
+  BitRows ex = in;
+  std::vector<uint64_t> pad(static_cast<size_t>(W)), a(static_cast<size_t>(W)), b(static_cast<size_t>(W));
+  for (int z = 0; z < in.nz; ++z)
+    for (int y = 0; y < in.ny; ++y) {
+      const uint64_t* src = in.row(y, z);
+      for (int i = 0; i < W; ++i) pad[size_t(i)] = src[i];
+      for (int x = in.nx; x < W * 64; ++x) pad[size_t(x >> 6)] |= uint64_t(1) << (x & 63);
+      shiftRow(pad.data(), W, 1, a.data());
+      a[0] |= 1;  // cell -1 is out of grid: blocked
+      shiftRow(pad.data(), W, -1, b.data());
+      uint64_t* d = ex.row(y, z);
+      for (int i = 0; i < W; ++i) d[i] = src[i] & a[size_t(i)] & b[size_t(i)];
+    }
+  BitRows interior = ex;
+  for (int z = 0; z < in.nz; ++z)
+    for (int y = 0; y < in.ny; ++y) {
+      uint64_t* o = interior.row(y, z);
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int yy = y + dy, zz = z + dz;
+          if (yy < 0 || yy >= in.ny || zz < 0 || zz >= in.nz) continue;  // out of grid: blocked
+          const uint64_t* src = ex.row(yy, zz);
+          for (int i = 0; i < W; ++i) o[i] &= src[i];
+        }
+      const uint64_t* src = in.row(y, z);
+      for (int i = 0; i < W; ++i) o[i] = src[i] & ~o[i];
+    }
+  interior.unpack(&out);
   return out;
+}
+
+std::vector<int64_t> labelFreeComponents(const VoxelGrid& grid, std::vector<int>* labels) {
+  labels->assign(grid.cells.size(), -1);
+  std::vector<int64_t> sizes, queue;
+  for (int64_t seed = 0; seed < grid.numCells(); ++seed) {
+    if (grid.cells[size_t(seed)] || (*labels)[size_t(seed)] >= 0) continue;
+    const int id = int(sizes.size());
+    queue.assign(1, seed);
+    (*labels)[size_t(seed)] = id;
+    for (size_t qi = 0; qi < queue.size(); ++qi) {
+      const Eigen::Vector3i c = grid.cellOf(queue[qi]);
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
+            if (grid.blocked(n)) continue;
+            const int64_t ni = grid.index(n);
+            if ((*labels)[size_t(ni)] >= 0) continue;
+            (*labels)[size_t(ni)] = id;
+            queue.push_back(ni);
+          }
+    }
+    sizes.push_back(int64_t(queue.size()));
+  }
+  return sizes;
 }
 
 }  // namespace am_mapping

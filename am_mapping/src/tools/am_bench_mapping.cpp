@@ -28,6 +28,28 @@ std::string fmtv(const Eigen::Vector3d& p) {
   return buf;
 }
 
+// Far ends of a map: inside the largest free component of the inflated grid, at the middle
+// third of the height (inside the building, not above or below it), the cells with the
+// smallest and the largest x.
+bool farFreePoints(const VoxelGrid& infl, Eigen::Vector3d* s, Eigen::Vector3d* g) {
+  std::vector<int> labels;
+  const auto sizes = labelFreeComponents(infl, &labels);
+  if (sizes.empty()) return false;
+  const int big = int(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
+  int64_t lo = -1, hi = -1;
+  for (int64_t i = 0; i < infl.numCells(); ++i) {
+    if (labels[size_t(i)] != big) continue;
+    const Eigen::Vector3i c = infl.cellOf(i);
+    if (c.z() < infl.size.z() / 3 || c.z() > 2 * infl.size.z() / 3) continue;
+    if (lo < 0 || c.x() < infl.cellOf(lo).x()) lo = i;
+    if (hi < 0 || c.x() > infl.cellOf(hi).x()) hi = i;
+  }
+  if (lo < 0) return false;
+  *s = infl.centre(infl.cellOf(lo));
+  *g = infl.centre(infl.cellOf(hi));
+  return true;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
@@ -99,67 +121,49 @@ int main(int argc, char** argv) {
   corridorCase("S1", s1Spec(), {-1.0, 0.0, 0.6}, {1.2, 0.0, 1.4}, repeat);
   corridorCase("S2", s2Spec(), {1.2, 2.4, 0.6}, {-1.6, -1.6, 1.2}, repeat);
 
-  // geb079: load + corridor between the two far ends of the building.
+  // geb079: load + corridor between far ends. Two cases: the two ends of the central
+  // hallway (31 m; inflation 0.3 m, since at 0.4 m a cupboard at x ~ 11 m closes the
+  // hallway), and the extreme-x free cells of the largest free component (39 m, default
+  // inflation; that component includes the space around the building).
   {
-    // Far ends (not timed; it stands for the user picking the points): the cells with the
-    // smallest and the largest x of the largest free component of the inflated grid.
     const auto map0 = OccupancyMap::loadBt(geb);
-    const VoxelGrid infl = inflate(*map0->occupancyGrid(), CorridorConfig{}.inflation_radius);
-    std::vector<int> label(infl.cells.size(), -1);
-    int best_label = -1;
-    size_t best_size = 0;
-    int64_t best_lo = 0, best_hi = 0;
-    std::vector<int64_t> queue;
-    for (int64_t seed = 0; seed < infl.numCells(); ++seed) {
-      if (infl.cells[size_t(seed)] || label[size_t(seed)] >= 0) continue;
-      const int l = int(seed);
-      queue.assign(1, seed);
-      label[size_t(seed)] = l;
-      int64_t lo = seed, hi = seed;
-      for (size_t qi = 0; qi < queue.size(); ++qi) {
-        const Eigen::Vector3i c = infl.cellOf(queue[qi]);
-        if (c.x() < infl.cellOf(lo).x()) lo = queue[qi];
-        if (c.x() > infl.cellOf(hi).x()) hi = queue[qi];
-        for (int dz = -1; dz <= 1; ++dz)
-          for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-              const Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
-              if (infl.blocked(n)) continue;
-              const int64_t ni = infl.index(n);
-              if (label[size_t(ni)] >= 0) continue;
-              label[size_t(ni)] = l;
-              queue.push_back(ni);
-            }
-      }
-      if (queue.size() > best_size) {
-        best_size = queue.size();
-        best_label = l;
-        best_lo = lo;
-        best_hi = hi;
-      }
+    CorridorConfig hall_cfg;
+    hall_cfg.inflation_radius = 0.3;
+    Eigen::Vector3d fs, fg;
+    if (!farFreePoints(inflate(*map0->occupancyGrid(), CorridorConfig{}.inflation_radius), &fs, &fg)) {
+      std::printf("geb079: no free component found\n");
+      return 1;
     }
-    (void)best_label;
-    const Eigen::Vector3d s = infl.centre(infl.cellOf(best_lo)), g = infl.centre(infl.cellOf(best_hi));
-    std::vector<double> total, load;
-    CorridorResult r;
-    for (int i = 0; i < std::max(3, repeat / 2); ++i) {
-      auto t0 = Clock::now();
-      const auto map = OccupancyMap::loadBt(geb);
-      auto t1 = Clock::now();
-      const CorridorBuilder builder{CorridorConfig{}};
-      CorridorRequest req;
-      req.start = s;
-      req.goal = g;
-      r = builder.build(*map, req);
-      auto t2 = Clock::now();
-      load.push_back(ms(t0, t1));
-      total.push_back(ms(t0, t2));
+    struct Case {
+      const char* name;
+      Eigen::Vector3d s, g;
+      CorridorConfig cfg;
+    };
+    const Case cases[] = {{"hallway", {-5.6, 0.0, 1.1}, {25.6, 0.0, 1.1}, hall_cfg}, {"extremes", fs, fg, CorridorConfig{}}};
+    for (const Case& c : cases) {
+      std::vector<double> total, load;
+      CorridorResult r;
+      for (int i = 0; i < std::max(3, repeat / 2); ++i) {
+        auto t0 = Clock::now();
+        const auto map = OccupancyMap::loadBt(geb);
+        auto t1 = Clock::now();
+        const CorridorBuilder builder{c.cfg};  // cold: inflation and surfaces included
+        CorridorRequest req;
+        req.start = c.s;
+        req.goal = c.g;
+        r = builder.build(*map, req);
+        auto t2 = Clock::now();
+        load.push_back(ms(t0, t1));
+        total.push_back(ms(t0, t2));
+      }
+      std::printf("geb079 %-8s %s -> %s (%.1f m, inflation %.2f m): status=%s polyhedra=%zu path_points=%zu\n"
+                  "         median load %.1f ms, load + corridor %.1f ms (search %.1f, decomposition %.1f)"
+                  "  [target <= 200 ms]\n",
+                  c.name, fmtv(c.s).c_str(), fmtv(c.g).c_str(), (c.g - c.s).norm(), c.cfg.inflation_radius,
+                  toString(r.status), r.polyhedra.size(), r.path.size(), median(load), median(total),
+                  r.search_time_ms, r.decomposition_time_ms);
+      if (!r.ok()) std::printf("         reason: %s\n", r.reason.c_str());
     }
-    std::printf("geb079   %s -> %s (%.1f m apart): status=%s polyhedra=%zu path_points=%zu  median load %.1f ms,"
-                " load + corridor %.1f ms (search %.1f, decomposition %.1f)  [target <= 200 ms]\n",
-                fmtv(s).c_str(), fmtv(g).c_str(), (g - s).norm(), toString(r.status), r.polyhedra.size(),
-                r.path.size(), median(load), median(total), r.search_time_ms, r.decomposition_time_ms);
-    if (!r.ok()) std::printf("         reason: %s\n", r.reason.c_str());
   }
 
   // Cloud insertion: 20,000 points on a 5 m sphere around the sensor, max range 5 m.
