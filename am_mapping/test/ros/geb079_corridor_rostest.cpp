@@ -1,0 +1,139 @@
+// rostest client: the mapping nodelet with geb079.bt answers ~compute_corridor with a
+// valid corridor and publishes its latched outputs. Waits are condition-based.
+#include <am_msgs/ComputeCorridor.h>
+#include <am_msgs/Corridor.h>
+#include <gtest/gtest.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <functional>
+#include <mutex>
+
+#include "am_mapping/occupancy_map.h"
+#include "am_mapping/polyhedron.h"
+
+namespace {
+
+// Polls `cond` until it holds or `timeout_s` passes (callbacks run on the async spinner).
+bool waitFor(const std::function<bool()>& cond, double timeout_s) {
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_s);
+  while (ros::ok() && ros::WallTime::now() < deadline) {
+    if (cond()) return true;
+    ros::WallDuration(0.01).sleep();
+  }
+  return cond();
+}
+
+am_mapping::Polyhedron fromMsg(const am_msgs::Polyhedron& m) {
+  am_mapping::Polyhedron p;
+  for (size_t i = 0; i < m.normals.size(); ++i) {
+    const Eigen::Vector3d n(m.normals[i].x, m.normals[i].y, m.normals[i].z);
+    EXPECT_NEAR(n.norm(), 1.0, 1e-9);
+    p.addHalfSpace(n, n.dot(Eigen::Vector3d(m.points[i].x, m.points[i].y, m.points[i].z)));
+  }
+  return p;
+}
+
+geometry_msgs::Point pt(double x, double y, double z) {
+  geometry_msgs::Point p;
+  p.x = x;
+  p.y = y;
+  p.z = z;
+  return p;
+}
+
+}  // namespace
+
+TEST(Geb079Corridor, HallwayCorridorIsValidAndPublished) {
+  ros::NodeHandle nh, pnh("~");
+  std::string map_file;
+  ASSERT_TRUE(pnh.getParam("map_file", map_file));
+
+  std::mutex m;
+  am_msgs::Corridor::ConstPtr latched;
+  nav_msgs::Path::ConstPtr path_msg;
+  size_t cell_points = 0;
+  auto s1 = nh.subscribe<am_msgs::Corridor>("/mapping/corridor", 1, [&](const am_msgs::Corridor::ConstPtr& c) {
+    std::lock_guard<std::mutex> l(m);
+    latched = c;
+  });
+  auto s2 = nh.subscribe<nav_msgs::Path>("/mapping/path", 1, [&](const nav_msgs::Path::ConstPtr& p) {
+    std::lock_guard<std::mutex> l(m);
+    path_msg = p;
+  });
+  auto s3 = nh.subscribe<visualization_msgs::MarkerArray>(
+      "/mapping/occupied_cells", 1, [&](const visualization_msgs::MarkerArray::ConstPtr& a) {
+        std::lock_guard<std::mutex> l(m);
+        cell_points = 0;
+        for (const auto& mk : a->markers) cell_points += mk.points.size();
+      });
+
+  ASSERT_TRUE(ros::service::waitForService("/mapping/compute_corridor", ros::Duration(60.0)));
+  ASSERT_TRUE(waitFor([&] { std::lock_guard<std::mutex> l(m); return cell_points > 1000; }, 30.0))
+      << "no occupied_cells markers of the loaded map";
+
+  am_msgs::ComputeCorridor srv;
+  srv.request.start = pt(-5.6, 0.0, 1.1);
+  srv.request.goal = pt(25.6, 0.0, 1.1);
+  ASSERT_TRUE(ros::service::call("/mapping/compute_corridor", srv));
+  ASSERT_EQ(srv.response.status, am_msgs::ComputeCorridor::Response::SUCCESS) << srv.response.reason;
+  const am_msgs::Corridor& c = srv.response.corridor;
+  EXPECT_EQ(c.header.frame_id, "map");
+  ASSERT_FALSE(c.polyhedra.empty());
+  ASSERT_GE(c.path.size(), 2u);
+  EXPECT_NEAR(c.path.front().x, -5.6, 1e-9);
+  EXPECT_NEAR(c.path.back().x, 25.6, 1e-9);
+
+  // Check against the same map, loaded here with the core library.
+  const auto map = am_mapping::OccupancyMap::loadBt(map_file);
+  std::vector<am_mapping::Polyhedron> polys;
+  for (const auto& pm : c.polyhedra) polys.push_back(fromMsg(pm));
+  const double h = 0.5 * map->resolution();
+  for (size_t i = 0; i < polys.size(); ++i)
+    for (const auto& v : map->occupiedVoxelCentres()) {
+      if (polys[i].maxViolation(v) > 2.0 * h) continue;
+      for (int k = 0; k < 9; ++k) {
+        Eigen::Vector3d q = v;
+        if (k < 8)
+          for (int a = 0; a < 3; ++a) q(a) += ((k >> a) & 1 ? 0.98 : -0.98) * h;
+        ASSERT_GE(polys[i].maxViolation(q), -1e-9) << "polyhedron " << i << " contains voxel " << v.transpose();
+      }
+    }
+  // The path is inside the corridor and consecutive polyhedra share an inner point.
+  for (size_t s = 0; s + 1 < c.path.size(); ++s)
+    for (int k = 0; k <= 100; ++k) {
+      const Eigen::Vector3d a(c.path[s].x, c.path[s].y, c.path[s].z), b(c.path[s + 1].x, c.path[s + 1].y, c.path[s + 1].z);
+      const Eigen::Vector3d q = a + (b - a) * (k / 100.0);
+      bool in = false;
+      for (const auto& p : polys) in = in || p.contains(q);
+      ASSERT_TRUE(in) << q.transpose();
+    }
+  for (size_t i = 1; i < polys.size(); ++i) {
+    bool shared = false;
+    for (const auto& p : c.path)
+      shared = shared || (polys[i - 1].contains({p.x, p.y, p.z}, 1e-4) && polys[i].contains({p.x, p.y, p.z}, 1e-4));
+    EXPECT_TRUE(shared) << "polyhedra " << i - 1 << " and " << i;
+  }
+
+  // Latched outputs follow the new corridor.
+  EXPECT_TRUE(waitFor([&] { std::lock_guard<std::mutex> l(m); return latched && latched->polyhedra.size() == c.polyhedra.size(); }, 10.0));
+  EXPECT_TRUE(waitFor([&] { std::lock_guard<std::mutex> l(m); return path_msg && path_msg->poses.size() == c.path.size(); }, 10.0));
+
+  // Failure statuses come back with reasons.
+  srv.request.start = pt(-50.0, 0.0, 1.1);
+  ASSERT_TRUE(ros::service::call("/mapping/compute_corridor", srv));
+  EXPECT_EQ(srv.response.status, am_msgs::ComputeCorridor::Response::START_OUT_OF_BOUNDS);
+  EXPECT_FALSE(srv.response.reason.empty());
+  EXPECT_TRUE(srv.response.corridor.polyhedra.empty());
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "geb079_corridor_test");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int rc = RUN_ALL_TESTS();
+  ros::shutdown();
+  return rc;
+}
