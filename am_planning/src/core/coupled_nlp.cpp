@@ -1,5 +1,6 @@
 #include "am_planning/coupled_nlp.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -254,11 +255,16 @@ void CoupledNlp::sampleRows(const Eigen::VectorXd& z, const SamplePoint& sp, Eig
     if (g) row = thd.jac.row(d);
     bound2(thd.value(d), &row, L.joint_rate_max(d));
   }
+  // Joint limits are hard: sample them with a small inner margin so the continuous
+  // trajectory between samples stays inside (no margin where the start itself is closer).
   for (int d = 0; d < 2; ++d) {
-    (*values)(r) = th.value(d) - setup_.robot.joint_max(d);
+    const double q0 = setup_.start.joints(d);
+    const double m_hi = std::clamp(0.5 * (setup_.robot.joint_max(d) - q0), 0.0, 2e-3);
+    const double m_lo = std::clamp(0.5 * (q0 - setup_.robot.joint_min(d)), 0.0, 2e-3);
+    (*values)(r) = th.value(d) - (setup_.robot.joint_max(d) - m_hi);
     if (g) jac->row(r) = th.jac.row(d);
     ++r;
-    (*values)(r) = setup_.robot.joint_min(d) - th.value(d);
+    (*values)(r) = (setup_.robot.joint_min(d) + m_lo) - th.value(d);
     if (g) jac->row(r) = -th.jac.row(d);
     ++r;
   }
@@ -357,7 +363,8 @@ DenseCheck CoupledNlp::denseCheck(const Eigen::VectorXd& z, double dt) {
       viol = std::max(viol, std::abs(yawd) / L.yaw_rate_max - 1.0);
       for (int d = 0; d < 2; ++d) {
         viol = std::max(viol, std::abs(thd(d)) / L.joint_rate_max(d) - 1.0);
-        viol = std::max({viol, th(d) - setup_.robot.joint_max(d), setup_.robot.joint_min(d) - th(d)});
+        // Joint limits are hard (no 1 % tolerance): scale so 1e-6 rad counts as 5e-3.
+        viol = std::max({viol, 5e3 * (th(d) - setup_.robot.joint_max(d)), 5e3 * (setup_.robot.joint_min(d) - th(d))});
       }
       out.max_violation = std::max(out.max_violation, viol);
       if (viol > worst) {
