@@ -34,7 +34,7 @@ struct SamplerConfig {
 struct Setpoint {
   bool valid{false};     ///< false: nothing is known to hold yet (no odometry) -> publish nothing
   bool tracking{false};  ///< true: sampled from the active trajectory; false: hold
-  std::string status;    ///< "tracking plan <id> (t = a / T s)" or "hold: <reason>"
+  std::string status;    ///< "tracking plan <id> (T = <duration> s[, waiting for its start])" or "hold: <reason>"
   uint32_t plan_id{0};   ///< of the trajectory tracked (or last tracked)
   Eigen::Vector3d position{Eigen::Vector3d::Zero()};      ///< m
   Eigen::Vector3d velocity{Eigen::Vector3d::Zero()};      ///< m/s

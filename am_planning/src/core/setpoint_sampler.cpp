@@ -54,7 +54,7 @@ bool SetpointSampler::odometryFresh(double now, std::string* why) const {
   }
   const double age = now - odom_stamp_;
   if (age > config_.odom_timeout_s) {
-    std::snprintf(buf, sizeof(buf), "odometry stale (%.2f s old, timeout %.2f s)", age, config_.odom_timeout_s);
+    std::snprintf(buf, sizeof(buf), "odometry stale (older than %.2f s)", config_.odom_timeout_s);
     *why = buf;
     return false;
   }
@@ -143,12 +143,10 @@ Setpoint SetpointSampler::sample(double now) {
     sp.has_joints = true;
     sp.joints = clampJoints(s.joints);
     sp.joint_rates = s.joint_rates;
+    // Stable text (no running time) so the status only changes with the situation.
     char buf[96];
-    if (t < 0.0)
-      std::snprintf(buf, sizeof(buf), "tracking plan %u (starts in %.2f s, T = %.2f s)", plan_id_, -t,
-                    trajectory_.duration());
-    else
-      std::snprintf(buf, sizeof(buf), "tracking plan %u (t = %.2f / %.2f s)", plan_id_, t, trajectory_.duration());
+    std::snprintf(buf, sizeof(buf), "tracking plan %u (T = %.2f s%s)", plan_id_, trajectory_.duration(),
+                  t < 0.0 ? ", waiting for its start" : "");
     sp.status = buf;
     return sp;
   }

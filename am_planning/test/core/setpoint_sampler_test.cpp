@@ -59,14 +59,14 @@ TEST(SetpointSampler, HoldsTheFirstOdometryPoseThenTracksThenHoldsTheEnd) {
   ASSERT_EQ(s.offerTrajectory(makeMove({-1, 0, 0.6}, 1.0, 2.0), 4, 10.1, 10.0), "");
   sp = s.sample(10.05);  // before its start: the start state
   EXPECT_TRUE(sp.tracking);
-  EXPECT_NE(sp.status.find("starts in"), std::string::npos) << sp.status;
+  EXPECT_EQ(sp.status, "tracking plan 4 (T = 2.00 s, waiting for its start)");
   EXPECT_NEAR(sp.position.x(), -1.0, 1e-12);
 
   s.updateOdometry({-0.5, 0, 0.6}, 0.1, 11.1);
   sp = s.sample(11.1);  // mid-way (r = 0.5): half the distance, peak velocity 15/8 * dist / T
   EXPECT_TRUE(sp.tracking);
   EXPECT_EQ(sp.plan_id, 4u);
-  EXPECT_EQ(sp.status.rfind("tracking plan 4", 0), 0u) << sp.status;
+  EXPECT_EQ(sp.status, "tracking plan 4 (T = 2.00 s)");
   EXPECT_NEAR(sp.position.x(), -0.5, 1e-9);
   EXPECT_NEAR(sp.velocity.x(), 15.0 / 8.0 * 1.0 / 2.0, 1e-9);
   EXPECT_NEAR(sp.joints(0), 0.75, 1e-9);

@@ -1,0 +1,315 @@
+// Client of test/bridge.test (bridge + simulator in one manager). Checks, in order:
+//  1. before any trajectory the bridge streams a hold setpoint at the simulator's pose,
+//     and the simulator reports OFFBOARD on /mavros/state;
+//  2. while every core of the machine is kept busy, setpoints arrive at >= min_rate_hz
+//     (counted by their stamps over a window) and the arm gets short 2-point trajectories;
+//  3. the simulated robot follows a published trajectory and ends within a few cm of its end;
+//  4. after the end the bridge holds the final point (zero velocity);
+//  5. the PositionTarget on the wire has the official type name and MD5.
+// Every wait is a condition with a timeout.
+#include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <std_msgs/String.h>
+#include <trajectory_msgs/JointTrajectory.h>
+
+#include <am_msgs/CoupledTrajectory.h>
+
+#include <atomic>
+#include <cmath>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "am_planning/ros/mavros_position_target.h"
+#include "am_planning/ros/mavros_state.h"
+
+using am_planning::mavros_wire::PositionTarget;
+using am_planning::mavros_wire::State;
+
+namespace {
+
+struct Stamped3 {
+  double t;
+  double x, y, z;
+};
+
+/// Everything the client hears, under one lock.
+struct Recorder {
+  std::mutex m;
+  std::vector<PositionTarget> setpoints;
+  std::vector<Stamped3> odom;
+  std::vector<trajectory_msgs::JointTrajectory> arm;
+  sensor_msgs::JointState joints;
+  std::string status;
+  std::vector<std::string> statuses;
+  State state;
+  bool has_state{false};
+  std::string wire_md5, wire_type;
+
+  void onSetpoint(const ros::MessageEvent<PositionTarget const>& ev) {
+    std::lock_guard<std::mutex> l(m);
+    setpoints.push_back(*ev.getMessage());
+    const auto& h = ev.getConnectionHeader();
+    if (h.count("md5sum")) wire_md5 = h.at("md5sum");
+    if (h.count("type")) wire_type = h.at("type");
+  }
+  void onOdom(const nav_msgs::Odometry::ConstPtr& o) {
+    std::lock_guard<std::mutex> l(m);
+    odom.push_back({o->header.stamp.toSec(), o->pose.pose.position.x, o->pose.pose.position.y, o->pose.pose.position.z});
+  }
+  void onArm(const trajectory_msgs::JointTrajectory::ConstPtr& a) {
+    std::lock_guard<std::mutex> l(m);
+    arm.push_back(*a);
+  }
+  void onJoints(const sensor_msgs::JointState::ConstPtr& j) {
+    std::lock_guard<std::mutex> l(m);
+    joints = *j;
+  }
+  void onStatus(const std_msgs::String::ConstPtr& s) {
+    std::lock_guard<std::mutex> l(m);
+    status = s->data;
+    statuses.push_back(s->data);
+  }
+  void onState(const State::ConstPtr& s) {
+    std::lock_guard<std::mutex> l(m);
+    state = *s;
+    has_state = true;
+  }
+};
+
+Recorder* rec = nullptr;
+ros::Publisher traj_pub;
+
+bool waitFor(const std::function<bool()>& cond, double timeout_s) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
+  while (ros::ok() && ros::WallTime::now() < end) {
+    if (cond()) return true;
+    ros::WallDuration(0.01).sleep();
+  }
+  return cond();
+}
+
+std::string status() {
+  std::lock_guard<std::mutex> l(rec->m);
+  return rec->status;
+}
+
+bool startsWith(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
+
+/// Setpoints with header.stamp in [a, b]; waits until one past b was received.
+std::vector<PositionTarget> setpointsIn(double a, double b) {
+  waitFor([&] {
+    std::lock_guard<std::mutex> l(rec->m);
+    return !rec->setpoints.empty() && rec->setpoints.back().header.stamp.toSec() > b;
+  }, b - ros::Time::now().toSec() + 5.0);
+  std::lock_guard<std::mutex> l(rec->m);
+  std::vector<PositionTarget> out;
+  for (const auto& s : rec->setpoints)
+    if (s.header.stamp.toSec() >= a && s.header.stamp.toSec() <= b) out.push_back(s);
+  return out;
+}
+
+// The demo trajectory: rest to rest over T along a straight line (quintic per axis), yaw and
+// joints rest to rest (cubic). Built by hand in the documented layout of the message.
+const double kT = 4.0;
+const double kP0[3] = {-1.0, 0.0, 0.6}, kP1[3] = {-0.2, 0.3, 0.9};
+const double kYaw0 = 0.0, kYaw1 = 0.3;
+const double kQ0[2] = {0.6, -0.9}, kQ1[2] = {0.9, -0.6};
+
+am_msgs::CoupledTrajectory demoTrajectory(const ros::Time& start, uint32_t id) {
+  am_msgs::CoupledTrajectory m;
+  m.header.frame_id = "map";
+  m.header.stamp = start;
+  m.plan_id = id;
+  m.durations = {kT};
+  m.position_degree = 5;
+  m.yaw_degree = 3;
+  m.joint_degree = 3;
+  m.joint_names = {"joint1", "joint2"};
+  const double T = kT;
+  for (int d = 0; d < 3; ++d) {
+    const double D = kP1[d] - kP0[d];
+    const double c[6] = {kP0[d], 0, 0, 10 * D / std::pow(T, 3), -15 * D / std::pow(T, 4), 6 * D / std::pow(T, 5)};
+    m.position_coeffs.insert(m.position_coeffs.end(), c, c + 6);
+  }
+  auto cubic = [T](double a, double b, std::vector<double>* out) {
+    const double D = b - a;
+    const double c[4] = {a, 0, 3 * D / (T * T), -2 * D / (T * T * T)};
+    out->insert(out->end(), c, c + 4);
+  };
+  cubic(kYaw0, kYaw1, &m.yaw_coeffs);
+  cubic(kQ0[0], kQ1[0], &m.joint_coeffs);
+  cubic(kQ0[1], kQ1[1], &m.joint_coeffs);
+  return m;
+}
+
+double refPosition(int d, double tau) {
+  const double r = std::clamp(tau / kT, 0.0, 1.0);
+  return kP0[d] + (kP1[d] - kP0[d]) * (10 * std::pow(r, 3) - 15 * std::pow(r, 4) + 6 * std::pow(r, 5));
+}
+
+/// Busy threads on every core (plus one) until stopped.
+class CpuLoad {
+ public:
+  explicit CpuLoad(unsigned n) {
+    for (unsigned i = 0; i < n; ++i)
+      threads_.emplace_back([this] {
+        volatile double x = 1.0;
+        while (!stop_) x = std::sqrt(x * x + 1.0) - 0.5;
+      });
+  }
+  ~CpuLoad() {
+    stop_ = true;
+    for (auto& t : threads_) t.join();
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::vector<std::thread> threads_;
+};
+
+double min_rate_hz = 45.0, window_s = 3.0;
+
+}  // namespace
+
+TEST(Bridge, HoldsBeforeTheFirstTrajectoryAndTheSimulatorIsOffboard) {
+  ASSERT_TRUE(waitFor([] { return startsWith(status(), "hold: no trajectory yet"); }, 20.0)) << status();
+  ASSERT_TRUE(waitFor([] {
+    std::lock_guard<std::mutex> l(rec->m);
+    return rec->has_state && rec->state.mode == "OFFBOARD" && rec->state.connected && rec->state.armed;
+  }, 10.0));
+  const double now = ros::Time::now().toSec();
+  const auto sps = setpointsIn(now, now + 1.0);
+  ASSERT_GE(sps.size(), 40u);
+  for (const auto& s : sps) {
+    EXPECT_NEAR(s.position.x, kP0[0], 0.02);
+    EXPECT_NEAR(s.position.y, kP0[1], 0.02);
+    EXPECT_NEAR(s.position.z, kP0[2], 0.02);
+    EXPECT_DOUBLE_EQ(s.velocity.x, 0.0);
+    EXPECT_DOUBLE_EQ(s.acceleration_or_force.z, 0.0);
+    EXPECT_EQ(s.coordinate_frame, PositionTarget::FRAME_LOCAL_NED);
+    EXPECT_EQ(s.type_mask, 0u);  // position + velocity + acceleration + yaw + yaw rate
+  }
+  std::lock_guard<std::mutex> l(rec->m);
+  ASSERT_FALSE(rec->arm.empty());
+  EXPECT_EQ(rec->arm.back().points.size(), 2u);
+  EXPECT_NEAR(rec->arm.back().points[0].positions[0], kQ0[0], 0.02);
+}
+
+TEST(Bridge, StreamsAtFullRateUnderLoadAndTheRobotFollows) {
+  const ros::Time start = ros::Time::now() + ros::Duration(0.3);
+  std::size_t arm_before;
+  {
+    std::lock_guard<std::mutex> l(rec->m);
+    arm_before = rec->arm.size();
+    rec->odom.clear();
+  }
+  traj_pub.publish(demoTrajectory(start, 42));
+  ASSERT_TRUE(waitFor([] { return startsWith(status(), "tracking plan 42"); }, 5.0)) << status();
+
+  std::vector<PositionTarget> window;
+  double a, b;
+  std::size_t arm_count;
+  {
+    CpuLoad load(std::thread::hardware_concurrency() + 1);
+    a = ros::Time::now().toSec() + 0.2;
+    b = a + window_s;
+    window = setpointsIn(a, b);
+    std::lock_guard<std::mutex> l(rec->m);
+    arm_count = rec->arm.size() - arm_before;
+  }
+  const double rate = window.size() / window_s;
+  RecordProperty("setpoint_rate_under_load_hz", std::to_string(rate));
+  std::printf("setpoint rate under load: %.1f Hz (%zu in %.1f s), %zu arm trajectories\n", rate, window.size(),
+              window_s, arm_count);
+  EXPECT_GE(rate, min_rate_hz);
+  EXPECT_GE(arm_count / (b - a + 0.5), min_rate_hz * 0.8);
+  // The setpoints are the trajectory: compare with the reference at their stamps.
+  for (const auto& s : window) {
+    const double tau = s.header.stamp.toSec() - start.toSec();
+    EXPECT_NEAR(s.position.x, refPosition(0, tau), 1e-6);
+    EXPECT_NEAR(s.position.z, refPosition(2, tau), 1e-6);
+  }
+
+  // The end: hold at the final point.
+  ASSERT_TRUE(waitFor([] { return startsWith(status(), "hold: trajectory of plan 42 finished"); }, kT + 5.0))
+      << status();
+  const double t_end = start.toSec() + kT;
+  // The simulated robot arrives within a few cm, and the arm at its goal.
+  const bool arrived = waitFor([] {
+    std::lock_guard<std::mutex> l(rec->m);
+    if (rec->odom.empty() || rec->joints.position.size() != 2) return false;
+    const Stamped3& o = rec->odom.back();
+    return std::hypot(o.x - kP1[0], o.y - kP1[1], o.z - kP1[2]) < 0.03 &&
+           std::abs(rec->joints.position[0] - kQ1[0]) < 0.02 && std::abs(rec->joints.position[1] - kQ1[1]) < 0.02;
+  }, 5.0);
+  {
+    std::lock_guard<std::mutex> l(rec->m);
+    ASSERT_FALSE(rec->odom.empty());
+    const Stamped3& o = rec->odom.back();
+    std::printf("final position error %.3f m at %.2f s after the end\n",
+                std::hypot(o.x - kP1[0], o.y - kP1[1], o.z - kP1[2]), o.t - t_end);
+  }
+  EXPECT_TRUE(arrived);
+  const double now = ros::Time::now().toSec();
+  for (const auto& s : setpointsIn(now, now + 0.5)) {
+    EXPECT_NEAR(s.position.x, kP1[0], 1e-6);
+    EXPECT_NEAR(s.position.y, kP1[1], 1e-6);
+    EXPECT_NEAR(s.position.z, kP1[2], 1e-6);
+    EXPECT_NEAR(s.yaw, kYaw1, 1e-5);
+    EXPECT_DOUBLE_EQ(s.velocity.x, 0.0);
+    EXPECT_DOUBLE_EQ(s.yaw_rate, 0.0);
+  }
+
+  // Tracking lag: the delay that best aligns the odometry with the reference.
+  std::lock_guard<std::mutex> l(rec->m);
+  double best_delay = 0.0, best = 1e18;
+  for (double d = 0.0; d <= 0.6; d += 0.01) {
+    double e = 0.0;
+    int n = 0;
+    for (const auto& o : rec->odom) {
+      const double tau = o.t - start.toSec();
+      if (tau < 0.0 || tau > kT) continue;
+      e += std::pow(o.x - refPosition(0, tau - d), 2) + std::pow(o.z - refPosition(2, tau - d), 2);
+      ++n;
+    }
+    if (n > 0 && e < best) best = e, best_delay = d;
+  }
+  RecordProperty("tracking_lag_s", std::to_string(best_delay));
+  std::printf("tracking lag %.2f s\n", best_delay);
+  EXPECT_LE(best_delay, 0.4);
+}
+
+TEST(Bridge, PositionTargetOnTheWireIsTheOfficialType) {
+  std::lock_guard<std::mutex> l(rec->m);
+  // The MD5 of mavros_msgs/PositionTarget computed from its official definition
+  // (see test/ros/mavros_md5_msgtest.cpp, which recomputes it from the .msg text).
+  EXPECT_EQ(rec->wire_md5, "dedb0081aaf8cb20209737746bb49117");
+  EXPECT_EQ(rec->wire_type, "mavros_msgs/PositionTarget");
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "bridge_rostest");
+  ros::NodeHandle nh, pnh("~");
+  pnh.param("min_rate_hz", min_rate_hz, min_rate_hz);
+  pnh.param("window_s", window_s, window_s);
+  Recorder r;
+  rec = &r;
+  const auto hints = ros::TransportHints().tcpNoDelay();
+  auto s1 = nh.subscribe("/mavros/setpoint_raw/local", 2000, &Recorder::onSetpoint, &r, hints);
+  auto s2 = nh.subscribe("/mavros/local_position/odom", 2000, &Recorder::onOdom, &r, hints);
+  auto s3 = nh.subscribe("/dynamixel_workbench/joint_trajectory", 2000, &Recorder::onArm, &r, hints);
+  auto s4 = nh.subscribe("/dynamixel_workbench/joint_states", 10, &Recorder::onJoints, &r, hints);
+  auto s5 = nh.subscribe("/bridge/status", 100, &Recorder::onStatus, &r);
+  auto s6 = nh.subscribe("/mavros/state", 10, &Recorder::onState, &r);
+  traj_pub = nh.advertise<am_msgs::CoupledTrajectory>("/planning/trajectory", 1, true);
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int result = RUN_ALL_TESTS();
+  spinner.stop();
+  return result;
+}
