@@ -2,6 +2,9 @@
   <class name="am_planning/PlanningNodelet" type="am_planning::PlanningNodelet" base_class_type="nodelet::Nodelet">
     <description>Plans coupled multirotor + arm trajectories to end-effector goals on a worker thread.</description>
   </class>
+  <class name="am_planning/GoalMarkerNodelet" type="am_planning::GoalMarkerNodelet" base_class_type="nodelet::Nodelet">
+    <description>6-DoF interactive marker for the end-effector goal: menu / click plans, colour and text show the last outcome.</description>
+  </class>
   <class name="am_planning/BridgeNodelet" type="am_planning::BridgeNodelet" base_class_type="nodelet::Nodelet">
     <description>Streams the active coupled trajectory as mavros setpoints (setpoint_raw/local or setpoint_position/local) and short Dynamixel joint trajectories at a fixed rate on its own thread; holds before, after and on stale odometry.</description>
   </class>

@@ -1,6 +1,66 @@
 # Planning nodelet (am_planning/PlanningNodelet). Units: metres, radians, seconds.
-frame_id: map
-robot:
-  shoulder_offset: 0.09   # d0 (m)
-  link1_length: 0.23      # d1 (m)
-  link2_length: 0.27      # d2 (m)
+# The robot model (robot/...) comes from config/robot.yaml, loaded by the launch files into
+# the nodelet's robot/ namespace. Required keys have no default: a missing or mistyped one
+# stops the nodelet with a message naming it.
+frame_id: map                      # required; world frame (ENU) of goals, trajectories, markers
+shared_map_name: am_map            # in-process map published by the mapping nodelet of the same manager
+
+# State. The odometry twist is in the body frame (mavros): it is rotated into the world frame.
+odom_topic: /mavros/local_position/odom
+joint_state_topic: /dynamixel_workbench/joint_states
+joint_names: [joint1, joint2]      # the two arm joints as the servos name them (bridge.yaml, simulator.yaml)
+state_timeout: 0.5                 # s; older odometry / joint states -> PlanResult NO_STATE
+
+# Replanning while flying: the new trajectory starts at (solve start + replan_lead_time), from
+# the active trajectory's reference state at that time, so the command stays continuous.
+replan_lead_time: 0.4              # s
+late_tolerance: 0.1                # s; a replan in flight that ends later than its start + this is rejected (TIME_LIMIT)
+reference_tolerance: 1.0           # m; farther from the reference than this -> plan from the measured state at rest
+max_queued_goals: 8
+
+# ~ee_goal (geometry_msgs/PoseStamped): "fixed" = approach direction is the pose's x axis,
+# "none" = position only. ~ee_goal_full (am_msgs/EeGoal) and ~plan_to_ee_pose carry their own mode.
+ee_goal_direction: fixed
+
+# Planner (am_planning::PlannerConfig). Paper limits and weights (REFERENCE.md section 3).
+envelope: polyhedron               # required; polyhedron | sphere (default for ~ee_goal)
+limits:                            # required
+  v_max: [1.5, 1.5, 1.5]           # m/s per axis
+  a_max: [1.0, 1.0, 1.0]           # m/s^2 per axis
+  yaw_rate_max: 0.1                # rad/s
+  joint_rate_max: [0.2, 0.2]       # rad/s per joint
+weights:                           # required; cost (20a): l1 jerk^2, l2 yaw_rate^2, l3 joint_rate^2, l4 T
+  jerk: 10.0
+  yaw_rate: 10.0
+  joint_rate: 10.0
+  time: 1.0
+sphere_radius: 0.60                # m, baseline envelope
+safety_margin: 0.0                 # m, extra clearance of the hull to every corridor face
+position_degree: 5
+yaw_degree: 3
+joint_degree: 3
+max_iterations: 500                # SLSQP evaluations per solve
+max_solve_time_s: 2.0              # s, wall-clock cap of one planning call
+max_extra_segments: 3              # retries with more segments when infeasible
+corridor:
+  method: jps                      # jps | rrt_connect | informed_rrt_star
+  inflation_radius: 0.40           # m
+  local_box_half_size: 2.0         # m
+  shrink_distance: 0.0             # m
+  ompl_time_limit_s: 0.5           # s
+
+# RViz markers (~markers, ~corridor_markers, ~robot_markers). Colours are [r, g, b, a] in [0, 1];
+# the corridor and trajectory colours are distinctive on purpose: the off-screen RViz test
+# looks for them in the screenshot (test/rviz_demo_test.py reads them from here).
+visualization:
+  path_samples: 300
+  hull_instants: 7                 # robot polyhedron drawn at this many instants, 0 .. T
+  robot_rate: 10.0                 # Hz, live robot from odometry + joint states
+  line_width: 0.04                 # m
+  trajectory_color: [1.0, 0.5, 0.0, 1.0]   # multirotor path: orange (255, 128, 0)
+  ee_path_color: [1.0, 0.0, 1.0, 1.0]      # end-effector path and goal: magenta
+  hull_color: [0.3, 0.45, 1.0, 0.25]       # robot polyhedron (edges opaque)
+  corridor_color: [0.0, 1.0, 0.8, 1.0]     # corridor edges: aqua (0, 255, 204)
+  corridor_face_alpha: 0.06                # corridor faces: corridor_color at this alpha
+  arm_color: [0.95, 0.95, 0.95, 1.0]       # arm at start and at goal
+  robot_color: [0.9, 0.15, 0.15, 1.0]      # live robot (red)

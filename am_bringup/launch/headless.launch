@@ -1,13 +1,25 @@
 <launch>
-  <!-- Every am_planner nodelet in one manager, no GUI: the base of the tests. -->
-  <arg name="manager" default="am_manager"/>
+  <!-- The whole stack in simulation, no GUI: simulator + mapping + planning + goal marker +
+       bridge in one nodelet manager. The base of the tests and of `make demo`.
+         roslaunch am_bringup headless.launch scenario:=s2a -->
+  <arg name="scenario" default="s1"/>
   <arg name="config_dir" default="$(find am_bringup)/config"/>
+  <arg name="scenario_file" default="$(arg config_dir)/scenarios/$(arg scenario).yaml"/>
+  <arg name="manager" default="am_manager"/>
+  <arg name="frame_id" default="map"/>
+  <arg name="mavros_ns" default="/mavros"/>
+  <arg name="dynamixel_ns" default="/dynamixel_workbench"/>
+  <arg name="run_simulator" default="true"/>
+  <arg name="run_bridge" default="true"/>
 
-  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
-  <node pkg="nodelet" type="nodelet" name="mapping" args="load am_mapping/MappingNodelet $(arg manager)" output="screen" required="true">
-    <rosparam command="load" file="$(arg config_dir)/mapping.yaml"/>
-  </node>
-  <node pkg="nodelet" type="nodelet" name="planning" args="load am_planning/PlanningNodelet $(arg manager)" output="screen" required="true">
-    <rosparam command="load" file="$(arg config_dir)/planning.yaml"/>
-  </node>
+  <include file="$(find am_bringup)/launch/stack.launch">
+    <arg name="config_dir" value="$(arg config_dir)"/>
+    <arg name="scenario_file" value="$(arg scenario_file)"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="frame_id" value="$(arg frame_id)"/>
+    <arg name="mavros_ns" value="$(arg mavros_ns)"/>
+    <arg name="dynamixel_ns" value="$(arg dynamixel_ns)"/>
+    <arg name="run_simulator" value="$(arg run_simulator)"/>
+    <arg name="run_bridge" value="$(arg run_bridge)"/>
+  </include>
 </launch>

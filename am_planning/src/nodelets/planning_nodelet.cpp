@@ -1,56 +1,358 @@
-// Planning nodelet: thin ROS adapter around the am_planning core.
-// (Foundation stage: loads and validates the robot model and draws it; planning follows.)
+// Planning nodelet: thin ROS adapter around am_planning::CoupledPlanner.
+//
+// Inputs  ~ee_goal (geometry_msgs/PoseStamped; approach direction = the pose's x axis, or
+//         position only with ee_goal_direction: none), ~ee_goal_full (am_msgs/EeGoal),
+//         service ~plan_to_ee_pose (am_msgs/PlanToEePose), odometry + joint states (params).
+// Outputs ~result (am_msgs/PlanResult, exactly one per goal), ~trajectory (latched),
+//         ~markers, ~corridor, ~corridor_markers (latched), ~robot_markers (live robot).
+// Callbacks only store data or enqueue goals; one worker thread solves. A goal that arrives
+// while flying replans from the reference state at (now + replan_lead_time).
+#include <am_msgs/CoupledTrajectory.h>
+#include <am_msgs/EeGoal.h>
+#include <am_msgs/PlanResult.h>
+#include <am_msgs/PlanToEePose.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
-#include <visualization_msgs/MarkerArray.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 
-#include "am_mapping/ros/param_loader.h"
-#include "am_planning/robot_model.h"
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <future>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "am_mapping/shared_map.h"
+#include "am_planning/planner.h"
+#include "am_planning/ros/planning_config.h"
+#include "am_planning/ros/planning_corridor.h"
+#include "am_planning/ros/planning_messages.h"
+#include "am_planning/ros/planning_visualization.h"
+#include "am_planning/ros/trajectory_conversions.h"
 
 namespace am_planning {
 
+using namespace ros_adapter;  // NOLINT: the adapter's own helpers
+
 class PlanningNodelet : public nodelet::Nodelet {
- private:
-  void onInit() override {
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
-    am_mapping::ros_util::ParamLoader params(pnh, getName());
-    params.required("frame_id", frame_id_);
-    params.required("robot/shoulder_offset", robot_.shoulder_offset);
-    params.required("robot/link1_length", robot_.link1_length);
-    params.required("robot/link2_length", robot_.link2_length);
-    params.reject(robot_.validate());
-    params.finish();
-    markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("robot_markers", 1, true);
-    publishArm(Eigen::Vector2d(0.6, -0.9));
-  }
-
-  void publishArm(const Eigen::Vector2d& theta) {
-    const ArmKinematics arm = armForwardKinematics(robot_, theta);
-    visualization_msgs::Marker m;
-    m.header.frame_id = frame_id_;
-    m.header.stamp = ros::Time::now();
-    m.ns = "arm";
-    m.type = visualization_msgs::Marker::LINE_STRIP;
-    m.pose.orientation.w = 1.0;
-    m.scale.x = 0.03;
-    m.color.g = 1.0f;
-    m.color.a = 1.0f;
-    for (const Eigen::Vector3d& p : {Eigen::Vector3d::Zero().eval(), arm.shoulder, arm.elbow, arm.end_effector}) {
-      geometry_msgs::Point q;
-      q.x = p.x();
-      q.y = p.y();
-      q.z = p.z();
-      m.points.push_back(q);
+ public:
+  ~PlanningNodelet() override {
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      stopping_ = true;
     }
-    visualization_msgs::MarkerArray arr;
-    arr.markers.push_back(m);
-    markers_pub_.publish(arr);
+    queue_cv_.notify_all();
+    if (worker_.joinable()) worker_.join();
+    if (service_spinner_) service_spinner_->stop();
   }
 
-  std::string frame_id_;
-  RobotConfig robot_;
-  ros::Publisher markers_pub_;
+ private:
+  struct Reply {
+    am_msgs::PlanResult result;
+    am_msgs::CoupledTrajectory trajectory;
+  };
+  struct Job {
+    uint32_t goal_id{0};
+    GoalRequest request;
+    bool execute{true};
+    std::shared_ptr<std::promise<Reply>> reply;  ///< set for service calls
+  };
+
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    config_ = loadPlanningConfig(pnh, getName());  // throws (nodelet fails to load) on bad params
+    PlannerConfig poly = config_.planner, sphere = config_.planner;
+    poly.envelope = Envelope::kPolyhedron;
+    sphere.envelope = Envelope::kSphere;
+    planners_[0] = std::make_unique<CoupledPlanner>(config_.robot, poly);
+    planners_[1] = std::make_unique<CoupledPlanner>(config_.robot, sphere);
+    shared_map_ = am_mapping::SharedMap::registry(config_.shared_map_name);
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(tf_buffer_);
+
+    result_pub_ = pnh.advertise<am_msgs::PlanResult>("result", 20);
+    trajectory_pub_ = pnh.advertise<am_msgs::CoupledTrajectory>("trajectory", 1, true);
+    markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+    corridor_pub_ = pnh.advertise<am_msgs::Corridor>("corridor", 1, true);
+    corridor_markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("corridor_markers", 1, true);
+    robot_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("robot_markers", 1, true);
+
+    odom_sub_ = nh.subscribe(config_.odom_topic, 10, &PlanningNodelet::onOdometry, this);
+    joints_sub_ = nh.subscribe(config_.joint_state_topic, 10, &PlanningNodelet::onJointState, this);
+    pose_goal_sub_ = pnh.subscribe("ee_goal", 10, &PlanningNodelet::onPoseGoal, this);
+    full_goal_sub_ = pnh.subscribe("ee_goal_full", 10, &PlanningNodelet::onFullGoal, this);
+    robot_timer_ = nh.createTimer(ros::Duration(1.0 / config_.viz.robot_rate), &PlanningNodelet::onRobotTimer, this);
+
+    // The service waits for its job: give it its own queue and thread, so waiting never
+    // blocks the manager's shared callback threads.
+    ros::NodeHandle service_nh(pnh);
+    service_nh.setCallbackQueue(&service_queue_);
+    service_ = service_nh.advertiseService("plan_to_ee_pose", &PlanningNodelet::onPlanService, this);
+    service_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &service_queue_);
+    service_spinner_->start();
+
+    worker_ = std::thread(&PlanningNodelet::workerLoop, this);
+    NODELET_INFO_STREAM(getName() << ": planning on shared map '" << config_.shared_map_name << "', state from "
+                                  << config_.odom_topic << " + " << config_.joint_state_topic);
+  }
+
+  // ---- callbacks: store data, enqueue goals ----
+  void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
+    std::string why;
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (!storeOdometry(*msg, ros::Time::now(), &state_, &why)) NODELET_WARN_THROTTLE(5.0, "%s", why.c_str());
+  }
+
+  void onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
+    std::string why;
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (!storeJointState(*msg, config_.joint_names, ros::Time::now(), &state_, &why))
+      NODELET_WARN_THROTTLE(5.0, "%s", why.c_str());
+  }
+
+  void onPoseGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
+    Job job;
+    job.goal_id = next_goal_id_++;
+    std::string why;
+    if (!goalFromPose(*msg, config_.ee_goal_direction, config_.planner.envelope, &job.request, &why))
+      return publishResult(failureResult(job.goal_id, am_msgs::PlanResult::INVALID_REQUEST, why, config_.frame_id,
+                                         ros::Time::now()));
+    enqueue(std::move(job));
+  }
+
+  void onFullGoal(const am_msgs::EeGoal::ConstPtr& msg) {
+    Job job;
+    job.goal_id = next_goal_id_++;
+    std::string why;
+    if (!goalFromMsg(*msg, &job.request, &why))
+      return publishResult(failureResult(job.goal_id, am_msgs::PlanResult::INVALID_REQUEST, why, config_.frame_id,
+                                         ros::Time::now()));
+    enqueue(std::move(job));
+  }
+
+  bool onPlanService(am_msgs::PlanToEePose::Request& req, am_msgs::PlanToEePose::Response& res) {
+    Job job;
+    job.goal_id = next_goal_id_++;
+    job.execute = req.execute;
+    std::string why;
+    if (!goalFromMsg(req.goal, &job.request, &why)) {
+      res.result =
+          failureResult(job.goal_id, am_msgs::PlanResult::INVALID_REQUEST, why, config_.frame_id, ros::Time::now());
+      publishResult(res.result);
+      return true;
+    }
+    job.reply = std::make_shared<std::promise<Reply>>();
+    std::future<Reply> reply = job.reply->get_future();
+    if (!enqueue(std::move(job))) return false;
+    Reply r = reply.get();  // the worker (or shutdown) always fulfils it
+    res.result = r.result;
+    res.trajectory = r.trajectory;
+    return true;
+  }
+
+  /// False (and the goal's result published) when the queue is full or shutting down.
+  bool enqueue(Job job) {
+    std::unique_lock<std::mutex> lock(queue_mutex_);
+    if (stopping_ || static_cast<int>(queue_.size()) >= config_.max_queued_goals) {
+      lock.unlock();
+      auto r = failureResult(job.goal_id, am_msgs::PlanResult::INVALID_REQUEST,
+                             stopping_ ? "planner is shutting down" : "too many goals queued", config_.frame_id,
+                             ros::Time::now());
+      if (job.reply) job.reply->set_value(Reply{r, {}});
+      publishResult(r);
+      return false;
+    }
+    queue_.push_back(std::move(job));
+    lock.unlock();
+    queue_cv_.notify_one();
+    return true;
+  }
+
+  void onRobotTimer(const ros::TimerEvent&) {
+    MeasuredState s;
+    {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      s = state_;
+    }
+    if (!s.has_odom || !s.has_joints) return;
+    robot_pub_.publish(robotMarkers(config_.robot, s.position, s.orientation.toRotationMatrix(), s.joints, config_.viz,
+                                    config_.frame_id, ros::Time::now()));
+  }
+
+  // ---- worker ----
+  void workerLoop() {
+    for (;;) {
+      Job job;
+      {
+        std::unique_lock<std::mutex> lock(queue_mutex_);
+        queue_cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+        if (stopping_) break;
+        job = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      Reply reply = solve(job);
+      publishResult(reply.result);
+      if (job.reply) job.reply->set_value(std::move(reply));
+    }
+    // Shutdown: unblock waiting service calls (no publishing from a dying nodelet).
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    for (Job& j : queue_)
+      if (j.reply)
+        j.reply->set_value(Reply{failureResult(j.goal_id, am_msgs::PlanResult::INVALID_REQUEST,
+                                               "planner is shutting down", config_.frame_id, ros::Time::now()),
+                                 {}});
+    queue_.clear();
+  }
+
+  Reply solve(Job& job) {
+    const ros::Time begin = ros::Time::now();
+    auto fail = [&](uint8_t status, const std::string& why) {
+      NODELET_WARN_STREAM(getName() << ": goal " << job.goal_id << " failed: " << why);
+      return Reply{failureResult(job.goal_id, status, why, config_.frame_id, ros::Time::now()), {}};
+    };
+    std::string why;
+    if (!toPlanningFrame(&job.request, &why)) return fail(am_msgs::PlanResult::INVALID_REQUEST, why);
+
+    MeasuredState measured;
+    {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      measured = state_;
+    }
+    if (!measured.has_odom || !measured.has_joints)
+      return fail(kStatusNoState, std::string("no ") + (measured.has_odom ? "joint state on " : "odometry on ") +
+                                      (measured.has_odom ? config_.joint_state_topic : config_.odom_topic) + " yet");
+    const double odom_age = (begin - measured.odom_stamp).toSec();
+    const double joints_age = (begin - measured.joints_stamp).toSec();
+    if (odom_age > config_.state_timeout || joints_age > config_.state_timeout)
+      return fail(kStatusNoState, "stale state: odometry " + std::to_string(odom_age) + " s, joint states " +
+                                      std::to_string(joints_age) + " s old (state_timeout " +
+                                      std::to_string(config_.state_timeout) + " s)");
+
+    const ros::Time t0 = begin + ros::Duration(config_.replan_lead_time);
+    const StartChoice start = chooseStart(measured, active_, t0, config_.robot, config_.reference_tolerance);
+    if (!start.note.empty()) NODELET_WARN_STREAM(getName() << ": " << start.note);
+
+    PlanRequest request;
+    request.start = start.start;
+    request.goal = job.request.goal;
+    const CoupledPlanner& planner = *planners_[job.request.envelope == Envelope::kSphere ? 1 : 0];
+    PlanResult result;
+    {
+      const am_mapping::SharedMap::ReadHandle map = shared_map_->read();  // shared lock, no copy
+      if (!map) return fail(kStatusNoMap, "no map in shared map '" + config_.shared_map_name + "' yet");
+      try {
+        result = planner.plan(request, *map);
+      } catch (const std::exception& e) {
+        result.status = PlanStatus::kSolverFailure;
+        result.reason = std::string("planner threw: ") + e.what();
+      }
+    }
+    const ros::Time done = ros::Time::now();
+    Reply reply;
+    reply.result = resultToMsg(job.goal_id, result, config_.robot, config_.frame_id, done);
+    publishCorridor(result.corridor, done);
+    if (!result.ok()) {
+      NODELET_WARN_STREAM(getName() << ": goal " << job.goal_id << ": " << toString(result.status) << ": "
+                                    << result.reason);
+      markers_pub_.publish(goalOnlyMarkers(job.request.goal, config_.viz, config_.frame_id, done));
+      return reply;
+    }
+    // Continuity: a replan in flight must start exactly at t0, where its start state was
+    // sampled; a plan from rest may be shifted to start a little after the solve ends.
+    ros::Time stamp = t0;
+    if (start.in_motion) {
+      if (done > t0 + ros::Duration(config_.late_tolerance)) {
+        reply.result.status = am_msgs::PlanResult::TIME_LIMIT;
+        reply.result.reason = "the replan took " + std::to_string((done - begin).toSec()) +
+                              " s, longer than replan_lead_time " + std::to_string(config_.replan_lead_time) +
+                              " s: keeping the current trajectory";
+        NODELET_WARN_STREAM(getName() << ": goal " << job.goal_id << ": " << reply.result.reason);
+        return reply;
+      }
+    } else if (stamp < done + ros::Duration(0.05)) {
+      stamp = done + ros::Duration(0.05);
+    }
+    ros_conv::TrajectoryMsgInfo info;
+    info.frame_id = config_.frame_id;
+    info.start = stamp;
+    info.joint_names = config_.joint_names;
+    info.plan_id = job.execute ? ++plan_id_ : plan_id_;
+    reply.trajectory = ros_conv::toMsg(result.trajectory, info);
+    if (job.execute) {
+      active_.trajectory = result.trajectory;
+      active_.start = stamp;
+      active_.valid = true;
+      trajectory_pub_.publish(reply.trajectory);
+    }
+    markers_pub_.publish(
+        planMarkers(result.trajectory, config_.robot, job.request.goal, config_.viz, config_.frame_id, done));
+    NODELET_INFO_STREAM(getName() << ": goal " << job.goal_id << " planned in " << result.stats.total_time_ms
+                                  << " ms: T = " << result.stats.arrival_time_s << " s, " << result.stats.segments
+                                  << " segments, from " << (start.from_reference ? "the reference" : "the measured state")
+                                  << (job.execute ? "" : " (not executed)"));
+    return reply;
+  }
+
+  /// Goals given in another frame are transformed into frame_id with TF.
+  bool toPlanningFrame(GoalRequest* r, std::string* why) {
+    if (r->frame_id.empty() || r->frame_id == config_.frame_id) return true;
+    geometry_msgs::TransformStamped tf;
+    try {
+      tf = tf_buffer_.lookupTransform(config_.frame_id, r->frame_id, ros::Time(0), ros::Duration(0.5));
+    } catch (const tf2::TransformException& e) {
+      *why = "cannot transform the goal from '" + r->frame_id + "' to '" + config_.frame_id + "': " + e.what();
+      return false;
+    }
+    const Eigen::Isometry3d T = tf2::transformToEigen(tf);
+    r->goal.position = T * r->goal.position;
+    r->goal.direction = T.linear() * r->goal.direction;
+    if (r->goal.mode == DirectionMode::kRange && !T.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-9)) {
+      *why = "a direction range must be given in '" + config_.frame_id + "' (it is not invariant under rotation)";
+      return false;
+    }
+    r->frame_id = config_.frame_id;
+    return true;
+  }
+
+  void publishCorridor(const am_mapping::CorridorResult& corridor, const ros::Time& stamp) {
+    corridor_pub_.publish(corridorToMsg(corridor, config_.frame_id, stamp));
+    corridor_markers_pub_.publish(corridorMarkers(corridor, config_.viz, config_.frame_id, stamp));
+  }
+
+  void publishResult(const am_msgs::PlanResult& r) { result_pub_.publish(r); }
+
+  PlanningConfig config_;
+  std::unique_ptr<CoupledPlanner> planners_[2];  ///< polyhedron, sphere
+  std::shared_ptr<am_mapping::SharedMap> shared_map_;
+  tf2_ros::Buffer tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+
+  ros::Publisher result_pub_, trajectory_pub_, markers_pub_, corridor_pub_, corridor_markers_pub_, robot_pub_;
+  ros::Subscriber odom_sub_, joints_sub_, pose_goal_sub_, full_goal_sub_;
+  ros::Timer robot_timer_;
+  ros::CallbackQueue service_queue_;
+  ros::ServiceServer service_;
+  std::unique_ptr<ros::AsyncSpinner> service_spinner_;
+
+  std::mutex state_mutex_;
+  MeasuredState state_;
+
+  std::mutex queue_mutex_;
+  std::condition_variable queue_cv_;
+  std::deque<Job> queue_;
+  bool stopping_{false};
+  std::thread worker_;
+  std::atomic<uint32_t> next_goal_id_{1};
+
+  // Touched by the worker thread only.
+  ActivePlan active_;
+  uint32_t plan_id_{0};
 };
 
 }  // namespace am_planning

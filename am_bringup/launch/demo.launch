@@ -1,0 +1,30 @@
+<launch>
+  <!-- The demo: the simulated aerial manipulator, the whole stack in one nodelet manager and
+       RViz with the interactive end-effector goal (right-click it to plan).
+         roslaunch am_bringup demo.launch [scenario:=s2a] [gui:=false] [send_goal:=true] -->
+  <arg name="scenario" default="s1"/>
+  <arg name="config_dir" default="$(find am_bringup)/config"/>
+  <arg name="rviz_dir" default="$(find am_bringup)/rviz"/>
+  <arg name="scenario_file" default="$(arg config_dir)/scenarios/$(arg scenario).yaml"/>
+  <arg name="manager" default="am_manager"/>
+  <arg name="frame_id" default="map"/>
+  <arg name="mavros_ns" default="/mavros"/>
+  <arg name="dynamixel_ns" default="/dynamixel_workbench"/>
+  <arg name="gui" default="true"/>
+  <arg name="rviz_config" default="$(arg rviz_dir)/demo.rviz"/>
+  <!-- Send the scenario's goal once everything is up and print the outcome. -->
+  <arg name="send_goal" default="false"/>
+
+  <include file="$(find am_bringup)/launch/headless.launch">
+    <arg name="config_dir" value="$(arg config_dir)"/>
+    <arg name="scenario_file" value="$(arg scenario_file)"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="frame_id" value="$(arg frame_id)"/>
+    <arg name="mavros_ns" value="$(arg mavros_ns)"/>
+    <arg name="dynamixel_ns" value="$(arg dynamixel_ns)"/>
+  </include>
+
+  <node if="$(arg gui)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)"/>
+  <node if="$(arg send_goal)" pkg="am_bringup" type="send_scenario_goal.py" name="send_scenario_goal" output="screen"
+        args="--scenario $(arg scenario_file) --wait --odom-topic $(arg mavros_ns)/local_position/odom --joints-topic $(arg dynamixel_ns)/joint_states"/>
+</launch>

@@ -1,0 +1,42 @@
+<launch>
+  <!-- Real hardware: expects mavros (PX4) and dynamixel_workbench_controllers to be running.
+       Planning (mapping + planning + goal marker) may run on a ground station and the bridge
+       onboard, as separate ROS machines sharing one master:
+         ground station: roslaunch am_bringup real.launch run_bridge:=false
+         onboard:        roslaunch am_bringup real.launch run_planning:=false
+       or both on one machine (default). The bridge always gets its own manager, so no solve
+       and no map update can share its threads. Map: a scenario file or an OctoMap .bt. -->
+  <arg name="config_dir" default="$(find am_bringup)/config"/>
+  <arg name="rviz_dir" default="$(find am_bringup)/rviz"/>
+  <arg name="scenario" default="s1"/>
+  <arg name="scenario_file" default="$(arg config_dir)/scenarios/$(arg scenario).yaml"/>
+  <arg name="run_planning" default="true"/>
+  <arg name="run_bridge" default="true"/>
+  <arg name="gui" default="false"/>
+  <arg name="frame_id" default="map"/>
+  <arg name="mavros_ns" default="/mavros"/>
+  <arg name="dynamixel_ns" default="/dynamixel_workbench"/>
+  <arg name="odom_topic" default="$(arg mavros_ns)/local_position/odom"/>
+  <arg name="joint_state_topic" default="$(arg dynamixel_ns)/joint_states"/>
+  <arg name="manager" default="am_manager"/>
+  <arg name="bridge_manager" default="am_bridge_manager"/>
+
+  <include file="$(find am_bringup)/launch/stack.launch">
+    <arg name="config_dir" value="$(arg config_dir)"/>
+    <arg name="scenario_file" value="$(arg scenario_file)"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="bridge_manager" value="$(arg bridge_manager)"/>
+    <arg name="start_manager" value="$(arg run_planning)"/>
+    <arg name="start_bridge_manager" value="$(arg run_bridge)"/>
+    <arg name="run_planning" value="$(arg run_planning)"/>
+    <arg name="run_bridge" value="$(arg run_bridge)"/>
+    <arg name="run_simulator" value="false"/>
+    <arg name="frame_id" value="$(arg frame_id)"/>
+    <arg name="mavros_ns" value="$(arg mavros_ns)"/>
+    <arg name="dynamixel_ns" value="$(arg dynamixel_ns)"/>
+    <arg name="odom_topic" value="$(arg odom_topic)"/>
+    <arg name="joint_state_topic" value="$(arg joint_state_topic)"/>
+  </include>
+
+  <node if="$(eval arg('gui') and arg('run_planning'))" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_dir)/demo.rviz"/>
+</launch>

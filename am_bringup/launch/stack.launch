@@ -1,0 +1,74 @@
+<launch>
+  <!-- The am_planner nodelets, shared by demo.launch, headless.launch and real.launch.
+       Mapping, planning and the goal marker share one manager (the planner reads the map in
+       process); the bridge and the simulator join it unless bridge_manager names another. -->
+  <arg name="config_dir" default="$(find am_bringup)/config"/>
+  <arg name="scenario" default="s1"/>
+  <arg name="scenario_file" default="$(arg config_dir)/scenarios/$(arg scenario).yaml"/>
+  <arg name="manager" default="am_manager"/>
+  <arg name="bridge_manager" default="$(arg manager)"/>
+  <arg name="start_manager" default="true"/>
+  <arg name="start_bridge_manager" default="false"/>
+  <arg name="run_planning" default="true"/>   <!-- mapping + planning + goal marker -->
+  <arg name="run_bridge" default="true"/>
+  <arg name="run_simulator" default="false"/>
+  <arg name="frame_id" default="map"/>
+  <!-- Interfaces of the lab (REFERENCE.md section 5). -->
+  <arg name="mavros_ns" default="/mavros"/>
+  <arg name="dynamixel_ns" default="/dynamixel_workbench"/>
+  <arg name="odom_topic" default="$(arg mavros_ns)/local_position/odom"/>
+  <arg name="joint_state_topic" default="$(arg dynamixel_ns)/joint_states"/>
+
+  <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
+    <param name="num_worker_threads" value="4"/>
+  </node>
+  <node if="$(arg start_bridge_manager)" pkg="nodelet" type="nodelet" name="$(arg bridge_manager)" args="manager" output="screen"/>
+
+  <group if="$(arg run_planning)">
+    <node pkg="nodelet" type="nodelet" name="mapping" args="load am_mapping/MappingNodelet $(arg manager)" output="screen" required="true">
+      <rosparam command="load" file="$(arg config_dir)/mapping.yaml"/>
+      <param name="frame_id" value="$(arg frame_id)"/>
+      <param name="scenario" value="$(arg scenario_file)"/>
+    </node>
+    <node pkg="nodelet" type="nodelet" name="planning" args="load am_planning/PlanningNodelet $(arg manager)" output="screen" required="true">
+      <rosparam command="load" file="$(arg config_dir)/robot.yaml" ns="robot"/>
+      <rosparam command="load" file="$(arg config_dir)/planning.yaml"/>
+      <param name="frame_id" value="$(arg frame_id)"/>
+      <param name="odom_topic" value="$(arg odom_topic)"/>
+      <param name="joint_state_topic" value="$(arg joint_state_topic)"/>
+    </node>
+    <node pkg="nodelet" type="nodelet" name="goal_marker" args="load am_planning/GoalMarkerNodelet $(arg manager)" output="screen">
+      <param name="frame_id" value="$(arg frame_id)"/>
+      <rosparam command="load" file="$(arg scenario_file)" ns="scenario"/>
+      <remap from="goal_marker/ee_goal_full" to="planning/ee_goal_full"/>
+      <remap from="goal_marker/result" to="planning/result"/>
+    </node>
+  </group>
+
+  <node if="$(arg run_bridge)" pkg="nodelet" type="nodelet" name="bridge" args="load am_planning/BridgeNodelet $(arg bridge_manager)" output="screen" required="true">
+    <rosparam command="load" file="$(arg config_dir)/robot.yaml" ns="robot"/>
+    <rosparam command="load" file="$(arg config_dir)/bridge.yaml"/>
+    <param name="frame_id" value="$(arg frame_id)"/>
+    <param name="topics/odometry" value="$(arg odom_topic)"/>
+    <param name="topics/joint_states" value="$(arg joint_state_topic)"/>
+    <param name="topics/setpoint_raw" value="$(arg mavros_ns)/setpoint_raw/local"/>
+    <param name="topics/setpoint_position" value="$(arg mavros_ns)/setpoint_position/local"/>
+    <param name="topics/joint_trajectory" value="$(arg dynamixel_ns)/joint_trajectory"/>
+    <remap from="bridge/trajectory" to="planning/trajectory"/>
+  </node>
+
+  <node if="$(arg run_simulator)" pkg="nodelet" type="nodelet" name="simulator" args="load am_planning/SimulatorNodelet $(arg manager)" output="screen" required="true">
+    <rosparam command="load" file="$(arg config_dir)/robot.yaml" ns="robot"/>
+    <rosparam command="load" file="$(arg config_dir)/simulator.yaml"/>
+    <!-- The simulated robot starts at the scenario's start state (read from the scenario file). -->
+    <param name="initial" type="yaml" command="rosrun am_bringup scenario_start.py $(arg scenario_file)"/>
+    <param name="frame_id" value="$(arg frame_id)"/>
+    <param name="topics/odometry" value="$(arg odom_topic)"/>
+    <param name="topics/pose" value="$(arg mavros_ns)/local_position/pose"/>
+    <param name="topics/state" value="$(arg mavros_ns)/state"/>
+    <param name="topics/joint_states" value="$(arg joint_state_topic)"/>
+    <param name="topics/setpoint_raw" value="$(arg mavros_ns)/setpoint_raw/local"/>
+    <param name="topics/setpoint_position" value="$(arg mavros_ns)/setpoint_position/local"/>
+    <param name="topics/joint_trajectory" value="$(arg dynamixel_ns)/joint_trajectory"/>
+  </node>
+</launch>
