@@ -72,7 +72,7 @@ std::string SetpointSampler::offerTrajectory(CoupledTrajectory trajectory, uint3
     return "trajectory is empty or has the wrong dimensions";
   if (!(std::isfinite(start) && trajectory.duration() > 0.0)) return "trajectory start time or duration invalid";
   std::string why;
-  if (!odometryFresh(now, &why)) return "refused: " + why;
+  if (!odometryFresh(now, &why)) return why;
   const double lag = now - start;
   if (lag > config_.max_start_lag_s) {
     std::snprintf(buf, sizeof(buf), "trajectory start lies %.2f s in the past (tolerance %.2f s)", lag,

@@ -5,10 +5,13 @@
 //     (counted by their stamps over a window) and the arm gets short 2-point trajectories;
 //  3. the simulated robot follows a published trajectory and ends within a few cm of its end;
 //  4. after the end the bridge holds the final point (zero velocity);
-//  5. the PositionTarget on the wire has the official type name and MD5.
+//  5. the PositionTarget on the wire has the official type name and MD5;
+//  6. when the odometry stops (the simulator is unloaded) the bridge reports stale odometry
+//     and keeps streaming a hold setpoint at full rate.
 // Every wait is a condition with a timeout.
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
+#include <nodelet/NodeletUnload.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/String.h>
@@ -289,6 +292,26 @@ TEST(Bridge, PositionTargetOnTheWireIsTheOfficialType) {
   // (see test/ros/mavros_md5_msgtest.cpp, which recomputes it from the .msg text).
   EXPECT_EQ(rec->wire_md5, "dedb0081aaf8cb20209737746bb49117");
   EXPECT_EQ(rec->wire_type, "mavros_msgs/PositionTarget");
+}
+
+TEST(Bridge, StaleOdometryHoldsAndKeepsStreaming) {
+  nodelet::NodeletUnload srv;
+  srv.request.name = "/simulator";
+  ASSERT_TRUE(ros::service::waitForService("/bridge_test_manager/unload_nodelet", ros::Duration(5.0)));
+  ASSERT_TRUE(ros::service::call("/bridge_test_manager/unload_nodelet", srv));
+  ASSERT_TRUE(srv.response.success);
+  ASSERT_TRUE(waitFor([] { return startsWith(status(), "hold: odometry stale"); }, 5.0)) << status();
+  const double now = ros::Time::now().toSec();
+  const auto sps = setpointsIn(now, now + 1.0);
+  EXPECT_GE(sps.size() / 1.0, min_rate_hz);
+  for (const auto& s : sps) {  // still the hold at the end of the last trajectory
+    EXPECT_NEAR(s.position.x, kP1[0], 1e-6);
+    EXPECT_NEAR(s.position.z, kP1[2], 1e-6);
+    EXPECT_DOUBLE_EQ(s.velocity.x, 0.0);
+  }
+  // A trajectory offered now is refused.
+  traj_pub.publish(demoTrajectory(ros::Time::now() + ros::Duration(0.2), 43));
+  ASSERT_TRUE(waitFor([] { return status().find("plan 43 refused") != std::string::npos; }, 5.0)) << status();
 }
 
 int main(int argc, char** argv) {
