@@ -43,6 +43,7 @@ cleanup() {
 trap cleanup EXIT
 
 scenario_file="$(rospack find am_bringup)/config/scenarios/$SCENARIO.yaml"
+for _ in $(seq 100); do rosparam get /run_id > /dev/null 2>&1 && break; sleep 0.2; done  # master up
 set +e
 timeout 90 rosrun am_bringup send_scenario_goal.py --scenario "$scenario_file" --envelope "$ENVELOPE" --wait --timeout 30
 rc=$?

@@ -111,16 +111,18 @@ class Box:
 
 
 def hull_box_overlap(points, box):
-    """Penetration depth (m) of the convex hull of `points` into `box` along the least-overlap
-    separating-axis candidate: <= 0 when they are disjoint (or just touch). Exact for convex
-    polyhedra: the candidate axes (every plane through three hull points, every hull point pair
-    crossed with every box axis, the box axes) include all face normals and edge crosses."""
+    """Penetration (m) of the convex hull of `points` into `box`: > 0 when they overlap (the
+    smallest overlap over the separating-axis candidates), else minus the largest gap found,
+    a lower bound of their distance (<= 0: disjoint or just touching). Exact as a contact test
+    for convex polyhedra: the candidate axes (every plane through three hull points, every hull
+    point pair crossed with every box axis, the box axes) include all face normals and edge crosses."""
     c = scale(points[0], 0.0)
     for p in points:
         c = add(c, scale(p, 1.0 / len(points)))
     reach = max(norm(sub(p, c)) for p in points)
-    if norm(sub(c, box.centre)) > reach + box.radius:
-        return -(norm(sub(c, box.centre)) - reach - box.radius)
+    far = norm(sub(c, box.centre)) - reach - box.radius
+    if far > 0.5:
+        return -far
     axes = list(box.axes)
     n = len(points)
     for i in range(n):
@@ -130,7 +132,7 @@ def hull_box_overlap(points, box):
                 axes.append(cross(e, a))
             for k in range(j + 1, n):
                 axes.append(cross(e, sub(points[k], points[i])))
-    best = float("inf")
+    least_overlap = float("inf")
     for a in axes:
         length = norm(a)
         if length < 1e-9:
@@ -138,11 +140,8 @@ def hull_box_overlap(points, box):
         a = scale(a, 1.0 / length)
         ph = [dot(a, p) for p in points]
         pb = [dot(a, v) for v in box.vertices]
-        overlap = min(max(ph), max(pb)) - max(min(ph), min(pb))
-        best = min(best, overlap)
-        if best <= 0.0:
-            return best
-    return best
+        least_overlap = min(least_overlap, min(max(ph), max(pb)) - max(min(ph), min(pb)))
+    return least_overlap
 
 
 def angle_deg(a, b):
@@ -304,29 +303,34 @@ def fly(args):
         return 0
     start = res.trajectory.header.stamp
     end = start + rospy.Duration(T + args.settle_time)
-    arrival = None
+    arrival = None  # first time (s after start) from which the ee stayed within tolerance
+    window = []     # (time, ee) over the last 0.5 s, to tell when the ee has settled
     while not rospy.is_shutdown() and rospy.Time.now() < end:
+        now = rospy.Time.now()
         ee, _ = watcher.end_effector()
-        err = norm(sub(ee, gp))
-        if err <= args.tolerance:
+        if norm(sub(ee, gp)) <= args.tolerance:
             if arrival is None:
-                arrival = (rospy.Time.now() - start).to_sec()
+                arrival = (now - start).to_sec()
         else:
             arrival = None
-        if arrival is not None and rospy.Time.now() > start + rospy.Duration(T):
-            break  # arrived and the planned arrival time has passed: judge now
+        window = [(t, p) for t, p in window if (now - t).to_sec() <= 0.5] + [(now, ee)]
+        settled = (window[-1][0] - window[0][0]).to_sec() >= 0.45 and \
+            max(norm(sub(p, ee)) for _, p in window) <= 0.002
+        if arrival is not None and settled and now > start + rospy.Duration(T):
+            break  # past T, within tolerance and still: judge now
         time.sleep(0.02)
+    settle_t = (rospy.Time.now() - start).to_sec()
     ee, direction = watcher.end_effector()
     err = norm(sub(ee, gp))
     derr = direction_error_deg(goal, direction)
     dtext = "n/a (position-only goal)" if derr is None else f"{derr:.2f} deg"
     print(f"{name}: measured arrival (ee within {100 * args.tolerance:.0f} cm) at "
-          f"{'never' if arrival is None else f'{arrival:.2f} s'} after start; final ee position "
+          f"{'never' if arrival is None else f'{arrival:.2f} s'} after start, settled at {settle_t:.2f} s; final ee position "
           f"[{ee[0]:.3f}, {ee[1]:.3f}, {ee[2]:.3f}], error {100 * err:.1f} cm; direction error {dtext}")
     if watcher.boxes:
         print(f"{name}: robot hull vs obstacle boxes over {watcher.samples} odometry samples: "
-              f"{'no contact' if watcher.max_penetration <= 0 else 'CONTACT'} "
-              f"(largest penetration {max(0.0, watcher.max_penetration) * 100:.1f} cm)")
+              + (f"no contact, clearance >= {-100 * watcher.max_penetration:.1f} cm" if watcher.max_penetration <= 0
+                 else f"CONTACT, penetration {100 * watcher.max_penetration:.1f} cm"))
     ok = err <= args.tolerance and (derr is None or derr <= args.direction_tolerance) and watcher.max_penetration <= 0
     print(f"{name}: {'SUCCESS' if ok else 'FAILURE'}")
     return 0 if ok else 1

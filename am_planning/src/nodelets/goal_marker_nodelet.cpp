@@ -174,7 +174,7 @@ class GoalMarkerNodelet : public nodelet::Nodelet {
     label.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
     label.pose.orientation.w = 1.0;
     label.pose.position.z = 0.6 * scale_;
-    label.scale.z = 0.25 * scale_;
+    label.scale.z = 0.4 * scale_;
     label.color = c;
     label.text = text.empty() ? "end-effector goal: right-click to plan" : text;
     body.markers.push_back(label);
