@@ -20,3 +20,4 @@ inflation_radius: 0.4             # m, path clearance from obstacles (robot radi
 local_box_half_size: 2.0          # m, each polyhedron is clipped to this box around its segment
 shrink_distance: 0.0              # m, faces pulled inwards after the decomposition
 ompl_time_limit: 0.5              # s, for the OMPL planners
+jps_time_limit: 1.0               # s, JPS gives up (TIMEOUT) after this long

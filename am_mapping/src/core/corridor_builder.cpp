@@ -67,6 +67,7 @@ std::string CorridorConfig::validate() const {
   if (!(local_box_half_size > 0.0)) why << "local_box_half_size must be > 0 (got " << local_box_half_size << "); ";
   if (!(shrink_distance >= 0.0)) why << "shrink_distance must be >= 0 (got " << shrink_distance << "); ";
   if (!(ompl_time_limit_s > 0.0)) why << "ompl_time_limit_s must be > 0 (got " << ompl_time_limit_s << "); ";
+  if (!(jps_time_limit_s > 0.0)) why << "jps_time_limit_s must be > 0 (got " << jps_time_limit_s << "); ";
   return why.str();
 }
 
@@ -384,7 +385,13 @@ CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorReq
 
   std::vector<Eigen::Vector3d> mid;  // search path from s to t
   if (config_.method == SearchMethod::kJps) {
-    const GridSearchResult r = jpsSearch(*infl, infl->cellAt(s), infl->cellAt(t));
+    const GridSearchResult r = jpsSearch(*infl, infl->cellAt(s), infl->cellAt(t), config_.jps_time_limit_s);
+    if (r.timed_out) {
+      res.search_time_ms = msSince(t0);
+      return fail(CorridorStatus::kTimeout, "JPS found no path from " + fmt(req.start) + " to " + fmt(req.goal) +
+                                                " within " + std::to_string(config_.jps_time_limit_s) + " s (" +
+                                                std::to_string(r.expansions) + " jump points)");
+    }
     if (!r.found) {
       res.search_time_ms = msSince(t0);
       return fail(CorridorStatus::kUnreachable, "no collision-free path from " + fmt(req.start) + " to " +

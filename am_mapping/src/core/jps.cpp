@@ -11,6 +11,7 @@
 #include "am_mapping/jps.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <queue>
 #include <tuple>
@@ -165,7 +166,9 @@ std::vector<Eigen::Vector3i> jpsNaturalDirections(const Eigen::Vector3i& move) {
   return out;
 }
 
-GridSearchResult jpsSearch(const VoxelGrid& grid, const Eigen::Vector3i& start, const Eigen::Vector3i& goal) {
+GridSearchResult jpsSearch(const VoxelGrid& grid, const Eigen::Vector3i& start, const Eigen::Vector3i& goal,
+                           double time_limit_s) {
+  const auto t0 = std::chrono::steady_clock::now();
   GridSearchResult res;
   if (grid.blocked(start) || grid.blocked(goal)) return res;
   if (start == goal) {
@@ -197,6 +200,11 @@ GridSearchResult jpsSearch(const VoxelGrid& grid, const Eigen::Vector3i& start, 
     node.closed = true;
     ++res.expansions;
     if (ni == gi) break;
+    if (time_limit_s > 0.0 && (res.expansions & 255) == 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > time_limit_s) {
+      res.timed_out = true;
+      return res;
+    }
     const Eigen::Vector3i n = grid.cellOf(ni);
     const double gn = node.g;
     jps.successors(n, node.dir, dirs);

@@ -72,6 +72,7 @@ struct MappingConfig {
     p.optional("local_box_half_size", c.corridor.local_box_half_size);
     p.optional("shrink_distance", c.corridor.shrink_distance);
     p.optional("ompl_time_limit", c.corridor.ompl_time_limit_s);
+    p.optional("jps_time_limit", c.corridor.jps_time_limit_s);
     p.optional("search_method", c.search_method);
     p.reject(c.validate(pnh));
     p.finish();

@@ -130,3 +130,25 @@ TEST(Jps, BlockedEndsAndEnclosedGoal) {
   EXPECT_FALSE(jpsSearch(g, {0, 0, 0}, {20, 0, 0}).found);  // goal outside the grid
   EXPECT_TRUE(jpsSearch(g, {0, 0, 0}, {9, 9, 9}).found);
 }
+
+TEST(Jps, TimeLimitStopsAnExhaustiveSearch) {
+  // A cluttered grid whose goal is sealed in: proving "unreachable" needs many jump points.
+  VoxelGrid g = VoxelGrid::covering({0, 0, 0}, {4.0, 4.0, 2.0}, 0.1);
+  std::mt19937 rng(9);
+  std::bernoulli_distribution occ(0.2);
+  for (auto& c : g.cells) c = occ(rng);
+  const Eigen::Vector3i goal(30, 30, 10);
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) g.cells[size_t(g.index(goal + Eigen::Vector3i(dx, dy, dz)))] = 1;
+  g.cells[size_t(g.index(goal))] = 0;
+  g.cells[0] = 0;
+  const auto full = jpsSearch(g, {0, 0, 0}, goal);
+  EXPECT_FALSE(full.found);
+  EXPECT_FALSE(full.timed_out);
+  ASSERT_GT(full.expansions, 1000u);
+  const auto limited = jpsSearch(g, {0, 0, 0}, goal, 1e-9);
+  EXPECT_FALSE(limited.found);
+  EXPECT_TRUE(limited.timed_out);
+  EXPECT_LT(limited.expansions, full.expansions);
+}
