@@ -61,6 +61,11 @@ struct CorridorResult {
   std::string reason;                 ///< human-readable, names the failing point
   Corridor polyhedra;                 ///< start to goal, consecutive ones overlap
   std::vector<Eigen::Vector3d> path;  ///< pruned multirotor path (m), start .. goal
+  /// junctions[j] (m) lies strictly inside polyhedra j and j+1 (a path point they share):
+  /// a good reference for the waypoint between segments j and j+1. Size polyhedra - 1.
+  /// (path.size() need not be polyhedra.size() + 1: segments already covered by the
+  /// previous polyhedron are merged, and keep points may get a polyhedron of their own.)
+  std::vector<Eigen::Vector3d> junctions;
   double search_time_ms{0.0};
   double decomposition_time_ms{0.0};
   bool ok() const { return status == CorridorStatus::kSuccess; }

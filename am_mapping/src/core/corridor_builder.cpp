@@ -339,6 +339,7 @@ CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorReq
     res.status = st;
     res.reason = why;
     res.polyhedra.clear();
+    res.junctions.clear();
     return res;
   };
 
@@ -483,6 +484,7 @@ CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorReq
       return fail(CorridorStatus::kDecompositionFailed,
                   "polyhedra " + std::to_string(k - 1) + " and " + std::to_string(k) +
                       " do not overlap with an interior around path point " + fmt(entry[k]));
+  res.junctions.assign(entry.begin() + 1, entry.end());
   res.decomposition_time_ms = msSince(t1);
   res.status = CorridorStatus::kSuccess;
   res.reason = "corridor of " + std::to_string(res.polyhedra.size()) + " polyhedra along " +

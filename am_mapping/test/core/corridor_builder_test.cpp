@@ -67,6 +67,10 @@ std::string checkCorridor(const OccupancyMap& map, const CorridorRequest& req, c
       }
     if (!overlap) return "polyhedra " + std::to_string(i - 1) + " and " + std::to_string(i) + " do not overlap";
   }
+  if (r.junctions.size() + 1 != r.polyhedra.size()) return "junction count";
+  for (size_t j = 0; j < r.junctions.size(); ++j)
+    if (!r.polyhedra[j].contains(r.junctions[j], 1e-4) || !r.polyhedra[j + 1].contains(r.junctions[j], 1e-4))
+      return "junction " + std::to_string(j) + " not inside both polyhedra";
   for (const auto& k : req.start_keep_points)
     if (!r.polyhedra.front().contains(k)) return "start keep point outside the first polyhedron";
   for (const auto& k : req.goal_keep_points)
