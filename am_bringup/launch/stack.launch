@@ -61,7 +61,9 @@
     <rosparam command="load" file="$(arg config_dir)/robot.yaml" ns="robot"/>
     <rosparam command="load" file="$(arg config_dir)/simulator.yaml"/>
     <!-- The simulated robot starts at the scenario's start state (read from the scenario file). -->
-    <param name="initial" type="yaml" command="rosrun am_bringup scenario_start.py $(arg scenario_file)"/>
+    <param name="initial/position" type="yaml" command="rosrun am_bringup scenario_start.py $(arg scenario_file) position"/>
+    <param name="initial/yaw" type="yaml" command="rosrun am_bringup scenario_start.py $(arg scenario_file) yaw"/>
+    <param name="initial/joints" type="yaml" command="rosrun am_bringup scenario_start.py $(arg scenario_file) joints"/>
     <param name="frame_id" value="$(arg frame_id)"/>
     <param name="topics/odometry" value="$(arg odom_topic)"/>
     <param name="topics/pose" value="$(arg mavros_ns)/local_position/pose"/>

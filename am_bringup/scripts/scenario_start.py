@@ -1,18 +1,20 @@
 #!/usr/bin/python3
-"""Prints a scenario's start state as YAML, for the simulator's `initial` parameters:
+"""Prints a scenario's start state (or one field of it) as YAML, for the simulator's
+`initial/...` parameters:
 
-    <param name="initial" type="yaml" command="rosrun am_bringup scenario_start.py FILE"/>
+    <param name="initial/position" type="yaml" command="rosrun am_bringup scenario_start.py FILE position"/>
 
 so the simulated robot starts exactly where the scenario (and thus the planner) says.
-Output: {position: [x, y, z], yaw: psi, joints: [theta1, theta2]}. Exit 2 on a bad file."""
+Output: {position: [x, y, z], yaw: psi, joints: [theta1, theta2]}, or the one field asked
+for (position | yaw | joints). Exit 2 on a bad file or field."""
 import sys
 
 import yaml
 
 
 def main():
-    if len(sys.argv) != 2:
-        sys.stderr.write("usage: scenario_start.py SCENARIO.yaml\n")
+    if len(sys.argv) not in (2, 3) or (len(sys.argv) == 3 and sys.argv[2] not in ("position", "yaw", "joints")):
+        sys.stderr.write("usage: scenario_start.py SCENARIO.yaml [position|yaw|joints]\n")
         return 2
     try:
         with open(sys.argv[1]) as f:
@@ -25,7 +27,8 @@ def main():
     except (OSError, KeyError, TypeError, ValueError, yaml.YAMLError) as e:
         sys.stderr.write(f"scenario_start.py: {sys.argv[1]}: bad or missing start state: {e}\n")
         return 2
-    print(yaml.safe_dump(out, default_flow_style=True).strip())
+    value = out[sys.argv[2]] if len(sys.argv) == 3 else out
+    print(yaml.safe_dump(value, default_flow_style=True).strip().replace("\n...", ""))
     return 0
 
 
