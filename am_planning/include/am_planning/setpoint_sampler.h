@@ -34,7 +34,7 @@ struct SamplerConfig {
 struct Setpoint {
   bool valid{false};     ///< false: nothing is known to hold yet (no odometry) -> publish nothing
   bool tracking{false};  ///< true: sampled from the active trajectory; false: hold
-  std::string status;    ///< "tracking plan <id> (T = <duration> s[, waiting for its start])" or "hold: <reason>"
+  std::string status;    ///< "tracking plan <id> (T = <duration> s)[, plan <id> queued]" or "hold: <reason>"
   uint32_t plan_id{0};   ///< of the trajectory tracked (or last tracked)
   Eigen::Vector3d position{Eigen::Vector3d::Zero()};      ///< m
   Eigen::Vector3d velocity{Eigen::Vector3d::Zero()};      ///< m/s
@@ -56,9 +56,11 @@ class SetpointSampler {
  public:
   explicit SetpointSampler(SamplerConfig config);
 
-  /// Offers a trajectory whose tau = 0 is at `start` (s). Returns "" when it becomes the
-  /// active trajectory (replacing any other), else the reason it was refused (the sampler
-  /// keeps doing what it did).
+  /// Offers a trajectory whose tau = 0 is at `start` (s). Returns "" when accepted, else the
+  /// reason it was refused (the sampler keeps doing what it did). An accepted trajectory
+  /// takes over at max(start, now), replacing the active one (or the hold) then; until a
+  /// future start the current command goes on. It must begin within max_start_offset_m of
+  /// the position commanded at that instant (and, from a hold, of the odometry).
   std::string offerTrajectory(CoupledTrajectory trajectory, uint32_t plan_id, double start, double now);
 
   /// Latest multirotor odometry: position (m) and yaw (rad), measured at `stamp` (s).
@@ -79,6 +81,7 @@ class SetpointSampler {
 
  private:
   void holdAt(const CoupledState& s);
+  void activate(CoupledTrajectory trajectory, uint32_t plan_id, double start);
   bool odometryFresh(double now, std::string* why) const;
   Eigen::Vector2d clampJoints(const Eigen::Vector2d& q) const;
 
@@ -96,6 +99,11 @@ class SetpointSampler {
   CoupledTrajectory trajectory_;
   double start_{0.0};
   uint32_t plan_id_{0};
+
+  bool has_pending_{false};  ///< accepted, starts in the future
+  CoupledTrajectory pending_;
+  double pending_start_{0.0};
+  uint32_t pending_id_{0};
 
   bool has_hold_{false};         ///< hold pose known (first odometry or last command)
   bool has_hold_joints_{false};

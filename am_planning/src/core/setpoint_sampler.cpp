@@ -79,11 +79,23 @@ std::string SetpointSampler::offerTrajectory(CoupledTrajectory trajectory, uint3
                   config_.max_start_lag_s);
     return buf;
   }
-  const CoupledState s0 = trajectory.sample(robot_, 0.0);
-  const double offset = (s0.position - odom_position_).norm();
+  // Continuity: where the new trajectory takes over (its start, or now if it started
+  // already), it must be close to what is commanded then (the active trajectory or the hold),
+  // and, from a hold, close to where the vehicle is.
+  const double takeover = std::max(now, start);
+  const Eigen::Vector3d p_new = trajectory.position.evaluate(takeover - start, 0);
+  const Eigen::Vector3d p_ref = active_ ? Eigen::Vector3d(trajectory_.position.evaluate(takeover - start_, 0))
+                                        : hold_position_;
+  const double offset = (p_new - p_ref).norm();
   if (offset > config_.max_start_offset_m) {
-    std::snprintf(buf, sizeof(buf), "trajectory starts %.2f m from the odometry position (tolerance %.2f m)", offset,
+    std::snprintf(buf, sizeof(buf), "trajectory starts %.2f m from the commanded position (tolerance %.2f m)", offset,
                   config_.max_start_offset_m);
+    return buf;
+  }
+  const double odom_offset = (p_new - odom_position_).norm();
+  if (!active_ && odom_offset > config_.max_start_offset_m) {
+    std::snprintf(buf, sizeof(buf), "trajectory starts %.2f m from the odometry position (tolerance %.2f m)",
+                  odom_offset, config_.max_start_offset_m);
     return buf;
   }
   const double T = trajectory.duration();
@@ -100,11 +112,23 @@ std::string SetpointSampler::offerTrajectory(CoupledTrajectory trajectory, uint3
       }
     if (!trajectory.position.evaluate(t, 0).allFinite()) return "trajectory position is not finite";
   }
+  if (start > now) {  // takes over at its start; until then the current command goes on
+    pending_ = std::move(trajectory);
+    pending_start_ = start;
+    pending_id_ = plan_id;
+    has_pending_ = true;
+    return "";
+  }
+  has_pending_ = false;
+  activate(std::move(trajectory), plan_id, start);
+  return "";
+}
+
+void SetpointSampler::activate(CoupledTrajectory trajectory, uint32_t plan_id, double start) {
   trajectory_ = std::move(trajectory);
   start_ = start;
   plan_id_ = plan_id;
   active_ = true;
-  return "";
 }
 
 void SetpointSampler::holdAt(const CoupledState& s) {
@@ -119,6 +143,14 @@ Setpoint SetpointSampler::sample(double now) {
   Setpoint sp;
   std::string why;
   const bool fresh = odometryFresh(now, &why);
+  if (has_pending_ && !fresh) {
+    has_pending_ = false;
+    hold_reason_ = why + ", queued plan " + std::to_string(pending_id_) + " dropped";
+  }
+  if (has_pending_ && now >= pending_start_) {
+    has_pending_ = false;
+    activate(std::move(pending_), pending_id_, pending_start_);
+  }
   if (active_ && !fresh) {
     // Freeze where the command was; the trajectory is abandoned (a replan must follow).
     holdAt(trajectory_.sample(robot_, now - start_));
@@ -145,9 +177,9 @@ Setpoint SetpointSampler::sample(double now) {
     sp.joint_rates = s.joint_rates;
     // Stable text (no running time) so the status only changes with the situation.
     char buf[96];
-    std::snprintf(buf, sizeof(buf), "tracking plan %u (T = %.2f s%s)", plan_id_, trajectory_.duration(),
-                  t < 0.0 ? ", waiting for its start" : "");
+    std::snprintf(buf, sizeof(buf), "tracking plan %u (T = %.2f s)", plan_id_, trajectory_.duration());
     sp.status = buf;
+    if (has_pending_) sp.status += ", plan " + std::to_string(pending_id_) + " queued";
     return sp;
   }
   sp.valid = has_hold_;
@@ -155,7 +187,12 @@ Setpoint SetpointSampler::sample(double now) {
   sp.yaw = hold_yaw_;
   sp.has_joints = has_hold_joints_;
   sp.joints = hold_joints_;
-  sp.status = "hold: " + (fresh ? hold_reason_ : why);
+  if (!fresh)
+    sp.status = "hold: " + why;
+  else if (has_pending_)
+    sp.status = "hold: waiting for plan " + std::to_string(pending_id_) + " to start";
+  else
+    sp.status = "hold: " + hold_reason_;
   return sp;
 }
 

@@ -57,9 +57,9 @@ TEST(SetpointSampler, HoldsTheFirstOdometryPoseThenTracksThenHoldsTheEnd) {
   EXPECT_TRUE(sp.velocity.isZero());
 
   ASSERT_EQ(s.offerTrajectory(makeMove({-1, 0, 0.6}, 1.0, 2.0), 4, 10.1, 10.0), "");
-  sp = s.sample(10.05);  // before its start: the start state
-  EXPECT_TRUE(sp.tracking);
-  EXPECT_EQ(sp.status, "tracking plan 4 (T = 2.00 s, waiting for its start)");
+  sp = s.sample(10.05);  // before its start: still the hold
+  EXPECT_FALSE(sp.tracking);
+  EXPECT_EQ(sp.status, "hold: waiting for plan 4 to start");
   EXPECT_NEAR(sp.position.x(), -1.0, 1e-12);
 
   s.updateOdometry({-0.5, 0, 0.6}, 0.1, 11.1);
@@ -99,8 +99,28 @@ TEST(SetpointSampler, RefusesTrajectoriesStartingTooLongAgoOrFarAway) {
   EXPECT_EQ(s.offerTrajectory(makeMove({-1, 0, 0.6}, 1.0, 2.0), 2, 19.8, 20.0), "");  // 0.2 s late is fine
   EXPECT_TRUE(s.sample(20.0).tracking);
   const std::string far = s.offerTrajectory(makeMove({1, 0, 0.6}, 1.0, 2.0), 3, 20.0, 20.0);
-  EXPECT_NE(far.find("2.00 m from the odometry"), std::string::npos) << far;
+  EXPECT_NE(far.find("m from the commanded position"), std::string::npos) << far;
   EXPECT_EQ(s.sample(20.01).plan_id, 2u);  // the refused plan did not replace the active one
+}
+
+TEST(SetpointSampler, AReplanStartingLaterTakesOverAtItsStart) {
+  SetpointSampler s{SamplerConfig{}};
+  s.updateOdometry({-1, 0, 0.6}, 0.0, 30.0);
+  ASSERT_EQ(s.offerTrajectory(makeMove({-1, 0, 0.6}, 1.0, 2.0), 1, 30.0, 30.0), "");
+  EXPECT_TRUE(s.sample(30.5).tracking);
+  // Replan at 30.5 starting at 31.0 from where plan 1 is then (x = -0.5), going further.
+  s.updateOdometry({-0.8, 0, 0.6}, 0.0, 30.5);
+  ASSERT_EQ(s.offerTrajectory(makeMove({-0.5, 0, 0.6}, 1.0, 2.0), 2, 31.0, 30.5), "");
+  Setpoint sp = s.sample(30.8);  // still plan 1
+  EXPECT_EQ(sp.plan_id, 1u);
+  EXPECT_EQ(sp.status, "tracking plan 1 (T = 2.00 s), plan 2 queued");
+  s.updateOdometry({-0.5, 0, 0.6}, 0.0, 31.0);
+  sp = s.sample(31.0);
+  EXPECT_EQ(sp.plan_id, 2u);
+  EXPECT_NEAR(sp.position.x(), -0.5, 1e-9);
+  // A replan that would jump the command is refused.
+  const std::string jump = s.offerTrajectory(makeMove({0.5, 0, 0.6}, 1.0, 2.0), 3, 31.2, 31.0);
+  EXPECT_NE(jump.find("from the commanded position"), std::string::npos) << jump;
 }
 
 TEST(SetpointSampler, RefusesJointLimitViolations) {
