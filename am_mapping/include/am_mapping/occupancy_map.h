@@ -46,6 +46,9 @@ class OccupancyMap {
   /// True when the voxel holding p is occupied (unknown counts as free).
   bool isOccupied(const Eigen::Vector3d& p) const;
   /// Distance (m) from p to the nearest occupied voxel's surface, capped at max_distance.
+  /// Exact. Inside the bounds it uses a distance transform cached per revision (the first
+  /// call after a change pays for it: ~1 ms on the scenario maps) and then scans only the
+  /// cells that can hold the nearest voxel, so it is cheap enough for many calls.
   double distanceToObstacle(const Eigen::Vector3d& p, double max_distance = 2.0) const;
   /// Centres of every occupied leaf voxel at full resolution (m).
   std::vector<Eigen::Vector3d> occupiedVoxelCentres() const;
@@ -78,6 +81,8 @@ class OccupancyMap {
   mutable std::mutex cache_mutex_;
   mutable std::shared_ptr<const VoxelGrid> grid_cache_;
   mutable uint64_t grid_cache_revision_{0};
+  mutable std::shared_ptr<const std::vector<float>> edt_cache_;  // squared cells, see squaredDistanceCells
+  mutable uint64_t edt_cache_revision_{0};
 };
 
 }  // namespace am_mapping

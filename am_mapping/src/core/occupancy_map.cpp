@@ -35,6 +35,8 @@ OccupancyMap::OccupancyMap(const OccupancyMap& other)
   std::lock_guard<std::mutex> lock(other.cache_mutex_);
   grid_cache_ = other.grid_cache_;
   grid_cache_revision_ = other.grid_cache_revision_;
+  edt_cache_ = other.edt_cache_;
+  edt_cache_revision_ = other.edt_cache_revision_;
 }
 
 void OccupancyMap::touch() { revision_ = ++g_revision_counter; }
@@ -103,15 +105,53 @@ bool OccupancyMap::isOccupied(const Eigen::Vector3d& p) const {
 }
 
 double OccupancyMap::distanceToObstacle(const Eigen::Vector3d& p, double max_distance) const {
+  const auto grid = occupancyGrid();
+  const double res = grid->resolution, h = 0.5 * res;
+  const Eigen::Vector3i cp = grid->cellAt(p);
+  if (grid->inside(cp) && max_distance > 0.0) {
+    std::shared_ptr<const std::vector<float>> edt;
+    {
+      std::lock_guard<std::mutex> lock(cache_mutex_);
+      if (!edt_cache_ || edt_cache_revision_ != revision_ || grid_cache_ != grid) {
+        edt_cache_ = std::make_shared<const std::vector<float>>(squaredDistanceCells(*grid));
+        edt_cache_revision_ = revision_;
+      }
+      edt = edt_cache_;
+    }
+    // D: centre-to-centre distance from p's cell to the nearest occupied cell. The nearest
+    // cube to p is at most D + sqrt(3) h away, and any cube is at least its centre
+    // distance minus 2 sqrt(3) h (p and the centre both within a half-diagonal).
+    const double D = std::sqrt(double((*edt)[size_t(grid->index(cp))])) * res;
+    const double diag = std::sqrt(3.0) * h;
+    if (D - 2.0 * diag >= max_distance) return max_distance;
+    const double reach = std::min(D + 2.0 * diag, max_distance + 2.0 * diag);
+    const int r = int(std::ceil(reach / res)) + 1;
+    double best2 = max_distance * max_distance;
+    const Eigen::Vector3i lo = (cp.array() - r).max(0).matrix();
+    const Eigen::Vector3i hi = (cp.array() + r).min(grid->size.array() - 1).matrix();
+    for (int z = lo.z(); z <= hi.z(); ++z)
+      for (int y = lo.y(); y <= hi.y(); ++y) {
+        const int64_t row = grid->index({0, y, z});
+        for (int x = lo.x(); x <= hi.x(); ++x) {
+          if (!grid->cells[size_t(row + x)]) continue;
+          const Eigen::Vector3d c = grid->centre({x, y, z});
+          const Eigen::Vector3d d = ((p - c).cwiseAbs().array() - h).max(0.0).matrix();
+          best2 = std::min(best2, d.squaredNorm());
+        }
+      }
+    // Voxels outside the bounds (e.g. from clouds) do not count inside the grid; the
+    // grid covers the whole map, so this is the map's answer.
+    return std::sqrt(best2);
+  }
+  // Outside the bounds: search the tree itself.
   const octomap::point3d lo(float(p.x() - max_distance), float(p.y() - max_distance), float(p.z() - max_distance));
   const octomap::point3d hi(float(p.x() + max_distance), float(p.y() + max_distance), float(p.z() + max_distance));
   double best2 = max_distance * max_distance;
   for (auto it = tree_->begin_leafs_bbx(lo, hi), end = tree_->end_leafs_bbx(); it != end; ++it) {
     if (!tree_->isNodeOccupied(*it)) continue;
-    const double h = 0.5 * it.getSize();
+    const double hs = 0.5 * it.getSize();
     const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
-    // Distance from p to the leaf cube (0 inside).
-    const Eigen::Vector3d d = ((p - c).cwiseAbs().array() - h).max(0.0).matrix();
+    const Eigen::Vector3d d = ((p - c).cwiseAbs().array() - hs).max(0.0).matrix();
     best2 = std::min(best2, d.squaredNorm());
     if (best2 == 0.0) return 0.0;
   }

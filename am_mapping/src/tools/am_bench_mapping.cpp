@@ -166,6 +166,22 @@ int main(int argc, char** argv) {
     }
   }
 
+  // distanceToObstacle, as the planner's clearance checks call it (S2 map, cap 1 m).
+  {
+    const auto map = OccupancyMap::fromSpec(s2Spec());
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> ux(-2.4, 2.4), uy(-3.4, 3.4), uz(-0.4, 2.9);
+    std::vector<Eigen::Vector3d> q;
+    for (int i = 0; i < 10000; ++i) q.emplace_back(ux(rng), uy(rng), uz(rng));
+    auto t0 = Clock::now();
+    double sum = map->distanceToObstacle(q[0], 1.0);  // first call builds the distance transform
+    auto t1 = Clock::now();
+    for (const auto& p : q) sum += map->distanceToObstacle(p, 1.0);
+    auto t2 = Clock::now();
+    std::printf("distance S2 map: first call %.2f ms (distance transform), then %.2f us per query (mean %.3f m)\n",
+                ms(t0, t1), 1e3 * ms(t1, t2) / double(q.size()), sum / double(q.size() + 1));
+  }
+
   // Cloud insertion: 20,000 points on a 5 m sphere around the sensor, max range 5 m.
   {
     std::mt19937 rng(7);

@@ -65,6 +65,29 @@ TEST(OccupancyMap, DistanceToObstacleMatchesTheBox) {
   EXPECT_NEAR(map->distanceToObstacle({-2.0, 0.5, 0.5}, 1.0), 1.0, 1e-9);  // capped
 }
 
+TEST(OccupancyMap, DistanceToObstacleIsExactOnRandomMaps) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 10; ++trial) {
+    MapSpec spec = emptySpec();
+    spec.bounds_min = {-1.5, -1.5, -1.0};
+    spec.bounds_max = {1.5, 1.5, 1.0};
+    for (int b = 0; b < 4; ++b) {
+      const Eigen::Vector3d c(u(rng), u(rng), u(rng));
+      spec.boxes.push_back({c - Eigen::Vector3d::Constant(0.15), c + Eigen::Vector3d::Constant(0.15), u(rng)});
+    }
+    const auto map = OccupancyMap::fromSpec(spec);
+    const auto occ = map->occupiedVoxelCentres();
+    for (int k = 0; k < 100; ++k) {
+      const Eigen::Vector3d p(1.4 * u(rng), 1.4 * u(rng), 0.9 * u(rng));
+      double best = 0.8;
+      for (const auto& c : occ)
+        best = std::min(best, ((p - c).cwiseAbs().array() - 0.05).max(0.0).matrix().norm());
+      ASSERT_NEAR(map->distanceToObstacle(p, 0.8), best, 1e-9) << "trial " << trial << " p " << p.transpose();
+    }
+  }
+}
+
 TEST(OccupancyMap, InflationIsExactAndSymmetric) {
   std::mt19937 rng(11);
   for (int trial = 0; trial < 20; ++trial) {
