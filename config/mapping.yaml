@@ -13,6 +13,7 @@ shared_map_name: am_map           # in-process SharedMap the planning nodelet re
 max_range: 5.0                    # m; longer beams only clear free space up to this range
 downsample_voxel: 0.0             # m, voxel-grid filter before insertion; 0 = resolution
 insert_period: 0.2                # s, insertion timer (callbacks only queue clouds)
+markers_period: 1.0               # s, ~occupied_cells is refreshed at most this often (when changed)
 tf_timeout: 0.2                   # s, wait for a cloud's transform
 # Corridor (~compute_corridor)
 search_method: jps                # jps | rrt_connect | informed_rrt_star

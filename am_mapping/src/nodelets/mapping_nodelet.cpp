@@ -49,6 +49,7 @@ struct MappingConfig {
   std::string scenario;                            ///< scenario .yaml whose `map:` gives bounds, resolution, boxes
   std::string shared_map_name{"am_map"};           ///< SharedMap::registry name the planner reads
   double insert_period_s{0.2};                     ///< s, period of the cloud insertion timer
+  double markers_period_s{1.0};                    ///< s, least time between ~occupied_cells updates
   double tf_timeout_s{0.2};                        ///< s, wait for the cloud's transform
   CloudInsertConfig cloud;                         ///< max_range (m), downsample_voxel (m, 0 = resolution)
   CorridorConfig corridor;                         ///< inflation etc., see corridor_builder.h
@@ -65,6 +66,7 @@ struct MappingConfig {
     p.optional("scenario", c.scenario);
     p.optional("shared_map_name", c.shared_map_name);
     p.optional("insert_period", c.insert_period_s);
+    p.optional("markers_period", c.markers_period_s);
     p.optional("tf_timeout", c.tf_timeout_s);
     p.optional("max_range", c.cloud.max_range);
     p.optional("downsample_voxel", c.cloud.downsample_voxel);
@@ -86,6 +88,7 @@ struct MappingConfig {
     if ((bounds_min.array() >= bounds_max.array()).any()) why << ns << "bounds_min must be < bounds_max per axis; ";
     if (!(resolution > 0.0)) why << ns << "resolution must be > 0 (got " << resolution << "); ";
     if (!(insert_period_s > 0.0)) why << ns << "insert_period must be > 0 (got " << insert_period_s << "); ";
+    if (!(markers_period_s >= 0.0)) why << ns << "markers_period must be >= 0 (got " << markers_period_s << "); ";
     if (!(tf_timeout_s >= 0.0)) why << ns << "tf_timeout must be >= 0 (got " << tf_timeout_s << "); ";
     if (!(cloud.max_range > 0.0)) why << ns << "max_range must be > 0 (got " << cloud.max_range << "); ";
     if (!(cloud.downsample_voxel >= 0.0)) why << ns << "downsample_voxel must be >= 0; ";
@@ -160,7 +163,8 @@ class MappingNodelet : public nodelet::Nodelet {
       todo.swap(pending_);
     }
     for (const auto& msg : todo) insert(*msg);
-    publishMapIfChanged();
+    // The marker array of a big map is large: refresh it at most every markers_period.
+    if (ros::WallTime::now() - last_markers_ >= ros::WallDuration(cfg_.markers_period_s)) publishMapIfChanged();
   }
 
   void insert(const sensor_msgs::PointCloud2& msg) {
@@ -191,6 +195,7 @@ class MappingNodelet : public nodelet::Nodelet {
     const auto map = shared_->read();
     if (!map || (published_revision_ && map->revision() == published_revision_)) return;
     published_revision_ = map->revision();
+    last_markers_ = ros::WallTime::now();
     cells_pub_.publish(ros_util::occupiedCellsToMarkers(*map, cfg_.frame_id, ros::Time::now()));
   }
 
@@ -277,6 +282,7 @@ class MappingNodelet : public nodelet::Nodelet {
   std::mutex cloud_mutex_, pub_mutex_;
   std::deque<sensor_msgs::PointCloud2::ConstPtr> pending_;
   uint64_t published_revision_{0};
+  ros::WallTime last_markers_;
   CorridorResult published_;
 };
 
