@@ -86,8 +86,10 @@ class CoupledNlp {
   int rowsPerSample(int segment) const;
   RowKind rowKind(int segment, int local_row) const;
   /// Every row at one sample: values (normalised, <= 0 feasible) and optionally d/dz.
+  /// With `rows`, jac holds only those rows (in that order): the solver needs gradients of
+  /// the screened rows only, and skipping the others is most of the evaluation time.
   void sampleRows(const Eigen::VectorXd& z, const SamplePoint& sp, Eigen::VectorXd* values,
-                  Eigen::MatrixXd* jac);
+                  Eigen::MatrixXd* jac, const std::vector<int>* rows = nullptr);
   /// Terminal rows (direction range (21)); empty for other modes.
   int numTerminalRows() const;
   void terminalRows(const Eigen::VectorXd& z, Eigen::VectorXd* values, Eigen::MatrixXd* jac) const;

@@ -186,7 +186,7 @@ RowKind CoupledNlp::rowKind(int segment, int r) const {
 }
 
 void CoupledNlp::sampleRows(const Eigen::VectorXd& z, const SamplePoint& sp, Eigen::VectorXd* values,
-                            Eigen::MatrixXd* jac) {
+                            Eigen::MatrixXd* jac, const std::vector<int>* rows) {
   const bool g = jac != nullptr;
   update(z, g);
   const PlannerConfig& cf = setup_.config;
@@ -201,72 +201,86 @@ void CoupledNlp::sampleRows(const Eigen::VectorXd& z, const SamplePoint& sp, Eig
   channel(joint_, 2, sp.segment, sp.fraction, 1, g, &thd);
   const int m = rowsPerSample(sp.segment);
   values->resize(m);
-  if (g) jac->setZero(m, nz_);
   const double margin = cf.safety_margin + setup_.sample_margin;
   const int nf = poly.numFaces();
-  int r = 0;
-  if (cf.envelope == Envelope::kPolyhedron) {
-    const Eigen::Vector2d theta = th.value;
-    std::vector<Eigen::Matrix<double, 3, 2>> dv;
-    const std::vector<Eigen::Vector3d> verts = robotHullVerticesBody(setup_.robot, theta, g ? &dv : nullptr);
-    const AttitudeJacobian att = attitudeWithJacobian(a.value, y.value(0));
+  const bool poly_env = cf.envelope == Envelope::kPolyhedron;
+  const int geo = m - kLimitRows;
+  // Values of every row.
+  std::vector<Eigen::Vector3d> verts;
+  std::vector<Eigen::Matrix<double, 3, 2>> dv;
+  AttitudeJacobian att;
+  if (poly_env) {
+    verts = robotHullVerticesBody(setup_.robot, th.value, g ? &dv : nullptr);
+    att = attitudeWithJacobian(a.value, y.value(0));
     for (size_t k = 0; k < verts.size(); ++k) {
       const Eigen::Vector3d w = x.value + att.R * verts[k];
-      Eigen::MatrixXd Jw;
-      if (g) {
-        Jw = x.jac;
-        for (int c = 0; c < 3; ++c) Jw += (att.dR_dacc[c] * verts[k]) * a.jac.row(c);
-        Jw += (att.dR_dyaw * verts[k]) * y.jac;
-        Jw += (att.R * dv[k]) * th.jac;
-      }
-      for (int f = 0; f < nf; ++f, ++r) {
-        (*values)(r) = poly.A.row(f).dot(w) - (poly.b(f) - margin);
-        if (g) jac->row(r) = poly.A.row(f) * Jw;
-      }
+      values->segment(static_cast<int>(k) * nf, nf) = poly.A * w - (poly.b.array() - margin).matrix();
     }
   } else {
-    for (int f = 0; f < nf; ++f, ++r) {
-      (*values)(r) = poly.A.row(f).dot(x.value) - (poly.b(f) - cf.sphere_radius - margin);
-      if (g) jac->row(r) = poly.A.row(f) * x.jac;
-    }
+    values->head(nf) = poly.A * x.value - (poly.b.array() - cf.sphere_radius - margin).matrix();
   }
-  // Limits, normalised by the limit so that every row is dimensionless and of order one.
-  auto bound2 = [&](double val, const Eigen::RowVectorXd* grow, double lim) {
-    (*values)(r) = (val - lim) / lim;
-    if (g) jac->row(r) = *grow / lim;
-    ++r;
-    (*values)(r) = (-val - lim) / lim;
-    if (g) jac->row(r) = -*grow / lim;
-    ++r;
-  };
-  Eigen::RowVectorXd row;
+  // Limit rows in pairs (+value, -value), normalised by the limit so that every row is
+  // dimensionless and of order one. Joint limits are hard: sampled with a small inner margin
+  // so the continuous trajectory stays inside (none where the start itself is closer).
   const DynamicLimits& L = cf.limits;
-  for (int d = 0; d < 3; ++d) {
-    if (g) row = v.jac.row(d);
-    bound2(v.value(d), &row, L.v_max(d));
-  }
-  for (int d = 0; d < 3; ++d) {
-    if (g) row = a.jac.row(d);
-    bound2(a.value(d), &row, L.a_max(d));
-  }
-  if (g) row = yd.jac.row(0);
-  bound2(yd.value(0), &row, L.yaw_rate_max);
-  for (int d = 0; d < 2; ++d) {
-    if (g) row = thd.jac.row(d);
-    bound2(thd.value(d), &row, L.joint_rate_max(d));
-  }
-  // Joint limits are hard: sample them with a small inner margin so the continuous
-  // trajectory between samples stays inside (no margin where the start itself is closer).
-  for (int d = 0; d < 2; ++d) {
+  double lim_scale[11];
+  const Eigen::RowVectorXd* lim_grad[11];
+  double lim_val[11], lim_hi[11], lim_lo[11];
+  int q = 0;
+  for (int d = 0; d < 3; ++d, ++q) lim_val[q] = v.value(d), lim_hi[q] = L.v_max(d), lim_lo[q] = -L.v_max(d), lim_scale[q] = L.v_max(d);
+  for (int d = 0; d < 3; ++d, ++q) lim_val[q] = a.value(d), lim_hi[q] = L.a_max(d), lim_lo[q] = -L.a_max(d), lim_scale[q] = L.a_max(d);
+  lim_val[q] = yd.value(0), lim_hi[q] = L.yaw_rate_max, lim_lo[q] = -L.yaw_rate_max, lim_scale[q] = L.yaw_rate_max, ++q;
+  for (int d = 0; d < 2; ++d, ++q)
+    lim_val[q] = thd.value(d), lim_hi[q] = L.joint_rate_max(d), lim_lo[q] = -L.joint_rate_max(d), lim_scale[q] = L.joint_rate_max(d);
+  for (int d = 0; d < 2; ++d, ++q) {
     const double q0 = setup_.start.joints(d);
-    const double m_hi = std::clamp(0.5 * (setup_.robot.joint_max(d) - q0), 0.0, 2e-3);
-    const double m_lo = std::clamp(0.5 * (q0 - setup_.robot.joint_min(d)), 0.0, 2e-3);
-    (*values)(r) = th.value(d) - (setup_.robot.joint_max(d) - m_hi);
-    if (g) jac->row(r) = th.jac.row(d);
-    ++r;
-    (*values)(r) = (setup_.robot.joint_min(d) + m_lo) - th.value(d);
-    if (g) jac->row(r) = -th.jac.row(d);
-    ++r;
+    lim_val[q] = th.value(d);
+    lim_hi[q] = setup_.robot.joint_max(d) - std::clamp(0.5 * (setup_.robot.joint_max(d) - q0), 0.0, 2e-3);
+    lim_lo[q] = setup_.robot.joint_min(d) + std::clamp(0.5 * (q0 - setup_.robot.joint_min(d)), 0.0, 2e-3);
+    lim_scale[q] = 1.0;
+  }
+  for (int k = 0; k < 11; ++k) {
+    (*values)(geo + 2 * k) = (lim_val[k] - lim_hi[k]) / lim_scale[k];
+    (*values)(geo + 2 * k + 1) = (lim_lo[k] - lim_val[k]) / lim_scale[k];
+  }
+  if (!g) return;
+  Eigen::RowVectorXd gr[11];
+  {
+    int k = 0;
+    for (int d = 0; d < 3; ++d) gr[k++] = v.jac.row(d);
+    for (int d = 0; d < 3; ++d) gr[k++] = a.jac.row(d);
+    gr[k++] = yd.jac.row(0);
+    for (int d = 0; d < 2; ++d) gr[k++] = thd.jac.row(d);
+    for (int d = 0; d < 2; ++d) gr[k++] = th.jac.row(d);
+    for (int j = 0; j < 11; ++j) lim_grad[j] = &gr[j];
+  }
+  std::vector<Eigen::MatrixXd> Jw(poly_env ? verts.size() : 0);  // lazily, per needed vertex
+  auto rowGrad = [&](int r, auto out) {  // out: a row block of jac, written through
+    if (r < geo) {
+      if (!poly_env) {
+        out = poly.A.row(r) * x.jac;
+        return;
+      }
+      const int k = r / nf, f = r % nf;
+      if (Jw[k].size() == 0) {
+        Jw[k] = x.jac;
+        for (int c = 0; c < 3; ++c) Jw[k] += (att.dR_dacc[c] * verts[k]) * a.jac.row(c);
+        Jw[k] += (att.dR_dyaw * verts[k]) * y.jac;
+        Jw[k] += (att.R * dv[k]) * th.jac;
+      }
+      out = poly.A.row(f) * Jw[k];
+      return;
+    }
+    const int k = (r - geo) / 2;
+    const double sign = (r - geo) % 2 == 0 ? 1.0 : -1.0;
+    out = (sign / lim_scale[k]) * *lim_grad[k];
+  };
+  if (rows) {
+    jac->resize(static_cast<int>(rows->size()), nz_);
+    for (size_t i = 0; i < rows->size(); ++i) rowGrad((*rows)[i], jac->row(static_cast<int>(i)));
+  } else {
+    jac->resize(m, nz_);
+    for (int r = 0; r < m; ++r) rowGrad(r, jac->row(r));
   }
 }
 

@@ -165,10 +165,10 @@ void constraintCb(unsigned m, double* result, unsigned n, const double* x, doubl
     Eigen::MatrixXd jac;
     unsigned r = 0;
     for (const auto& [s, rows] : ctx->groups) {
-      ctx->nlp->sampleRows(z, (*ctx->samples)[s], &vals, grad ? &jac : nullptr);
-      for (int k : rows) {
-        result[r] = vals(k);
-        if (grad) Eigen::Map<Eigen::RowVectorXd>(grad + static_cast<size_t>(r) * n, n) = jac.row(k);
+      ctx->nlp->sampleRows(z, (*ctx->samples)[s], &vals, grad ? &jac : nullptr, &rows);
+      for (size_t i = 0; i < rows.size(); ++i) {
+        result[r] = vals(rows[i]);
+        if (grad) Eigen::Map<Eigen::RowVectorXd>(grad + static_cast<size_t>(r) * n, n) = jac.row(static_cast<int>(i));
         ++r;
       }
     }
@@ -218,8 +218,8 @@ SolveOutcome runSlsqp(CoupledNlp& nlp, const std::vector<SamplePoint>& samples, 
     std::vector<double> tol(m, 1e-7);
     nlopt_add_inequality_mconstraint(opt, m, constraintCb, &ctx, tol.data());
   }
-  nlopt_set_ftol_rel(opt, 1e-6);
-  nlopt_set_xtol_rel(opt, 1e-6);
+  nlopt_set_ftol_rel(opt, std::getenv("AM_FTOL") ? std::atof(std::getenv("AM_FTOL")) : 1e-6);
+  nlopt_set_xtol_rel(opt, std::getenv("AM_XTOL") ? std::atof(std::getenv("AM_XTOL")) : 1e-6);
   nlopt_set_maxeval(opt, std::max(1, max_evals));
   nlopt_set_maxtime(opt, std::max(1e-3, max_time_s));
   for (int i = 0; i < z->size(); ++i) (*z)(i) = std::clamp((*z)(i), lb(i), ub(i));
@@ -645,7 +645,7 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
   }
 
   // --- samples and screening.
-  const int K = 12;
+  const int K = std::getenv("AM_K") ? std::atoi(std::getenv("AM_K")) : 12;
   std::vector<SamplePoint> samples;
   for (int i = 0; i < n; ++i)
     for (int k = (i == 0 ? 1 : 0); k <= K; ++k) samples.push_back({i, static_cast<double>(k) / K});
@@ -664,7 +664,7 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
     }
     return added;
   };
-  screen(0.5, 0.85, 0);
+  screen(std::getenv("AM_HS") ? std::atof(std::getenv("AM_HS")) : 0.5, std::getenv("AM_LS") ? std::atof(std::getenv("AM_LS")) : 0.85, 0);
 
   DenseCheck dc;
   const int max_rounds = 8;
@@ -728,6 +728,18 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
         nlp.sampleRows(z, samples[s], &vals, nullptr);
         violated = vals.maxCoeff() > 1e-6;
       }
+    }
+    if (std::getenv("AM_PLANNER_DEBUG")) {
+      Eigen::VectorXd vals;
+      for (size_t s = 0; s < samples.size(); ++s) {
+        nlp.sampleRows(z, samples[s], &vals, nullptr);
+        for (int r = 0; r < vals.size(); ++r)
+          if (vals(r) > 1e-6)
+            std::fprintf(stderr, "  violated: sample %zu (seg %d frac %.3f) row %d kind %d value %.4f active %d\n", s,
+                         samples[s].segment, samples[s].fraction, r, static_cast<int>(nlp.rowKind(samples[s].segment, r)),
+                         vals(r), static_cast<int>(active.count({static_cast<int>(s), r})));
+      }
+      for (const auto& w : dc.worst) std::fprintf(stderr, "  dense worst: seg %d frac %.4f\n", w.segment, w.fraction);
     }
     if (!violated) break;
     if (added_screen == 0 && added_dense == 0) {
