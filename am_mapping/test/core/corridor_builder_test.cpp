@@ -205,6 +205,38 @@ TEST(CorridorBuilder, EachFailureStatus) {
   EXPECT_THROW(CorridorBuilder{bad}, std::invalid_argument);
 }
 
+TEST(CorridorBuilder, ShrinkKeepsEveryVoxelThatFarOutside) {
+  const auto map = OccupancyMap::fromSpec(s1Spec());
+  CorridorConfig cfg;
+  cfg.shrink_distance = 0.05;
+  CorridorRequest req;
+  req.start = {-1.0, 0.0, 0.6};
+  req.goal = {1.2, 0.0, 1.4};
+  req.start_keep_points = hullAt(req.start);
+  const CorridorResult r = CorridorBuilder(cfg).build(*map, req);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_EQ(checkCorridor(*map, req, r), "");
+  const double h = 0.5 * map->resolution();
+  for (const auto& p : r.polyhedra)
+    for (const auto& c : map->occupiedVoxelCentres())
+      for (int k = 0; k < 8; ++k) {
+        Eigen::Vector3d q = c;
+        for (int a = 0; a < 3; ++a) q(a) += ((k >> a) & 1 ? h : -h);
+        ASSERT_GE(p.maxViolation(q), 0.05 - 1e-9);
+      }
+}
+
+TEST(CorridorBuilder, StartEqualsGoal) {
+  const auto map = OccupancyMap::fromSpec(s1Spec());
+  CorridorRequest req;
+  req.start = req.goal = {-1.0, 0.0, 0.6};
+  req.goal_keep_points = hullAt(req.goal);
+  const CorridorResult r = CorridorBuilder(CorridorConfig{}).build(*map, req);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_EQ(r.polyhedra.size(), 1u);
+  EXPECT_EQ(checkCorridor(*map, req, r), "");
+}
+
 TEST(CorridorBuilder, StartInsideTheInflationMarginEscapes) {
   const auto map = OccupancyMap::fromSpec(s1Spec());
   CorridorRequest req;
