@@ -1,5 +1,7 @@
 // Benchmark of the am_mapping core (Release build): prints median timings.
-//   am_bench_mapping [--repeat N] [--geb079 PATH]
+//   am_bench_mapping [--repeat N] [--config-dir DIR] [--shared-dir DIR] [--geb079 PATH]
+// --config-dir: S1 / S2 maps from DIR/scenarios/s1.yaml and s2a.yaml (else built in, same
+// boxes); --shared-dir: geb079.bt from DIR/data (else the path configured at build time).
 // Figures: corridor time for the S1 and S2 maps (REFERENCE.md section 3), load + corridor
 // on geb079.bt between its two far ends, insertion of a 20,000-point cloud at 5 m range.
 #include <algorithm>
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "am_mapping/corridor_builder.h"
+#include "am_mapping/io/map_spec_yaml.h"
 #include "am_mapping/occupancy_map.h"
 
 using namespace am_mapping;
@@ -110,16 +113,30 @@ void corridorCase(const char* name, const MapSpec& spec, const Eigen::Vector3d& 
 int main(int argc, char** argv) {
   int repeat = 11;
   std::string geb = std::string(AM_BENCH_SHARED_DIR) + "/data/geb079.bt";
+  std::string config_dir;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--geb079") && i + 1 < argc) geb = argv[++i];
+    const bool has_value = i + 1 < argc;
+    if (!std::strcmp(argv[i], "--repeat") && has_value) repeat = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--geb079") && has_value) geb = argv[++i];
+    else if (!std::strcmp(argv[i], "--shared-dir") && has_value) geb = std::string(argv[++i]) + "/data/geb079.bt";
+    else if (!std::strcmp(argv[i], "--config-dir") && has_value) config_dir = argv[++i];
     else {
-      std::fprintf(stderr, "usage: %s [--repeat N] [--geb079 PATH]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--repeat N] [--config-dir DIR] [--shared-dir DIR] [--geb079 PATH]\n", argv[0]);
       return 2;
     }
   }
-  corridorCase("S1", s1Spec(), {-1.0, 0.0, 0.6}, {1.2, 0.0, 1.4}, repeat);
-  corridorCase("S2", s2Spec(), {1.2, 2.4, 0.6}, {-1.6, -1.6, 1.2}, repeat);
+  MapSpec s1 = s1Spec(), s2 = s2Spec();
+  if (!config_dir.empty()) {
+    try {
+      s1 = io::loadMapSpecFromScenario(config_dir + "/scenarios/s1.yaml");
+      s2 = io::loadMapSpecFromScenario(config_dir + "/scenarios/s2a.yaml");
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return 2;
+    }
+  }
+  corridorCase("S1", s1, {-1.0, 0.0, 0.6}, {1.2, 0.0, 1.4}, repeat);
+  corridorCase("S2", s2, {1.2, 2.4, 0.6}, {-1.6, -1.6, 1.2}, repeat);
 
   // geb079: load + corridor between far ends. Two cases: the two ends of the central
   // hallway (31 m; inflation 0.3 m, since at 0.4 m a cupboard at x ~ 11 m closes the
