@@ -134,6 +134,7 @@ struct ActiveRow {
 
 struct SolveContext {
   CoupledNlp* nlp{nullptr};
+  Eigen::VectorXd scale;  // z = scale .* u: the solver sees u, of order one in every entry
   const std::vector<SamplePoint>* samples{nullptr};
   std::vector<std::pair<int, std::vector<int>>> groups;  // sample -> its active local rows
   int num_rows{0};
@@ -144,10 +145,10 @@ struct SolveContext {
 double objectiveCb(unsigned n, const double* x, double* grad, void* data) {
   auto* ctx = static_cast<SolveContext*>(data);
   try {
-    const Eigen::Map<const Eigen::VectorXd> z(x, n);
+    const Eigen::VectorXd z = Eigen::Map<const Eigen::VectorXd>(x, n).cwiseProduct(ctx->scale);
     Eigen::VectorXd g;
     const double f = ctx->nlp->cost(z, grad ? &g : nullptr);
-    if (grad) Eigen::Map<Eigen::VectorXd>(grad, n) = g;
+    if (grad) Eigen::Map<Eigen::VectorXd>(grad, n) = g.cwiseProduct(ctx->scale);
     return f;
   } catch (const std::exception& e) {
     // Never let an exception cross NLopt's C frames: stop the solver and report it.
@@ -160,7 +161,7 @@ double objectiveCb(unsigned n, const double* x, double* grad, void* data) {
 void constraintCb(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
   auto* ctx = static_cast<SolveContext*>(data);
   try {
-    const Eigen::Map<const Eigen::VectorXd> z(x, n);
+    const Eigen::VectorXd z = Eigen::Map<const Eigen::VectorXd>(x, n).cwiseProduct(ctx->scale);
     Eigen::VectorXd vals;
     Eigen::MatrixXd jac;
     unsigned r = 0;
@@ -168,7 +169,9 @@ void constraintCb(unsigned m, double* result, unsigned n, const double* x, doubl
       ctx->nlp->sampleRows(z, (*ctx->samples)[s], &vals, grad ? &jac : nullptr, &rows);
       for (size_t i = 0; i < rows.size(); ++i) {
         result[r] = vals(rows[i]);
-        if (grad) Eigen::Map<Eigen::RowVectorXd>(grad + static_cast<size_t>(r) * n, n) = jac.row(static_cast<int>(i));
+        if (grad)
+          Eigen::Map<Eigen::RowVectorXd>(grad + static_cast<size_t>(r) * n, n) =
+              jac.row(static_cast<int>(i)).cwiseProduct(ctx->scale.transpose());
         ++r;
       }
     }
@@ -177,7 +180,8 @@ void constraintCb(unsigned m, double* result, unsigned n, const double* x, doubl
       ctx->nlp->terminalRows(z, &vals, grad ? &jac : nullptr);
       for (int k = 0; k < mt; ++k, ++r) {
         result[r] = vals(k);
-        if (grad) Eigen::Map<Eigen::RowVectorXd>(grad + static_cast<size_t>(r) * n, n) = jac.row(k);
+        if (grad)
+          Eigen::Map<Eigen::RowVectorXd>(grad + static_cast<size_t>(r) * n, n) = jac.row(k).cwiseProduct(ctx->scale.transpose());
       }
     }
     (void)m;
@@ -195,8 +199,8 @@ struct SolveOutcome {
 };
 
 SolveOutcome runSlsqp(CoupledNlp& nlp, const std::vector<SamplePoint>& samples, const std::set<std::pair<int, int>>& active,
-                      const Eigen::VectorXd& lb, const Eigen::VectorXd& ub, Eigen::VectorXd* z, int max_evals,
-                      double max_time_s) {
+                      const Eigen::VectorXd& lb, const Eigen::VectorXd& ub, const Eigen::VectorXd& scale,
+                      Eigen::VectorXd* z, int max_evals, double max_time_s) {
   SolveOutcome out;
   SolveContext ctx;
   ctx.nlp = &nlp;
@@ -209,22 +213,26 @@ SolveOutcome runSlsqp(CoupledNlp& nlp, const std::vector<SamplePoint>& samples, 
   }
   const int m = ctx.num_rows + nlp.numTerminalRows();
   const unsigned n = static_cast<unsigned>(z->size());
+  ctx.scale = scale;
   nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, n);
   ctx.opt = opt;
-  nlopt_set_lower_bounds(opt, lb.data());
-  nlopt_set_upper_bounds(opt, ub.data());
+  const Eigen::VectorXd lbu = lb.cwiseQuotient(scale), ubu = ub.cwiseQuotient(scale);
+  nlopt_set_lower_bounds(opt, lbu.data());
+  nlopt_set_upper_bounds(opt, ubu.data());
   nlopt_set_min_objective(opt, objectiveCb, &ctx);
   if (m > 0) {
     std::vector<double> tol(m, 1e-7);
     nlopt_add_inequality_mconstraint(opt, m, constraintCb, &ctx, tol.data());
   }
-  nlopt_set_ftol_rel(opt, std::getenv("AM_FTOL") ? std::atof(std::getenv("AM_FTOL")) : 1e-6);
-  nlopt_set_xtol_rel(opt, std::getenv("AM_XTOL") ? std::atof(std::getenv("AM_XTOL")) : 1e-6);
+  nlopt_set_ftol_rel(opt, 1e-5);
+  nlopt_set_xtol_rel(opt, 1e-6);
   nlopt_set_maxeval(opt, std::max(1, max_evals));
   nlopt_set_maxtime(opt, std::max(1e-3, max_time_s));
   for (int i = 0; i < z->size(); ++i) (*z)(i) = std::clamp((*z)(i), lb(i), ub(i));
+  Eigen::VectorXd u = z->cwiseQuotient(scale);
   double f = 0.0;
-  out.code = nlopt_optimize(opt, z->data(), &f);
+  out.code = nlopt_optimize(opt, u.data(), &f);
+  *z = u.cwiseProduct(scale);
   out.evals = nlopt_get_numevals(opt);
   nlopt_destroy(opt);
   out.error = ctx.error;
@@ -644,8 +652,13 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
     ub(nlp.idxParam(m)) = std::isfinite(end.map.p_upper(m)) ? end.map.p_upper(m) : req_.start.yaw + 2 * M_PI;
   }
 
+  // Variable scaling: durations relative to their initial guess (seconds vary by segment);
+  // lengths and angles are already of order one.
+  Eigen::VectorXd scale = Eigen::VectorXd::Ones(nz);
+  for (int i = 0; i < n; ++i) scale(nlp.idxT(i)) = z(nlp.idxT(i));
+
   // --- samples and screening.
-  const int K = std::getenv("AM_K") ? std::atoi(std::getenv("AM_K")) : 12;
+  const int K = 12;
   std::vector<SamplePoint> samples;
   for (int i = 0; i < n; ++i)
     for (int k = (i == 0 ? 1 : 0); k <= K; ++k) samples.push_back({i, static_cast<double>(k) / K});
@@ -664,7 +677,10 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
     }
     return added;
   };
-  screen(std::getenv("AM_HS") ? std::atof(std::getenv("AM_HS")) : 0.5, std::getenv("AM_LS") ? std::atof(std::getenv("AM_LS")) : 0.85, 0);
+  // Generous first screen (hull rows within 0.7 m of a face, limit rows above 15 % of the
+  // limit with the matching sign): re-solves, which restart SLSQP's quasi-Newton model, cost
+  // more than the extra rows.
+  screen(0.7, 0.85, 0);
 
   DenseCheck dc;
   const int max_rounds = 8;
@@ -675,7 +691,7 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
       return false;
     }
     const auto t_nlp = Clock::now();
-    const SolveOutcome so = runSlsqp(nlp, samples, active, lb, ub, &z, cfg_.max_iterations, remaining());
+    const SolveOutcome so = runSlsqp(nlp, samples, active, lb, ub, scale, &z, cfg_.max_iterations, remaining());
     result_.stats.nlp_time_ms += msSince(t_nlp);
     result_.stats.iterations += so.evals;
     if (!so.error.empty()) {
@@ -829,7 +845,8 @@ PlanResult PlanRun::run() {
   const auto& path = result_.corridor.path;
   for (size_t j = 0; j + 1 < polys.size(); ++j) {
     Eigen::Vector3d ref = 0.5 * (polys[j].seed + polys[j + 1].seed);
-    if (path.size() == polys.size() + 1) ref = path[j + 1];
+    if (result_.corridor.junctions.size() == polys.size() - 1) ref = result_.corridor.junctions[j];
+    else if (path.size() == polys.size() + 1) ref = path[j + 1];
     wps.push_back(overlapPoint(polys[j], polys[j + 1], ref, 0.7));
   }
   PlanStatus fs = PlanStatus::kSolverFailure;

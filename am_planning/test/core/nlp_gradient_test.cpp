@@ -196,7 +196,9 @@ TEST_P(NlpGradient, CostAndRowsMatchFiniteDifferences) {
           nlp.sampleRows(zm, {seg, frac}, &vm, nullptr);
           fd.col(i) = (vp - vm) / (2 * h);
         }
-        if (seg > 0 || frac > 0.0) EXPECT_GT(J.cwiseAbs().maxCoeff(), 1e-6);  // not vacuous (t = 0 is fixed)
+        if (seg > 0 || frac > 0.0) {
+          EXPECT_GT(J.cwiseAbs().maxCoeff(), 1e-6);  // not vacuous (t = 0 is fixed)
+        }
         const double err = (fd - J).cwiseAbs().maxCoeff();
         EXPECT_LT(err, 1e-5 * (1.0 + fd.cwiseAbs().maxCoeff())) << "seg " << seg << " frac " << frac;
       }
