@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <thread>
 
 #include "am_mapping/occupancy_map.h"
 #include "am_planning/planner.h"
@@ -243,6 +244,7 @@ TEST(Planner, RandomWorldsProperties) {
       }
     } else {
       EXPECT_TRUE(res.trajectory.empty());
+      std::printf("world %d: %s: %s\n", world, toString(res.status), res.reason.c_str());
     }
   }
   std::printf("random worlds: %d of %d planned\n", successes, trials);
@@ -278,4 +280,40 @@ TEST(TrajectoryAudit, HullBoxSeparatingAxis) {
   const std::vector<Eigen::Vector3d> side = {{1.1, 0.5, 0.5}, {1.3, 0.5, 0.5}, {1.2, 0.6, 0.6}, {1.2, 0.4, 0.7}};
   EXPECT_FALSE(hullIntersectsBox(side, box));
   EXPECT_TRUE(hullIntersectsBox(side, yawed));  // the yawed box reaches x = 0.5 + 0.707
+}
+
+TEST(Planner, ConcurrentPlansOnOneMapAgree) {
+  // The ROS nodelet plans from a worker thread: plan() is const and keeps no shared state.
+  const RobotConfig robot;
+  const MapSpec spec = wallWorld();
+  const auto map = am_mapping::OccupancyMap::fromSpec(spec);
+  const CoupledPlanner planner(robot, PlannerConfig());
+  PlanResult a, b;
+  std::thread ta([&] { a = planner.plan(s1Request(), *map); });
+  std::thread tb([&] { b = planner.plan(s1Request(), *map); });
+  ta.join();
+  tb.join();
+  ASSERT_TRUE(a.ok() && b.ok()) << a.reason << " / " << b.reason;
+  EXPECT_DOUBLE_EQ(a.stats.arrival_time_s, b.stats.arrival_time_s);
+}
+
+TEST(Planner, HigherPositionDegreeWorks) {
+  // Degree 7 (minimum-snap-order spline, C^6) still penalises jerk and meets every property.
+  const RobotConfig robot;
+  PlannerConfig cfg;
+  cfg.position_degree = 7;
+  cfg.yaw_degree = 5;
+  const MapSpec spec = wallWorld();
+  const auto map = am_mapping::OccupancyMap::fromSpec(spec);
+  const PlanRequest req = s1Request();
+  const PlanResult res = CoupledPlanner(robot, cfg).plan(req, *map);
+  ASSERT_TRUE(res.ok()) << res.reason;
+  EXPECT_EQ(res.trajectory.position.segments()[0].coeffs.cols(), 8);
+  const TrajectoryAudit a = auditTrajectory(robot, cfg.limits, req, res.trajectory, spec.boxes, 1e-3);
+  EXPECT_TRUE(a.limitsWithin(0.01));
+  EXPECT_EQ(a.box_collisions, 0);
+  EXPECT_LT(a.ee_position_error, 1e-6);
+  PlannerConfig even = cfg;
+  even.position_degree = 6;
+  EXPECT_EQ(CoupledPlanner(robot, even).plan(req, *map).status, PlanStatus::kInvalidRequest);
 }
