@@ -15,6 +15,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/String.h>
+#include <tf2_ros/transform_listener.h>
 #include <trajectory_msgs/JointTrajectory.h>
 
 #include <am_msgs/CoupledTrajectory.h>
@@ -26,6 +27,7 @@
 #include <thread>
 #include <vector>
 
+#include "am_planning/robot_model.h"
 #include "am_planning/ros/mavros_position_target.h"
 #include "am_planning/ros/mavros_state.h"
 
@@ -37,6 +39,8 @@ namespace {
 struct Stamped3 {
   double t;
   double x, y, z;
+  Eigen::Quaterniond q{Eigen::Quaterniond::Identity()};  ///< base_link in map
+  Eigen::Vector3d v_body{Eigen::Vector3d::Zero()};        ///< twist.linear (body frame)
 };
 
 /// Everything the client hears, under one lock.
@@ -61,7 +65,10 @@ struct Recorder {
   }
   void onOdom(const nav_msgs::Odometry::ConstPtr& o) {
     std::lock_guard<std::mutex> l(m);
-    odom.push_back({o->header.stamp.toSec(), o->pose.pose.position.x, o->pose.pose.position.y, o->pose.pose.position.z});
+    const auto& q = o->pose.pose.orientation;
+    const auto& v = o->twist.twist.linear;
+    odom.push_back({o->header.stamp.toSec(), o->pose.pose.position.x, o->pose.pose.position.y, o->pose.pose.position.z,
+                    Eigen::Quaterniond(q.w, q.x, q.y, q.z), Eigen::Vector3d(v.x, v.y, v.z)});
   }
   void onArm(const trajectory_msgs::JointTrajectory::ConstPtr& a) {
     std::lock_guard<std::mutex> l(m);
@@ -84,6 +91,7 @@ struct Recorder {
 };
 
 Recorder* rec = nullptr;
+tf2_ros::Buffer* tf_buffer = nullptr;
 ros::Publisher traj_pub;
 
 bool waitFor(const std::function<bool()>& cond, double timeout_s) {
@@ -119,7 +127,7 @@ std::vector<PositionTarget> setpointsIn(double a, double b) {
 // joints rest to rest (cubic). Built by hand in the documented layout of the message.
 const double kT = 4.0;
 const double kP0[3] = {-1.0, 0.0, 0.6}, kP1[3] = {-0.2, 0.3, 0.9};
-const double kYaw0 = 0.0, kYaw1 = 0.3;
+const double kYaw0 = 0.0, kYaw1 = 1.0;  // a large yaw makes body and map twists differ clearly
 const double kQ0[2] = {0.6, -0.9}, kQ1[2] = {0.9, -0.6};
 
 am_msgs::CoupledTrajectory demoTrajectory(const ros::Time& start, uint32_t id) {
@@ -267,8 +275,38 @@ TEST(Bridge, StreamsAtFullRateUnderLoadAndTheRobotFollows) {
     EXPECT_DOUBLE_EQ(s.yaw_rate, 0.0);
   }
 
+  // The end-effector frame on TF is the forward kinematics of odometry + joint states.
+  geometry_msgs::TransformStamped ee;
+  ASSERT_NO_THROW(ee = tf_buffer->lookupTransform("map", "end_effector", ros::Time(0), ros::Duration(2.0)));
+  {
+    std::lock_guard<std::mutex> l(rec->m);
+    const Stamped3& o = rec->odom.back();
+    am_planning::RobotConfig robot;  // config/robot.yaml holds the same (REFERENCE.md) values
+    ros::param::get("/simulator/robot/shoulder_offset", robot.shoulder_offset);
+    ros::param::get("/simulator/robot/link1_length", robot.link1_length);
+    ros::param::get("/simulator/robot/link2_length", robot.link2_length);
+    const Eigen::Vector2d theta(rec->joints.position[0], rec->joints.position[1]);
+    const Eigen::Vector3d expected =
+        Eigen::Vector3d(o.x, o.y, o.z) + o.q * am_planning::armForwardKinematics(robot, theta).end_effector;
+    EXPECT_NEAR(ee.transform.translation.x, expected.x(), 0.01);
+    EXPECT_NEAR(ee.transform.translation.y, expected.y(), 0.01);
+    EXPECT_NEAR(ee.transform.translation.z, expected.z(), 0.01);
+  }
+
   // Tracking lag: the delay that best aligns the odometry with the reference.
   std::lock_guard<std::mutex> l(rec->m);
+  // The odometry twist is in the body frame (as mavros publishes it): rotated into map it
+  // matches the velocity seen in the positions.
+  int checked = 0;
+  for (std::size_t i = 5; i + 5 < rec->odom.size(); i += 10) {
+    const Stamped3 &a = rec->odom[i - 5], &o = rec->odom[i], &b = rec->odom[i + 5];
+    const double tau = o.t - start.toSec();
+    if (tau < 1.0 || tau > kT - 1.0 || b.t - a.t < 1e-3) continue;
+    const Eigen::Vector3d fd = (Eigen::Vector3d(b.x, b.y, b.z) - Eigen::Vector3d(a.x, a.y, a.z)) / (b.t - a.t);
+    EXPECT_LT((o.q * o.v_body - fd).norm(), 0.05) << "at tau = " << tau;
+    ++checked;
+  }
+  EXPECT_GE(checked, 5);
   double best_delay = 0.0, best = 1e18;
   for (double d = 0.0; d <= 0.6; d += 0.01) {
     double e = 0.0;
@@ -330,6 +368,9 @@ int main(int argc, char** argv) {
   auto s5 = nh.subscribe("/bridge/status", 100, &Recorder::onStatus, &r);
   auto s6 = nh.subscribe("/mavros/state", 10, &Recorder::onState, &r);
   traj_pub = nh.advertise<am_msgs::CoupledTrajectory>("/planning/trajectory", 1, true);
+  tf2_ros::Buffer buffer;
+  tf2_ros::TransformListener listener(buffer);
+  tf_buffer = &buffer;
   ros::AsyncSpinner spinner(2);
   spinner.start();
   const int result = RUN_ALL_TESTS();
