@@ -684,6 +684,7 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
 
   DenseCheck dc;
   const int max_rounds = 8;
+  int stalls = 0;
   for (int round = 0; round < max_rounds; ++round) {
     if (remaining() <= 0.0) {
       *fail_status = PlanStatus::kTimeLimit;
@@ -758,6 +759,9 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
       for (const auto& w : dc.worst) std::fprintf(stderr, "  dense worst: seg %d frac %.4f\n", w.segment, w.fraction);
     }
     if (!violated) break;
+    // SLSQP sometimes stops (ftol) on a slightly infeasible point; a restart from there,
+    // with a fresh quasi-Newton model, usually repairs it. Give up after two such stalls.
+    if (added_screen == 0 && added_dense == 0 && ++stalls < 2) continue;
     if (added_screen == 0 && added_dense == 0) {
       *fail_status = PlanStatus::kSolverFailure;
       std::ostringstream w;
