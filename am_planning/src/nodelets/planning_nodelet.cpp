@@ -234,6 +234,9 @@ class PlanningNodelet : public nodelet::Nodelet {
                                       std::to_string(joints_age) + " s old (state_timeout " +
                                       std::to_string(config_.state_timeout) + " s)");
 
+    if (!measured.odom_frame.empty() && measured.odom_frame != config_.frame_id)
+      NODELET_WARN_STREAM_THROTTLE(10.0, getName() << ": odometry is in frame '" << measured.odom_frame
+                                                   << "', planning in '" << config_.frame_id << "': they must agree");
     const ros::Time t0 = begin + ros::Duration(config_.replan_lead_time);
     const StartChoice start = chooseStart(measured, active_, t0, config_.robot, config_.reference_tolerance);
     if (!start.note.empty()) NODELET_WARN_STREAM(getName() << ": " << start.note);
@@ -260,7 +263,8 @@ class PlanningNodelet : public nodelet::Nodelet {
     if (!result.ok()) {
       NODELET_WARN_STREAM(getName() << ": goal " << job.goal_id << ": " << toString(result.status) << ": "
                                     << result.reason);
-      markers_pub_.publish(goalOnlyMarkers(job.request.goal, config_.viz, config_.frame_id, done));
+      // The robot keeps flying the active trajectory: keep drawing it; otherwise show the goal.
+      if (!active_.valid) markers_pub_.publish(goalOnlyMarkers(job.request.goal, config_.viz, config_.frame_id, done));
       return reply;
     }
     // Continuity: a replan in flight must start exactly at t0, where its start state was
