@@ -1,0 +1,95 @@
+#!/usr/bin/python3
+"""Rostest: the planning nodelet refuses bad parameters with a message naming each one (and
+starts with the shipped ones). Each case loads config/planning.yaml + config/robot.yaml into a
+fresh namespace, breaks some keys, and runs the nodelet standalone."""
+import os
+import subprocess
+import time
+import unittest
+
+import rosgraph
+import rospkg
+import rospy
+import rostest
+import yaml
+
+CONFIG = os.path.join(rospkg.RosPack().get_path("am_bringup"), "config")
+
+
+def load(name):
+    with open(os.path.join(CONFIG, name)) as f:
+        return yaml.safe_load(f)
+
+
+class PlanningParamsTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("planning_params_test")
+        cls.case = 0
+
+    def start(self, changes, drop=()):
+        """Runs the nodelet with planning.yaml + robot.yaml, `changes` ({key: value}, '/'
+        separated) applied and the keys in `drop` removed. Returns (process, namespace)."""
+        type(self).case += 1
+        ns = f"/params_case_{self.case}"
+        params = load("planning.yaml")
+        params["robot"] = load("robot.yaml")
+        for key, value in changes.items():
+            node = params
+            *path, last = key.split("/")
+            for p in path:
+                node = node[p]
+            node[last] = value
+        for key in drop:
+            node = params
+            *path, last = key.split("/")
+            for p in path:
+                node = node[p]
+            del node[last]
+        rospy.set_param(ns, params)
+        proc = subprocess.Popen(["rosrun", "nodelet", "nodelet", "standalone", "am_planning/PlanningNodelet",
+                                 f"__name:={ns[1:]}"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        return proc, ns
+
+    def expect_refused(self, changes, drop, words):
+        proc, ns = self.start(changes, drop)
+        try:
+            out, _ = proc.communicate(timeout=30)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            self.fail(f"the nodelet kept running with bad parameters {changes} {drop}")
+        self.assertNotEqual(proc.returncode, 0)
+        self.assertIn("bad parameters, refusing to start", out)
+        for w in words:
+            self.assertIn(w, out, f"the message should name {w}:\n{out}")
+
+    def test_shipped_config_starts(self):
+        proc, ns = self.start({})
+        try:
+            master = rosgraph.Master("/planning_params_test")
+            deadline = time.monotonic() + 30
+            up = False
+            while time.monotonic() < deadline and proc.poll() is None and not up:
+                up = any(s[0] == f"{ns}/plan_to_ee_pose" for s in master.getSystemState()[2])
+                time.sleep(0.1)
+            self.assertTrue(up, f"the nodelet did not come up (exit {proc.poll()})")
+        finally:
+            proc.terminate()
+            proc.wait(timeout=10)
+
+    def test_bad_values_are_named(self):
+        self.expect_refused({"envelope": "cube", "limits/v_max": [1.0, 2.0],
+                             "visualization/corridor_color": [2.0, 0.0, 0.0]}, (),
+                            ["envelope is 'cube'", "limits/v_max must be a list of 3", "corridor_color"])
+
+    def test_missing_and_invalid_robot_keys_are_named(self):
+        self.expect_refused({"robot/link2_length": -0.2, "joint_names": ["joint1"]}, ("robot/link1_length",),
+                            ["robot/link1_length is required", "link2_length", "joint_names"])
+
+    def test_invalid_planner_limits_are_named(self):
+        self.expect_refused({"limits/a_max": [1.0, 0.0, 1.0], "replan_lead_time": 0.0}, ("weights/time",),
+                            ["weights/time is required", "replan_lead_time", "a_max[1]"])
+
+
+if __name__ == "__main__":
+    rostest.rosrun("am_bringup", "planning_params", PlanningParamsTest)
