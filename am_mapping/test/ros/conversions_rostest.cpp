@@ -1,0 +1,75 @@
+// The conversions the mapping and planning nodelets share: round trips and marker layout.
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+
+#include "am_mapping/ros/conversions.h"
+
+using namespace am_mapping;
+
+TEST(Conversions, PolyhedronRoundTrip) {
+  Polyhedron p = Polyhedron::fromBox(Eigen::Vector3d(-1, -2, 0), Eigen::Vector3d(1, 2, 3));
+  p.addHalfSpace(Eigen::Vector3d(1, 1, 1), 2.0);
+  const am_msgs::Polyhedron msg = ros_util::polyhedronToMsg(p);
+  ASSERT_EQ(msg.normals.size(), 7u);
+  ASSERT_EQ(msg.points.size(), 7u);
+  const Polyhedron back = ros_util::polyhedronFromMsg(msg);
+  EXPECT_TRUE(back.A.isApprox(p.A, 1e-12));
+  EXPECT_TRUE(back.b.isApprox(p.b, 1e-12));
+  EXPECT_TRUE(back.seed.isApprox(p.seed, 1e-12));
+}
+
+TEST(Conversions, CorridorMessageAndMarkers) {
+  Corridor c = {Polyhedron::fromBox(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1)),
+                Polyhedron::fromBox(Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(2, 1, 1))};
+  const std::vector<Eigen::Vector3d> path = {{0.2, 0.5, 0.5}, {0.75, 0.5, 0.5}, {1.8, 0.5, 0.5}};
+  const ros::Time stamp(12.5);
+  const am_msgs::Corridor msg = ros_util::corridorToMsg(c, path, "map", stamp);
+  EXPECT_EQ(msg.header.frame_id, "map");
+  EXPECT_EQ(msg.header.stamp, stamp);
+  ASSERT_EQ(msg.polyhedra.size(), 2u);
+  ASSERT_EQ(msg.path.size(), 3u);
+  EXPECT_EQ(ros_util::corridorFromMsg(msg).size(), 2u);
+  EXPECT_TRUE(ros_util::pathFromMsg(msg)[1].isApprox(path[1]));
+
+  const auto markers = ros_util::corridorToMarkers(c, "map", stamp);
+  ASSERT_EQ(markers.markers.size(), 5u);
+  EXPECT_EQ(markers.markers[0].action, visualization_msgs::Marker::DELETEALL);
+  for (int i = 0; i < 2; ++i) {
+    const auto& faces = markers.markers[size_t(1 + 2 * i)];
+    const auto& edges = markers.markers[size_t(2 + 2 * i)];
+    EXPECT_EQ(faces.type, visualization_msgs::Marker::TRIANGLE_LIST);
+    EXPECT_EQ(faces.points.size(), 6u * 2u * 3u);  // a box: 6 quads, 2 triangles each
+    EXPECT_EQ(edges.type, visualization_msgs::Marker::LINE_LIST);
+    EXPECT_EQ(edges.points.size(), 6u * 4u * 2u);
+    for (const auto& p : faces.points) EXPECT_LE(c[size_t(i)].maxViolation({p.x, p.y, p.z}), 1e-9);
+  }
+  const nav_msgs::Path pm = ros_util::pathToMsg(path, "map", stamp);
+  ASSERT_EQ(pm.poses.size(), 3u);
+  EXPECT_DOUBLE_EQ(pm.poses[2].pose.position.x, 1.8);
+}
+
+TEST(Conversions, OccupiedCellsFollowOctomapServer) {
+  MapSpec spec;
+  spec.boxes.push_back({{0.0, 0.0, 0.0}, {0.3, 0.2, 0.1}, 0.0});
+  const auto map = OccupancyMap::fromSpec(spec);
+  const auto arr = ros_util::occupiedCellsToMarkers(*map, "map", ros::Time(1.0));
+  ASSERT_EQ(arr.markers.size(), 17u);  // one CUBE_LIST per tree depth 0..16
+  size_t points = 0;
+  for (size_t d = 0; d < arr.markers.size(); ++d) {
+    const auto& m = arr.markers[d];
+    EXPECT_EQ(m.type, visualization_msgs::Marker::CUBE_LIST);
+    EXPECT_EQ(m.id, int(d));
+    EXPECT_EQ(m.ns, "map");
+    EXPECT_EQ(m.action, m.points.empty() ? visualization_msgs::Marker::DELETE : visualization_msgs::Marker::ADD);
+    EXPECT_EQ(m.colors.size(), m.points.size());
+    points += m.points.size();
+  }
+  EXPECT_EQ(points, 6u);  // 3 x 2 x 1 voxels at full depth, none merged
+  EXPECT_NEAR(arr.markers[16].scale.x, 0.1, 1e-9);
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "conversions_test");
+  return RUN_ALL_TESTS();
+}
