@@ -9,7 +9,9 @@
   <arg name="config_dir" default="$(find am_bringup)/config"/>
   <arg name="rviz_dir" default="$(find am_bringup)/rviz"/>
   <arg name="scenario" default="s1"/>
-  <arg name="scenario_file" default="$(arg config_dir)/scenarios/$(arg scenario).yaml"/>
+  <!-- scenario:=none uses no scenario file: give the site's OctoMap, map_file:=/abs/path/site.bt -->
+  <arg name="scenario_file" default="$(eval '' if arg('scenario') == 'none' else arg('config_dir') + '/scenarios/' + arg('scenario') + '.yaml')"/>
+  <arg name="map_file" default=""/>
   <arg name="run_planning" default="true"/>
   <arg name="run_bridge" default="true"/>
   <arg name="gui" default="false"/>
@@ -24,6 +26,7 @@
   <include file="$(find am_bringup)/launch/stack.launch">
     <arg name="config_dir" value="$(arg config_dir)"/>
     <arg name="scenario_file" value="$(arg scenario_file)"/>
+    <arg name="map_file" value="$(arg map_file)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="bridge_manager" value="$(arg bridge_manager)"/>
     <arg name="start_manager" value="$(arg run_planning)"/>

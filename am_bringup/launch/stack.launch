@@ -5,6 +5,8 @@
   <arg name="config_dir" default="$(find am_bringup)/config"/>
   <arg name="scenario" default="s1"/>
   <arg name="scenario_file" default="$(arg config_dir)/scenarios/$(arg scenario).yaml"/>
+  <!-- Map: the scenario's boxes, and/or an OctoMap .bt (scenario_file empty + map_file:=/abs/x.bt for a .bt alone). -->
+  <arg name="map_file" default=""/>
   <arg name="manager" default="am_manager"/>
   <arg name="bridge_manager" default="$(arg manager)"/>
   <arg name="start_manager" default="true"/>
@@ -29,6 +31,7 @@
       <rosparam command="load" file="$(arg config_dir)/mapping.yaml"/>
       <param name="frame_id" value="$(arg frame_id)"/>
       <param name="scenario" value="$(arg scenario_file)"/>
+      <param name="map_file" value="$(arg map_file)"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="planning" args="load am_planning/PlanningNodelet $(arg manager)" output="screen" required="true">
       <rosparam command="load" file="$(arg config_dir)/robot.yaml" ns="robot"/>
@@ -39,7 +42,8 @@
     </node>
     <node pkg="nodelet" type="nodelet" name="goal_marker" args="load am_planning/GoalMarkerNodelet $(arg manager)" output="screen">
       <param name="frame_id" value="$(arg frame_id)"/>
-      <rosparam command="load" file="$(arg scenario_file)" ns="scenario"/>
+      <!-- Starts at the scenario's goal, if there is a scenario. -->
+      <rosparam if="$(eval scenario_file != '')" command="load" file="$(arg scenario_file)" ns="scenario"/>
       <remap from="goal_marker/ee_goal_full" to="planning/ee_goal_full"/>
       <remap from="goal_marker/result" to="planning/result"/>
     </node>
