@@ -82,6 +82,9 @@ class CoupledNlp {
   double cost(const Eigen::VectorXd& z, Eigen::VectorXd* grad, double* c_x = nullptr, double* c_psi = nullptr,
               double* c_theta = nullptr);
 
+  /// Limit rows at every sample, after the hull/sphere rows: 6 velocity, 6 acceleration,
+  /// 2 yaw rate, 4 joint rate, 4 joint limit (pairs: +value, -value).
+  static constexpr int kLimitRows = 22;
   /// Number of rows evaluated at one sample (hull or sphere rows first, then limits).
   int rowsPerSample(int segment) const;
   RowKind rowKind(int segment, int local_row) const;

@@ -23,7 +23,6 @@ Eigen::Matrix3d rotZDerivative(double yaw) {
   return R;
 }
 
-constexpr int kLimitRows = 22;  // 6 velocity, 6 acceleration, 2 yaw rate, 4 joint rate, 4 joint limit
 }  // namespace
 
 CoupledNlp::CoupledNlp(NlpSetup setup)

@@ -652,6 +652,23 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
     ub(nlp.idxParam(m)) = std::isfinite(end.map.p_upper(m)) ? end.map.p_upper(m) : req_.start.yaw + 2 * M_PI;
   }
 
+  // The start state is fixed: if its envelope already leaves the first polyhedron (faces of a
+  // decomposition can lie closer than the obstacles), no trajectory in this corridor exists.
+  {
+    Eigen::VectorXd v0;
+    nlp.sampleRows(z, {0, 0.0}, &v0, nullptr);
+    const int geo = nlp.rowsPerSample(0) - CoupledNlp::kLimitRows;
+    const double out0 = geo > 0 ? v0.head(geo).maxCoeff() - setup.sample_margin : 0.0;
+    if (out0 > 1e-9) {
+      *fail_status = PlanStatus::kNoCorridor;
+      std::ostringstream w;
+      w << "the robot " << (cfg_.envelope == Envelope::kSphere ? "sphere" : "hull")
+        << " at the start sticks " << out0 << " m out of the corridor's first polyhedron";
+      *fail_reason = w.str();
+      return false;
+    }
+  }
+
   // Variable scaling: durations relative to their initial guess (seconds vary by segment);
   // lengths and angles are already of order one.
   Eigen::VectorXd scale = Eigen::VectorXd::Ones(nz);
@@ -862,7 +879,7 @@ PlanResult PlanRun::run() {
       result_.stats.total_time_ms = msSince(t0_);
       return result_;
     }
-    if (fs == PlanStatus::kTimeLimit || remaining() <= 0.0) break;
+    if (fs == PlanStatus::kTimeLimit || fs == PlanStatus::kNoCorridor || remaining() <= 0.0) break;
     // Paper's remedy for infeasibility: more segments. Split the longest piece of the
     // waypoint polyline in two (both halves keep its polyhedron).
     std::vector<Eigen::Vector3d> pts;

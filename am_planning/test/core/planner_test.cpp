@@ -244,7 +244,13 @@ TEST(Planner, RandomWorldsProperties) {
       }
     } else {
       EXPECT_TRUE(res.trajectory.empty());
-      std::printf("world %d: %s: %s\n", world, toString(res.status), res.reason.c_str());
+      std::printf("world %d: %s: %s\n  start [%.17g, %.17g, %.17g] yaw %.17g goal [%.17g, %.17g, %.17g]\n", world,
+                  toString(res.status), res.reason.c_str(), req.start.position.x(), req.start.position.y(),
+                  req.start.position.z(), req.start.yaw, req.goal.position.x(), req.goal.position.y(),
+                  req.goal.position.z());
+      for (const auto& b : spec.boxes)
+        std::printf("  box {min: [%.17g, %.17g, %.17g], max: [%.17g, %.17g, %.17g], yaw: %.17g}\n", b.min.x(), b.min.y(), b.min.z(), b.max.x(),
+                    b.max.y(), b.max.z(), b.yaw);
     }
   }
   std::printf("random worlds: %d of %d planned\n", successes, trials);
