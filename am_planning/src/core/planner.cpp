@@ -622,7 +622,12 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
   const double T_yaw = 1.6 * std::abs(end.yaw - req_.start.yaw) / lim.yaw_rate_max;
   double T_joint = 0.0;
   for (int d = 0; d < 2; ++d) T_joint = std::max(T_joint, 1.6 * std::abs(end.theta(d) - req_.start.joints(d)) / lim.joint_rate_max(d));
-  const double T_total = std::max({T_pos, T_yaw, T_joint, 1.0});
+  // The cost's own optimum for a straight rest-to-rest min-jerk move over L:
+  // l1 * 720 L^2 / T^5 + l4 T is smallest at T = (3600 l1 L^2 / l4)^(1/6). With the paper's
+  // weights it, not the limits, sets the arrival time, so start there.
+  const CostWeights& wgt = cfg_.weights;
+  const double T_cost = std::pow(3600.0 * wgt.jerk * L * L / wgt.time, 1.0 / 6.0);
+  const double T_total = std::max({T_pos, T_yaw, T_joint, T_cost, 1.0});
   for (int i = 0; i < n; ++i) {
     const double share = (cum[i + 1] - cum[i]) / L;
     z(nlp.idxT(i)) = std::max(T_total * share, 0.2 * T_total / n);
@@ -674,6 +679,7 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
   Eigen::VectorXd scale = Eigen::VectorXd::Ones(nz);
   for (int i = 0; i < n; ++i) scale(nlp.idxT(i)) = z(nlp.idxT(i));
 
+  if (std::getenv("AM_PLANNER_DEBUG")) std::fprintf(stderr, "[planner] initial T %.3f (pos %.2f yaw %.2f joint %.2f cost %.2f)\n", T_total, T_pos, T_yaw, T_joint, T_cost);
   // --- samples and screening.
   const int K = 12;
   std::vector<SamplePoint> samples;
