@@ -95,9 +95,34 @@ double octile(const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
 
 class Jps {
  public:
-  Jps(const VoxelGrid& g, const Eigen::Vector3i& goal) : g_(g), t_(tables()), goal_(goal) {}
+  Jps(const VoxelGrid& g, const Eigen::Vector3i& goal) : g_(g), t_(tables()), goal_(goal) {
+    // The same rules as linear index offsets, for cells away from the grid's border.
+    const int64_t sx = 1, sy = g.size.x(), sz = int64_t(g.size.x()) * g.size.y();
+    auto off = [&](const Eigen::Vector3i& v) { return v.x() * sx + v.y() * sy + v.z() * sz; };
+    fast_.resize(27);
+    for (int di = 0; di < 27; ++di)
+      for (const ForcedRule& r : t_.forced[di]) {
+        FastRule f{off(r.move), {}};
+        for (const auto& w : r.alts) f.alts.push_back(off(w));
+        fast_[size_t(di)].push_back(std::move(f));
+      }
+  }
 
   bool hasForced(const Eigen::Vector3i& n, int di) const {
+    // Rules look at most 2 cells away (the alternatives' intermediate cells).
+    if ((n.array() >= 2).all() && (n.array() < g_.size.array() - 2).all()) {
+      const uint8_t* c = g_.cells.data() + g_.index(n);
+      for (const FastRule& r : fast_[size_t(di)]) {
+        bool all_blocked = true;
+        for (const int64_t w : r.alts)
+          if (!c[w]) {
+            all_blocked = false;
+            break;
+          }
+        if (all_blocked && !c[r.move]) return true;
+      }
+      return false;
+    }
     for (const ForcedRule& r : t_.forced[di]) {
       bool all_blocked = true;
       for (const auto& w : r.alts)
@@ -153,9 +178,14 @@ class Jps {
   }
 
  private:
+  struct FastRule {
+    int64_t move;
+    std::vector<int64_t> alts;
+  };
   const VoxelGrid& g_;
   const DirTables& t_;
   Eigen::Vector3i goal_;
+  std::vector<std::vector<FastRule>> fast_;
 };
 
 }  // namespace

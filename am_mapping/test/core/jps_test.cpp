@@ -152,3 +152,23 @@ TEST(Jps, TimeLimitStopsAnExhaustiveSearch) {
   EXPECT_TRUE(limited.timed_out);
   EXPECT_LT(limited.expansions, full.expansions);
 }
+
+TEST(Jps, OptimalOnLargerGridsAwayFromTheBorder) {
+  // Larger grids, so most jumps run through cells away from the border (the fast path).
+  std::mt19937 rng(77);
+  for (int trial = 0; trial < 20; ++trial) {
+    VoxelGrid g = VoxelGrid::covering({0, 0, 0}, {2.99, 2.49, 1.99}, 0.1);
+    std::bernoulli_distribution occ(0.05 + 0.02 * trial);
+    for (auto& c : g.cells) c = occ(rng);
+    std::uniform_int_distribution<int> ux(0, g.size.x() - 1), uy(0, g.size.y() - 1), uz(0, g.size.z() - 1);
+    const Eigen::Vector3i s(ux(rng), uy(rng), uz(rng)), t(ux(rng), uy(rng), uz(rng));
+    g.cells[size_t(g.index(s))] = 0;
+    g.cells[size_t(g.index(t))] = 0;
+    const double best = dijkstra(g, s, t);
+    const auto r = jpsSearch(g, s, t);
+    ASSERT_EQ(r.found, best >= 0.0) << "trial " << trial;
+    if (!r.found) continue;
+    EXPECT_NEAR(r.cost, best, 1e-6) << "trial " << trial;
+    EXPECT_NEAR(walk(g, r.cells), r.cost, 1e-6) << "trial " << trial;
+  }
+}
