@@ -15,7 +15,9 @@ topics:
   joint_trajectory: /dynamixel_workbench/joint_trajectory  # trajectory_msgs/JointTrajectory, radians
 joint_names: [joint1, joint2]  # the arm joints as the servos name them (trajectories naming others are refused)
 arm_points: 2              # points per streamed short joint trajectory
-arm_point_dt: 0.0          # s between them (0: one stream period); the first lies one step ahead
+arm_point_dt: 0.0          # s between them and from now to the first (0: 0.75 / rate_hz, i.e. the short trajectory
+                           # lasts 1.5 periods: dynamixel_workbench, which drops trajectories arriving while one
+                           # runs, then runs every other one with half a period of timing margin either way)
 status_rate_hz: 2.0        # ~status repeat rate (also published on every change)
 max_start_lag_s: 0.5       # s: refuse a trajectory whose start already lies further in the past
 odom_timeout_s: 0.5        # s: older odometry is stale -> hold, abandon the trajectory, refuse new ones

@@ -41,3 +41,4 @@ offboard:
 servos:
   gain: 25.0                     # 1/s, position loop
   max_rate: [3.0, 3.0]           # rad/s per joint
+  drop_while_moving: true        # as dynamixel_workbench (no MoveIt): trajectories arriving while one runs are dropped

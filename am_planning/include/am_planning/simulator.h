@@ -53,6 +53,7 @@ struct SimulatorConfig {
   // Servos.
   double servo_gain{25.0};              ///< 1/s
   Eigen::Vector2d servo_max_rate{3.0, 3.0};  ///< rad/s (XM540 / XM430 at 12 V: ~3-4.8 rad/s)
+  bool servo_drop_while_moving{true};   ///< drop joint trajectories arriving while one runs
 
   std::string validate() const;
 };
@@ -67,10 +68,10 @@ struct MultirotorSetpoint {
   double yaw_rate{0.0};  ///< rad/s
 };
 
-/// A short joint trajectory: points at times (s) after `start`, as dynamixel_workbench takes them.
+/// A short joint trajectory as dynamixel_workbench takes it: points at times (s) after its
+/// arrival (the workbench ignores header.stamp and starts from the present position).
 struct JointCommand {
-  double start{0.0};                     ///< s, time of time_from_start = 0
-  std::vector<double> times;             ///< s from start, increasing, > 0
+  std::vector<double> times;             ///< s from arrival, increasing, > 0
   std::vector<Eigen::Vector2d> positions;   ///< rad
   std::vector<Eigen::Vector2d> velocities;  ///< rad/s (may be empty: none)
 };
@@ -95,8 +96,10 @@ class Simulator {
 
   /// A new multirotor setpoint received at `now` (s).
   void commandMultirotor(const MultirotorSetpoint& sp, double now);
-  /// A new joint trajectory received at `now`; false (and ignored) when malformed.
-  bool commandJoints(const JointCommand& cmd, double now);
+  enum class JointCommandResult { kAccepted, kDroppedWhileMoving, kMalformed };
+  /// A new joint trajectory received at `now`. Like dynamixel_workbench without MoveIt, it
+  /// is dropped while the previous one is still being interpolated (servo_drop_while_moving).
+  JointCommandResult commandJoints(const JointCommand& cmd, double now);
 
   /// Integrates up to `now` in fixed steps (gaps over max_catch_up_s are skipped).
   void advance(double now);
@@ -127,6 +130,7 @@ class Simulator {
   double hold_yaw_;
 
   JointCommand joint_cmd_;
+  double joint_cmd_start_{0.0};  ///< s, arrival of joint_cmd_
   bool has_joint_cmd_{false};
   Eigen::Vector2d joint_cmd_origin_;  ///< joints when the command arrived (its time 0)
 };

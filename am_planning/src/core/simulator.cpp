@@ -77,17 +77,20 @@ void Simulator::commandMultirotor(const MultirotorSetpoint& sp, double now) {
   pending_.emplace_back(now + config_.command_latency_s, sp);
 }
 
-bool Simulator::commandJoints(const JointCommand& cmd, double now) {
+Simulator::JointCommandResult Simulator::commandJoints(const JointCommand& cmd, double now) {
   if (cmd.times.empty() || cmd.times.size() != cmd.positions.size() ||
       (!cmd.velocities.empty() && cmd.velocities.size() != cmd.positions.size()))
-    return false;
+    return JointCommandResult::kMalformed;
   for (std::size_t i = 0; i < cmd.times.size(); ++i)
-    if (!(cmd.times[i] > (i == 0 ? 0.0 : cmd.times[i - 1])) || !cmd.positions[i].allFinite()) return false;
+    if (!(cmd.times[i] > (i == 0 ? 0.0 : cmd.times[i - 1])) || !cmd.positions[i].allFinite())
+      return JointCommandResult::kMalformed;
+  if (config_.servo_drop_while_moving && has_joint_cmd_ && now < joint_cmd_start_ + joint_cmd_.times.back())
+    return JointCommandResult::kDroppedWhileMoving;
   joint_cmd_ = cmd;
-  if (joint_cmd_.start <= 0.0) joint_cmd_.start = now;  // stamp 0 means "now", as in ROS
+  joint_cmd_start_ = now;
   joint_cmd_origin_ = state_.joints;
   has_joint_cmd_ = true;
-  return true;
+  return JointCommandResult::kAccepted;
 }
 
 bool Simulator::offboardAt(double t) {
@@ -100,7 +103,7 @@ Eigen::Vector2d Simulator::jointTarget(double t, Eigen::Vector2d* rate_ff) const
   rate_ff->setZero();
   if (!has_joint_cmd_) return state_.joints;
   const JointCommand& c = joint_cmd_;
-  const double tau = t - c.start;
+  const double tau = t - joint_cmd_start_;
   if (tau >= c.times.back()) return c.positions.back();
   double t0 = 0.0;
   Eigen::Vector2d q0 = joint_cmd_origin_;

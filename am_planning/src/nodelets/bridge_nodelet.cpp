@@ -46,7 +46,10 @@ class BridgeNodelet : public nodelet::Nodelet {
     pnh_.setCallbackQueue(&queue_);
     config_ = ros_adapter::loadBridgeConfig(pnh_, getName());
     sampler_ = std::make_unique<SetpointSampler>(config_.sampler);
-    arm_dt_ = config_.arm_point_dt > 0.0 ? config_.arm_point_dt : 1.0 / config_.rate_hz;
+    // Default: the short trajectory lasts 1.5 stream periods, so dynamixel_workbench (which
+    // drops trajectories arriving while one runs) runs every other one with half a period of
+    // timing margin either way.
+    arm_dt_ = config_.arm_point_dt > 0.0 ? config_.arm_point_dt : 0.75 / config_.rate_hz;
 
     if (config_.setpoint_mode == ros_adapter::SetpointMode::kRaw)
       setpoint_pub_ = nh_.advertise<PositionTarget>(config_.setpoint_raw_topic, 10);

@@ -180,6 +180,7 @@ SimulatorNodeConfig loadSimulatorConfig(const ros::NodeHandle& nh, const std::st
   p.optional("offboard/window_s", s.offboard_window_s);
   p.optional("servos/gain", s.servo_gain);
   fixedVector<2>(p, nh, "servos/max_rate", s.servo_max_rate, false);
+  p.optional("servos/drop_while_moving", s.servo_drop_while_moving);
   const std::string why = s.validate();
   if (!why.empty()) p.reject(nh.resolveName("") + ": " + why);
   p.finish();

@@ -101,8 +101,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
                             config_.joint_names[1].c_str());
       return;
     }
-    JointCommand cmd;
-    cmd.start = m->header.stamp.toSec();
+    JointCommand cmd;  // like dynamixel_workbench: timed from arrival, header.stamp ignored
     bool with_vel = true;
     for (const auto& pt : m->points) {
       if (pt.positions.size() != m->joint_names.size()) return;
@@ -112,8 +111,11 @@ class SimulatorNodelet : public nodelet::Nodelet {
       if (with_vel) cmd.velocities.emplace_back(pt.velocities[idx[0]], pt.velocities[idx[1]]);
     }
     if (!with_vel) cmd.velocities.clear();
-    if (!sim_->commandJoints(cmd, ros::Time::now().toSec()))
+    const auto result = sim_->commandJoints(cmd, ros::Time::now().toSec());
+    if (result == Simulator::JointCommandResult::kMalformed)
       NODELET_WARN_THROTTLE(2.0, "malformed joint_trajectory (times must increase from > 0): ignored");
+    else if (result == Simulator::JointCommandResult::kDroppedWhileMoving)
+      NODELET_DEBUG_THROTTLE(2.0, "joint_trajectory dropped: the previous one is still running");
   }
 
   void onTimer(const ros::SteadyTimerEvent&) {

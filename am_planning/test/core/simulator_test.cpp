@@ -91,9 +91,9 @@ TEST(Simulator, ServosAreRateLimitedAndStayInsideTheirLimits) {
   SimulatorConfig cfg;
   Simulator sim{cfg};
   JointCommand cmd;
-  cmd.times = {0.02, 0.04};
+  cmd.times = std::vector<double>{0.02, 0.04};
   cmd.positions = {Eigen::Vector2d(3.5, -0.9), Eigen::Vector2d(3.5, -0.9)};  // beyond joint_max(0) = 3.14
-  ASSERT_TRUE(sim.commandJoints(cmd, 0.0));
+  ASSERT_EQ(sim.commandJoints(cmd, 0.0), Simulator::JointCommandResult::kAccepted);
   for (double t = 0.01; t <= 0.5 + 1e-9; t += 0.01) sim.advance(t);
   // 0.5 s at 3 rad/s at most: from 0.6 to at most 2.1.
   EXPECT_LE(sim.state().joints(0), 0.6 + 3.0 * 0.5 + 1e-9);
@@ -102,9 +102,39 @@ TEST(Simulator, ServosAreRateLimitedAndStayInsideTheirLimits) {
   EXPECT_NEAR(sim.state().joints(0), 3.14, 1e-9);
   EXPECT_NEAR(sim.state().joints(1), -0.9, 1e-9);
   JointCommand bad;
-  bad.times = {0.04, 0.02};
+  bad.times = std::vector<double>{0.04, 0.02};
   bad.positions = {Eigen::Vector2d(1, 0), Eigen::Vector2d(1, 0)};
-  EXPECT_FALSE(sim.commandJoints(bad, 2.0));
+  EXPECT_EQ(sim.commandJoints(bad, 2.0), Simulator::JointCommandResult::kMalformed);
+}
+
+TEST(Simulator, JointTrajectoriesArrivingWhileOneRunsAreDropped) {
+  Simulator sim{SimulatorConfig{}};
+  JointCommand cmd;
+  cmd.times = std::vector<double>{0.02, 0.04};
+  cmd.positions = {Eigen::Vector2d(0.62, -0.9), Eigen::Vector2d(0.64, -0.9)};
+  using R = Simulator::JointCommandResult;
+  EXPECT_EQ(sim.commandJoints(cmd, 1.00), R::kAccepted);
+  EXPECT_EQ(sim.commandJoints(cmd, 1.02), R::kDroppedWhileMoving);
+  EXPECT_EQ(sim.commandJoints(cmd, 1.04), R::kAccepted);
+  // Streamed every 20 ms as the bridge does (2 points, 15 ms apart): every other one runs,
+  // robustly (10 ms margins both ways), and the arm follows a steady ramp.
+  Simulator ramp{SimulatorConfig{}};
+  const double rate = 0.5;  // rad/s
+  int accepted = 0;
+  double q_at_1_6 = 0.0;
+  for (int k = 0; k < 100; ++k) {
+    const double t = 0.02 * k;
+    JointCommand c;
+    c.times = std::vector<double>{0.015, 0.03};
+    c.positions = {Eigen::Vector2d(0.6 + rate * (t + 0.015), -0.9), Eigen::Vector2d(0.6 + rate * (t + 0.03), -0.9)};
+    c.velocities = {Eigen::Vector2d(rate, 0), Eigen::Vector2d(rate, 0)};
+    accepted += ramp.commandJoints(c, t) == R::kAccepted;
+    ramp.advance(t + 0.02);
+    if (k == 79) q_at_1_6 = ramp.state().joints(0);
+  }
+  EXPECT_EQ(accepted, 50);
+  EXPECT_NEAR(ramp.state().joints(0), 0.6 + rate * 2.0, 0.03);
+  EXPECT_NEAR((ramp.state().joints(0) - q_at_1_6) / 0.4, rate, 0.05);  // mean rate over the last 0.4 s
 }
 
 TEST(Simulator, PositionOnlySetpointsAreReachedWithBoundedSpeed) {

@@ -28,7 +28,7 @@ struct BridgeConfig {
   std::string joint_trajectory_topic{"/dynamixel_workbench/joint_trajectory"};
   std::vector<std::string> joint_names{"joint1", "joint2"};
   int arm_points{2};          ///< points per streamed joint trajectory
-  double arm_point_dt{0.0};   ///< s between those points; 0 = one stream period
+  double arm_point_dt{0.0};   ///< s between those points; 0 = 0.75 stream period
   double status_rate_hz{2.0}; ///< Hz, ~status is also published on every change
   SamplerConfig sampler;      ///< tolerances; joint limits from robot/
 };
