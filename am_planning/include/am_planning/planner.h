@@ -55,7 +55,7 @@ struct PlannerConfig {
   int position_degree{5};
   int yaw_degree{3};
   int joint_degree{3};
-  int max_iterations{500};          ///< SLSQP evaluations per solve
+  int max_iterations{500};          ///< SLSQP evaluations per solve (one solve per refinement round)
   double max_solve_time_s{2.0};     ///< s, wall-clock cap of one planning call
   int max_extra_segments{3};        ///< retries with more segments when infeasible
   am_mapping::CorridorConfig corridor;
@@ -113,6 +113,22 @@ struct PlanResult {
   bool ok() const { return status == PlanStatus::kSuccess; }
 };
 
+/// plan() pipeline (src/core/planner.cpp, coupled_nlp.cpp):
+///  1. checks: config/request (kInvalidRequest), start hull in an occupied voxel or outside the
+///     map (kStartInCollision), goal outside the map / unreachable direction (kGoalOutOfWorkspace),
+///     goal point occupied or no collision-free hover pose reaching it (kGoalInCollision);
+///  2. end configuration [yaw_T, theta_T] from closed-form 2-link IK, candidates scored by the
+///     yaw/joint motion time and checked against the map; body goal x_ed - Rz(yaw_T) p_ee(theta_T);
+///  3. corridor (CorridorBuilder; inflation raised to sphere_radius for the sphere) with the start
+///     and goal hulls as keep points (kNoCorridor / kTimeLimit on failure);
+///  4. reduced NLP (CoupledNlp, MINCO splines; variables = waypoints, durations, free end
+///     parameters) by NLopt LD_SLSQP on screened sampled rows, rows re-chosen and samples added
+///     where a 10 ms dense check finds violations, re-solved; kSolverFailure / kIterationLimit /
+///     kTimeLimit; retried with up to max_extra_segments more segments;
+///  5. final verification at 1 ms (limits, hull in the corridor, end-effector goal) and against
+///     the map (rotated hull every 0.05 s). Only a verified trajectory is a success.
+/// plan() is const and keeps all state on its own stack: safe to call from several threads
+/// on one map (the map must not change during the call).
 class CoupledPlanner {
  public:
   CoupledPlanner(const RobotConfig& robot, const PlannerConfig& config);
