@@ -10,9 +10,13 @@ setpoint_mode: raw         # raw: mavros_msgs/PositionTarget on topics/setpoint_
 topics:
   odometry: /mavros/local_position/odom              # nav_msgs/Odometry (freshness, initial hold pose)
   joint_states: /dynamixel_workbench/joint_states    # sensor_msgs/JointState (initial arm hold pose)
+  state: /mavros/state                               # mavros_msgs/State (FCU mode, see gate_on_offboard)
   setpoint_raw: /mavros/setpoint_raw/local
   setpoint_position: /mavros/setpoint_position/local
   joint_trajectory: /dynamixel_workbench/joint_trajectory  # trajectory_msgs/JointTrajectory, radians
+gate_on_offboard: true     # once /mavros/state reports a mode: outside OFFBOARD the hold follows the odometry
+                           # (engaging OFFBOARD keeps the vehicle where it is), a running trajectory is abandoned
+                           # and new ones are refused; no state messages: no gating
 joint_names: [joint1, joint2]  # the arm joints as the servos name them (trajectories naming others are refused)
 arm_points: 2              # points per streamed short joint trajectory
 arm_point_dt: 0.0          # s between them and from now to the first (0: 0.75 / rate_hz, i.e. the short trajectory

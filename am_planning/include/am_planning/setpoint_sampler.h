@@ -65,6 +65,11 @@ class SetpointSampler {
 
   /// Latest multirotor odometry: position (m) and yaw (rad), measured at `stamp` (s).
   void updateOdometry(const Eigen::Vector3d& position, double yaw, double stamp);
+  /// Flight-controller mode (e.g. from /mavros/state). Once known: while the FCU is not in
+  /// OFFBOARD (pilot or failsafe in control) the hold follows the odometry, so engaging
+  /// OFFBOARD keeps the vehicle where it is; an active trajectory is abandoned, new ones are
+  /// refused. Never called: no such gating (setups without a mode report).
+  void updateFcuMode(bool offboard);
   /// Latest arm joint angles (rad) measured at `stamp` (s).
   void updateJoints(const Eigen::Vector2d& joints, double stamp);
 
@@ -92,6 +97,8 @@ class SetpointSampler {
   Eigen::Vector3d odom_position_{Eigen::Vector3d::Zero()};
   double odom_yaw_{0.0};
   double odom_stamp_{0.0};
+  bool fcu_known_{false};
+  bool fcu_offboard_{false};
   bool has_joint_state_{false};
   Eigen::Vector2d joint_state_{Eigen::Vector2d::Zero()};
 

@@ -36,6 +36,11 @@ void SetpointSampler::updateOdometry(const Eigen::Vector3d& position, double yaw
   has_odom_ = true;
 }
 
+void SetpointSampler::updateFcuMode(bool offboard) {
+  fcu_known_ = true;
+  fcu_offboard_ = offboard;
+}
+
 void SetpointSampler::updateJoints(const Eigen::Vector2d& joints, double stamp) {
   (void)stamp;
   joint_state_ = joints;
@@ -73,6 +78,7 @@ std::string SetpointSampler::offerTrajectory(CoupledTrajectory trajectory, uint3
   if (!(std::isfinite(start) && trajectory.duration() > 0.0)) return "trajectory start time or duration invalid";
   std::string why;
   if (!odometryFresh(now, &why)) return why;
+  if (fcu_known_ && !fcu_offboard_) return "FCU not in OFFBOARD";
   const double lag = now - start;
   if (lag > config_.max_start_lag_s) {
     std::snprintf(buf, sizeof(buf), "trajectory start lies %.2f s in the past (tolerance %.2f s)", lag,
@@ -143,6 +149,18 @@ Setpoint SetpointSampler::sample(double now) {
   Setpoint sp;
   std::string why;
   const bool fresh = odometryFresh(now, &why);
+  const bool pilot = fcu_known_ && !fcu_offboard_;  // the FCU is not taking our setpoints
+  if (pilot) {
+    if (active_ || has_pending_)
+      hold_reason_ = "FCU left OFFBOARD, plan " + std::to_string(active_ ? plan_id_ : pending_id_) + " abandoned";
+    active_ = false;
+    has_pending_ = false;
+    if (has_odom_) {  // follow the vehicle, so engaging OFFBOARD keeps it where it is
+      hold_position_ = odom_position_;
+      hold_yaw_ = odom_yaw_;
+      has_hold_ = true;
+    }
+  }
   if (has_pending_ && !fresh) {
     has_pending_ = false;
     hold_reason_ = why + ", queued plan " + std::to_string(pending_id_) + " dropped";
@@ -189,6 +207,9 @@ Setpoint SetpointSampler::sample(double now) {
   sp.joints = hold_joints_;
   if (!fresh)
     sp.status = "hold: " + why;
+  else if (pilot)
+    sp.status = "hold: FCU not in OFFBOARD, following the odometry" +
+                (hold_reason_.rfind("FCU left", 0) == 0 ? " (" + hold_reason_ + ")" : std::string());
   else if (has_pending_)
     sp.status = "hold: waiting for plan " + std::to_string(pending_id_) + " to start";
   else

@@ -23,6 +23,7 @@
 
 #include "am_planning/ros/bridge_simulator_config.h"
 #include "am_planning/ros/mavros_position_target.h"
+#include "am_planning/ros/mavros_state.h"
 #include "am_planning/ros/trajectory_conversions.h"
 #include "am_planning/setpoint_sampler.h"
 
@@ -63,6 +64,8 @@ class BridgeNodelet : public nodelet::Nodelet {
                               ros::TransportHints().tcpNoDelay());
     joint_sub_ = nh_.subscribe(config_.joint_state_topic, 5, &BridgeNodelet::onJointState, this,
                                ros::TransportHints().tcpNoDelay());
+    if (config_.gate_on_offboard)
+      state_sub_ = nh_.subscribe(config_.state_topic, 5, &BridgeNodelet::onState, this);
     timer_ = pnh_.createSteadyTimer(ros::WallDuration(1.0 / config_.rate_hz), &BridgeNodelet::onTimer, this);
     spinner_ = std::make_unique<ros::AsyncSpinner>(1, &queue_);
     spinner_->start();
@@ -77,6 +80,7 @@ class BridgeNodelet : public nodelet::Nodelet {
   void onTrajectory(const am_msgs::CoupledTrajectory::ConstPtr& msg) { pending_traj_ = msg; }
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) { odom_ = msg; }
   void onJointState(const sensor_msgs::JointState::ConstPtr& msg) { joints_ = msg; }
+  void onState(const mavros_wire::State::ConstPtr& msg) { state_ = msg; }
 
   // ---- the stream ----
   void onTimer(const ros::SteadyTimerEvent&) {
@@ -97,6 +101,10 @@ class BridgeNodelet : public nodelet::Nodelet {
       const double t = odom_->header.stamp.isZero() ? now : odom_->header.stamp.toSec();
       sampler_->updateOdometry(Eigen::Vector3d(p.x, p.y, p.z), yaw, t);
       odom_.reset();
+    }
+    if (state_) {
+      sampler_->updateFcuMode(state_->mode == mavros_wire::State::MODE_PX4_OFFBOARD);
+      state_.reset();
     }
     if (joints_) {
       Eigen::Vector2d q;
@@ -210,12 +218,13 @@ class BridgeNodelet : public nodelet::Nodelet {
   std::unique_ptr<SetpointSampler> sampler_;
   double arm_dt_{0.02};
   ros::Publisher setpoint_pub_, arm_pub_, status_pub_;
-  ros::Subscriber traj_sub_, odom_sub_, joint_sub_;
+  ros::Subscriber traj_sub_, odom_sub_, joint_sub_, state_sub_;
   ros::SteadyTimer timer_;
   // Latest inputs, written by the callbacks, consumed by the timer (same thread).
   am_msgs::CoupledTrajectory::ConstPtr pending_traj_;
   nav_msgs::Odometry::ConstPtr odom_;
   sensor_msgs::JointState::ConstPtr joints_;
+  mavros_wire::State::ConstPtr state_;
   std::string last_status_, refusal_;
   double last_status_time_{0.0};
 };

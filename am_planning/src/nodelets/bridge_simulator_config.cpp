@@ -111,6 +111,8 @@ BridgeConfig loadBridgeConfig(const ros::NodeHandle& nh, const std::string& owne
     p.reject(nh.resolveName("setpoint_mode") + " is '" + mode + "', expected raw or position");
   p.optional("topics/odometry", c.odom_topic);
   p.optional("topics/joint_states", c.joint_state_topic);
+  p.optional("topics/state", c.state_topic);
+  p.optional("gate_on_offboard", c.gate_on_offboard);
   p.optional("topics/setpoint_raw", c.setpoint_raw_topic);
   p.optional("topics/setpoint_position", c.setpoint_position_topic);
   p.optional("topics/joint_trajectory", c.joint_trajectory_topic);

@@ -152,6 +152,33 @@ TEST(SetpointSampler, StaleOdometryAbandonsTheTrajectoryAndHolds) {
   EXPECT_NEAR(sp.position.x(), -0.5, 1e-9);
 }
 
+TEST(SetpointSampler, OutsideOffboardTheHoldFollowsTheVehicle) {
+  SetpointSampler s{SamplerConfig{}};
+  s.updateOdometry({-1, 0, 0.6}, 0.0, 1.0);
+  EXPECT_NEAR(s.sample(1.0).position.z(), 0.6, 1e-12);  // no mode known: first odometry
+  s.updateFcuMode(false);
+  s.updateOdometry({-1, 0, 1.4}, 0.2, 2.0);  // the pilot climbs in POSCTL
+  Setpoint sp = s.sample(2.0);
+  EXPECT_EQ(sp.status, "hold: FCU not in OFFBOARD, following the odometry");
+  EXPECT_NEAR(sp.position.z(), 1.4, 1e-12);
+  EXPECT_NEAR(sp.yaw, 0.2, 1e-12);
+  EXPECT_EQ(s.offerTrajectory(makeMove({-1, 0, 1.4}, 1.0, 2.0), 1, 2.0, 2.0), "FCU not in OFFBOARD");
+  s.updateFcuMode(true);  // OFFBOARD engaged: hold where it is
+  s.updateOdometry({-1, 0, 1.45}, 0.2, 2.1);
+  sp = s.sample(2.1);
+  EXPECT_NEAR(sp.position.z(), 1.4, 1e-12);
+  ASSERT_EQ(s.offerTrajectory(makeMove({-1, 0, 1.4}, 1.0, 2.0), 2, 2.1, 2.1), "");
+  EXPECT_TRUE(s.sample(2.5).tracking);
+  s.updateFcuMode(false);  // pilot takes over mid-flight
+  s.updateOdometry({-0.9, 0, 1.4}, 0.2, 2.6);
+  sp = s.sample(2.6);
+  EXPECT_FALSE(sp.tracking);
+  EXPECT_NE(sp.status.find("plan 2 abandoned"), std::string::npos) << sp.status;
+  EXPECT_NEAR(sp.position.x(), -0.9, 1e-12);
+  s.updateFcuMode(true);
+  EXPECT_FALSE(s.sample(2.7).tracking);  // not resumed
+}
+
 TEST(SetpointSampler, ValidatesItsConfig) {
   SamplerConfig cfg;
   EXPECT_EQ(cfg.validate(), "");

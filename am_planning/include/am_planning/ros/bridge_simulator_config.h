@@ -23,6 +23,8 @@ struct BridgeConfig {
   SetpointMode setpoint_mode{SetpointMode::kRaw};
   std::string odom_topic{"/mavros/local_position/odom"};
   std::string joint_state_topic{"/dynamixel_workbench/joint_states"};
+  std::string state_topic{"/mavros/state"};
+  bool gate_on_offboard{true};  ///< use the FCU mode: outside OFFBOARD hold follows odometry
   std::string setpoint_raw_topic{"/mavros/setpoint_raw/local"};
   std::string setpoint_position_topic{"/mavros/setpoint_position/local"};
   std::string joint_trajectory_topic{"/dynamixel_workbench/joint_trajectory"};
