@@ -102,29 +102,54 @@ void CoupledNlp::update(const Eigen::VectorXd& z, bool with_gradient) {
 
 void CoupledNlp::channel(const MincoSpline& sp, int which, int seg, double frac, int k, bool grad,
                          ChannelEval* out) const {
+  // Hot path (every sample of every SLSQP evaluation): bases on the stack, plain loops.
   const int N = sp.numCoeffs();
+  if (N > 16) throw std::invalid_argument("CoupledNlp: polynomial degree above 15");
   const double Ti = sp.durations()(seg);
   const double tau = frac * Ti;
-  const Eigen::RowVectorXd beta = monomialBasis(N, tau, k);
-  const auto Ci = sp.coeffs().middleRows(N * seg, N);
-  out->value = (beta * Ci).transpose();
-  if (!grad) return;
+  double beta[16] = {0.0}, beta1[16] = {0.0};
+  {
+    double p = 1.0;
+    for (int j = k; j < N; ++j, p *= tau) {
+      double f = 1.0;
+      for (int m = 0; m < k; ++m) f *= static_cast<double>(j - m);
+      beta[j] = f * p;
+    }
+    p = 1.0;
+    for (int j = k + 1; j < N; ++j, p *= tau) {
+      double f = 1.0;
+      for (int m = 0; m < k + 1; ++m) f *= static_cast<double>(j - m);
+      beta1[j] = f * p;
+    }
+  }
   const int dim = sp.dim();
-  out->jac = Eigen::MatrixXd::Zero(dim, nz_);
+  const int r0 = N * seg;
+  const Eigen::MatrixXd& C = sp.coeffs();
+  auto dotCol = [&](const double* b, const Eigen::MatrixXd& M, int col) {
+    double acc = 0.0;
+    const double* m = M.data() + static_cast<size_t>(col) * M.rows() + r0;  // column-major
+    for (int j = 0; j < N; ++j) acc += b[j] * m[j];
+    return acc;
+  };
+  out->value.resize(dim);
+  for (int d = 0; d < dim; ++d) out->value(d) = dotCol(beta, C, d);
+  if (!grad) return;
+  out->jac.setZero(dim, nz_);
   const Eigen::MatrixXd& dtail = which == 0 ? dtail_pos_ : which == 1 ? dtail_yaw_ : dtail_joint_;
-  const double g_tail = beta.dot(sp.dCdTailValue().segment(N * seg, N));
-  const Eigen::RowVectorXd beta1 = monomialBasis(N, tau, k + 1);
-  const Eigen::RowVectorXd dval_dT = beta1 * Ci;  // direct dependence through tau = frac * T_seg
-  Eigen::RowVectorXd gq;
-  if (n_ > 1) gq = beta * sp.dCdWaypoint().middleRows(N * seg, N);
+  double g_tail = 0.0;
+  {
+    const double* t = sp.dCdTailValue().data() + r0;
+    for (int j = 0; j < N; ++j) g_tail += beta[j] * t[j];
+  }
   for (int d = 0; d < dim; ++d) {
     for (int j = 0; j + 1 < n_; ++j) {
       const int idx = which == 0 ? idxPos(j, d) : which == 1 ? idxYaw(j) : idxJoint(j, d);
-      out->jac(d, idx) = gq(j);
+      out->jac(d, idx) = dotCol(beta, sp.dCdWaypoint(), j);
     }
     if (np_ > 0) out->jac.row(d).segment(idxParam(0), np_) += g_tail * dtail.row(d);
-    for (int l = 0; l < n_; ++l) out->jac(d, idxT(l)) += beta.dot(sp.dCdDuration(l).block(N * seg, d, N, 1).col(0));
-    out->jac(d, idxT(seg)) += frac * dval_dT(d);
+    for (int l = 0; l < n_; ++l) out->jac(d, idxT(l)) += dotCol(beta, sp.dCdDuration(l), d);
+    // Direct dependence through tau = frac * T_seg.
+    out->jac(d, idxT(seg)) += frac * dotCol(beta1, C, d);
   }
 }
 
@@ -223,7 +248,6 @@ void CoupledNlp::sampleRows(const Eigen::VectorXd& z, const SamplePoint& sp, Eig
   // so the continuous trajectory stays inside (none where the start itself is closer).
   const DynamicLimits& L = cf.limits;
   double lim_scale[11];
-  const Eigen::RowVectorXd* lim_grad[11];
   double lim_val[11], lim_hi[11], lim_lo[11];
   int q = 0;
   for (int d = 0; d < 3; ++d, ++q) lim_val[q] = v.value(d), lim_hi[q] = L.v_max(d), lim_lo[q] = -L.v_max(d), lim_scale[q] = L.v_max(d);
@@ -243,15 +267,16 @@ void CoupledNlp::sampleRows(const Eigen::VectorXd& z, const SamplePoint& sp, Eig
     (*values)(geo + 2 * k + 1) = (lim_lo[k] - lim_val[k]) / lim_scale[k];
   }
   if (!g) return;
-  Eigen::RowVectorXd gr[11];
+  // Gradient sources of the limit rows: (channel Jacobian, row), no copies.
+  const Eigen::MatrixXd* src[11];
+  int srow[11];
   {
     int k = 0;
-    for (int d = 0; d < 3; ++d) gr[k++] = v.jac.row(d);
-    for (int d = 0; d < 3; ++d) gr[k++] = a.jac.row(d);
-    gr[k++] = yd.jac.row(0);
-    for (int d = 0; d < 2; ++d) gr[k++] = thd.jac.row(d);
-    for (int d = 0; d < 2; ++d) gr[k++] = th.jac.row(d);
-    for (int j = 0; j < 11; ++j) lim_grad[j] = &gr[j];
+    for (int d = 0; d < 3; ++d, ++k) src[k] = &v.jac, srow[k] = d;
+    for (int d = 0; d < 3; ++d, ++k) src[k] = &a.jac, srow[k] = d;
+    src[k] = &yd.jac, srow[k] = 0, ++k;
+    for (int d = 0; d < 2; ++d, ++k) src[k] = &thd.jac, srow[k] = d;
+    for (int d = 0; d < 2; ++d, ++k) src[k] = &th.jac, srow[k] = d;
   }
   std::vector<Eigen::MatrixXd> Jw(poly_env ? verts.size() : 0);  // lazily, per needed vertex
   auto rowGrad = [&](int r, auto out) {  // out: a row block of jac, written through
@@ -272,7 +297,7 @@ void CoupledNlp::sampleRows(const Eigen::VectorXd& z, const SamplePoint& sp, Eig
     }
     const int k = (r - geo) / 2;
     const double sign = (r - geo) % 2 == 0 ? 1.0 : -1.0;
-    out = (sign / lim_scale[k]) * *lim_grad[k];
+    out = (sign / lim_scale[k]) * src[k]->row(srow[k]);
   };
   if (rows) {
     jac->resize(static_cast<int>(rows->size()), nz_);
