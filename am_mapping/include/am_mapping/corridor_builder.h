@@ -78,10 +78,14 @@ class CorridorBuilder {
   /// Throws std::invalid_argument with CorridorConfig::validate()'s reason.
   explicit CorridorBuilder(const CorridorConfig& config);
   CorridorResult build(const OccupancyMap& map, const CorridorRequest& request) const;
+  /// Builds the derived grids (inflated, obstacle surfaces) of the map's current revision
+  /// now, so the next build() on it does not pay for them. Optional.
+  void prepare(const OccupancyMap& map) const;
   const CorridorConfig& config() const { return config_; }
 
  private:
   struct Cache;
+  static void refresh(Cache& cache, const OccupancyMap& map, double inflation_radius);
   CorridorConfig config_;
   std::shared_ptr<Cache> cache_;
 };

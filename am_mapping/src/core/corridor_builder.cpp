@@ -332,6 +332,19 @@ bool omplSearch(const VoxelGrid& g, const Eigen::Vector3d& s, const Eigen::Vecto
 
 }  // namespace
 
+void CorridorBuilder::refresh(Cache& cache, const OccupancyMap& map, double inflation_radius) {
+  if (cache.occupied && cache.revision == map.revision()) return;
+  cache.occupied = map.occupancyGrid();
+  cache.inflated = std::make_shared<VoxelGrid>(inflate(*cache.occupied, inflation_radius));
+  cache.surface = std::make_shared<VoxelGrid>(surfaceCells(*cache.occupied));
+  cache.revision = map.revision();
+}
+
+void CorridorBuilder::prepare(const OccupancyMap& map) const {
+  std::lock_guard<std::mutex> lock(cache_->mutex);
+  refresh(*cache_, map, config_.inflation_radius);
+}
+
 CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorRequest& req) const {
   CorridorResult res;
   const auto t0 = Clock::now();
@@ -347,12 +360,7 @@ CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorReq
   std::shared_ptr<const VoxelGrid> occ, infl, surf;
   {
     std::lock_guard<std::mutex> lock(cache_->mutex);
-    if (!cache_->occupied || cache_->revision != map.revision()) {
-      cache_->occupied = map.occupancyGrid();
-      cache_->inflated = std::make_shared<VoxelGrid>(inflate(*cache_->occupied, config_.inflation_radius));
-      cache_->surface = std::make_shared<VoxelGrid>(surfaceCells(*cache_->occupied));
-      cache_->revision = map.revision();
-    }
+    refresh(*cache_, map, config_.inflation_radius);
     occ = cache_->occupied;
     infl = cache_->inflated;
     surf = cache_->surface;

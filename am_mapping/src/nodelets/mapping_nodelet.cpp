@@ -110,7 +110,11 @@ class MappingNodelet : public nodelet::Nodelet {
     searchMethodFromString(cfg_.search_method, &cfg_.corridor.method);
     builder_ = std::make_unique<CorridorBuilder>(cfg_.corridor);
     shared_ = SharedMap::registry(cfg_.shared_map_name);
-    shared_->reset(loadMap());
+    {
+      auto map = loadMap();
+      builder_->prepare(*map);  // the first ~compute_corridor then finds the inflated grid ready
+      shared_->reset(std::move(map));
+    }
 
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(tf_buffer_);
     cells_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("occupied_cells", 1, true);

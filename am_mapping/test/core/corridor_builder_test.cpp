@@ -259,6 +259,7 @@ TEST(CorridorBuilder, CacheFollowsMapChanges) {
   CorridorRequest req;
   req.start = {-1.5, 0.0, 1.0};
   req.goal = {1.5, 0.0, 1.0};
+  builder.prepare(*map);
   ASSERT_TRUE(builder.build(*map, req).ok());
   map->addBox({{0.0, -0.8, 0.5}, {0.4, 0.8, 1.5}, 0.0});  // close the opening
   EXPECT_EQ(builder.build(*map, req).status, CorridorStatus::kUnreachable);
