@@ -686,11 +686,14 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
   for (int i = 0; i < n; ++i)
     for (int k = (i == 0 ? 1 : 0); k <= K; ++k) samples.push_back({i, static_cast<double>(k) / K});
   std::set<std::pair<int, int>> active;
+  double max_row = 0.0;  // largest sampled row value seen by the last screen (> 0: violated)
   auto screen = [&](double hull_slack, double lim_slack, int from_sample) {
     int added = 0;
     Eigen::VectorXd vals;
+    if (from_sample == 0) max_row = -1e300;
     for (int s = from_sample; s < static_cast<int>(samples.size()); ++s) {
       nlp.sampleRows(z, samples[s], &vals, nullptr);
+      max_row = std::max(max_row, vals.maxCoeff());
       for (int r = 0; r < vals.size(); ++r) {
         const RowKind kind = nlp.rowKind(samples[s].segment, r);
         double slack = kind == RowKind::kHull ? hull_slack : lim_slack;
@@ -761,14 +764,7 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
     }
     // Rows added while strictly satisfied do not change a KKT point, so re-solve only when
     // a sampled row or the dense check is actually violated.
-    bool violated = dc.max_violation > 1e-3 || dc.min_clearance < cfg_.safety_margin;
-    {
-      Eigen::VectorXd vals;
-      for (size_t s = 0; s < samples.size() && !violated; ++s) {
-        nlp.sampleRows(z, samples[s], &vals, nullptr);
-        violated = vals.maxCoeff() > 1e-6;
-      }
-    }
+    const bool violated = dc.max_violation > 1e-3 || dc.min_clearance < cfg_.safety_margin || max_row > 1e-6;
     if (std::getenv("AM_PLANNER_DEBUG")) {
       Eigen::VectorXd vals;
       for (size_t s = 0; s < samples.size(); ++s) {
