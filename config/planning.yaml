@@ -51,16 +51,18 @@ corridor:
 
 # RViz markers (~markers, ~corridor_markers, ~robot_markers). Colours are [r, g, b, a] in [0, 1];
 # the corridor and trajectory colours are distinctive on purpose: the off-screen RViz test
-# looks for them in the screenshot (test/rviz_demo_test.py reads them from here).
+# looks for them in the screenshot (test/rviz_demo_test.py reads them from here). They are
+# pastel (no channel near 0), so neither the fully saturated height colours of the map voxels
+# nor the grey grid can be mistaken for them.
 visualization:
   path_samples: 300
   hull_instants: 7                 # robot polyhedron drawn at this many instants, 0 .. T
   robot_rate: 10.0                 # Hz, live robot from odometry + joint states
   line_width: 0.04                 # m
-  trajectory_color: [1.0, 0.5, 0.0, 1.0]   # multirotor path: orange (255, 128, 0)
+  trajectory_color: [1.0, 0.7, 0.4, 1.0]   # multirotor path: light orange (255, 179, 102)
   ee_path_color: [1.0, 0.0, 1.0, 1.0]      # end-effector path and goal: magenta
   hull_color: [0.3, 0.45, 1.0, 0.25]       # robot polyhedron (edges opaque)
-  corridor_color: [0.0, 1.0, 0.8, 1.0]     # corridor edges: aqua (0, 255, 204)
+  corridor_color: [0.55, 1.0, 0.85, 1.0]   # corridor edges: pale aqua (140, 255, 217)
   corridor_face_alpha: 0.06                # corridor faces: corridor_color at this alpha
   arm_color: [0.95, 0.95, 0.95, 1.0]       # arm at start and at goal
   robot_color: [0.9, 0.15, 0.15, 1.0]      # live robot (red)

@@ -176,7 +176,7 @@ class PlanningNodeletTest(unittest.TestCase):
 
         def shows_green():
             c, text = self._marker_colour()
-            return c is not None and c.g > 0.7 and c.r < 0.3 and text.startswith("planned")
+            return c is not None and c.g > 0.9 and c.r < 0.6 and text.startswith("planned")
 
         self.assertTrue(sg.wait_for(shows_green, 5.0), f"marker shows {self._marker_colour()}")
         # An infeasible goal turns it red with the reason.
@@ -189,7 +189,7 @@ class PlanningNodeletTest(unittest.TestCase):
 
         def shows_red():
             c, text = self._marker_colour()
-            return c is not None and c.r > 0.7 and c.g < 0.3 and text.startswith("failed") and r.reason in text
+            return c is not None and c.r > 0.9 and c.g < 0.6 and text.startswith("failed") and r.reason in text
 
         self.assertTrue(sg.wait_for(shows_red, 5.0), f"marker shows {self._marker_colour()}")
 

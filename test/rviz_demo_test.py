@@ -20,6 +20,14 @@ from rviz_harness import capture, count_colour  # noqa: E402
 import send_scenario_goal as sg  # noqa: E402
 
 MIN_PIXELS = 150
+GOAL_PLANNED = (128, 255, 128)  # the goal marker's "planned" light green (goal_marker_nodelet.cpp)
+VOXEL_LOW = (204, 0, 255)       # the map voxels' colour at the lowest heights (octomap_server's height hue)
+
+
+def strict_count(hist, rgb):
+    """Pixels of exactly this colour up to light shading: the paths and corridor edges are
+    unlit lines, so they show their configured colour; darker or greyer pixels do not count."""
+    return count_colour(hist, rgb, tol=20, min_shade=0.7)
 
 
 def rgb(param):
@@ -38,17 +46,24 @@ class RvizDemoTest(unittest.TestCase):
                    "trajectory": rgb("/planning/visualization/trajectory_color")}
         sc = sg.load_scenario(rospy.get_param("~scenario"))
 
-        before = capture(config, before_png, timeout=60.0)
-        base = {k: count_colour(before.histogram, c) for k, c in colours.items()}
-        rospy.loginfo("before the plan (%s): %s", before_png, base)
+        # Wait until the map voxels are drawn, so "absent before the plan" means distinctive.
+        before = capture(config, before_png, expect=[VOXEL_LOW], timeout=60.0)
+        base = {k: strict_count(before.histogram, c) for k, c in colours.items()}
+        rospy.loginfo("before the plan (%s, voxels %s): %s", before_png,
+                      "drawn" if not before.missing else "NOT seen", base)
 
         res = sg.plan("/planning/plan_to_ee_pose", sg.goal_message(sc, "polyhedron"), 60.0)
         self.assertEqual(res.result.status, PlanResult.SUCCESS, res.result.reason)
 
-        shot = capture(config, out, expect=list(colours.values()), timeout=60.0)
-        after = {k: count_colour(shot.histogram, c) for k, c in colours.items()}
+        # Also wait for the interactive goal (green once planned), so the picture shows it too.
+        shot = capture(config, out, expect=list(colours.values()) + [GOAL_PLANNED], timeout=60.0)
+        after = {k: strict_count(shot.histogram, c) for k, c in colours.items()}
         rospy.loginfo("after the plan (%s, %d start(s)): %s", out, shot.attempts, after)
+        rospy.loginfo("goal marker green: %d px before, %d after", count_colour(before.histogram, GOAL_PLANNED),
+                      count_colour(shot.histogram, GOAL_PLANNED))
         for name, c in colours.items():
+            self.assertLess(base[name], MIN_PIXELS // 3,
+                            f"{name} colour {c} is not distinctive: {base[name]} px of it before any plan")
             self.assertGreaterEqual(after[name], MIN_PIXELS, f"{name} colour {c} not in {out}: {after[name]} px")
             self.assertGreaterEqual(after[name] - base[name], MIN_PIXELS,
                                     f"{name} colour {c} was already in the frame before the plan "

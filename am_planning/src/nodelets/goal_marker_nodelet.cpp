@@ -144,8 +144,9 @@ class GoalMarkerNodelet : public nodelet::Nodelet {
     std_msgs::ColorRGBA c;
     c.a = 1.0f;
     switch (outcome) {
-      case Outcome::kPlanned: c.r = 0.1f, c.g = 0.8f, c.b = 0.1f; break;
-      case Outcome::kFailed: c.r = 0.9f, c.g = 0.1f, c.b = 0.1f; break;
+      // Light green / red: unlike the map voxels' saturated height colours, easy to find in a picture.
+      case Outcome::kPlanned: c.r = 0.5f, c.g = 1.0f, c.b = 0.5f; break;
+      case Outcome::kFailed: c.r = 1.0f, c.g = 0.45f, c.b = 0.45f; break;
       default: c.r = c.g = c.b = 0.6f; break;
     }
     visualization_msgs::InteractiveMarker im;

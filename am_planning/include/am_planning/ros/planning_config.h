@@ -21,10 +21,10 @@ struct VisualizationConfig {
   int hull_instants{7};       ///< instants at which the robot polyhedron is drawn (incl. 0 and T)
   double robot_rate{10.0};    ///< Hz, live robot markers from the measured state
   double line_width{0.03};    ///< m
-  Rgba trajectory_color{1.0f, 0.5f, 0.0f, 1.0f};   ///< multirotor path
+  Rgba trajectory_color{1.0f, 0.7f, 0.4f, 1.0f};   ///< multirotor path
   Rgba ee_path_color{1.0f, 0.9f, 0.0f, 1.0f};      ///< end-effector path
   Rgba hull_color{0.3f, 0.45f, 1.0f, 0.25f};       ///< robot polyhedron faces (edges opaque)
-  Rgba corridor_color{0.0f, 0.9f, 0.9f, 1.0f};     ///< corridor edges (faces at corridor_face_alpha)
+  Rgba corridor_color{0.55f, 1.0f, 0.85f, 1.0f};   ///< corridor edges (faces at corridor_face_alpha)
   double corridor_face_alpha{0.08};
   Rgba arm_color{0.9f, 0.9f, 0.9f, 1.0f};          ///< arm at start and goal
   Rgba robot_color{0.85f, 0.2f, 0.6f, 1.0f};       ///< live robot
