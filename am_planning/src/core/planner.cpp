@@ -322,7 +322,7 @@ class PlanRun {
   double remaining() const { return cfg_.max_solve_time_s - msSince(t0_) / 1000.0; }
   std::string checkRequest() const;
   EndChoice chooseEnd() const;
-  bool endPoseFree(double yaw, const Eigen::Vector2d& th, Eigen::Vector3d* body) const;
+  bool endPoseFree(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body) const;
   bool solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, const std::vector<Eigen::Vector3d>& wps,
                        const EndChoice& end, PlanStatus* fail_status, std::string* fail_reason);
   std::string verify(CoupledNlp& nlp, const Eigen::VectorXd& z, DenseCheck* dc) const;
@@ -357,7 +357,7 @@ std::string PlanRun::checkRequest() const {
   return "";
 }
 
-bool PlanRun::endPoseFree(double yaw, const Eigen::Vector2d& th, Eigen::Vector3d* body) const {
+bool PlanRun::endPoseFree(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body) const {
   const Eigen::Matrix3d R = rotZ(yaw);
   const Eigen::Vector3d pee = armForwardKinematics(robot_, th).end_effector;
   const Eigen::Vector3d x = req_.goal.position - R * pee;
@@ -371,8 +371,11 @@ bool PlanRun::endPoseFree(double yaw, const Eigen::Vector2d& th, Eigen::Vector3d
   // The hull must be free with room to spare: the last corridor polyhedron must hold it.
   for (const auto& p : hullProbePoints(robot_, x, R, th, 0.5 * res))
     if (map_.isOccupied(p)) return false;
-  for (const auto& v : robotHullVerticesBody(robot_, th))
-    if (map_.distanceToObstacle(x + R * v, 1.0) < cfg_.safety_margin + 0.1) return false;
+  // Clearance for the corridor decomposition around the goal; the end effector itself sits
+  // on the goal point (already checked free), which may be right at an obstacle surface.
+  const std::vector<Eigen::Vector3d> vb = robotHullVerticesBody(robot_, th);
+  for (size_t k = 0; k + 1 < vb.size(); ++k)
+    if (map_.distanceToObstacle(x + R * vb[k], 1.0) < cfg_.safety_margin + clearance) return false;
   return true;
 }
 
@@ -474,18 +477,23 @@ EndChoice PlanRun::chooseEnd() const {
   bool any_in_bounds = false;
   const EndCandidate* best = nullptr;
   Eigen::Vector3d body;
-  int tested = 0;
-  for (const auto& c : cands) {
-    if (++tested > 4000) break;  // bounded work; the ordering puts the useful ones first
-    Eigen::Vector3d x = req_.goal.position - rotZ(c.yaw) * armForwardKinematics(robot_, {c.theta1, c.theta2}).end_effector;
-    bool inb = true;
-    for (int d = 0; d < 3; ++d) inb = inb && x(d) > map_.boundsMin()(d) && x(d) < map_.boundsMax()(d);
-    any_in_bounds = any_in_bounds || inb;
-    if (!inb) continue;
-    if (endPoseFree(c.yaw, {c.theta1, c.theta2}, &body)) {
-      best = &c;
-      break;
+  // First pass wants 0.1 m around the hull (room for the goal polyhedron); the second accepts
+  // 0.02 m. Bounded work: the ordering puts the cheap moves first.
+  for (double clearance : {0.1, 0.02}) {
+    int tested = 0;
+    for (const auto& c : cands) {
+      if (++tested > 20000 || remaining() <= 0.0) break;
+      Eigen::Vector3d x = req_.goal.position - rotZ(c.yaw) * armForwardKinematics(robot_, {c.theta1, c.theta2}).end_effector;
+      bool inb = true;
+      for (int d = 0; d < 3; ++d) inb = inb && x(d) > map_.boundsMin()(d) && x(d) < map_.boundsMax()(d);
+      any_in_bounds = any_in_bounds || inb;
+      if (!inb) continue;
+      if (endPoseFree(c.yaw, {c.theta1, c.theta2}, clearance, &body)) {
+        best = &c;
+        break;
+      }
     }
+    if (best) break;
   }
   if (!best) {
     out.status = any_in_bounds ? PlanStatus::kGoalInCollision : PlanStatus::kGoalOutOfWorkspace;
