@@ -482,7 +482,12 @@ EndChoice PlanRun::chooseEnd() const {
   for (double clearance : {0.1, 0.02}) {
     int tested = 0;
     for (const auto& c : cands) {
-      if (++tested > 20000 || remaining() <= 0.0) break;
+      if (remaining() <= 0.0) {
+        out.status = PlanStatus::kTimeLimit;
+        out.reason = "time limit of " + std::to_string(cfg_.max_solve_time_s) + " s reached choosing the end pose";
+        return out;
+      }
+      if (++tested > 20000) break;
       Eigen::Vector3d x = req_.goal.position - rotZ(c.yaw) * armForwardKinematics(robot_, {c.theta1, c.theta2}).end_effector;
       bool inb = true;
       for (int d = 0; d < 3; ++d) inb = inb && x(d) > map_.boundsMin()(d) && x(d) < map_.boundsMax()(d);
