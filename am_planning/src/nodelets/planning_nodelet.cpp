@@ -149,8 +149,8 @@ class PlanningNodelet : public nodelet::Nodelet {
     }
     job.reply = std::make_shared<std::promise<Reply>>();
     std::future<Reply> reply = job.reply->get_future();
-    if (!enqueue(std::move(job))) return false;
-    Reply r = reply.get();  // the worker (or shutdown) always fulfils it
+    enqueue(std::move(job));
+    Reply r = reply.get();  // the worker, a full queue or shutdown always fulfils it
     res.result = r.result;
     res.trajectory = r.trajectory;
     return true;
@@ -159,11 +159,14 @@ class PlanningNodelet : public nodelet::Nodelet {
   /// False (and the goal's result published) when the queue is full or shutting down.
   bool enqueue(Job job) {
     std::unique_lock<std::mutex> lock(queue_mutex_);
-    if (stopping_ || static_cast<int>(queue_.size()) >= config_.max_queued_goals) {
+    const bool stopping = stopping_;
+    if (stopping || static_cast<int>(queue_.size()) >= config_.max_queued_goals) {
       lock.unlock();
       auto r = failureResult(job.goal_id, am_msgs::PlanResult::INVALID_REQUEST,
-                             stopping_ ? "planner is shutting down" : "too many goals queued", config_.frame_id,
-                             ros::Time::now());
+                             stopping ? "planner is shutting down"
+                                      : "too many goals queued (max_queued_goals " +
+                                            std::to_string(config_.max_queued_goals) + ")",
+                             config_.frame_id, ros::Time::now());
       if (job.reply) job.reply->set_value(Reply{r, {}});
       publishResult(r);
       return false;
