@@ -359,6 +359,7 @@ DenseCheck CoupledNlp::denseCheck(const Eigen::VectorXd& z, double dt) {
   for (int i = 0; i < n_; ++i) {
     const double Ti = z(idxT(i));
     const am_mapping::Polyhedron& poly = setup_.polyhedra[i];
+    const int nf = poly.numFaces();
     const int steps = std::max(1, static_cast<int>(std::ceil(Ti / dt)));
     Eigen::MatrixXd cp = pos_.coeffs().middleRows(Np * i, Np);  // column-major: column d is contiguous
     Eigen::MatrixXd cy = yaw_.coeffs().middleRows(Ny * i, Ny);
@@ -388,9 +389,14 @@ DenseCheck CoupledNlp::denseCheck(const Eigen::VectorXd& z, double dt) {
         verts[nv++] = x + R * arm.shoulder;
         verts[nv++] = x + R * arm.elbow;
         verts[nv++] = x + R * arm.end_effector;
-        for (const auto& w : verts) slack = std::min(slack, (poly.b - poly.A * w).minCoeff());
+        // Plain loops: a dynamic-size Eigen temporary here would allocate per vertex and sample.
+        for (const auto& w : verts)
+          for (int f = 0; f < nf; ++f)
+            slack = std::min(slack, poly.b(f) - (poly.A(f, 0) * w.x() + poly.A(f, 1) * w.y() + poly.A(f, 2) * w.z()));
       } else {
-        slack = (poly.b - poly.A * x).minCoeff() - cf.sphere_radius;
+        for (int f = 0; f < nf; ++f)
+          slack = std::min(slack, poly.b(f) - (poly.A(f, 0) * x.x() + poly.A(f, 1) * x.y() + poly.A(f, 2) * x.z()));
+        slack -= cf.sphere_radius;
       }
       out.min_clearance = std::min(out.min_clearance, slack);
       double viol = cf.safety_margin - slack;

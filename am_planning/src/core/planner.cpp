@@ -113,7 +113,8 @@ std::string vecStr(const Eigen::Vector3d& v) {
 /// A candidate end configuration (hover at the goal).
 struct EndCandidate {
   double yaw, theta1, theta2;
-  double score;
+  double score;  ///< s, time the slowest of the yaw/joint moves needs at its rate limit
+  double tie;    ///< s, sum of those times: among equal scores, the smaller total move
 };
 
 struct EndChoice {
@@ -466,14 +467,20 @@ EndChoice PlanRun::chooseEnd() const {
       }
       for (double t2 : t2s) {
         if (t1 < jmin(0) || t1 > jmax(0) || t2 < jmin(1) || t2 > jmax(1)) continue;
-        const double score = std::max({std::abs(d.yaw - s.yaw) / cfg_.limits.yaw_rate_max,
-                                       std::abs(t1 - s.joints(0)) / cfg_.limits.joint_rate_max(0),
-                                       std::abs(t2 - s.joints(1)) / cfg_.limits.joint_rate_max(1)});
-        cands.push_back({d.yaw, t1, t2, score});
+        const double my = std::abs(d.yaw - s.yaw) / cfg_.limits.yaw_rate_max;
+        const double m1 = std::abs(t1 - s.joints(0)) / cfg_.limits.joint_rate_max(0);
+        const double m2 = std::abs(t2 - s.joints(1)) / cfg_.limits.joint_rate_max(1);
+        cands.push_back({d.yaw, t1, t2, std::max({my, m1, m2}), my + m1 + m2});
       }
     }
   }
-  std::sort(cands.begin(), cands.end(), [](const EndCandidate& a, const EndCandidate& b) { return a.score < b.score; });
+  // Usually the cheapest candidate is free: put it first in O(n) and sort the rest only if
+  // it is not (sorting ~20k candidates costs about a millisecond).
+  const auto by_score = [](const EndCandidate& a, const EndCandidate& b) {
+    return a.score < b.score || (a.score == b.score && a.tie < b.tie);
+  };
+  if (!cands.empty()) std::iter_swap(cands.begin(), std::min_element(cands.begin(), cands.end(), by_score));
+  bool sorted = false;
   bool any_in_bounds = false;
   const EndCandidate* best = nullptr;
   Eigen::Vector3d body;
@@ -481,7 +488,12 @@ EndChoice PlanRun::chooseEnd() const {
   // 0.02 m. Bounded work: the ordering puts the cheap moves first.
   for (double clearance : {0.1, 0.02}) {
     int tested = 0;
-    for (const auto& c : cands) {
+    for (size_t ci = 0; ci < cands.size(); ++ci) {
+      if (ci == 1 && !sorted) {
+        std::sort(cands.begin() + 1, cands.end(), by_score);
+        sorted = true;
+      }
+      const EndCandidate& c = cands[ci];
       if (remaining() <= 0.0) {
         out.status = PlanStatus::kTimeLimit;
         out.reason = "time limit of " + std::to_string(cfg_.max_solve_time_s) + " s reached choosing the end pose";
