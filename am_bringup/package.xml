@@ -12,5 +12,14 @@
   <exec_depend>nodelet</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>rospkg</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
   <test_depend>rostest</test_depend>
+  <!-- off-screen RViz tests (test/rviz_harness.py) -->
+  <test_depend>xvfb</test_depend>
+  <test_depend>imagemagick</test_depend>
 </package>
