@@ -325,7 +325,7 @@ class PlanRun {
   EndChoice chooseEnd() const;
   bool endPoseFree(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body) const;
   bool solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, const std::vector<Eigen::Vector3d>& wps,
-                       const EndChoice& end, PlanStatus* fail_status, std::string* fail_reason);
+                       const EndChoice& end, bool restart, PlanStatus* fail_status, std::string* fail_reason);
   std::string verify(CoupledNlp& nlp, const Eigen::VectorXd& z, DenseCheck* dc) const;
 
   const RobotConfig& robot_;
@@ -615,8 +615,20 @@ std::string PlanRun::verify(CoupledNlp& nlp, const Eigen::VectorXd& z, DenseChec
 }
 
 bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, const std::vector<Eigen::Vector3d>& wps,
-                              const EndChoice& end, PlanStatus* fail_status, std::string* fail_reason) {
+                              const EndChoice& end_in, bool restart, PlanStatus* fail_status, std::string* fail_reason) {
   const int n = static_cast<int>(polys.size());
+  // A restart after SLSQP ended infeasible (typically: it traded arrival time for joint or yaw
+  // motion of the free end configuration and got stuck with a rate limit violated) pins the end
+  // configuration at the closed-form choice and starts from a slower time allocation: a
+  // different, much better conditioned problem whose initial guess is nearly feasible.
+  EndChoice end = end_in;
+  if (restart && end.map.numParams() > 0) {
+    end.map.offset = end.map.config(end.p0);
+    end.map.J.resize(3, 0);
+    end.map.p_lower.resize(0);
+    end.map.p_upper.resize(0);
+    end.p0.resize(0);
+  }
   NlpSetup setup;
   setup.robot = robot_;
   setup.config = cfg_;
@@ -652,7 +664,7 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
   // weights it, not the limits, sets the arrival time, so start there.
   const CostWeights& wgt = cfg_.weights;
   const double T_cost = std::pow(3600.0 * wgt.jerk * L * L / wgt.time, 1.0 / 6.0);
-  const double T_total = std::max({T_pos, T_yaw, T_joint, T_cost, 1.0});
+  const double T_total = (restart ? 1.5 : 1.0) * std::max({T_pos, T_yaw, T_joint, T_cost, 1.0});
   for (int i = 0; i < n; ++i) {
     const double share = (cum[i + 1] - cum[i]) / L;
     z(nlp.idxT(i)) = std::max(T_total * share, 0.2 * T_total / n);
@@ -900,9 +912,23 @@ PlanResult PlanRun::run() {
   PlanStatus fs = PlanStatus::kSolverFailure;
   std::string fr;
   for (int extra = 0; extra <= cfg_.max_extra_segments; ++extra) {
-    if (solveOnCorridor(polys, wps, end, &fs, &fr)) {
+    bool solved = solveOnCorridor(polys, wps, end, false, &fs, &fr);
+    bool restarted = false;
+    if (!solved && fs == PlanStatus::kSolverFailure && remaining() > 0.0) {
+      // Same segments, different start: end configuration pinned, slower time allocation.
+      PlanStatus fs2 = PlanStatus::kSolverFailure;
+      std::string fr2;
+      solved = solveOnCorridor(polys, wps, end, true, &fs2, &fr2);
+      restarted = true;
+      if (!solved && fs2 != PlanStatus::kSolverFailure) {
+        fs = fs2;
+        fr = fr2;
+      }
+    }
+    if (solved) {
       result_.status = PlanStatus::kSuccess;
       result_.reason = extra == 0 ? "ok" : "ok after adding " + std::to_string(extra) + " segment(s)";
+      if (restarted) result_.reason += " (restarted with the end configuration pinned)";
       result_.stats.total_time_ms = msSince(t0_);
       return result_;
     }

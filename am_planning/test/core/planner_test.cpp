@@ -323,3 +323,62 @@ TEST(Planner, HigherPositionDegreeWorks) {
   even.position_degree = 6;
   EXPECT_EQ(CoupledPlanner(robot, even).plan(req, *map).status, PlanStatus::kInvalidRequest);
 }
+
+namespace {
+/// The reference state at t of a trajectory, as the planning nodelet hands it to a replan.
+StartState stateAt(const RobotConfig& robot, const CoupledTrajectory& tr, double t) {
+  const CoupledState s = tr.sample(robot, t);
+  StartState st;
+  st.position = s.position;
+  st.velocity = s.velocity;
+  st.acceleration = s.acceleration;
+  st.yaw = s.yaw;
+  st.yaw_rate = s.yaw_rate;
+  st.joints = s.joints;
+  st.joint_rates = s.joint_rates;
+  return st;
+}
+}  // namespace
+
+TEST(Planner, InFlightReplansToNearbyGoalsSucceed) {
+  // Replans while flying S1: the start is the reference state (velocity, acceleration, yaw and
+  // joint rates) at several instants of the first plan; the goals are S1's moved by up to
+  // 10 cm (the ROS engineer's failing case: [1.6, 0, 1.1] from a moving start). Every replan
+  // must succeed, pass the audit, and be quick.
+  const RobotConfig robot;
+  PlannerConfig cfg;
+  cfg.max_solve_time_s = 60.0;  // the property is success, not speed on a loaded machine
+  const MapSpec spec = wallWorld();
+  const auto map = am_mapping::OccupancyMap::fromSpec(spec);
+  const CoupledPlanner planner(robot, cfg);
+  const PlanResult first = planner.plan(s1Request(), *map);
+  ASSERT_TRUE(first.ok()) << first.reason;
+  const double T = first.trajectory.duration();
+  const std::vector<Eigen::Vector3d> goals = {{1.6, 0.0, 1.1}, {1.6, 0.0, 1.2}, {1.5, 0.0, 1.2}, {1.7, 0.0, 1.2},
+                                              {1.6, 0.1, 1.2}, {1.6, -0.1, 1.15}, {1.6, 0.0, 1.3}};
+  int failures = 0, runs = 0;
+  double worst_ms = 0.0;
+  for (double frac : {0.05, 0.15, 0.25, 0.35, 0.5, 0.65, 0.8, 0.9}) {
+    const double t = frac * T + 0.4;  // now + 0.4 s, as the nodelet does
+    for (const auto& g : goals) {
+      PlanRequest req;
+      req.start = stateAt(robot, first.trajectory, t);
+      req.goal.position = g;
+      const PlanResult res = planner.plan(req, *map);
+      ++runs;
+      SCOPED_TRACE("t = " + std::to_string(t) + " goal [" + std::to_string(g.x()) + ", " + std::to_string(g.y()) + ", " +
+                   std::to_string(g.z()) + "]");
+      if (!res.ok()) {
+        ++failures;
+        std::printf("replan t=%.3f goal [%.2f %.2f %.2f] failed after %.0f ms: %s\n", t, g.x(), g.y(), g.z(),
+                    res.stats.total_time_ms, res.reason.c_str());
+        ADD_FAILURE() << res.reason;
+        continue;
+      }
+      worst_ms = std::max(worst_ms, res.stats.total_time_ms);
+      expectValidPlan(robot, cfg, req, res, spec.boxes);
+    }
+  }
+  std::printf("in-flight replans: %d of %d succeeded, slowest %.1f ms\n", runs - failures, runs, worst_ms);
+  EXPECT_EQ(failures, 0);
+}
