@@ -1,5 +1,8 @@
 // am_plan: plan one coupled trajectory for a scenario file and print one JSON object.
 //   am_plan --scenario FILE.yaml [--envelope polyhedron|sphere] [--csv OUT.csv] [--dt 0.01] [--repeat N]
+//           [--max-time S]
+// --max-time overrides the wall-clock caps (planner.max_solve_time_s and the corridor's JPS
+// limit) of the scenario: tests pass a generous value so their outcome never depends on load.
 // Exit 0 on success, 1 when no feasible plan exists (reason given), 2 on bad input.
 #include <algorithm>
 #include <chrono>
@@ -23,7 +26,7 @@ namespace {
 
 int usage(const std::string& why) {
   std::cerr << "am_plan: " << why << "\nusage: am_plan --scenario FILE.yaml [--envelope polyhedron|sphere] "
-               "[--csv OUT.csv] [--dt 0.01] [--repeat N]\n";
+               "[--csv OUT.csv] [--dt 0.01] [--repeat N] [--max-time S]\n";
   return 2;
 }
 
@@ -60,6 +63,7 @@ int main(int argc, char** argv) {
   std::string scenario_file, csv_file, envelope_arg;
   double dt = 0.01;
   int repeat = 1;
+  double max_time = 0.0;  // 0: the scenario's caps
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&](const char* name) -> std::string {
@@ -78,6 +82,10 @@ int main(int argc, char** argv) {
         const std::string v = next("--repeat");
         repeat = std::stoi(v);
         if (repeat < 1) return usage("--repeat must be >= 1 (got " + v + ")");
+      } else if (a == "--max-time") {
+        const std::string v = next("--max-time");
+        max_time = std::stod(v);
+        if (!(max_time > 0.0) || !std::isfinite(max_time)) return usage("--max-time must be > 0 s (got " + v + ")");
       } else if (a == "-h" || a == "--help") {
         usage("help");
         return 0;
@@ -95,6 +103,10 @@ int main(int argc, char** argv) {
   try {
     sc = io::loadScenario(scenario_file);
     if (!envelope_arg.empty()) sc.planner.envelope = io::parseEnvelope(envelope_arg, "command line", "--envelope");
+    if (max_time > 0.0) {
+      sc.planner.max_solve_time_s = max_time;
+      sc.planner.corridor.jps_time_limit_s = max_time;
+    }
     map = am_mapping::OccupancyMap::fromSpec(sc.map);
   } catch (const std::exception& e) {
     std::cerr << "am_plan: " << e.what() << "\n";

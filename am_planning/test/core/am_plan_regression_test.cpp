@@ -26,9 +26,11 @@ struct PlanRun {
   std::string out;
 };
 
-PlanRun runPlan(const std::string& args) {
+/// Runs am_plan with `args`; planning runs get a generous wall-clock cap (--max-time 60) so the
+/// outcome never depends on the machine's load.
+PlanRun runPlan(const std::string& args, bool generous_cap = true) {
   PlanRun r;
-  const std::string cmd = std::string(AM_PLAN_EXE) + " " + args + " 2>/dev/null";
+  const std::string cmd = std::string(AM_PLAN_EXE) + " " + args + (generous_cap ? " --max-time 60" : "") + " 2>/dev/null";
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
   char buf[4096];
@@ -205,8 +207,18 @@ TEST(AmPlan, BadInputExitsTwoNamingFileKeyAndValue) {
   EXPECT_NE(r.out.find("cube"), std::string::npos);
   r = runPlan("--scenario /nonexistent/x.yaml");
   EXPECT_EQ(r.exit_code, 2);
-  r = runPlan("");
+  r = runPlan("", false);
   EXPECT_EQ(r.exit_code, 2);
+  r = runPlan("--scenario " + scenarioPath("s1") + " --max-time 0", false);
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST(AmPlan, TinyTimeCapExitsOneWithTimeLimit) {
+  // Deterministic: 1 ns is over before the first check.
+  const PlanRun r = runPlan("--scenario " + scenarioPath("s1") + " --max-time 1e-9", false);
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_EQ(jsonString(r.out, "status"), "time_limit") << r.out;
+  EXPECT_FALSE(jsonString(r.out, "reason").empty());
 }
 
 TEST(AmPlan, InfeasibleGoalExitsOne) {

@@ -18,6 +18,16 @@ using am_mapping::MapSpec;
 
 namespace {
 
+/// Default planner config with generous wall-clock caps: a unit test's outcome must never
+/// depend on the machine's load (valgrind, parallel builds). Only the time-limit status test
+/// uses a cap, one so tiny that it always triggers.
+PlannerConfig testConfig() {
+  PlannerConfig cfg;
+  cfg.max_solve_time_s = 60.0;
+  cfg.corridor.jps_time_limit_s = 60.0;
+  return cfg;
+}
+
 MapSpec wallWorld() {
   MapSpec spec;  // Scenario 1's map
   spec.boxes.push_back({Eigen::Vector3d(0.0, -1.2, -0.6), Eigen::Vector3d(0.6, 1.2, 1.2), 0.0});
@@ -65,7 +75,7 @@ void expectValidPlan(const RobotConfig& robot, const PlannerConfig& cfg, const P
 
 TEST(Planner, Scenario1SucceedsWithAllProperties) {
   const RobotConfig robot;
-  PlannerConfig cfg;
+  PlannerConfig cfg = testConfig();
   const MapSpec spec = wallWorld();
   const auto map = am_mapping::OccupancyMap::fromSpec(spec);
   const PlanRequest req = s1Request();
@@ -77,7 +87,7 @@ TEST(Planner, Scenario1SucceedsWithAllProperties) {
 
 TEST(Planner, FixedDirectionIsExactAndRangeIsHonoured) {
   const RobotConfig robot;
-  PlannerConfig cfg;
+  PlannerConfig cfg = testConfig();
   const MapSpec spec = wallWorld();
   const auto map = am_mapping::OccupancyMap::fromSpec(spec);
   PlanRequest req = s1Request();
@@ -103,7 +113,7 @@ TEST(Planner, FixedDirectionIsExactAndRangeIsHonoured) {
 TEST(Planner, MovingStartIsContinued) {
   // A replan from a moving reference state starts exactly on it.
   const RobotConfig robot;
-  PlannerConfig cfg;
+  PlannerConfig cfg = testConfig();
   const MapSpec spec = wallWorld();
   const auto map = am_mapping::OccupancyMap::fromSpec(spec);
   PlanRequest req = s1Request();
@@ -120,7 +130,7 @@ TEST(Planner, StatusPaths) {
   const MapSpec spec = wallWorld();
   const auto map = am_mapping::OccupancyMap::fromSpec(spec);
   auto run = [&](const PlanRequest& req, const PlannerConfig& cfg) { return CoupledPlanner(robot, cfg).plan(req, *map); };
-  const PlannerConfig cfg;
+  const PlannerConfig cfg = testConfig();
   {
     PlanRequest r = s1Request();
     r.goal.position.x() = NAN;
@@ -175,7 +185,7 @@ TEST(Planner, StatusPaths) {
   }
   {
     PlannerConfig c = cfg;
-    c.max_solve_time_s = 1e-6;
+    c.max_solve_time_s = 1e-9;  // over before the first check: deterministic
     const PlanResult res = run(s1Request(), c);
     EXPECT_EQ(res.status, PlanStatus::kTimeLimit) << res.reason;
   }
@@ -200,7 +210,7 @@ TEST(Planner, NoCorridorWhenTheGoalIsWalledIn) {
   spec.boxes.push_back({Eigen::Vector3d(0.0, -3.6, -0.6), Eigen::Vector3d(0.3, 3.6, 3.1), 0.0});
   const auto map = am_mapping::OccupancyMap::fromSpec(spec);
   PlanRequest r = s1Request();
-  const PlanResult res = CoupledPlanner(robot, PlannerConfig()).plan(r, *map);
+  const PlanResult res = CoupledPlanner(robot, testConfig()).plan(r, *map);
   EXPECT_EQ(res.status, PlanStatus::kNoCorridor) << res.reason;
 }
 
@@ -228,7 +238,7 @@ TEST(Planner, RandomWorldsProperties) {
       const double yaw = req.start.yaw + 0.3 * uyaw(rng);
       req.goal.direction = Eigen::Vector3d(std::cos(yaw), std::sin(yaw), -0.3).normalized();
     }
-    PlannerConfig cfg;
+    PlannerConfig cfg = testConfig();
     cfg.envelope = world % 4 == 3 ? Envelope::kSphere : Envelope::kPolyhedron;
     const PlanResult res = CoupledPlanner(robot, cfg).plan(req, *map);
     ++trials;
@@ -262,7 +272,7 @@ TEST(Planner, PlanIsConstAndRepeatable) {
   const RobotConfig robot;
   const MapSpec spec = wallWorld();
   const auto map = am_mapping::OccupancyMap::fromSpec(spec);
-  const CoupledPlanner planner(robot, PlannerConfig());
+  const CoupledPlanner planner(robot, testConfig());
   const PlanResult a = planner.plan(s1Request(), *map);
   const PlanResult b = planner.plan(s1Request(), *map);
   ASSERT_TRUE(a.ok() && b.ok());
@@ -293,7 +303,7 @@ TEST(Planner, ConcurrentPlansOnOneMapAgree) {
   const RobotConfig robot;
   const MapSpec spec = wallWorld();
   const auto map = am_mapping::OccupancyMap::fromSpec(spec);
-  const CoupledPlanner planner(robot, PlannerConfig());
+  const CoupledPlanner planner(robot, testConfig());
   PlanResult a, b;
   std::thread ta([&] { a = planner.plan(s1Request(), *map); });
   std::thread tb([&] { b = planner.plan(s1Request(), *map); });
@@ -306,7 +316,7 @@ TEST(Planner, ConcurrentPlansOnOneMapAgree) {
 TEST(Planner, HigherPositionDegreeWorks) {
   // Degree 7 (minimum-snap-order spline, C^6) still penalises jerk and meets every property.
   const RobotConfig robot;
-  PlannerConfig cfg;
+  PlannerConfig cfg = testConfig();
   cfg.position_degree = 7;
   cfg.yaw_degree = 5;
   const MapSpec spec = wallWorld();
@@ -346,8 +356,7 @@ TEST(Planner, InFlightReplansToNearbyGoalsSucceed) {
   // 10 cm (the ROS engineer's failing case: [1.6, 0, 1.1] from a moving start). Every replan
   // must succeed, pass the audit, and be quick.
   const RobotConfig robot;
-  PlannerConfig cfg;
-  cfg.max_solve_time_s = 60.0;  // the property is success, not speed on a loaded machine
+  PlannerConfig cfg = testConfig();
   const MapSpec spec = wallWorld();
   const auto map = am_mapping::OccupancyMap::fromSpec(spec);
   const CoupledPlanner planner(robot, cfg);
