@@ -23,10 +23,11 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES am_mapping_core am_mapping_io am_mapping_nodelets
   CATKIN_DEPENDS ${ROS_DEPS}
-  DEPENDS OCTOMAP)
+  DEPENDS OCTOMAP
+  CFG_EXTRAS am_build.cmake)
 
-# Our own code only: warnings as the project's bar, third-party headers as SYSTEM.
-set(AM_WARNINGS -Wall -Wextra)
+# The shared build helpers (AM_WARNINGS, am_add_tools, am_add_*_gtests, ...), also exported.
+include(cmake/am_build.cmake)
 
 # ---- ROS-free core: Eigen + OctoMap + OMPL only ----
 file(GLOB AM_MAPPING_CORE_SRC CONFIGURE_DEPENDS src/core/*.cpp)
@@ -57,15 +58,7 @@ get_filename_component(AM_MAPPING_REAL_DIR "${CMAKE_CURRENT_SOURCE_DIR}" REALPAT
 get_filename_component(AM_SHARED_DIR "${AM_MAPPING_REAL_DIR}/../../shared" ABSOLUTE)
 
 # ---- Tools and benchmarks (ROS-free) ----
-file(GLOB AM_MAPPING_TOOLS CONFIGURE_DEPENDS src/tools/*.cpp)
-foreach(tool_src ${AM_MAPPING_TOOLS})
-  get_filename_component(tool ${tool_src} NAME_WE)
-  add_executable(${tool} ${tool_src})
-  target_link_libraries(${tool} am_mapping_io am_mapping_core)
-  target_compile_options(${tool} PRIVATE ${AM_WARNINGS})
-  target_compile_definitions(${tool} PRIVATE AM_BENCH_SHARED_DIR="${AM_SHARED_DIR}")
-  install(TARGETS ${tool} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-endforeach()
+am_add_tools(am_mapping_io am_mapping_core DEFINITIONS AM_BENCH_SHARED_DIR="${AM_SHARED_DIR}")
 
 install(TARGETS am_mapping_core am_mapping_io am_mapping_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -75,41 +68,19 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  # Every test/core/<name>_test.cpp is one gtest of the ROS-free core.
-  file(GLOB AM_MAPPING_CORE_TESTS CONFIGURE_DEPENDS test/core/*_test.cpp)
-  foreach(test_src ${AM_MAPPING_CORE_TESTS})
-    get_filename_component(test_name ${test_src} NAME_WE)
-    catkin_add_gtest(am_mapping_${test_name} ${test_src}
-      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
-    target_link_libraries(am_mapping_${test_name} am_mapping_io am_mapping_core ${GTEST_MAIN_LIBRARIES})
-    target_compile_options(am_mapping_${test_name} PRIVATE ${AM_WARNINGS})
-    target_compile_definitions(am_mapping_${test_name} PRIVATE
-      AM_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../shared"
-      AM_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config")
-  endforeach()
-  # Every test/*.test is a rostest of the real nodelets.
+  am_add_core_gtests(am_mapping am_mapping_io am_mapping_core)
+  # Every test/*.test is a rostest of the real nodelets, with gtest clients test/ros/*_rostest.cpp.
   find_package(rostest REQUIRED)
-  file(GLOB AM_MAPPING_ROSTEST_GTESTS CONFIGURE_DEPENDS test/ros/*_rostest.cpp)
-  set(AM_MAPPING_ROSTEST_TARGETS "")
-  foreach(test_src ${AM_MAPPING_ROSTEST_GTESTS})
-    get_filename_component(test_name ${test_src} NAME_WE)
-    add_executable(am_mapping_${test_name} ${test_src})
-    target_include_directories(am_mapping_${test_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${GTEST_INCLUDE_DIRS})
-    target_link_libraries(am_mapping_${test_name} am_mapping_nodelets am_mapping_io am_mapping_core ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
-    target_compile_options(am_mapping_${test_name} PRIVATE ${AM_WARNINGS})
-    add_dependencies(am_mapping_${test_name} ${catkin_EXPORTED_TARGETS})
-    add_dependencies(tests am_mapping_${test_name})
-    list(APPEND AM_MAPPING_ROSTEST_TARGETS am_mapping_${test_name})
-  endforeach()
+  am_add_rostest_clients(am_mapping am_mapping_nodelets am_mapping_io am_mapping_core)
   # geb079*.test get the real map's path (shared/ beside the repository) as map_file.
   file(GLOB AM_MAPPING_ROSTESTS CONFIGURE_DEPENDS test/*.test)
   foreach(t ${AM_MAPPING_ROSTESTS})
     get_filename_component(t_name ${t} NAME_WE)
     if(t_name MATCHES "^geb079")
       add_rostest(${t} ARGS map_file:=${AM_SHARED_DIR}/data/geb079.bt
-        DEPENDENCIES am_mapping_nodelets ${AM_MAPPING_ROSTEST_TARGETS})
+        DEPENDENCIES am_mapping_nodelets ${am_mapping_ROSTEST_CLIENTS})
     else()
-      add_rostest(${t} DEPENDENCIES am_mapping_nodelets ${AM_MAPPING_ROSTEST_TARGETS})
+      add_rostest(${t} DEPENDENCIES am_mapping_nodelets ${am_mapping_ROSTEST_CLIENTS})
     endif()
   endforeach()
 endif()

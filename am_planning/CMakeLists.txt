@@ -29,7 +29,7 @@ catkin_package(
   LIBRARIES am_planning_core am_planning_io am_planning_nodelets
   CATKIN_DEPENDS ${ROS_DEPS})
 
-set(AM_WARNINGS -Wall -Wextra)
+# AM_WARNINGS and the am_add_* helpers come from am_mapping (cmake/am_build.cmake, CFG_EXTRAS).
 # am_mapping's ROS-free libraries, found through catkin but linked without any ROS library.
 set(AM_MAPPING_CORE_LIBS)
 foreach(lib ${am_mapping_LIBRARIES})
@@ -62,14 +62,7 @@ target_compile_options(am_planning_nodelets PRIVATE ${AM_WARNINGS})
 add_dependencies(am_planning_nodelets ${catkin_EXPORTED_TARGETS})
 
 # ---- Command-line tools and benchmarks (ROS-free): am_plan, am_bench_* ----
-file(GLOB AM_PLANNING_TOOLS CONFIGURE_DEPENDS src/tools/*.cpp)
-foreach(tool_src ${AM_PLANNING_TOOLS})
-  get_filename_component(tool ${tool_src} NAME_WE)
-  add_executable(${tool} ${tool_src})
-  target_link_libraries(${tool} am_planning_io am_planning_core)
-  target_compile_options(${tool} PRIVATE ${AM_WARNINGS})
-  install(TARGETS ${tool} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-endforeach()
+am_add_tools(am_planning_io am_planning_core)
 
 install(TARGETS am_planning_core am_planning_io am_planning_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -79,19 +72,8 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  # Every test/core/<name>_test.cpp is one gtest of the ROS-free core.
-  file(GLOB AM_PLANNING_CORE_TESTS CONFIGURE_DEPENDS test/core/*_test.cpp)
-  foreach(test_src ${AM_PLANNING_CORE_TESTS})
-    get_filename_component(test_name ${test_src} NAME_WE)
-    catkin_add_gtest(am_planning_${test_name} ${test_src}
-      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
-    target_link_libraries(am_planning_${test_name} am_planning_io am_planning_core ${GTEST_MAIN_LIBRARIES})
-    target_compile_options(am_planning_${test_name} PRIVATE ${AM_WARNINGS})
-    target_compile_definitions(am_planning_${test_name} PRIVATE
-      AM_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../shared"
-      AM_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config"
-      AM_PLAN_EXE="${CATKIN_DEVEL_PREFIX}/lib/am_planning/am_plan")
-  endforeach()
+  am_add_core_gtests(am_planning am_planning_io am_planning_core
+    DEFINITIONS AM_PLAN_EXE="${CATKIN_DEVEL_PREFIX}/lib/am_planning/am_plan")
   # ROS-side gtests without roscore (message round trips, wire MD5s): test/ros/*_msgtest.cpp
   file(GLOB AM_PLANNING_MSG_TESTS CONFIGURE_DEPENDS test/ros/*_msgtest.cpp)
   foreach(test_src ${AM_PLANNING_MSG_TESTS})
@@ -111,15 +93,7 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   # Rostests of the real nodelets: test/*.test, with gtest clients test/ros/*_rostest.cpp.
   find_package(rostest REQUIRED)
-  file(GLOB AM_PLANNING_ROSTEST_GTESTS CONFIGURE_DEPENDS test/ros/*_rostest.cpp)
-  foreach(test_src ${AM_PLANNING_ROSTEST_GTESTS})
-    get_filename_component(test_name ${test_src} NAME_WE)
-    add_executable(am_planning_${test_name} ${test_src})
-    target_include_directories(am_planning_${test_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${GTEST_INCLUDE_DIRS})
-    target_link_libraries(am_planning_${test_name} am_planning_io am_planning_core ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
-    target_compile_options(am_planning_${test_name} PRIVATE ${AM_WARNINGS})
-    add_dependencies(am_planning_${test_name} ${catkin_EXPORTED_TARGETS})
-  endforeach()
+  am_add_rostest_clients(am_planning am_planning_io am_planning_core)
   file(GLOB AM_PLANNING_ROSTESTS CONFIGURE_DEPENDS test/*.test)
   foreach(t ${AM_PLANNING_ROSTESTS})
     add_rostest(${t})

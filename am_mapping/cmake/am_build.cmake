@@ -1,0 +1,64 @@
+# Build helpers shared by the am_planner packages. am_mapping include()s this file itself;
+# as catkin_package(CFG_EXTRAS) it reaches every package that does
+# find_package(catkin COMPONENTS am_mapping ...) (devel and install space alike).
+# Each helper globs the calling package's own folders and names targets <prefix>_<file>.
+
+# Our own code only: warnings as the project's bar, third-party headers as SYSTEM.
+set(AM_WARNINGS -Wall -Wextra)
+
+# am_add_tools(<libs...> [DEFINITIONS <defs...>])
+# Every src/tools/<name>.cpp is one executable <name> (ROS-free), installed to the package's bin.
+function(am_add_tools)
+  cmake_parse_arguments(AM "" "" "DEFINITIONS" ${ARGN})
+  file(GLOB tool_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/tools/*.cpp)
+  foreach(tool_src ${tool_srcs})
+    get_filename_component(tool ${tool_src} NAME_WE)
+    add_executable(${tool} ${tool_src})
+    target_link_libraries(${tool} ${AM_UNPARSED_ARGUMENTS})
+    target_compile_options(${tool} PRIVATE ${AM_WARNINGS})
+    if(AM_DEFINITIONS)
+      target_compile_definitions(${tool} PRIVATE ${AM_DEFINITIONS})
+    endif()
+    install(TARGETS ${tool} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  endforeach()
+endfunction()
+
+# am_add_core_gtests(<prefix> <libs...> [DEFINITIONS <defs...>])
+# Every test/core/<name>_test.cpp is one gtest <prefix>_<name>_test of the ROS-free core, run
+# in the package's test/ folder, with AM_SHARED_DIR and AM_CONFIG_DIR defined.
+function(am_add_core_gtests prefix)
+  cmake_parse_arguments(AM "" "" "DEFINITIONS" ${ARGN})
+  file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/core/*_test.cpp)
+  foreach(test_src ${test_srcs})
+    get_filename_component(test_name ${test_src} NAME_WE)
+    set(target ${prefix}_${test_name})
+    catkin_add_gtest(${target} ${test_src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
+    target_link_libraries(${target} ${AM_UNPARSED_ARGUMENTS} ${GTEST_MAIN_LIBRARIES})
+    target_compile_options(${target} PRIVATE ${AM_WARNINGS})
+    target_compile_definitions(${target} PRIVATE
+      AM_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../shared"
+      AM_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config"
+      ${AM_DEFINITIONS})
+  endforeach()
+endfunction()
+
+# am_add_rostest_clients(<prefix> <libs...>)
+# Every test/ros/<name>_rostest.cpp is one gtest client executable <prefix>_<name>_rostest for
+# the package's rostests, built with `tests`. The target names are returned in
+# <prefix>_ROSTEST_CLIENTS (for add_rostest(... DEPENDENCIES)).
+function(am_add_rostest_clients prefix)
+  file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/*_rostest.cpp)
+  set(targets "")
+  foreach(test_src ${test_srcs})
+    get_filename_component(test_name ${test_src} NAME_WE)
+    set(target ${prefix}_${test_name})
+    add_executable(${target} ${test_src})
+    target_include_directories(${target} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${GTEST_INCLUDE_DIRS})
+    target_link_libraries(${target} ${ARGN} ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+    target_compile_options(${target} PRIVATE ${AM_WARNINGS})
+    add_dependencies(${target} ${catkin_EXPORTED_TARGETS})
+    add_dependencies(tests ${target})
+    list(APPEND targets ${target})
+  endforeach()
+  set(${prefix}_ROSTEST_CLIENTS ${targets} PARENT_SCOPE)
+endfunction()
