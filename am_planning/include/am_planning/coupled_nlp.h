@@ -116,6 +116,10 @@ class CoupledNlp {
   int n_, np_, nz_;
   int s_pos_, s_yaw_, s_joint_;
   MincoSpline pos_, yaw_, joint_;
+  // sampleRows' work buffers (kept to avoid allocations per sample and evaluation).
+  ChannelEval ce_[7];
+  std::vector<Eigen::MatrixXd> jw_;
+  std::vector<char> jw_ok_;
   Eigen::VectorXd cached_z_;
   bool cached_grad_{false};
   // d tail value / d p for each channel (dim x np).

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 
 #include "am_mapping/corridor_builder.h"
@@ -128,7 +129,9 @@ struct PlanResult {
 ///  5. final verification at 1 ms (limits, hull in the corridor, end-effector goal) and against
 ///     the map (rotated hull every 0.05 s). Only a verified trajectory is a success.
 /// plan() is const and keeps all state on its own stack: safe to call from several threads
-/// on one map (the map must not change during the call).
+/// on one map (the map must not change during the call). The only state kept across calls is
+/// the corridor builder's grids derived from the map (inflated and surface voxels), cached per
+/// map revision behind a mutex (revisions are process-wide unique, so any map may be passed).
 class CoupledPlanner {
  public:
   CoupledPlanner(const RobotConfig& robot, const PlannerConfig& config);
@@ -140,6 +143,8 @@ class CoupledPlanner {
  private:
   RobotConfig robot_;
   PlannerConfig config_;
+  /// Built once (null when the corridor config is invalid: plan() then reports it).
+  std::shared_ptr<const am_mapping::CorridorBuilder> corridor_builder_;
 };
 
 }  // namespace am_planning

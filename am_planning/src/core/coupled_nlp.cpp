@@ -215,7 +215,8 @@ void CoupledNlp::sampleRows(const Eigen::VectorXd& z, const SamplePoint& sp, Eig
   update(z, g);
   const PlannerConfig& cf = setup_.config;
   const am_mapping::Polyhedron& poly = setup_.polyhedra[sp.segment];
-  ChannelEval x, v, a, y, yd, th, thd;
+  // Persistent buffers (this runs for every screened sample at every SLSQP evaluation).
+  ChannelEval &x = ce_[0], &v = ce_[1], &a = ce_[2], &y = ce_[3], &yd = ce_[4], &th = ce_[5], &thd = ce_[6];
   channel(pos_, 0, sp.segment, sp.fraction, 0, g, &x);
   channel(pos_, 0, sp.segment, sp.fraction, 1, g, &v);
   channel(pos_, 0, sp.segment, sp.fraction, 2, g, &a);
@@ -278,7 +279,10 @@ void CoupledNlp::sampleRows(const Eigen::VectorXd& z, const SamplePoint& sp, Eig
     for (int d = 0; d < 2; ++d, ++k) src[k] = &thd.jac, srow[k] = d;
     for (int d = 0; d < 2; ++d, ++k) src[k] = &th.jac, srow[k] = d;
   }
-  std::vector<Eigen::MatrixXd> Jw(poly_env ? verts.size() : 0);  // lazily, per needed vertex
+  // d(world vertex)/dz, lazily per needed vertex, in persistent buffers.
+  std::vector<Eigen::MatrixXd>& Jw = jw_;
+  if (Jw.size() < verts.size()) Jw.resize(verts.size());
+  jw_ok_.assign(verts.size(), 0);
   auto rowGrad = [&](int r, auto out) {  // out: a row block of jac, written through
     if (r < geo) {
       if (!poly_env) {
@@ -286,7 +290,8 @@ void CoupledNlp::sampleRows(const Eigen::VectorXd& z, const SamplePoint& sp, Eig
         return;
       }
       const int k = r / nf, f = r % nf;
-      if (Jw[k].size() == 0) {
+      if (!jw_ok_[k]) {
+        jw_ok_[k] = 1;
         Jw[k] = x.jac;
         for (int c = 0; c < 3; ++c) Jw[k] += (att.dR_dacc[c] * verts[k]) * a.jac.row(c);
         Jw[k] += (att.dR_dyaw * verts[k]) * y.jac;

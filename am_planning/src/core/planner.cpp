@@ -63,7 +63,25 @@ std::string PlannerConfig::validate() const {
   return why.str();
 }
 
-CoupledPlanner::CoupledPlanner(const RobotConfig& robot, const PlannerConfig& config) : robot_(robot), config_(config) {}
+namespace {
+/// The corridor search config actually used: the sphere baseline needs passages wide enough
+/// for the whole sphere, so it searches with that inflation.
+am_mapping::CorridorConfig effectiveCorridorConfig(const PlannerConfig& cfg) {
+  am_mapping::CorridorConfig c = cfg.corridor;
+  if (cfg.envelope == Envelope::kSphere) c.inflation_radius = std::max(c.inflation_radius, cfg.sphere_radius);
+  return c;
+}
+}  // namespace
+
+CoupledPlanner::CoupledPlanner(const RobotConfig& robot, const PlannerConfig& config) : robot_(robot), config_(config) {
+  // One builder for every call: its derived grids (inflation, surface) are cached per map
+  // revision, so replans on an unchanged map skip them.
+  try {
+    corridor_builder_ = std::make_shared<const am_mapping::CorridorBuilder>(effectiveCorridorConfig(config_));
+  } catch (const std::exception&) {
+    corridor_builder_.reset();  // invalid corridor config: plan() rebuilds and reports it
+  }
+}
 
 namespace {
 
@@ -141,6 +159,8 @@ struct SolveContext {
   int num_rows{0};
   nlopt_opt opt{nullptr};
   std::string error;
+  Eigen::VectorXd vals;  // constraint callback buffers
+  Eigen::MatrixXd jac;
 };
 
 double objectiveCb(unsigned n, const double* x, double* grad, void* data) {
@@ -163,8 +183,8 @@ void constraintCb(unsigned m, double* result, unsigned n, const double* x, doubl
   auto* ctx = static_cast<SolveContext*>(data);
   try {
     const Eigen::VectorXd z = Eigen::Map<const Eigen::VectorXd>(x, n).cwiseProduct(ctx->scale);
-    Eigen::VectorXd vals;
-    Eigen::MatrixXd jac;
+    Eigen::VectorXd& vals = ctx->vals;  // persistent: no allocation per sample group
+    Eigen::MatrixXd& jac = ctx->jac;
     unsigned r = 0;
     for (const auto& [s, rows] : ctx->groups) {
       ctx->nlp->sampleRows(z, (*ctx->samples)[s], &vals, grad ? &jac : nullptr, &rows);
@@ -307,8 +327,9 @@ namespace {
 
 class PlanRun {
  public:
-  PlanRun(const RobotConfig& robot, const PlannerConfig& cfg, const PlanRequest& req, const am_mapping::OccupancyMap& map)
-      : robot_(robot), cfg_(cfg), req_(req), map_(map), t0_(Clock::now()) {}
+  PlanRun(const RobotConfig& robot, const PlannerConfig& cfg, const PlanRequest& req, const am_mapping::OccupancyMap& map,
+          const am_mapping::CorridorBuilder* builder)
+      : robot_(robot), cfg_(cfg), req_(req), map_(map), builder_(builder), t0_(Clock::now()) {}
 
   PlanResult run();
 
@@ -332,6 +353,7 @@ class PlanRun {
   const PlannerConfig& cfg_;
   const PlanRequest& req_;
   const am_mapping::OccupancyMap& map_;
+  const am_mapping::CorridorBuilder* builder_;  ///< shared across calls; null: build one here
   Clock::time_point t0_;
   PlanResult result_;
 };
@@ -885,10 +907,8 @@ PlanResult PlanRun::run() {
     creq.goal_keep_points.push_back(req_.goal.position);
   }
   const auto t_c = Clock::now();
-  am_mapping::CorridorConfig ccfg = cfg_.corridor;
-  // The sphere baseline needs passages wide enough for the whole sphere: search with it.
-  if (cfg_.envelope == Envelope::kSphere) ccfg.inflation_radius = std::max(ccfg.inflation_radius, cfg_.sphere_radius);
-  result_.corridor = am_mapping::CorridorBuilder(ccfg).build(map_, creq);
+  if (builder_) result_.corridor = builder_->build(map_, creq);
+  else result_.corridor = am_mapping::CorridorBuilder(effectiveCorridorConfig(cfg_)).build(map_, creq);
   result_.stats.corridor_time_ms = msSince(t_c);
   if (!result_.corridor.ok()) {
     const auto cs = result_.corridor.status;
@@ -954,7 +974,7 @@ PlanResult PlanRun::run() {
 
 PlanResult CoupledPlanner::plan(const PlanRequest& request, const am_mapping::OccupancyMap& map) const {
   try {
-    return PlanRun(robot_, config_, request, map).run();
+    return PlanRun(robot_, config_, request, map, corridor_builder_.get()).run();
   } catch (const std::exception& e) {
     PlanResult r;
     r.status = PlanStatus::kSolverFailure;

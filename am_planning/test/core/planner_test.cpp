@@ -364,7 +364,8 @@ TEST(Planner, InFlightReplansToNearbyGoalsSucceed) {
   ASSERT_TRUE(first.ok()) << first.reason;
   const double T = first.trajectory.duration();
   const std::vector<Eigen::Vector3d> goals = {{1.6, 0.0, 1.1}, {1.6, 0.0, 1.2}, {1.5, 0.0, 1.2}, {1.7, 0.0, 1.2},
-                                              {1.6, 0.1, 1.2}, {1.6, -0.1, 1.15}, {1.6, 0.0, 1.3}};
+                                              {1.6, 0.1, 1.2}, {1.6, -0.1, 1.15}, {1.6, 0.0, 1.3},
+                                              {1.5, -0.1, 1.1}, {1.7, 0.1, 1.3}};
   int failures = 0, runs = 0;
   double worst_ms = 0.0;
   for (double frac : {0.05, 0.15, 0.25, 0.35, 0.5, 0.65, 0.8, 0.9}) {
