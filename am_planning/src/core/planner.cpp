@@ -476,7 +476,21 @@ EndChoice PlanRun::chooseEnd() const {
   // Score by the time the yaw and joint moves need at their rate limits (the scarce resource).
   std::vector<EndCandidate> cands;
   const double step = 0.1;
-  for (const Dir& d : dirs) {
+  // Without a direction goal the zero-move candidate (start yaw and joints, score 0) is the
+  // one tried first; when it is in the map and free at the first pass's clearance it is the
+  // choice, so the ~20k others need not be generated (about a millisecond).
+  bool zero_move_free = false;
+  if (g.mode == DirectionMode::kNone) {
+    const Eigen::Vector3d x = g.position - rotZ(s.yaw) * armForwardKinematics(robot_, s.joints).end_effector;
+    bool inb = true;
+    for (int d = 0; d < 3; ++d) inb = inb && x(d) > map_.boundsMin()(d) && x(d) < map_.boundsMax()(d);
+    Eigen::Vector3d body0;
+    if (inb && endPoseFree(s.yaw, s.joints, 0.1, &body0)) {
+      zero_move_free = true;
+      cands.push_back({s.yaw, s.joints(0), s.joints(1), 0.0, 0.0});
+    }
+  }
+  for (const Dir& d : zero_move_free ? std::vector<Dir>() : dirs) {
     std::vector<double> t1s = {s.joints(0)};
     for (double t1 = jmin(0); t1 <= jmax(0) + 1e-9; t1 += step) t1s.push_back(t1);
     for (double t1 : t1s) {
