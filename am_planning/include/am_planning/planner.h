@@ -57,7 +57,10 @@ struct PlannerConfig {
   int yaw_degree{3};
   int joint_degree{3};
   int max_iterations{500};          ///< SLSQP evaluations per solve (one solve per refinement round)
-  double max_solve_time_s{2.0};     ///< s, wall-clock cap of one planning call
+  /// s, wall-clock cap of one planning call. The outcome then depends on the machine's speed
+  /// and load: tests and tools that must be reproducible set it (and corridor.jps_time_limit_s)
+  /// generously, e.g. am_plan --max-time.
+  double max_solve_time_s{2.0};
   int max_extra_segments{3};        ///< retries with more segments when infeasible
   am_mapping::CorridorConfig corridor;
   /// Empty when valid, else the reason naming the field and value.
@@ -125,7 +128,11 @@ struct PlanResult {
 ///  4. reduced NLP (CoupledNlp, MINCO splines; variables = waypoints, durations, free end
 ///     parameters) by NLopt LD_SLSQP on screened sampled rows, rows re-chosen and samples added
 ///     where a 10 ms dense check finds violations, re-solved; kSolverFailure / kIterationLimit /
-///     kTimeLimit; retried with up to max_extra_segments more segments;
+///     kTimeLimit; a solve that ends infeasible is restarted on the same segments with the end
+///     configuration pinned at the closed-form choice and a 1.5x slower time allocation (this
+///     rescues e.g. in-flight replans near the goal, where the free end configuration lures
+///     SLSQP into a too-short T with a rate limit violated), then retried with up to
+///     max_extra_segments more segments;
 ///  5. final verification at 1 ms (limits, hull in the corridor, end-effector goal) and against
 ///     the map (rotated hull every 0.05 s). Only a verified trajectory is a success.
 /// plan() is const and keeps all state on its own stack: safe to call from several threads
