@@ -21,7 +21,7 @@ endif()
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES am_mapping_core am_mapping_io am_mapping_nodelets
+  LIBRARIES am_mapping_core am_mapping_io am_mapping_ros
   CATKIN_DEPENDS ${ROS_DEPS}
   DEPENDS OCTOMAP
   CFG_EXTRAS am_build.cmake)
@@ -44,11 +44,22 @@ target_include_directories(am_mapping_io PUBLIC include)
 target_link_libraries(am_mapping_io PUBLIC am_mapping_core ${YAML_CPP_LIBRARIES})
 target_compile_options(am_mapping_io PRIVATE ${AM_WARNINGS})
 
+# ---- ROS <-> core conversions (include/am_mapping/ros/): a plain library, exported, that the
+# mapping and planning nodelet libraries both link. Plugin libraries are never linked
+# into one another (class_loader would attribute their nodelet factories to the wrong one).
+file(GLOB AM_MAPPING_ROS_SRC CONFIGURE_DEPENDS src/ros/*.cpp)
+add_library(am_mapping_ros ${AM_MAPPING_ROS_SRC})
+target_include_directories(am_mapping_ros PUBLIC include)
+target_include_directories(am_mapping_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(am_mapping_ros PUBLIC am_mapping_core ${catkin_LIBRARIES})
+target_compile_options(am_mapping_ros PRIVATE ${AM_WARNINGS})
+add_dependencies(am_mapping_ros ${catkin_EXPORTED_TARGETS})
+
 # ---- Nodelets: thin ROS adapters around the core ----
 file(GLOB AM_MAPPING_NODELET_SRC CONFIGURE_DEPENDS src/nodelets/*.cpp)
 add_library(am_mapping_nodelets ${AM_MAPPING_NODELET_SRC})
 target_include_directories(am_mapping_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(am_mapping_nodelets am_mapping_io am_mapping_core ${catkin_LIBRARIES})
+target_link_libraries(am_mapping_nodelets am_mapping_ros am_mapping_io am_mapping_core ${catkin_LIBRARIES})
 target_compile_options(am_mapping_nodelets PRIVATE ${AM_WARNINGS})
 add_dependencies(am_mapping_nodelets ${catkin_EXPORTED_TARGETS})
 
@@ -60,7 +71,7 @@ get_filename_component(AM_SHARED_DIR "${AM_MAPPING_REAL_DIR}/../../shared" ABSOL
 # ---- Tools and benchmarks (ROS-free) ----
 am_add_tools(am_mapping_io am_mapping_core DEFINITIONS AM_BENCH_SHARED_DIR="${AM_SHARED_DIR}")
 
-install(TARGETS am_mapping_core am_mapping_io am_mapping_nodelets
+install(TARGETS am_mapping_core am_mapping_io am_mapping_ros am_mapping_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -71,7 +82,7 @@ if(CATKIN_ENABLE_TESTING)
   am_add_core_gtests(am_mapping am_mapping_io am_mapping_core)
   # Every test/*.test is a rostest of the real nodelets, with gtest clients test/ros/*_rostest.cpp.
   find_package(rostest REQUIRED)
-  am_add_rostest_clients(am_mapping am_mapping_nodelets am_mapping_io am_mapping_core)
+  am_add_rostest_clients(am_mapping am_mapping_ros am_mapping_io am_mapping_core)
   # geb079*.test get the real map's path (shared/ beside the repository) as map_file.
   file(GLOB AM_MAPPING_ROSTESTS CONFIGURE_DEPENDS test/*.test)
   foreach(t ${AM_MAPPING_ROSTESTS})

@@ -1,6 +1,5 @@
 #include "am_mapping/ros/conversions.h"
 
-#include <geometry_msgs/Point.h>
 #include <octomap/OcTree.h>
 
 #include <algorithm>
@@ -8,16 +7,6 @@
 
 namespace am_mapping::ros_util {
 namespace {
-
-geometry_msgs::Point toPoint(const Eigen::Vector3d& v) {
-  geometry_msgs::Point p;
-  p.x = v.x();
-  p.y = v.y();
-  p.z = v.z();
-  return p;
-}
-
-Eigen::Vector3d fromPoint(const geometry_msgs::Point& p) { return Eigen::Vector3d(p.x, p.y, p.z); }
 
 // Distinct hues per polyhedron so neighbours are told apart.
 std_msgs::ColorRGBA hue(double h, float alpha) {
@@ -35,6 +24,34 @@ std_msgs::ColorRGBA hue(double h, float alpha) {
 
 }  // namespace
 
+geometry_msgs::Point pointToMsg(const Eigen::Vector3d& v) {
+  geometry_msgs::Point p;
+  p.x = v.x();
+  p.y = v.y();
+  p.z = v.z();
+  return p;
+}
+
+Eigen::Vector3d pointFromMsg(const geometry_msgs::Point& p) { return Eigen::Vector3d(p.x, p.y, p.z); }
+
+void appendFaceLoop(const std::vector<Eigen::Vector3d>& loop, std::vector<geometry_msgs::Point>& triangles,
+                    std::vector<geometry_msgs::Point>& edges) {
+  for (size_t k = 1; k + 1 < loop.size(); ++k) {  // fan triangulation of a convex face
+    triangles.push_back(pointToMsg(loop[0]));
+    triangles.push_back(pointToMsg(loop[k]));
+    triangles.push_back(pointToMsg(loop[k + 1]));
+  }
+  for (size_t k = 0; k < loop.size(); ++k) {
+    edges.push_back(pointToMsg(loop[k]));
+    edges.push_back(pointToMsg(loop[(k + 1) % loop.size()]));
+  }
+}
+
+void appendPolyhedronMesh(const Polyhedron& poly, std::vector<geometry_msgs::Point>& triangles,
+                          std::vector<geometry_msgs::Point>& edges) {
+  for (const auto& loop : poly.faceLoops()) appendFaceLoop(loop, triangles, edges);
+}
+
 am_msgs::Polyhedron polyhedronToMsg(const Polyhedron& poly) {
   am_msgs::Polyhedron msg;
   for (int i = 0; i < poly.numFaces(); ++i) {
@@ -44,9 +61,9 @@ am_msgs::Polyhedron polyhedronToMsg(const Polyhedron& poly) {
     nv.y = n.y();
     nv.z = n.z();
     msg.normals.push_back(nv);
-    msg.points.push_back(toPoint(poly.seed + (poly.b(i) - n.dot(poly.seed)) * n));
+    msg.points.push_back(pointToMsg(poly.seed + (poly.b(i) - n.dot(poly.seed)) * n));
   }
-  msg.seed = toPoint(poly.seed);
+  msg.seed = pointToMsg(poly.seed);
   return msg;
 }
 
@@ -55,9 +72,9 @@ Polyhedron polyhedronFromMsg(const am_msgs::Polyhedron& msg) {
   const size_t n = std::min(msg.normals.size(), msg.points.size());
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d nv(msg.normals[i].x, msg.normals[i].y, msg.normals[i].z);
-    poly.addHalfSpace(nv, nv.dot(fromPoint(msg.points[i])));
+    poly.addHalfSpace(nv, nv.dot(pointFromMsg(msg.points[i])));
   }
-  poly.seed = fromPoint(msg.seed);
+  poly.seed = pointFromMsg(msg.seed);
   return poly;
 }
 
@@ -67,7 +84,7 @@ am_msgs::Corridor corridorToMsg(const Corridor& corridor, const std::vector<Eige
   msg.header.frame_id = frame_id;
   msg.header.stamp = stamp;
   for (const auto& p : corridor) msg.polyhedra.push_back(polyhedronToMsg(p));
-  for (const auto& p : path) msg.path.push_back(toPoint(p));
+  for (const auto& p : path) msg.path.push_back(pointToMsg(p));
   return msg;
 }
 
@@ -79,7 +96,7 @@ Corridor corridorFromMsg(const am_msgs::Corridor& msg) {
 
 std::vector<Eigen::Vector3d> pathFromMsg(const am_msgs::Corridor& msg) {
   std::vector<Eigen::Vector3d> out;
-  for (const auto& p : msg.path) out.push_back(fromPoint(p));
+  for (const auto& p : msg.path) out.push_back(pointFromMsg(p));
   return out;
 }
 
@@ -107,17 +124,7 @@ visualization_msgs::MarkerArray corridorToMarkers(const Corridor& corridor, cons
     edges.type = visualization_msgs::Marker::LINE_LIST;
     edges.scale.x = 0.01;  // line width (m)
     edges.color.a = 0.9f;
-    for (const auto& loop : corridor[i].faceLoops()) {
-      for (size_t k = 1; k + 1 < loop.size(); ++k) {  // fan triangulation of a convex face
-        faces.points.push_back(toPoint(loop[0]));
-        faces.points.push_back(toPoint(loop[k]));
-        faces.points.push_back(toPoint(loop[k + 1]));
-      }
-      for (size_t k = 0; k < loop.size(); ++k) {
-        edges.points.push_back(toPoint(loop[k]));
-        edges.points.push_back(toPoint(loop[(k + 1) % loop.size()]));
-      }
-    }
+    appendPolyhedronMesh(corridor[i], faces.points, edges.points);
     arr.markers.push_back(faces);
     arr.markers.push_back(edges);
   }
@@ -132,7 +139,7 @@ nav_msgs::Path pathToMsg(const std::vector<Eigen::Vector3d>& path, const std::st
   for (const auto& p : path) {
     geometry_msgs::PoseStamped ps;
     ps.header = msg.header;
-    ps.pose.position = toPoint(p);
+    ps.pose.position = pointToMsg(p);
     ps.pose.orientation.w = 1.0;
     msg.poses.push_back(ps);
   }
@@ -151,7 +158,7 @@ visualization_msgs::MarkerArray occupiedCellsToMarkers(const OccupancyMap& map, 
     const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
     if (!map.inBounds(c)) continue;
     auto& m = arr.markers[it.getDepth()];
-    m.points.push_back(toPoint(c));
+    m.points.push_back(pointToMsg(c));
     // Height colour as octomap_server does (hue over the map's height).
     m.colors.push_back(hue(0.8 * (1.0 - std::clamp((c.z() - zmin) / std::max(zmax - zmin, 1e-9), 0.0, 1.0)), 1.0f));
   }

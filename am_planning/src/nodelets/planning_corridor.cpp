@@ -1,43 +1,16 @@
-// Corridor message and markers. The faces come from the am_mapping core (Polyhedron::faceLoops);
-// am_mapping's ROS conversions live in its nodelet (plugin) library, and linking one plugin
-// library into another makes class_loader attribute the other's nodelet factories to the
-// wrong library (then a nodelet fails to load, depending on load order), so they are not used.
+// Corridor message and markers, through am_mapping's ROS conversions (libam_mapping_ros);
+// the markers keep the planning nodelet's own namespaces and configured colour.
 #include "am_planning/ros/planning_corridor.h"
 
+#include "am_mapping/ros/conversions.h"
+
 namespace am_planning::ros_adapter {
-namespace {
 
-geometry_msgs::Point point(const Eigen::Vector3d& p) {
-  geometry_msgs::Point q;
-  q.x = p.x();
-  q.y = p.y();
-  q.z = p.z();
-  return q;
-}
-
-}  // namespace
+using am_mapping::ros_util::pointToMsg;
 
 am_msgs::Corridor corridorToMsg(const am_mapping::CorridorResult& corridor, const std::string& frame_id,
                                 const ros::Time& stamp) {
-  am_msgs::Corridor msg;
-  msg.header.frame_id = frame_id;
-  msg.header.stamp = stamp;
-  for (const am_mapping::Polyhedron& poly : corridor.polyhedra) {
-    am_msgs::Polyhedron p;
-    for (int i = 0; i < poly.numFaces(); ++i) {
-      const Eigen::Vector3d n = poly.A.row(i).transpose();
-      geometry_msgs::Vector3 nv;
-      nv.x = n.x();
-      nv.y = n.y();
-      nv.z = n.z();
-      p.normals.push_back(nv);
-      p.points.push_back(point(n * poly.b(i)));
-    }
-    p.seed = point(poly.seed);
-    msg.polyhedra.push_back(p);
-  }
-  for (const Eigen::Vector3d& q : corridor.path) msg.path.push_back(point(q));
-  return msg;
+  return am_mapping::ros_util::corridorToMsg(corridor.polyhedra, corridor.path, frame_id, stamp);
 }
 
 visualization_msgs::MarkerArray corridorMarkers(const am_mapping::CorridorResult& corridor,
@@ -69,17 +42,7 @@ visualization_msgs::MarkerArray corridorMarkers(const am_mapping::CorridorResult
     edges.type = visualization_msgs::Marker::LINE_LIST;
     edges.scale.x = 0.5 * viz.line_width;
     edges.color = c;
-    for (const auto& loop : corridor.polyhedra[i].faceLoops()) {
-      for (size_t k = 1; k + 1 < loop.size(); ++k) {  // fan of a convex face
-        faces.points.push_back(point(loop[0]));
-        faces.points.push_back(point(loop[k]));
-        faces.points.push_back(point(loop[k + 1]));
-      }
-      for (size_t k = 0; k < loop.size(); ++k) {
-        edges.points.push_back(point(loop[k]));
-        edges.points.push_back(point(loop[(k + 1) % loop.size()]));
-      }
-    }
+    am_mapping::ros_util::appendPolyhedronMesh(corridor.polyhedra[i], faces.points, edges.points);
     if (faces.points.empty()) continue;  // unbounded or degenerate: nothing to draw
     if (viz.corridor_face_alpha > 0.0) out.markers.push_back(faces);
     out.markers.push_back(edges);
@@ -91,7 +54,7 @@ visualization_msgs::MarkerArray corridorMarkers(const am_mapping::CorridorResult
   path.pose.orientation.w = 1.0;
   path.scale.x = 0.3 * viz.line_width;
   path.color = c;
-  for (const Eigen::Vector3d& q : corridor.path) path.points.push_back(point(q));
+  for (const Eigen::Vector3d& q : corridor.path) path.points.push_back(pointToMsg(q));
   if (path.points.size() >= 2) out.markers.push_back(path);
   return out;
 }

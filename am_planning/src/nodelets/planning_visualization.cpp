@@ -3,19 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "am_mapping/ros/conversions.h"
+
 namespace am_planning::ros_adapter {
 namespace {
 
+using am_mapping::ros_util::pointToMsg;
 using visualization_msgs::Marker;
 using visualization_msgs::MarkerArray;
-
-geometry_msgs::Point point(const Eigen::Vector3d& p) {
-  geometry_msgs::Point q;
-  q.x = p.x();
-  q.y = p.y();
-  q.z = p.z();
-  return q;
-}
 
 std_msgs::ColorRGBA colour(const Rgba& c, double alpha_scale = 1.0) {
   std_msgs::ColorRGBA out;
@@ -55,17 +50,11 @@ void addHull(MarkerArray& out, const std::vector<Eigen::Vector3d>& pts, int id, 
   edges.scale.x = 0.5 * width;
   edges.color = colour(c);
   edges.color.a = 1.0f;
+  std::vector<Eigen::Vector3d> loop;
   for (const HullFace& f : faces) {
-    const size_t n = f.loop.size();
-    for (size_t k = 1; k + 1 < n; ++k) {
-      tri.points.push_back(point(pts[f.loop[0]]));
-      tri.points.push_back(point(pts[f.loop[k]]));
-      tri.points.push_back(point(pts[f.loop[k + 1]]));
-    }
-    for (size_t k = 0; k < n; ++k) {
-      edges.points.push_back(point(pts[f.loop[k]]));
-      edges.points.push_back(point(pts[f.loop[(k + 1) % n]]));
-    }
+    loop.clear();
+    for (int i : f.loop) loop.push_back(pts[i]);
+    am_mapping::ros_util::appendFaceLoop(loop, tri.points, edges.points);
   }
   if (!tri.points.empty()) out.markers.push_back(tri);
   if (!edges.points.empty()) out.markers.push_back(edges);
@@ -80,18 +69,18 @@ void addArm(MarkerArray& out, const std::string& ns, const RobotConfig& robot, c
   arm.scale.x = width;
   arm.color = colour(c);
   for (const Eigen::Vector3d& p : {Eigen::Vector3d::Zero().eval(), k.shoulder, k.elbow, k.end_effector})
-    arm.points.push_back(point(x + R * p));
+    arm.points.push_back(pointToMsg(x + R * p));
   Marker body = base(ns, 1, Marker::LINE_LIST, frame_id, stamp);
   body.scale.x = width;
   body.color = colour(c);
   for (const Eigen::Vector3d& v : robot.body_vertices) {
-    body.points.push_back(point(x));
-    body.points.push_back(point(x + R * v));
+    body.points.push_back(pointToMsg(x));
+    body.points.push_back(pointToMsg(x + R * v));
   }
   Marker joints_m = base(ns, 2, Marker::SPHERE_LIST, frame_id, stamp);
   joints_m.scale.x = joints_m.scale.y = joints_m.scale.z = 2.0 * width;
   joints_m.color = colour(c);
-  for (const Eigen::Vector3d& p : {k.shoulder, k.elbow, k.end_effector}) joints_m.points.push_back(point(x + R * p));
+  for (const Eigen::Vector3d& p : {k.shoulder, k.elbow, k.end_effector}) joints_m.points.push_back(pointToMsg(x + R * p));
   out.markers.push_back(arm);
   out.markers.push_back(body);
   out.markers.push_back(joints_m);
@@ -102,8 +91,8 @@ void addGoal(MarkerArray& out, const EeGoal& goal, const VisualizationConfig& vi
   const Rgba c = viz.ee_path_color;
   if (goal.mode == DirectionMode::kFixed) {
     Marker a = base("ee_goal", 0, Marker::ARROW, frame_id, stamp);
-    a.points.push_back(point(goal.position - 0.25 * goal.direction.normalized()));
-    a.points.push_back(point(goal.position));
+    a.points.push_back(pointToMsg(goal.position - 0.25 * goal.direction.normalized()));
+    a.points.push_back(pointToMsg(goal.position));
     a.scale.x = 0.02;
     a.scale.y = 0.05;
     a.scale.z = 0.06;
@@ -111,7 +100,7 @@ void addGoal(MarkerArray& out, const EeGoal& goal, const VisualizationConfig& vi
     out.markers.push_back(a);
   } else {
     Marker s = base("ee_goal", 0, Marker::SPHERE, frame_id, stamp);
-    s.pose.position = point(goal.position);
+    s.pose.position = pointToMsg(goal.position);
     s.scale.x = s.scale.y = s.scale.z = 0.06;
     s.color = colour(c);
     out.markers.push_back(s);
@@ -200,8 +189,8 @@ MarkerArray planMarkers(const CoupledTrajectory& traj, const RobotConfig& robot,
   ee.color = colour(viz.ee_path_color);
   for (int i = 0; i < viz.path_samples; ++i) {
     const CoupledState s = traj.sample(robot, T * i / (viz.path_samples - 1));
-    path.points.push_back(point(s.position));
-    ee.points.push_back(point(s.ee_position));
+    path.points.push_back(pointToMsg(s.position));
+    ee.points.push_back(pointToMsg(s.ee_position));
   }
   out.markers.push_back(path);
   out.markers.push_back(ee);

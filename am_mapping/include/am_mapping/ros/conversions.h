@@ -1,9 +1,12 @@
 // ROS <-> am_mapping core conversions, shared by the mapping and planning nodelets.
-// ROS side only (compiled into libam_mapping_nodelets); the core never includes this.
+// ROS side only: a plain (non-plugin) library, libam_mapping_ros, that both nodelet
+// libraries link (a plugin library linked into another makes class_loader attribute its
+// nodelet factories to the wrong library). The core never includes this.
 #pragma once
 
 #include <am_msgs/Corridor.h>
 #include <am_msgs/Polyhedron.h>
+#include <geometry_msgs/Point.h>
 #include <nav_msgs/Path.h>
 #include <ros/time.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -17,6 +20,17 @@
 #include "am_mapping/polyhedron.h"
 
 namespace am_mapping::ros_util {
+
+geometry_msgs::Point pointToMsg(const Eigen::Vector3d& v);
+Eigen::Vector3d pointFromMsg(const geometry_msgs::Point& p);
+
+/// One convex face, its vertices in order around it: appends its fan triangulation
+/// (TRIANGLE_LIST points) to `triangles` and its edges (LINE_LIST point pairs) to `edges`.
+void appendFaceLoop(const std::vector<Eigen::Vector3d>& loop, std::vector<geometry_msgs::Point>& triangles,
+                    std::vector<geometry_msgs::Point>& edges);
+/// appendFaceLoop for every face of `poly` (Polyhedron::faceLoops).
+void appendPolyhedronMesh(const Polyhedron& poly, std::vector<geometry_msgs::Point>& triangles,
+                          std::vector<geometry_msgs::Point>& edges);
 
 /// Face i: normals[i] = A.row(i), points[i] = the seed projected onto that face's plane.
 am_msgs::Polyhedron polyhedronToMsg(const Polyhedron& poly);
