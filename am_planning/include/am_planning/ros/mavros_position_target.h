@@ -12,12 +12,12 @@
 
 #include <geometry_msgs/Point.h>
 #include <geometry_msgs/Vector3.h>
-#include <ros/message_traits.h>
-#include <ros/serialization.h>
 #include <std_msgs/Header.h>
 
 #include <boost/shared_ptr.hpp>
 #include <cstdint>
+
+#include "am_planning/ros/wire_message.h"
 
 namespace am_planning::mavros_wire {
 
@@ -52,6 +52,19 @@ struct PositionTarget {
 
   using Ptr = boost::shared_ptr<PositionTarget>;
   using ConstPtr = boost::shared_ptr<const PositionTarget>;
+
+  /// The fields in wire order (AM_WIRE_MESSAGE's serializer).
+  template <typename Stream, typename Self>
+  static void wireFields(Stream& s, Self& m) {
+    s.next(m.header);
+    s.next(m.coordinate_frame);
+    s.next(m.type_mask);
+    s.next(m.position);
+    s.next(m.velocity);
+    s.next(m.acceleration_or_force);
+    s.next(m.yaw);
+    s.next(m.yaw_rate);
+  }
 };
 
 /// type_mask with nothing ignored and FORCE clear: position + velocity + acceleration
@@ -61,127 +74,79 @@ constexpr uint16_t kMaskPosVelAccYawYawRate = 0;
 /// The genmsg MD5 of mavros_msgs/PositionTarget (checked against the official text in a test).
 constexpr const char* kPositionTargetMD5 = "dedb0081aaf8cb20209737746bb49117";
 
+/// The full definition text, exactly as gencpp emits it (checked by the MD5 test).
+constexpr const char* kPositionTargetDefinition =
+    "# Message for SET_POSITION_TARGET_LOCAL_NED\n"
+    "#\n"
+    "# Some complex system requires all feautures that mavlink\n"
+    "# message provide. See issue #402.\n"
+    "\n"
+    "std_msgs/Header header\n"
+    "\n"
+    "uint8 coordinate_frame\n"
+    "uint8 FRAME_LOCAL_NED = 1\n"
+    "uint8 FRAME_LOCAL_OFFSET_NED = 7\n"
+    "uint8 FRAME_BODY_NED = 8\n"
+    "uint8 FRAME_BODY_OFFSET_NED = 9\n"
+    "\n"
+    "uint16 type_mask\n"
+    "uint16 IGNORE_PX = 1\t# Position ignore flags\n"
+    "uint16 IGNORE_PY = 2\n"
+    "uint16 IGNORE_PZ = 4\n"
+    "uint16 IGNORE_VX = 8\t# Velocity vector ignore flags\n"
+    "uint16 IGNORE_VY = 16\n"
+    "uint16 IGNORE_VZ = 32\n"
+    "uint16 IGNORE_AFX = 64\t# Acceleration/Force vector ignore flags\n"
+    "uint16 IGNORE_AFY = 128\n"
+    "uint16 IGNORE_AFZ = 256\n"
+    "uint16 FORCE = 512\t# Force in af vector flag\n"
+    "uint16 IGNORE_YAW = 1024\n"
+    "uint16 IGNORE_YAW_RATE = 2048\n"
+    "\n"
+    "geometry_msgs/Point position\n"
+    "geometry_msgs/Vector3 velocity\n"
+    "geometry_msgs/Vector3 acceleration_or_force\n"
+    "float32 yaw\n"
+    "float32 yaw_rate\n"
+    "\n"
+    "================================================================================\n"
+    "MSG: std_msgs/Header\n"
+    "# Standard metadata for higher-level stamped data types.\n"
+    "# This is generally used to communicate timestamped data \n"
+    "# in a particular coordinate frame.\n"
+    "# \n"
+    "# sequence ID: consecutively increasing ID \n"
+    "uint32 seq\n"
+    "#Two-integer timestamp that is expressed as:\n"
+    "# * stamp.sec: seconds (stamp_secs) since epoch (in Python the variable is called 'secs')\n"
+    "# * stamp.nsec: nanoseconds since stamp_secs (in Python the variable is called 'nsecs')\n"
+    "# time-handling sugar is provided by the client library\n"
+    "time stamp\n"
+    "#Frame this data is associated with\n"
+    "string frame_id\n"
+    "\n"
+    "================================================================================\n"
+    "MSG: geometry_msgs/Point\n"
+    "# This contains the position of a point in free space\n"
+    "float64 x\n"
+    "float64 y\n"
+    "float64 z\n"
+    "\n"
+    "================================================================================\n"
+    "MSG: geometry_msgs/Vector3\n"
+    "# This represents a vector in free space. \n"
+    "# It is only meant to represent a direction. Therefore, it does not\n"
+    "# make sense to apply a translation to it (e.g., when applying a \n"
+    "# generic rigid transformation to a Vector3, tf2 will only apply the\n"
+    "# rotation). If you want your data to be translatable too, use the\n"
+    "# geometry_msgs/Point message instead.\n"
+    "\n"
+    "float64 x\n"
+    "float64 y\n"
+    "float64 z\n";
+
 }  // namespace am_planning::mavros_wire
 
-namespace ros {
-namespace message_traits {
-
-template <>
-struct IsFixedSize<am_planning::mavros_wire::PositionTarget> : FalseType {};
-template <>
-struct IsMessage<am_planning::mavros_wire::PositionTarget> : TrueType {};
-template <>
-struct HasHeader<am_planning::mavros_wire::PositionTarget> : TrueType {};
-
-template <>
-struct MD5Sum<am_planning::mavros_wire::PositionTarget> {
-  static const char* value() { return am_planning::mavros_wire::kPositionTargetMD5; }
-  static const char* value(const am_planning::mavros_wire::PositionTarget&) { return value(); }
-  static const uint64_t static_value1 = 0xdedb0081aaf8cb20ULL;
-  static const uint64_t static_value2 = 0x209737746bb49117ULL;
-};
-
-template <>
-struct DataType<am_planning::mavros_wire::PositionTarget> {
-  static const char* value() { return "mavros_msgs/PositionTarget"; }
-  static const char* value(const am_planning::mavros_wire::PositionTarget&) { return value(); }
-};
-
-template <>
-struct Definition<am_planning::mavros_wire::PositionTarget> {
-  static const char* value() {
-    return
-        "# Message for SET_POSITION_TARGET_LOCAL_NED\n"
-        "#\n"
-        "# Some complex system requires all feautures that mavlink\n"
-        "# message provide. See issue #402.\n"
-        "\n"
-        "std_msgs/Header header\n"
-        "\n"
-        "uint8 coordinate_frame\n"
-        "uint8 FRAME_LOCAL_NED = 1\n"
-        "uint8 FRAME_LOCAL_OFFSET_NED = 7\n"
-        "uint8 FRAME_BODY_NED = 8\n"
-        "uint8 FRAME_BODY_OFFSET_NED = 9\n"
-        "\n"
-        "uint16 type_mask\n"
-        "uint16 IGNORE_PX = 1\t# Position ignore flags\n"
-        "uint16 IGNORE_PY = 2\n"
-        "uint16 IGNORE_PZ = 4\n"
-        "uint16 IGNORE_VX = 8\t# Velocity vector ignore flags\n"
-        "uint16 IGNORE_VY = 16\n"
-        "uint16 IGNORE_VZ = 32\n"
-        "uint16 IGNORE_AFX = 64\t# Acceleration/Force vector ignore flags\n"
-        "uint16 IGNORE_AFY = 128\n"
-        "uint16 IGNORE_AFZ = 256\n"
-        "uint16 FORCE = 512\t# Force in af vector flag\n"
-        "uint16 IGNORE_YAW = 1024\n"
-        "uint16 IGNORE_YAW_RATE = 2048\n"
-        "\n"
-        "geometry_msgs/Point position\n"
-        "geometry_msgs/Vector3 velocity\n"
-        "geometry_msgs/Vector3 acceleration_or_force\n"
-        "float32 yaw\n"
-        "float32 yaw_rate\n"
-        "\n"
-        "================================================================================\n"
-        "MSG: std_msgs/Header\n"
-        "# Standard metadata for higher-level stamped data types.\n"
-        "# This is generally used to communicate timestamped data \n"
-        "# in a particular coordinate frame.\n"
-        "# \n"
-        "# sequence ID: consecutively increasing ID \n"
-        "uint32 seq\n"
-        "#Two-integer timestamp that is expressed as:\n"
-        "# * stamp.sec: seconds (stamp_secs) since epoch (in Python the variable is called 'secs')\n"
-        "# * stamp.nsec: nanoseconds since stamp_secs (in Python the variable is called 'nsecs')\n"
-        "# time-handling sugar is provided by the client library\n"
-        "time stamp\n"
-        "#Frame this data is associated with\n"
-        "string frame_id\n"
-        "\n"
-        "================================================================================\n"
-        "MSG: geometry_msgs/Point\n"
-        "# This contains the position of a point in free space\n"
-        "float64 x\n"
-        "float64 y\n"
-        "float64 z\n"
-        "\n"
-        "================================================================================\n"
-        "MSG: geometry_msgs/Vector3\n"
-        "# This represents a vector in free space. \n"
-        "# It is only meant to represent a direction. Therefore, it does not\n"
-        "# make sense to apply a translation to it (e.g., when applying a \n"
-        "# generic rigid transformation to a Vector3, tf2 will only apply the\n"
-        "# rotation). If you want your data to be translatable too, use the\n"
-        "# geometry_msgs/Point message instead.\n"
-        "\n"
-        "float64 x\n"
-        "float64 y\n"
-        "float64 z\n"        ;
-  }
-  static const char* value(const am_planning::mavros_wire::PositionTarget&) { return value(); }
-};
-
-}  // namespace message_traits
-
-namespace serialization {
-
-template <>
-struct Serializer<am_planning::mavros_wire::PositionTarget> {
-  template <typename Stream, typename T>
-  inline static void allInOne(Stream& stream, T m) {
-    stream.next(m.header);
-    stream.next(m.coordinate_frame);
-    stream.next(m.type_mask);
-    stream.next(m.position);
-    stream.next(m.velocity);
-    stream.next(m.acceleration_or_force);
-    stream.next(m.yaw);
-    stream.next(m.yaw_rate);
-  }
-  ROS_DECLARE_ALLINONE_SERIALIZER
-};
-
-}  // namespace serialization
-}  // namespace ros
+AM_WIRE_MESSAGE(am_planning::mavros_wire::PositionTarget, "mavros_msgs/PositionTarget",
+                am_planning::mavros_wire::kPositionTargetMD5, 0xdedb0081aaf8cb20ULL, 0x209737746bb49117ULL,
+                am_planning::mavros_wire::kPositionTargetDefinition)

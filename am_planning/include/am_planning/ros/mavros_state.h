@@ -4,13 +4,13 @@
 // the MD5 is recomputed from the official text in test/ros/mavros_md5_msgtest.cpp.
 #pragma once
 
-#include <ros/message_traits.h>
-#include <ros/serialization.h>
 #include <std_msgs/Header.h>
 
 #include <boost/shared_ptr.hpp>
 #include <cstdint>
 #include <string>
+
+#include "am_planning/ros/wire_message.h"
 
 namespace am_planning::mavros_wire {
 
@@ -30,161 +30,125 @@ struct State {
 
   using Ptr = boost::shared_ptr<State>;
   using ConstPtr = boost::shared_ptr<const State>;
+
+  /// The fields in wire order (AM_WIRE_MESSAGE's serializer).
+  template <typename Stream, typename Self>
+  static void wireFields(Stream& s, Self& m) {
+    s.next(m.header);
+    s.next(m.connected);
+    s.next(m.armed);
+    s.next(m.guided);
+    s.next(m.manual_input);
+    s.next(m.mode);
+    s.next(m.system_status);
+  }
 };
 
 constexpr const char* kStateMD5 = "65cd0a9fff993b062b91e354554ec7e9";
 
+/// The full definition text, exactly as gencpp emits it (checked by the MD5 test).
+constexpr const char* kStateDefinition =
+    "# Current autopilot state\n"
+    "#\n"
+    "# Known modes listed here:\n"
+    "# http://wiki.ros.org/mavros/CustomModes\n"
+    "#\n"
+    "# For system_status values\n"
+    "# see https://mavlink.io/en/messages/common.html#MAV_STATE\n"
+    "#\n"
+    "\n"
+    "std_msgs/Header header\n"
+    "bool connected\n"
+    "bool armed\n"
+    "bool guided\n"
+    "bool manual_input\n"
+    "string mode\n"
+    "uint8 system_status\n"
+    "\n"
+    "string MODE_APM_PLANE_MANUAL = MANUAL\n"
+    "string MODE_APM_PLANE_CIRCLE = CIRCLE\n"
+    "string MODE_APM_PLANE_STABILIZE = STABILIZE\n"
+    "string MODE_APM_PLANE_TRAINING = TRAINING\n"
+    "string MODE_APM_PLANE_ACRO = ACRO\n"
+    "string MODE_APM_PLANE_FBWA = FBWA\n"
+    "string MODE_APM_PLANE_FBWB = FBWB\n"
+    "string MODE_APM_PLANE_CRUISE = CRUISE\n"
+    "string MODE_APM_PLANE_AUTOTUNE = AUTOTUNE\n"
+    "string MODE_APM_PLANE_AUTO = AUTO\n"
+    "string MODE_APM_PLANE_RTL = RTL\n"
+    "string MODE_APM_PLANE_LOITER = LOITER\n"
+    "string MODE_APM_PLANE_LAND = LAND\n"
+    "string MODE_APM_PLANE_GUIDED = GUIDED\n"
+    "string MODE_APM_PLANE_INITIALISING = INITIALISING\n"
+    "string MODE_APM_PLANE_QSTABILIZE = QSTABILIZE\n"
+    "string MODE_APM_PLANE_QHOVER = QHOVER\n"
+    "string MODE_APM_PLANE_QLOITER = QLOITER\n"
+    "string MODE_APM_PLANE_QLAND = QLAND\n"
+    "string MODE_APM_PLANE_QRTL = QRTL\n"
+    "\n"
+    "string MODE_APM_COPTER_STABILIZE = STABILIZE\n"
+    "string MODE_APM_COPTER_ACRO = ACRO\n"
+    "string MODE_APM_COPTER_ALT_HOLD = ALT_HOLD\n"
+    "string MODE_APM_COPTER_AUTO = AUTO\n"
+    "string MODE_APM_COPTER_GUIDED = GUIDED\n"
+    "string MODE_APM_COPTER_LOITER = LOITER\n"
+    "string MODE_APM_COPTER_RTL = RTL\n"
+    "string MODE_APM_COPTER_CIRCLE = CIRCLE\n"
+    "string MODE_APM_COPTER_POSITION = POSITION\n"
+    "string MODE_APM_COPTER_LAND = LAND\n"
+    "string MODE_APM_COPTER_OF_LOITER = OF_LOITER\n"
+    "string MODE_APM_COPTER_DRIFT = DRIFT\n"
+    "string MODE_APM_COPTER_SPORT = SPORT\n"
+    "string MODE_APM_COPTER_FLIP = FLIP\n"
+    "string MODE_APM_COPTER_AUTOTUNE = AUTOTUNE\n"
+    "string MODE_APM_COPTER_POSHOLD = POSHOLD\n"
+    "string MODE_APM_COPTER_BRAKE = BRAKE\n"
+    "string MODE_APM_COPTER_THROW = THROW\n"
+    "string MODE_APM_COPTER_AVOID_ADSB = AVOID_ADSB\n"
+    "string MODE_APM_COPTER_GUIDED_NOGPS = GUIDED_NOGPS\n"
+    "\n"
+    "string MODE_APM_ROVER_MANUAL = MANUAL\n"
+    "string MODE_APM_ROVER_LEARNING = LEARNING\n"
+    "string MODE_APM_ROVER_STEERING = STEERING\n"
+    "string MODE_APM_ROVER_HOLD = HOLD\n"
+    "string MODE_APM_ROVER_AUTO = AUTO\n"
+    "string MODE_APM_ROVER_RTL = RTL\n"
+    "string MODE_APM_ROVER_GUIDED = GUIDED\n"
+    "string MODE_APM_ROVER_INITIALISING = INITIALISING\n"
+    "\n"
+    "string MODE_PX4_MANUAL = MANUAL\n"
+    "string MODE_PX4_ACRO = ACRO\n"
+    "string MODE_PX4_ALTITUDE = ALTCTL\n"
+    "string MODE_PX4_POSITION = POSCTL\n"
+    "string MODE_PX4_OFFBOARD = OFFBOARD\n"
+    "string MODE_PX4_STABILIZED = STABILIZED\n"
+    "string MODE_PX4_RATTITUDE = RATTITUDE\n"
+    "string MODE_PX4_MISSION = AUTO.MISSION\n"
+    "string MODE_PX4_LOITER = AUTO.LOITER\n"
+    "string MODE_PX4_RTL = AUTO.RTL\n"
+    "string MODE_PX4_LAND = AUTO.LAND\n"
+    "string MODE_PX4_RTGS = AUTO.RTGS\n"
+    "string MODE_PX4_READY = AUTO.READY\n"
+    "string MODE_PX4_TAKEOFF = AUTO.TAKEOFF\n"
+    "\n"
+    "================================================================================\n"
+    "MSG: std_msgs/Header\n"
+    "# Standard metadata for higher-level stamped data types.\n"
+    "# This is generally used to communicate timestamped data \n"
+    "# in a particular coordinate frame.\n"
+    "# \n"
+    "# sequence ID: consecutively increasing ID \n"
+    "uint32 seq\n"
+    "#Two-integer timestamp that is expressed as:\n"
+    "# * stamp.sec: seconds (stamp_secs) since epoch (in Python the variable is called 'secs')\n"
+    "# * stamp.nsec: nanoseconds since stamp_secs (in Python the variable is called 'nsecs')\n"
+    "# time-handling sugar is provided by the client library\n"
+    "time stamp\n"
+    "#Frame this data is associated with\n"
+    "string frame_id\n"
+    "\n";
+
 }  // namespace am_planning::mavros_wire
 
-namespace ros {
-namespace message_traits {
-
-template <>
-struct IsFixedSize<am_planning::mavros_wire::State> : FalseType {};
-template <>
-struct IsMessage<am_planning::mavros_wire::State> : TrueType {};
-template <>
-struct HasHeader<am_planning::mavros_wire::State> : TrueType {};
-
-template <>
-struct MD5Sum<am_planning::mavros_wire::State> {
-  static const char* value() { return am_planning::mavros_wire::kStateMD5; }
-  static const char* value(const am_planning::mavros_wire::State&) { return value(); }
-  static const uint64_t static_value1 = 0x65cd0a9fff993b06ULL;
-  static const uint64_t static_value2 = 0x2b91e354554ec7e9ULL;
-};
-
-template <>
-struct DataType<am_planning::mavros_wire::State> {
-  static const char* value() { return "mavros_msgs/State"; }
-  static const char* value(const am_planning::mavros_wire::State&) { return value(); }
-};
-
-template <>
-struct Definition<am_planning::mavros_wire::State> {
-  static const char* value() {
-    return
-        "# Current autopilot state\n"
-        "#\n"
-        "# Known modes listed here:\n"
-        "# http://wiki.ros.org/mavros/CustomModes\n"
-        "#\n"
-        "# For system_status values\n"
-        "# see https://mavlink.io/en/messages/common.html#MAV_STATE\n"
-        "#\n"
-        "\n"
-        "std_msgs/Header header\n"
-        "bool connected\n"
-        "bool armed\n"
-        "bool guided\n"
-        "bool manual_input\n"
-        "string mode\n"
-        "uint8 system_status\n"
-        "\n"
-        "string MODE_APM_PLANE_MANUAL = MANUAL\n"
-        "string MODE_APM_PLANE_CIRCLE = CIRCLE\n"
-        "string MODE_APM_PLANE_STABILIZE = STABILIZE\n"
-        "string MODE_APM_PLANE_TRAINING = TRAINING\n"
-        "string MODE_APM_PLANE_ACRO = ACRO\n"
-        "string MODE_APM_PLANE_FBWA = FBWA\n"
-        "string MODE_APM_PLANE_FBWB = FBWB\n"
-        "string MODE_APM_PLANE_CRUISE = CRUISE\n"
-        "string MODE_APM_PLANE_AUTOTUNE = AUTOTUNE\n"
-        "string MODE_APM_PLANE_AUTO = AUTO\n"
-        "string MODE_APM_PLANE_RTL = RTL\n"
-        "string MODE_APM_PLANE_LOITER = LOITER\n"
-        "string MODE_APM_PLANE_LAND = LAND\n"
-        "string MODE_APM_PLANE_GUIDED = GUIDED\n"
-        "string MODE_APM_PLANE_INITIALISING = INITIALISING\n"
-        "string MODE_APM_PLANE_QSTABILIZE = QSTABILIZE\n"
-        "string MODE_APM_PLANE_QHOVER = QHOVER\n"
-        "string MODE_APM_PLANE_QLOITER = QLOITER\n"
-        "string MODE_APM_PLANE_QLAND = QLAND\n"
-        "string MODE_APM_PLANE_QRTL = QRTL\n"
-        "\n"
-        "string MODE_APM_COPTER_STABILIZE = STABILIZE\n"
-        "string MODE_APM_COPTER_ACRO = ACRO\n"
-        "string MODE_APM_COPTER_ALT_HOLD = ALT_HOLD\n"
-        "string MODE_APM_COPTER_AUTO = AUTO\n"
-        "string MODE_APM_COPTER_GUIDED = GUIDED\n"
-        "string MODE_APM_COPTER_LOITER = LOITER\n"
-        "string MODE_APM_COPTER_RTL = RTL\n"
-        "string MODE_APM_COPTER_CIRCLE = CIRCLE\n"
-        "string MODE_APM_COPTER_POSITION = POSITION\n"
-        "string MODE_APM_COPTER_LAND = LAND\n"
-        "string MODE_APM_COPTER_OF_LOITER = OF_LOITER\n"
-        "string MODE_APM_COPTER_DRIFT = DRIFT\n"
-        "string MODE_APM_COPTER_SPORT = SPORT\n"
-        "string MODE_APM_COPTER_FLIP = FLIP\n"
-        "string MODE_APM_COPTER_AUTOTUNE = AUTOTUNE\n"
-        "string MODE_APM_COPTER_POSHOLD = POSHOLD\n"
-        "string MODE_APM_COPTER_BRAKE = BRAKE\n"
-        "string MODE_APM_COPTER_THROW = THROW\n"
-        "string MODE_APM_COPTER_AVOID_ADSB = AVOID_ADSB\n"
-        "string MODE_APM_COPTER_GUIDED_NOGPS = GUIDED_NOGPS\n"
-        "\n"
-        "string MODE_APM_ROVER_MANUAL = MANUAL\n"
-        "string MODE_APM_ROVER_LEARNING = LEARNING\n"
-        "string MODE_APM_ROVER_STEERING = STEERING\n"
-        "string MODE_APM_ROVER_HOLD = HOLD\n"
-        "string MODE_APM_ROVER_AUTO = AUTO\n"
-        "string MODE_APM_ROVER_RTL = RTL\n"
-        "string MODE_APM_ROVER_GUIDED = GUIDED\n"
-        "string MODE_APM_ROVER_INITIALISING = INITIALISING\n"
-        "\n"
-        "string MODE_PX4_MANUAL = MANUAL\n"
-        "string MODE_PX4_ACRO = ACRO\n"
-        "string MODE_PX4_ALTITUDE = ALTCTL\n"
-        "string MODE_PX4_POSITION = POSCTL\n"
-        "string MODE_PX4_OFFBOARD = OFFBOARD\n"
-        "string MODE_PX4_STABILIZED = STABILIZED\n"
-        "string MODE_PX4_RATTITUDE = RATTITUDE\n"
-        "string MODE_PX4_MISSION = AUTO.MISSION\n"
-        "string MODE_PX4_LOITER = AUTO.LOITER\n"
-        "string MODE_PX4_RTL = AUTO.RTL\n"
-        "string MODE_PX4_LAND = AUTO.LAND\n"
-        "string MODE_PX4_RTGS = AUTO.RTGS\n"
-        "string MODE_PX4_READY = AUTO.READY\n"
-        "string MODE_PX4_TAKEOFF = AUTO.TAKEOFF\n"
-        "\n"
-        "================================================================================\n"
-        "MSG: std_msgs/Header\n"
-        "# Standard metadata for higher-level stamped data types.\n"
-        "# This is generally used to communicate timestamped data \n"
-        "# in a particular coordinate frame.\n"
-        "# \n"
-        "# sequence ID: consecutively increasing ID \n"
-        "uint32 seq\n"
-        "#Two-integer timestamp that is expressed as:\n"
-        "# * stamp.sec: seconds (stamp_secs) since epoch (in Python the variable is called 'secs')\n"
-        "# * stamp.nsec: nanoseconds since stamp_secs (in Python the variable is called 'nsecs')\n"
-        "# time-handling sugar is provided by the client library\n"
-        "time stamp\n"
-        "#Frame this data is associated with\n"
-        "string frame_id\n"
-        "\n"        ;
-  }
-  static const char* value(const am_planning::mavros_wire::State&) { return value(); }
-};
-
-}  // namespace message_traits
-
-namespace serialization {
-
-template <>
-struct Serializer<am_planning::mavros_wire::State> {
-  template <typename Stream, typename T>
-  inline static void allInOne(Stream& stream, T m) {
-    stream.next(m.header);
-    stream.next(m.connected);
-    stream.next(m.armed);
-    stream.next(m.guided);
-    stream.next(m.manual_input);
-    stream.next(m.mode);
-    stream.next(m.system_status);
-  }
-  ROS_DECLARE_ALLINONE_SERIALIZER
-};
-
-}  // namespace serialization
-}  // namespace ros
+AM_WIRE_MESSAGE(am_planning::mavros_wire::State, "mavros_msgs/State", am_planning::mavros_wire::kStateMD5,
+                0x65cd0a9fff993b06ULL, 0x2b91e354554ec7e9ULL, am_planning::mavros_wire::kStateDefinition)
