@@ -124,7 +124,9 @@ struct PlanResult {
 ///  2. end configuration [yaw_T, theta_T] from closed-form 2-link IK, candidates scored by the
 ///     yaw/joint motion time and checked against the map; body goal x_ed - Rz(yaw_T) p_ee(theta_T);
 ///  3. corridor (CorridorBuilder; inflation raised to sphere_radius for the sphere) with the start
-///     and goal hulls as keep points (kNoCorridor / kTimeLimit on failure);
+///     and goal hulls as keep points (kNoCorridor / kTimeLimit on failure); a moving start also
+///     keeps its hull 0.15-0.45 s ahead along the current motion in the first polyhedron (so no
+///     face touches the start hull on the side it moves to), falling back to the plain start;
 ///  4. reduced NLP (CoupledNlp, MINCO splines; variables = waypoints, durations, free end
 ///     parameters) by NLopt LD_SLSQP on screened sampled rows, rows re-chosen and samples added
 ///     where a 10 ms dense check finds violations, re-solved; kSolverFailure / kIterationLimit /

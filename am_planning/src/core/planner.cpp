@@ -921,8 +921,28 @@ PlanResult PlanRun::run() {
     creq.goal_keep_points.push_back(req_.goal.position);
   }
   const auto t_c = Clock::now();
-  if (builder_) result_.corridor = builder_->build(map_, creq);
-  else result_.corridor = am_mapping::CorridorBuilder(effectiveCorridorConfig(cfg_)).build(map_, creq);
+  auto buildCorridor = [&](const am_mapping::CorridorRequest& q) {
+    return builder_ ? builder_->build(map_, q) : am_mapping::CorridorBuilder(effectiveCorridorConfig(cfg_)).build(map_, q);
+  };
+  // A moving start (in-flight replan): the first polyhedron must also hold where the robot is
+  // about to be, or its faces may touch the start hull on the side it is moving to, leaving
+  // SLSQP no feasible way to continue the motion. Keep the hull along the current motion
+  // (0.15-0.45 s ahead) in the first polyhedron too; planes are still placed only at
+  // obstacle voxels, so this never admits an obstacle. Without these points if that fails.
+  bool predicted = false;
+  if (st.velocity.norm() > 1e-3) {
+    am_mapping::CorridorRequest q = creq;
+    const Eigen::Matrix3d R0 = attitudeFromFlatOutputs(st.acceleration, st.yaw);
+    for (double tau : {0.15, 0.3, 0.45}) {
+      const Eigen::Vector3d p = st.position + st.velocity * tau + 0.5 * st.acceleration * tau * tau;
+      if (!map_.inBounds(p)) break;
+      const Eigen::Vector2d th = (st.joints + st.joint_rates * tau).cwiseMax(robot_.joint_min).cwiseMin(robot_.joint_max);
+      for (const auto& v : robotHullVerticesBody(robot_, th)) q.start_keep_points.push_back(p + R0 * v);
+    }
+    result_.corridor = buildCorridor(q);
+    predicted = result_.corridor.ok();
+  }
+  if (!predicted) result_.corridor = buildCorridor(creq);
   result_.stats.corridor_time_ms = msSince(t_c);
   if (!result_.corridor.ok()) {
     const auto cs = result_.corridor.status;

@@ -353,7 +353,8 @@ StartState stateAt(const RobotConfig& robot, const CoupledTrajectory& tr, double
 TEST(Planner, InFlightReplansToNearbyGoalsSucceed) {
   // Replans while flying S1: the start is the reference state (velocity, acceleration, yaw and
   // joint rates) at several instants of the first plan; the goals are S1's moved by up to
-  // 10 cm (the ROS engineer's failing case: [1.6, 0, 1.1] from a moving start). Every replan
+  // 10 cm (the ROS engineer's failing case: [1.6, 0, 1.1] from a moving start) or raised by
+  // 15 cm (the planning nodelet test's replan at 40 % of the flight). Every replan
   // must succeed, pass the audit, and be quick.
   const RobotConfig robot;
   PlannerConfig cfg = testConfig();
@@ -365,11 +366,17 @@ TEST(Planner, InFlightReplansToNearbyGoalsSucceed) {
   const double T = first.trajectory.duration();
   const std::vector<Eigen::Vector3d> goals = {{1.6, 0.0, 1.1}, {1.6, 0.0, 1.2}, {1.5, 0.0, 1.2}, {1.7, 0.0, 1.2},
                                               {1.6, 0.1, 1.2}, {1.6, -0.1, 1.15}, {1.6, 0.0, 1.3},
-                                              {1.5, -0.1, 1.1}, {1.7, 0.1, 1.3}};
+                                              {1.5, -0.1, 1.1}, {1.7, 0.1, 1.3},
+                                              {1.6, 0.0, 1.35}};  // the planning nodelet test's replan
   int failures = 0, runs = 0;
   double worst_ms = 0.0;
-  for (double frac : {0.05, 0.15, 0.25, 0.35, 0.5, 0.65, 0.8, 0.9}) {
-    const double t = frac * T + 0.4;  // now + 0.4 s, as the nodelet does
+  // 0.40-0.47: where the start hull touched a face of the first polyhedron on the side it was
+  // moving to (no feasible continuation) before the corridor kept the hull's motion ahead.
+  std::vector<double> times;
+  for (double frac : {0.05, 0.15, 0.25, 0.35, 0.40, 0.42, 0.44, 0.47, 0.5, 0.65, 0.8, 0.9})
+    times.push_back(frac * T + 0.4);  // now + 0.4 s, as the nodelet does
+  for (double t : {4.25, 4.40, 4.45}) times.push_back(t);  // failed with 1.35 m before
+  for (double t : times) {
     for (const auto& g : goals) {
       PlanRequest req;
       req.start = stateAt(robot, first.trajectory, t);
