@@ -1,70 +1,13 @@
 // Fills BridgeConfig / SimulatorNodeConfig from the parameter server, fail-fast.
 #include "am_planning/ros/bridge_simulator_config.h"
 
-#include <cmath>
-#include <sstream>
-
 #include "am_mapping/ros/param_loader.h"
+#include "am_planning/ros/robot_params.h"
 
 namespace am_planning::ros_adapter {
 namespace {
 
 using am_mapping::ros_util::ParamLoader;
-
-template <int N>
-void fixedVector(ParamLoader& p, const ros::NodeHandle& nh, const std::string& name, Eigen::Matrix<double, N, 1>& out,
-                 bool is_required) {
-  if (!nh.hasParam(name)) {
-    if (is_required)
-      p.reject(nh.resolveName(name) + " is required but not set (a list of " + std::to_string(N) + " numbers)");
-    return;
-  }
-  std::vector<double> v;
-  if (!nh.getParam(name, v) || static_cast<int>(v.size()) != N) {
-    p.reject(nh.resolveName(name) + " must be a list of " + std::to_string(N) + " numbers");
-    return;
-  }
-  for (int i = 0; i < N; ++i) out(i) = v[i];
-}
-
-double toDouble(const XmlRpc::XmlRpcValue& v, bool* ok) {
-  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) return static_cast<double>(const_cast<XmlRpc::XmlRpcValue&>(v));
-  if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) return static_cast<int>(const_cast<XmlRpc::XmlRpcValue&>(v));
-  *ok = false;
-  return 0.0;
-}
-
-void pointList(ParamLoader& p, const ros::NodeHandle& nh, const std::string& name, std::vector<Eigen::Vector3d>& out) {
-  XmlRpc::XmlRpcValue list;
-  if (!nh.getParam(name, list)) {
-    p.reject(nh.resolveName(name) + " is required but not set (a list of [x, y, z] points)");
-    return;
-  }
-  bool ok = list.getType() == XmlRpc::XmlRpcValue::TypeArray && list.size() > 0;
-  std::vector<Eigen::Vector3d> points;
-  for (int i = 0; ok && i < list.size(); ++i) {
-    if (list[i].getType() != XmlRpc::XmlRpcValue::TypeArray || list[i].size() != 3) {
-      ok = false;
-      break;
-    }
-    Eigen::Vector3d q;
-    for (int k = 0; k < 3; ++k) q(k) = toDouble(list[i][k], &ok);
-    points.push_back(q);
-  }
-  if (!ok) {
-    p.reject(nh.resolveName(name) + " must be a non-empty list of [x, y, z] points");
-    return;
-  }
-  out = points;
-}
-
-void positive(ParamLoader& p, const ros::NodeHandle& nh, const std::string& name, double value) {
-  if (!(value > 0.0 && std::isfinite(value))) {
-    std::ostringstream why;
-    why << nh.resolveName(name) << " must be > 0 (got " << value << ")";
-    p.reject(why.str());
-  }
-}
 
 void jointNames(ParamLoader& p, const ros::NodeHandle& nh, std::vector<std::string>& names) {
   p.optional("joint_names", names);
@@ -72,26 +15,7 @@ void jointNames(ParamLoader& p, const ros::NodeHandle& nh, std::vector<std::stri
     p.reject(nh.resolveName("joint_names") + " must name 2 distinct joints");
 }
 
-void robotInto(ParamLoader& p, const ros::NodeHandle& nh, RobotConfig& r) {
-  p.required("robot/shoulder_offset", r.shoulder_offset);
-  p.required("robot/link1_length", r.link1_length);
-  p.required("robot/link2_length", r.link2_length);
-  pointList(p, nh, "robot/body_vertices", r.body_vertices);
-  fixedVector<2>(p, nh, "robot/joint_min", r.joint_min, true);
-  fixedVector<2>(p, nh, "robot/joint_max", r.joint_max, true);
-  p.required("robot/multirotor_mass", r.multirotor_mass);
-  p.required("robot/arm_mass", r.arm_mass);
-  const std::string why = r.validate();
-  if (!why.empty()) p.reject(nh.resolveName("robot") + ": " + why);
-}
-
 }  // namespace
-
-void loadRobotConfig(const ros::NodeHandle& pnh, const std::string& owner, RobotConfig* robot) {
-  ParamLoader p(pnh, owner);
-  robotInto(p, pnh, *robot);
-  p.finish();
-}
 
 BridgeConfig loadBridgeConfig(const ros::NodeHandle& nh, const std::string& owner) {
   BridgeConfig c;
@@ -122,12 +46,12 @@ BridgeConfig loadBridgeConfig(const ros::NodeHandle& nh, const std::string& owne
   p.optional("arm_point_dt", c.arm_point_dt);
   if (!(c.arm_point_dt >= 0.0 && c.arm_point_dt <= 1.0)) p.reject(nh.resolveName("arm_point_dt") + " must be in [0, 1] s");
   p.optional("status_rate_hz", c.status_rate_hz);
-  positive(p, nh, "status_rate_hz", c.status_rate_hz);
+  p.positive("status_rate_hz", c.status_rate_hz);
   p.optional("max_start_lag_s", c.sampler.max_start_lag_s);
   p.optional("odom_timeout_s", c.sampler.odom_timeout_s);
   p.optional("max_start_offset_m", c.sampler.max_start_offset_m);
   RobotConfig robot;
-  robotInto(p, nh, robot);
+  loadRobotConfig(p, robot);
   c.sampler.joint_min = robot.joint_min;
   c.sampler.joint_max = robot.joint_max;
   const std::string why = c.sampler.validate();
@@ -155,15 +79,15 @@ SimulatorNodeConfig loadSimulatorConfig(const ros::NodeHandle& nh, const std::st
   p.optional("physics_rate_hz", c.physics_rate_hz);
   p.optional("output_rate_hz", c.output_rate_hz);
   p.optional("state_rate_hz", c.state_rate_hz);
-  positive(p, nh, "physics_rate_hz", c.physics_rate_hz);
-  positive(p, nh, "output_rate_hz", c.output_rate_hz);
-  positive(p, nh, "state_rate_hz", c.state_rate_hz);
+  p.positive("physics_rate_hz", c.physics_rate_hz);
+  p.positive("output_rate_hz", c.output_rate_hz);
+  p.positive("state_rate_hz", c.state_rate_hz);
   if (c.output_rate_hz > c.physics_rate_hz) p.reject(nh.resolveName("output_rate_hz") + " must be <= physics_rate_hz");
   SimulatorConfig& s = c.sim;
-  robotInto(p, nh, s.robot);
-  fixedVector<3>(p, nh, "initial/position", s.initial_position, false);
+  loadRobotConfig(p, s.robot);
+  p.fixedVector<3>("initial/position", s.initial_position, false);
   p.optional("initial/yaw", s.initial_yaw);
-  fixedVector<2>(p, nh, "initial/joints", s.initial_joints, false);
+  p.fixedVector<2>("initial/joints", s.initial_joints, false);
   p.optional("dynamics/integration_step_s", s.physics_dt);
   p.optional("dynamics/command_latency_s", s.command_latency_s);
   p.optional("dynamics/drag", s.drag);
@@ -181,7 +105,7 @@ SimulatorNodeConfig loadSimulatorConfig(const ros::NodeHandle& nh, const std::st
   p.optional("offboard/min_rate_hz", s.offboard_min_rate_hz);
   p.optional("offboard/window_s", s.offboard_window_s);
   p.optional("servos/gain", s.servo_gain);
-  fixedVector<2>(p, nh, "servos/max_rate", s.servo_max_rate, false);
+  p.fixedVector<2>("servos/max_rate", s.servo_max_rate, false);
   p.optional("servos/drop_while_moving", s.servo_drop_while_moving);
   const std::string why = s.validate();
   if (!why.empty()) p.reject(nh.resolveName("") + ": " + why);

@@ -3,10 +3,10 @@
 // collected and reported at once.
 #include "am_planning/ros/planning_config.h"
 
-#include <cmath>
 #include <sstream>
 
 #include "am_mapping/ros/param_loader.h"
+#include "am_planning/ros/robot_params.h"
 
 namespace am_planning::ros_adapter {
 namespace {
@@ -14,22 +14,6 @@ namespace {
 using am_mapping::ros_util::ParamLoader;
 
 std::string resolved(const ros::NodeHandle& nh, const std::string& name) { return nh.resolveName(name); }
-
-/// A fixed-size list of numbers; keeps `out` when absent and not required.
-template <int N>
-void fixedVector(ParamLoader& p, const ros::NodeHandle& nh, const std::string& name,
-                 Eigen::Matrix<double, N, 1>& out, bool is_required) {
-  if (!nh.hasParam(name)) {
-    if (is_required) p.reject(resolved(nh, name) + " is required but not set (a list of " + std::to_string(N) + " numbers)");
-    return;
-  }
-  std::vector<double> v;
-  if (!nh.getParam(name, v) || static_cast<int>(v.size()) != N) {
-    p.reject(resolved(nh, name) + " must be a list of " + std::to_string(N) + " numbers");
-    return;
-  }
-  for (int i = 0; i < N; ++i) out(i) = v[i];
-}
 
 void colour(ParamLoader& p, const ros::NodeHandle& nh, const std::string& name, Rgba& out) {
   if (!nh.hasParam(name)) return;
@@ -44,37 +28,6 @@ void colour(ParamLoader& p, const ros::NodeHandle& nh, const std::string& name, 
       return;
     }
   for (size_t i = 0; i < v.size(); ++i) out[i] = static_cast<float>(v[i]);
-}
-
-double toDouble(XmlRpc::XmlRpcValue& v, bool* ok) {
-  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) return static_cast<double>(v);
-  if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) return static_cast<int>(v);
-  *ok = false;
-  return 0.0;
-}
-
-/// body_vertices: a list of [x, y, z] points (m, body frame).
-void pointList(ParamLoader& p, const ros::NodeHandle& nh, const std::string& name, std::vector<Eigen::Vector3d>& out) {
-  XmlRpc::XmlRpcValue list;
-  p.required(name, list);
-  if (!nh.hasParam(name)) return;
-  bool ok = list.getType() == XmlRpc::XmlRpcValue::TypeArray && list.size() > 0;
-  std::vector<Eigen::Vector3d> points;
-  for (int i = 0; ok && i < list.size(); ++i) {
-    XmlRpc::XmlRpcValue& item = list[i];
-    if (item.getType() != XmlRpc::XmlRpcValue::TypeArray || item.size() != 3) {
-      ok = false;
-      break;
-    }
-    Eigen::Vector3d q;
-    for (int k = 0; k < 3; ++k) q(k) = toDouble(item[k], &ok);
-    points.push_back(q);
-  }
-  if (!ok) {
-    p.reject(resolved(nh, name) + " must be a non-empty list of [x, y, z] points");
-    return;
-  }
-  out = points;
 }
 
 /// A string parameter that must be one of `choices`; returns the index of the choice.
@@ -95,32 +48,11 @@ int choice(ParamLoader& p, const ros::NodeHandle& nh, const std::string& name, c
   return current;
 }
 
-void positive(ParamLoader& p, const ros::NodeHandle& nh, const std::string& name, double value, bool allow_zero) {
-  if (!(allow_zero ? value >= 0.0 : value > 0.0) || !std::isfinite(value)) {
-    std::ostringstream why;
-    why << resolved(nh, name) << " must be " << (allow_zero ? ">= 0" : "> 0") << " (got " << value << ")";
-    p.reject(why.str());
-  }
-}
-
-void loadRobot(ParamLoader& p, const ros::NodeHandle& nh, RobotConfig& r) {
-  p.required("robot/shoulder_offset", r.shoulder_offset);
-  p.required("robot/link1_length", r.link1_length);
-  p.required("robot/link2_length", r.link2_length);
-  pointList(p, nh, "robot/body_vertices", r.body_vertices);
-  fixedVector<2>(p, nh, "robot/joint_min", r.joint_min, true);
-  fixedVector<2>(p, nh, "robot/joint_max", r.joint_max, true);
-  p.required("robot/multirotor_mass", r.multirotor_mass);
-  p.required("robot/arm_mass", r.arm_mass);
-  const std::string why = r.validate();
-  if (!why.empty()) p.reject(resolved(nh, "robot") + ": " + why);
-}
-
 void loadPlanner(ParamLoader& p, const ros::NodeHandle& nh, PlannerConfig& c) {
-  fixedVector<3>(p, nh, "limits/v_max", c.limits.v_max, true);
-  fixedVector<3>(p, nh, "limits/a_max", c.limits.a_max, true);
+  p.fixedVector<3>("limits/v_max", c.limits.v_max, true);
+  p.fixedVector<3>("limits/a_max", c.limits.a_max, true);
   p.required("limits/yaw_rate_max", c.limits.yaw_rate_max);
-  fixedVector<2>(p, nh, "limits/joint_rate_max", c.limits.joint_rate_max, true);
+  p.fixedVector<2>("limits/joint_rate_max", c.limits.joint_rate_max, true);
   p.required("weights/jerk", c.weights.jerk);
   p.required("weights/yaw_rate", c.weights.yaw_rate);
   p.required("weights/joint_rate", c.weights.joint_rate);
@@ -160,8 +92,8 @@ void loadVisualization(ParamLoader& p, const ros::NodeHandle& nh, VisualizationC
   colour(p, nh, "visualization/robot_color", v.robot_color);
   if (v.path_samples < 2) p.reject(resolved(nh, "visualization/path_samples") + " must be >= 2");
   if (v.hull_instants < 2) p.reject(resolved(nh, "visualization/hull_instants") + " must be >= 2");
-  positive(p, nh, "visualization/robot_rate", v.robot_rate, false);
-  positive(p, nh, "visualization/line_width", v.line_width, false);
+  p.positive("visualization/robot_rate", v.robot_rate);
+  p.positive("visualization/line_width", v.line_width);
   if (!(v.corridor_face_alpha >= 0.0 && v.corridor_face_alpha <= 1.0))
     p.reject(resolved(nh, "visualization/corridor_face_alpha") + " must be in [0, 1]");
 }
@@ -188,12 +120,12 @@ PlanningConfig loadPlanningConfig(const ros::NodeHandle& nh, const std::string& 
   if (c.joint_names.size() != 2 || c.joint_names[0].empty() || c.joint_names[1].empty() ||
       c.joint_names[0] == c.joint_names[1])
     p.reject(resolved(nh, "joint_names") + " must be two distinct, non-empty joint names");
-  positive(p, nh, "state_timeout", c.state_timeout, false);
-  positive(p, nh, "replan_lead_time", c.replan_lead_time, false);
-  positive(p, nh, "late_tolerance", c.late_tolerance, true);
-  positive(p, nh, "reference_tolerance", c.reference_tolerance, false);
+  p.positive("state_timeout", c.state_timeout);
+  p.positive("replan_lead_time", c.replan_lead_time);
+  p.positive("late_tolerance", c.late_tolerance, true);
+  p.positive("reference_tolerance", c.reference_tolerance);
   if (c.max_queued_goals < 1) p.reject(resolved(nh, "max_queued_goals") + " must be >= 1");
-  loadRobot(p, nh, c.robot);
+  loadRobotConfig(p, c.robot);
   loadPlanner(p, nh, c.planner);
   loadVisualization(p, nh, c.viz);
   p.finish();

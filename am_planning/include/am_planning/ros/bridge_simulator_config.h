@@ -55,9 +55,6 @@ struct SimulatorNodeConfig {
   SimulatorConfig sim;            ///< robot/ + dynamics, initial pose
 };
 
-/// Reads robot/ (keys of config/robot.yaml, all required) as the planning nodelet does.
-void loadRobotConfig(const ros::NodeHandle& pnh, const std::string& owner, RobotConfig* robot);
-
 /// Throw std::invalid_argument (after a FATAL log naming every bad parameter) on a missing,
 /// mistyped or invalid parameter.
 BridgeConfig loadBridgeConfig(const ros::NodeHandle& pnh, const std::string& owner);
