@@ -10,10 +10,10 @@
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
-#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/String.h>
+#include <tf2_eigen/tf2_eigen.h>
 #include <trajectory_msgs/JointTrajectory.h>
 
 #include <am_msgs/CoupledTrajectory.h>
@@ -24,6 +24,7 @@
 #include "am_planning/ros/bridge_simulator_config.h"
 #include "am_planning/ros/mavros_position_target.h"
 #include "am_planning/ros/mavros_state.h"
+#include "am_planning/ros/own_callback_thread.h"
 #include "am_planning/ros/trajectory_conversions.h"
 #include "am_planning/setpoint_sampler.h"
 
@@ -34,17 +35,15 @@ using mavros_wire::PositionTarget;
 class BridgeNodelet : public nodelet::Nodelet {
  public:
   ~BridgeNodelet() override {
-    if (spinner_) spinner_->stop();
+    callbacks_.stop();
     timer_.stop();
   }
 
  private:
   void onInit() override {
     // Handles on our own queue: subscriptions and timer never touch the manager's queue.
-    nh_ = ros::NodeHandle(getNodeHandle());
-    pnh_ = ros::NodeHandle(getPrivateNodeHandle());
-    nh_.setCallbackQueue(&queue_);
-    pnh_.setCallbackQueue(&queue_);
+    nh_ = callbacks_.handle(getNodeHandle());
+    pnh_ = callbacks_.handle(getPrivateNodeHandle());
     config_ = ros_adapter::loadBridgeConfig(pnh_, getName());
     sampler_ = std::make_unique<SetpointSampler>(config_.sampler);
     // Default: the short trajectory lasts 1.5 stream periods, so dynamixel_workbench (which
@@ -67,8 +66,7 @@ class BridgeNodelet : public nodelet::Nodelet {
     if (config_.gate_on_offboard)
       state_sub_ = nh_.subscribe(config_.state_topic, 5, &BridgeNodelet::onState, this);
     timer_ = pnh_.createSteadyTimer(ros::WallDuration(1.0 / config_.rate_hz), &BridgeNodelet::onTimer, this);
-    spinner_ = std::make_unique<ros::AsyncSpinner>(1, &queue_);
-    spinner_->start();
+    callbacks_.start();
     NODELET_INFO_STREAM(getName() << ": streaming at " << config_.rate_hz << " Hz to "
                                   << (config_.setpoint_mode == ros_adapter::SetpointMode::kRaw
                                           ? config_.setpoint_raw_topic
@@ -158,15 +156,9 @@ class BridgeNodelet : public nodelet::Nodelet {
       m.header.frame_id = config_.frame_id;
       m.coordinate_frame = PositionTarget::FRAME_LOCAL_NED;  // mavros: values are ENU, it converts
       m.type_mask = mavros_wire::kMaskPosVelAccYawYawRate;
-      m.position.x = sp.position.x();
-      m.position.y = sp.position.y();
-      m.position.z = sp.position.z();
-      m.velocity.x = sp.velocity.x();
-      m.velocity.y = sp.velocity.y();
-      m.velocity.z = sp.velocity.z();
-      m.acceleration_or_force.x = sp.acceleration.x();
-      m.acceleration_or_force.y = sp.acceleration.y();
-      m.acceleration_or_force.z = sp.acceleration.z();
+      m.position = tf2::toMsg(sp.position);
+      tf2::toMsg(sp.velocity, m.velocity);
+      tf2::toMsg(sp.acceleration, m.acceleration_or_force);
       m.yaw = static_cast<float>(sp.yaw);
       m.yaw_rate = static_cast<float>(sp.yaw_rate);
       setpoint_pub_.publish(m);
@@ -174,9 +166,7 @@ class BridgeNodelet : public nodelet::Nodelet {
       geometry_msgs::PoseStamped m;
       m.header.stamp = stamp;
       m.header.frame_id = config_.frame_id;
-      m.pose.position.x = sp.position.x();
-      m.pose.position.y = sp.position.y();
-      m.pose.position.z = sp.position.z();
+      m.pose.position = tf2::toMsg(sp.position);
       m.pose.orientation.z = std::sin(sp.yaw / 2.0);
       m.pose.orientation.w = std::cos(sp.yaw / 2.0);
       setpoint_pub_.publish(m);
@@ -212,8 +202,7 @@ class BridgeNodelet : public nodelet::Nodelet {
   }
 
   ros::NodeHandle nh_, pnh_;
-  ros::CallbackQueue queue_;
-  std::unique_ptr<ros::AsyncSpinner> spinner_;
+  ros_adapter::OwnCallbackThread callbacks_;
   ros_adapter::BridgeConfig config_;
   std::unique_ptr<SetpointSampler> sampler_;
   double arm_dt_{0.02};

@@ -1,5 +1,7 @@
 #include "am_planning/ros/planning_messages.h"
 
+#include <tf2_eigen/tf2_eigen.h>
+
 #include <cmath>
 #include <sstream>
 
@@ -203,12 +205,8 @@ am_msgs::PlanResult resultToMsg(uint32_t goal_id, const PlanResult& result, cons
   r.stats.max_violation = s.max_violation;
   if (result.ok() && !result.trajectory.empty()) {
     const CoupledState end = result.trajectory.sample(robot, result.trajectory.duration());
-    r.ee_final_position.x = end.ee_position.x();
-    r.ee_final_position.y = end.ee_position.y();
-    r.ee_final_position.z = end.ee_position.z();
-    r.ee_final_direction.x = end.ee_direction.x();
-    r.ee_final_direction.y = end.ee_direction.y();
-    r.ee_final_direction.z = end.ee_direction.z();
+    r.ee_final_position = tf2::toMsg(end.ee_position);
+    tf2::toMsg(end.ee_direction, r.ee_final_direction);
   }
   return r;
 }

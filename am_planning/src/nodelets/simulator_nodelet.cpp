@@ -7,7 +7,6 @@
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
-#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <tf2_ros/transform_broadcaster.h>
@@ -19,6 +18,7 @@
 #include "am_planning/ros/bridge_simulator_config.h"
 #include "am_planning/ros/mavros_position_target.h"
 #include "am_planning/ros/mavros_state.h"
+#include "am_planning/ros/own_callback_thread.h"
 #include "am_planning/simulator.h"
 
 namespace am_planning {
@@ -28,15 +28,13 @@ using mavros_wire::PositionTarget;
 class SimulatorNodelet : public nodelet::Nodelet {
  public:
   ~SimulatorNodelet() override {
-    if (spinner_) spinner_->stop();
+    callbacks_.stop();
   }
 
  private:
   void onInit() override {
-    nh_ = ros::NodeHandle(getNodeHandle());
-    pnh_ = ros::NodeHandle(getPrivateNodeHandle());
-    nh_.setCallbackQueue(&queue_);
-    pnh_.setCallbackQueue(&queue_);
+    nh_ = callbacks_.handle(getNodeHandle());
+    pnh_ = callbacks_.handle(getPrivateNodeHandle());
     config_ = ros_adapter::loadSimulatorConfig(pnh_, getName());
     sim_ = std::make_unique<Simulator>(config_.sim, ros::Time::now().toSec());
 
@@ -52,8 +50,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
     output_every_ = std::max(1, static_cast<int>(std::lround(config_.physics_rate_hz / config_.output_rate_hz)));
     state_every_ = std::max(1, static_cast<int>(std::lround(config_.physics_rate_hz / config_.state_rate_hz)));
     timer_ = pnh_.createSteadyTimer(ros::WallDuration(1.0 / config_.physics_rate_hz), &SimulatorNodelet::onTimer, this);
-    spinner_ = std::make_unique<ros::AsyncSpinner>(1, &queue_);
-    spinner_->start();
+    callbacks_.start();
     NODELET_INFO_STREAM(getName() << ": simulating from [" << config_.sim.initial_position.transpose() << "], yaw "
                                   << config_.sim.initial_yaw << ", joints [" << config_.sim.initial_joints.transpose()
                                   << "]");
@@ -204,8 +201,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
   }
 
   ros::NodeHandle nh_, pnh_;
-  ros::CallbackQueue queue_;
-  std::unique_ptr<ros::AsyncSpinner> spinner_;
+  ros_adapter::OwnCallbackThread callbacks_;
   ros_adapter::SimulatorNodeConfig config_;
   std::unique_ptr<Simulator> sim_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
