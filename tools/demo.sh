@@ -7,14 +7,9 @@
 #        ENVELOPE (polyhedron | sphere), ROS_PORT (default: a free port),
 #        HOLD=1 (with RViz: keep the stack up after the flight until Ctrl-C)
 set -eo pipefail
-repo="$(cd "$(dirname "$0")/.." && pwd)"
-WS="${WS:-$repo/.ws}"
+source "$(dirname "$0")/env.sh"  # repo, WS, PYENV_VERSION, ROS_HOME, ROS_LOG_DIR
 SCENARIO="${SCENARIO:-s1}"
 ENVELOPE="${ENVELOPE:-polyhedron}"
-export PYENV_VERSION=system
-export ROS_HOME="$WS/ros_home" ROS_LOG_DIR="$WS/ros_home/log"
-mkdir -p "$ROS_LOG_DIR"
-[ -f /opt/ros/noetic/setup.bash ] && source /opt/ros/noetic/setup.bash
 [ -f "$WS/devel/setup.bash" ] || { echo "demo: $WS/devel/setup.bash missing: run 'make build' first"; exit 1; }
 source "$WS/devel/setup.bash"
 

@@ -2,13 +2,8 @@
 # Runs every test of am_planner: the ROS-free-core check, all gtests, all rostests (which
 # include the off-screen RViz tests). Prints 'N passed, N failed' last; exits 1 on any failure.
 set -o pipefail
-repo="$(cd "$(dirname "$0")/.." && pwd)"
-WS="${WS:-$repo/.ws}"
+source "$(dirname "$0")/env.sh"  # repo, WS, PYENV_VERSION, ROS_HOME, ROS_LOG_DIR
 JOBS="${JOBS:-2}"
-export PYENV_VERSION=system
-export ROS_HOME="$WS/ros_home" ROS_LOG_DIR="$WS/ros_home/log"
-mkdir -p "$ROS_LOG_DIR"
-[ -f /opt/ros/noetic/setup.bash ] && source /opt/ros/noetic/setup.bash
 results="$WS/build/test_results"
 rm -rf "$results"
 mkdir -p "$results/checks"
