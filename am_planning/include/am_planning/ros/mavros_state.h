@@ -131,22 +131,7 @@ constexpr const char* kStateDefinition =
     "string MODE_PX4_READY = AUTO.READY\n"
     "string MODE_PX4_TAKEOFF = AUTO.TAKEOFF\n"
     "\n"
-    "================================================================================\n"
-    "MSG: std_msgs/Header\n"
-    "# Standard metadata for higher-level stamped data types.\n"
-    "# This is generally used to communicate timestamped data \n"
-    "# in a particular coordinate frame.\n"
-    "# \n"
-    "# sequence ID: consecutively increasing ID \n"
-    "uint32 seq\n"
-    "#Two-integer timestamp that is expressed as:\n"
-    "# * stamp.sec: seconds (stamp_secs) since epoch (in Python the variable is called 'secs')\n"
-    "# * stamp.nsec: nanoseconds since stamp_secs (in Python the variable is called 'nsecs')\n"
-    "# time-handling sugar is provided by the client library\n"
-    "time stamp\n"
-    "#Frame this data is associated with\n"
-    "string frame_id\n"
-    "\n";
+    AM_WIRE_STD_MSGS_HEADER_DEFINITION;
 
 }  // namespace am_planning::mavros_wire
 

@@ -14,6 +14,26 @@
 
 #include <cstdint>
 
+/// The std_msgs/Header part of a definition text, exactly as gencpp appends it to the
+/// definition of a message with a header (string literals: concatenate with the rest).
+#define AM_WIRE_STD_MSGS_HEADER_DEFINITION \
+  "================================================================================\n" \
+  "MSG: std_msgs/Header\n" \
+  "# Standard metadata for higher-level stamped data types.\n" \
+  "# This is generally used to communicate timestamped data \n" \
+  "# in a particular coordinate frame.\n" \
+  "# \n" \
+  "# sequence ID: consecutively increasing ID \n" \
+  "uint32 seq\n" \
+  "#Two-integer timestamp that is expressed as:\n" \
+  "# * stamp.sec: seconds (stamp_secs) since epoch (in Python the variable is called 'secs')\n" \
+  "# * stamp.nsec: nanoseconds since stamp_secs (in Python the variable is called 'nsecs')\n" \
+  "# time-handling sugar is provided by the client library\n" \
+  "time stamp\n" \
+  "#Frame this data is associated with\n" \
+  "string frame_id\n" \
+  "\n"
+
 #define AM_WIRE_MESSAGE(TYPE, DATATYPE, MD5, MD5_FIRST, MD5_LAST, DEFINITION)    \
   namespace ros {                                                                \
   namespace message_traits {                                                     \
