@@ -30,38 +30,20 @@ catkin_package(
 include(cmake/am_build.cmake)
 
 # ---- ROS-free core: Eigen + OctoMap + OMPL only ----
-file(GLOB AM_MAPPING_CORE_SRC CONFIGURE_DEPENDS src/core/*.cpp)
-add_library(am_mapping_core ${AM_MAPPING_CORE_SRC})
-target_include_directories(am_mapping_core PUBLIC include)
-target_include_directories(am_mapping_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
-target_link_libraries(am_mapping_core PUBLIC Eigen3::Eigen ${OCTOMAP_LIBRARIES} ${OMPL_LIBRARIES})
-target_compile_options(am_mapping_core PRIVATE ${AM_WARNINGS})
+am_add_library(am_mapping_core src/core SYSTEM_INCLUDES ${OCTOMAP_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS}
+  LIBS Eigen3::Eigen ${OCTOMAP_LIBRARIES} ${OMPL_LIBRARIES})
 
 # ---- ROS-free file I/O: scenario map sections (yaml-cpp) ----
-file(GLOB AM_MAPPING_IO_SRC CONFIGURE_DEPENDS src/io/*.cpp)
-add_library(am_mapping_io ${AM_MAPPING_IO_SRC})
-target_include_directories(am_mapping_io PUBLIC include)
-target_link_libraries(am_mapping_io PUBLIC am_mapping_core ${YAML_CPP_LIBRARIES})
-target_compile_options(am_mapping_io PRIVATE ${AM_WARNINGS})
+am_add_library(am_mapping_io src/io LIBS am_mapping_core ${YAML_CPP_LIBRARIES})
 
 # ---- ROS <-> core conversions (include/am_mapping/ros/): a plain library, exported, that the
 # mapping and planning nodelet libraries both link. Plugin libraries are never linked
 # into one another (class_loader would attribute their nodelet factories to the wrong one).
-file(GLOB AM_MAPPING_ROS_SRC CONFIGURE_DEPENDS src/ros/*.cpp)
-add_library(am_mapping_ros ${AM_MAPPING_ROS_SRC})
-target_include_directories(am_mapping_ros PUBLIC include)
-target_include_directories(am_mapping_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(am_mapping_ros PUBLIC am_mapping_core ${catkin_LIBRARIES})
-target_compile_options(am_mapping_ros PRIVATE ${AM_WARNINGS})
-add_dependencies(am_mapping_ros ${catkin_EXPORTED_TARGETS})
+am_add_library(am_mapping_ros src/ros ROS LIBS am_mapping_core ${catkin_LIBRARIES})
 
 # ---- Nodelets: thin ROS adapters around the core ----
-file(GLOB AM_MAPPING_NODELET_SRC CONFIGURE_DEPENDS src/nodelets/*.cpp)
-add_library(am_mapping_nodelets ${AM_MAPPING_NODELET_SRC})
-target_include_directories(am_mapping_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(am_mapping_nodelets am_mapping_ros am_mapping_io am_mapping_core ${catkin_LIBRARIES})
-target_compile_options(am_mapping_nodelets PRIVATE ${AM_WARNINGS})
-add_dependencies(am_mapping_nodelets ${catkin_EXPORTED_TARGETS})
+am_add_library(am_mapping_nodelets src/nodelets ROS
+  LIBS am_mapping_ros am_mapping_io am_mapping_core ${catkin_LIBRARIES})
 
 # The shared data folder beside the repository; packages are symlinked into the
 # workspace, so resolve the real source path first.

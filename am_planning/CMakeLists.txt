@@ -39,27 +39,14 @@ foreach(lib ${am_mapping_LIBRARIES})
 endforeach()
 
 # ---- ROS-free core: Eigen + NLopt (+ am_mapping's core types) only ----
-file(GLOB AM_PLANNING_CORE_SRC CONFIGURE_DEPENDS src/core/*.cpp)
-add_library(am_planning_core ${AM_PLANNING_CORE_SRC})
-target_include_directories(am_planning_core PUBLIC include)
-target_include_directories(am_planning_core SYSTEM PUBLIC ${am_mapping_INCLUDE_DIRS})
-target_link_libraries(am_planning_core PUBLIC Eigen3::Eigen ${AM_NLOPT} ${AM_MAPPING_CORE_LIBS})
-target_compile_options(am_planning_core PRIVATE ${AM_WARNINGS})
+am_add_library(am_planning_core src/core SYSTEM_INCLUDES ${am_mapping_INCLUDE_DIRS}
+  LIBS Eigen3::Eigen ${AM_NLOPT} ${AM_MAPPING_CORE_LIBS})
 
 # ---- ROS-free file I/O: robot config and scenario files (yaml-cpp) ----
-file(GLOB AM_PLANNING_IO_SRC CONFIGURE_DEPENDS src/io/*.cpp)
-add_library(am_planning_io ${AM_PLANNING_IO_SRC})
-target_include_directories(am_planning_io PUBLIC include)
-target_link_libraries(am_planning_io PUBLIC am_planning_core ${YAML_CPP_LIBRARIES})
-target_compile_options(am_planning_io PRIVATE ${AM_WARNINGS})
+am_add_library(am_planning_io src/io LIBS am_planning_core ${YAML_CPP_LIBRARIES})
 
 # ---- Nodelets: thin ROS adapters around the core ----
-file(GLOB AM_PLANNING_NODELET_SRC CONFIGURE_DEPENDS src/nodelets/*.cpp)
-add_library(am_planning_nodelets ${AM_PLANNING_NODELET_SRC})
-target_include_directories(am_planning_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(am_planning_nodelets am_planning_io am_planning_core ${catkin_LIBRARIES})
-target_compile_options(am_planning_nodelets PRIVATE ${AM_WARNINGS})
-add_dependencies(am_planning_nodelets ${catkin_EXPORTED_TARGETS})
+am_add_library(am_planning_nodelets src/nodelets ROS LIBS am_planning_io am_planning_core ${catkin_LIBRARIES})
 
 # ---- Command-line tools and benchmarks (ROS-free): am_plan, am_bench_* ----
 am_add_tools(am_planning_io am_planning_core)

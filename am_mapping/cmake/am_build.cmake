@@ -6,6 +6,27 @@
 # Our own code only: warnings as the project's bar, third-party headers as SYSTEM.
 set(AM_WARNINGS -Wall -Wextra)
 
+# am_add_library(<name> <folder> [ROS] [SYSTEM_INCLUDES <dirs...>] LIBS <libs...>)
+# A library of every <folder>/*.cpp: the package's include/ (PUBLIC), SYSTEM_INCLUDES
+# (SYSTEM PUBLIC), linked PUBLIC to LIBS, warnings as the project's bar. Only a ROS library
+# sees catkin's headers (SYSTEM, PRIVATE) and is built after the generated messages; the
+# ROS-free core and I/O libraries never do.
+function(am_add_library name folder)
+  cmake_parse_arguments(AM "ROS" "" "SYSTEM_INCLUDES;LIBS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  add_library(${name} ${srcs})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  if(AM_SYSTEM_INCLUDES)
+    target_include_directories(${name} SYSTEM PUBLIC ${AM_SYSTEM_INCLUDES})
+  endif()
+  target_link_libraries(${name} PUBLIC ${AM_LIBS})
+  target_compile_options(${name} PRIVATE ${AM_WARNINGS})
+  if(AM_ROS)
+    target_include_directories(${name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+    add_dependencies(${name} ${catkin_EXPORTED_TARGETS})
+  endif()
+endfunction()
+
 # am_add_tools(<libs...> [DEFINITIONS <defs...>])
 # Every src/tools/<name>.cpp is one executable <name> (ROS-free), installed to the package's bin.
 function(am_add_tools)
