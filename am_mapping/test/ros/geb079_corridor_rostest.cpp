@@ -12,18 +12,11 @@
 
 #include "am_mapping/occupancy_map.h"
 #include "am_mapping/polyhedron.h"
+#include "wait_for.h"
 
 namespace {
 
-// Polls `cond` until it holds or `timeout_s` passes (callbacks run on the async spinner).
-bool waitFor(const std::function<bool()>& cond, double timeout_s) {
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_s);
-  while (ros::ok() && ros::WallTime::now() < deadline) {
-    if (cond()) return true;
-    ros::WallDuration(0.01).sleep();
-  }
-  return cond();
-}
+using am_mapping_test::waitFor;
 
 am_mapping::Polyhedron fromMsg(const am_msgs::Polyhedron& m) {
   am_mapping::Polyhedron p;

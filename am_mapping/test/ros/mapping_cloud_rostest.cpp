@@ -11,18 +11,9 @@
 #include <functional>
 #include <mutex>
 
-namespace {
+#include "wait_for.h"
 
-bool waitFor(const std::function<bool()>& cond, double timeout_s) {
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_s);
-  while (ros::ok() && ros::WallTime::now() < deadline) {
-    if (cond()) return true;
-    ros::WallDuration(0.01).sleep();
-  }
-  return cond();
-}
-
-}  // namespace
+using am_mapping_test::waitFor;
 
 TEST(MappingCloud, CloudIsTransformedInsertedAndCleared) {
   ros::NodeHandle nh;
