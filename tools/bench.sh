@@ -5,12 +5,15 @@ set -eo pipefail
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 WS="${WS:-$repo/.ws}"
 status=0
-for exe in "$WS/devel/lib/am_mapping/am_bench_mapping" "$WS/devel/lib/am_planning/am_bench_planner"; do
+run() {
+  local exe="$1"; shift
   if [ -x "$exe" ]; then
     echo "== $(basename "$exe")"
-    "$exe" --config-dir "$repo/config" --shared-dir "$repo/../shared" || status=1
+    "$exe" "$@" || status=1
   else
     echo "== $(basename "$exe"): not built"; status=1
   fi
-done
+}
+run "$WS/devel/lib/am_mapping/am_bench_mapping" --config-dir "$repo/config" --shared-dir "$repo/../shared"
+run "$WS/devel/lib/am_planning/am_bench_planner" --config-dir "$repo/config" --runs 21
 exit $status
