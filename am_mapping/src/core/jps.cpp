@@ -123,16 +123,16 @@ class Jps {
       }
       return false;
     }
-    for (const ForcedRule& r : t_.forced[di]) {
-      bool all_blocked = true;
-      for (const auto& w : r.alts)
-        if (!g_.blocked(n + w)) {
-          all_blocked = false;
-          break;
-        }
-      if (all_blocked && !g_.blocked(n + r.move)) return true;
-    }
+    for (const ForcedRule& r : t_.forced[di])
+      if (altsBlocked(n, r) && !g_.blocked(n + r.move)) return true;
     return false;
+  }
+
+  // True when every alternative route of rule r around n is blocked (bounds-checked).
+  bool altsBlocked(const Eigen::Vector3i& n, const ForcedRule& r) const {
+    for (const auto& w : r.alts)
+      if (!g_.blocked(n + w)) return false;
+    return true;
   }
 
   // Walks from c along dir; returns true with the jump point in out.
@@ -166,15 +166,8 @@ class Jps {
       return;
     }
     out = t_.natural[di];
-    for (const ForcedRule& r : t_.forced[di]) {
-      bool all_blocked = true;
-      for (const auto& w : r.alts)
-        if (!g_.blocked(n + w)) {
-          all_blocked = false;
-          break;
-        }
-      if (all_blocked) out.push_back(dirIndex(r.move));
-    }
+    for (const ForcedRule& r : t_.forced[di])
+      if (altsBlocked(n, r)) out.push_back(dirIndex(r.move));
   }
 
  private:

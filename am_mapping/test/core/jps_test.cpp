@@ -88,6 +88,24 @@ TEST(Jps, EmptyGridStraightAndDiagonal) {
   EXPECT_NEAR(r2.cost, 5 * std::sqrt(2.0) + 14, 1e-9);
 }
 
+// Frees two random cells of g, searches between them with JPS and expects Dijkstra's
+// optimum (found or not, same cost, the returned cells walk that cost from s to t). True when found.
+bool expectOptimalBetweenRandomCells(VoxelGrid& g, std::mt19937& rng, int trial) {
+  std::uniform_int_distribution<int> ux(0, g.size.x() - 1), uy(0, g.size.y() - 1), uz(0, g.size.z() - 1);
+  const Eigen::Vector3i s(ux(rng), uy(rng), uz(rng)), t(ux(rng), uy(rng), uz(rng));
+  g.cells[size_t(g.index(s))] = 0;
+  g.cells[size_t(g.index(t))] = 0;
+  const double best = dijkstra(g, s, t);
+  const auto r = jpsSearch(g, s, t);
+  EXPECT_EQ(r.found, best >= 0.0) << "trial " << trial;
+  if (!r.found || best < 0.0) return false;
+  EXPECT_NEAR(r.cost, best, 1e-6) << "trial " << trial;
+  EXPECT_NEAR(walk(g, r.cells), r.cost, 1e-6) << "trial " << trial;
+  EXPECT_EQ(r.cells.front(), s);
+  EXPECT_EQ(r.cells.back(), t);
+  return true;
+}
+
 TEST(Jps, OptimalAgainstDijkstraOnRandomGrids) {
   std::mt19937 rng(1234);
   int found = 0;
@@ -102,19 +120,7 @@ TEST(Jps, OptimalAgainstDijkstraOnRandomGrids) {
       for (int z = 0; z < g.size.z(); ++z)
         for (int y = 0; y < g.size.y(); ++y) g.cells[size_t(g.index({x, y, z}))] = (y + z) % 5 != 0;
     }
-    std::uniform_int_distribution<int> ux(0, g.size.x() - 1), uy(0, g.size.y() - 1), uz(0, g.size.z() - 1);
-    const Eigen::Vector3i s(ux(rng), uy(rng), uz(rng)), t(ux(rng), uy(rng), uz(rng));
-    g.cells[size_t(g.index(s))] = 0;
-    g.cells[size_t(g.index(t))] = 0;
-    const double best = dijkstra(g, s, t);
-    const auto r = jpsSearch(g, s, t);
-    ASSERT_EQ(r.found, best >= 0.0) << "trial " << trial;
-    if (!r.found) continue;
-    ++found;
-    EXPECT_NEAR(r.cost, best, 1e-6) << "trial " << trial;
-    EXPECT_NEAR(walk(g, r.cells), r.cost, 1e-6) << "trial " << trial;
-    EXPECT_EQ(r.cells.front(), s);
-    EXPECT_EQ(r.cells.back(), t);
+    if (expectOptimalBetweenRandomCells(g, rng, trial)) ++found;
   }
   EXPECT_GT(found, 150);
 }
@@ -160,15 +166,6 @@ TEST(Jps, OptimalOnLargerGridsAwayFromTheBorder) {
     VoxelGrid g = VoxelGrid::covering({0, 0, 0}, {2.99, 2.49, 1.99}, 0.1);
     std::bernoulli_distribution occ(0.05 + 0.02 * trial);
     for (auto& c : g.cells) c = occ(rng);
-    std::uniform_int_distribution<int> ux(0, g.size.x() - 1), uy(0, g.size.y() - 1), uz(0, g.size.z() - 1);
-    const Eigen::Vector3i s(ux(rng), uy(rng), uz(rng)), t(ux(rng), uy(rng), uz(rng));
-    g.cells[size_t(g.index(s))] = 0;
-    g.cells[size_t(g.index(t))] = 0;
-    const double best = dijkstra(g, s, t);
-    const auto r = jpsSearch(g, s, t);
-    ASSERT_EQ(r.found, best >= 0.0) << "trial " << trial;
-    if (!r.found) continue;
-    EXPECT_NEAR(r.cost, best, 1e-6) << "trial " << trial;
-    EXPECT_NEAR(walk(g, r.cells), r.cost, 1e-6) << "trial " << trial;
+    expectOptimalBetweenRandomCells(g, rng, trial);
   }
 }
