@@ -11,3 +11,13 @@ float64 arrival_time_s      # T (s)
 float64 path_length_m       # multirotor path length (m)
 float64 min_clearance_m     # smallest distance of the robot hull to the corridor boundary (m)
 float64 max_violation       # largest constraint violation of the returned solution
+# The exact audit that gated the result (every audit_dt_s and at T): the robot hull rotated by
+# the full attitude against the true obstacle geometry (the map's boxes when known, and its
+# occupied voxels always), the limits, the joint angles and the goal. A SUCCESS always passed.
+bool audit_passed
+string audit_violation          # the first violation ('' when passed): check, time, amount
+float64 audit_dt_s              # sampling step of the audit (s)
+float64 audit_min_box_separation_m    # smallest hull-box separation (m; < 0 penetration; capped at 0.2)
+float64 audit_min_voxel_separation_m  # smallest hull-voxel separation (m; < 0 penetration; capped at 0.2)
+uint32 audit_repairs            # re-solves with a larger margin after an audit finding
+float64 audit_time_ms           # time spent in the audit (part of total_time_ms)

@@ -17,7 +17,20 @@ struct BoxObstacle {
 
   /// True when p (m, map frame) lies inside the (rotated) box, grown by `margin` (m).
   bool contains(const Eigen::Vector3d& p, double margin = 0.0) const;
+  /// Euclidean distance (m) from p to the (rotated) box; 0 inside.
+  double distance(const Eigen::Vector3d& p) const;
+  /// True when the axis-aligned box [lo, hi] (m) and this (rotated) box overlap by more than
+  /// `depth` (m) along every separating axis, i.e. share a volume (touching faces do not
+  /// count). Exact: the boxes share the vertical axis, so the test is the z interval plus the
+  /// 2-D separating-axis test of two rectangles (the four edge normals).
+  bool overlapsAlignedBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double depth = 1e-9) const;
+  /// Half extents (m) of the world-axis-aligned bounding box of the (rotated) box.
+  Eigen::Vector3d alignedHalfExtents() const;
 };
+
+/// The cells k (global index, cell k spans [k res, (k + 1) res)) that overlap the interval
+/// [lo, hi] (m) by more than `depth`: k in [*first, *last] (empty when *first > *last).
+void overlappingCells(double lo, double hi, double res, int* first, int* last, double depth = 1e-9);
 
 struct MapSpec {
   Eigen::Vector3d bounds_min{-2.5, -3.5, -0.5};  ///< m

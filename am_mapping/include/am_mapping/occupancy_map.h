@@ -50,14 +50,23 @@ class OccupancyMap {
   /// call after a change pays for it: ~1 ms on the scenario maps) and then scans only the
   /// cells that can hold the nearest voxel, so it is cheap enough for many calls.
   double distanceToObstacle(const Eigen::Vector3d& p, double max_distance = 2.0) const;
+  /// A lower bound (m) of distanceToObstacle(p) in O(1) from the cached distance transform
+  /// (within a cell diagonal of the exact value); 0 outside the bounds. For cheap rejection.
+  double distanceLowerBound(const Eigen::Vector3d& p) const;
   /// Centres of every occupied leaf voxel at full resolution (m).
   std::vector<Eigen::Vector3d> occupiedVoxelCentres() const;
 
-  /// Marks every voxel whose centre lies in the (rotated) box as occupied.
+  /// Marks every voxel that shares a volume with the (rotated) box as occupied (exact
+  /// box-vs-cube test; faces that only touch a voxel do not mark it), so the occupied voxels
+  /// cover the box completely. The box is also kept in boxes().
   void addBox(const BoxObstacle& box);
+  /// The exact obstacle geometry rasterised into this map by addBox (scenario boxes), in
+  /// insertion order; empty for maps from clouds or .bt files. Planners audit against it.
+  const std::vector<BoxObstacle>& boxes() const { return boxes_; }
   /// Ray-cast insertion of points (map frame) seen from sensor_origin (map frame).
   void insertCloud(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& sensor_origin,
                    const CloudInsertConfig& config);
+  /// Removes every voxel and every box.
   void clear();
   /// Changes on every modification; lets adapters publish only when the map changed.
   /// Values are unique process-wide (a copy keeps its source's value until modified), so
@@ -67,6 +76,12 @@ class OccupancyMap {
   /// The occupied cells inside the bounds as a dense grid (cells whose centres lie in
   /// the bounds, aligned with the OcTree voxels). Built once per revision, then shared.
   std::shared_ptr<const VoxelGrid> occupancyGrid() const;
+  /// The surface cells of occupancyGrid() (occupied cells with a free in-grid 26-neighbour,
+  /// see surfaceCells()), built once per revision. Any connected set inside the bounds that
+  /// contains a free point and meets an occupied cell meets a surface cell, and the occupied
+  /// cell nearest to such a set is a surface cell: exact collision and clearance checks only
+  /// need these.
+  std::shared_ptr<const VoxelGrid> surfaceGrid() const;
   /// Number of occupied leaf voxels at full resolution.
   std::size_t numOccupied() const;
 
@@ -75,12 +90,17 @@ class OccupancyMap {
  private:
   std::unique_ptr<octomap::OcTree> tree_;
   Eigen::Vector3d bounds_min_, bounds_max_;
+  std::vector<BoxObstacle> boxes_;
   uint64_t revision_{0};
   void touch();  // new revision after a change
+  // The squared distance transform of `grid` (this revision's occupancyGrid()), cached.
+  std::shared_ptr<const std::vector<float>> distanceCells(const std::shared_ptr<const VoxelGrid>& grid) const;
 
   mutable std::mutex cache_mutex_;
   mutable std::shared_ptr<const VoxelGrid> grid_cache_;
   mutable uint64_t grid_cache_revision_{0};
+  mutable std::shared_ptr<const VoxelGrid> surface_cache_;
+  mutable uint64_t surface_cache_revision_{0};
   mutable std::shared_ptr<const std::vector<float>> edt_cache_;  // squared cells, see squaredDistanceCells
   mutable uint64_t edt_cache_revision_{0};
 };

@@ -31,12 +31,15 @@ OccupancyMap::OccupancyMap(const OccupancyMap& other)
     : tree_(std::make_unique<octomap::OcTree>(*other.tree_)),
       bounds_min_(other.bounds_min_),
       bounds_max_(other.bounds_max_),
+      boxes_(other.boxes_),
       revision_(other.revision_) {
   std::lock_guard<std::mutex> lock(other.cache_mutex_);
   grid_cache_ = other.grid_cache_;
   grid_cache_revision_ = other.grid_cache_revision_;
   edt_cache_ = other.edt_cache_;
   edt_cache_revision_ = other.edt_cache_revision_;
+  surface_cache_ = other.surface_cache_;
+  surface_cache_revision_ = other.surface_cache_revision_;
 }
 
 void OccupancyMap::touch() { revision_ = ++g_revision_counter; }
@@ -54,7 +57,8 @@ std::unique_ptr<OccupancyMap> OccupancyMap::fromSpec(const MapSpec& spec) {
   for (const auto& box : spec.boxes) map->addBox(box);
   if (!spec.octomap_file.empty()) {
     // Resample the file's occupied leaves onto this map's voxels (the file may use
-    // another resolution): every voxel whose centre lies in an occupied leaf.
+    // another resolution), conservatively: every voxel that shares a volume with an
+    // occupied leaf.
     const auto file_map = loadBt(spec.octomap_file);
     const double res = spec.resolution;
     const VoxelGrid g = VoxelGrid::covering(spec.bounds_min, spec.bounds_max, res);
@@ -65,8 +69,9 @@ std::unique_ptr<OccupancyMap> OccupancyMap::fromSpec(const MapSpec& spec) {
       const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
       Eigen::Vector3i lo, hi;
       for (int a = 0; a < 3; ++a) {
-        lo(a) = std::max(int(std::ceil((c(a) - 0.5 * s) / res - 0.5 - 1e-9)), g.offset(a));
-        hi(a) = std::min(int(std::floor((c(a) + 0.5 * s) / res - 0.5 + 1e-9)), g.offset(a) + g.size(a) - 1);
+        overlappingCells(c(a) - 0.5 * s, c(a) + 0.5 * s, res, &lo(a), &hi(a));
+        lo(a) = std::max(lo(a), g.offset(a));
+        hi(a) = std::min(hi(a), g.offset(a) + g.size(a) - 1);
       }
       for (int z = lo.z(); z <= hi.z(); ++z)
         for (int y = lo.y(); y <= hi.y(); ++y)
@@ -109,15 +114,7 @@ double OccupancyMap::distanceToObstacle(const Eigen::Vector3d& p, double max_dis
   const double res = grid->resolution, h = 0.5 * res;
   const Eigen::Vector3i cp = grid->cellAt(p);
   if (grid->inside(cp) && max_distance > 0.0) {
-    std::shared_ptr<const std::vector<float>> edt;
-    {
-      std::lock_guard<std::mutex> lock(cache_mutex_);
-      if (!edt_cache_ || edt_cache_revision_ != revision_ || grid_cache_ != grid) {
-        edt_cache_ = std::make_shared<const std::vector<float>>(squaredDistanceCells(*grid));
-        edt_cache_revision_ = revision_;
-      }
-      edt = edt_cache_;
-    }
+    const auto edt = distanceCells(grid);
     // D: centre-to-centre distance from p's cell to the nearest occupied cell. The nearest
     // cube to p is at most D + sqrt(3) h away, and any cube is at least its centre
     // distance minus 2 sqrt(3) h (p and the centre both within a half-diagonal).
@@ -158,6 +155,36 @@ double OccupancyMap::distanceToObstacle(const Eigen::Vector3d& p, double max_dis
   return std::sqrt(best2);
 }
 
+std::shared_ptr<const VoxelGrid> OccupancyMap::surfaceGrid() const {
+  const auto grid = occupancyGrid();
+  std::lock_guard<std::mutex> lock(cache_mutex_);
+  if (!surface_cache_ || surface_cache_revision_ != revision_) {
+    surface_cache_ = std::make_shared<const VoxelGrid>(surfaceCells(*grid));
+    surface_cache_revision_ = revision_;
+  }
+  return surface_cache_;
+}
+
+std::shared_ptr<const std::vector<float>> OccupancyMap::distanceCells(const std::shared_ptr<const VoxelGrid>& grid) const {
+  std::lock_guard<std::mutex> lock(cache_mutex_);
+  if (!edt_cache_ || edt_cache_revision_ != revision_ || grid_cache_ != grid) {
+    edt_cache_ = std::make_shared<const std::vector<float>>(squaredDistanceCells(*grid));
+    edt_cache_revision_ = revision_;
+  }
+  return edt_cache_;
+}
+
+double OccupancyMap::distanceLowerBound(const Eigen::Vector3d& p) const {
+  const auto grid = occupancyGrid();
+  const Eigen::Vector3i cp = grid->cellAt(p);
+  if (!grid->inside(cp)) return 0.0;
+  const auto edt = distanceCells(grid);
+  // p and the nearest occupied cube's centre are each within half a cell diagonal of the
+  // cell centres whose distance the transform holds.
+  const double D = std::sqrt(double((*edt)[size_t(grid->index(cp))])) * grid->resolution;
+  return std::max(0.0, D - std::sqrt(3.0) * grid->resolution);
+}
+
 std::vector<Eigen::Vector3d> OccupancyMap::occupiedVoxelCentres() const {
   std::vector<Eigen::Vector3d> out;
   const double res = resolution();
@@ -186,31 +213,32 @@ std::size_t OccupancyMap::numOccupied() const {
 }
 
 void OccupancyMap::addBox(const BoxObstacle& box) {
+  boxes_.push_back(box);
+  // Conservative: every voxel (centre inside the bounds) that shares a volume with the box,
+  // so the voxels cover the box completely and a hull kept out of occupied voxels is kept out
+  // of the box itself. Candidates are the voxels overlapping the box's axis-aligned hull.
   const double res = resolution();
-  // Axis-aligned hull of the rotated box, then test every voxel centre in it.
+  const VoxelGrid g = VoxelGrid::covering(bounds_min_, bounds_max_, res);
   const Eigen::Vector3d centre = 0.5 * (box.min + box.max);
-  const Eigen::Vector3d half = 0.5 * (box.max - box.min);
-  const double c = std::abs(std::cos(box.yaw)), s = std::abs(std::sin(box.yaw));
-  const Eigen::Vector3d ext(c * half.x() + s * half.y(), s * half.x() + c * half.y(), half.z());
-  const Eigen::Vector3d lo = (centre - ext).cwiseMax(bounds_min_);
-  const Eigen::Vector3d hi = (centre + ext).cwiseMin(bounds_max_);
-  if ((lo.array() > hi.array()).any()) return;
-  const VoxelGrid g = VoxelGrid::covering(lo, hi, res);
+  const Eigen::Vector3d ext = box.alignedHalfExtents();
+  Eigen::Vector3i lo, hi;
+  for (int a = 0; a < 3; ++a) {
+    overlappingCells(centre(a) - ext(a), centre(a) + ext(a), res, &lo(a), &hi(a));
+    lo(a) = std::max(lo(a), g.offset(a));
+    hi(a) = std::min(hi(a), g.offset(a) + g.size(a) - 1);
+  }
   bool changed = false;
-  for (int z = 0; z < g.size.z(); ++z)
-    for (int y = 0; y < g.size.y(); ++y)
-      for (int x = 0; x < g.size.x(); ++x) {
-        const Eigen::Vector3i cell(x, y, z);
-        if (!box.contains(g.centre(cell))) continue;
-        const Eigen::Vector3i k = cell + g.offset;
-        const octomap::OcTreeKey key(k.x() + kKeyCentre, k.y() + kKeyCentre, k.z() + kKeyCentre);
+  for (int z = lo.z(); z <= hi.z(); ++z)
+    for (int y = lo.y(); y <= hi.y(); ++y)
+      for (int x = lo.x(); x <= hi.x(); ++x) {
+        const Eigen::Vector3d cell_lo = Eigen::Vector3d(x, y, z) * res;
+        if (!box.overlapsAlignedBox(cell_lo, cell_lo + Eigen::Vector3d::Constant(res))) continue;
+        const octomap::OcTreeKey key(x + kKeyCentre, y + kKeyCentre, z + kKeyCentre);
         tree_->setNodeValue(key, tree_->getClampingThresMaxLog(), true);
         changed = true;
       }
-  if (changed) {
-    tree_->updateInnerOccupancy();
-    touch();
-  }
+  if (changed) tree_->updateInnerOccupancy();
+  touch();  // the box list changed even when no voxel did
 }
 
 void OccupancyMap::insertCloud(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& sensor_origin,
@@ -295,6 +323,7 @@ void OccupancyMap::insertCloud(const std::vector<Eigen::Vector3d>& points, const
 
 void OccupancyMap::clear() {
   tree_->clear();
+  boxes_.clear();
   touch();
 }
 

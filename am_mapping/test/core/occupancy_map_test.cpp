@@ -37,24 +37,108 @@ TEST(OccupancyMap, AxisAlignedBoxVolumeIsExact) {
   EXPECT_EQ(map->occupancyGrid()->countBlocked(), int64_t(6 * 24 * 17));
 }
 
-TEST(OccupancyMap, YawedBoxMatchesItsVolumeAndShape) {
+TEST(OccupancyMap, YawedBoxVoxelsAreExactlyTheCubesItTouches) {
   for (double yaw : {0.3, 0.785398, 1.2, -0.5}) {
-    MapSpec spec = emptySpec(0.05);
+    const double res = 0.05;
+    MapSpec spec = emptySpec(res);
     const BoxObstacle box{{-1.0, -0.4, 0.0}, {1.0, 0.4, 1.0}, yaw};
     spec.boxes.push_back(box);
     const auto map = OccupancyMap::fromSpec(spec);
-    const double vol = double(map->numOccupied()) * std::pow(0.05, 3);
-    EXPECT_NEAR(vol, 2.0 * 0.8 * 1.0, 0.03 * 1.6) << "yaw " << yaw;
-    for (const auto& c : map->occupiedVoxelCentres()) ASSERT_TRUE(box.contains(c, 1e-9)) << c.transpose();
-    // Every voxel centre inside the rotated box is occupied.
+    // A voxel is occupied exactly when its cube shares a volume with the box: checked for
+    // random points against an independent test (dense sampling of the cube).
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> u(-1.2, 1.2);
     for (int i = 0; i < 2000; ++i) {
-      const Eigen::Vector3d p(u(rng), u(rng), 0.5 + 0.4 * u(rng));
-      const Eigen::Vector3d c = ((p / 0.05).array().floor() + 0.5).matrix() * 0.05;
-      EXPECT_EQ(map->isOccupied(p), box.contains(c)) << p.transpose();
+      const Eigen::Vector3d p(u(rng), u(rng), 0.5 + 0.6 * u(rng));
+      const Eigen::Vector3d lo = (p / res).array().floor().matrix() * res;
+      bool touched = false;
+      const int n = 8;
+      for (int z = 0; z <= n && !touched; ++z)
+        for (int y = 0; y <= n && !touched; ++y)
+          for (int x = 0; x <= n && !touched; ++x)
+            touched = box.contains(lo + Eigen::Vector3d(x + 0.01, y + 0.01, z + 0.01) * (res * 0.98 / n));
+      // Sampling can miss a sliver of overlap thinner than res / n, never invent one.
+      if (touched) {
+        EXPECT_TRUE(map->isOccupied(p)) << p.transpose();
+      }
+      if (map->isOccupied(p)) {
+        EXPECT_LE(box.distance(lo + Eigen::Vector3d::Constant(0.5 * res)), std::sqrt(3.0) * 0.5 * res + 1e-9);
+      }
     }
+    EXPECT_EQ(map->boxes().size(), 1u);
   }
+}
+
+TEST(OccupancyMap, RasterizationCoversRandomBoxesConservatively) {
+  // Random sizes, offsets and yaws, never grid-aligned: every point of the box lies in an
+  // occupied voxel (dense samples of the volume and of the faces), and every occupied voxel
+  // touches the box (its centre is within half a voxel diagonal of it).
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 60; ++trial) {
+    const double res = trial % 3 == 0 ? 0.08 : 0.1;
+    MapSpec spec = emptySpec(res);
+    const Eigen::Vector3d c(-1.5 + 3.0 * u(rng), -2.5 + 5.0 * u(rng), 0.2 + 2.0 * u(rng));
+    const Eigen::Vector3d half(0.03 + 0.6 * u(rng), 0.03 + 0.6 * u(rng), 0.03 + 0.6 * u(rng));
+    const double yaw = trial % 4 == 0 ? 0.0 : -M_PI + 2.0 * M_PI * u(rng);
+    const BoxObstacle box{c - half, c + half, yaw};
+    spec.boxes.push_back(box);
+    const auto map = OccupancyMap::fromSpec(spec);
+    const double cy = std::cos(yaw), sy = std::sin(yaw);
+    auto world = [&](const Eigen::Vector3d& local) {  // box-local offset -> map frame
+      return Eigen::Vector3d(c.x() + cy * local.x() - sy * local.y(), c.y() + sy * local.x() + cy * local.y(),
+                             c.z() + local.z());
+    };
+    int outside_bounds = 0;
+    for (int i = 0; i < 4000; ++i) {
+      // Inside (shrunk by 1 um so a point never sits on a voxel face the box only touches).
+      Eigen::Vector3d l(u(rng) * 2 - 1, u(rng) * 2 - 1, u(rng) * 2 - 1);
+      if (i % 2) l(i % 3) = (i % 4 < 2) ? 1.0 : -1.0;  // on a face
+      const Eigen::Vector3d p = world(l.cwiseProduct(half - Eigen::Vector3d::Constant(1e-6)));
+      if (!map->inBounds(p)) {
+        ++outside_bounds;
+        continue;
+      }
+      ASSERT_TRUE(map->isOccupied(p)) << "trial " << trial << " point " << p.transpose() << " yaw " << yaw;
+    }
+    EXPECT_LT(outside_bounds, 4000);
+    const double half_diag = std::sqrt(3.0) * 0.5 * res;
+    for (const auto& v : map->occupiedVoxelCentres())
+      ASSERT_LE(box.distance(v), half_diag + 1e-9) << "trial " << trial << " voxel " << v.transpose();
+  }
+}
+
+TEST(OccupancyMap, OverlappingCellsExcludeTouchingFaces) {
+  int a = 0, b = 0;
+  overlappingCells(0.0, 0.6, 0.1, &a, &b);
+  EXPECT_EQ(a, 0);
+  EXPECT_EQ(b, 5);
+  overlappingCells(-0.04, 0.61, 0.1, &a, &b);
+  EXPECT_EQ(a, -1);
+  EXPECT_EQ(b, 6);
+}
+
+TEST(OccupancyMap, ResampledBtLeavesAreCoveredConservatively) {
+  // A .bt at 0.1 m resampled onto a 0.08 m map: every voxel that shares a volume with an
+  // occupied leaf is occupied (centre-in-leaf sampling would leave slivers free).
+  MapSpec fine = emptySpec(0.1);
+  fine.boxes.push_back({{0.0, 0.0, 0.0}, {0.3, 0.2, 0.1}, 0.0});
+  const auto src = OccupancyMap::fromSpec(fine);
+  char tmpl[] = "/tmp/am_resample_XXXXXX";
+  const int fd = mkstemp(tmpl);
+  ASSERT_GE(fd, 0);
+  close(fd);
+  const std::string path = std::string(tmpl) + ".bt";
+  ASSERT_TRUE(src->saveBt(path));
+  MapSpec spec = emptySpec(0.08);
+  spec.octomap_file = path;
+  const auto map = OccupancyMap::fromSpec(spec);
+  std::remove(path.c_str());
+  std::remove(tmpl);
+  // Cells overlapping x in [0, 0.3]: -0.0..0.32 -> k 0..3; y [0, 0.2]: k 0..2; z [0, 0.1]: k 0..1.
+  EXPECT_EQ(map->numOccupied(), 4u * 3u * 2u);
+  for (double x = 0.001; x < 0.3; x += 0.01)
+    for (double y = 0.001; y < 0.2; y += 0.01) EXPECT_TRUE(map->isOccupied({x, y, 0.099}));
 }
 
 TEST(OccupancyMap, DistanceToObstacleMatchesTheBox) {

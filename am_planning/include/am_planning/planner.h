@@ -47,6 +47,18 @@ struct CostWeights {
   double time{1.0};
 };
 
+/// Tolerances of TrajectoryAudit::firstViolation() (the pass/fail rule of the audit).
+struct AuditTolerances {
+  double limit_ratio{0.01};       ///< relative excess allowed on v, a, yaw rate, joint rates
+  double joint_limit_rad{1e-6};   ///< rad beyond the joint limits
+  double start_error{1e-6};       ///< largest deviation of the t = 0 state from the start state
+  double end_rate{1e-5};          ///< largest |v|, |a|, |yaw'|, |theta'| at t = T
+  double ee_position_m{1e-4};     ///< m, |x_e(T) - x_ed|
+  double ee_direction_deg{0.05};  ///< deg, fixed direction mode
+  double ee_range_excess{1e-4};   ///< direction components outside the range (range mode)
+  double separation_m{0.0};       ///< m, smallest hull separation allowed to every box and voxel
+};
+
 struct PlannerConfig {
   DynamicLimits limits;
   CostWeights weights;
@@ -62,6 +74,10 @@ struct PlannerConfig {
   /// generously, e.g. am_plan --max-time.
   double max_solve_time_s{2.0};
   int max_extra_segments{3};        ///< retries with more segments when infeasible
+  /// The exact audit that gates every success (every 10 ms and at T; see TrajectoryAudit).
+  /// audit.separation_m is the clearance (m) the hull must keep from the true geometry
+  /// (boxes and occupied voxels); a shortfall is repaired by re-solving with a larger margin.
+  AuditTolerances audit;
   am_mapping::CorridorConfig corridor;
   /// Empty when valid, else the reason naming the field and value.
   std::string validate() const;
@@ -92,6 +108,48 @@ struct PlanRequest {
   EeGoal goal;
 };
 
+/// Result of the exact audit (am_planning/trajectory_audit.h): the trajectory sampled every
+/// `dt` from 0 to T inclusive against the limits, the start and goal, and the rotated hull
+/// against the true geometry (boxes, occupied voxels). Separations are signed (m): > 0 apart
+/// (a lower bound of the distance), < 0 penetration depth; capped at kSeparationCap.
+struct TrajectoryAudit {
+  static constexpr double kSeparationCap = 0.2;  ///< m (larger separations are reported as this)
+  double dt{0.0};                      ///< s, sampling step
+  int samples{0};
+  double max_velocity_ratio{0.0};      ///< max_t,axis |v| / v_max
+  double max_acceleration_ratio{0.0};
+  double max_yaw_rate_ratio{0.0};
+  double max_joint_rate_ratio{0.0};
+  double max_joint_limit_excess{0.0};  ///< rad beyond the joint limits (0 when inside)
+  double start_error{0.0};             ///< largest deviation of the t=0 state from the start state
+  double end_rate{0.0};                ///< largest |v|, |a|, |yaw'|, |theta'| at t = T
+  double ee_position_error{0.0};       ///< m, |x_e(T) - x_ed|
+  double ee_direction_error_deg{0.0};  ///< deg between a_e(T) and a_ed (fixed mode)
+  double ee_direction_range_excess{0.0};  ///< largest component outside the range (range mode)
+  int boxes_checked{0};                ///< exact boxes audited against
+  bool voxels_checked{false};          ///< occupied voxels audited against
+  int box_collisions{0};               ///< samples where the hull intersects a box
+  double first_collision_t{-1.0};      ///< s, first such sample (-1: none)
+  int voxel_collisions{0};             ///< samples where the hull intersects an occupied voxel
+  double first_voxel_collision_t{-1.0};
+  double min_box_separation_m{kSeparationCap};    ///< smallest hull-box separation
+  double min_box_separation_t{-1.0};              ///< s, where it occurs
+  double min_voxel_separation_m{kSeparationCap};  ///< smallest hull-voxel separation
+  double min_voxel_separation_t{-1.0};
+  Eigen::Vector3d min_voxel_separation_at{Eigen::Vector3d::Zero()};  ///< m, centre of that voxel
+  double max_bounds_excess{-1e300};    ///< m, largest excursion of the hull beyond the map bounds (< 0: inside)
+  double path_length{0.0};             ///< m, multirotor path
+  bool limitsWithin(double tolerance_ratio) const {
+    return max_velocity_ratio <= 1.0 + tolerance_ratio && max_acceleration_ratio <= 1.0 + tolerance_ratio &&
+           max_yaw_rate_ratio <= 1.0 + tolerance_ratio && max_joint_rate_ratio <= 1.0 + tolerance_ratio &&
+           max_joint_limit_excess <= 1e-6;
+  }
+  /// Empty when every check passes, else the first violation found, naming the check, where
+  /// (time) and by how much.
+  std::string firstViolation(const AuditTolerances& tol = AuditTolerances()) const;
+  bool passed(const AuditTolerances& tol = AuditTolerances()) const { return firstViolation(tol).empty(); }
+};
+
 struct PlanStats {
   double corridor_time_ms{0.0};
   double nlp_time_ms{0.0};
@@ -106,6 +164,13 @@ struct PlanStats {
   double path_length_m{0.0};
   double min_clearance_m{0.0};  ///< smallest signed distance of the hull to the corridor faces
   double max_violation{0.0};    ///< largest violation of any constraint of the result
+  /// The exact audit of the returned trajectory (every 10 ms and at T; hull against the
+  /// map's boxes and occupied voxels). A success always passed it; after a failure it is the
+  /// audit of the last rejected candidate, if any (samples == 0 when none was audited).
+  TrajectoryAudit audit;
+  std::string audit_violation;  ///< the audit's first finding under config.audit ("" when it passed)
+  int audit_repairs{0};  ///< re-solves with a larger margin after an audit finding
+  double audit_time_ms{0.0};  ///< time spent in the exact audit(s), part of total_time_ms
 };
 
 struct PlanResult {

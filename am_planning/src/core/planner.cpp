@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "am_planning/coupled_nlp.h"
+#include "am_planning/trajectory_audit.h"
 
 namespace am_planning {
 
@@ -51,6 +52,11 @@ std::string PlannerConfig::validate() const {
   if (!(weights.time > 0.0)) why << "weights[3] (time) must be > 0 (got " << weights.time << "); ";
   if (!(sphere_radius > 0.0)) why << "sphere_radius must be > 0 (got " << sphere_radius << "); ";
   if (!(safety_margin >= 0.0)) why << "safety_margin must be >= 0 (got " << safety_margin << "); ";
+  if (!(audit.separation_m >= 0.0 && audit.separation_m < TrajectoryAudit::kSeparationCap))
+    why << "audit.separation_m must be in [0, " << TrajectoryAudit::kSeparationCap << ") m (got " << audit.separation_m << "); ";
+  for (double tol : {audit.limit_ratio, audit.joint_limit_rad, audit.start_error, audit.end_rate, audit.ee_position_m,
+                     audit.ee_direction_deg, audit.ee_range_excess})
+    if (!(tol >= 0.0 && std::isfinite(tol))) why << "audit tolerances must be finite and >= 0 (got " << tol << "); ";
   auto odd = [&](int deg, const char* name, int min_deg) {
     if (deg < min_deg || deg % 2 == 0) why << name << " must be odd and >= " << min_deg << " (got " << deg << "); ";
   };
@@ -95,6 +101,25 @@ double wrapToPi(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 Eigen::Matrix3d rotZ(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
 
 bool finite(const Eigen::MatrixXd& m) { return m.allFinite(); }
+
+/// Text of an NLopt result code. Our own: nlopt_result_to_string() only exists from NLopt
+/// 2.6.2 on, and nlopt.h has no version macro to test for it (Noetic ships 2.6.1).
+const char* nloptResultText(nlopt_result code) {
+  switch (code) {
+    case NLOPT_FAILURE: return "generic failure";
+    case NLOPT_INVALID_ARGS: return "invalid arguments";
+    case NLOPT_OUT_OF_MEMORY: return "out of memory";
+    case NLOPT_ROUNDOFF_LIMITED: return "roundoff limited";
+    case NLOPT_FORCED_STOP: return "forced stop";
+    case NLOPT_SUCCESS: return "success";
+    case NLOPT_STOPVAL_REACHED: return "stopval reached";
+    case NLOPT_FTOL_REACHED: return "ftol reached";
+    case NLOPT_XTOL_REACHED: return "xtol reached";
+    case NLOPT_MAXEVAL_REACHED: return "maxeval reached";
+    case NLOPT_MAXTIME_REACHED: return "maxtime reached";
+    default: return "unknown result";
+  }
+}
 
 /// World hull points at one state: vertices, plus points along every vertex pair (a web that
 /// covers edges and diagonals of the hull), spaced at most `spacing`.
@@ -349,8 +374,11 @@ class PlanRun {
                        const EndChoice& end, bool restart, PlanStatus* fail_status, std::string* fail_reason);
   std::string verify(CoupledNlp& nlp, const Eigen::VectorXd& z, DenseCheck* dc) const;
 
+  /// The exact audit of a solved trajectory (see trajectory_audit.h); empty when it passes.
+  std::string auditResult(const CoupledTrajectory& traj, TrajectoryAudit* audit) const;
+
   const RobotConfig& robot_;
-  const PlannerConfig& cfg_;
+  PlannerConfig cfg_;  ///< a copy: an audit repair raises its safety margin for a re-solve
   const PlanRequest& req_;
   const am_mapping::OccupancyMap& map_;
   const am_mapping::CorridorBuilder* builder_;  ///< shared across calls; null: build one here
@@ -811,7 +839,7 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
     }
     if (so.code < 0 && so.code != NLOPT_ROUNDOFF_LIMITED) {
       *fail_status = PlanStatus::kSolverFailure;
-      *fail_reason = std::string("SLSQP failed: ") + nlopt_result_to_string(so.code);
+      *fail_reason = std::string("SLSQP failed: ") + nloptResultText(so.code);
       // Infeasible linearisations usually mean the corridor is too tight: let the caller
       // retry with more segments.
       return false;
@@ -884,6 +912,14 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
   return true;
 }
 
+std::string PlanRun::auditResult(const CoupledTrajectory& traj, TrajectoryAudit* audit) const {
+  AuditGeometry geo;
+  geo.boxes = map_.boxes();
+  geo.map = &map_;
+  *audit = auditTrajectory(robot_, cfg_.limits, req_, traj, geo, 0.01);
+  return audit->firstViolation(cfg_.audit);
+}
+
 PlanResult PlanRun::run() {
   const std::string cfg_err = cfg_.validate();
   if (!cfg_err.empty()) return fail(PlanStatus::kInvalidRequest, "planner config: " + cfg_err);
@@ -895,6 +931,25 @@ PlanResult PlanRun::run() {
   if (!map_.inBounds(st.position)) return fail(PlanStatus::kStartInCollision, "start " + vecStr(st.position) + " is outside the map");
   {
     const Eigen::Matrix3d R0 = attitudeFromFlatOutputs(st.acceleration, st.yaw);
+    // The whole start hull must lie in the map bounds: nothing outside them is mapped, and
+    // no corridor polyhedron (clipped to the bounds) can hold it.
+    double out = 0.0;
+    Eigen::Vector3d worst = st.position;
+    for (const auto& v : robotHullVerticesBody(robot_, st.joints)) {
+      const Eigen::Vector3d p = st.position + R0 * v;
+      const double o = std::max((map_.boundsMin() - p).maxCoeff(), (p - map_.boundsMax()).maxCoeff());
+      if (o > out) {
+        out = o;
+        worst = p;
+      }
+    }
+    if (out > 0.0) {
+      std::ostringstream w;
+      w.precision(3);
+      w << "the robot hull at the start leaves the map bounds by " << out << " m (hull point " << vecStr(worst)
+        << ", bounds " << vecStr(map_.boundsMin()) << " .. " << vecStr(map_.boundsMax()) << ")";
+      return fail(PlanStatus::kStartInCollision, w.str());
+    }
     Eigen::Vector3d hit;
     if (anyOccupied(map_, hullProbePoints(robot_, st.position, R0, st.joints, 0.5 * map_.resolution()), &hit))
       return fail(PlanStatus::kStartInCollision, "robot hull at the start meets an occupied voxel near " + vecStr(hit));
@@ -979,13 +1034,42 @@ PlanResult PlanRun::run() {
         fr = fr2;
       }
     }
+    // Only an audited trajectory is a success. A finding (the corridor or the sampled rows let
+    // the hull come closer to the true geometry than cfg_.audit.separation_m) is repaired by
+    // re-solving with the safety margin raised by the shortfall plus a centimetre, at most
+    // twice; then it is a failure that names the violation.
+    const double base_margin = cfg_.safety_margin;
+    for (int repair = 0; solved; ++repair) {
+      const auto t_audit = Clock::now();
+      const std::string bad = auditResult(result_.trajectory, &result_.stats.audit);
+      result_.stats.audit_time_ms += msSince(t_audit);
+      result_.stats.audit_violation = bad;
+      if (bad.empty()) break;
+      solved = false;
+      fs = PlanStatus::kSolverFailure;
+      fr = bad;
+      if (repair >= 2 || remaining() <= 0.0) break;
+      const TrajectoryAudit& au = result_.stats.audit;
+      const double depth =
+          std::max(0.0, cfg_.audit.separation_m - std::min(au.min_box_separation_m, au.min_voxel_separation_m));
+      cfg_.safety_margin += depth + 0.01;
+      ++result_.stats.audit_repairs;
+      PlanStatus fs2 = PlanStatus::kSolverFailure;
+      std::string fr2;
+      solved = solveOnCorridor(polys, wps, end, restarted, &fs2, &fr2);
+      if (!solved) fr = bad + "; re-solve with safety margin " + std::to_string(cfg_.safety_margin) + " m failed: " + fr2;
+    }
+    cfg_.safety_margin = base_margin;
     if (solved) {
       result_.status = PlanStatus::kSuccess;
       result_.reason = extra == 0 ? "ok" : "ok after adding " + std::to_string(extra) + " segment(s)";
       if (restarted) result_.reason += " (restarted with the end configuration pinned)";
+      if (result_.stats.audit_repairs > 0)
+        result_.reason += " (audit repaired with " + std::to_string(result_.stats.audit_repairs) + " re-solve(s))";
       result_.stats.total_time_ms = msSince(t0_);
       return result_;
     }
+    if (!fr.empty() && fr.rfind("audit:", 0) == 0) break;  // the audit's finding is the answer
     if (fs == PlanStatus::kTimeLimit || fs == PlanStatus::kNoCorridor || remaining() <= 0.0) break;
     // Paper's remedy for infeasibility: more segments. Split the longest piece of the
     // waypoint polyline in two (both halves keep its polyhedron).

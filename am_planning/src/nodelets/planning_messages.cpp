@@ -203,6 +203,13 @@ am_msgs::PlanResult resultToMsg(uint32_t goal_id, const PlanResult& result, cons
   r.stats.path_length_m = s.path_length_m;
   r.stats.min_clearance_m = s.min_clearance_m;
   r.stats.max_violation = s.max_violation;
+  r.stats.audit_violation = s.audit_violation;
+  r.stats.audit_passed = s.audit.samples > 0 && s.audit_violation.empty();
+  r.stats.audit_dt_s = s.audit.dt;
+  r.stats.audit_min_box_separation_m = s.audit.min_box_separation_m;
+  r.stats.audit_min_voxel_separation_m = s.audit.min_voxel_separation_m;
+  r.stats.audit_repairs = static_cast<uint32_t>(std::max(0, s.audit_repairs));
+  r.stats.audit_time_ms = s.audit_time_ms;
   if (result.ok() && !result.trajectory.empty()) {
     const CoupledState end = result.trajectory.sample(robot, result.trajectory.duration());
     r.ee_final_position = tf2::toMsg(end.ee_position);

@@ -50,6 +50,26 @@ std::string jnum(double v) {
 
 std::string jvec(const Eigen::Vector3d& v) { return "[" + jnum(v.x()) + ", " + jnum(v.y()) + ", " + jnum(v.z()) + "]"; }
 
+std::string auditJson(const TrajectoryAudit& a) {
+  std::ostringstream js;
+  const std::string why = a.firstViolation();
+  js << "{\"dt\": " << jnum(a.dt) << ", \"samples\": " << a.samples << ", \"passed\": " << (why.empty() ? "true" : "false")
+     << ", \"first_violation\": " << (why.empty() ? std::string("null") : jstr(why))
+     << ", \"max_velocity_ratio\": " << jnum(a.max_velocity_ratio)
+     << ", \"max_acceleration_ratio\": " << jnum(a.max_acceleration_ratio)
+     << ", \"max_yaw_rate_ratio\": " << jnum(a.max_yaw_rate_ratio)
+     << ", \"max_joint_rate_ratio\": " << jnum(a.max_joint_rate_ratio)
+     << ", \"joint_limit_excess\": " << jnum(a.max_joint_limit_excess) << ", \"start_error\": " << jnum(a.start_error)
+     << ", \"end_rate\": " << jnum(a.end_rate) << ", \"ee_position_error_m\": " << jnum(a.ee_position_error)
+     << ", \"ee_direction_error_deg\": " << jnum(a.ee_direction_error_deg)
+     << ", \"ee_direction_range_excess\": " << jnum(a.ee_direction_range_excess)
+     << ", \"boxes_checked\": " << a.boxes_checked << ", \"voxels_checked\": " << (a.voxels_checked ? "true" : "false")
+     << ", \"box_collisions\": " << a.box_collisions << ", \"voxel_collisions\": " << a.voxel_collisions
+     << ", \"min_box_separation_m\": " << jnum(a.min_box_separation_m)
+     << ", \"min_voxel_separation_m\": " << jnum(a.min_voxel_separation_m) << "}";
+  return js.str();
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -116,12 +136,13 @@ int main(int argc, char** argv) {
 
   const CoupledPlanner planner(sc.robot, sc.planner);
   PlanResult res;
-  std::vector<double> tc, tn, tt;
+  std::vector<double> tc, tn, tt, ta;
   for (int r = 0; r < repeat; ++r) {
     res = planner.plan(sc.request, *map);
     tc.push_back(res.stats.corridor_time_ms);
     tn.push_back(res.stats.nlp_time_ms);
     tt.push_back(res.stats.total_time_ms);
+    ta.push_back(res.stats.audit_time_ms);
   }
   const PlanStats& st = res.stats;
   std::ostringstream js;
@@ -132,7 +153,7 @@ int main(int argc, char** argv) {
   js << ", \"arrival_time_s\": " << jnum(res.ok() ? st.arrival_time_s : NAN)
      << ", \"path_length_m\": " << jnum(res.ok() ? st.path_length_m : NAN);
   js << ", \"time_ms\": {\"corridor\": " << jnum(median(tc)) << ", \"nlp\": " << jnum(median(tn))
-     << ", \"total\": " << jnum(median(tt)) << "}, \"repeat\": " << repeat;
+     << ", \"total\": " << jnum(median(tt)) << ", \"audit\": " << jnum(median(ta)) << "}, \"repeat\": " << repeat;
   js << ", \"iterations\": " << st.iterations << ", \"segments\": " << st.segments
      << ", \"refinements\": " << st.refinements;
   js << ", \"cost\": {\"x\": " << jnum(st.cost_x) << ", \"psi\": " << jnum(st.cost_psi) << ", \"theta\": "
@@ -143,20 +164,18 @@ int main(int argc, char** argv) {
     const CoupledState end = res.trajectory.sample(sc.robot, res.trajectory.duration());
     js << ", \"ee_final\": {\"position\": " << jvec(end.ee_position) << ", \"direction\": " << jvec(end.ee_direction)
        << "}";
-    // Independent audit at 1 ms: limits, start/end states, hull against the boxes themselves.
-    const TrajectoryAudit a = auditTrajectory(sc.robot, sc.planner.limits, sc.request, res.trajectory, sc.map.boxes, 1e-3);
-    js << ", \"audit\": {\"dt\": 0.001, \"max_velocity_ratio\": " << jnum(a.max_velocity_ratio)
-       << ", \"max_acceleration_ratio\": " << jnum(a.max_acceleration_ratio)
-       << ", \"max_yaw_rate_ratio\": " << jnum(a.max_yaw_rate_ratio)
-       << ", \"max_joint_rate_ratio\": " << jnum(a.max_joint_rate_ratio)
-       << ", \"joint_limit_excess\": " << jnum(a.max_joint_limit_excess) << ", \"start_error\": " << jnum(a.start_error)
-       << ", \"end_rate\": " << jnum(a.end_rate) << ", \"ee_position_error_m\": " << jnum(a.ee_position_error)
-       << ", \"ee_direction_error_deg\": " << jnum(a.ee_direction_error_deg)
-       << ", \"ee_direction_range_excess\": " << jnum(a.ee_direction_range_excess)
-       << ", \"box_collisions\": " << a.box_collisions << "}";
+    // Independent audit at 1 ms: limits, start/end states, hull against the boxes themselves
+    // and against the occupied voxels.
+    AuditGeometry geo;
+    geo.boxes = sc.map.boxes;
+    geo.map = map.get();
+    js << ", \"audit\": " << auditJson(auditTrajectory(sc.robot, sc.planner.limits, sc.request, res.trajectory, geo, 1e-3));
   } else {
     js << ", \"ee_final\": null";
   }
+  // The planner's own audit, which gated the success (10 ms), and its repairs.
+  js << ", \"plan_audit\": " << (st.audit.samples > 0 ? auditJson(st.audit) : std::string("null"))
+     << ", \"audit_repairs\": " << st.audit_repairs;
   js << "}";
   std::cout << js.str() << std::endl;
 

@@ -240,3 +240,29 @@ TEST(PlanningVisualization, PlanMarkersShowPathsHullsArmsAndGoal) {
   EXPECT_EQ(count["arm_goal"], 3);
   EXPECT_EQ(count["ee_goal"], 1);
 }
+
+TEST(PlanningMessages, ResultCarriesTheAudit) {
+  PlanResult res;
+  res.status = PlanStatus::kSolverFailure;
+  res.reason = "audit: robot hull intersects an obstacle box by 0.01 m at t = 2 s";
+  res.stats.audit.samples = 901;
+  res.stats.audit.dt = 0.01;
+  res.stats.audit.min_box_separation_m = -0.01;
+  res.stats.audit.min_voxel_separation_m = 0.03;
+  res.stats.audit_violation = res.reason;
+  res.stats.audit_repairs = 2;
+  res.stats.audit_time_ms = 1.5;
+  const RobotConfig robot;
+  am_msgs::PlanResult m = resultToMsg(7, res, robot, "map", ros::Time(1.0));
+  EXPECT_FALSE(m.stats.audit_passed);
+  EXPECT_EQ(m.stats.audit_violation, res.reason);
+  EXPECT_DOUBLE_EQ(m.stats.audit_dt_s, 0.01);
+  EXPECT_DOUBLE_EQ(m.stats.audit_min_box_separation_m, -0.01);
+  EXPECT_DOUBLE_EQ(m.stats.audit_min_voxel_separation_m, 0.03);
+  EXPECT_EQ(m.stats.audit_repairs, 2u);
+  // A passed audit (and a result that never reached the audit) read as such.
+  res.stats.audit_violation.clear();
+  EXPECT_TRUE(resultToMsg(7, res, robot, "map", ros::Time(1.0)).stats.audit_passed);
+  res.stats.audit.samples = 0;
+  EXPECT_FALSE(resultToMsg(7, res, robot, "map", ros::Time(1.0)).stats.audit_passed);
+}
