@@ -46,6 +46,12 @@ double hullBoxSeparation(const std::vector<Eigen::Vector3d>& points, const am_ma
 bool hullIntersectsBox(const std::vector<Eigen::Vector3d>& points, const am_mapping::BoxObstacle& box,
                        double tolerance = 1e-9);
 
+/// Separation (m) of the convex hull of `points` from the occupied voxels of `map` (cells of
+/// map.occupancyGrid()), exact, or a value >= `bound` when none is closer than `bound`;
+/// *where (optional) gets the centre of the closest voxel.
+double hullMapSeparation(const std::vector<Eigen::Vector3d>& points, const am_mapping::OccupancyMap& map,
+                         double bound = TrajectoryAudit::kSeparationCap, Eigen::Vector3d* where = nullptr);
+
 /// World-frame vertices of the robot hull at one sampled state (full attitude).
 std::vector<Eigen::Vector3d> robotHullWorld(const RobotConfig& robot, const CoupledState& s);
 

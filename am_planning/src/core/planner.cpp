@@ -137,15 +137,6 @@ std::vector<Eigen::Vector3d> hullProbePoints(const RobotConfig& robot, const Eig
   return w;
 }
 
-bool anyOccupied(const am_mapping::OccupancyMap& map, const std::vector<Eigen::Vector3d>& pts, Eigen::Vector3d* hit) {
-  for (const auto& p : pts)
-    if (map.isOccupied(p)) {
-      if (hit) *hit = p;
-      return true;
-    }
-  return false;
-}
-
 std::string vecStr(const Eigen::Vector3d& v) {
   std::ostringstream s;
   s.precision(3);
@@ -662,19 +653,8 @@ std::string PlanRun::verify(CoupledNlp& nlp, const Eigen::VectorXd& z, DenseChec
   if ((end.ee_position - req_.goal.position).norm() > 1e-6) return "end-effector position misses the goal";
   if (req_.goal.mode == DirectionMode::kFixed && (end.ee_direction - req_.goal.direction.normalized()).norm() > 1e-6)
     return "end-effector direction misses the goal";
-  // Against the real map: the rotated hull web, every 0.05 s (the corridor check above is the
-  // dense one; the corridor holds no occupied voxel by construction, so this catches gaps).
-  const double res = map_.resolution();
-  for (double t = 0.0;; t += 0.05) {
-    const double tc = std::min(t, traj.duration());
-    const CoupledState s = traj.sample(robot_, tc);
-    Eigen::Vector3d hit;
-    if (anyOccupied(map_, hullProbePoints(robot_, s.position, s.R_W_B, s.joints, res), &hit)) {
-      why << "robot hull meets an occupied voxel at t = " << tc << " s near " << vecStr(hit);
-      return why.str();
-    }
-    if (tc >= traj.duration()) break;
-  }
+  // The check against the true geometry (boxes, occupied voxels) is the exact audit that
+  // gates the success in run().
   return "";
 }
 
@@ -950,9 +930,21 @@ PlanResult PlanRun::run() {
         << ", bounds " << vecStr(map_.boundsMin()) << " .. " << vecStr(map_.boundsMax()) << ")";
       return fail(PlanStatus::kStartInCollision, w.str());
     }
+    // Exact: the rotated start hull against the voxel cubes (and the boxes themselves).
+    std::vector<Eigen::Vector3d> hull0;
+    for (const auto& v : robotHullVerticesBody(robot_, st.joints)) hull0.push_back(st.position + R0 * v);
     Eigen::Vector3d hit;
-    if (anyOccupied(map_, hullProbePoints(robot_, st.position, R0, st.joints, 0.5 * map_.resolution()), &hit))
-      return fail(PlanStatus::kStartInCollision, "robot hull at the start meets an occupied voxel near " + vecStr(hit));
+    const double sep0 = hullMapSeparation(hull0, map_, 1e-9, &hit);
+    if (sep0 < 0.0) {
+      std::ostringstream w;
+      w.precision(3);
+      w << "robot hull at the start meets the occupied voxel at " << vecStr(hit) << " (depth " << -sep0 << " m)";
+      return fail(PlanStatus::kStartInCollision, w.str());
+    }
+    for (const auto& b : map_.boxes())
+      if (hullBoxSeparation(hull0, b) < 0.0)
+        return fail(PlanStatus::kStartInCollision, "robot hull at the start meets the obstacle box " + vecStr(b.min) + " .. " +
+                                                       vecStr(b.max));
     if (cfg_.envelope == Envelope::kSphere && map_.distanceToObstacle(st.position, cfg_.sphere_radius + 0.5) < cfg_.sphere_radius)
       return fail(PlanStatus::kStartInCollision, "the sphere envelope (radius " + std::to_string(cfg_.sphere_radius) +
                                                      " m) at the start meets an obstacle");

@@ -168,6 +168,20 @@ double boxAxesGap(const std::vector<Eigen::Vector3d>& hull, const am_mapping::Bo
 
 }  // namespace
 
+double hullMapSeparation(const std::vector<Eigen::Vector3d>& points, const am_mapping::OccupancyMap& map, double bound,
+                         Eigen::Vector3d* where) {
+  if (points.empty()) return 1e300;
+  Eigen::Vector3d lo = points.front(), hi = points.front(), at = Eigen::Vector3d::Zero();
+  for (const auto& p : points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  HullAxesCache axes(points);
+  const double sep = voxelSeparation(lo, hi, &axes, *map.occupancyGrid(), bound, &at);
+  if (where) *where = at;
+  return sep;
+}
+
 TrajectoryAudit auditTrajectory(const RobotConfig& robot, const DynamicLimits& L, const PlanRequest& req,
                                 const CoupledTrajectory& traj, const AuditGeometry& geo, double dt) {
   TrajectoryAudit a;
