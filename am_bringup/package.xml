@@ -13,12 +13,18 @@
   <exec_depend>rviz</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>rospy</exec_depend>
-  <exec_depend>rospkg</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
+  <!-- rosrun in stack.launch (scenario_start.py) -->
+  <exec_depend>rosbash</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
+  <!-- send_scenario_goal.py (wait mode) reads odometry and joint states -->
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>rosgraph</test_depend>
   <!-- off-screen RViz tests (test/rviz_harness.py) -->
   <test_depend>xvfb</test_depend>
   <test_depend>imagemagick</test_depend>

@@ -45,13 +45,8 @@ am_add_library(am_mapping_ros src/ros ROS LIBS am_mapping_core ${catkin_LIBRARIE
 am_add_library(am_mapping_nodelets src/nodelets ROS
   LIBS am_mapping_ros am_mapping_io am_mapping_core ${catkin_LIBRARIES})
 
-# The shared data folder beside the repository; packages are symlinked into the
-# workspace, so resolve the real source path first.
-get_filename_component(AM_MAPPING_REAL_DIR "${CMAKE_CURRENT_SOURCE_DIR}" REALPATH)
-get_filename_component(AM_SHARED_DIR "${AM_MAPPING_REAL_DIR}/../../shared" ABSOLUTE)
-
-# ---- Tools and benchmarks (ROS-free) ----
-am_add_tools(am_mapping_io am_mapping_core DEFINITIONS AM_BENCH_SHARED_DIR="${AM_SHARED_DIR}")
+# ---- Tools and benchmarks (ROS-free); am_bench_mapping's default map is the repository's ----
+am_add_tools(am_mapping_io am_mapping_core DEFINITIONS AM_BENCH_GEB079="${AM_TEST_DATA_DIR}/geb079.bt")
 
 install(TARGETS am_mapping_core am_mapping_io am_mapping_ros am_mapping_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -65,15 +60,8 @@ if(CATKIN_ENABLE_TESTING)
   # Every test/*.test is a rostest of the real nodelets, with gtest clients test/ros/*_rostest.cpp.
   find_package(rostest REQUIRED)
   am_add_rostest_clients(am_mapping am_mapping_ros am_mapping_io am_mapping_core)
-  # geb079*.test get the real map's path (shared/ beside the repository) as map_file.
   file(GLOB AM_MAPPING_ROSTESTS CONFIGURE_DEPENDS test/*.test)
   foreach(t ${AM_MAPPING_ROSTESTS})
-    get_filename_component(t_name ${t} NAME_WE)
-    if(t_name MATCHES "^geb079")
-      add_rostest(${t} ARGS map_file:=${AM_SHARED_DIR}/data/geb079.bt
-        DEPENDENCIES am_mapping_nodelets ${am_mapping_ROSTEST_CLIENTS})
-    else()
-      add_rostest(${t} DEPENDENCIES am_mapping_nodelets ${am_mapping_ROSTEST_CLIENTS})
-    endif()
+    add_rostest(${t} DEPENDENCIES am_mapping_nodelets ${am_mapping_ROSTEST_CLIENTS})
   endforeach()
 endif()

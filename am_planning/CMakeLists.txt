@@ -66,6 +66,9 @@ if(CATKIN_ENABLE_TESTING)
   foreach(test_src ${AM_PLANNING_MSG_TESTS})
     get_filename_component(test_name ${test_src} NAME_WE)
     catkin_add_gtest(am_planning_${test_name} ${test_src})
+    if(NOT TARGET am_planning_${test_name})
+      continue()  # no GTest: catkin_add_gtest() only warned
+    endif()
     target_include_directories(am_planning_${test_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
     # Message tests exercise the ROS-side helpers (trajectory conversions, wire-compatible
     # mavros messages) that live in the nodelet library.

@@ -23,7 +23,9 @@
   <depend>trajectory_msgs</depend>
   <depend>interactive_markers</depend>
   <depend>eigen</depend>
-  <depend>nlopt</depend>
+  <!-- rosdep keys of Noetic/focal (there is no 'nlopt' key): the C library and nlopt.hpp -->
+  <depend>libnlopt-dev</depend>
+  <depend>libnlopt-cxx-dev</depend>
   <depend>octomap</depend>
   <depend>yaml-cpp</depend>
   <test_depend>rostest</test_depend>

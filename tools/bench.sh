@@ -14,6 +14,6 @@ run() {
     echo "== $(basename "$exe"): not built"; status=1
   fi
 }
-run "$WS/devel/lib/am_mapping/am_bench_mapping" --config-dir "$repo/config" --shared-dir "$repo/../shared"
+run "$WS/devel/lib/am_mapping/am_bench_mapping" --config-dir "$repo/config" --geb079 "$repo/am_mapping/test/data/geb079.bt"
 run "$WS/devel/lib/am_planning/am_bench_planner" --config-dir "$repo/config" --runs 21
 exit $status

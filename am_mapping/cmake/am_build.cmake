@@ -6,6 +6,15 @@
 # Our own code only: warnings as the project's bar, third-party headers as SYSTEM.
 set(AM_WARNINGS -Wall -Wextra)
 
+# The repository's test and benchmark data (geb079.bt, see its README.md), inside
+# am_mapping's source folder: found from am_mapping itself and, through CFG_EXTRAS, from
+# the packages built against it. Nothing is read from outside the repository.
+if(PROJECT_NAME STREQUAL "am_mapping")
+  set(AM_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+else()
+  set(AM_TEST_DATA_DIR "${am_mapping_SOURCE_PREFIX}/test/data")
+endif()
+
 # am_add_library(<name> <folder> [ROS] [SYSTEM_INCLUDES <dirs...>] LIBS <libs...>)
 # A library of every <folder>/*.cpp: the package's include/ (PUBLIC), SYSTEM_INCLUDES
 # (SYSTEM PUBLIC), linked PUBLIC to LIBS, warnings as the project's bar. Only a ROS library
@@ -46,7 +55,9 @@ endfunction()
 
 # am_add_core_gtests(<prefix> <libs...> [DEFINITIONS <defs...>])
 # Every test/core/<name>_test.cpp is one gtest <prefix>_<name>_test of the ROS-free core, run
-# in the package's test/ folder, with AM_SHARED_DIR and AM_CONFIG_DIR defined.
+# in the package's test/ folder, with AM_TEST_DATA_DIR (am_mapping/test/data, in the
+# repository) and AM_CONFIG_DIR defined. Without GTest catkin_add_gtest() only warns and
+# makes no target, so configure goes on without the tests.
 function(am_add_core_gtests prefix)
   cmake_parse_arguments(AM "" "" "DEFINITIONS" ${ARGN})
   file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/core/*_test.cpp)
@@ -54,10 +65,13 @@ function(am_add_core_gtests prefix)
     get_filename_component(test_name ${test_src} NAME_WE)
     set(target ${prefix}_${test_name})
     catkin_add_gtest(${target} ${test_src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
+    if(NOT TARGET ${target})
+      continue()
+    endif()
     target_link_libraries(${target} ${AM_UNPARSED_ARGUMENTS} ${GTEST_MAIN_LIBRARIES})
     target_compile_options(${target} PRIVATE ${AM_WARNINGS})
     target_compile_definitions(${target} PRIVATE
-      AM_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../shared"
+      AM_TEST_DATA_DIR="${AM_TEST_DATA_DIR}"
       AM_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config"
       ${AM_DEFINITIONS})
   endforeach()
@@ -68,6 +82,11 @@ endfunction()
 # the package's rostests, built with `tests`. The target names are returned in
 # <prefix>_ROSTEST_CLIENTS (for add_rostest(... DEPENDENCIES)).
 function(am_add_rostest_clients prefix)
+  set(${prefix}_ROSTEST_CLIENTS "" PARENT_SCOPE)
+  if(NOT GTEST_FOUND)
+    message(WARNING "skipping the rostest clients of ${PROJECT_NAME}: GTest was not found")
+    return()
+  endif()
   file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/*_rostest.cpp)
   set(targets "")
   foreach(test_src ${test_srcs})

@@ -1,7 +1,7 @@
 // Benchmark of the am_mapping core (Release build): prints median timings.
-//   am_bench_mapping [--repeat N] [--config-dir DIR] [--shared-dir DIR] [--geb079 PATH]
+//   am_bench_mapping [--repeat N] [--config-dir DIR] [--geb079 PATH]
 // --config-dir: S1 / S2 maps from DIR/scenarios/s1.yaml and s2a.yaml (else built in, same
-// boxes); --shared-dir: geb079.bt from DIR/data (else the path configured at build time).
+// boxes); --geb079: the map file (default: the repository's am_mapping/test/data/geb079.bt).
 // Figures: corridor time for the S1 and S2 maps (REFERENCE.md section 3), load + corridor
 // on geb079.bt between its two far ends, insertion of a 20,000-point cloud at 5 m range.
 #include <algorithm>
@@ -112,16 +112,15 @@ void corridorCase(const char* name, const MapSpec& spec, const Eigen::Vector3d& 
 
 int main(int argc, char** argv) {
   int repeat = 11;
-  std::string geb = std::string(AM_BENCH_SHARED_DIR) + "/data/geb079.bt";
+  std::string geb = AM_BENCH_GEB079;
   std::string config_dir;
   for (int i = 1; i < argc; ++i) {
     const bool has_value = i + 1 < argc;
     if (!std::strcmp(argv[i], "--repeat") && has_value) repeat = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--geb079") && has_value) geb = argv[++i];
-    else if (!std::strcmp(argv[i], "--shared-dir") && has_value) geb = std::string(argv[++i]) + "/data/geb079.bt";
     else if (!std::strcmp(argv[i], "--config-dir") && has_value) config_dir = argv[++i];
     else {
-      std::fprintf(stderr, "usage: %s [--repeat N] [--config-dir DIR] [--shared-dir DIR] [--geb079 PATH]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--repeat N] [--config-dir DIR] [--geb079 PATH]\n", argv[0]);
       return 2;
     }
   }

@@ -159,7 +159,7 @@ TEST(OccupancyMap, SaveAndLoadBtRoundTrip) {
 }
 
 TEST(OccupancyMap, LoadsGeb079) {
-  const auto map = OccupancyMap::loadBt(std::string(AM_SHARED_DIR) + "/data/geb079.bt");
+  const auto map = OccupancyMap::loadBt(std::string(AM_TEST_DATA_DIR) + "/geb079.bt");
   EXPECT_DOUBLE_EQ(map->resolution(), 0.08);
   const Eigen::Vector3d ext = map->boundsMax() - map->boundsMin();
   EXPECT_NEAR(ext.x(), 39.0, 1.5);
