@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs every test of am_planner: the ROS-free-core check, all gtests, all rostests (which
+# Runs every test of am_planner: the ROS-free-core check, the deps.sh test, all gtests, all rostests (which
 # include the off-screen RViz tests). Prints 'N passed, N failed' last; exits 1 on any failure.
 set -o pipefail
 source "$(dirname "$0")/env.sh"  # repo, WS, PYENV_VERSION, ROS_HOME, ROS_LOG_DIR
@@ -9,6 +9,12 @@ rm -rf "$results"
 mkdir -p "$results/checks"
 
 bash "$repo/tools/check_core_is_ros_free.sh" "$results/checks/core_is_ros_free.xml"
+# `make deps` on Ubuntu 20.04 + Noetic and Debian 12, against stub apt-get/rosdep/sudo/dpkg-query.
+if /usr/bin/python3 "$repo/tools/test_deps.py" "$results/checks/deps_sh.xml" > "$WS/test_deps.log" 2>&1; then
+  tail -1 "$WS/test_deps.log"
+else
+  tail -30 "$WS/test_deps.log"
+fi
 
 cd "$WS" || exit 1
 source devel/setup.bash
