@@ -12,6 +12,8 @@
   <exec_depend>nodelet</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
+  <!-- robot_description (scripts/robot_urdf.py) and the arm's TF -->
+  <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>python3-rospkg</exec_depend>
   <!-- rosrun in stack.launch (scenario_start.py) -->

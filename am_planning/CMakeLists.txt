@@ -84,6 +84,12 @@ if(CATKIN_ENABLE_TESTING)
   # Rostests of the real nodelets: test/*.test, with gtest clients test/ros/*_rostest.cpp.
   find_package(rostest REQUIRED)
   am_add_rostest_clients(am_planning am_planning_io am_planning_core)
+  # The URDF check (test/urdf_model.test, run by am_bringup) parses robot_description.
+  if(TARGET am_planning_urdf_rostest)
+    find_package(urdf REQUIRED)
+    target_include_directories(am_planning_urdf_rostest SYSTEM PRIVATE ${urdf_INCLUDE_DIRS})
+    target_link_libraries(am_planning_urdf_rostest ${urdf_LIBRARIES})
+  endif()
   file(GLOB AM_PLANNING_ROSTESTS CONFIGURE_DEPENDS test/*.test)
   foreach(t ${AM_PLANNING_ROSTESTS})
     add_rostest(${t})

@@ -29,6 +29,7 @@
   <depend>octomap</depend>
   <depend>yaml-cpp</depend>
   <test_depend>rostest</test_depend>
+  <test_depend>urdf</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
   <export>

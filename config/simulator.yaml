@@ -2,7 +2,7 @@
 # Also needs robot/ (config/robot.yaml, loaded with ns="robot"): masses, arm geometry, joint limits.
 # Units: metres, radians, seconds, Hz. World frame ENU, body frame FLU.
 frame_id: map
-frames: {base: base_link, shoulder: shoulder_link, elbow: elbow_link, end_effector: end_effector}
+frames: {base: base_link}  # TF frame_id -> base; the arm's frames: robot_state_publisher (launch/robot_description.launch)
 topics:   # the real mavros / dynamixel_workbench names, so hardware replaces it in the launch file only
   setpoint_raw: /mavros/setpoint_raw/local               # in: mavros_msgs/PositionTarget (FRAME_LOCAL_NED, ENU values)
   setpoint_position: /mavros/setpoint_position/local     # in: geometry_msgs/PoseStamped

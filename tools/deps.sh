@@ -121,6 +121,7 @@ PKGS=(
   libinteractive-markers-dev ros-visualization-msgs python3-rostest librostest-dev
   python3-geometry-msgs python3-visualization-msgs python3-tf2-msgs python3-tf2-ros tf2-tools
   python3-nav-msgs python3-sensor-msgs python3-std-srvs python3-trajectory-msgs
+  ros-robot-state-publisher liburdf-dev
   # numerics, maps, search
   libeigen3-dev libnlopt-dev libnlopt-cxx-dev liboctomap-dev libompl-dev libyaml-cpp-dev libgtest-dev
   python3-yaml

@@ -34,6 +34,7 @@
     <arg name="run_planning" value="$(arg run_planning)"/>
     <arg name="run_bridge" value="$(arg run_bridge)"/>
     <arg name="run_simulator" value="false"/>
+    <arg name="run_robot_state_publisher" value="$(arg run_bridge)"/>
     <arg name="frame_id" value="$(arg frame_id)"/>
     <arg name="mavros_ns" value="$(arg mavros_ns)"/>
     <arg name="dynamixel_ns" value="$(arg dynamixel_ns)"/>

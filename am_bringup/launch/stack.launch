@@ -20,6 +20,15 @@
   <arg name="dynamixel_ns" default="/dynamixel_workbench"/>
   <arg name="odom_topic" default="$(arg mavros_ns)/local_position/odom"/>
   <arg name="joint_state_topic" default="$(arg dynamixel_ns)/joint_states"/>
+  <!-- robot_description (URDF from robot.yaml) always; robot_state_publisher (arm TF from the
+       joint states) once per robot: real.launch runs it where the bridge runs. -->
+  <arg name="run_robot_state_publisher" default="true"/>
+
+  <include file="$(find am_bringup)/launch/robot_description.launch">
+    <arg name="config_dir" value="$(arg config_dir)"/>
+    <arg name="joint_state_topic" value="$(arg joint_state_topic)"/>
+    <arg name="run_robot_state_publisher" value="$(arg run_robot_state_publisher)"/>
+  </include>
 
   <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
     <param name="num_worker_threads" value="4"/>

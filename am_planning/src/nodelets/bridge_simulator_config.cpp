@@ -65,9 +65,6 @@ SimulatorNodeConfig loadSimulatorConfig(const ros::NodeHandle& nh, const std::st
   ParamLoader p(nh, owner);
   p.optional("frame_id", c.frame_id);
   p.optional("frames/base", c.base_frame);
-  p.optional("frames/shoulder", c.shoulder_frame);
-  p.optional("frames/elbow", c.elbow_frame);
-  p.optional("frames/end_effector", c.end_effector_frame);
   p.optional("topics/setpoint_raw", c.setpoint_raw_topic);
   p.optional("topics/setpoint_position", c.setpoint_position_topic);
   p.optional("topics/joint_trajectory", c.joint_trajectory_topic);

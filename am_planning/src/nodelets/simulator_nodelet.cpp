@@ -157,18 +157,9 @@ class SimulatorNodelet : public nodelet::Nodelet {
     js.velocity = {s.joint_rates(0), s.joint_rates(1)};
     joint_pub_.publish(js);
 
-    const RobotConfig& r = config_.sim.robot;
-    std::vector<geometry_msgs::TransformStamped> tfs;
-    tfs.push_back(transform(stamp, config_.frame_id, config_.base_frame, s.position, s.orientation));
-    auto pitch = [](double a) { return Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY())); };
-    // Arm angles rotate about body +y, from +x towards -z: exactly a right-handed rotation about y.
-    tfs.push_back(transform(stamp, config_.base_frame, config_.shoulder_frame, Eigen::Vector3d(0, 0, -r.shoulder_offset),
-                            pitch(s.joints(0))));
-    tfs.push_back(transform(stamp, config_.shoulder_frame, config_.elbow_frame, Eigen::Vector3d(r.link1_length, 0, 0),
-                            pitch(s.joints(1))));
-    tfs.push_back(transform(stamp, config_.elbow_frame, config_.end_effector_frame,
-                            Eigen::Vector3d(r.link2_length, 0, 0), Eigen::Quaterniond::Identity()));
-    tf_->sendTransform(tfs);
+    // Only the vehicle pose, as mavros does: the arm frames are robot_state_publisher's, from
+    // the joint states above and the URDF (am_bringup/launch/robot_description.launch).
+    tf_->sendTransform(transform(stamp, config_.frame_id, config_.base_frame, s.position, s.orientation));
   }
 
   static geometry_msgs::TransformStamped transform(const ros::Time& stamp, const std::string& parent,

@@ -37,10 +37,7 @@ struct BridgeConfig {
 
 struct SimulatorNodeConfig {
   std::string frame_id{"map"};
-  std::string base_frame{"base_link"};
-  std::string shoulder_frame{"shoulder_link"};
-  std::string elbow_frame{"elbow_link"};
-  std::string end_effector_frame{"end_effector"};
+  std::string base_frame{"base_link"};  ///< TF frame_id -> base_frame; the arm frames come from robot_state_publisher
   std::string setpoint_raw_topic{"/mavros/setpoint_raw/local"};
   std::string setpoint_position_topic{"/mavros/setpoint_position/local"};
   std::string joint_trajectory_topic{"/dynamixel_workbench/joint_trajectory"};
