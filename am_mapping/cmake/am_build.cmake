@@ -6,13 +6,10 @@
 # Our own code only: warnings as the project's bar, third-party headers as SYSTEM.
 set(AM_WARNINGS -Wall -Wextra)
 
-# The repository's test and benchmark data (geb079.bt, see its README.md), inside
-# am_mapping's source folder: found from am_mapping itself and, through CFG_EXTRAS, from
-# the packages built against it. Nothing is read from outside the repository.
+# am_mapping's test and benchmark data (geb079.bt, see test/data/README.md), in the
+# repository: nothing is read from outside it.
 if(PROJECT_NAME STREQUAL "am_mapping")
   set(AM_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/test/data")
-else()
-  set(AM_TEST_DATA_DIR "${am_mapping_SOURCE_PREFIX}/test/data")
 endif()
 
 # am_add_library(<name> <folder> [ROS] [SYSTEM_INCLUDES <dirs...>] LIBS <libs...>)
@@ -55,9 +52,9 @@ endfunction()
 
 # am_add_core_gtests(<prefix> <libs...> [DEFINITIONS <defs...>])
 # Every test/core/<name>_test.cpp is one gtest <prefix>_<name>_test of the ROS-free core, run
-# in the package's test/ folder, with AM_TEST_DATA_DIR (am_mapping/test/data, in the
-# repository) and AM_CONFIG_DIR defined. Without GTest catkin_add_gtest() only warns and
-# makes no target, so configure goes on without the tests.
+# in the package's test/ folder, with AM_CONFIG_DIR (and, in am_mapping, AM_TEST_DATA_DIR)
+# defined. Without GTest catkin_add_gtest() only warns and makes no target, so configure
+# goes on without the tests.
 function(am_add_core_gtests prefix)
   cmake_parse_arguments(AM "" "" "DEFINITIONS" ${ARGN})
   file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/core/*_test.cpp)
@@ -71,9 +68,11 @@ function(am_add_core_gtests prefix)
     target_link_libraries(${target} ${AM_UNPARSED_ARGUMENTS} ${GTEST_MAIN_LIBRARIES})
     target_compile_options(${target} PRIVATE ${AM_WARNINGS})
     target_compile_definitions(${target} PRIVATE
-      AM_TEST_DATA_DIR="${AM_TEST_DATA_DIR}"
       AM_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config"
       ${AM_DEFINITIONS})
+    if(AM_TEST_DATA_DIR)
+      target_compile_definitions(${target} PRIVATE AM_TEST_DATA_DIR="${AM_TEST_DATA_DIR}")
+    endif()
   endforeach()
 endfunction()
 
