@@ -110,6 +110,14 @@ TEST(RandomWorlds, EverySuccessIsSafeBothEnvelopes) {
   for (int m = 0; m < 3; ++m) EXPECT_GT(poly.successes_by_mode[m], 0) << "direction mode " << m;
 }
 
+TEST(RandomWorlds, TwoThreadSweepSmall) {
+  // The same two-thread sweep (one planner shared by both threads) on a few worlds: the
+  // ThreadSanitizer run of make sanitize uses this one.
+  const SweepResult s = sweep(Envelope::kPolyhedron, 7000, 12);
+  EXPECT_EQ(s.unsafe, 0);
+  EXPECT_GT(s.successes, 0);
+}
+
 TEST(RandomWorlds, GeneratorIsSeededAndOffGrid) {
   const RobotConfig robot;
   const RandomWorld a = makeRandomWorld(42, robot), b = makeRandomWorld(42, robot), c = makeRandomWorld(43, robot);
