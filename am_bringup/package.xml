@@ -18,6 +18,9 @@
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <!-- make bench: tools/bench/render.py figures -->
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
   <test_depend>rostest</test_depend>
   <!-- off-screen RViz tests (test/rviz_harness.py) -->
   <test_depend>xvfb</test_depend>

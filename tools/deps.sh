@@ -27,6 +27,8 @@ PKGS=(
   # numerics, maps, search
   libeigen3-dev libnlopt-dev libnlopt-cxx-dev liboctomap-dev libompl-dev libyaml-cpp-dev libgtest-dev
   python3-yaml
+  # make bench: the renderer's figures (tools/bench/)
+  python3-matplotlib python3-numpy
   # off-screen RViz
   xvfb xauth mesa-utils imagemagick x11-utils
 )

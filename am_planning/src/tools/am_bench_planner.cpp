@@ -1,26 +1,55 @@
-// am_bench_planner: the issue-3 target figures on the shipped scenarios (Release build).
-//   am_bench_planner [--config-dir DIR] [--runs N]   (default DIR: the repo config/ next to the workspace)
-// Prints one line per (scenario, envelope): status, median corridor / NLP / total compute
-// (ms), arrival time, path length, end-effector errors, and the target it is held to.
+// am_bench_planner: the planner's evidence for `make bench` (Release build), one JSON object
+// on stdout per call. Timings are medians (and p95) over --runs calls on this machine.
+//   am_bench_planner --suite SUITE [--config-dir DIR] [--runs N] [--max-time S] [options]
+// Suites (the keys of docs/results.json they feed):
+//   scenario --scenario s1|s2a|s2b   {polyhedron: ENTRY, sphere: ENTRY}   (paper Tables I, II, S2-B)
+//   table3                           [ENTRY + weights] on S2-A: the paper's weight ablation
+//   table4 [--l4 1,0.1,...]          [ENTRY + l4] on S2-A: the time-weight sweep
+//   scaling [--gates 1,2,...]        [{gates, polyhedra, ms_median, ms_p95, ...}] on generated slaloms
+//   replan --lead-time S             {ms_median, ms_p95, ms_max, accepted_fraction, ...}: replans
+//                                    from states along the S2-A plan to moved goals
+// ENTRY: status, reason, T (s), path_m, ms_corridor / ms_nlp / ms_total (medians), ms_total_p95,
+// C_x (m^2/s^5), C_psi (rad^2/s), C_theta (rad^2/s) (the unweighted integrals of eq. 20a),
+// J = l1 C_x + l2 C_psi + l3 C_theta + l4 T with `weights`, segments, iterations, end-effector
+// errors and the smallest hull clearance to the corridor.
+// --max-time (default 10 s) replaces the wall-clock caps, so outcomes do not depend on load.
+// Exit 0 when every call could be made (plan failures are data), 2 on bad input.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <unistd.h>
+#include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "am_mapping/occupancy_map.h"
 #include "am_planning/io/scenario_yaml.h"
 #include "am_planning/planner.h"
+#include "tool_json.h"
 
 using namespace am_planning;
+using am_planning::tools::jnum;
+using am_planning::tools::jstr;
+using am_planning::tools::jvec;
+using am_planning::tools::median;
+using am_planning::tools::quantile;
 
 namespace {
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? NAN : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
-}
+
+struct Options {
+  std::string suite;
+  std::string config_dir;
+  std::string scenario{"s1"};
+  int runs{21};
+  double max_time{10.0};
+  double lead_time{-1.0};
+  std::vector<double> l4{1.0, 1e-1, 1e-2, 1e-3, 1e-4};
+  std::vector<double> gates{1, 2, 3, 4, 5, 6, 7, 8, 10, 12, 14, 16, 18, 20};
+};
+
 // <ws>/devel/lib/am_planning/<exe> -> <ws>/src/am_planning/../config (the workspace symlinks
 // the package sources), else ./config.
 std::string defaultConfigDir() {
@@ -34,77 +63,271 @@ std::string defaultConfigDir() {
   }
   return "config";
 }
+
+std::vector<double> parseList(const std::string& text) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    size_t used = 0;
+    const double v = std::stod(item, &used);
+    if (used != item.size() || !std::isfinite(v)) throw std::invalid_argument("'" + item + "' is not a number");
+    out.push_back(v);
+  }
+  if (out.empty()) throw std::invalid_argument("empty list");
+  return out;
+}
+
+io::Scenario load(const Options& o, const std::string& name) {
+  io::Scenario sc = io::loadScenario(o.config_dir + "/scenarios/" + name + ".yaml");
+  sc.planner.max_solve_time_s = o.max_time;
+  sc.planner.corridor.jps_time_limit_s = o.max_time;
+  return sc;
+}
+
+/// One benchmarked case: the last result and the timings of every run.
+struct Measured {
+  PlanResult res;
+  std::vector<double> corridor_ms, nlp_ms, total_ms;
+};
+
+Measured measure(const io::Scenario& sc, const PlanRequest& request, const am_mapping::OccupancyMap& map, int runs) {
+  const CoupledPlanner planner(sc.robot, sc.planner);
+  Measured m;
+  for (int r = 0; r < runs; ++r) {
+    m.res = planner.plan(request, map);
+    m.corridor_ms.push_back(m.res.stats.corridor_time_ms);
+    m.nlp_ms.push_back(m.res.stats.nlp_time_ms);
+    m.total_ms.push_back(m.res.stats.total_time_ms);
+  }
+  return m;
+}
+
+std::string weightsJson(const CostWeights& w) {
+  return "[" + jnum(w.jerk) + ", " + jnum(w.yaw_rate) + ", " + jnum(w.joint_rate) + ", " + jnum(w.time) + "]";
+}
+
+/// The ENTRY fields (without braces) of one measured case.
+std::string entryFields(const io::Scenario& sc, const PlanRequest& request, const Measured& m) {
+  const PlanResult& r = m.res;
+  const PlanStats& st = r.stats;
+  const CostWeights& w = sc.planner.weights;
+  const bool ok = r.ok();
+  std::ostringstream js;
+  js << "\"status\": " << jstr(ok ? "success" : toString(r.status)) << ", \"reason\": " << jstr(r.reason)
+     << ", \"weights\": " << weightsJson(w) << ", \"runs\": " << m.total_ms.size();
+  js << ", \"ms_corridor\": " << jnum(median(m.corridor_ms)) << ", \"ms_nlp\": " << jnum(median(m.nlp_ms))
+     << ", \"ms_total\": " << jnum(median(m.total_ms)) << ", \"ms_total_p95\": " << jnum(quantile(m.total_ms, 0.95));
+  const double nan = NAN;
+  js << ", \"T\": " << jnum(ok ? st.arrival_time_s : nan) << ", \"path_m\": " << jnum(ok ? st.path_length_m : nan)
+     << ", \"C_x\": " << jnum(ok ? st.cost_x : nan) << ", \"C_psi\": " << jnum(ok ? st.cost_psi : nan)
+     << ", \"C_theta\": " << jnum(ok ? st.cost_theta : nan) << ", \"J\": "
+     << jnum(ok ? w.jerk * st.cost_x + w.yaw_rate * st.cost_psi + w.joint_rate * st.cost_theta + w.time * st.arrival_time_s
+                : nan);
+  js << ", \"segments\": " << st.segments << ", \"polyhedra\": " << r.corridor.polyhedra.size()
+     << ", \"iterations\": " << st.iterations << ", \"min_clearance_m\": " << jnum(ok ? st.min_clearance_m : nan);
+  double ee_err = nan, dir_err = nan, range_excess = nan;
+  if (ok) {
+    const CoupledState e = r.trajectory.sample(sc.robot, r.trajectory.duration());
+    const EeGoal& g = request.goal;
+    ee_err = (e.ee_position - g.position).norm();
+    if (g.mode == DirectionMode::kFixed)
+      dir_err = std::acos(std::clamp(e.ee_direction.dot(g.direction.normalized()), -1.0, 1.0)) * 180.0 / M_PI;
+    if (g.mode == DirectionMode::kRange) {
+      range_excess = 0.0;
+      for (int k = 0; k < 3; ++k)
+        range_excess = std::max({range_excess, e.ee_direction(k) - g.direction_max(k), g.direction_min(k) - e.ee_direction(k)});
+    }
+  }
+  js << ", \"ee_error_m\": " << jnum(ee_err) << ", \"direction_error_deg\": " << jnum(dir_err)
+     << ", \"direction_range_excess\": " << jnum(range_excess);
+  return js.str();
+}
+
+std::string suiteScenario(const Options& o) {
+  std::ostringstream js;
+  js << "{";
+  const Envelope envs[2] = {Envelope::kPolyhedron, Envelope::kSphere};
+  for (int i = 0; i < 2; ++i) {
+    io::Scenario sc = load(o, o.scenario);
+    sc.planner.envelope = envs[i];
+    const auto map = am_mapping::OccupancyMap::fromSpec(sc.map);
+    const Measured m = measure(sc, sc.request, *map, o.runs);
+    js << (i ? ", " : "") << jstr(i ? "sphere" : "polyhedron") << ": {" << entryFields(sc, sc.request, m) << "}";
+  }
+  return js.str() + "}";
+}
+
+std::string suiteTable3(const Options& o) {
+  const double rows[5][4] = {{10, 10, 10, 1}, {0, 10, 10, 1}, {10, 0, 10, 1}, {10, 10, 0, 1}, {10, 10, 10, 0}};
+  std::ostringstream js;
+  js << "[";
+  for (int i = 0; i < 5; ++i) {
+    io::Scenario sc = load(o, "s2a");
+    sc.planner.weights = CostWeights{rows[i][0], rows[i][1], rows[i][2], rows[i][3]};
+    const auto map = am_mapping::OccupancyMap::fromSpec(sc.map);
+    js << (i ? ", " : "") << "{" << entryFields(sc, sc.request, measure(sc, sc.request, *map, o.runs)) << "}";
+  }
+  return js.str() + "]";
+}
+
+std::string suiteTable4(const Options& o) {
+  std::ostringstream js;
+  js << "[";
+  for (size_t i = 0; i < o.l4.size(); ++i) {
+    io::Scenario sc = load(o, "s2a");
+    sc.planner.weights.time = o.l4[i];
+    const auto map = am_mapping::OccupancyMap::fromSpec(sc.map);
+    js << (i ? ", " : "") << "{\"l4\": " << jnum(o.l4[i]) << ", "
+       << entryFields(sc, sc.request, measure(sc, sc.request, *map, o.runs)) << "}";
+  }
+  return js.str() + "]";
+}
+
+/// A slalom of `gates` walls across a 4 m wide, 3 m high hall along +x, each wall leaving a
+/// 1.5 m gap on alternating sides; start 1 m before the first wall, end-effector goal (position
+/// only) 1 m past the last. Uses S1's robot, limits and weights.
+io::Scenario slalom(const Options& o, int gates) {
+  io::Scenario sc = load(o, "s1");
+  const double spacing = 1.6, thickness = 0.3;
+  const double length = spacing * (gates + 1);
+  sc.name = "slalom" + std::to_string(gates);
+  sc.map.bounds_min = Eigen::Vector3d(-1.0, -2.0, -0.5);
+  sc.map.bounds_max = Eigen::Vector3d(length + 1.0, 2.0, 2.5);
+  sc.map.octomap_file.clear();
+  sc.map.boxes.clear();
+  for (int i = 0; i < gates; ++i) {
+    am_mapping::BoxObstacle b;
+    const double x = spacing * (i + 1);
+    const bool from_left = i % 2 == 0;
+    b.min = Eigen::Vector3d(x - 0.5 * thickness, from_left ? 2.1 - 2.6 : -2.1, -0.6);
+    b.max = Eigen::Vector3d(x + 0.5 * thickness, from_left ? 2.1 : -2.1 + 2.6, 2.6);
+    sc.map.boxes.push_back(b);
+  }
+  sc.request.start = StartState{};
+  sc.request.start.position = Eigen::Vector3d(0.0, 0.0, 1.0);
+  sc.request.goal = EeGoal{};
+  sc.request.goal.position = Eigen::Vector3d(length, 0.0, 1.0);
+  return sc;
+}
+
+std::string suiteScaling(const Options& o) {
+  std::ostringstream js;
+  js << "[";
+  for (size_t i = 0; i < o.gates.size(); ++i) {
+    const int gates = static_cast<int>(o.gates[i]);
+    const io::Scenario sc = slalom(o, gates);
+    const auto map = am_mapping::OccupancyMap::fromSpec(sc.map);
+    const Measured m = measure(sc, sc.request, *map, o.runs);
+    js << (i ? ", " : "") << "{\"gates\": " << gates << ", \"polyhedra\": " << m.res.corridor.polyhedra.size()
+       << ", \"ms_median\": " << jnum(median(m.total_ms)) << ", \"ms_p95\": " << jnum(quantile(m.total_ms, 0.95))
+       << ", \"ms_nlp_median\": " << jnum(median(m.nlp_ms)) << ", \"ms_corridor_median\": " << jnum(median(m.corridor_ms))
+       << ", \"status\": " << jstr(m.res.ok() ? "success" : toString(m.res.status)) << ", \"reason\": "
+       << jstr(m.res.reason) << ", \"segments\": " << m.res.stats.segments << ", \"T\": "
+       << jnum(m.res.ok() ? m.res.stats.arrival_time_s : NAN) << ", \"runs\": " << o.runs << "}";
+  }
+  return js.str() + "]";
+}
+
+/// Replans from the reference state at 6 instants along the S2-A plan (10 % .. 85 % of T) to
+/// the goal and to the goal moved 0.15 m along +-x, +-y, +z: 36 calls.
+std::string suiteReplan(const Options& o) {
+  io::Scenario sc = load(o, "s2a");
+  const auto map = am_mapping::OccupancyMap::fromSpec(sc.map);
+  const CoupledPlanner planner(sc.robot, sc.planner);
+  const PlanResult base = planner.plan(sc.request, *map);
+  if (!base.ok()) throw std::runtime_error(std::string("S2-A does not plan: ") + base.reason);
+  const double T = base.trajectory.duration();
+  const std::vector<double> fractions{0.10, 0.25, 0.40, 0.55, 0.70, 0.85};
+  const std::vector<Eigen::Vector3d> moves{{0, 0, 0}, {0.15, 0, 0}, {-0.15, 0, 0}, {0, 0.15, 0}, {0, -0.15, 0}, {0, 0, 0.15}};
+  std::vector<double> ms;
+  int ok = 0, accepted = 0;
+  std::ostringstream failures;
+  int n_fail = 0;
+  for (double f : fractions) {
+    const CoupledState s = base.trajectory.sample(sc.robot, f * T);
+    for (const Eigen::Vector3d& d : moves) {
+      PlanRequest req = sc.request;
+      req.start.position = s.position;
+      req.start.velocity = s.velocity;
+      req.start.acceleration = s.acceleration;
+      req.start.yaw = s.yaw;
+      req.start.yaw_rate = s.yaw_rate;
+      req.start.joints = s.joints;
+      req.start.joint_rates = s.joint_rates;
+      req.goal.position += d;
+      const PlanResult r = planner.plan(req, *map);
+      ms.push_back(r.stats.total_time_ms);
+      if (r.ok()) ++ok;
+      if (r.ok() && r.stats.total_time_ms <= 1e3 * o.lead_time) ++accepted;
+      if (!r.ok())
+        failures << (n_fail++ ? ", " : "") << "{\"fraction_of_T\": " << jnum(f) << ", \"goal_move\": " << jvec(d)
+                 << ", \"status\": " << jstr(toString(r.status)) << ", \"reason\": " << jstr(r.reason) << "}";
+    }
+  }
+  const double n = static_cast<double>(ms.size());
+  std::ostringstream js;
+  js << "{\"calls\": " << ms.size() << ", \"ms_median\": " << jnum(median(ms)) << ", \"ms_p95\": "
+     << jnum(quantile(ms, 0.95)) << ", \"ms_max\": " << jnum(*std::max_element(ms.begin(), ms.end()))
+     << ", \"replan_lead_time_s\": " << jnum(o.lead_time) << ", \"success_fraction\": " << jnum(ok / n)
+     << ", \"accepted_fraction\": " << jnum(accepted / n) << ", \"states_fraction_of_T\": [";
+  for (size_t i = 0; i < fractions.size(); ++i) js << (i ? ", " : "") << jnum(fractions[i]);
+  js << "], \"goal_moves_m\": [";
+  for (size_t i = 0; i < moves.size(); ++i) js << (i ? ", " : "") << jvec(moves[i]);
+  js << "], \"failures\": [" << failures.str() << "]}";
+  return js.str();
+}
+
+int usage(const std::string& why) {
+  std::cerr << "am_bench_planner: " << why
+            << "\nusage: am_bench_planner --suite scenario|table3|table4|scaling|replan [--config-dir DIR] [--runs N]"
+               " [--max-time S] [--scenario s1|s2a|s2b] [--l4 a,b,..] [--gates a,b,..] [--lead-time S]\n";
+  return 2;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string dir = defaultConfigDir();
-  int runs = 21;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i];
-    if (a == "--config-dir") dir = argv[i + 1];
-    else if (a == "--runs") runs = std::max(1, std::atoi(argv[i + 1]));
-    else {
-      std::fprintf(stderr, "usage: am_bench_planner [--config-dir DIR] [--runs N]\n");
-      return 2;
+  Options o;
+  o.config_dir = defaultConfigDir();
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (i + 1 >= argc) return usage("missing value after " + a);
+      const std::string v = argv[++i];
+      if (a == "--suite") o.suite = v;
+      else if (a == "--config-dir") o.config_dir = v;
+      else if (a == "--scenario") o.scenario = v;
+      else if (a == "--runs") o.runs = std::stoi(v);
+      else if (a == "--max-time") o.max_time = std::stod(v);
+      else if (a == "--lead-time") o.lead_time = std::stod(v);
+      else if (a == "--l4") o.l4 = parseList(v);
+      else if (a == "--gates") o.gates = parseList(v);
+      else return usage("unknown argument '" + a + "'");
     }
+  } catch (const std::exception& e) {
+    return usage(std::string("bad value: ") + e.what());
   }
-  struct Case {
-    const char* scenario;
-    Envelope env;
-    const char* target;
-  };
-  const std::vector<Case> cases = {
-      {"s1", Envelope::kPolyhedron, "success, T<=14.67 s, path<=3.60 m, total<=50 ms (aim 10)"},
-      {"s1", Envelope::kSphere, "success or explicit failure; T above the polyhedron's"},
-      {"s2a", Envelope::kPolyhedron, "success, |dx_e|<=1 mm, angle<=0.1 deg, T<=18.55 s, total<=100 ms (aim 25)"},
-      {"s2a", Envelope::kSphere, "success or explicit failure"},
-      {"s2b", Envelope::kPolyhedron, "success, a_e(T) inside the range"},
-      {"s2b", Envelope::kSphere, "success or explicit failure"},
-  };
-  std::printf("%-4s %-10s %-8s %9s %9s %9s %8s %8s %5s %5s %10s %10s  target\n", "scen", "envelope", "status",
-              "corr_ms", "nlp_ms", "total_ms", "T_s", "path_m", "iters", "segs", "ee_err_mm", "dir_err");
-  int bad = 0;
-  for (const Case& c : cases) {
-    io::Scenario sc;
-    try {
-      sc = io::loadScenario(dir + "/scenarios/" + c.scenario + ".yaml");
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "%s\n", e.what());
-      return 2;
+  if (o.runs < 1) return usage("--runs must be >= 1");
+  if (!(o.max_time > 0.0)) return usage("--max-time must be > 0 s");
+  for (double g : o.gates)
+    if (g < 1 || g > 60 || g != std::floor(g)) return usage("--gates takes whole numbers 1..60");
+  try {
+    std::string out;
+    if (o.suite == "scenario") out = suiteScenario(o);
+    else if (o.suite == "table3") out = suiteTable3(o);
+    else if (o.suite == "table4") out = suiteTable4(o);
+    else if (o.suite == "scaling") out = suiteScaling(o);
+    else if (o.suite == "replan") {
+      if (!(o.lead_time > 0.0)) return usage("--suite replan needs --lead-time S > 0 (planning.yaml replan_lead_time)");
+      out = suiteReplan(o);
+    } else {
+      return usage("--suite is required (scenario, table3, table4, scaling, replan)");
     }
-    sc.planner.envelope = c.env;
-    const auto map = am_mapping::OccupancyMap::fromSpec(sc.map);
-    const CoupledPlanner planner(sc.robot, sc.planner);
-    std::vector<double> tc, tn, tt;
-    PlanResult res;
-    for (int r = 0; r < runs; ++r) {
-      res = planner.plan(sc.request, *map);
-      tc.push_back(res.stats.corridor_time_ms);
-      tn.push_back(res.stats.nlp_time_ms);
-      tt.push_back(res.stats.total_time_ms);
-    }
-    double ee_err = NAN, dir_err = NAN;
-    if (res.ok()) {
-      const CoupledState e = res.trajectory.sample(sc.robot, res.trajectory.duration());
-      ee_err = 1e3 * (e.ee_position - sc.request.goal.position).norm();
-      const EeGoal& g = sc.request.goal;
-      if (g.mode == DirectionMode::kFixed)
-        dir_err = std::acos(std::clamp(e.ee_direction.dot(g.direction.normalized()), -1.0, 1.0)) * 180.0 / M_PI;  // deg
-      else if (g.mode == DirectionMode::kRange) {
-        dir_err = 0.0;  // largest excess outside the range
-        for (int k = 0; k < 3; ++k)
-          dir_err = std::max({dir_err, e.ee_direction(k) - g.direction_max(k), g.direction_min(k) - e.ee_direction(k)});
-      }
-    } else if (c.env == Envelope::kPolyhedron) {
-      ++bad;
-    }
-    std::printf("%-4s %-10s %-8s %9.2f %9.2f %9.2f %8.2f %8.2f %5d %5d %10.2e %10.2e  %s\n", c.scenario,
-                c.env == Envelope::kSphere ? "sphere" : "polyhedron", res.ok() ? "success" : toString(res.status),
-                median(tc), median(tn), median(tt), res.ok() ? res.stats.arrival_time_s : NAN,
-                res.ok() ? res.stats.path_length_m : NAN, res.stats.iterations, res.stats.segments, ee_err, dir_err,
-                c.target);
-    if (!res.ok()) std::printf("     reason: %s\n", res.reason.c_str());
+    std::cout << out << std::endl;
+  } catch (const std::exception& e) {
+    std::cerr << "am_bench_planner: " << e.what() << "\n";
+    return 2;
   }
-  std::printf("(medians of %d runs; dir_err: degrees for a fixed direction, largest component excess for a range)\n", runs);
-  return bad == 0 ? 0 : 1;
+  return 0;
 }

@@ -1,6 +1,8 @@
 // am_plan: plan one coupled trajectory for a scenario file and print one JSON object.
 //   am_plan --scenario FILE.yaml [--envelope polyhedron|sphere] [--csv OUT.csv] [--dt 0.01] [--repeat N]
-//           [--max-time S]
+//           [--max-time S] [--geometry OUT.json] [--snapshots N]
+// --geometry writes the scene for figures (bounds, boxes, corridor polyhedra A v <= b, path,
+// limits, the world hull vertices at N = --snapshots (default 6) instants from 0 to T).
 // --max-time overrides the wall-clock caps (planner.max_solve_time_s and the corridor's JPS
 // limit) of the scenario: tests pass a generous value so their outcome never depends on load.
 // Exit 0 on success, 1 when no feasible plan exists (reason given), 2 on bad input.
@@ -19,49 +21,79 @@
 #include "am_planning/io/scenario_yaml.h"
 #include "am_planning/planner.h"
 #include "am_planning/trajectory_audit.h"
+#include "tool_json.h"
 
 using namespace am_planning;
+using am_planning::tools::jnum;
+using am_planning::tools::jstr;
+using am_planning::tools::jvec;
+using am_planning::tools::median;
 
 namespace {
 
 int usage(const std::string& why) {
   std::cerr << "am_plan: " << why << "\nusage: am_plan --scenario FILE.yaml [--envelope polyhedron|sphere] "
-               "[--csv OUT.csv] [--dt 0.01] [--repeat N] [--max-time S]\n";
+               "[--csv OUT.csv] [--dt 0.01] [--repeat N] [--max-time S] [--geometry OUT.json] [--snapshots N]\n";
   return 2;
 }
 
-std::string jstr(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\', o += c;
-    else if (c == '\n') o += "\\n";
-    else if (static_cast<unsigned char>(c) < 0x20) o += ' ';
-    else o += c;
+std::string jmat(const Eigen::Matrix3d& m) {
+  return "[" + jvec(m.row(0).transpose()) + ", " + jvec(m.row(1).transpose()) + ", " + jvec(m.row(2).transpose()) + "]";
+}
+
+// The scene of a result for figures: map bounds, obstacle boxes, the corridor polyhedra
+// (A v <= b), the searched path, limits, and the robot hull (world vertices: body points,
+// shoulder, elbow, end-effector) at `snapshots` evenly spaced instants from 0 to T.
+std::string geometryJson(const io::Scenario& sc, const PlanResult& res, int snapshots) {
+  std::ostringstream g;
+  g << "{\"scenario\": " << jstr(sc.name) << ", \"envelope\": "
+    << jstr(sc.planner.envelope == Envelope::kSphere ? "sphere" : "polyhedron")
+    << ", \"sphere_radius_m\": " << jnum(sc.planner.sphere_radius) << ", \"bounds\": {\"min\": " << jvec(sc.map.bounds_min)
+    << ", \"max\": " << jvec(sc.map.bounds_max) << "}, \"boxes\": [";
+  for (size_t i = 0; i < sc.map.boxes.size(); ++i) {
+    const auto& b = sc.map.boxes[i];
+    g << (i ? ", " : "") << "{\"min\": " << jvec(b.min) << ", \"max\": " << jvec(b.max) << ", \"yaw\": " << jnum(b.yaw)
+      << "}";
   }
-  return o + "\"";
-}
-
-std::string jnum(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.9g", v);
-  return b;
-}
-
-std::string jvec(const Eigen::Vector3d& v) { return "[" + jnum(v.x()) + ", " + jnum(v.y()) + ", " + jnum(v.z()) + "]"; }
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+  g << "], \"corridor\": [";
+  for (size_t i = 0; i < res.corridor.polyhedra.size(); ++i) {
+    const auto& p = res.corridor.polyhedra[i];
+    g << (i ? ", " : "") << "{\"A\": [";
+    for (int f = 0; f < p.numFaces(); ++f) g << (f ? ", " : "") << jvec(p.A.row(f).transpose());
+    g << "], \"b\": [";
+    for (int f = 0; f < p.numFaces(); ++f) g << (f ? ", " : "") << jnum(p.b(f));
+    g << "], \"seed\": " << jvec(p.seed) << "}";
+  }
+  g << "], \"path\": [";
+  for (size_t i = 0; i < res.corridor.path.size(); ++i) g << (i ? ", " : "") << jvec(res.corridor.path[i]);
+  const DynamicLimits& l = sc.planner.limits;
+  g << "], \"limits\": {\"v_max\": " << jvec(l.v_max) << ", \"a_max\": " << jvec(l.a_max)
+    << ", \"yaw_rate_max\": " << jnum(l.yaw_rate_max) << ", \"joint_rate_max\": [" << jnum(l.joint_rate_max(0)) << ", "
+    << jnum(l.joint_rate_max(1)) << "], \"joint_min\": [" << jnum(sc.robot.joint_min(0)) << ", "
+    << jnum(sc.robot.joint_min(1)) << "], \"joint_max\": [" << jnum(sc.robot.joint_max(0)) << ", "
+    << jnum(sc.robot.joint_max(1)) << "]}, \"goal\": " << jvec(sc.request.goal.position) << ", \"snapshots\": [";
+  if (res.ok()) {
+    const double T = res.trajectory.duration();
+    for (int k = 0; k < snapshots; ++k) {
+      const double t = snapshots > 1 ? T * k / (snapshots - 1) : 0.0;
+      const CoupledState s = res.trajectory.sample(sc.robot, t);
+      g << (k ? ", " : "") << "{\"t\": " << jnum(t) << ", \"position\": " << jvec(s.position) << ", \"R\": "
+        << jmat(s.R_W_B) << ", \"hull\": [";
+      const auto verts = robotHullVerticesBody(sc.robot, s.joints);
+      for (size_t v = 0; v < verts.size(); ++v) g << (v ? ", " : "") << jvec(s.position + s.R_W_B * verts[v]);
+      g << "], \"body_vertex_count\": " << sc.robot.body_vertices.size() << "}";
+    }
+  }
+  g << "]}";
+  return g.str();
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string scenario_file, csv_file, envelope_arg;
+  std::string scenario_file, csv_file, envelope_arg, geometry_file;
   double dt = 0.01;
+  int snapshots = 6;
   int repeat = 1;
   double max_time = 0.0;  // 0: the scenario's caps
   for (int i = 1; i < argc; ++i) {
@@ -74,6 +106,12 @@ int main(int argc, char** argv) {
       if (a == "--scenario") scenario_file = next("--scenario");
       else if (a == "--envelope") envelope_arg = next("--envelope");
       else if (a == "--csv") csv_file = next("--csv");
+      else if (a == "--geometry") geometry_file = next("--geometry");
+      else if (a == "--snapshots") {
+        const std::string v = next("--snapshots");
+        snapshots = std::stoi(v);
+        if (snapshots < 1 || snapshots > 1000) return usage("--snapshots must be in 1..1000 (got " + v + ")");
+      }
       else if (a == "--dt") {
         const std::string v = next("--dt");
         dt = std::stod(v);
@@ -181,6 +219,14 @@ int main(int argc, char** argv) {
                     s.ee_position.z(), s.ee_direction.x(), s.ee_direction.y(), s.ee_direction.z());
       f << buf;
     }
+  }
+  if (!geometry_file.empty()) {
+    std::ofstream f(geometry_file);
+    if (!f) {
+      std::cerr << "am_plan: cannot write --geometry file '" << geometry_file << "'\n";
+      return 2;
+    }
+    f << geometryJson(sc, res, snapshots) << "\n";
   }
   if (res.ok()) return 0;
   return res.status == PlanStatus::kInvalidRequest ? 2 : 1;
