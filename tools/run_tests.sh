@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test of am_planner: the ROS-free-core check, all gtests, all rostests (which
-# include the off-screen RViz tests). Prints 'N passed, N failed' last; exits 1 on any failure.
+# include the off-screen RViz tests), and the benchmark framework test (tools/bench/test_bench.py).
+# Prints 'N passed, N failed' last; exits 1 on any failure.
 set -o pipefail
 source "$(dirname "$0")/env.sh"  # repo, WS, PYENV_VERSION, ROS_HOME, ROS_LOG_DIR
 JOBS="${JOBS:-2}"
@@ -16,4 +17,8 @@ source devel/setup.bash
 # verdict comes from the result XML alone.
 catkin_make -j"$JOBS" tests > "$WS/tests_build.log" 2>&1 || { tail -50 "$WS/tests_build.log"; echo "0 passed, 1 failed"; exit 1; }
 catkin_make -j"$JOBS" run_tests 2>&1 | grep -E '^\[ROSTEST\]|^\[ RUN|^\[  (FAILED|PASSED)|FAILURE|Error|^-- run_tests|SUMMARY|^ \* RESULT' || true
+# The benchmark framework: renderer + shape properties of short am_bench_planner runs (no timing).
+echo "[BENCH] tools/bench/test_bench.py"
+/usr/bin/python3 "$repo/tools/bench/test_bench.py" --ws "$WS" --xml "$results/bench/test_bench.xml" > "$WS/test_bench.log" 2>&1 \
+  || tail -30 "$WS/test_bench.log"
 python3 "$repo/tools/summarize_tests.py" "$results"

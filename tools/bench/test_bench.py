@@ -1,0 +1,233 @@
+#!/usr/bin/python3
+"""Tests of the benchmark framework (run by tools/run_tests.sh; no timing assertions):
+  - the renderer: a small set of stage results renders; every figure RESULTS.md references
+    exists and is a PNG; results.json has the header and every stage key; a stage key the
+    renderer does not know is rendered generically; an absent key is skipped;
+  - shape properties of short real runs of am_bench_planner: T rises and the weighted
+    actuation cost falls along an l4 sweep; the l4 = 0 ablation row is refused with a reason
+    while the others plan; more slalom walls give more corridor polyhedra.
+
+    test_bench.py --ws .ws --xml .ws/build/test_results/bench/test_bench.xml
+"""
+import argparse
+import json
+import re
+import subprocess
+import sys
+import tempfile
+import time
+import traceback
+import unittest
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+import render  # noqa: E402
+
+WS = None
+
+
+def entry(T, ms, status="success", **kw):
+    e = {"status": status, "reason": "ok" if status == "success" else "why", "weights": [10, 10, 10, 1], "runs": 3,
+         "ms_corridor": 1.0, "ms_nlp": ms - 2, "ms_total": ms, "ms_total_p95": ms * 1.2, "T": T, "path_m": 3.0,
+         "C_x": 0.2, "C_psi": 1e-7, "C_theta": 0.006, "J": None if T is None else 2 + T, "segments": 3, "polyhedra": 3, "iterations": 50,
+         "min_clearance_m": 0.01, "ee_error_m": 1e-12, "direction_error_deg": None, "direction_range_excess": None}
+    e.update(kw)
+    return e
+
+
+def write_small_bench(out, with_data=True):
+    """A small, made-up set of stage results (and figure data for S1)."""
+    out = Path(out)
+    (out / "data").mkdir(parents=True, exist_ok=True)
+    stages = {
+        "table1": {"polyhedron": entry(9.0, 12.0), "sphere": entry(10.0, 10.0)},
+        "table3": [entry(9.8, 20, weights=[10, 10, 10, 1]),
+                   entry(5.1, 20, weights=[0, 10, 10, 1], C_x=4.7),
+                   entry(9.8, 20, weights=[10, 0, 10, 1]),
+                   entry(9.7, 20, weights=[10, 10, 0, 1], C_theta=0.1),
+                   entry(None, 0.1, status="invalid_request", weights=[10, 10, 10, 0], C_x=None, C_psi=None,
+                         C_theta=None, J=None)],
+        "table4": [dict(entry(9.8, 20, C_x=0.2), l4=1.0), dict(entry(14.4, 20, C_x=0.03), l4=0.1)],
+        "scaling": [{"gates": g, "polyhedra": 3 * g, "segments": 3 * g, "status": "success", "reason": "ok",
+                     "ms_median": 10.0 * g * g, "ms_p95": 12.0 * g * g, "ms_nlp_median": 9.0 * g * g,
+                     "ms_corridor_median": 1.0, "T": 10.0 + g, "runs": 3} for g in (1, 2, 6)],
+        "replan": {"calls": 4, "ms_median": 10, "ms_p95": 40, "ms_max": 50, "replan_lead_time_s": 0.4,
+                   "success_fraction": 1.0, "accepted_fraction": 1.0, "states_fraction_of_T": [0.1, 0.5],
+                   "goal_moves_m": [[0, 0, 0], [0.1, 0, 0]], "failures": []},
+        "families": [{"family": "slalom", "envelope": "polyhedron", "instances": 10, "success": 9},
+                     {"family": "window", "envelope": "sphere", "instances": 10, "success": 7}],
+    }
+    for k, v in stages.items():
+        json.dump(v, open(out / f"{k}.json", "w"))
+    if with_data:
+        cube = {"A": [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], "b": [2, 2, 2, 2, 2, 0.5]}
+        hull = [[0.3, 0, 1], [-0.3, 0, 1], [0, 0.3, 1], [0, -0.3, 1], [0, 0, 0.9], [0.2, 0, 0.8], [0.4, 0, 0.9]]
+        for env in ("polyhedron", "sphere"):
+            geo = {"scenario": "s1", "envelope": env, "sphere_radius_m": 0.6,
+                   "bounds": {"min": [-2, -2, -0.5], "max": [2, 2, 2]},
+                   "boxes": [{"min": [0, -1, -0.6], "max": [0.5, 1, 1], "yaw": 0.3}], "corridor": [cube],
+                   "path": [[-1, 0, 1], [1, 0, 1]],
+                   "limits": {"v_max": [1.5] * 3, "a_max": [1] * 3, "yaw_rate_max": 0.1, "joint_rate_max": [0.2, 0.2],
+                              "joint_min": [0.4, -1], "joint_max": [3.14, 1.57]},
+                   "goal": [1.4, 0, 0.9],
+                   "snapshots": [{"t": t, "position": [x, 0, 1], "R": [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
+                                  "hull": [[h[0] + x, h[1], h[2]] for h in hull], "body_vertex_count": 4}
+                                 for t, x in ((0, -1), (5, 1))]}
+            json.dump(geo, open(out / "data" / f"s1_{env}.geometry.json", "w"))
+            cols = "t,x,y,z,vx,vy,vz,ax,ay,az,yaw,yaw_rate,theta1,theta2,theta1_rate,theta2_rate,ee_x,ee_y,ee_z,ee_dx,ee_dy,ee_dz"
+            with open(out / "data" / f"s1_{env}.csv", "w") as f:
+                f.write(cols + "\n")
+                for k in range(3):
+                    x = -1 + k
+                    f.write(",".join(str(v) for v in [2.5 * k, x, 0, 1, 0.4, 0, 0, 0, 0, 0, 0, 0, 0.6, -0.9, 0, 0,
+                                                       x + 0.4, 0, 0.86, 1, 0, 0]) + "\n")
+    return stages
+
+
+def referenced_figures(md):
+    return re.findall(r"!\[[^\]]*\]\(figures/([^)]+)\)", md)
+
+
+class RendererTest(unittest.TestCase):
+    def test_small_results_render_and_every_figure_exists(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            stages = write_small_bench(Path(tmp) / "bench")
+            docs = Path(tmp) / "docs"
+            out = render.render(Path(tmp) / "bench", docs, 3, str(HERE.parent.parent))
+            md = (docs / "RESULTS.md").read_text()
+            res = json.load(open(docs / "results.json"))
+            for k in ("commit", "date", "cpu", "runs", "figures", "reference"):
+                self.assertIn(k, res)
+            for k in stages:
+                self.assertEqual(res[k], stages[k], k)
+            figs = referenced_figures(md)
+            self.assertIn("s1_scene.png", figs)
+            self.assertIn("s1_profiles.png", figs)
+            self.assertIn("table4_sweep.png", figs)
+            self.assertIn("scaling.png", figs)
+            self.assertEqual(sorted(figs), sorted(res["figures"]))
+            self.assertEqual(sorted(figs), sorted(out["figures"]))
+            for f in figs:
+                p = docs / "figures" / f
+                self.assertTrue(p.exists(), f)
+                self.assertEqual(p.read_bytes()[:8], b"\x89PNG\r\n\x1a\n", f)
+            self.assertIn("timings are medians of 3 runs".lower(), md.lower())
+            self.assertIn("## families", md)          # unknown key: generic table
+            self.assertIn("| slalom | polyhedron | 10 | 9 |", md)
+            self.assertNotIn("Closed loop", md)        # absent key: skipped
+            self.assertNotIn("Table II ", md)
+            self.assertTrue(md.rstrip().splitlines()[0].startswith("# Results"))
+            self.assertTrue(md.split("\n## ")[-1].startswith("Schema of results.json"))  # the last section
+
+    def test_verdicts_and_ratio_follow_the_numbers(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            stages = write_small_bench(tmp, with_data=False)
+        v = render.table3_verdicts(stages["table3"])
+        self.assertTrue(v[1][1].startswith("yes"))    # C_x 0.2 -> 4.7
+        self.assertTrue(v[2][1].startswith("no"))     # C_psi unchanged
+        self.assertTrue(v[3][1].startswith("yes"))    # C_theta 0.006 -> 0.1: x16.7
+        self.assertTrue(v[4][1].startswith("yes"))    # l4 = 0 refused
+        q, t4, t16 = render.scaling_ratio(stages["scaling"])
+        # medians 10 g^2 at 3 g polyhedra: t(4) between 10 (3) and 40 (6), t(16) between 40 (6) and 360 (18)
+        self.assertAlmostEqual(t4, 10 + 30 * (4 - 3) / 3)
+        self.assertAlmostEqual(t16, 40 + 320 * (16 - 6) / 12)
+        self.assertAlmostEqual(q, t16 / t4)
+
+    def test_no_data_no_figures(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            write_small_bench(Path(tmp) / "bench", with_data=False)
+            out = render.render(Path(tmp) / "bench", Path(tmp) / "docs", 1, str(HERE.parent.parent))
+            md = (Path(tmp) / "docs" / "RESULTS.md").read_text()
+            self.assertNotIn("s1_scene.png", md)
+            self.assertEqual(sorted(referenced_figures(md)), sorted(out["figures"]))
+
+
+def bench_tool(*args):
+    exe = Path(WS) / "devel" / "lib" / "am_planning" / "am_bench_planner"
+    r = subprocess.run([str(exe), *args, "--runs", "1", "--max-time", "60"], capture_output=True, text=True, timeout=600)
+    if r.returncode != 0:
+        raise AssertionError(f"am_bench_planner {' '.join(args)} exited {r.returncode}: {r.stderr}")
+    return json.loads(r.stdout)
+
+
+class ShapeTest(unittest.TestCase):
+    def test_l4_sweep_trades_time_for_actuation(self):
+        rows = bench_tool("--suite", "table4", "--l4", "1,0.1,0.01")
+        self.assertEqual([r["status"] for r in rows], ["success"] * 3)
+        T = [r["T"] for r in rows]
+        act = [r["weights"][0] * r["C_x"] + r["weights"][1] * r["C_psi"] + r["weights"][2] * r["C_theta"] for r in rows]
+        self.assertTrue(T[0] < T[1] < T[2], T)
+        self.assertTrue(act[0] > act[1] > act[2], act)
+        for r in rows:  # J is the documented combination
+            w = r["weights"]
+            self.assertAlmostEqual(r["J"], w[0] * r["C_x"] + w[1] * r["C_psi"] + w[2] * r["C_theta"] + w[3] * r["T"],
+                                   places=6)
+
+    def test_ablation_rows(self):
+        rows = bench_tool("--suite", "table3")
+        self.assertEqual([r["weights"] for r in rows],
+                         [[10, 10, 10, 1], [0, 10, 10, 1], [10, 0, 10, 1], [10, 10, 0, 1], [10, 10, 10, 0]])
+        self.assertEqual([r["status"] for r in rows[:4]], ["success"] * 4)
+        self.assertEqual(rows[4]["status"], "invalid_request")
+        self.assertIn("weights[3]", rows[4]["reason"])
+        self.assertGreater(rows[1]["C_x"], rows[0]["C_x"])          # l1 = 0: jerk is free
+        self.assertGreater(rows[3]["C_theta"], rows[0]["C_theta"])  # l3 = 0: joint rates are free
+
+    def test_slalom_walls_grow_the_corridor(self):
+        rows = bench_tool("--suite", "scaling", "--gates", "1,2")
+        self.assertEqual([r["status"] for r in rows], ["success"] * 2)
+        self.assertLess(rows[0]["polyhedra"], rows[1]["polyhedra"])
+        self.assertLess(rows[0]["T"], rows[1]["T"])
+
+
+def write_junit(path, result, suite_name, elapsed):
+    cases = ET.Element("testsuite", name=suite_name, tests=str(result.testsRun),
+                       failures=str(len(result.failures)), errors=str(len(result.errors)), time=f"{elapsed:.2f}")
+    bad = {t.id(): ("failure", msg) for t, msg in result.failures}
+    bad.update({t.id(): ("error", msg) for t, msg in result.errors})
+    for test_id in result.ran:
+        cls, name = test_id.rsplit(".", 1)
+        cls = cls.replace("__main__", "test_bench")
+        c = ET.SubElement(cases, "testcase", classname=cls, name=name)
+        if test_id in bad:
+            kind, msg = bad[test_id]
+            ET.SubElement(c, kind, message=msg.strip().splitlines()[-1][:200]).text = msg
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    ET.ElementTree(cases).write(path, encoding="utf-8", xml_declaration=True)
+
+
+class Recorder(unittest.TextTestResult):
+    def startTest(self, test):
+        super().startTest(test)
+        self.ran = getattr(self, "ran", []) + [test.id()]
+
+
+def main():
+    global WS
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--ws", required=True, help="catkin workspace (for am_bench_planner)")
+    ap.add_argument("--xml", required=True, help="JUnit result file")
+    a = ap.parse_args()
+    WS = a.ws
+    t0 = time.monotonic()
+    try:
+        suite = unittest.defaultTestLoader.loadTestsFromModule(sys.modules[__name__])
+        result = unittest.TextTestRunner(resultclass=Recorder, verbosity=1).run(suite)
+        result.ran = getattr(result, "ran", [])
+        write_junit(a.xml, result, "bench", time.monotonic() - t0)
+        return 0 if result.wasSuccessful() else 1
+    except Exception:  # noqa: BLE001 - a crash is a recorded failure, never a silent skip
+        msg = traceback.format_exc()
+        root = ET.Element("testsuite", name="bench", tests="1", failures="0", errors="1")
+        c = ET.SubElement(root, "testcase", classname="bench", name="test_bench_runs")
+        ET.SubElement(c, "error", message="test_bench.py crashed").text = msg
+        Path(a.xml).parent.mkdir(parents=True, exist_ok=True)
+        ET.ElementTree(root).write(a.xml, encoding="utf-8", xml_declaration=True)
+        print(msg)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
