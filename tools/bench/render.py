@@ -118,6 +118,8 @@ def summary(path):
 
     if isinstance(d, list):
         st = [status_of(x) for x in d]
+        if all(s is None for s in st):
+            return f"{len(d)} rows"
         ok = sum(1 for s in st if s == "success")
         return f"{len(d)} cases, {ok} success" + ("" if ok == len(d) else f", others: {', '.join(sorted(set(str(s) for s in st if s != 'success')))}")
     if isinstance(d, dict):

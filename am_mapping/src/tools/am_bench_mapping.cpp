@@ -1,7 +1,8 @@
 // Benchmark of the am_mapping core (Release build): prints median timings.
 //   am_bench_mapping [--repeat N] [--config-dir DIR] [--shared-dir DIR] [--geb079 PATH]
 // --config-dir: S1 / S2 maps from DIR/scenarios/s1.yaml and s2a.yaml (else built in, same
-// boxes); --shared-dir: geb079.bt from DIR/data (else the path configured at build time).
+// boxes); --shared-dir: geb079.bt from DIR/data (else the path configured at build time);
+// --geb079 '' skips the geb079 figures.
 // Figures: corridor time for the S1 and S2 maps (REFERENCE.md section 3), load + corridor
 // on geb079.bt between its two far ends, insertion of a 20,000-point cloud at 5 m range.
 #include <algorithm>
@@ -142,7 +143,9 @@ int main(int argc, char** argv) {
   // hallway (31 m; inflation 0.3 m, since at 0.4 m a cupboard at x ~ 11 m closes the
   // hallway), and the extreme-x free cells of the largest free component (39 m, default
   // inflation; that component includes the space around the building).
-  {
+  if (geb.empty()) {
+    std::printf("geb079: skipped (--geb079 '')\n");
+  } else {
     const auto map0 = OccupancyMap::loadBt(geb);
     CorridorConfig hall_cfg;
     hall_cfg.inflation_radius = 0.3;

@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Stage mapping: am_bench_mapping's figures (corridor time on the S1 and S2 maps, distance
+# queries, 20,000-point cloud insertion), medians of 21 repeats, one row per printed line.
+# The real building map is benchmarked only when GEB079=/path/to/geb079.bt is given (the
+# repository reads nothing outside itself at bench time).
+source "$(dirname "$0")/stage_lib.sh"
+"$WS/devel/lib/am_mapping/am_bench_mapping" --config-dir "$repo/config" --repeat 21 --geb079 "${GEB079:-}" > "$BENCH_DATA/mapping.txt"
+/usr/bin/python3 -c 'import json, sys; json.dump([{"output": l.rstrip()} for l in open(sys.argv[1]) if l.strip()], open(sys.argv[2], "w"), indent=1)' \
+  "$BENCH_DATA/mapping.txt" "$BENCH_OUT/mapping.json"
+progress mapping
