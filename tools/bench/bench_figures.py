@@ -27,6 +27,14 @@ def _plt():
     return plt
 
 
+def save(plt, fig, out):
+    """Lays out, writes and closes a figure; returns its file name."""
+    fig.tight_layout()
+    fig.savefig(out, bbox_inches="tight")
+    plt.close(fig)
+    return out.name
+
+
 def read_csv(path):
     with open(path) as f:
         rows = list(csv.DictReader(f))
@@ -205,10 +213,7 @@ def fig_scene(scenario, data, out):
         for c, view in enumerate(VIEWS):
             draw_scene_2d(fig.add_subplot(len(envs), 3, 3 * r + 2 + c), geo, traj, view, show_legend=(c == 1))
     fig.suptitle(f"{SCENARIO_TITLE.get(scenario, scenario)}: corridor, paths and robot hull, polyhedron vs sphere envelope")
-    fig.tight_layout()
-    fig.savefig(out, bbox_inches="tight")
-    plt.close(fig)
-    return out.name
+    return save(plt, fig, out)
 
 
 def fig_profiles(scenario, data, out):
@@ -254,10 +259,7 @@ def fig_profiles(scenario, data, out):
         ax.set_xlabel("time (s)")
     fig.suptitle(f"{SCENARIO_TITLE.get(scenario, scenario)}, polyhedron envelope: time profiles with their limits "
                  "(per-axis limits shown as dashed lines)")
-    fig.tight_layout()
-    fig.savefig(out, bbox_inches="tight")
-    plt.close(fig)
-    return out.name
+    return save(plt, fig, out)
 
 
 def fig_table4(rows, ref, out):
@@ -289,10 +291,7 @@ def fig_table4(rows, ref, out):
     a2.invert_xaxis()
     a2.grid(alpha=0.3, which="both")
     a2.legend()
-    fig.tight_layout()
-    fig.savefig(out, bbox_inches="tight")
-    plt.close(fig)
-    return out.name
+    return save(plt, fig, out)
 
 
 def fig_scaling(rows, out):
@@ -309,17 +308,14 @@ def fig_scaling(rows, out):
     failed = [r for r in rows if r.get("status") != "success"]
     if failed:
         ax.plot([r["polyhedra"] for r in failed], [r["ms_median"] for r in failed], "x", color="k", ms=8,
-                label="failed plan")
+                label="no plan (" + ", ".join(sorted(set(r["status"] for r in failed))) + "): time spent")
     ax.set_yscale("log")
     ax.set_xlabel("corridor polyhedra")
     ax.set_ylabel("planning time (ms, log scale)")
     ax.set_title("Planning time against the corridor size (generated slaloms)")
     ax.grid(alpha=0.3, which="both")
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(out, bbox_inches="tight")
-    plt.close(fig)
-    return out.name
+    return save(plt, fig, out)
 
 
 def fig_closed_loop(scenario, data, out):
@@ -357,10 +353,7 @@ def fig_closed_loop(scenario, data, out):
     ax.grid(alpha=0.3)
     ax.legend(loc="best")
     fig.suptitle(f"{SCENARIO_TITLE.get(scenario, scenario)} closed loop (nodelets + simulator): planned vs flown")
-    fig.tight_layout()
-    fig.savefig(out, bbox_inches="tight")
-    plt.close(fig)
-    return out.name
+    return save(plt, fig, out)
 
 
 def make_all(results, ref, data, figdir):

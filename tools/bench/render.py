@@ -169,18 +169,22 @@ def ms_seconds(ms):
     return None if ms is None else ms
 
 
-def section_scenario(key, title, res, ref, figs):
+def section_scenario(key, title, res, ref, figs, extra=None):
+    """A paper table: this project's rows (plus `extra` = (label, results) rows, e.g. S2-B in
+    Table II), the rows measured elsewhere, end-effector accuracy, ratios, figures."""
     lines = [f"## {title}", ""]
     cols = ["source", "envelope", "status", "T (s)", "path (m)", "corridor (ms)", "NLP (ms)", "total (ms)",
             "C_x", "C_psi", "C_theta", "J"]
     rows = []
-    for env in ("polyhedron", "sphere"):
-        e = res.get(env)
-        if not isinstance(e, dict):
-            continue
-        rows.append(["this project", env, e.get("status"), num(e.get("T")), num(e.get("path_m")), num(e.get("ms_corridor")),
-                     num(e.get("ms_nlp")), num(e.get("ms_total")), num(e.get("C_x")), num(e.get("C_psi")),
-                     num(e.get("C_theta")), num(e.get("J"))])
+    own = [("this project", res)] + ([extra] if extra else [])
+    for label, r in own:
+        for env in ("polyhedron", "sphere"):
+            e = r.get(env)
+            if not isinstance(e, dict):
+                continue
+            rows.append([label, env, e.get("status"), num(e.get("T")), num(e.get("path_m")), num(e.get("ms_corridor")),
+                         num(e.get("ms_nlp")), num(e.get("ms_total")), num(e.get("C_x")), num(e.get("C_psi")),
+                         num(e.get("C_theta")), num(e.get("J"))])
     sources = [("paper", "paper (measured elsewhere)"), ("reference_code", "reference code (measured elsewhere)"),
                ("reference_code_side_by_side", "reference code, side-by-side run (measured elsewhere)")]
     for sk, label in sources:
@@ -198,16 +202,17 @@ def section_scenario(key, title, res, ref, figs):
               f"{next((res[e].get('runs') for e in ('polyhedron', 'sphere') if isinstance(res.get(e), dict)), '?')} runs."]
     # end-effector accuracy
     acc = []
-    for env in ("polyhedron", "sphere"):
-        e = res.get(env)
-        if isinstance(e, dict) and e.get("status") == "success":
-            acc.append([env, num(e.get("ee_error_m")), num(e.get("direction_error_deg")),
-                        num(e.get("direction_range_excess")), num(e.get("min_clearance_m")), e.get("segments"),
-                        e.get("iterations")])
-        elif isinstance(e, dict):
-            acc.append([env, "—", "—", "—", "—", e.get("segments"), f"{e.get('status')}: {e.get('reason')}"])
+    for label, r in own:
+        for env in ("polyhedron", "sphere"):
+            e = r.get(env)
+            if isinstance(e, dict) and e.get("status") == "success":
+                acc.append([label, env, num(e.get("ee_error_m")), num(e.get("direction_error_deg")),
+                            num(e.get("direction_range_excess")), num(e.get("min_clearance_m")), e.get("segments"),
+                            e.get("iterations")])
+            elif isinstance(e, dict):
+                acc.append([label, env, "—", "—", "—", "—", e.get("segments"), f"{e.get('status')}: {e.get('reason')}"])
     if acc:
-        lines += ["", table(["envelope", "final EE position error (m)", "direction error (deg)",
+        lines += ["", table(["plan", "envelope", "final EE position error (m)", "direction error (deg)",
                              "direction range excess", "min hull clearance (m)", "segments", "SLSQP evaluations"], acc)]
     # ratios
     rrows = []
@@ -364,6 +369,16 @@ def scaling_ratio(rows, a=4, b=16):
     return (tb / ta if ta and tb else None), ta, tb
 
 
+def growth_exponent(rows):
+    """Slope of log(median time) against log(polyhedra) over the successful instances."""
+    pts = [(math.log(r["polyhedra"]), math.log(r["ms_median"])) for r in rows
+           if r.get("status") == "success" and r.get("polyhedra", 0) > 0 and (r.get("ms_median") or 0) > 0]
+    if len({x for x, _ in pts}) < 2:
+        return None
+    mx, my = sum(x for x, _ in pts) / len(pts), sum(y for _, y in pts) / len(pts)
+    return sum((x - mx) * (y - my) for x, y in pts) / sum((x - mx) ** 2 for x, _ in pts)
+
+
 def section_scaling(rows, figs):
     lines = ["## Scaling — planning time against the corridor size", "",
              "Generated slaloms (am_bench_planner --suite scaling): walls across a 4 m wide hall, each leaving a 1.5 m gap "
@@ -377,6 +392,14 @@ def section_scaling(rows, figs):
     q, ta, tb = scaling_ratio(rows)
     lines += ["", f"**t(16) / t(4) = {num(q)}** (median total time at 16 and 4 polyhedra, {num(tb)} ms / {num(ta)} ms, "
               "linearly interpolated between measured polyhedron counts)."]
+    k = growth_exponent(rows)
+    if k is not None:
+        lines[-1] += (f" A least-squares fit of log(time) against log(polyhedra) over the successful instances gives "
+                      f"time ~ polyhedra^{num(k)}.")
+    failed = [r for r in rows if r.get("status") != "success"]
+    if failed:
+        lines[-1] += (" No plan at " + ", ".join(f"{r.get('polyhedra')} polyhedra ({r.get('status')}: {r.get('reason')})"
+                                                  for r in failed) + ".")
     for f in figs:
         lines += ["", f"![{f['caption']}](figures/{f['file']})", "", f"*{f['caption']}*"]
     return "\n".join(lines)
@@ -483,9 +506,11 @@ def render(bench_out, docs, runs, repo):
         sections.append(section_scenario("table1", "Table I — Scenario 1 (one wall, position goal)", results["table1"],
                                          ref, figs.get("table1", [])))
     if "table2" in results:
-        sections.append(section_scenario("table2", "Table II — Scenario 2-A (four boxes, fixed approach direction)",
-                                         results["table2"], ref, figs.get("table2", [])))
-    if "s2b" in results:
+        s2b = ("this project, S2-B (direction range, eq. 21)", results["s2b"]) if "s2b" in results else None
+        sections.append(section_scenario("table2", "Table II — Scenario 2-A (four boxes, fixed approach direction) "
+                                         "and S2-B (direction range)", results["table2"], ref, figs.get("table2", []),
+                                         extra=s2b))
+    elif "s2b" in results:
         sections.append(section_scenario("s2b", "Scenario 2-B — direction range (paper eq. 21)", results["s2b"], ref,
                                          figs.get("s2b", [])))
     if "table3" in results and isinstance(results["table3"], list):

@@ -79,6 +79,19 @@ struct StartState {
   Eigen::Vector2d joint_rates{Eigen::Vector2d::Zero()};   ///< rad/s
 };
 
+/// The start state of a replan from a reference state of a trajectory (all its derivatives).
+inline StartState startStateFrom(const CoupledState& s) {
+  StartState start;
+  start.position = s.position;
+  start.velocity = s.velocity;
+  start.acceleration = s.acceleration;
+  start.yaw = s.yaw;
+  start.yaw_rate = s.yaw_rate;
+  start.joints = s.joints;
+  start.joint_rates = s.joint_rates;
+  return start;
+}
+
 struct EeGoal {
   Eigen::Vector3d position{Eigen::Vector3d::Zero()};  ///< m, x_ed
   DirectionMode mode{DirectionMode::kNone};

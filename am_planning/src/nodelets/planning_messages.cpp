@@ -149,13 +149,7 @@ StartChoice chooseStart(const MeasuredState& measured, const ActivePlan& active,
     if (deviation <= tolerance) {
       c.from_reference = true;
       c.in_motion = t < active.trajectory.duration();
-      c.start.position = ref.position;
-      c.start.velocity = ref.velocity;
-      c.start.acceleration = ref.acceleration;
-      c.start.yaw = ref.yaw;
-      c.start.yaw_rate = ref.yaw_rate;
-      c.start.joints = ref.joints;
-      c.start.joint_rates = ref.joint_rates;
+      c.start = startStateFrom(ref);
       if (!c.in_motion) {  // the reference holds its end state: exactly at rest
         c.start.velocity.setZero();
         c.start.acceleration.setZero();

@@ -248,13 +248,7 @@ std::string suiteReplan(const Options& o) {
     const CoupledState s = base.trajectory.sample(sc.robot, f * T);
     for (const Eigen::Vector3d& d : moves) {
       PlanRequest req = sc.request;
-      req.start.position = s.position;
-      req.start.velocity = s.velocity;
-      req.start.acceleration = s.acceleration;
-      req.start.yaw = s.yaw;
-      req.start.yaw_rate = s.yaw_rate;
-      req.start.joints = s.joints;
-      req.start.joint_rates = s.joint_rates;
+      req.start = startStateFrom(s);
       req.goal.position += d;
       const PlanResult r = planner.plan(req, *map);
       ms.push_back(r.stats.total_time_ms);

@@ -337,16 +337,7 @@ TEST(Planner, HigherPositionDegreeWorks) {
 namespace {
 /// The reference state at t of a trajectory, as the planning nodelet hands it to a replan.
 StartState stateAt(const RobotConfig& robot, const CoupledTrajectory& tr, double t) {
-  const CoupledState s = tr.sample(robot, t);
-  StartState st;
-  st.position = s.position;
-  st.velocity = s.velocity;
-  st.acceleration = s.acceleration;
-  st.yaw = s.yaw;
-  st.yaw_rate = s.yaw_rate;
-  st.joints = s.joints;
-  st.joint_rates = s.joint_rates;
-  return st;
+  return startStateFrom(tr.sample(robot, t));
 }
 }  // namespace
 
