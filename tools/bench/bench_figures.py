@@ -23,6 +23,7 @@ def _plt():
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import mpl_toolkits.mplot3d  # noqa: F401  registers the "3d" projection (matplotlib < 3.2)
     plt.rcParams.update({"font.size": 9, "axes.titlesize": 10, "legend.fontsize": 8, "figure.dpi": 110})
     return plt
 

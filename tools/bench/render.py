@@ -408,7 +408,7 @@ def section_scaling(rows, figs):
 def section_closed_loop(res, figs):
     lines = ["## Closed loop — the real nodelets and the simulator, headless", "",
              "headless.launch (simulator + mapping + planning + bridge in one nodelet manager), the scenario's goal sent "
-             "through the planning service; the end-effector is measured from odometry + joint states through the arm's "
+             "through the planning service, one flight each; the end-effector is measured from odometry + joint states through the arm's "
              "forward kinematics. Tracking error: flown minus planned end-effector position at the same time since the "
              "trajectory's start stamp (it includes the along-track lag of the simulated controllers); distance to the "
              "planned path: to the nearest planned point, whatever its time.", ""]
@@ -434,7 +434,7 @@ def section_closed_loop(res, figs):
 
 def section_replan(r):
     lines = ["## Replanning latency", "",
-             f"{r.get('calls')} in-flight replans through the planner core (am_bench_planner --suite replan): from the "
+             f"{r.get('calls')} in-flight replans (each once) through the planner core (am_bench_planner --suite replan): from the "
              f"reference state (position, velocity, acceleration, yaw and joint rates) at "
              f"{', '.join(f'{100 * f:.0f} %' for f in r.get('states_fraction_of_T', []))} of the S2-A plan, to the goal "
              f"and the goal moved by {', '.join(str(m) for m in r.get('goal_moves_m', []))} m. Accepted: a success "

@@ -184,7 +184,7 @@ std::string suiteTable4(const Options& o) {
   return js.str() + "]";
 }
 
-/// A slalom of `gates` walls across a 4 m wide, 3 m high hall along +x, each wall leaving a
+/// A slalom of `gates` walls (0: the empty hall) across a 4 m wide, 3 m high hall along +x, each wall leaving a
 /// 1.5 m gap on alternating sides; start 1 m before the first wall, end-effector goal (position
 /// only) 1 m past the last. Uses S1's robot, limits and weights.
 io::Scenario slalom(const Options& o, int gates) {
@@ -305,7 +305,7 @@ int main(int argc, char** argv) {
   if (o.runs < 1) return usage("--runs must be >= 1");
   if (!(o.max_time > 0.0)) return usage("--max-time must be > 0 s");
   for (double g : o.gates)
-    if (g < 1 || g > 60 || g != std::floor(g)) return usage("--gates takes whole numbers 1..60");
+    if (g < 0 || g > 60 || g != std::floor(g)) return usage("--gates takes whole numbers 0..60");
   try {
     std::string out;
     if (o.suite == "scenario") out = suiteScenario(o);
