@@ -8,7 +8,8 @@ in <docs>/figures/. Never edit the outputs by hand: re-run `make bench`.
 
 Known keys get their own section (table1, table2, s2b, table3, table4, scaling, closed_loop,
 replan); any other key (random_worlds, families, soak, ...) is rendered generically as a
-table; a key that is absent is skipped. Figures come from the stage data in <bench-out>/data/
+table, followed by the stage's own figures <bench-out>/figures/<key>*.png (copied into
+docs/figures/); a key that is absent is skipped. Figures come from the stage data in <bench-out>/data/
 (am_plan --csv / --geometry output, closed-loop recordings); a figure without its data is
 skipped and not referenced. Figures measured elsewhere (the paper, the reference code) come
 from tools/bench/reference.json, with their source.
@@ -19,6 +20,7 @@ import json
 import math
 import os
 import platform
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -70,9 +72,13 @@ def table(header, rows):
 
 
 def cell(v):
+    if isinstance(v, dict) and all(not isinstance(x, (dict, list)) for x in v.values()):
+        return ", ".join(f"{k} {num(x)}" for k, x in v.items()) or "—"
+    if isinstance(v, list) and all(not isinstance(x, (dict, list)) for x in v):
+        return ", ".join(num(x) for x in v) or "—"
     if isinstance(v, (dict, list)):
         s = json.dumps(v, separators=(",", ":"))
-        return s if len(s) <= 60 else s[:57] + "..."
+        return s if len(s) <= 100 else s[:97] + "..."
     return num(v)
 
 
@@ -85,10 +91,11 @@ def generic(value):
             keys += [k for k in v if k not in keys]
         return table(keys, [[cell(v.get(k)) for k in keys] for v in value])
     if isinstance(value, dict) and value and all(isinstance(v, dict) for v in value.values()):
+        leaves = list(flatten(value, []))  # nested objects: one row per innermost object
         keys = []
-        for v in value.values():
+        for _, v in leaves:
             keys += [k for k in v if k not in keys]
-        return table(["name"] + keys, [[n] + [cell(v.get(k)) for k in keys] for n, v in value.items()])
+        return table(["name"] + keys, [[" / ".join(p)] + [cell(v.get(k)) for k in keys] for p, v in leaves])
     if isinstance(value, dict) and value:
         parts, nested = [], []
         for k, v in value.items():
@@ -99,6 +106,16 @@ def generic(value):
         text = table(["key", "value"], parts) if parts else ""
         return "\n\n".join([text] + nested).strip()
     return "```\n" + json.dumps(value, indent=1)[:4000] + "\n```"
+
+
+def flatten(value, path):
+    """(path, object) for the innermost objects of nested objects (an object whose values are
+    all objects is descended into)."""
+    if isinstance(value, dict) and value and all(isinstance(v, dict) for v in value.values()):
+        for k, v in value.items():
+            yield from flatten(v, path + [str(k)])
+    else:
+        yield path, value
 
 
 def generic_is_table(v):
@@ -473,7 +490,8 @@ named; `null` = not available (e.g. a failed plan).
 - `replan`: `{calls, ms_median, ms_p95, ms_max, replan_lead_time_s, success_fraction,
   accepted_fraction, states_fraction_of_T, goal_moves_m, failures}`.
 - any other key (e.g. `random_worlds`, `families`, `soak`): written by its own stage, rendered
-  generically as a table; its stage script documents its fields.
+  generically as a table (with the stage's own `$BENCH_OUT/figures/<key>*.png`, if any); its
+  stage script documents its fields.
 """
 
 
@@ -526,7 +544,12 @@ def render(bench_out, docs, runs, repo):
     for k, v in results.items():
         if k in KNOWN:
             continue
-        sections.append(f"## {k}\n\n(stage `{k}`, rendered generically)\n\n" + generic(v))
+        text = f"## {k}\n\n(stage `{k}`, rendered generically)\n\n" + generic(v)
+        for png in sorted((bench_out / "figures").glob(f"{k}*.png")):  # a stage's own figures
+            shutil.copyfile(png, figdir / png.name)
+            figs.setdefault(k, []).append({"file": png.name, "caption": f"stage {k}: {png.stem}"})
+            text += f"\n\n![stage {k}: {png.stem}](figures/{png.name})"
+        sections.append(text)
     md += ["## Contents", ""] + [f"- {s.splitlines()[0][3:]}" for s in sections] + [""]
     md += [s + "\n" for s in sections]
     md.append(SCHEMA)

@@ -2,7 +2,8 @@
 """Tests of the benchmark framework (run by tools/run_tests.sh; no timing assertions):
   - the renderer: a small set of stage results renders; every figure RESULTS.md references
     exists and is a PNG; results.json has the header and every stage key; a stage key the
-    renderer does not know is rendered generically; an absent key is skipped;
+    renderer does not know is rendered generically, with the stage's own figures; an absent
+    key is skipped;
   - shape properties of short real runs of am_bench_planner: T rises and the weighted
     actuation cost falls along an l4 sweep; the l4 = 0 ablation row is refused with a reason
     while the others plan; more slalom walls give more corridor polyhedra.
@@ -23,6 +24,7 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
+import bench_figures  # noqa: E402
 import render  # noqa: E402
 
 WS = None
@@ -61,6 +63,11 @@ def write_small_bench(out, with_data=True):
     }
     for k, v in stages.items():
         json.dump(v, open(out / f"{k}.json", "w"))
+    (out / "figures").mkdir(exist_ok=True)  # a stage's own figure, rendered under its key
+    plt = bench_figures._plt()
+    fig, ax = plt.subplots(figsize=(2, 2))
+    ax.bar([0, 1], [9, 7])
+    bench_figures.save(plt, fig, out / "figures" / "families_success.png")
     if with_data:
         cube = {"A": [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], "b": [2, 2, 2, 2, 2, 0.5]}
         hull = [[0.3, 0, 1], [-0.3, 0, 1], [0, 0.3, 1], [0, -0.3, 1], [0, 0, 0.9], [0.2, 0, 0.8], [0.4, 0, 0.9]]
@@ -107,6 +114,7 @@ class RendererTest(unittest.TestCase):
             self.assertIn("s1_profiles.png", figs)
             self.assertIn("table4_sweep.png", figs)
             self.assertIn("scaling.png", figs)
+            self.assertIn("families_success.png", figs)  # copied from the stage's own figures
             self.assertEqual(sorted(figs), sorted(res["figures"]))
             self.assertEqual(sorted(figs), sorted(out["figures"]))
             for f in figs:
