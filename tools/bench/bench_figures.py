@@ -227,19 +227,23 @@ def fig_profiles(scenario, data, out):
     t = tr["t"]
     axis_c = ["tab:red", "tab:green", "tab:blue"]
 
-    def limits(ax, lo, hi, label):
-        ax.axhline(hi, color="k", ls="--", lw=0.8, label=label)
-        ax.axhline(lo, color="k", ls="--", lw=0.8)
+    def limits(ax, values, label):
+        """±limit lines: one black pair when every axis shares it, else one per axis colour."""
+        same = all(abs(v - values[0]) < 1e-12 for v in values)
+        for k, v in enumerate(values[:1] if same else values):
+            c = "k" if same else axis_c[k]
+            ax.axhline(v, color=c, ls="--", lw=0.8, label=label if same else f"{label} ({'xyz'[k]})")
+            ax.axhline(-v, color=c, ls="--", lw=0.8)
 
     for k, a in enumerate("xyz"):
         axs[0, 0].plot(t, tr["v" + a], color=axis_c[k], label=f"v_{a}")
         axs[0, 1].plot(t, tr["a" + a], color=axis_c[k], label=f"a_{a}")
-    limits(axs[0, 0], -lim["v_max"][0], lim["v_max"][0], "±v_max")
-    limits(axs[0, 1], -lim["a_max"][0], lim["a_max"][0], "±a_max")
+    limits(axs[0, 0], lim["v_max"], "±v_max")
+    limits(axs[0, 1], lim["a_max"], "±a_max")
     axs[0, 0].set_ylabel("velocity (m/s)")
     axs[0, 1].set_ylabel("acceleration (m/s²)")
     axs[1, 0].plot(t, tr["yaw_rate"], color="tab:purple", label="yaw rate")
-    limits(axs[1, 0], -lim["yaw_rate_max"], lim["yaw_rate_max"], "±yaw-rate limit")
+    limits(axs[1, 0], [lim["yaw_rate_max"]], "±yaw-rate limit")
     axs[1, 0].set_ylabel("yaw rate (rad/s)")
     for k in range(2):
         axs[1, 1].plot(t, tr[f"theta{k + 1}"], color=axis_c[k], label=f"θ{k + 1}")
@@ -247,7 +251,7 @@ def fig_profiles(scenario, data, out):
         axs[1, 1].axhline(lim["joint_max"][k], color=axis_c[k], ls=":", lw=0.8)
         axs[2, 0].plot(t, tr[f"theta{k + 1}_rate"], color=axis_c[k], label=f"θ{k + 1} rate")
     axs[1, 1].set_ylabel("joint angle (rad)")
-    limits(axs[2, 0], -lim["joint_rate_max"][0], lim["joint_rate_max"][0], "±joint-rate limit")
+    limits(axs[2, 0], lim["joint_rate_max"], "±joint-rate limit")
     axs[2, 0].set_ylabel("joint rate (rad/s)")
     g = np.array(json.load(open(geop))["goal"])
     dist = np.linalg.norm(np.c_[tr["ee_x"], tr["ee_y"], tr["ee_z"]] - g, axis=1)
@@ -259,7 +263,7 @@ def fig_profiles(scenario, data, out):
     for ax in axs[2]:
         ax.set_xlabel("time (s)")
     fig.suptitle(f"{SCENARIO_TITLE.get(scenario, scenario)}, polyhedron envelope: time profiles with their limits "
-                 "(per-axis limits shown as dashed lines)")
+                 "(dashed: velocity, acceleration and rate limits; dotted: joint angle limits)")
     return save(plt, fig, out)
 
 
@@ -365,10 +369,12 @@ def make_all(results, ref, data, figdir):
         if name:
             figs.setdefault(section, []).append({"file": name, "caption": caption})
 
-    for sc in ("s1", "s2a"):
+    for sc in ("s1", "s2a", "s2b"):
         sec = SECTION_OF[sc]
         if sec not in results:
             continue
+        if sc == "s2b" and "table2" in results:
+            sec = "table2"  # S2-B's rows live in Table II
         add(sec, fig_scene(sc, data, figdir / f"{sc}_scene.png"),
             f"{SCENARIO_TITLE[sc]}: 3-D, top and side views with obstacles (grey), corridor (green), multirotor (blue) "
             "and end-effector (red dashed) paths and the robot hull at 6 instants; top row polyhedron, bottom row sphere")
