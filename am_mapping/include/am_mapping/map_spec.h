@@ -38,6 +38,8 @@ struct MapSpec {
   double resolution{0.1};                        ///< m, voxel edge
   std::vector<BoxObstacle> boxes;
   std::string octomap_file;  ///< absolute path of a .bt file, empty for none
+  /// Largest map (bounds / resolution, voxels) accepted: its dense grids take a byte each.
+  static constexpr double kMaxVoxels = 4e8;
 
   /// Empty when valid, else the reason.
   std::string validate() const;

@@ -1,5 +1,6 @@
 #include "am_mapping/map_spec.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -50,17 +51,28 @@ bool BoxObstacle::overlapsAlignedBox(const Eigen::Vector3d& lo, const Eigen::Vec
 }
 
 void overlappingCells(double lo, double hi, double res, int* first, int* last, double depth) {
-  // Cell k overlaps when (k + 1) res > lo + depth and k res < hi - depth.
-  *first = static_cast<int>(std::floor((lo + depth) / res));
-  *last = static_cast<int>(std::ceil((hi - depth) / res)) - 1;
+  // Cell k overlaps when (k + 1) res > lo + depth and k res < hi - depth. Clamped to the
+  // int range (OctoMap keys span far less), so that no input overflows the conversion.
+  const double lim = 1e9;
+  *first = static_cast<int>(std::clamp(std::floor((lo + depth) / res), -lim, lim));
+  *last = static_cast<int>(std::clamp(std::ceil((hi - depth) / res) - 1.0, -lim - 1.0, lim));
 }
 
 std::string MapSpec::validate() const {
   std::ostringstream why;
+  if (!bounds_min.allFinite() || !bounds_max.allFinite()) why << "map.bounds must be finite; ";
   if ((bounds_min.array() >= bounds_max.array()).any()) why << "map.bounds: min must be < max per axis; ";
-  if (!(resolution > 0.0)) why << "map.resolution must be > 0 (got " << resolution << "); ";
+  if (!(resolution > 0.0) || !std::isfinite(resolution)) why << "map.resolution must be > 0 (got " << resolution << "); ";
+  else if (bounds_min.allFinite() && bounds_max.allFinite()) {
+    // The dense grids derived from the map hold a byte per voxel: refuse what cannot be held.
+    const Eigen::Array3d cells = ((bounds_max - bounds_min).array() / resolution).ceil();
+    if ((cells > 0).all() && cells.prod() > kMaxVoxels)
+      why << "map: " << cells.prod() << " voxels (bounds / resolution) exceed the limit of " << kMaxVoxels << "; ";
+  }
   for (size_t i = 0; i < boxes.size(); ++i)
-    if ((boxes[i].min.array() >= boxes[i].max.array()).any())
+    if (!boxes[i].min.allFinite() || !boxes[i].max.allFinite() || !std::isfinite(boxes[i].yaw))
+      why << "map.boxes[" << i << "]: min, max and yaw must be finite; ";
+    else if ((boxes[i].min.array() >= boxes[i].max.array()).any())
       why << "map.boxes[" << i << "]: min must be < max per axis; ";
   return why.str();
 }

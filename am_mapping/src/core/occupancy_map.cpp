@@ -19,7 +19,8 @@ constexpr int kKeyCentre = 32768;  // octomap::OcTreeKey of global cell index 0
 
 OccupancyMap::OccupancyMap(const Eigen::Vector3d& bounds_min, const Eigen::Vector3d& bounds_max, double resolution)
     : tree_(std::make_unique<octomap::OcTree>(resolution)), bounds_min_(bounds_min), bounds_max_(bounds_max) {
-  if (!(resolution > 0.0)) throw std::invalid_argument("OccupancyMap: resolution must be > 0");
+  if (!(resolution > 0.0) || !std::isfinite(resolution)) throw std::invalid_argument("OccupancyMap: resolution must be > 0");
+  if (!bounds_min.allFinite() || !bounds_max.allFinite()) throw std::invalid_argument("OccupancyMap: bounds must be finite");
   if ((bounds_min.array() >= bounds_max.array()).any())
     throw std::invalid_argument("OccupancyMap: bounds min must be < max per axis");
   touch();

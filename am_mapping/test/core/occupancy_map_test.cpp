@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <random>
 #include <set>
@@ -302,4 +303,26 @@ TEST(OccupancyMap, CloudInsertionMatchesOctomapsOwn) {
     EXPECT_NEAR(theirs->getLogOdds(), it->getLogOdds(), 1e-4);
   }
   EXPECT_GT(compared, 10000u);
+}
+
+TEST(MapSpec, NonFiniteOrHugeInputIsRefused) {
+  // Found by the reader fuzz harness (make sanitize): a box at 1e309 overflowed the voxel
+  // index conversion. Non-finite numbers and maps too large to hold are refused by validate().
+  MapSpec spec;
+  spec.boxes.push_back({{0, 0, 0}, {std::numeric_limits<double>::infinity(), 1, 1}, 0.0});
+  EXPECT_NE(spec.validate().find("must be finite"), std::string::npos) << spec.validate();
+  EXPECT_THROW(OccupancyMap::fromSpec(spec), std::invalid_argument);
+  spec.boxes = {{{0, 0, 0}, {1, 1, 1}, std::nan("")}};
+  EXPECT_NE(spec.validate().find("must be finite"), std::string::npos);
+  spec.boxes = {{{-1e300, -1e300, -1e300}, {1e300, 1e300, 1e300}, 0.0}};
+  EXPECT_EQ(spec.validate(), "");
+  EXPECT_GT(OccupancyMap::fromSpec(spec)->numOccupied(), 0u);  // clipped to the bounds, no overflow
+  spec.boxes.clear();
+  spec.resolution = 1e-4;
+  EXPECT_NE(spec.validate().find("exceed the limit"), std::string::npos) << spec.validate();
+  spec.resolution = std::numeric_limits<double>::infinity();
+  EXPECT_NE(spec.validate(), "");
+  spec.resolution = 0.1;
+  spec.bounds_max.x() = std::nan("");
+  EXPECT_NE(spec.validate().find("finite"), std::string::npos);
 }
