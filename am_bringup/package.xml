@@ -27,6 +27,7 @@
   <exec_depend>python3-yaml</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosgraph</test_depend>
+  <test_depend>actionlib</test_depend>
   <!-- off-screen RViz tests (test/rviz_harness.py) -->
   <test_depend>xvfb</test_depend>
   <test_depend>imagemagick</test_depend>

@@ -22,6 +22,8 @@
   <depend>tf2_eigen</depend>
   <depend>trajectory_msgs</depend>
   <depend>interactive_markers</depend>
+  <depend>actionlib</depend>
+  <depend>actionlib_msgs</depend>
   <depend>eigen</depend>
   <!-- rosdep keys of Noetic/focal (there is no 'nlopt' key): the C library and nlopt.hpp -->
   <depend>libnlopt-dev</depend>

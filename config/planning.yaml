@@ -18,6 +18,22 @@ late_tolerance: 0.1                # s; a replan in flight that ends later than 
 reference_tolerance: 1.0           # m; farther from the reference than this -> plan from the measured state at rest
 max_queued_goals: 8
 
+# Action server ~execute_ee_goal (am_msgs/ExecuteEeGoal). All required. After the arrival time
+# it waits until the robot has settled, then measures the end-effector (odometry + joint states
+# through the forward kinematics): SUCCEEDED within the tolerances, else ABORTED with the numbers.
+action:
+  feedback_rate: 10.0              # Hz, feedback and preempt/cancel checks
+  settle_window: 0.5               # s; settled = the end-effector moved less than settle_motion over this long
+  settle_motion: 0.005             # m
+  settle_timeout: 5.0              # s after the arrival time; then measured as it is
+  position_tolerance: 0.05         # m, measured final end-effector position error
+  direction_tolerance_deg: 5.0     # deg, measured final approach direction error
+  # Cancel = a stop plan from the reference state to the end-effector position at the braking
+  # point, stop_distance_factor x |v|^2/(2 a_max) ahead (>= 1; 1.5 stops a smooth deceleration
+  # without overshoot), planned with these weights but this weight on T (so it brakes near a_max).
+  stop_distance_factor: 1.5
+  stop_time_weight: 1000.0
+
 # ~ee_goal (geometry_msgs/PoseStamped): "fixed" = approach direction is the pose's x axis,
 # "none" = position only. ~ee_goal_full (am_msgs/EeGoal) and ~plan_to_ee_pose carry their own mode.
 ee_goal_direction: fixed

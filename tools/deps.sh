@@ -119,6 +119,7 @@ PKGS=(
   ros-core-dev ros-viz-dev rviz librviz-dev libnodelet-dev libnodeletlib-dev rosbash
   libtf2-ros-dev libtf2-eigen-dev libtf2-geometry-msgs-dev libtf2-sensor-msgs-dev
   libinteractive-markers-dev ros-visualization-msgs python3-rostest librostest-dev
+  libactionlib-dev libactionlib-msgs-dev python3-actionlib python3-actionlib-msgs
   python3-geometry-msgs python3-visualization-msgs python3-tf2-msgs python3-tf2-ros tf2-tools
   python3-nav-msgs python3-sensor-msgs python3-std-srvs python3-trajectory-msgs
   ros-robot-state-publisher liburdf-dev

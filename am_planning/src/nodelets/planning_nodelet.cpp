@@ -2,7 +2,8 @@
 //
 // Inputs  ~ee_goal (geometry_msgs/PoseStamped; approach direction = the pose's x axis, or
 //         position only with ee_goal_direction: none), ~ee_goal_full (am_msgs/EeGoal),
-//         service ~plan_to_ee_pose (am_msgs/PlanToEePose), odometry + joint states (params).
+//         service ~plan_to_ee_pose (am_msgs/PlanToEePose), action ~execute_ee_goal
+//         (am_msgs/ExecuteEeGoal, planning_action.cpp), odometry + joint states (params).
 // Outputs ~result (am_msgs/PlanResult, exactly one per goal), ~trajectory (latched),
 //         ~markers, ~corridor, ~corridor_markers (latched), ~robot_markers (live robot).
 // Callbacks only store data or enqueue goals; one worker thread solves. A goal that arrives
@@ -30,6 +31,7 @@
 
 #include "am_mapping/shared_map.h"
 #include "am_planning/planner.h"
+#include "am_planning/ros/planning_action.h"
 #include "am_planning/ros/planning_config.h"
 #include "am_planning/ros/planning_corridor.h"
 #include "am_planning/ros/planning_messages.h"
@@ -43,6 +45,7 @@ using namespace ros_adapter;  // NOLINT: the adapter's own helpers
 class PlanningNodelet : public nodelet::Nodelet {
  public:
   ~PlanningNodelet() override {
+    action_.reset();  // ends a running action goal while the worker still answers
     {
       std::lock_guard<std::mutex> lock(queue_mutex_);
       stopping_ = true;
@@ -53,15 +56,13 @@ class PlanningNodelet : public nodelet::Nodelet {
   }
 
  private:
-  struct Reply {
-    am_msgs::PlanResult result;
-    am_msgs::CoupledTrajectory trajectory;
-  };
+  using Reply = PlanReply;
   struct Job {
     uint32_t goal_id{0};
     GoalRequest request;
     bool execute{true};
     std::shared_ptr<std::promise<Reply>> reply;  ///< set for service calls
+    GoalFromStart goal_from_start;               ///< set by the action's cancel (its stop plan)
   };
 
   void onInit() override {
@@ -96,6 +97,14 @@ class PlanningNodelet : public nodelet::Nodelet {
     service_ = service_nh.advertiseService("plan_to_ee_pose", &PlanningNodelet::onPlanService, this);
     service_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &service_queue_);
     service_spinner_->start();
+    // planning/execute_ee_goal (planning_action.cpp): goals through submit(), like the service.
+    ExecuteEeGoalServer::Hooks hooks;
+    hooks.submit = [this](const am_msgs::EeGoal& g, bool execute, GoalFromStart f) { return submit(g, execute, f); };
+    hooks.measured_state = [this] {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      return state_;
+    };
+    action_ = std::make_unique<ExecuteEeGoalServer>(pnh, config_, getName(), std::move(hooks));
 
     worker_ = std::thread(&PlanningNodelet::workerLoop, this);
     NODELET_INFO_STREAM(getName() << ": planning on shared map '" << config_.shared_map_name << "', state from "
@@ -137,23 +146,31 @@ class PlanningNodelet : public nodelet::Nodelet {
   }
 
   bool onPlanService(am_msgs::PlanToEePose::Request& req, am_msgs::PlanToEePose::Response& res) {
-    Job job;
-    job.goal_id = next_goal_id_++;
-    job.execute = req.execute;
-    std::string why;
-    if (!goalFromMsg(req.goal, &job.request, &why)) {
-      res.result =
-          failureResult(job.goal_id, am_msgs::PlanResult::INVALID_REQUEST, why, config_.frame_id, ros::Time::now());
-      publishResult(res.result);
-      return true;
-    }
-    job.reply = std::make_shared<std::promise<Reply>>();
-    std::future<Reply> reply = job.reply->get_future();
-    enqueue(std::move(job));
-    Reply r = reply.get();  // the worker, a full queue or shutdown always fulfils it
+    Reply r = submit(req.goal, req.execute, GoalFromStart()).get();
     res.result = r.result;
     res.trajectory = r.trajectory;
     return true;
+  }
+
+  /// Validates and queues a goal; the future is always fulfilled (by the worker, a refusal,
+  /// a full queue or shutdown). Used by the service and the action server.
+  std::future<Reply> submit(const am_msgs::EeGoal& goal, bool execute, GoalFromStart goal_from_start) {
+    Job job;
+    job.goal_id = next_goal_id_++;
+    job.execute = execute;
+    job.goal_from_start = std::move(goal_from_start);
+    job.reply = std::make_shared<std::promise<Reply>>();
+    std::future<Reply> reply = job.reply->get_future();
+    std::string why;
+    if (!goalFromMsg(goal, &job.request, &why)) {
+      Reply r{failureResult(job.goal_id, am_msgs::PlanResult::INVALID_REQUEST, why, config_.frame_id, ros::Time::now()),
+              {}};
+      publishResult(r.result);
+      job.reply->set_value(std::move(r));
+      return reply;
+    }
+    enqueue(std::move(job));
+    return reply;
   }
 
   /// False (and the goal's result published) when the queue is full or shutting down.
@@ -243,11 +260,14 @@ class PlanningNodelet : public nodelet::Nodelet {
     const ros::Time t0 = begin + ros::Duration(config_.replan_lead_time);
     const StartChoice start = chooseStart(measured, active_, t0, config_.robot, config_.reference_tolerance);
     if (!start.note.empty()) NODELET_WARN_STREAM(getName() << ": " << start.note);
+    const CoupledPlanner* chosen = planners_[job.request.envelope == Envelope::kSphere ? 1 : 0].get();
+    if (job.goal_from_start && !(chosen = job.goal_from_start(start, &job.request, &why)))
+      return fail(am_msgs::PlanResult::INVALID_REQUEST, why);
 
     PlanRequest request;
     request.start = start.start;
     request.goal = job.request.goal;
-    const CoupledPlanner& planner = *planners_[job.request.envelope == Envelope::kSphere ? 1 : 0];
+    const CoupledPlanner& planner = *chosen;
     PlanResult result;
     {
       const am_mapping::SharedMap::ReadHandle map = shared_map_->read();  // shared lock, no copy
@@ -346,6 +366,7 @@ class PlanningNodelet : public nodelet::Nodelet {
   ros::CallbackQueue service_queue_;
   ros::ServiceServer service_;
   std::unique_ptr<ros::AsyncSpinner> service_spinner_;
+  std::unique_ptr<ExecuteEeGoalServer> action_;
 
   std::mutex state_mutex_;
   MeasuredState state_;
