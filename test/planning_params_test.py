@@ -90,6 +90,12 @@ class PlanningParamsTest(unittest.TestCase):
         self.expect_refused({"limits/a_max": [1.0, 0.0, 1.0], "replan_lead_time": 0.0}, ("weights/time",),
                             ["weights/time is required", "replan_lead_time", "a_max[1]"])
 
+    def test_bad_action_keys_are_named(self):
+        self.expect_refused({"action/stop_distance_factor": 0.5, "action/position_tolerance": -0.05},
+                            ("action/settle_timeout",),
+                            ["action/settle_timeout is required", "stop_distance_factor must be >= 1",
+                             "action/position_tolerance must be > 0"])
+
 
 if __name__ == "__main__":
     rostest.rosrun("am_bringup", "planning_params", PlanningParamsTest)
