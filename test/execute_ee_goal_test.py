@@ -192,8 +192,11 @@ class ExecuteEeGoalTest(unittest.TestCase):
                       " + lead %.2f + braking %.2f + lag %.2f)", v_cancel, t_stop, bound, self.period, self.lead,
                       braking, TRACKING_LAG)
         self.assertTrue(self.client.wait_for_result(rospy.Duration(30.0)))
-        rospy.loginfo("cancel result after %.2f s: %s; stop plan T = %.2f s", time.monotonic() - t_cancel,
-                      self.client.get_goal_status_text(), self.client.get_result().plan.stats.arrival_time_s)
+        stats = self.client.get_result().plan.stats
+        rospy.loginfo("cancel result after %.2f s: %s; stop plan T = %.2f s (%s; %d segments, %d evaluations, %.1f ms,"
+                      " %d audit repairs)", time.monotonic() - t_cancel, self.client.get_goal_status_text(),
+                      stats.arrival_time_s, self.client.get_result().plan.reason, stats.segments, stats.iterations,
+                      stats.total_time_ms, stats.audit_repairs)
         self.assertLess(t_stop, bound, f"stopped after {t_stop:.2f} s from {v_cancel:.2f} m/s, bound {bound:.2f} s")
         self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED, self.client.get_goal_status_text())
         r = self.client.get_result()

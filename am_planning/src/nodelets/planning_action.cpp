@@ -232,7 +232,8 @@ void ExecuteEeGoalServer::execute(const am_msgs::ExecuteEeGoalGoalConstPtr& goal
   if (!wait(pending, &reply)) return server_.setAborted(unmeasured(reply.result), "the planner is shutting down");
   ExecuteEeGoalResult result = unmeasured(reply.result);
   if (reply.result.status != am_msgs::PlanResult::SUCCESS) {
-    ROS_WARN_STREAM(owner_ << ": execute_ee_goal: goal " << reply.result.goal_id << " aborted: " << reply.result.reason);
+    ROS_WARN_STREAM(owner_ << ": execute_ee_goal: goal " << reply.result.goal_id
+                           << " aborted: " << reply.result.reason);
     return server_.setAborted(result, reply.result.reason);
   }
   if (!goal->execute) return server_.setSucceeded(result, "planned (not executed)");
@@ -253,11 +254,13 @@ void ExecuteEeGoalServer::execute(const am_msgs::ExecuteEeGoalGoalConstPtr& goal
     case Watch::kCancelled:
       return cancel(target, &result);
     case Watch::kReplaced:
-      return server_.setAborted(result, "replaced by a trajectory from ~ee_goal, ~ee_goal_full or ~plan_to_ee_pose (plan " +
-                                            std::to_string(latest_plan_id_.load()) + ")");
+      return server_.setAborted(result,
+                                "replaced by a trajectory from ~ee_goal, ~ee_goal_full or ~plan_to_ee_pose (plan " +
+                                    std::to_string(latest_plan_id_.load()) + ")");
     case Watch::kStaleState:
       return server_.setAborted(result, "no fresh odometry / joint states (state_timeout " +
-                                            std::to_string(planning_.state_timeout) + " s): cannot measure the end-effector");
+                                            std::to_string(planning_.state_timeout) +
+                                            " s): cannot measure the end-effector");
     case Watch::kShutdown:
       return server_.setAborted(result, "the planner is shutting down");
   }
@@ -268,12 +271,14 @@ void ExecuteEeGoalServer::execute(const am_msgs::ExecuteEeGoalGoalConstPtr& goal
     miss = "end-effector " + cm(result.position_error) + " from the goal (position_tolerance " +
            cm(config_.position_tolerance) + ")";
   if (result.direction_error_deg > config_.direction_tolerance_deg)
-    miss += (miss.empty() ? "" : ", ") + std::string("approach direction ") + std::to_string(result.direction_error_deg) +
+    miss += (miss.empty() ? "" : ", ") + std::string("approach direction ") +
+            std::to_string(result.direction_error_deg) +
             " deg off (direction_tolerance_deg " + std::to_string(config_.direction_tolerance_deg) + ")";
   std::ostringstream text;
   text << "reached: end-effector error " << cm(result.position_error);
   if (result.direction_error_deg >= 0.0) text << ", direction error " << result.direction_error_deg << " deg";
-  const std::string settled = flown == Watch::kSettled ? "settled" : "not settled by settle_timeout after the arrival time";
+  const std::string settled =
+      flown == Watch::kSettled ? "settled" : "not settled by settle_timeout after the arrival time";
   if (!miss.empty()) return server_.setAborted(result, settled + ", but " + miss);
   if (flown == Watch::kSettleTimeout) text << " (" << settled << ")";
   server_.setSucceeded(result, text.str());
