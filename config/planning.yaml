@@ -33,6 +33,7 @@ action:
   # without overshoot), planned with these weights but this weight on T (so it brakes near a_max).
   stop_distance_factor: 1.5
   stop_time_weight: 1000.0
+  stop_attempts: 3                 # stop plans tried, attempt i (from 0) at (i + 1) x stop_distance_factor
 
 # ~ee_goal (geometry_msgs/PoseStamped): "fixed" = approach direction is the pose's x axis,
 # "none" = position only. ~ee_goal_full (am_msgs/EeGoal) and ~plan_to_ee_pose carry their own mode.

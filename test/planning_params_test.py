@@ -91,10 +91,10 @@ class PlanningParamsTest(unittest.TestCase):
                             ["weights/time is required", "replan_lead_time", "a_max[1]"])
 
     def test_bad_action_keys_are_named(self):
-        self.expect_refused({"action/stop_distance_factor": 0.5, "action/position_tolerance": -0.05},
-                            ("action/settle_timeout",),
+        self.expect_refused({"action/stop_distance_factor": 0.5, "action/position_tolerance": -0.05,
+                             "action/stop_attempts": 0}, ("action/settle_timeout",),
                             ["action/settle_timeout is required", "stop_distance_factor must be >= 1",
-                             "action/position_tolerance must be > 0"])
+                             "action/position_tolerance must be > 0", "stop_attempts must be >= 1"])
 
 
 if __name__ == "__main__":

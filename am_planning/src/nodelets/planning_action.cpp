@@ -30,6 +30,9 @@ ActionConfig loadActionConfig(const ros::NodeHandle& pnh, const std::string& own
   p.required("action/direction_tolerance_deg", c.direction_tolerance_deg);
   p.required("action/stop_distance_factor", c.stop_distance_factor);
   p.required("action/stop_time_weight", c.stop_time_weight);
+  p.required("action/stop_attempts", c.stop_attempts);
+  if (c.stop_attempts < 1)
+    p.reject(p.resolve("action/stop_attempts") + " must be >= 1 (got " + std::to_string(c.stop_attempts) + ")");
   p.positive("action/feedback_rate", c.feedback_rate);
   p.positive("action/settle_window", c.settle_window);
   p.positive("action/settle_motion", c.settle_motion);
@@ -44,19 +47,21 @@ ActionConfig loadActionConfig(const ros::NodeHandle& pnh, const std::string& own
   return c;
 }
 
-Eigen::Vector3d brakingOffset(const Eigen::Vector3d& velocity, const Eigen::Vector3d& a_max) {
+Eigen::Vector3d brakingOffset(const Eigen::Vector3d& velocity, const Eigen::Vector3d& acceleration,
+                              const Eigen::Vector3d& a_max) {
   const double speed = velocity.norm();
   if (!(speed > 1e-9)) return Eigen::Vector3d::Zero();
   const Eigen::Vector3d dir = velocity / speed;
   double decel = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 3; ++i)
     if (std::abs(dir(i)) > 1e-12) decel = std::min(decel, a_max(i) / std::abs(dir(i)));
-  return dir * (speed * speed / (2.0 * decel));
+  const double speeding_up = std::max(0.0, acceleration.dot(dir));
+  return dir * (speed * speed / (2.0 * decel) * (1.0 + speeding_up / decel));
 }
 
 Eigen::Vector3d brakingEePosition(const StartState& start, const RobotConfig& robot, const Eigen::Vector3d& a_max,
                                   double factor) {
-  const Eigen::Vector3d body = start.position + factor * brakingOffset(start.velocity, a_max);
+  const Eigen::Vector3d body = start.position + factor * brakingOffset(start.velocity, start.acceleration, a_max);
   const Eigen::Matrix3d level = Eigen::AngleAxisd(start.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return body + level * armForwardKinematics(robot, start.joints).end_effector;
 }
@@ -297,7 +302,10 @@ void ExecuteEeGoalServer::execute(const am_msgs::ExecuteEeGoalGoalConstPtr& goal
 // 0.24 m past the end point and back; with stop_time_weight 1000 it brakes at a_max. At exactly
 // the bang-bang distance a smooth deceleration must still overshoot and return (0.8 m/s: 1.84 s
 // above 0.05 m/s); 1.5 times that distance stops without overshoot in 0.50 s from 0.43 m/s and
-// 1.01 s from 0.8 m/s (v / a_max: 0.43 and 0.8 s).
+// 1.01 s from 0.8 m/s (v / a_max: 0.43 and 0.8 s). A start that still accelerates along v
+// needs more room (0.43 m/s, +0.9 m/s^2: T = 3.0 s with 1.5x, 0.93 s with the (1 + a_v / A)
+// term). SLSQP still fails on some stop problems (0.8 m/s, -0.5 m/s^2, 1.5x) that a longer
+// one solves (3x): up to stop_attempts plans, each from the then current reference.
 void ExecuteEeGoalServer::cancel(const Target& target, ExecuteEeGoalResult* result) {
   ExecuteEeGoalFeedback fb;
   fb.phase = ExecuteEeGoalFeedback::STOPPING;
@@ -311,33 +319,40 @@ void ExecuteEeGoalServer::cancel(const Target& target, ExecuteEeGoalResult* resu
     Eigen::Vector3d ee{Eigen::Vector3d::Zero()};
     double speed{0.0};
   };
-  auto info = std::make_shared<StopInfo>();  // written by the worker before it answers
   const RobotConfig robot = planning_.robot;
   const Eigen::Vector3d a_max = planning_.planner.limits.a_max;
-  const double factor = config_.stop_distance_factor;
   const CoupledPlanner* planner = stop_planners_[target.envelope == Envelope::kSphere ? 1 : 0].get();
-  GoalFromStart to_braking_point = [info, robot, a_max, factor, planner](
-                                       const StartChoice& start, GoalRequest* request,
-                                       std::string* why) -> const CoupledPlanner* {
-    if (!start.from_reference) {
-      info->at_rest = true;
-      *why = start.note.empty() ? "no active trajectory" : start.note;
-      return nullptr;
-    }
-    if (!start.in_motion) {
-      info->at_rest = true;
-      *why = "the trajectory has ended";
-      return nullptr;
-    }
-    info->speed = start.start.velocity.norm();
-    info->ee = brakingEePosition(start.start, robot, a_max, factor);
-    request->goal.position = info->ee;
-    request->goal.mode = DirectionMode::kNone;
-    return planner;
-  };
-  std::future<PlanReply> pending = hooks_.submit(stop, true, to_braking_point);
+  std::shared_ptr<StopInfo> info;
   PlanReply reply;
-  if (!wait(pending, &reply)) return server_.setAborted(*result, "cancelled; the planner is shutting down");
+  int tried = 0;
+  while (tried < config_.stop_attempts) {
+    info = std::make_shared<StopInfo>();  // written by the worker before it answers
+    const double factor = ++tried * config_.stop_distance_factor;
+    GoalFromStart to_braking_point = [info, robot, a_max, factor, planner](
+                                         const StartChoice& start, GoalRequest* request,
+                                         std::string* why) -> const CoupledPlanner* {
+      if (!start.from_reference) {
+        info->at_rest = true;
+        *why = start.note.empty() ? "no active trajectory" : start.note;
+        return nullptr;
+      }
+      if (!start.in_motion) {
+        info->at_rest = true;
+        *why = "the trajectory has ended";
+        return nullptr;
+      }
+      info->speed = start.start.velocity.norm();
+      info->ee = brakingEePosition(start.start, robot, a_max, factor);
+      request->goal.position = info->ee;
+      request->goal.mode = DirectionMode::kNone;
+      return planner;
+    };
+    std::future<PlanReply> pending = hooks_.submit(stop, true, to_braking_point);
+    if (!wait(pending, &reply)) return server_.setAborted(*result, "cancelled; the planner is shutting down");
+    if (info->at_rest || reply.result.status == am_msgs::PlanResult::SUCCESS || server_.isNewGoalAvailable()) break;
+    ROS_WARN_STREAM(owner_ << ": execute_ee_goal: stop plan " << tried << " of " << config_.stop_attempts
+                           << " (distance factor " << factor << ") failed: " << reply.result.reason);
+  }
   result->plan = reply.result;
   if (info->at_rest) {
     measure(target, result);
@@ -345,7 +360,8 @@ void ExecuteEeGoalServer::cancel(const Target& target, ExecuteEeGoalResult* resu
   }
   if (reply.result.status != am_msgs::PlanResult::SUCCESS) {
     ROS_WARN_STREAM(owner_ << ": execute_ee_goal: cancelled, no stop plan: " << reply.result.reason);
-    return server_.setPreempted(*result, "cancelled, but no stop plan (" + reply.result.reason +
+    return server_.setPreempted(*result, "cancelled, but no stop plan in " + std::to_string(tried) +
+                                             " attempt(s) (last: " + reply.result.reason +
                                              "): nothing new was sent, the robot finishes the current trajectory "
                                              "and holds at its end");
   }
@@ -354,7 +370,8 @@ void ExecuteEeGoalServer::cancel(const Target& target, ExecuteEeGoalResult* resu
   const Watch w = watch(reply.trajectory, target, ExecuteEeGoalFeedback::STOPPING);
   measure(target, result);
   std::ostringstream text;
-  text << "cancelled: stop planned at " << info->speed << " m/s (" << reply.result.stats.arrival_time_s << " s)";
+  text << "cancelled: stop planned at " << info->speed << " m/s (" << reply.result.stats.arrival_time_s
+       << " s, attempt " << tried << ")";
   if (w == Watch::kSettled) text << ", stopped and holding";
   if (w == Watch::kSettleTimeout) text << ", holding (not settled by settle_timeout after the stop)";
   server_.setPreempted(*result, text.str());

@@ -61,7 +61,7 @@ class PlanningNodelet : public nodelet::Nodelet {
     uint32_t goal_id{0};
     GoalRequest request;
     bool execute{true};
-    std::shared_ptr<std::promise<Reply>> reply;  ///< set for service calls
+    std::shared_ptr<std::promise<Reply>> reply;  ///< set by submit() (service and action)
     GoalFromStart goal_from_start;               ///< set by the action's cancel (its stop plan)
   };
 

@@ -13,15 +13,21 @@ using namespace am_planning::ros_adapter;
 
 TEST(BrakingOffset, IsTheStoppingDistanceAtTheLargestDecelerationTheAxisLimitsAllow) {
   const Eigen::Vector3d a_max(1.0, 2.0, 0.5);
-  EXPECT_TRUE(brakingOffset(Eigen::Vector3d::Zero(), a_max).isZero());
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  EXPECT_TRUE(brakingOffset(zero, zero, a_max).isZero());
   // Along one axis: v^2 / (2 a_max of that axis).
-  EXPECT_NEAR(brakingOffset(Eigen::Vector3d(0.8, 0, 0), a_max).x(), 0.8 * 0.8 / 2.0, 1e-12);
-  EXPECT_NEAR(brakingOffset(Eigen::Vector3d(0, -0.8, 0), a_max).y(), -0.8 * 0.8 / 4.0, 1e-12);
+  EXPECT_NEAR(brakingOffset(Eigen::Vector3d(0.8, 0, 0), zero, a_max).x(), 0.8 * 0.8 / 2.0, 1e-12);
+  EXPECT_NEAR(brakingOffset(Eigen::Vector3d(0, -0.8, 0), zero, a_max).y(), -0.8 * 0.8 / 4.0, 1e-12);
+  // Still speeding up along v: longer by (1 + a_v / A); slowing down or sideways: unchanged.
+  EXPECT_NEAR(brakingOffset(Eigen::Vector3d(0.8, 0, 0), Eigen::Vector3d(0.5, 0.3, 0), a_max).x(),
+              0.8 * 0.8 / 2.0 * 1.5, 1e-12);
+  EXPECT_NEAR(brakingOffset(Eigen::Vector3d(0.8, 0, 0), Eigen::Vector3d(-0.5, 0.3, 0), a_max).x(), 0.8 * 0.8 / 2.0,
+              1e-12);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.5, 1.5);
   for (int i = 0; i < 200; ++i) {
     const Eigen::Vector3d v(u(rng), u(rng), u(rng));
-    const Eigen::Vector3d d = brakingOffset(v, a_max);
+    const Eigen::Vector3d d = brakingOffset(v, zero, a_max);
     // Along v, and constant deceleration a = |v|^2 / (2 |d|) along v that meets the per-axis
     // limits with one of them active.
     EXPECT_NEAR(d.normalized().dot(v.normalized()), 1.0, 1e-12);

@@ -62,14 +62,20 @@ struct ActionConfig {
   /// Cancel: the stop plan's cost weight on T (l4 of eq. 20a), large so that the stop is near the
   /// fastest the limits allow (the other weights are planning.yaml's).
   double stop_time_weight{1000.0};
+  /// Cancel: stop plans tried, each from the then current reference, attempt i (from 0) with
+  /// (i + 1) x stop_distance_factor (SLSQP fails on some stop problems that a longer one solves).
+  int stop_attempts{3};
 };
 
 /// Reads `action/...` of the private node handle; throws std::invalid_argument naming each bad key.
 ActionConfig loadActionConfig(const ros::NodeHandle& pnh, const std::string& owner);
 
-/// Where braking at the largest deceleration the per-axis limits allow along the velocity
-/// takes the body: |v|^2 / (2 a) along v, a = min_i a_max_i / |v_i / |v|| (m, world).
-Eigen::Vector3d brakingOffset(const Eigen::Vector3d& velocity, const Eigen::Vector3d& a_max);
+/// Where braking at the largest deceleration A the per-axis limits allow along the velocity
+/// takes the body: |v|^2 / (2 A) along v, A = min_i a_max_i / |v_i / |v|| (m, world), longer
+/// by the factor (1 + a_v / A) while the body still accelerates along v (a_v = acceleration
+/// along v, > 0), which has to be taken out first.
+Eigen::Vector3d brakingOffset(const Eigen::Vector3d& velocity, const Eigen::Vector3d& acceleration,
+                              const Eigen::Vector3d& a_max);
 
 /// The end-effector position with the body at rest (level, same yaw) `factor` braking offsets
 /// ahead of `start` and the arm at `start`'s joint angles.
