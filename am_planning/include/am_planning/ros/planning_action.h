@@ -9,7 +9,8 @@
 //    within the tolerances (action/ parameters), else ABORTED with the numbers.
 //  - a plan that fails: ABORTED with the planner's status and reason.
 //  - a new goal preempts the active one (PREEMPTED): the new one replans from the reference.
-//  - cancel: a stop plan (see stopGoal in planning_action.cpp), then PREEMPTED once at rest.
+//  - cancel: a stop plan (see ExecuteEeGoalServer::cancel in planning_action.cpp), then
+//    PREEMPTED once the robot is at rest.
 #pragma once
 
 #include <actionlib/server/simple_action_server.h>
