@@ -13,6 +13,7 @@ source "$(dirname "$0")/env.sh"  # repo, WS, PYENV_VERSION, ROS_HOME, ROS_LOG_DI
 SAN_WS="${SAN_WS:-$repo/.ws_asan}"
 TSAN_WS="${TSAN_WS:-$repo/.ws_tsan}"
 FUZZ_INPUTS="${FUZZ_INPUTS:-10000}"
+PARTS="${SANITIZE_PARTS:-asan tsan}"  # which runs, e.g. SANITIZE_PARTS=tsan
 results="$SAN_WS/test_results"
 rm -rf "$results"
 mkdir -p "$results"
@@ -55,8 +56,8 @@ EOF
 
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
-export LSAN_OPTIONS="suppressions=$repo/tools/sanitize.supp:print_suppressions=0"
-export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$repo/tools/sanitize.supp"
+export LSAN_OPTIONS="suppressions=$repo/tools/lsan.supp:print_suppressions=0"
+export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
 
 # Every gtest target (core gtests and message tests; the rostest clients need a roscore).
 gtests=()
@@ -66,7 +67,8 @@ for src in "$repo"/am_*/test/core/*_test.cpp "$repo"/am_*/test/ros/*_msgtest.cpp
 done
 
 # ---- 1. ASan + UBSan ----
-if build "$SAN_WS" "-fsanitize=address,undefined -fno-sanitize-recover=undefined" "${gtests[@]}" am_fuzz_readers am_plan; then
+if [[ " $PARTS " != *" asan "* ]]; then :
+elif build "$SAN_WS" "-fsanitize=address,undefined -fno-sanitize-recover=undefined" "${gtests[@]}" am_fuzz_readers am_plan; then
   for exe in "$SAN_WS"/devel/lib/am_*/am_*_test "$SAN_WS"/devel/lib/am_*/am_*_msgtest; do
     [ -x "$exe" ] || continue
     run "asan_$(basename "$exe")" "$exe"
@@ -78,7 +80,8 @@ fi
 
 # ---- 2. TSan: the concurrency tests ----
 unset ASAN_OPTIONS LSAN_OPTIONS
-if build "$TSAN_WS" "-fsanitize=thread" am_mapping_corridor_builder_test am_planning_planner_test am_planning_random_worlds_test; then
+if [[ " $PARTS " != *" tsan "* ]]; then :
+elif build "$TSAN_WS" "-fsanitize=thread" am_mapping_corridor_builder_test am_planning_planner_test am_planning_random_worlds_test; then
   run "tsan_shared_map_and_cache" "$TSAN_WS/devel/lib/am_mapping/am_mapping_corridor_builder_test" --gtest_filter='SharedMap.*:CorridorBuilder.CacheFollowsMapChanges'
   run "tsan_concurrent_plans" "$TSAN_WS/devel/lib/am_planning/am_planning_planner_test" --gtest_filter='Planner.ConcurrentPlansOnOneMapAgree:Planner.PlanIsConstAndRepeatable'
   run "tsan_two_thread_sweep" "$TSAN_WS/devel/lib/am_planning/am_planning_random_worlds_test" --gtest_filter='RandomWorlds.TwoThreadSweepSmall'

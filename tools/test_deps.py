@@ -37,6 +37,7 @@ SYSTEM_RULES = {
     "libnlopt-dev": "libnlopt-dev", "libnlopt-cxx-dev": "libnlopt-cxx-dev",
     "python3-rospkg": "python3-rospkg", "python3-yaml": "python3-yaml",
     "xvfb": "xvfb", "imagemagick": "imagemagick",
+    "python3-matplotlib": "python3-matplotlib", "python3-numpy": "python3-numpy",
 }
 # Noetic's released ROS packages among our keys -> ros-noetic-<name>.
 ROS_PACKAGES = {
