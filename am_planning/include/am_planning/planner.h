@@ -4,8 +4,11 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <vector>
 
 #include "am_mapping/corridor_builder.h"
 #include "am_mapping/occupancy_map.h"
@@ -63,6 +66,9 @@ struct PlannerConfig {
   double max_solve_time_s{2.0};
   int max_extra_segments{3};        ///< retries with more segments when infeasible
   am_mapping::CorridorConfig corridor;
+  /// m; the tightest path-search clearance the polyhedron tries (searchClearances()); 0 derives
+  /// it from the robot hull; corridor.inflation_radius or more searches only once.
+  double min_search_clearance{0.0};
   /// Empty when valid, else the reason naming the field and value.
   std::string validate() const;
 };
@@ -106,6 +112,10 @@ struct PlanStats {
   double path_length_m{0.0};
   double min_clearance_m{0.0};  ///< smallest signed distance of the hull to the corridor faces
   double max_violation{0.0};    ///< largest violation of any constraint of the result
+  /// m, the path-search clearance (corridor inflation) of the corridor used, or of the last
+  /// one tried when none was found; see searchClearances().
+  double search_clearance_m{0.0};
+  int corridor_attempts{0};     ///< corridors searched (one per search clearance tried)
 };
 
 struct PlanResult {
@@ -117,14 +127,41 @@ struct PlanResult {
   bool ok() const { return status == PlanStatus::kSuccess; }
 };
 
+/// The path-search clearances (m) plan() tries in order, generous to tight, until a corridor is
+/// found (src/core/planner_clearance.cpp). The sphere baseline searches at
+/// max(corridor.inflation_radius, sphere_radius) only. The polyhedron starts at
+/// corridor.inflation_radius and steps down by 0.05 m to the smallest clearance the hull can
+/// pass with in some attitude: half the smaller of its narrowest horizontal width over yaw and
+/// its height (hull at `joints`, level), plus the safety margin, and never below one map voxel
+/// (`resolution`); a clearance under that could only yield corridors the hull does not fit.
+/// A positive config.min_search_clearance replaces that tightest value.
+std::vector<double> searchClearances(const RobotConfig& robot, const PlannerConfig& config, const Eigen::Vector2d& joints,
+                                     double resolution);
+
+/// Corridor builders, one per search clearance, made on first use and then kept: each caches
+/// the grids it derives from a map (inflated, surface) per map revision. Thread-safe.
+class CorridorBuilderSet {
+ public:
+  explicit CorridorBuilderSet(const am_mapping::CorridorConfig& base) : base_(base) {}
+  /// The builder searching at `clearance` (m; rounded to 1 mm). Throws std::invalid_argument
+  /// (CorridorConfig::validate()'s reason) for an invalid config.
+  std::shared_ptr<const am_mapping::CorridorBuilder> get(double clearance) const;
+
+ private:
+  am_mapping::CorridorConfig base_;
+  mutable std::mutex mutex_;
+  mutable std::map<long, std::shared_ptr<const am_mapping::CorridorBuilder>> builders_;
+};
+
 /// plan() pipeline (src/core/planner.cpp, coupled_nlp.cpp):
 ///  1. checks: config/request (kInvalidRequest), start hull in an occupied voxel or outside the
 ///     map (kStartInCollision), goal outside the map / unreachable direction (kGoalOutOfWorkspace),
 ///     goal point occupied or no collision-free hover pose reaching it (kGoalInCollision);
 ///  2. end configuration [yaw_T, theta_T] from closed-form 2-link IK, candidates scored by the
 ///     yaw/joint motion time and checked against the map; body goal x_ed - Rz(yaw_T) p_ee(theta_T);
-///  3. corridor (CorridorBuilder; inflation raised to sphere_radius for the sphere) with the start
-///     and goal hulls as keep points (kNoCorridor / kTimeLimit on failure); a moving start also
+///  3. corridor (CorridorBuilder) with the start and goal hulls as keep points, searched at each
+///     of searchClearances() in turn until one is found (kNoCorridor / kTimeLimit when the
+///     tightest fails too; PlanStats::search_clearance_m says which was used); a moving start also
 ///     keeps its hull 0.15-0.45 s ahead along the current motion in the first polyhedron (so no
 ///     face touches the start hull on the side it moves to), falling back to the plain start;
 ///  4. reduced NLP (CoupledNlp, MINCO splines; variables = waypoints, durations, free end
@@ -152,8 +189,8 @@ class CoupledPlanner {
  private:
   RobotConfig robot_;
   PlannerConfig config_;
-  /// Built once (null when the corridor config is invalid: plan() then reports it).
-  std::shared_ptr<const am_mapping::CorridorBuilder> corridor_builder_;
+  /// One builder per search clearance, shared by every call (and by copies of the planner).
+  std::shared_ptr<const CorridorBuilderSet> corridor_builders_;
 };
 
 }  // namespace am_planning

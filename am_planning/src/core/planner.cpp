@@ -59,29 +59,13 @@ std::string PlannerConfig::validate() const {
   odd(joint_degree, "joint_degree", 3);
   if (max_iterations < 1) why << "max_iterations must be >= 1 (got " << max_iterations << "); ";
   if (!(max_solve_time_s > 0.0)) why << "max_solve_time_s must be > 0 (got " << max_solve_time_s << "); ";
+  if (!(min_search_clearance >= 0.0)) why << "min_search_clearance must be >= 0 (got " << min_search_clearance << "); ";
   if (max_extra_segments < 0) why << "max_extra_segments must be >= 0 (got " << max_extra_segments << "); ";
   return why.str();
 }
 
-namespace {
-/// The corridor search config actually used: the sphere baseline needs passages wide enough
-/// for the whole sphere, so it searches with that inflation.
-am_mapping::CorridorConfig effectiveCorridorConfig(const PlannerConfig& cfg) {
-  am_mapping::CorridorConfig c = cfg.corridor;
-  if (cfg.envelope == Envelope::kSphere) c.inflation_radius = std::max(c.inflation_radius, cfg.sphere_radius);
-  return c;
-}
-}  // namespace
-
-CoupledPlanner::CoupledPlanner(const RobotConfig& robot, const PlannerConfig& config) : robot_(robot), config_(config) {
-  // One builder for every call: its derived grids (inflation, surface) are cached per map
-  // revision, so replans on an unchanged map skip them.
-  try {
-    corridor_builder_ = std::make_shared<const am_mapping::CorridorBuilder>(effectiveCorridorConfig(config_));
-  } catch (const std::exception&) {
-    corridor_builder_.reset();  // invalid corridor config: plan() rebuilds and reports it
-  }
-}
+CoupledPlanner::CoupledPlanner(const RobotConfig& robot, const PlannerConfig& config)
+    : robot_(robot), config_(config), corridor_builders_(std::make_shared<const CorridorBuilderSet>(config.corridor)) {}
 
 namespace {
 
@@ -328,8 +312,8 @@ namespace {
 class PlanRun {
  public:
   PlanRun(const RobotConfig& robot, const PlannerConfig& cfg, const PlanRequest& req, const am_mapping::OccupancyMap& map,
-          const am_mapping::CorridorBuilder* builder)
-      : robot_(robot), cfg_(cfg), req_(req), map_(map), builder_(builder), t0_(Clock::now()) {}
+          const CorridorBuilderSet* builders)
+      : robot_(robot), cfg_(cfg), req_(req), map_(map), builders_(builders), t0_(Clock::now()) {}
 
   PlanResult run();
 
@@ -353,7 +337,7 @@ class PlanRun {
   const PlannerConfig& cfg_;
   const PlanRequest& req_;
   const am_mapping::OccupancyMap& map_;
-  const am_mapping::CorridorBuilder* builder_;  ///< shared across calls; null: build one here
+  const CorridorBuilderSet* builders_;  ///< one per search clearance, shared across calls
   Clock::time_point t0_;
   PlanResult result_;
 };
@@ -921,28 +905,38 @@ PlanResult PlanRun::run() {
     creq.goal_keep_points.push_back(req_.goal.position);
   }
   const auto t_c = Clock::now();
-  auto buildCorridor = [&](const am_mapping::CorridorRequest& q) {
-    return builder_ ? builder_->build(map_, q) : am_mapping::CorridorBuilder(effectiveCorridorConfig(cfg_)).build(map_, q);
-  };
-  // A moving start (in-flight replan): the first polyhedron must also hold where the robot is
-  // about to be, or its faces may touch the start hull on the side it is moving to, leaving
-  // SLSQP no feasible way to continue the motion. Keep the hull along the current motion
-  // (0.15-0.45 s ahead) in the first polyhedron too; planes are still placed only at
-  // obstacle voxels, so this never admits an obstacle. Without these points if that fails.
-  bool predicted = false;
-  if (st.velocity.norm() > 1e-3) {
-    am_mapping::CorridorRequest q = creq;
-    const Eigen::Matrix3d R0 = attitudeFromFlatOutputs(st.acceleration, st.yaw);
-    for (double tau : {0.15, 0.3, 0.45}) {
-      const Eigen::Vector3d p = st.position + st.velocity * tau + 0.5 * st.acceleration * tau * tau;
-      if (!map_.inBounds(p)) break;
-      const Eigen::Vector2d th = (st.joints + st.joint_rates * tau).cwiseMax(robot_.joint_min).cwiseMin(robot_.joint_max);
-      for (const auto& v : robotHullVerticesBody(robot_, th)) q.start_keep_points.push_back(p + R0 * v);
+  // Search clearances from generous to tight (searchClearances()): a tighter search admits
+  // narrower openings, the polyhedra then decide whether the hull fits.
+  const std::vector<double> clearances = searchClearances(robot_, cfg_, st.joints, map_.resolution());
+  for (const double clearance : clearances) {
+    const auto builder = builders_->get(clearance);
+    ++result_.stats.corridor_attempts;
+    result_.stats.search_clearance_m = clearance;
+    // A moving start (in-flight replan): the first polyhedron must also hold where the robot
+    // is about to be, or its faces may touch the start hull on the side it is moving to,
+    // leaving SLSQP no feasible way to continue the motion. Keep the hull along the current
+    // motion (0.15-0.45 s ahead) in the first polyhedron too; planes are still placed only at
+    // obstacle voxels, so this never admits an obstacle. Without these points if that fails.
+    bool predicted = false;
+    if (st.velocity.norm() > 1e-3) {
+      am_mapping::CorridorRequest q = creq;
+      const Eigen::Matrix3d R0 = attitudeFromFlatOutputs(st.acceleration, st.yaw);
+      for (double tau : {0.15, 0.3, 0.45}) {
+        const Eigen::Vector3d p = st.position + st.velocity * tau + 0.5 * st.acceleration * tau * tau;
+        if (!map_.inBounds(p)) break;
+        const Eigen::Vector2d th = (st.joints + st.joint_rates * tau).cwiseMax(robot_.joint_min).cwiseMin(robot_.joint_max);
+        for (const auto& v : robotHullVerticesBody(robot_, th)) q.start_keep_points.push_back(p + R0 * v);
+      }
+      result_.corridor = builder->build(map_, q);
+      predicted = result_.corridor.ok();
     }
-    result_.corridor = buildCorridor(q);
-    predicted = result_.corridor.ok();
+    if (!predicted) result_.corridor = builder->build(map_, creq);
+    const auto cs = result_.corridor.status;
+    // Only what a tighter search can change is retried (not bounds, time-outs, the time cap).
+    if (result_.corridor.ok() || cs == am_mapping::CorridorStatus::kTimeout || cs == am_mapping::CorridorStatus::kStartOutOfBounds ||
+        cs == am_mapping::CorridorStatus::kGoalOutOfBounds || remaining() <= 0.0)
+      break;
   }
-  if (!predicted) result_.corridor = buildCorridor(creq);
   result_.stats.corridor_time_ms = msSince(t_c);
   if (!result_.corridor.ok()) {
     const auto cs = result_.corridor.status;
@@ -950,7 +944,14 @@ PlanResult PlanRun::run() {
                           : cs == am_mapping::CorridorStatus::kGoalOccupied  ? PlanStatus::kGoalInCollision
                           : cs == am_mapping::CorridorStatus::kTimeout        ? PlanStatus::kTimeLimit
                                                                               : PlanStatus::kNoCorridor;
-    return fail(ps, std::string("corridor: ") + am_mapping::toString(cs) + ": " + result_.corridor.reason);
+    std::string tried;
+    if (result_.stats.corridor_attempts > 1) {
+      std::ostringstream w;
+      w.precision(3);
+      w << " (search clearances tried: " << clearances.front() << " .. " << result_.stats.search_clearance_m << " m)";
+      tried = w.str();
+    }
+    return fail(ps, std::string("corridor: ") + am_mapping::toString(cs) + ": " + result_.corridor.reason + tried);
   }
   std::vector<am_mapping::Polyhedron> polys = result_.corridor.polyhedra;
   if (polys.empty()) return fail(PlanStatus::kNoCorridor, "corridor builder returned no polyhedra");
@@ -1008,7 +1009,7 @@ PlanResult PlanRun::run() {
 
 PlanResult CoupledPlanner::plan(const PlanRequest& request, const am_mapping::OccupancyMap& map) const {
   try {
-    return PlanRun(robot_, config_, request, map, corridor_builder_.get()).run();
+    return PlanRun(robot_, config_, request, map, corridor_builders_.get()).run();
   } catch (const std::exception& e) {
     PlanResult r;
     r.status = PlanStatus::kSolverFailure;
