@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "am_mapping/corridor_builder.h"
 #include "am_mapping/map_spec.h"
 #include "am_mapping/occupancy_map.h"
+#include "am_mapping/voxel_grid.h"
 #include "am_planning/coupled_trajectory.h"
 #include "am_planning/planner.h"
 #include "am_planning/robot_model.h"
@@ -75,14 +75,17 @@ SceneInstance makeRecess(const FamilyConfig& cfg, uint32_t seed, bool range_dire
 SceneInstance makePillars(const FamilyConfig& cfg, uint32_t seed, double density);
 /// k walls across the route with alternating 1.2 m gaps.
 SceneInstance makeSlalom(const FamilyConfig& cfg, uint32_t seed, int walls);
-/// Random routes on a given map: start and body goal at least `min_distance` apart, the known
-/// motion a JPS path (searched at 0.45 .. 0.30 m from occupied voxels) whose hull is then
-/// verified against the map's boxes (`spec.boxes`), or against its voxels when it has none.
-/// With `fixed_direction` the goal direction is the one the known motion arrives with.
+/// Random routes on a given map, flown with the arm folded under the body: start and body goal
+/// at least `min_distance` apart, drawn from the free cells connected to `anchor` (at the
+/// search clearance) whose height is within `z_band` of the anchor's; the known motion is a JPS
+/// path searched at the folded hull's radius + clearance (+ voxel slack), whose hull is then
+/// verified against the map's boxes (`spec.boxes`), or against its voxels when it has none. With `fixed_direction` the goal direction is the one
+/// the known motion arrives with. Throws std::runtime_error when the anchor is not free.
 class RouteGenerator {
  public:
   RouteGenerator(const FamilyConfig& cfg, std::string family, am_mapping::MapSpec spec,
-                 std::shared_ptr<const am_mapping::OccupancyMap> map, double min_distance);
+                 std::shared_ptr<const am_mapping::OccupancyMap> map, double min_distance,
+                 const Eigen::Vector3d& anchor, double z_band);
   SceneInstance make(uint32_t seed, bool fixed_direction) const;
 
  private:
@@ -91,7 +94,8 @@ class RouteGenerator {
   am_mapping::MapSpec spec_;
   std::shared_ptr<const am_mapping::OccupancyMap> map_;
   double min_distance_;
-  std::vector<std::shared_ptr<const am_mapping::CorridorBuilder>> searches_;  ///< one per search clearance
+  std::vector<std::pair<double, am_mapping::VoxelGrid>> searches_;  ///< (clearance, inflated grid), generous first
+  std::vector<Eigen::Vector3d> cells_;  ///< centres of the free cells start and goal are drawn from
 };
 
 }  // namespace am_planning::families

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "am_mapping/jps.h"
 #include "am_planning/trajectory_audit.h"
 
 namespace am_planning::families {
@@ -366,55 +367,80 @@ SceneInstance makeSlalom(const FamilyConfig& cfg, uint32_t seed, int walls) {
   giveUp("slalom", seed);
 }
 
+/// Route families fly with the arm folded under the body (elbow down, forearm back): the hull
+/// is then no wider than the rotors.
+const Eigen::Vector2d kRouteJoints(1.57, 1.5);
+
 RouteGenerator::RouteGenerator(const FamilyConfig& cfg, std::string family, am_mapping::MapSpec spec,
-                               std::shared_ptr<const am_mapping::OccupancyMap> map, double min_distance)
+                               std::shared_ptr<const am_mapping::OccupancyMap> map, double min_distance,
+                               const Eigen::Vector3d& anchor, double z_band)
     : cfg_(cfg), family_(std::move(family)), spec_(std::move(spec)), map_(std::move(map)), min_distance_(min_distance) {
-  for (double r : {0.45, 0.40, 0.35, 0.30}) {
-    am_mapping::CorridorConfig c;
-    c.inflation_radius = r;
-    c.jps_time_limit_s = 10.0;
-    searches_.push_back(std::make_shared<const am_mapping::CorridorBuilder>(c));
-  }
+  // One search clearance: the folded hull's horizontal radius plus the clearance (and the
+  // voxel slack of rasterized boxes) plus half a voxel diagonal (the path runs through voxel
+  // centres), so that a quarter-turn-symmetric hull clears at any yaw.
+  double reach = 0.0;
+  for (const auto& v : robotHullVerticesBody(cfg_.robot, kRouteJoints)) reach = std::max(reach, v.head<2>().norm());
+  const double res = map_->resolution();
+  const double r = reach + cfg_.clearance + (spec_.boxes.empty() ? 0.0 : res) + 0.5 * std::sqrt(3.0) * res;
+  searches_.emplace_back(r, am_mapping::inflate(*map_->occupancyGrid(), r));
+  // Draw from the anchor's free component at the tightest search clearance: every pair is
+  // then connected at that clearance (the search never has to exhaust a region).
+  const am_mapping::VoxelGrid& infl = searches_.back().second;
+  std::vector<int> labels;
+  am_mapping::labelFreeComponents(infl, &labels);
+  const Eigen::Vector3i ca = infl.cellAt(anchor);
+  if (infl.blocked(ca))
+    throw std::runtime_error(family_ + ": the anchor point is not free at " + std::to_string(searches_.back().first) + " m");
+  const int comp = labels[static_cast<size_t>(infl.index(ca))];
+  for (int64_t i = 0; i < infl.numCells(); ++i)
+    if (labels[static_cast<size_t>(i)] == comp) {
+      const Eigen::Vector3d p = infl.centre(infl.cellOf(i));
+      if (std::abs(p.z() - anchor.z()) <= z_band) cells_.push_back(p);
+    }
 }
 
 SceneInstance RouteGenerator::make(uint32_t seed, bool fixed_direction) const {
   Rng rng(seed);
-  const Eigen::Vector2d joints(0.6, -0.9);
-  const Eigen::Vector3d lo = map_->boundsMin(), hi = map_->boundsMax();
+  const Eigen::Vector2d joints = kRouteJoints;
   ObstacleSet obs;
   obs.boxes = spec_.boxes;
   if (spec_.boxes.empty()) obs.voxels = map_;
   // Boxes are rasterized (one voxel of slack); voxels are the truth themselves.
   const double clr = cfg_.clearance + (spec_.boxes.empty() ? 0.0 : map_->resolution());
   auto randomFree = [&](double yaw, Eigen::Vector3d* p) {
-    for (int k = 0; k < 200; ++k) {
-      *p = Eigen::Vector3d(uni(rng, lo.x() + 0.5, hi.x() - 0.5), uni(rng, lo.y() + 0.5, hi.y() - 0.5),
-                           uni(rng, lo.z() + 0.7, std::min(hi.z() - 0.5, lo.z() + 2.0)));
+    for (int k = 0; k < 50 && !cells_.empty(); ++k) {
+      *p = cells_[std::uniform_int_distribution<size_t>(0, cells_.size() - 1)(rng)];
       if (hullClear(levelHull(cfg_.robot, *p, yaw, joints), obs, clr)) return true;
     }
     return false;
   };
   for (int attempt = 0; attempt < cfg_.max_attempts; ++attempt) {
-    const double yaw = uni(rng, -M_PI, M_PI);
+    const double yaw0 = uni(rng, -M_PI, M_PI);
     Eigen::Vector3d a, b;
-    if (!randomFree(yaw, &a) || !randomFree(yaw, &b) || (a - b).norm() < min_distance_) continue;
-    for (const auto& search : searches_) {
-      am_mapping::CorridorRequest q;
-      q.start = a;
-      q.goal = b;
-      const am_mapping::CorridorResult r = search->build(*map_, q);
-      if (r.path.size() < 2) continue;
-      if (!motionClear(cfg_, r.path, yaw, joints, obs, clr, spec_, 0.4)) continue;
-      SceneInstance s;
-      s.family = family_;
-      s.seed = seed;
-      s.map = spec_;
-      s.witness = r.path;
-      s.label = fmt("route %.1f m (searched at %.2f m)", pathLength(r.path), search->config().inflation_radius);
-      setRequest(cfg_, &s, yaw, joints, fixed_direction ? DirectionMode::kFixed : DirectionMode::kNone);
-      s.occupancy = map_;
-      if (fixed_direction) s.label += ", fixed direction";
-      return s;
+    if (!randomFree(yaw0, &a) || !randomFree(yaw0, &b) || (a - b).norm() < min_distance_) continue;
+    for (const auto& [radius, grid] : searches_) {
+      const am_mapping::GridSearchResult r = am_mapping::jpsSearch(grid, grid.cellAt(a), grid.cellAt(b), 2.0);
+      if (!r.found) continue;
+      std::vector<Eigen::Vector3d> path;
+      for (const auto& c : r.cells) path.push_back(grid.centre(c));
+      path.front() = a;
+      path.back() = b;
+      if (path.size() < 2) path.push_back(b);
+      // The hull with the arm folded down is nearly symmetric under quarter turns: four yaws.
+      for (int k = 0; k < 4; ++k) {
+        const double yaw = yaw0 + k * M_PI / 8;
+        if (!motionClear(cfg_, path, yaw, joints, obs, clr, spec_, 0.4)) continue;
+        SceneInstance s;
+        s.family = family_;
+        s.seed = seed;
+        s.map = spec_;
+        s.witness = path;
+        s.label = fmt("route %.1f m (searched at %.2f m)", pathLength(path), radius);
+        setRequest(cfg_, &s, yaw, joints, fixed_direction ? DirectionMode::kFixed : DirectionMode::kNone);
+        s.occupancy = map_;
+        if (fixed_direction) s.label += ", fixed direction";
+        return s;
+      }
     }
   }
   giveUp(family_.c_str(), seed);

@@ -134,7 +134,8 @@ int main(int argc, char** argv) {
   js << ", \"time_ms\": {\"corridor\": " << jnum(median(tc)) << ", \"nlp\": " << jnum(median(tn))
      << ", \"total\": " << jnum(median(tt)) << "}, \"repeat\": " << repeat;
   js << ", \"iterations\": " << st.iterations << ", \"segments\": " << st.segments
-     << ", \"refinements\": " << st.refinements;
+     << ", \"refinements\": " << st.refinements << ", \"search_clearance_m\": " << jnum(st.search_clearance_m)
+     << ", \"corridor_attempts\": " << st.corridor_attempts;
   js << ", \"cost\": {\"x\": " << jnum(st.cost_x) << ", \"psi\": " << jnum(st.cost_psi) << ", \"theta\": "
      << jnum(st.cost_theta) << "}";
   js << ", \"min_clearance_m\": " << jnum(res.ok() ? st.min_clearance_m : NAN)
