@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "am_planning/coupled_nlp.h"
+#include "planner_time_allocation.h"
 
 namespace am_planning {
 
@@ -684,9 +685,17 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
   // weights it, not the limits, sets the arrival time, so start there.
   const CostWeights& wgt = cfg_.weights;
   const double T_cost = std::pow(3600.0 * wgt.jerk * L * L / wgt.time, 1.0 / 6.0);
-  const double T_total = (restart ? 1.5 : 1.0) * std::max({T_pos, T_yaw, T_joint, T_cost, 1.0});
+  // Along the path: a trapezoidal speed profile that slows down at the turns (the norm limits
+  // taken as the smallest per-axis ones); it also shares the time out among the segments.
+  const std::vector<double> prof =
+      detail::trapezoidalSegmentTimes(pts, lim.v_max.minCoeff(), lim.a_max.minCoeff());
+  double prof_sum = 0.0;
+  for (double t : prof) prof_sum += t;
+  const bool use_prof = prof_sum > 1e-9;
+  const double T_path = use_prof ? 1.3 * prof_sum : 0.0;
+  const double T_total = (restart ? 1.5 : 1.0) * std::max({T_pos, T_path, T_yaw, T_joint, T_cost, 1.0});
   for (int i = 0; i < n; ++i) {
-    const double share = (cum[i + 1] - cum[i]) / L;
+    const double share = use_prof ? prof[i] / prof_sum : (cum[i + 1] - cum[i]) / L;
     z(nlp.idxT(i)) = std::max(T_total * share, 0.2 * T_total / n);
     lb(nlp.idxT(i)) = 0.05;
     ub(nlp.idxT(i)) = 1000.0;
@@ -736,7 +745,7 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
   Eigen::VectorXd scale = Eigen::VectorXd::Ones(nz);
   for (int i = 0; i < n; ++i) scale(nlp.idxT(i)) = z(nlp.idxT(i));
 
-  if (std::getenv("AM_PLANNER_DEBUG")) std::fprintf(stderr, "[planner] initial T %.3f (pos %.2f yaw %.2f joint %.2f cost %.2f)\n", T_total, T_pos, T_yaw, T_joint, T_cost);
+  if (std::getenv("AM_PLANNER_DEBUG")) std::fprintf(stderr, "[planner] initial T %.3f (pos %.2f path %.2f yaw %.2f joint %.2f cost %.2f)\n", T_total, T_pos, T_path, T_yaw, T_joint, T_cost);
   // --- samples and screening.
   const int K = 12;
   std::vector<SamplePoint> samples;
@@ -744,26 +753,42 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
     for (int k = (i == 0 ? 1 : 0); k <= K; ++k) samples.push_back({i, static_cast<double>(k) / K});
   std::set<std::pair<int, int>> active;
   double max_row = 0.0;  // largest sampled row value seen by the last screen (> 0: violated)
-  auto screen = [&](double hull_slack, double lim_slack, int from_sample) {
+  // A hull row (vertex k, face f) is screened in when it is within hull_slack of its face and,
+  // with a dominance d > 0, within d of the vertex nearest to that face at that sample: a
+  // vertex that far behind another one cannot become the binding one within a solve (the
+  // attitude and yaw move little), and the dense check adds it back if it does.
+  const int nv = static_cast<int>(robot_.body_vertices.size()) + 3;
+  const bool poly_env = cfg_.envelope == Envelope::kPolyhedron;
+  std::vector<double> face_max;
+  auto screen = [&](double hull_slack, double lim_slack, double dominance, int from_sample) {
     int added = 0;
     Eigen::VectorXd vals;
     if (from_sample == 0) max_row = -1e300;
     for (int s = from_sample; s < static_cast<int>(samples.size()); ++s) {
       nlp.sampleRows(z, samples[s], &vals, nullptr);
       max_row = std::max(max_row, vals.maxCoeff());
+      const int geo = nlp.rowsPerSample(samples[s].segment) - CoupledNlp::kLimitRows;
+      const int nf = poly_env ? geo / nv : geo;
+      face_max.assign(static_cast<size_t>(nf), -1e300);
+      if (poly_env && dominance > 0.0)
+        for (int r = 0; r < geo; ++r) face_max[static_cast<size_t>(r % nf)] = std::max(face_max[static_cast<size_t>(r % nf)], vals(r));
       for (int r = 0; r < vals.size(); ++r) {
         const RowKind kind = nlp.rowKind(samples[s].segment, r);
         double slack = kind == RowKind::kHull ? hull_slack : lim_slack;
         if (kind == RowKind::kJointLimit) slack = 0.3;
+        if (kind == RowKind::kHull && poly_env && dominance > 0.0 && vals(r) < face_max[static_cast<size_t>(r % nf)] - dominance)
+          continue;
         if (vals(r) > -slack && active.insert({s, r}).second) ++added;
       }
     }
     return added;
   };
-  // Generous first screen (hull rows within 0.7 m of a face, limit rows above 15 % of the
-  // limit with the matching sign): re-solves, which restart SLSQP's quasi-Newton model, cost
-  // more than the extra rows.
-  screen(0.7, 0.85, 0);
+  // Generous first screen (hull rows within 0.7 m of a face and 0.25 m of the face's nearest
+  // vertex, limit rows above 15 % of the limit with the matching sign): re-solves, which
+  // restart SLSQP's quasi-Newton model, cost more than the extra rows. SLSQP's work per
+  // iteration grows with rows x variables^2, so the dominated vertex rows (about two thirds
+  // of the hull rows) are left out (slalom k=7: 13 segments, ~3,000 instead of ~9,000 rows).
+  screen(0.7, 0.85, 0.25, 0);
 
   DenseCheck dc;
   const int max_rounds = 8;
@@ -802,7 +827,7 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
     }
     // Re-choose the rows: add near-active ones at the samples, then refine where the dense
     // check finds the continuous trajectory violating between samples.
-    const int added_screen = screen(0.05, 0.1, 0);
+    const int added_screen = screen(0.05, 0.1, 0.0, 0);
     dc = nlp.denseCheck(z, 0.01);
     if (std::getenv("AM_PLANNER_DEBUG"))
       std::fprintf(stderr, "[planner] n=%d round %d: code %d evals %d rows %zu -> +%d rows, dense viol %.3g clr %.3g T %.3f\n", n,
@@ -816,7 +841,7 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
         for (const auto& s : samples) dup = dup || (s.segment == w.segment && std::abs(s.fraction - w.fraction) < 1e-9);
         if (!dup) samples.push_back(w);
       }
-      added_dense = screen(0.05, 0.1, before);
+      added_dense = screen(0.05, 0.1, 0.0, before);
       ++result_.stats.refinements;
     }
     // Rows added while strictly satisfied do not change a KKT point, so re-solve only when
