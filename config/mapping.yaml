@@ -8,6 +8,10 @@ bounds_max: [2.5, 3.5, 3.0]       # m
 resolution: 0.1                   # m, empty-map voxel edge
 map_file: ""                      # absolute path of a .bt to load at start
 scenario: ""                      # absolute path of a scenario .yaml (boxes)
+# Space map_file never observed (no node in the .bt): free = the planner may fly through it
+# (routes stay open where the sensor never looked, at the risk of an unseen obstacle);
+# occupied = only observed free space is used (safe; refuses routes through unobserved gaps).
+unknown_space: free               # free | occupied
 shared_map_name: am_map           # in-process SharedMap the planning nodelet reads
 # Point clouds (~cloud_in, transformed into frame_id with tf2)
 max_range: 5.0                    # m; longer beams only clear free space up to this range

@@ -25,6 +25,11 @@ struct MapSpec {
   double resolution{0.1};                        ///< m, voxel edge
   std::vector<BoxObstacle> boxes;
   std::string octomap_file;  ///< absolute path of a .bt file, empty for none
+  /// Space the .bt file never observed (no node in its tree), inside the bounds: free (false,
+  /// the default: the planner may fly through it, so routes stay open where the sensor never
+  /// looked, at the risk of an unseen obstacle) or occupied (true: only observed free space
+  /// is used; safe, but routes through unobserved gaps are refused). Boxes have no unknown.
+  bool unknown_occupied{false};
 
   /// Empty when valid, else the reason.
   std::string validate() const;

@@ -55,6 +55,10 @@ class OccupancyMap {
 
   /// Marks every voxel whose centre lies in the (rotated) box as occupied.
   void addBox(const BoxObstacle& box);
+  /// Marks every voxel inside the bounds that `observed` has no node for (space it never
+  /// observed: neither free nor occupied) as occupied; `observed` may be this map's own tree.
+  /// Returns how many voxels were marked. (src/core/occupancy_map_unknown.cpp)
+  std::size_t markUnknownOccupied(const octomap::OcTree& observed);
   /// Ray-cast insertion of points (map frame) seen from sensor_origin (map frame).
   void insertCloud(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& sensor_origin,
                    const CloudInsertConfig& config);

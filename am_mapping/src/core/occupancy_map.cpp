@@ -77,6 +77,7 @@ std::unique_ptr<OccupancyMap> OccupancyMap::fromSpec(const MapSpec& spec) {
     }
     map->tree_->updateInnerOccupancy();
     map->touch();
+    if (spec.unknown_occupied) map->markUnknownOccupied(ft);
   }
   return map;
 }

@@ -45,7 +45,7 @@ double number(const YAML::Node& node, const std::string& where, const std::strin
 }  // namespace
 
 MapSpec parseMapSpec(const YAML::Node& node, const std::string& where, const std::string& base_dir) {
-  rejectUnknownKeys(node, {"bounds", "resolution", "boxes", "octomap"}, where, "map");
+  rejectUnknownKeys(node, {"bounds", "resolution", "boxes", "octomap", "unknown"}, where, "map");
   MapSpec spec;
   if (!node["bounds"]) fail(where, "map.bounds", "is required");
   rejectUnknownKeys(node["bounds"], {"min", "max"}, where, "map.bounds");
@@ -68,6 +68,11 @@ MapSpec parseMapSpec(const YAML::Node& node, const std::string& where, const std
   if (node["octomap"]) {
     const std::string file = node["octomap"].as<std::string>();
     spec.octomap_file = (!file.empty() && file[0] == '/') ? file : base_dir + "/" + file;
+  }
+  if (node["unknown"]) {
+    const std::string u = node["unknown"].Scalar();
+    if (u != "free" && u != "occupied") fail(where, "map.unknown", "value '" + u + "' is not one of free, occupied");
+    spec.unknown_occupied = u == "occupied";
   }
   const std::string why = spec.validate();
   if (!why.empty()) throw ScenarioError(where + ": " + why);

@@ -47,6 +47,7 @@ struct MappingConfig {
   double resolution{0.1};                          ///< m, voxel edge of a map without file/scenario
   std::string map_file;                            ///< .bt loaded at start; its bounding box is the bounds
   std::string scenario;                            ///< scenario .yaml whose `map:` gives bounds, resolution, boxes
+  std::string unknown_space{"free"};               ///< free | occupied: space map_file never observed
   std::string shared_map_name{"am_map"};           ///< SharedMap::registry name the planner reads
   double insert_period_s{0.2};                     ///< s, period of the cloud insertion timer
   double markers_period_s{1.0};                    ///< s, least time between ~occupied_cells updates
@@ -64,6 +65,7 @@ struct MappingConfig {
     p.optional("resolution", c.resolution);
     p.optional("map_file", c.map_file);
     p.optional("scenario", c.scenario);
+    p.optional("unknown_space", c.unknown_space);
     p.optional("shared_map_name", c.shared_map_name);
     p.optional("insert_period", c.insert_period_s);
     p.optional("markers_period", c.markers_period_s);
@@ -93,6 +95,8 @@ struct MappingConfig {
     if (!(cloud.max_range > 0.0)) why << ns << "max_range must be > 0 (got " << cloud.max_range << "); ";
     if (!(cloud.downsample_voxel >= 0.0)) why << ns << "downsample_voxel must be >= 0; ";
     if (shared_map_name.empty()) why << ns << "shared_map_name must not be empty; ";
+    if (unknown_space != "free" && unknown_space != "occupied")
+      why << ns << "unknown_space must be free or occupied (got '" << unknown_space << "'); ";
     SearchMethod m;
     if (!searchMethodFromString(search_method, &m))
       why << ns << "search_method must be jps, rrt_connect or informed_rrt_star (got '" << search_method << "'); ";
@@ -135,13 +139,16 @@ class MappingNodelet : public nodelet::Nodelet {
       if (!cfg_.scenario.empty()) {
         MapSpec spec = io::loadMapSpecFromScenario(cfg_.scenario);
         if (!cfg_.map_file.empty()) spec.octomap_file = cfg_.map_file;
+        if (!cfg_.map_file.empty()) spec.unknown_occupied = cfg_.unknown_space == "occupied";
         auto map = OccupancyMap::fromSpec(spec);
         NODELET_INFO_STREAM("map from scenario " << cfg_.scenario << ": " << map->numOccupied() << " occupied voxels");
         return map;
       }
       if (!cfg_.map_file.empty()) {
         auto map = OccupancyMap::loadBt(cfg_.map_file);
-        NODELET_INFO_STREAM("map from " << cfg_.map_file << ": " << map->numOccupied() << " occupied voxels, bounds "
+        const std::size_t unknown = cfg_.unknown_space == "occupied" ? map->markUnknownOccupied(map->tree()) : 0;
+        NODELET_INFO_STREAM("map from " << cfg_.map_file << " (unknown space " << cfg_.unknown_space << ", " << unknown
+                                        << " unknown voxels marked occupied): " << map->numOccupied() << " occupied voxels, bounds "
                                         << map->boundsMin().transpose() << " .. " << map->boundsMax().transpose());
         return map;
       }

@@ -10,7 +10,7 @@
 // re-verified against the exact geometry (hull vs boxes, or vs occupied voxels for .bt maps)
 // every 10 ms. Prints one table (per family and envelope: instances, success %, failures by
 // status, median/p95 total ms, median T, the smallest clearance, unsafe successes) and writes
-// it as JSON (--json). Size: --scale 1 = 78 instances (two envelopes each), a few minutes.
+// it as JSON (--json). Size: --scale 1 = 81 instances (two envelopes each), a few minutes.
 #include <unistd.h>
 
 #include <algorithm>
@@ -81,7 +81,8 @@ bool writeScenario(const fam::SceneInstance& s, const std::string& dir, const st
     << "# boxes can mark (route " << jnum(s.route_length_m) << " m).\n";
   o << "name: " << name << "\nrobot: " << robot_rel << "\nmap:\n  bounds: {min: " << v3(s.map.bounds_min)
     << ", max: " << v3(s.map.bounds_max) << "}\n  resolution: " << s.map.resolution << "\n";
-  if (!s.map.octomap_file.empty()) o << "  octomap_file: " << s.map.octomap_file << "\n";
+  if (!s.map.octomap_file.empty()) o << "  octomap: " << s.map.octomap_file << "\n";
+  if (s.map.unknown_occupied) o << "  unknown: occupied\n";
   if (!s.map.boxes.empty()) o << "  boxes:\n";
   for (const auto& b : s.map.boxes) {
     o << "    - {min: " << v3(b.min) << ", max: " << v3(b.max);
@@ -158,17 +159,31 @@ int main(int argc, char** argv) {
       for (int i = 0; i < 10 * scale; ++i) scenes.push_back(fam::makePillars(fc, seed++, 0.1 + 0.4 * (i % 10) / 9.0));
     if (want("slalom"))
       for (int i = 0; i < 15 * scale; ++i) scenes.push_back(fam::makeSlalom(fc, seed++, 1 + i % 15));
-    if (want("building")) {
+    // geb079.bt routes, anchored in the central hallway at flight height (the map also holds
+    // the space around the building), generated and planned with the space the map never
+    // observed taken as free ("building"), then the same instances planned (and audited) with
+    // it taken as occupied ("building_unknown_occ": no longer feasible by construction; the
+    // failures there are the price of that policy).
+    if (want("building") || want("building_unknown_occ")) {
+      const std::shared_ptr<const am_mapping::OccupancyMap> map(am_mapping::OccupancyMap::loadBt(geb));
+      std::shared_ptr<am_mapping::OccupancyMap> occ(am_mapping::OccupancyMap::loadBt(geb));
+      occ->markUnknownOccupied(occ->tree());
       am_mapping::MapSpec spec;
-      auto map = std::shared_ptr<const am_mapping::OccupancyMap>(am_mapping::OccupancyMap::loadBt(geb));
       spec.bounds_min = map->boundsMin();
       spec.bounds_max = map->boundsMax();
       spec.resolution = map->resolution();
       spec.octomap_file = geb;
-      // Anchored in the central hallway, at flight height (the map also holds the space
-      // around the building).
       const fam::RouteGenerator gen(fc, "building", spec, map, 15.0, Eigen::Vector3d(-5.6, 0.0, 1.1), 0.4);
-      for (int i = 0; i < 8 * scale; ++i) scenes.push_back(gen.make(seed++, false));
+      std::vector<fam::SceneInstance> uo;
+      for (int i = 0; i < 8 * scale; ++i) {
+        fam::SceneInstance s = gen.make(seed++, false);
+        if (want("building")) scenes.push_back(s);
+        s.family = "building_unknown_occ";
+        s.map.unknown_occupied = true;
+        s.occupancy = occ;
+        uo.push_back(s);
+      }
+      if (want("building_unknown_occ")) scenes.insert(scenes.end(), uo.begin(), uo.end());
     }
     for (const char* p : {"s1", "s2a"}) {
       const std::string name = std::string("paper_") + p;

@@ -1,0 +1,92 @@
+// Unknown space of .bt maps (issue 12): free by default, occupied on request; both ways.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <octomap/OcTree.h>
+#include <string>
+
+#include "am_mapping/occupancy_map.h"
+#include "am_mapping/voxel_grid.h"
+
+using namespace am_mapping;
+
+namespace {
+
+/// A 1 m cube at 0.1 m: x < 0.5 observed (free, one occupied voxel), x > 0.5 never observed.
+std::string writeHalfObservedTree() {
+  octomap::OcTree t(0.1);
+  for (double x = 0.05; x < 0.5; x += 0.1)
+    for (double y = 0.05; y < 1.0; y += 0.1)
+      for (double z = 0.05; z < 1.0; z += 0.1) t.updateNode(x, y, z, false);
+  t.updateNode(0.25, 0.55, 0.55, true);
+  t.updateNode(0.25, 0.55, 0.55, true);
+  // The far corner is observed too, so the tree's bounding box is the whole cube.
+  t.updateNode(0.95, 0.95, 0.95, false);
+  const std::string path = "/tmp/am_unknown_space_" + std::to_string(getpid()) + ".bt";
+  EXPECT_TRUE(t.writeBinary(path));
+  return path;
+}
+
+MapSpec cubeSpec(const std::string& file, bool unknown_occupied) {
+  MapSpec s;
+  s.bounds_min = Eigen::Vector3d::Zero();
+  s.bounds_max = Eigen::Vector3d::Ones();
+  s.resolution = 0.1;
+  s.octomap_file = file;
+  s.unknown_occupied = unknown_occupied;
+  return s;
+}
+
+}  // namespace
+
+TEST(UnknownSpace, FreeByDefaultOccupiedOnRequest) {
+  const std::string path = writeHalfObservedTree();
+  const Eigen::Vector3d observed_free(0.15, 0.15, 0.15), observed_occ(0.25, 0.55, 0.55), unknown(0.75, 0.45, 0.45);
+  const auto free_map = OccupancyMap::fromSpec(cubeSpec(path, false));
+  EXPECT_FALSE(free_map->isOccupied(unknown));
+  EXPECT_FALSE(free_map->isOccupied(observed_free));
+  EXPECT_TRUE(free_map->isOccupied(observed_occ));
+  EXPECT_EQ(free_map->numOccupied(), 1u);
+
+  const auto occ_map = OccupancyMap::fromSpec(cubeSpec(path, true));
+  EXPECT_TRUE(occ_map->isOccupied(unknown));
+  EXPECT_FALSE(occ_map->isOccupied(observed_free));
+  EXPECT_FALSE(occ_map->isOccupied({0.95, 0.95, 0.95}));  // observed free, among the unknown
+  EXPECT_TRUE(occ_map->isOccupied(observed_occ));
+  // Half the cube (5 x 10 x 10) minus the one observed free voxel, plus the occupied one.
+  EXPECT_EQ(occ_map->numOccupied(), 500u - 1u + 1u);
+  EXPECT_EQ(size_t(occ_map->occupancyGrid()->countBlocked()), occ_map->numOccupied());
+
+  // The same on a map loaded as it is, against its own tree.
+  const auto loaded = OccupancyMap::loadBt(path);
+  const uint64_t rev = loaded->revision();
+  EXPECT_EQ(loaded->markUnknownOccupied(loaded->tree()), 499u);
+  EXPECT_NE(loaded->revision(), rev);
+  EXPECT_TRUE(loaded->isOccupied(unknown));
+  EXPECT_FALSE(loaded->isOccupied(observed_free));
+  EXPECT_EQ(loaded->markUnknownOccupied(loaded->tree()), 0u);  // nothing unknown is left
+  std::remove(path.c_str());
+}
+
+TEST(UnknownSpace, Geb079HasUnknownSpaceInsideItsBounds) {
+  // The repository's copy of the real map (test/data), loaded both ways.
+  const auto map = OccupancyMap::loadBt("data/geb079.bt");
+  const std::size_t occupied = map->numOccupied();
+  auto marked = std::make_unique<OccupancyMap>(*map);
+  const std::size_t unknown = marked->markUnknownOccupied(map->tree());
+  EXPECT_GT(unknown, 1000u);
+  EXPECT_EQ(marked->numOccupied(), occupied + unknown);
+  // Every voxel free in the marked map was observed free in the file.
+  const VoxelGrid g = *marked->occupancyGrid();
+  int checked = 0;
+  for (int64_t i = 0; i < g.numCells() && checked < 2000; i += 97) {
+    const Eigen::Vector3d c = g.centre(g.cellOf(i));
+    if (g.cells[size_t(i)]) continue;
+    ++checked;
+    const octomap::OcTreeNode* n = map->tree().search(c.x(), c.y(), c.z());
+    ASSERT_NE(n, nullptr) << "free in the marked map but never observed at " << c.transpose();
+    EXPECT_FALSE(map->tree().isNodeOccupied(n));
+  }
+  EXPECT_GT(checked, 100);
+}
