@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Bench stage "families" (issue 12): the scene-family benchmark, am_bench_families --scale 1
-# (78 seeded instances: 12 windows, 12 recesses, 10 pillar forests, 15 slaloms, 8 geb079.bt
-# routes, 8 + 8 routes on the paper's maps; each planned with both envelopes; a few minutes
+# (81 seeded instances: 12 windows, 12 recesses, 10 pillar forests, 15 slaloms, 8 + 8 geb079.bt
+# routes (unknown space free / occupied), 8 + 8 routes on the paper's maps; both envelopes; a few minutes
 # on 2 cores). Writes $BENCH_OUT/families.json; prints one progress line (the table goes to
 # $BENCH_OUT/families.txt).
 set -eo pipefail

@@ -1,0 +1,141 @@
+// Scene families (issue 12): the generators build what they promise (a known motion clear of
+// every obstacle by the clearance, the request where it starts and ends), and on a few fixed
+// seeds per family the planner succeeds and the result passes the exact audit (hull vs boxes,
+// or vs voxels for the real map). Functional only: generous time caps, no timing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "am_mapping/occupancy_map.h"
+#include "am_planning/io/robot_config_yaml.h"
+#include "am_planning/io/scenario_yaml.h"
+#include "am_planning/planner.h"
+#include "am_planning/scene_families.h"
+#include "am_planning/trajectory_audit.h"
+
+using namespace am_planning;
+namespace fam = am_planning::families;
+
+namespace {
+
+fam::FamilyConfig familyConfig() {
+  fam::FamilyConfig fc;
+  fc.robot = io::loadRobotConfig(std::string(AM_CONFIG_DIR) + "/robot.yaml");
+  return fc;
+}
+
+/// The generator's promise, checked independently: the level hull along the known motion is
+/// clear of the obstacles (grown by the clearance; for boxes also by one voxel), and the
+/// request starts at the motion's start and asks for the EE where its end puts it.
+void expectFeasibleByConstruction(const fam::FamilyConfig& fc, const fam::SceneInstance& s) {
+  ASSERT_GE(s.witness.size(), 2u);
+  ASSERT_TRUE(s.occupancy);
+  const double clr = fc.clearance + (s.map.boxes.empty() ? 0.0 : s.map.resolution);
+  const StartState& st = s.request.start;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(st.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  for (size_t k = 0; k + 1 < s.witness.size(); ++k)
+    for (int i = 0; i <= 20; ++i) {
+      const Eigen::Vector3d x = s.witness[k] + (s.witness[k + 1] - s.witness[k]) * (i / 20.0);
+      std::vector<Eigen::Vector3d> hull;
+      for (const auto& v : robotHullVerticesBody(fc.robot, st.joints)) hull.push_back(x + R * v);
+      ASSERT_TRUE(fam::hullClear(hull, s.obstacles(), clr)) << s.family << " seed " << s.seed << " at " << x.transpose();
+      for (const auto& p : hull) ASSERT_TRUE(s.occupancy->inBounds(p));
+    }
+  EXPECT_LT((st.position - s.witness.front()).norm(), 1e-12);
+  const ArmKinematics arm = armForwardKinematics(fc.robot, st.joints);
+  EXPECT_LT((s.request.goal.position - (s.witness.back() + R * arm.end_effector)).norm(), 1e-9);
+  EXPECT_GT(s.route_length_m, 0.5);
+}
+
+/// Plans with the shipped defaults (generous caps) and audits the result exactly.
+void expectPlannedSafely(const fam::FamilyConfig& fc, const fam::SceneInstance& s) {
+  PlannerConfig pc;
+  pc.max_solve_time_s = 60.0;
+  pc.corridor.jps_time_limit_s = 60.0;
+  const PlanResult r = CoupledPlanner(fc.robot, pc).plan(s.request, *s.occupancy);
+  ASSERT_TRUE(r.ok()) << s.family << " seed " << s.seed << " (" << s.label << "): " << toString(r.status) << ": "
+                      << r.reason;
+  double hit_t = 0.0;
+  EXPECT_GE(fam::trajectoryClearance(fc.robot, r.trajectory, s.obstacles(), 0.01, &hit_t), 0.0)
+      << s.family << " seed " << s.seed << ": the hull meets an obstacle at t = " << hit_t << " s";
+  const TrajectoryAudit a = auditTrajectory(fc.robot, pc.limits, s.request, r.trajectory, {}, 0.005);
+  EXPECT_TRUE(a.limitsWithin(0.01)) << s.family << " seed " << s.seed;
+  EXPECT_LT(a.ee_position_error, 1e-3) << s.family << " seed " << s.seed;
+  EXPECT_LT(a.start_error, 1e-6);
+  if (s.request.goal.mode == DirectionMode::kFixed) {
+    EXPECT_LT(a.ee_direction_error_deg, 0.1);
+  } else if (s.request.goal.mode == DirectionMode::kRange) {
+    EXPECT_LT(a.ee_direction_range_excess, 1e-6);
+  }
+  EXPECT_GT(r.stats.search_clearance_m, 0.0);
+}
+
+}  // namespace
+
+TEST(SceneFamilies, GeneratorsAreFeasibleByConstructionAndSeeded) {
+  const fam::FamilyConfig fc = familyConfig();
+  for (uint32_t seed = 1; seed <= 8; ++seed) {
+    expectFeasibleByConstruction(fc, fam::makeWindow(fc, seed, (seed % 4) / 3.0));
+    expectFeasibleByConstruction(fc, fam::makeRecess(fc, seed, seed % 2 == 0));
+    expectFeasibleByConstruction(fc, fam::makePillars(fc, seed, 0.1 + 0.05 * seed));
+    expectFeasibleByConstruction(fc, fam::makeSlalom(fc, seed, 1 + static_cast<int>(seed)));
+  }
+  // Same seed, same scene.
+  const fam::SceneInstance a = fam::makePillars(fc, 7, 0.4), b = fam::makePillars(fc, 7, 0.4);
+  ASSERT_EQ(a.map.boxes.size(), b.map.boxes.size());
+  for (size_t i = 0; i < a.map.boxes.size(); ++i) EXPECT_EQ(a.map.boxes[i].min, b.map.boxes[i].min);
+  EXPECT_EQ(a.request.goal.position, b.request.goal.position);
+}
+
+TEST(SceneFamilies, WindowsAreFlownThrough) {
+  const fam::FamilyConfig fc = familyConfig();
+  for (uint32_t seed : {11u, 12u, 13u}) expectPlannedSafely(fc, fam::makeWindow(fc, seed, (seed - 11) / 2.0));
+}
+
+TEST(SceneFamilies, RecessGoalsAreReachedWithFixedAndRangeDirections) {
+  const fam::FamilyConfig fc = familyConfig();
+  for (uint32_t seed : {21u, 22u, 23u, 24u}) expectPlannedSafely(fc, fam::makeRecess(fc, seed, seed % 2 == 0));
+}
+
+TEST(SceneFamilies, PillarForestsAreCrossed) {
+  const fam::FamilyConfig fc = familyConfig();
+  for (uint32_t seed : {31u, 32u}) expectPlannedSafely(fc, fam::makePillars(fc, seed, seed == 31 ? 0.2 : 0.45));
+}
+
+TEST(SceneFamilies, SlalomsAreFlown) {
+  const fam::FamilyConfig fc = familyConfig();
+  for (int k : {1, 2, 3}) expectPlannedSafely(fc, fam::makeSlalom(fc, 1033 + k, k));
+}
+
+TEST(SceneFamilies, PaperMapRoutes) {
+  const fam::FamilyConfig fc = familyConfig();
+  for (const char* name : {"s1", "s2a"}) {
+    const io::Scenario sc = io::loadScenario(std::string(AM_CONFIG_DIR) + "/scenarios/" + name + ".yaml");
+    const std::shared_ptr<const am_mapping::OccupancyMap> map(am_mapping::OccupancyMap::fromSpec(sc.map));
+    const fam::RouteGenerator gen(fc, std::string("paper_") + name, sc.map, map, 2.5, sc.request.start.position, 1e9);
+    for (uint32_t seed : {51u, 52u}) {
+      const fam::SceneInstance s = gen.make(seed, seed == 52u);
+      expectFeasibleByConstruction(fc, s);
+      expectPlannedSafely(fc, s);
+    }
+  }
+}
+
+TEST(SceneFamilies, BuildingRoute) {
+  // The repository's copy of the real map (am_mapping/test/data), a route of >= 15 m along the
+  // hallway; audited against the occupied voxels themselves.
+  const fam::FamilyConfig fc = familyConfig();
+  const std::shared_ptr<const am_mapping::OccupancyMap> map(
+      am_mapping::OccupancyMap::loadBt(std::string(AM_CONFIG_DIR) + "/../am_mapping/test/data/geb079.bt"));
+  am_mapping::MapSpec spec;
+  spec.bounds_min = map->boundsMin();
+  spec.bounds_max = map->boundsMax();
+  spec.resolution = map->resolution();
+  const fam::RouteGenerator gen(fc, "building", spec, map, 15.0, Eigen::Vector3d(-5.6, 0.0, 1.1), 0.4);
+  const fam::SceneInstance s = gen.make(61, false);
+  expectFeasibleByConstruction(fc, s);
+  EXPECT_GE((s.witness.back() - s.witness.front()).norm(), 15.0);
+  expectPlannedSafely(fc, s);
+}
