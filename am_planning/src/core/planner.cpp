@@ -329,7 +329,9 @@ class PlanRun {
   double remaining() const { return cfg_.max_solve_time_s - msSince(t0_) / 1000.0; }
   std::string checkRequest() const;
   EndChoice chooseEnd() const;
-  bool endPoseFree(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body) const;
+  /// `why` (optional) gets the reason when the pose is not free.
+  bool endPoseFree(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body,
+                   std::string* why = nullptr) const;
   bool solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, const std::vector<Eigen::Vector3d>& wps,
                        const EndChoice& end, bool restart, PlanStatus* fail_status, std::string* fail_reason);
   std::string verify(CoupledNlp& nlp, const Eigen::VectorXd& z, DenseCheck* dc) const;
@@ -365,25 +367,53 @@ std::string PlanRun::checkRequest() const {
   return "";
 }
 
-bool PlanRun::endPoseFree(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body) const {
+bool PlanRun::endPoseFree(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body,
+                          std::string* why) const {
   const Eigen::Matrix3d R = rotZ(yaw);
   const Eigen::Vector3d pee = armForwardKinematics(robot_, th).end_effector;
   const Eigen::Vector3d x = req_.goal.position - R * pee;
   *body = x;
   const double reach = cfg_.envelope == Envelope::kSphere ? cfg_.sphere_radius : 0.35;
   for (int d = 0; d < 3; ++d)
-    if (x(d) - reach < map_.boundsMin()(d) || x(d) + reach > map_.boundsMax()(d)) return false;
+    if (x(d) - reach < map_.boundsMin()(d) || x(d) + reach > map_.boundsMax()(d)) {
+      if (why) *why = "the robot at " + vecStr(x) + " would leave the map bounds";
+      return false;
+    }
   const double res = map_.resolution();
-  if (cfg_.envelope == Envelope::kSphere)
-    return map_.distanceToObstacle(x, cfg_.sphere_radius + 1.0) >= cfg_.sphere_radius + cfg_.safety_margin + res;
+  if (cfg_.envelope == Envelope::kSphere) {
+    const double dist = map_.distanceToObstacle(x, cfg_.sphere_radius + 1.0);
+    if (dist >= cfg_.sphere_radius + cfg_.safety_margin + res) return true;
+    if (why) {
+      std::ostringstream w;
+      w.precision(3);
+      w << "the sphere envelope at " << vecStr(x) << " has " << dist << " m to the nearest obstacle, it needs "
+        << cfg_.sphere_radius + cfg_.safety_margin + res << " m";
+      *why = w.str();
+    }
+    return false;
+  }
   // The hull must be free with room to spare: the last corridor polyhedron must hold it.
   for (const auto& p : hullProbePoints(robot_, x, R, th, 0.5 * res))
-    if (map_.isOccupied(p)) return false;
+    if (map_.isOccupied(p)) {
+      if (why) *why = "the robot hull at " + vecStr(x) + " meets an occupied voxel near " + vecStr(p);
+      return false;
+    }
   // Clearance for the corridor decomposition around the goal; the end effector itself sits
   // on the goal point (already checked free), which may be right at an obstacle surface.
   const std::vector<Eigen::Vector3d> vb = robotHullVerticesBody(robot_, th);
-  for (size_t k = 0; k + 1 < vb.size(); ++k)
-    if (map_.distanceToObstacle(x + R * vb[k], 1.0) < cfg_.safety_margin + clearance) return false;
+  for (size_t k = 0; k + 1 < vb.size(); ++k) {
+    const double dist = map_.distanceToObstacle(x + R * vb[k], 1.0);
+    if (dist < cfg_.safety_margin + clearance) {
+      if (why) {
+        std::ostringstream w;
+        w.precision(3);
+        w << "the robot hull at " << vecStr(x) << " has a vertex " << dist << " m from an obstacle (needs "
+          << cfg_.safety_margin + clearance << " m)";
+        *why = w.str();
+      }
+      return false;
+    }
+  }
   return true;
 }
 
@@ -505,6 +535,8 @@ EndChoice PlanRun::chooseEnd() const {
   bool any_in_bounds = false;
   const EndCandidate* best = nullptr;
   Eigen::Vector3d body;
+  std::string first_why;  // why the cheapest in-map candidate is not free (for the reason)
+  int tested_total = 0;
   // First pass wants 0.1 m around the hull (room for the goal polyhedron); the second accepts
   // 0.02 m. Bounded work: the ordering puts the cheap moves first.
   for (double clearance : {0.1, 0.02}) {
@@ -526,7 +558,8 @@ EndChoice PlanRun::chooseEnd() const {
       for (int d = 0; d < 3; ++d) inb = inb && x(d) > map_.boundsMin()(d) && x(d) < map_.boundsMax()(d);
       any_in_bounds = any_in_bounds || inb;
       if (!inb) continue;
-      if (endPoseFree(c.yaw, {c.theta1, c.theta2}, clearance, &body)) {
+      ++tested_total;
+      if (endPoseFree(c.yaw, {c.theta1, c.theta2}, clearance, &body, first_why.empty() ? &first_why : nullptr)) {
         best = &c;
         break;
       }
@@ -535,7 +568,9 @@ EndChoice PlanRun::chooseEnd() const {
   }
   if (!best) {
     out.status = any_in_bounds ? PlanStatus::kGoalInCollision : PlanStatus::kGoalOutOfWorkspace;
-    out.reason = any_in_bounds ? "no collision-free robot pose reaches the end-effector goal " + vecStr(g.position)
+    out.reason = any_in_bounds ? "no collision-free robot pose reaches the end-effector goal " + vecStr(g.position) +
+                                     (g.mode == DirectionMode::kNone ? "" : " with the requested direction") + " (" +
+                                     std::to_string(tested_total) + " end poses tried; the cheapest: " + first_why + ")"
                                : "the end-effector goal " + vecStr(g.position) + " needs the multirotor outside the map";
     return out;
   }
