@@ -1,0 +1,65 @@
+// Planner stages of issue 12: the search-clearance ladder and the trapezoidal time allocation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../../src/core/planner_time_allocation.h"
+#include "am_planning/planner.h"
+
+using namespace am_planning;
+
+TEST(SearchClearances, GenerousToTightDownToWhatTheHullPasses) {
+  const RobotConfig robot;
+  PlannerConfig cfg;
+  const std::vector<double> c = searchClearances(robot, cfg, Eigen::Vector2d(0.6, -0.9), 0.1);
+  ASSERT_GE(c.size(), 3u);
+  EXPECT_DOUBLE_EQ(c.front(), cfg.corridor.inflation_radius);
+  for (size_t k = 1; k < c.size(); ++k) {
+    EXPECT_LT(c[k], c[k - 1]);
+    EXPECT_LE(c[k - 1] - c[k], 0.05 + 1e-9);
+  }
+  // The hull at (0.6, -0.9) is ~0.22 m high (rotor plane to elbow): the tightest clearance is
+  // half of that, above one voxel, and far below half the rotor span (0.345 m).
+  EXPECT_GE(c.back(), 0.1 - 1e-12);
+  EXPECT_LT(c.back(), 0.2);
+  // A coarse map floors it at one voxel; a given minimum replaces the derived one.
+  EXPECT_DOUBLE_EQ(searchClearances(robot, cfg, Eigen::Vector2d(0.6, -0.9), 0.25).back(), 0.25);
+  cfg.min_search_clearance = 0.3;
+  const std::vector<double> m = searchClearances(robot, cfg, Eigen::Vector2d(0.6, -0.9), 0.1);
+  EXPECT_DOUBLE_EQ(m.back(), 0.3);
+  cfg.min_search_clearance = cfg.corridor.inflation_radius;
+  EXPECT_EQ(searchClearances(robot, cfg, Eigen::Vector2d(0.6, -0.9), 0.1).size(), 1u);
+  // The sphere keeps its radius.
+  cfg.envelope = Envelope::kSphere;
+  const std::vector<double> s = searchClearances(robot, cfg, Eigen::Vector2d(0.6, -0.9), 0.1);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.front(), cfg.sphere_radius);
+}
+
+TEST(SearchClearances, BuildersAreSharedPerClearance) {
+  CorridorBuilderSet set{am_mapping::CorridorConfig{}};
+  const auto a = set.get(0.35), b = set.get(0.3500001), c = set.get(0.3);
+  EXPECT_EQ(a.get(), b.get());
+  EXPECT_NE(a.get(), c.get());
+  EXPECT_DOUBLE_EQ(c->config().inflation_radius, 0.3);
+  EXPECT_THROW(set.get(-1.0), std::invalid_argument);
+}
+
+TEST(TimeAllocation, StraightLineIsOneTrapezoidAndTurnsAreSlower) {
+  const double v = 1.5, a = 1.0;
+  // 6 m straight in three pieces: the rest-to-rest trapezoid 6 / 1.5 + 1.5 / 1 = 5.5 s.
+  const std::vector<Eigen::Vector3d> line = {{0, 0, 0}, {2, 0, 0}, {4, 0, 0}, {6, 0, 0}};
+  const std::vector<double> t = detail::trapezoidalSegmentTimes(line, v, a);
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_NEAR(t[0] + t[1] + t[2], 5.5, 1e-9);
+  EXPECT_NEAR(t[0], t[2], 1e-9);  // symmetric
+  // The same length with a right angle in the middle takes longer; a reversal stops.
+  const std::vector<double> bend = detail::trapezoidalSegmentTimes({{0, 0, 0}, {3, 0, 0}, {3, 3, 0}}, v, a);
+  EXPECT_GT(bend[0] + bend[1], 5.5);
+  const std::vector<double> back = detail::trapezoidalSegmentTimes({{0, 0, 0}, {2, 0, 0}, {0, 0, 0}}, v, a);
+  EXPECT_NEAR(back[0], 2.0 * std::sqrt(2.0 / a), 1e-9);  // 2 m rest to rest, v_max not reached
+  // A zero-length piece takes no time.
+  const std::vector<double> z = detail::trapezoidalSegmentTimes({{0, 0, 0}, {0, 0, 0}, {1, 0, 0}}, v, a);
+  EXPECT_EQ(z[0], 0.0);
+  EXPECT_NEAR(z[1], 2.0, 1e-9);
+}
