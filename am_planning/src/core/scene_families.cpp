@@ -91,6 +91,15 @@ struct Frame {
   Eigen::Vector3d origin{Eigen::Vector3d::Zero()};
   Eigen::Vector3d toWorld(const Eigen::Vector3d& p) const { return rotZ(heading) * p + origin; }
   Eigen::Vector3d dirToWorld(const Eigen::Vector3d& d) const { return rotZ(heading) * d; }
+  /// The world-aligned bounds of the local box [lmin, lmax] into spec.
+  void worldBounds(const Eigen::Vector3d& lmin, const Eigen::Vector3d& lmax, am_mapping::MapSpec* spec) const {
+    spec->bounds_min = spec->bounds_max = toWorld(lmin);
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3d p = toWorld({(c & 1) ? lmax.x() : lmin.x(), (c & 2) ? lmax.y() : lmin.y(), (c & 4) ? lmax.z() : lmin.z()});
+      spec->bounds_min = spec->bounds_min.cwiseMin(p);
+      spec->bounds_max = spec->bounds_max.cwiseMax(p);
+    }
+  }
   am_mapping::BoxObstacle box(const Eigen::Vector3d& lmin, const Eigen::Vector3d& lmax) const {
     const Eigen::Vector3d c = toWorld(0.5 * (lmin + lmax));
     Eigen::Vector3d h = 0.5 * (lmax - lmin);
@@ -159,6 +168,17 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 
   return buf;
 }
 
+/// The arm of the box families (the shipped scenarios' start joints): folded forward.
+const Eigen::Vector2d kCarryJoints(0.6, -0.9);
+
+SceneInstance blank(const char* family, uint32_t seed, const FamilyConfig& cfg) {
+  SceneInstance s;
+  s.family = family;
+  s.seed = seed;
+  s.map.resolution = cfg.resolution;
+  return s;
+}
+
 [[noreturn]] void giveUp(const char* family, uint32_t seed) {
   throw std::runtime_error(std::string(family) + ": no feasible instance for seed " + std::to_string(seed));
 }
@@ -178,7 +198,7 @@ void crossSection(const RobotConfig& robot, double rel, const Eigen::Vector2d& j
 
 SceneInstance makeWindow(const FamilyConfig& cfg, uint32_t seed, double sweep) {
   Rng rng(seed);
-  const Eigen::Vector2d joints(0.6, -0.9);
+  const Eigen::Vector2d& joints = kCarryJoints;
   // The yaw (relative to the route) with the narrowest cross-section.
   double rel = 0.0, best_w = 1e9;
   Eigen::Vector2d ylim, zlim;
@@ -190,10 +210,7 @@ SceneInstance makeWindow(const FamilyConfig& cfg, uint32_t seed, double sweep) {
   const double pad = 2.0 * (cfg.clearance + cfg.resolution) + 0.02;
   const double w_min = ylim(1) - ylim(0) + pad, h_min = zlim(1) - zlim(0) + pad;
   for (int attempt = 0; attempt < cfg.max_attempts; ++attempt) {
-    SceneInstance s;
-    s.family = "window";
-    s.seed = seed;
-    s.map.resolution = cfg.resolution;
+    SceneInstance s = blank("window", seed, cfg);
     s.map.bounds_min = Eigen::Vector3d(-3.0, -3.0, 0.0);
     s.map.bounds_max = Eigen::Vector3d(3.0, 3.0, 2.6);
     Frame f;
@@ -225,21 +242,13 @@ SceneInstance makeWindow(const FamilyConfig& cfg, uint32_t seed, double sweep) {
 SceneInstance makeRecess(const FamilyConfig& cfg, uint32_t seed, bool range_direction) {
   Rng rng(seed);
   for (int attempt = 0; attempt < cfg.max_attempts; ++attempt) {
-    SceneInstance s;
-    s.family = "recess";
-    s.seed = seed;
-    s.map.resolution = cfg.resolution;
+    SceneInstance s = blank("recess", seed, cfg);
     const double W = uni(rng, 0.45, 0.9), H = uni(rng, 0.3, 0.6), D = uni(rng, 0.3, 0.6), e = uni(rng, 0.0, 0.2);
     Frame f;
     f.heading = 0.5 * M_PI * std::uniform_int_distribution<int>(0, 3)(rng);
     // Local: the shelf front at x = 0, the robot on x < 0; world bounds from the local ones.
     const Eigen::Vector3d lmin(-4.0, -2.0, 0.0), lmax(D + 0.3, 2.0, 2.6);
-    s.map.bounds_min = s.map.bounds_max = f.toWorld(lmin);
-    for (int c = 0; c < 8; ++c) {
-      const Eigen::Vector3d p = f.toWorld({(c & 1) ? lmax.x() : lmin.x(), (c & 2) ? lmax.y() : lmin.y(), (c & 4) ? lmax.z() : lmin.z()});
-      s.map.bounds_min = s.map.bounds_min.cwiseMin(p);
-      s.map.bounds_max = s.map.bounds_max.cwiseMax(p);
-    }
+    f.worldBounds(lmin, lmax, &s.map);
     const double zb = uni(rng, 0.6, 1.4), X = D + 0.4, Y = 2.5, top = 2.8;
     s.map.boxes = {f.box({0, -Y, -0.2}, {X, Y, zb}), f.box({0, -Y, zb + H}, {X, Y, top}),
                    f.box({0, -Y, zb}, {X, -W / 2, zb + H}), f.box({0, W / 2, zb}, {X, Y, zb + H}),
@@ -277,12 +286,9 @@ SceneInstance makeRecess(const FamilyConfig& cfg, uint32_t seed, bool range_dire
 
 SceneInstance makePillars(const FamilyConfig& cfg, uint32_t seed, double density) {
   Rng rng(seed);
-  const Eigen::Vector2d joints(0.6, -0.9);
+  const Eigen::Vector2d& joints = kCarryJoints;
   for (int attempt = 0; attempt < cfg.max_attempts; ++attempt) {
-    SceneInstance s;
-    s.family = "pillars";
-    s.seed = seed;
-    s.map.resolution = cfg.resolution;
+    SceneInstance s = blank("pillars", seed, cfg);
     s.map.bounds_min = Eigen::Vector3d(0, 0, 0);
     s.map.bounds_max = Eigen::Vector3d(8, 8, 2.6);
     const double z0 = uni(rng, 0.8, 1.6), z1 = uni(rng, 0.8, 1.6);
@@ -327,24 +333,16 @@ SceneInstance makePillars(const FamilyConfig& cfg, uint32_t seed, double density
 }
 
 SceneInstance makeSlalom(const FamilyConfig& cfg, uint32_t seed, int walls) {
+  const Eigen::Vector2d& joints = kCarryJoints;
   Rng rng(seed);
-  const Eigen::Vector2d joints(0.6, -0.9);
   for (int attempt = 0; attempt < cfg.max_attempts; ++attempt) {
-    SceneInstance s;
-    s.family = "slalom";
-    s.seed = seed;
-    s.map.resolution = cfg.resolution;
+    SceneInstance s = blank("slalom", seed, cfg);
     Frame f;
     f.heading = 0.5 * M_PI * std::uniform_int_distribution<int>(0, 3)(rng);
     const double sp = uni(rng, 1.7, 2.0), a = 0.6, half_y = 2.0, gap = 1.2, top = 2.8;
     const double len = sp * (walls + 1);
     const Eigen::Vector3d lmin(-0.8, -half_y, 0.0), lmax(len + 0.8, half_y, 2.6);
-    s.map.bounds_min = s.map.bounds_max = f.toWorld(lmin);
-    for (int c = 0; c < 8; ++c) {
-      const Eigen::Vector3d p = f.toWorld({(c & 1) ? lmax.x() : lmin.x(), (c & 2) ? lmax.y() : lmin.y(), (c & 4) ? lmax.z() : lmin.z()});
-      s.map.bounds_min = s.map.bounds_min.cwiseMin(p);
-      s.map.bounds_max = s.map.bounds_max.cwiseMax(p);
-    }
+    f.worldBounds(lmin, lmax, &s.map);
     const double z = uni(rng, 0.9, 1.5);
     const double first = std::uniform_int_distribution<int>(0, 1)(rng) ? 1.0 : -1.0;
     s.witness = {f.toWorld({0.0, 0.0, z})};
