@@ -34,12 +34,6 @@ struct ObstacleSet {
 /// (conservative: the grown box contains every point within `clearance` of the box).
 bool hullClear(const std::vector<Eigen::Vector3d>& hull, const ObstacleSet& obstacles, double clearance);
 
-/// The largest level of {0.10, 0.05, 0.03, 0.02, 0.01, 0.005, 0} (m) that the trajectory keeps
-/// from every obstacle at samples every dt (a lower bound of its clearance); -1 when the hull
-/// intersects an obstacle somewhere (an unsafe trajectory). `first_hit_t` gets that instant.
-double trajectoryClearance(const RobotConfig& robot, const CoupledTrajectory& traj, const ObstacleSet& obstacles,
-                           double dt, double* first_hit_t = nullptr);
-
 /// One generated scene: a map, a plan request and the known collision-free motion.
 struct SceneInstance {
   std::string family;  ///< "window", "recess", "pillars", "slalom", "building", "paper_s1", ...

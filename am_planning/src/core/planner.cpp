@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "am_planning/coupled_nlp.h"
+#include "am_planning/trajectory_audit.h"
 #include "planner_time_allocation.h"
 
 namespace am_planning {
@@ -52,6 +53,11 @@ std::string PlannerConfig::validate() const {
   if (!(weights.time > 0.0)) why << "weights[3] (time) must be > 0 (got " << weights.time << "); ";
   if (!(sphere_radius > 0.0)) why << "sphere_radius must be > 0 (got " << sphere_radius << "); ";
   if (!(safety_margin >= 0.0)) why << "safety_margin must be >= 0 (got " << safety_margin << "); ";
+  if (!(audit.separation_m >= 0.0 && audit.separation_m < TrajectoryAudit::kSeparationCap))
+    why << "audit.separation_m must be in [0, " << TrajectoryAudit::kSeparationCap << ") m (got " << audit.separation_m << "); ";
+  for (double tol : {audit.limit_ratio, audit.joint_limit_rad, audit.start_error, audit.end_rate, audit.ee_position_m,
+                     audit.ee_direction_deg, audit.ee_range_excess})
+    if (!(tol >= 0.0 && std::isfinite(tol))) why << "audit tolerances must be finite and >= 0 (got " << tol << "); ";
   auto odd = [&](int deg, const char* name, int min_deg) {
     if (deg < min_deg || deg % 2 == 0) why << name << " must be odd and >= " << min_deg << " (got " << deg << "); ";
   };
@@ -81,6 +87,25 @@ Eigen::Matrix3d rotZ(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d
 
 bool finite(const Eigen::MatrixXd& m) { return m.allFinite(); }
 
+/// Text of an NLopt result code. Our own: nlopt_result_to_string() only exists from NLopt
+/// 2.6.2 on, and nlopt.h has no version macro to test for it (Noetic ships 2.6.1).
+const char* nloptResultText(nlopt_result code) {
+  switch (code) {
+    case NLOPT_FAILURE: return "generic failure";
+    case NLOPT_INVALID_ARGS: return "invalid arguments";
+    case NLOPT_OUT_OF_MEMORY: return "out of memory";
+    case NLOPT_ROUNDOFF_LIMITED: return "roundoff limited";
+    case NLOPT_FORCED_STOP: return "forced stop";
+    case NLOPT_SUCCESS: return "success";
+    case NLOPT_STOPVAL_REACHED: return "stopval reached";
+    case NLOPT_FTOL_REACHED: return "ftol reached";
+    case NLOPT_XTOL_REACHED: return "xtol reached";
+    case NLOPT_MAXEVAL_REACHED: return "maxeval reached";
+    case NLOPT_MAXTIME_REACHED: return "maxtime reached";
+    default: return "unknown result";
+  }
+}
+
 /// World hull points at one state: vertices, plus points along every vertex pair (a web that
 /// covers edges and diagonals of the hull), spaced at most `spacing`.
 std::vector<Eigen::Vector3d> hullProbePoints(const RobotConfig& robot, const Eigen::Vector3d& x, const Eigen::Matrix3d& R,
@@ -95,15 +120,6 @@ std::vector<Eigen::Vector3d> hullProbePoints(const RobotConfig& robot, const Eig
       for (int m = 1; m < k; ++m) w.push_back(w[i] + (w[j] - w[i]) * (static_cast<double>(m) / k));
     }
   return w;
-}
-
-bool anyOccupied(const am_mapping::OccupancyMap& map, const std::vector<Eigen::Vector3d>& pts, Eigen::Vector3d* hit) {
-  for (const auto& p : pts)
-    if (map.isOccupied(p)) {
-      if (hit) *hit = p;
-      return true;
-    }
-  return false;
 }
 
 std::string vecStr(const Eigen::Vector3d& v) {
@@ -336,8 +352,11 @@ class PlanRun {
                        const EndChoice& end, bool restart, PlanStatus* fail_status, std::string* fail_reason);
   std::string verify(CoupledNlp& nlp, const Eigen::VectorXd& z, DenseCheck* dc) const;
 
+  /// The exact audit of a solved trajectory (see trajectory_audit.h); empty when it passes.
+  std::string auditResult(const CoupledTrajectory& traj, TrajectoryAudit* audit) const;
+
   const RobotConfig& robot_;
-  const PlannerConfig& cfg_;
+  PlannerConfig cfg_;  ///< a copy: an audit repair raises its safety margin for a re-solve
   const PlanRequest& req_;
   const am_mapping::OccupancyMap& map_;
   const CorridorBuilderSet* builders_;  ///< one per search clearance, shared across calls
@@ -654,19 +673,8 @@ std::string PlanRun::verify(CoupledNlp& nlp, const Eigen::VectorXd& z, DenseChec
   if ((end.ee_position - req_.goal.position).norm() > 1e-6) return "end-effector position misses the goal";
   if (req_.goal.mode == DirectionMode::kFixed && (end.ee_direction - req_.goal.direction.normalized()).norm() > 1e-6)
     return "end-effector direction misses the goal";
-  // Against the real map: the rotated hull web, every 0.05 s (the corridor check above is the
-  // dense one; the corridor holds no occupied voxel by construction, so this catches gaps).
-  const double res = map_.resolution();
-  for (double t = 0.0;; t += 0.05) {
-    const double tc = std::min(t, traj.duration());
-    const CoupledState s = traj.sample(robot_, tc);
-    Eigen::Vector3d hit;
-    if (anyOccupied(map_, hullProbePoints(robot_, s.position, s.R_W_B, s.joints, res), &hit)) {
-      why << "robot hull meets an occupied voxel at t = " << tc << " s near " << vecStr(hit);
-      return why.str();
-    }
-    if (tc >= traj.duration()) break;
-  }
+  // The check against the true geometry (boxes, occupied voxels) is the exact audit that
+  // gates the success in run().
   return "";
 }
 
@@ -855,7 +863,7 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
     }
     if (so.code < 0 && so.code != NLOPT_ROUNDOFF_LIMITED) {
       *fail_status = PlanStatus::kSolverFailure;
-      *fail_reason = std::string("SLSQP failed: ") + nlopt_result_to_string(so.code);
+      *fail_reason = std::string("SLSQP failed: ") + nloptResultText(so.code);
       // Infeasible linearisations usually mean the corridor is too tight: let the caller
       // retry with more segments.
       return false;
@@ -895,6 +903,12 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
       for (const auto& w : dc.worst) std::fprintf(stderr, "  dense worst: seg %d frac %.4f\n", w.segment, w.fraction);
     }
     if (!violated) break;
+    // Only the sampled rows are short, by less than their extra inner margin (sample_margin),
+    // while the continuous trajectory itself keeps the required clearance and limits: that
+    // is what verify() and the exact audit certify, so let them decide instead of failing
+    // (e.g. an EE goal deep in a recess, where SLSQP stalls microns short of the extra margin).
+    const bool dense_ok = dc.max_violation <= 1e-3 && dc.min_clearance >= cfg_.safety_margin;
+    if (added_screen == 0 && added_dense == 0 && dense_ok) break;
     // SLSQP sometimes stops (ftol) on a slightly infeasible point; a restart from there,
     // with a fresh quasi-Newton model, usually repairs it. Give up after two such stalls.
     if (added_screen == 0 && added_dense == 0 && ++stalls < 2) continue;
@@ -928,6 +942,14 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
   return true;
 }
 
+std::string PlanRun::auditResult(const CoupledTrajectory& traj, TrajectoryAudit* audit) const {
+  AuditGeometry geo;
+  geo.boxes = map_.boxes();
+  geo.map = &map_;
+  *audit = auditTrajectory(robot_, cfg_.limits, req_, traj, geo, 0.01);
+  return audit->firstViolation(cfg_.audit);
+}
+
 PlanResult PlanRun::run() {
   const std::string cfg_err = cfg_.validate();
   if (!cfg_err.empty()) return fail(PlanStatus::kInvalidRequest, "planner config: " + cfg_err);
@@ -939,9 +961,40 @@ PlanResult PlanRun::run() {
   if (!map_.inBounds(st.position)) return fail(PlanStatus::kStartInCollision, "start " + vecStr(st.position) + " is outside the map");
   {
     const Eigen::Matrix3d R0 = attitudeFromFlatOutputs(st.acceleration, st.yaw);
+    // The whole start hull must lie in the map bounds: nothing outside them is mapped, and
+    // no corridor polyhedron (clipped to the bounds) can hold it.
+    double out = 0.0;
+    Eigen::Vector3d worst = st.position;
+    for (const auto& v : robotHullVerticesBody(robot_, st.joints)) {
+      const Eigen::Vector3d p = st.position + R0 * v;
+      const double o = std::max((map_.boundsMin() - p).maxCoeff(), (p - map_.boundsMax()).maxCoeff());
+      if (o > out) {
+        out = o;
+        worst = p;
+      }
+    }
+    if (out > 0.0) {
+      std::ostringstream w;
+      w.precision(3);
+      w << "the robot hull at the start leaves the map bounds by " << out << " m (hull point " << vecStr(worst)
+        << ", bounds " << vecStr(map_.boundsMin()) << " .. " << vecStr(map_.boundsMax()) << ")";
+      return fail(PlanStatus::kStartInCollision, w.str());
+    }
+    // Exact: the rotated start hull against the voxel cubes (and the boxes themselves).
+    std::vector<Eigen::Vector3d> hull0;
+    for (const auto& v : robotHullVerticesBody(robot_, st.joints)) hull0.push_back(st.position + R0 * v);
     Eigen::Vector3d hit;
-    if (anyOccupied(map_, hullProbePoints(robot_, st.position, R0, st.joints, 0.5 * map_.resolution()), &hit))
-      return fail(PlanStatus::kStartInCollision, "robot hull at the start meets an occupied voxel near " + vecStr(hit));
+    const double sep0 = hullMapSeparation(hull0, map_, 1e-9, &hit);
+    if (sep0 < 0.0) {
+      std::ostringstream w;
+      w.precision(3);
+      w << "robot hull at the start meets the occupied voxel at " << vecStr(hit) << " (depth " << -sep0 << " m)";
+      return fail(PlanStatus::kStartInCollision, w.str());
+    }
+    for (const auto& b : map_.boxes())
+      if (hullBoxSeparation(hull0, b) < 0.0)
+        return fail(PlanStatus::kStartInCollision, "robot hull at the start meets the obstacle box " + vecStr(b.min) + " .. " +
+                                                       vecStr(b.max));
     if (cfg_.envelope == Envelope::kSphere && map_.distanceToObstacle(st.position, cfg_.sphere_radius + 0.5) < cfg_.sphere_radius)
       return fail(PlanStatus::kStartInCollision, "the sphere envelope (radius " + std::to_string(cfg_.sphere_radius) +
                                                      " m) at the start meets an obstacle");
@@ -1040,13 +1093,42 @@ PlanResult PlanRun::run() {
         fr = fr2;
       }
     }
+    // Only an audited trajectory is a success. A finding (the corridor or the sampled rows let
+    // the hull come closer to the true geometry than cfg_.audit.separation_m) is repaired by
+    // re-solving with the safety margin raised by the shortfall plus a centimetre, at most
+    // twice; then it is a failure that names the violation.
+    const double base_margin = cfg_.safety_margin;
+    for (int repair = 0; solved; ++repair) {
+      const auto t_audit = Clock::now();
+      const std::string bad = auditResult(result_.trajectory, &result_.stats.audit);
+      result_.stats.audit_time_ms += msSince(t_audit);
+      result_.stats.audit_violation = bad;
+      if (bad.empty()) break;
+      solved = false;
+      fs = PlanStatus::kSolverFailure;
+      fr = bad;
+      if (repair >= 2 || remaining() <= 0.0) break;
+      const TrajectoryAudit& au = result_.stats.audit;
+      const double depth =
+          std::max(0.0, cfg_.audit.separation_m - std::min(au.min_box_separation_m, au.min_voxel_separation_m));
+      cfg_.safety_margin += depth + 0.01;
+      ++result_.stats.audit_repairs;
+      PlanStatus fs2 = PlanStatus::kSolverFailure;
+      std::string fr2;
+      solved = solveOnCorridor(polys, wps, end, restarted, &fs2, &fr2);
+      if (!solved) fr = bad + "; re-solve with safety margin " + std::to_string(cfg_.safety_margin) + " m failed: " + fr2;
+    }
+    cfg_.safety_margin = base_margin;
     if (solved) {
       result_.status = PlanStatus::kSuccess;
       result_.reason = extra == 0 ? "ok" : "ok after adding " + std::to_string(extra) + " segment(s)";
       if (restarted) result_.reason += " (restarted with the end configuration pinned)";
+      if (result_.stats.audit_repairs > 0)
+        result_.reason += " (audit repaired with " + std::to_string(result_.stats.audit_repairs) + " re-solve(s))";
       result_.stats.total_time_ms = msSince(t0_);
       return result_;
     }
+    if (!fr.empty() && fr.rfind("audit:", 0) == 0) break;  // the audit's finding is the answer
     if (fs == PlanStatus::kTimeLimit || fs == PlanStatus::kNoCorridor || remaining() <= 0.0) break;
     // Paper's remedy for infeasibility: more segments. Split the longest piece of the
     // waypoint polyline in two (both halves keep its polyhedron).

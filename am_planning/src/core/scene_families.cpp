@@ -43,25 +43,6 @@ bool hullClear(const std::vector<Eigen::Vector3d>& hull, const ObstacleSet& obs,
   return true;
 }
 
-double trajectoryClearance(const RobotConfig& robot, const CoupledTrajectory& traj, const ObstacleSet& obs, double dt,
-                           double* first_hit_t) {
-  static const double kLevels[] = {0.10, 0.05, 0.03, 0.02, 0.01, 0.005, 0.0};
-  const int nl = static_cast<int>(sizeof kLevels / sizeof kLevels[0]);
-  int li = 0;
-  const double T = traj.duration();
-  const int steps = std::max(1, static_cast<int>(std::ceil(T / dt - 1e-9)));
-  for (int k = 0; k <= steps; ++k) {
-    const double t = std::min(T, k * dt);
-    const std::vector<Eigen::Vector3d> hull = robotHullWorld(robot, traj.sample(robot, t));
-    while (li < nl && !hullClear(hull, obs, kLevels[li])) ++li;
-    if (li == nl) {
-      if (first_hit_t) *first_hit_t = t;
-      return -1.0;
-    }
-  }
-  return kLevels[li];
-}
-
 ObstacleSet SceneInstance::obstacles() const {
   ObstacleSet o;
   o.boxes = map.boxes;

@@ -8,7 +8,7 @@
 // geb079.bt and on the paper's two maps. Each instance is planned with the polyhedron and the
 // sphere envelope (PlannerConfig defaults = config/planning.yaml); every success is
 // re-verified against the exact geometry (hull vs boxes, or vs occupied voxels for .bt maps)
-// every 10 ms. Prints one table (per family and envelope: instances, success %, failures by
+// every 10 ms (auditTrajectory). Prints one table (per family and envelope: instances, success %, failures by
 // status, median/p95 total ms, median T, the smallest clearance, unsafe successes) and writes
 // it as JSON (--json). Size: --scale 1 = 81 instances (two envelopes each), a few minutes.
 #include <unistd.h>
@@ -233,11 +233,17 @@ int main(int argc, char** argv) {
       r.iterations = res.stats.iterations;
       if (res.ok()) {
         r.T = res.trajectory.duration();
-        double hit_t = 0.0;
-        r.clearance = fam::trajectoryClearance(fc.robot, res.trajectory, s.obstacles(), 0.01, &hit_t);
-        const TrajectoryAudit a = auditTrajectory(fc.robot, pc.limits, s.request, res.trajectory, {}, 0.01);
+        // The exact audit against the scene's truth: its boxes, or the .bt voxels.
+        AuditGeometry geo;
+        geo.boxes = s.map.boxes;
+        if (s.map.boxes.empty()) geo.map = s.occupancy.get();
+        const TrajectoryAudit a = auditTrajectory(fc.robot, pc.limits, s.request, res.trajectory, geo, 0.01);
+        const bool boxes = !s.map.boxes.empty();
+        r.clearance = boxes ? a.min_box_separation_m : a.min_voxel_separation_m;
+        const int hits = boxes ? a.box_collisions : a.voxel_collisions;
         std::ostringstream v;
-        if (r.clearance < 0) v << "hull meets an obstacle at t=" << hit_t << " s; ";
+        if (hits > 0)
+          v << "hull meets an obstacle at t=" << (boxes ? a.first_collision_t : a.first_voxel_collision_t) << " s; ";
         if (!a.limitsWithin(0.01)) v << "limits exceeded; ";
         if (a.ee_position_error > 1e-3) v << "EE misses the goal by " << a.ee_position_error << " m; ";
         r.violation = v.str();

@@ -57,10 +57,14 @@ void expectPlannedSafely(const fam::FamilyConfig& fc, const fam::SceneInstance& 
   const PlanResult r = CoupledPlanner(fc.robot, pc).plan(s.request, *s.occupancy);
   ASSERT_TRUE(r.ok()) << s.family << " seed " << s.seed << " (" << s.label << "): " << toString(r.status) << ": "
                       << r.reason;
-  double hit_t = 0.0;
-  EXPECT_GE(fam::trajectoryClearance(fc.robot, r.trajectory, s.obstacles(), 0.01, &hit_t), 0.0)
-      << s.family << " seed " << s.seed << ": the hull meets an obstacle at t = " << hit_t << " s";
-  const TrajectoryAudit a = auditTrajectory(fc.robot, pc.limits, s.request, r.trajectory, {}, 0.005);
+  // The exact audit against the scene's truth: its boxes, or the .bt voxels.
+  AuditGeometry geo;
+  geo.boxes = s.map.boxes;
+  if (s.map.boxes.empty()) geo.map = s.occupancy.get();
+  const TrajectoryAudit a = auditTrajectory(fc.robot, pc.limits, s.request, r.trajectory, geo, 0.005);
+  EXPECT_EQ(a.box_collisions, 0) << s.family << " seed " << s.seed << " at t = " << a.first_collision_t;
+  EXPECT_EQ(a.voxel_collisions, 0) << s.family << " seed " << s.seed << " at t = " << a.first_voxel_collision_t;
+  EXPECT_GT(s.map.boxes.empty() ? a.min_voxel_separation_m : a.min_box_separation_m, 0.0);
   EXPECT_TRUE(a.limitsWithin(0.01)) << s.family << " seed " << s.seed;
   EXPECT_LT(a.ee_position_error, 1e-3) << s.family << " seed " << s.seed;
   EXPECT_LT(a.start_error, 1e-6);
