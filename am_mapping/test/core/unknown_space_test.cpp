@@ -71,7 +71,7 @@ TEST(UnknownSpace, FreeByDefaultOccupiedOnRequest) {
 
 TEST(UnknownSpace, Geb079HasUnknownSpaceInsideItsBounds) {
   // The repository's copy of the real map (test/data), loaded both ways.
-  const auto map = OccupancyMap::loadBt("data/geb079.bt");
+  const auto map = OccupancyMap::loadBt(std::string(AM_TEST_DATA_DIR) + "/geb079.bt");
   const std::size_t occupied = map->numOccupied();
   auto marked = std::make_unique<OccupancyMap>(*map);
   const std::size_t unknown = marked->markUnknownOccupied(map->tree());
