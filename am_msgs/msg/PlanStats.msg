@@ -21,3 +21,7 @@ float64 audit_min_box_separation_m    # smallest hull-box separation (m; < 0 pen
 float64 audit_min_voxel_separation_m  # smallest hull-voxel separation (m; < 0 penetration; capped at 0.2)
 uint32 audit_repairs            # re-solves with a larger margin after an audit finding
 float64 audit_time_ms           # time spent in the audit (part of total_time_ms)
+# Path search (issue 12): the clearance the corridor's path was searched with (tried from
+# planner.corridor.inflation_radius down to what the hull passes), and how many were tried.
+float64 search_clearance_m      # m
+uint32 corridor_attempts

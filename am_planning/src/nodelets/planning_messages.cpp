@@ -203,6 +203,8 @@ am_msgs::PlanResult resultToMsg(uint32_t goal_id, const PlanResult& result, cons
   r.stats.audit_min_box_separation_m = s.audit.min_box_separation_m;
   r.stats.audit_min_voxel_separation_m = s.audit.min_voxel_separation_m;
   r.stats.audit_repairs = static_cast<uint32_t>(std::max(0, s.audit_repairs));
+  r.stats.search_clearance_m = s.search_clearance_m;
+  r.stats.corridor_attempts = static_cast<uint32_t>(std::max(0, s.corridor_attempts));
   r.stats.audit_time_ms = s.audit_time_ms;
   if (result.ok() && !result.trajectory.empty()) {
     const CoupledState end = result.trajectory.sample(robot, result.trajectory.duration());

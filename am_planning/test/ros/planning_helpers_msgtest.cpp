@@ -252,8 +252,12 @@ TEST(PlanningMessages, ResultCarriesTheAudit) {
   res.stats.audit_violation = res.reason;
   res.stats.audit_repairs = 2;
   res.stats.audit_time_ms = 1.5;
+  res.stats.search_clearance_m = 0.35;
+  res.stats.corridor_attempts = 2;
   const RobotConfig robot;
   am_msgs::PlanResult m = resultToMsg(7, res, robot, "map", ros::Time(1.0));
+  EXPECT_DOUBLE_EQ(m.stats.search_clearance_m, 0.35);
+  EXPECT_EQ(m.stats.corridor_attempts, 2u);
   EXPECT_FALSE(m.stats.audit_passed);
   EXPECT_EQ(m.stats.audit_violation, res.reason);
   EXPECT_DOUBLE_EQ(m.stats.audit_dt_s, 0.01);
