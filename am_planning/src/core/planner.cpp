@@ -826,12 +826,13 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
     }
     return added;
   };
-  // Generous first screen (hull rows within 0.7 m of a face and 0.25 m of the face's nearest
+  // Generous first screen (hull rows within 0.7 m of a face and 0.4 m of the face's nearest
   // vertex, limit rows above 15 % of the limit with the matching sign): re-solves, which
   // restart SLSQP's quasi-Newton model, cost more than the extra rows. SLSQP's work per
-  // iteration grows with rows x variables^2, so the dominated vertex rows (about two thirds
-  // of the hull rows) are left out (slalom k=7: 13 segments, ~3,000 instead of ~9,000 rows).
-  screen(0.7, 0.85, 0.25, 0);
+  // iteration grows with rows x variables^2, so the dominated vertex rows are left out.
+  // (0.25 m cut more rows but let round 0 of some slaloms end 0.6 m outside the corridor,
+  // and the repair rounds then ran into the time cap.)
+  screen(0.7, 0.85, 0.4, 0);
 
   DenseCheck dc;
   const int max_rounds = 8;
