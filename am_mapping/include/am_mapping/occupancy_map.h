@@ -60,6 +60,10 @@ class OccupancyMap {
   /// box-vs-cube test; faces that only touch a voxel do not mark it), so the occupied voxels
   /// cover the box completely. The box is also kept in boxes().
   void addBox(const BoxObstacle& box);
+  /// Marks every voxel inside the bounds that `observed` has no node for (space it never
+  /// observed: neither free nor occupied) as occupied; `observed` may be this map's own tree.
+  /// Returns how many voxels were marked. (src/core/occupancy_map_unknown.cpp)
+  std::size_t markUnknownOccupied(const octomap::OcTree& observed);
   /// The exact obstacle geometry rasterised into this map by addBox (scenario boxes), in
   /// insertion order; empty for maps from clouds or .bt files. Planners audit against it.
   const std::vector<BoxObstacle>& boxes() const { return boxes_; }

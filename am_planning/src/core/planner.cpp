@@ -17,6 +17,7 @@
 
 #include "am_planning/coupled_nlp.h"
 #include "am_planning/trajectory_audit.h"
+#include "planner_time_allocation.h"
 
 namespace am_planning {
 
@@ -65,29 +66,13 @@ std::string PlannerConfig::validate() const {
   odd(joint_degree, "joint_degree", 3);
   if (max_iterations < 1) why << "max_iterations must be >= 1 (got " << max_iterations << "); ";
   if (!(max_solve_time_s > 0.0)) why << "max_solve_time_s must be > 0 (got " << max_solve_time_s << "); ";
+  if (!(min_search_clearance >= 0.0)) why << "min_search_clearance must be >= 0 (got " << min_search_clearance << "); ";
   if (max_extra_segments < 0) why << "max_extra_segments must be >= 0 (got " << max_extra_segments << "); ";
   return why.str();
 }
 
-namespace {
-/// The corridor search config actually used: the sphere baseline needs passages wide enough
-/// for the whole sphere, so it searches with that inflation.
-am_mapping::CorridorConfig effectiveCorridorConfig(const PlannerConfig& cfg) {
-  am_mapping::CorridorConfig c = cfg.corridor;
-  if (cfg.envelope == Envelope::kSphere) c.inflation_radius = std::max(c.inflation_radius, cfg.sphere_radius);
-  return c;
-}
-}  // namespace
-
-CoupledPlanner::CoupledPlanner(const RobotConfig& robot, const PlannerConfig& config) : robot_(robot), config_(config) {
-  // One builder for every call: its derived grids (inflation, surface) are cached per map
-  // revision, so replans on an unchanged map skip them.
-  try {
-    corridor_builder_ = std::make_shared<const am_mapping::CorridorBuilder>(effectiveCorridorConfig(config_));
-  } catch (const std::exception&) {
-    corridor_builder_.reset();  // invalid corridor config: plan() rebuilds and reports it
-  }
-}
+CoupledPlanner::CoupledPlanner(const RobotConfig& robot, const PlannerConfig& config)
+    : robot_(robot), config_(config), corridor_builders_(std::make_shared<const CorridorBuilderSet>(config.corridor)) {}
 
 namespace {
 
@@ -344,8 +329,8 @@ namespace {
 class PlanRun {
  public:
   PlanRun(const RobotConfig& robot, const PlannerConfig& cfg, const PlanRequest& req, const am_mapping::OccupancyMap& map,
-          const am_mapping::CorridorBuilder* builder)
-      : robot_(robot), cfg_(cfg), req_(req), map_(map), builder_(builder), t0_(Clock::now()) {}
+          const CorridorBuilderSet* builders)
+      : robot_(robot), cfg_(cfg), req_(req), map_(map), builders_(builders), t0_(Clock::now()) {}
 
   PlanResult run();
 
@@ -360,7 +345,9 @@ class PlanRun {
   double remaining() const { return cfg_.max_solve_time_s - msSince(t0_) / 1000.0; }
   std::string checkRequest() const;
   EndChoice chooseEnd() const;
-  bool endPoseFree(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body) const;
+  /// `why` (optional) gets the reason when the pose is not free.
+  bool endPoseFree(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body,
+                   std::string* why = nullptr) const;
   bool solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, const std::vector<Eigen::Vector3d>& wps,
                        const EndChoice& end, bool restart, PlanStatus* fail_status, std::string* fail_reason);
   std::string verify(CoupledNlp& nlp, const Eigen::VectorXd& z, DenseCheck* dc) const;
@@ -372,7 +359,7 @@ class PlanRun {
   PlannerConfig cfg_;  ///< a copy: an audit repair raises its safety margin for a re-solve
   const PlanRequest& req_;
   const am_mapping::OccupancyMap& map_;
-  const am_mapping::CorridorBuilder* builder_;  ///< shared across calls; null: build one here
+  const CorridorBuilderSet* builders_;  ///< one per search clearance, shared across calls
   Clock::time_point t0_;
   PlanResult result_;
 };
@@ -399,25 +386,53 @@ std::string PlanRun::checkRequest() const {
   return "";
 }
 
-bool PlanRun::endPoseFree(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body) const {
+bool PlanRun::endPoseFree(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body,
+                          std::string* why) const {
   const Eigen::Matrix3d R = rotZ(yaw);
   const Eigen::Vector3d pee = armForwardKinematics(robot_, th).end_effector;
   const Eigen::Vector3d x = req_.goal.position - R * pee;
   *body = x;
   const double reach = cfg_.envelope == Envelope::kSphere ? cfg_.sphere_radius : 0.35;
   for (int d = 0; d < 3; ++d)
-    if (x(d) - reach < map_.boundsMin()(d) || x(d) + reach > map_.boundsMax()(d)) return false;
+    if (x(d) - reach < map_.boundsMin()(d) || x(d) + reach > map_.boundsMax()(d)) {
+      if (why) *why = "the robot at " + vecStr(x) + " would leave the map bounds";
+      return false;
+    }
   const double res = map_.resolution();
-  if (cfg_.envelope == Envelope::kSphere)
-    return map_.distanceToObstacle(x, cfg_.sphere_radius + 1.0) >= cfg_.sphere_radius + cfg_.safety_margin + res;
+  if (cfg_.envelope == Envelope::kSphere) {
+    const double dist = map_.distanceToObstacle(x, cfg_.sphere_radius + 1.0);
+    if (dist >= cfg_.sphere_radius + cfg_.safety_margin + res) return true;
+    if (why) {
+      std::ostringstream w;
+      w.precision(3);
+      w << "the sphere envelope at " << vecStr(x) << " has " << dist << " m to the nearest obstacle, it needs "
+        << cfg_.sphere_radius + cfg_.safety_margin + res << " m";
+      *why = w.str();
+    }
+    return false;
+  }
   // The hull must be free with room to spare: the last corridor polyhedron must hold it.
   for (const auto& p : hullProbePoints(robot_, x, R, th, 0.5 * res))
-    if (map_.isOccupied(p)) return false;
+    if (map_.isOccupied(p)) {
+      if (why) *why = "the robot hull at " + vecStr(x) + " meets an occupied voxel near " + vecStr(p);
+      return false;
+    }
   // Clearance for the corridor decomposition around the goal; the end effector itself sits
   // on the goal point (already checked free), which may be right at an obstacle surface.
   const std::vector<Eigen::Vector3d> vb = robotHullVerticesBody(robot_, th);
-  for (size_t k = 0; k + 1 < vb.size(); ++k)
-    if (map_.distanceToObstacle(x + R * vb[k], 1.0) < cfg_.safety_margin + clearance) return false;
+  for (size_t k = 0; k + 1 < vb.size(); ++k) {
+    const double dist = map_.distanceToObstacle(x + R * vb[k], 1.0);
+    if (dist < cfg_.safety_margin + clearance) {
+      if (why) {
+        std::ostringstream w;
+        w.precision(3);
+        w << "the robot hull at " << vecStr(x) << " has a vertex " << dist << " m from an obstacle (needs "
+          << cfg_.safety_margin + clearance << " m)";
+        *why = w.str();
+      }
+      return false;
+    }
+  }
   return true;
 }
 
@@ -539,6 +554,8 @@ EndChoice PlanRun::chooseEnd() const {
   bool any_in_bounds = false;
   const EndCandidate* best = nullptr;
   Eigen::Vector3d body;
+  std::string first_why;  // why the cheapest in-map candidate is not free (for the reason)
+  int tested_total = 0;
   // First pass wants 0.1 m around the hull (room for the goal polyhedron); the second accepts
   // 0.02 m. Bounded work: the ordering puts the cheap moves first.
   for (double clearance : {0.1, 0.02}) {
@@ -560,7 +577,8 @@ EndChoice PlanRun::chooseEnd() const {
       for (int d = 0; d < 3; ++d) inb = inb && x(d) > map_.boundsMin()(d) && x(d) < map_.boundsMax()(d);
       any_in_bounds = any_in_bounds || inb;
       if (!inb) continue;
-      if (endPoseFree(c.yaw, {c.theta1, c.theta2}, clearance, &body)) {
+      ++tested_total;
+      if (endPoseFree(c.yaw, {c.theta1, c.theta2}, clearance, &body, first_why.empty() ? &first_why : nullptr)) {
         best = &c;
         break;
       }
@@ -569,7 +587,9 @@ EndChoice PlanRun::chooseEnd() const {
   }
   if (!best) {
     out.status = any_in_bounds ? PlanStatus::kGoalInCollision : PlanStatus::kGoalOutOfWorkspace;
-    out.reason = any_in_bounds ? "no collision-free robot pose reaches the end-effector goal " + vecStr(g.position)
+    out.reason = any_in_bounds ? "no collision-free robot pose reaches the end-effector goal " + vecStr(g.position) +
+                                     (g.mode == DirectionMode::kNone ? "" : " with the requested direction") + " (" +
+                                     std::to_string(tested_total) + " end poses tried; the cheapest: " + first_why + ")"
                                : "the end-effector goal " + vecStr(g.position) + " needs the multirotor outside the map";
     return out;
   }
@@ -708,9 +728,17 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
   // weights it, not the limits, sets the arrival time, so start there.
   const CostWeights& wgt = cfg_.weights;
   const double T_cost = std::pow(3600.0 * wgt.jerk * L * L / wgt.time, 1.0 / 6.0);
-  const double T_total = (restart ? 1.5 : 1.0) * std::max({T_pos, T_yaw, T_joint, T_cost, 1.0});
+  // Along the path: a trapezoidal speed profile that slows down at the turns (the norm limits
+  // taken as the smallest per-axis ones); it also shares the time out among the segments.
+  const std::vector<double> prof =
+      detail::trapezoidalSegmentTimes(pts, lim.v_max.minCoeff(), lim.a_max.minCoeff());
+  double prof_sum = 0.0;
+  for (double t : prof) prof_sum += t;
+  const bool use_prof = prof_sum > 1e-9;
+  const double T_path = use_prof ? 1.3 * prof_sum : 0.0;
+  const double T_total = (restart ? 1.5 : 1.0) * std::max({T_pos, T_path, T_yaw, T_joint, T_cost, 1.0});
   for (int i = 0; i < n; ++i) {
-    const double share = (cum[i + 1] - cum[i]) / L;
+    const double share = use_prof ? prof[i] / prof_sum : (cum[i + 1] - cum[i]) / L;
     z(nlp.idxT(i)) = std::max(T_total * share, 0.2 * T_total / n);
     lb(nlp.idxT(i)) = 0.05;
     ub(nlp.idxT(i)) = 1000.0;
@@ -760,7 +788,7 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
   Eigen::VectorXd scale = Eigen::VectorXd::Ones(nz);
   for (int i = 0; i < n; ++i) scale(nlp.idxT(i)) = z(nlp.idxT(i));
 
-  if (std::getenv("AM_PLANNER_DEBUG")) std::fprintf(stderr, "[planner] initial T %.3f (pos %.2f yaw %.2f joint %.2f cost %.2f)\n", T_total, T_pos, T_yaw, T_joint, T_cost);
+  if (std::getenv("AM_PLANNER_DEBUG")) std::fprintf(stderr, "[planner] initial T %.3f (pos %.2f path %.2f yaw %.2f joint %.2f cost %.2f)\n", T_total, T_pos, T_path, T_yaw, T_joint, T_cost);
   // --- samples and screening.
   const int K = 12;
   std::vector<SamplePoint> samples;
@@ -768,26 +796,43 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
     for (int k = (i == 0 ? 1 : 0); k <= K; ++k) samples.push_back({i, static_cast<double>(k) / K});
   std::set<std::pair<int, int>> active;
   double max_row = 0.0;  // largest sampled row value seen by the last screen (> 0: violated)
-  auto screen = [&](double hull_slack, double lim_slack, int from_sample) {
+  // A hull row (vertex k, face f) is screened in when it is within hull_slack of its face and,
+  // with a dominance d > 0, within d of the vertex nearest to that face at that sample: a
+  // vertex that far behind another one cannot become the binding one within a solve (the
+  // attitude and yaw move little), and the dense check adds it back if it does.
+  const int nv = static_cast<int>(robot_.body_vertices.size()) + 3;
+  const bool poly_env = cfg_.envelope == Envelope::kPolyhedron;
+  std::vector<double> face_max;
+  auto screen = [&](double hull_slack, double lim_slack, double dominance, int from_sample) {
     int added = 0;
     Eigen::VectorXd vals;
     if (from_sample == 0) max_row = -1e300;
     for (int s = from_sample; s < static_cast<int>(samples.size()); ++s) {
       nlp.sampleRows(z, samples[s], &vals, nullptr);
       max_row = std::max(max_row, vals.maxCoeff());
+      const int geo = nlp.rowsPerSample(samples[s].segment) - CoupledNlp::kLimitRows;
+      const int nf = poly_env ? geo / nv : geo;
+      face_max.assign(static_cast<size_t>(nf), -1e300);
+      if (poly_env && dominance > 0.0)
+        for (int r = 0; r < geo; ++r) face_max[static_cast<size_t>(r % nf)] = std::max(face_max[static_cast<size_t>(r % nf)], vals(r));
       for (int r = 0; r < vals.size(); ++r) {
         const RowKind kind = nlp.rowKind(samples[s].segment, r);
         double slack = kind == RowKind::kHull ? hull_slack : lim_slack;
         if (kind == RowKind::kJointLimit) slack = 0.3;
+        if (kind == RowKind::kHull && poly_env && dominance > 0.0 && vals(r) < face_max[static_cast<size_t>(r % nf)] - dominance)
+          continue;
         if (vals(r) > -slack && active.insert({s, r}).second) ++added;
       }
     }
     return added;
   };
-  // Generous first screen (hull rows within 0.7 m of a face, limit rows above 15 % of the
-  // limit with the matching sign): re-solves, which restart SLSQP's quasi-Newton model, cost
-  // more than the extra rows.
-  screen(0.7, 0.85, 0);
+  // Generous first screen (hull rows within 0.7 m of a face and 0.4 m of the face's nearest
+  // vertex, limit rows above 15 % of the limit with the matching sign): re-solves, which
+  // restart SLSQP's quasi-Newton model, cost more than the extra rows. SLSQP's work per
+  // iteration grows with rows x variables^2, so the dominated vertex rows are left out.
+  // (0.25 m cut more rows but let round 0 of some slaloms end 0.6 m outside the corridor,
+  // and the repair rounds then ran into the time cap.)
+  screen(0.7, 0.85, 0.4, 0);
 
   DenseCheck dc;
   const int max_rounds = 8;
@@ -826,7 +871,7 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
     }
     // Re-choose the rows: add near-active ones at the samples, then refine where the dense
     // check finds the continuous trajectory violating between samples.
-    const int added_screen = screen(0.05, 0.1, 0);
+    const int added_screen = screen(0.05, 0.1, 0.0, 0);
     dc = nlp.denseCheck(z, 0.01);
     if (std::getenv("AM_PLANNER_DEBUG"))
       std::fprintf(stderr, "[planner] n=%d round %d: code %d evals %d rows %zu -> +%d rows, dense viol %.3g clr %.3g T %.3f\n", n,
@@ -840,7 +885,7 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
         for (const auto& s : samples) dup = dup || (s.segment == w.segment && std::abs(s.fraction - w.fraction) < 1e-9);
         if (!dup) samples.push_back(w);
       }
-      added_dense = screen(0.05, 0.1, before);
+      added_dense = screen(0.05, 0.1, 0.0, before);
       ++result_.stats.refinements;
     }
     // Rows added while strictly satisfied do not change a KKT point, so re-solve only when
@@ -859,6 +904,12 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
       for (const auto& w : dc.worst) std::fprintf(stderr, "  dense worst: seg %d frac %.4f\n", w.segment, w.fraction);
     }
     if (!violated) break;
+    // Only the sampled rows are short, by less than their extra inner margin (sample_margin),
+    // while the continuous trajectory itself keeps the required clearance and limits: that
+    // is what verify() and the exact audit certify, so let them decide instead of failing
+    // (e.g. an EE goal deep in a recess, where SLSQP stalls microns short of the extra margin).
+    const bool dense_ok = dc.max_violation <= 1e-3 && dc.min_clearance >= cfg_.safety_margin;
+    if (added_screen == 0 && added_dense == 0 && dense_ok) break;
     // SLSQP sometimes stops (ftol) on a slightly infeasible point; a restart from there,
     // with a fresh quasi-Newton model, usually repairs it. Give up after two such stalls.
     if (added_screen == 0 && added_dense == 0 && ++stalls < 2) continue;
@@ -968,28 +1019,38 @@ PlanResult PlanRun::run() {
     creq.goal_keep_points.push_back(req_.goal.position);
   }
   const auto t_c = Clock::now();
-  auto buildCorridor = [&](const am_mapping::CorridorRequest& q) {
-    return builder_ ? builder_->build(map_, q) : am_mapping::CorridorBuilder(effectiveCorridorConfig(cfg_)).build(map_, q);
-  };
-  // A moving start (in-flight replan): the first polyhedron must also hold where the robot is
-  // about to be, or its faces may touch the start hull on the side it is moving to, leaving
-  // SLSQP no feasible way to continue the motion. Keep the hull along the current motion
-  // (0.15-0.45 s ahead) in the first polyhedron too; planes are still placed only at
-  // obstacle voxels, so this never admits an obstacle. Without these points if that fails.
-  bool predicted = false;
-  if (st.velocity.norm() > 1e-3) {
-    am_mapping::CorridorRequest q = creq;
-    const Eigen::Matrix3d R0 = attitudeFromFlatOutputs(st.acceleration, st.yaw);
-    for (double tau : {0.15, 0.3, 0.45}) {
-      const Eigen::Vector3d p = st.position + st.velocity * tau + 0.5 * st.acceleration * tau * tau;
-      if (!map_.inBounds(p)) break;
-      const Eigen::Vector2d th = (st.joints + st.joint_rates * tau).cwiseMax(robot_.joint_min).cwiseMin(robot_.joint_max);
-      for (const auto& v : robotHullVerticesBody(robot_, th)) q.start_keep_points.push_back(p + R0 * v);
+  // Search clearances from generous to tight (searchClearances()): a tighter search admits
+  // narrower openings, the polyhedra then decide whether the hull fits.
+  const std::vector<double> clearances = searchClearances(robot_, cfg_, st.joints, map_.resolution());
+  for (const double clearance : clearances) {
+    const auto builder = builders_->get(clearance);
+    ++result_.stats.corridor_attempts;
+    result_.stats.search_clearance_m = clearance;
+    // A moving start (in-flight replan): the first polyhedron must also hold where the robot
+    // is about to be, or its faces may touch the start hull on the side it is moving to,
+    // leaving SLSQP no feasible way to continue the motion. Keep the hull along the current
+    // motion (0.15-0.45 s ahead) in the first polyhedron too; planes are still placed only at
+    // obstacle voxels, so this never admits an obstacle. Without these points if that fails.
+    bool predicted = false;
+    if (st.velocity.norm() > 1e-3) {
+      am_mapping::CorridorRequest q = creq;
+      const Eigen::Matrix3d R0 = attitudeFromFlatOutputs(st.acceleration, st.yaw);
+      for (double tau : {0.15, 0.3, 0.45}) {
+        const Eigen::Vector3d p = st.position + st.velocity * tau + 0.5 * st.acceleration * tau * tau;
+        if (!map_.inBounds(p)) break;
+        const Eigen::Vector2d th = (st.joints + st.joint_rates * tau).cwiseMax(robot_.joint_min).cwiseMin(robot_.joint_max);
+        for (const auto& v : robotHullVerticesBody(robot_, th)) q.start_keep_points.push_back(p + R0 * v);
+      }
+      result_.corridor = builder->build(map_, q);
+      predicted = result_.corridor.ok();
     }
-    result_.corridor = buildCorridor(q);
-    predicted = result_.corridor.ok();
+    if (!predicted) result_.corridor = builder->build(map_, creq);
+    const auto cs = result_.corridor.status;
+    // Only what a tighter search can change is retried (not bounds, time-outs, the time cap).
+    if (result_.corridor.ok() || cs == am_mapping::CorridorStatus::kTimeout || cs == am_mapping::CorridorStatus::kStartOutOfBounds ||
+        cs == am_mapping::CorridorStatus::kGoalOutOfBounds || remaining() <= 0.0)
+      break;
   }
-  if (!predicted) result_.corridor = buildCorridor(creq);
   result_.stats.corridor_time_ms = msSince(t_c);
   if (!result_.corridor.ok()) {
     const auto cs = result_.corridor.status;
@@ -997,7 +1058,14 @@ PlanResult PlanRun::run() {
                           : cs == am_mapping::CorridorStatus::kGoalOccupied  ? PlanStatus::kGoalInCollision
                           : cs == am_mapping::CorridorStatus::kTimeout        ? PlanStatus::kTimeLimit
                                                                               : PlanStatus::kNoCorridor;
-    return fail(ps, std::string("corridor: ") + am_mapping::toString(cs) + ": " + result_.corridor.reason);
+    std::string tried;
+    if (result_.stats.corridor_attempts > 1) {
+      std::ostringstream w;
+      w.precision(3);
+      w << " (search clearances tried: " << clearances.front() << " .. " << result_.stats.search_clearance_m << " m)";
+      tried = w.str();
+    }
+    return fail(ps, std::string("corridor: ") + am_mapping::toString(cs) + ": " + result_.corridor.reason + tried);
   }
   std::vector<am_mapping::Polyhedron> polys = result_.corridor.polyhedra;
   if (polys.empty()) return fail(PlanStatus::kNoCorridor, "corridor builder returned no polyhedra");
@@ -1084,7 +1152,7 @@ PlanResult PlanRun::run() {
 
 PlanResult CoupledPlanner::plan(const PlanRequest& request, const am_mapping::OccupancyMap& map) const {
   try {
-    return PlanRun(robot_, config_, request, map, corridor_builder_.get()).run();
+    return PlanRun(robot_, config_, request, map, corridor_builders_.get()).run();
   } catch (const std::exception& e) {
     PlanResult r;
     r.status = PlanStatus::kSolverFailure;
