@@ -25,4 +25,30 @@ arm_point_dt: 0.0          # s between them and from now to the first (0: 0.75 /
 status_rate_hz: 2.0        # ~status repeat rate (also published on every change)
 max_start_lag_s: 0.5       # s: refuse a trajectory whose start already lies further in the past
 odom_timeout_s: 0.5        # s: older odometry is stale -> hold, abandon the trajectory, refuse new ones
-max_start_offset_m: 0.5    # m: refuse a trajectory starting further from the odometry position
+# Safety envelope (am_planning::TrajectoryGuard), independent of the planner. Every trajectory is
+# checked whole (every check_dt and at its end) before its first setpoint, and refused whole, with
+# the reason on ~status, when it is not finite, when the multirotor CoM or the end-effector leaves
+# the geofence, when a limit below is exceeded by more than limits/tolerance, when a joint leaves
+# robot/joint_min..joint_max, or when it does not start at the command streamed then. Every
+# setpoint moving further from the previous one than these limits allow in one period is never
+# sent (the trajectory is abandoned and the previous setpoint held). Required (no defaults):
+# geofence_min / geofence_max: m, world frame; no default here: the launch files fill them from the
+#   scenario's map bounds or the .bt's bounding box (rosrun am_mapping am_map_bounds).
+limits:
+  v_max: [1.5, 1.5, 1.5]           # m/s per world axis (planning.yaml limits)
+  a_max: [1.0, 1.0, 1.0]           # m/s^2 per world axis
+  yaw_rate_max: 0.1                # rad/s
+  joint_rate_max: [0.2, 0.2]       # rad/s per joint
+  tolerance: 0.05                  # fraction the limits may be exceeded by (the planner enforces them at samples)
+max_start_offset_m: 0.2    # m: where a trajectory takes over it must be this close to the commanded position
+                           # (and, from a hold, to the odometry position)
+max_start_velocity_offset: 0.3   # m/s: ... and this close to the commanded velocity
+max_start_yaw_offset: 0.1        # rad: ... to the commanded yaw
+max_start_joint_offset: 0.1      # rad: ... to the commanded joint angles
+# Optional, with these defaults:
+joint_limit_tolerance: 0.001     # rad beyond robot/joint_min..joint_max still accepted
+max_boundary_jump: 0.001         # largest jump at a segment boundary (m, m/s, m/s^2, rad, rad/s)
+check_dt: 0.01                   # s, dense check period
+max_duration_s: 300.0            # s, longer trajectories are refused
+max_segments: 200
+max_degree: 15

@@ -22,6 +22,10 @@
   <arg name="joint_state_topic" default="$(arg dynamixel_ns)/joint_states"/>
   <arg name="manager" default="am_manager"/>
   <arg name="bridge_manager" default="am_bridge_manager"/>
+  <!-- The bridge's geofence "[x, y, z]" (m); default: the map's bounds (see stack.launch). On
+       a split setup give the onboard bridge the same scenario / map_file as the ground station. -->
+  <arg name="geofence_min" default=""/>
+  <arg name="geofence_max" default=""/>
 
   <include file="$(find am_bringup)/launch/stack.launch">
     <arg name="config_dir" value="$(arg config_dir)"/>
@@ -39,6 +43,8 @@
     <arg name="dynamixel_ns" value="$(arg dynamixel_ns)"/>
     <arg name="odom_topic" value="$(arg odom_topic)"/>
     <arg name="joint_state_topic" value="$(arg joint_state_topic)"/>
+    <arg name="geofence_min" value="$(arg geofence_min)"/>
+    <arg name="geofence_max" value="$(arg geofence_max)"/>
   </include>
 
   <node if="$(eval arg('gui') and arg('run_planning'))" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_dir)/demo.rviz"/>

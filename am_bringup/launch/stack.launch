@@ -20,6 +20,12 @@
   <arg name="dynamixel_ns" default="/dynamixel_workbench"/>
   <arg name="odom_topic" default="$(arg mavros_ns)/local_position/odom"/>
   <arg name="joint_state_topic" default="$(arg dynamixel_ns)/joint_states"/>
+  <!-- The bridge's geofence, "[x, y, z]" in m (frame_id): by default the bounds of the map the
+       mapping nodelet builds (the scenario's map bounds, else the .bt's bounding box, else
+       mapping.yaml's empty-map bounds), computed by am_map_bounds. Give both to fly a smaller box. -->
+  <arg name="geofence_min" default=""/>
+  <arg name="geofence_max" default=""/>
+  <arg name="map_bounds_cmd" default="rosrun am_mapping am_map_bounds --scenario '$(arg scenario_file)' --map-file '$(arg map_file)' --mapping-config '$(arg config_dir)/mapping.yaml'"/>
 
   <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
     <param name="num_worker_threads" value="4"/>
@@ -58,6 +64,10 @@
     <param name="topics/setpoint_raw" value="$(arg mavros_ns)/setpoint_raw/local"/>
     <param name="topics/setpoint_position" value="$(arg mavros_ns)/setpoint_position/local"/>
     <param name="topics/joint_trajectory" value="$(arg dynamixel_ns)/joint_trajectory"/>
+    <param if="$(eval geofence_min == '')" name="geofence_min" type="yaml" command="$(arg map_bounds_cmd) min"/>
+    <param if="$(eval geofence_max == '')" name="geofence_max" type="yaml" command="$(arg map_bounds_cmd) max"/>
+    <param unless="$(eval geofence_min == '')" name="geofence_min" type="yaml" value="$(arg geofence_min)"/>
+    <param unless="$(eval geofence_max == '')" name="geofence_max" type="yaml" value="$(arg geofence_max)"/>
     <remap from="bridge/trajectory" to="planning/trajectory"/>
   </node>
 

@@ -36,6 +36,11 @@ struct CoupledTrajectory {
 
   /// Samples the full state at t (clamped to [0, T]); attitude and end-effector use robot.
   CoupledState sample(const RobotConfig& robot, double t) const;
+
+  /// The trajectory from t on, t becoming its zero (PiecewisePolynomial::tailFrom; 0 <= t < T).
+  CoupledTrajectory tailFrom(double t) const {
+    return CoupledTrajectory{position.tailFrom(t), yaw.tailFrom(t), joints.tailFrom(t)};
+  }
 };
 
 }  // namespace am_planning

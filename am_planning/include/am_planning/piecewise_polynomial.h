@@ -31,6 +31,11 @@ class PiecewisePolynomial {
   /// Value (derivative = 0) or the given derivative at global time t (s).
   Eigen::VectorXd evaluate(double t, int derivative = 0) const;
 
+  /// The same signal from global time t on, with t as its new zero (the segment holding t
+  /// re-expanded there, exactly up to rounding). Throws std::invalid_argument unless
+  /// 0 <= t < duration().
+  PiecewisePolynomial tailFrom(double t) const;
+
  private:
   std::vector<PolynomialSegment> segments_;
   std::vector<double> start_times_;  ///< s, start time of each segment

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "am_planning/coupled_trajectory.h"
+#include "am_planning/trajectory_guard.h"
 
 namespace am_planning {
 
@@ -18,13 +19,11 @@ struct SamplerConfig {
   double max_start_lag_s{0.5};
   /// s: odometry older than this is stale: hold, drop the active trajectory, refuse new ones.
   double odom_timeout_s{0.5};
-  /// m: a trajectory whose start position is further than this from the odometry is refused.
-  double max_start_offset_m{0.5};
-  /// rad: joint limits (robot/joint_min, robot/joint_max); a trajectory leaving them by more
-  /// than joint_limit_tolerance is refused, joint setpoints are clamped to them.
-  Eigen::Vector2d joint_min{0.40, -1.0};
-  Eigen::Vector2d joint_max{3.14, 1.57};
-  double joint_limit_tolerance{1e-3};  ///< rad
+  /// The safety envelope every offered trajectory and every setpoint is checked against
+  /// (geofence, limits, joint limits, start offsets; joint setpoints are clamped to the joint
+  /// limits). A trajectory starting further than guard.max_start_offset_m from the odometry
+  /// while holding is refused too.
+  TrajectoryGuardConfig guard;
 
   /// Empty when valid, else the reason naming the field and value.
   std::string validate() const;
@@ -41,6 +40,9 @@ struct Setpoint {
   Eigen::Vector3d acceleration{Eigen::Vector3d::Zero()};  ///< m/s^2
   double yaw{0.0};       ///< rad
   double yaw_rate{0.0};  ///< rad/s
+  /// true: a hold that follows the odometry because the FCU is not in OFFBOARD (not flown;
+  /// exempt from the setpoint step check)
+  bool follows_vehicle{false};
   bool has_joints{false};  ///< false until a joint state or a trajectory gave the arm a pose
   Eigen::Vector2d joints{Eigen::Vector2d::Zero()};       ///< rad
   Eigen::Vector2d joint_rates{Eigen::Vector2d::Zero()};  ///< rad/s
@@ -54,13 +56,17 @@ struct JointPoint {
 
 class SetpointSampler {
  public:
+  /// Throws std::invalid_argument when config.validate() fails.
   explicit SetpointSampler(SamplerConfig config);
 
   /// Offers a trajectory whose tau = 0 is at `start` (s). Returns "" when accepted, else the
-  /// reason it was refused (the sampler keeps doing what it did). An accepted trajectory
-  /// takes over at max(start, now), replacing the active one (or the hold) then; until a
-  /// future start the current command goes on. It must begin within max_start_offset_m of
-  /// the position commanded at that instant (and, from a hold, of the odometry).
+  /// reason it was refused whole (the sampler keeps doing what it did). Refused: odometry
+  /// stale, FCU not in OFFBOARD, start too far in the past, any failure of
+  /// TrajectoryGuard::checkTrajectory (checked whole, densely), a start that does not match
+  /// the command streamed at the takeover (TrajectoryGuard::checkStart) or, from a hold, lies
+  /// further than guard.max_start_offset_m from the odometry. An accepted trajectory takes
+  /// over at max(start, now), replacing the active one (or the hold) then; until a future
+  /// start the current command goes on.
   std::string offerTrajectory(CoupledTrajectory trajectory, uint32_t plan_id, double start, double now);
 
   /// Latest multirotor odometry: position (m) and yaw (rad), measured at `stamp` (s).
@@ -74,7 +80,10 @@ class SetpointSampler {
   void updateJoints(const Eigen::Vector2d& joints, double stamp);
 
   /// The setpoint for time `now`; ends the active trajectory when now is past its end and
-  /// drops it when the odometry has gone stale. Call once per cycle.
+  /// drops it when the odometry has gone stale. Call once per cycle: each setpoint is checked
+  /// against the previous one (TrajectoryGuard::checkStep); one that jumps further than the
+  /// limits allow is never returned: the trajectory is abandoned and the previous setpoint
+  /// held instead.
   Setpoint sample(double now);
 
   /// The arm command at time t (s) consistent with the last sample(): the active trajectory
@@ -82,16 +91,20 @@ class SetpointSampler {
   bool jointsAt(double t, JointPoint* point) const;
 
   bool tracking() const { return active_; }
+  /// Setpoints refused by the step check since construction.
+  uint64_t setpointJumpsRefused() const { return jumps_refused_; }
   const SamplerConfig& config() const { return config_; }
 
  private:
+  Setpoint compute(double now);
   void holdAt(const CoupledState& s);
+  CoupledState commandAt(double t) const;
   void activate(CoupledTrajectory trajectory, uint32_t plan_id, double start);
   bool odometryFresh(double now, std::string* why) const;
   Eigen::Vector2d clampJoints(const Eigen::Vector2d& q) const;
 
   SamplerConfig config_;
-  RobotConfig robot_;  ///< only for CoupledTrajectory::sample (attitude / end-effector unused)
+  TrajectoryGuard guard_;
 
   bool has_odom_{false};
   Eigen::Vector3d odom_position_{Eigen::Vector3d::Zero()};
@@ -118,6 +131,14 @@ class SetpointSampler {
   double hold_yaw_{0.0};
   Eigen::Vector2d hold_joints_{Eigen::Vector2d::Zero()};
   std::string hold_reason_{"no trajectory yet"};
+
+  // The last setpoint returned by sample(), for the step check.
+  bool has_last_{false};
+  Setpoint last_;
+  double last_time_{0.0};
+  uint64_t activations_{0};       ///< trajectories that took over
+  uint64_t last_activations_{0};  ///< activations_ when last_ was sampled
+  uint64_t jumps_refused_{0};
 };
 
 }  // namespace am_planning

@@ -46,6 +46,26 @@ Eigen::VectorXd PiecewisePolynomial::evaluate(double t, int derivative) const {
   return out;
 }
 
+PiecewisePolynomial PiecewisePolynomial::tailFrom(double t) const {
+  if (!(t >= 0.0 && t < duration())) throw std::invalid_argument("PiecewisePolynomial::tailFrom: t outside [0, T)");
+  double tau = 0.0;
+  int i = locate(t, &tau);
+  if (tau >= segments_[i].duration) {  // exactly at a boundary: the next segment starts there
+    ++i;
+    tau = 0.0;
+  }
+  std::vector<PolynomialSegment> out(segments_.begin() + i, segments_.end());
+  PolynomialSegment& first = out.front();
+  const Eigen::MatrixXd c = first.coeffs;
+  double factorial = 1.0;  // Taylor expansion at tau: c'_k = p^(k)(tau) / k!
+  for (int k = 0; k < c.cols(); ++k) {
+    if (k > 0) factorial *= k;
+    for (int d = 0; d < c.rows(); ++d) first.coeffs(d, k) = evaluatePolynomial(c.row(d), tau, k) / factorial;
+  }
+  first.duration -= tau;
+  return PiecewisePolynomial(std::move(out));
+}
+
 double evaluatePolynomial(const Eigen::Ref<const Eigen::RowVectorXd>& c, double tau, int derivative) {
   // Horner on the differentiated coefficients: d^k/dtau^k tau^j = j!/(j-k)! tau^(j-k).
   double value = 0.0;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
 
 namespace am_planning {
 
@@ -12,16 +13,35 @@ std::string SamplerConfig::validate() const {
     why << "max_start_lag_s must be in [0, 10) s (got " << max_start_lag_s << "); ";
   if (!(odom_timeout_s > 0.0 && odom_timeout_s <= 5.0))
     why << "odom_timeout_s must be in (0, 5] s (got " << odom_timeout_s << "); ";
-  if (!(max_start_offset_m > 0.0)) why << "max_start_offset_m must be > 0 m (got " << max_start_offset_m << "); ";
-  for (int j = 0; j < 2; ++j)
-    if (!(joint_min(j) < joint_max(j)))
-      why << "joint_min[" << j << "] must be < joint_max[" << j << "] (got " << joint_min(j) << ", " << joint_max(j)
-          << "); ";
-  if (!(joint_limit_tolerance >= 0.0)) why << "joint_limit_tolerance must be >= 0 (got " << joint_limit_tolerance << "); ";
+  const std::string guard_why = guard.validate();
+  if (!guard_why.empty()) why << "guard: " << guard_why;
   return why.str();
 }
 
-SetpointSampler::SetpointSampler(SamplerConfig config) : config_(std::move(config)) {}
+namespace {
+
+SamplerConfig validated(SamplerConfig c) {
+  const std::string why = c.validate();
+  if (!why.empty()) throw std::invalid_argument("SamplerConfig: " + why);
+  return c;
+}
+
+CoupledState stateOf(const Setpoint& sp) {
+  CoupledState s;
+  s.position = sp.position;
+  s.velocity = sp.velocity;
+  s.acceleration = sp.acceleration;
+  s.yaw = sp.yaw;
+  s.yaw_rate = sp.yaw_rate;
+  s.joints = sp.joints;
+  s.joint_rates = sp.joint_rates;
+  return s;
+}
+
+}  // namespace
+
+SetpointSampler::SetpointSampler(SamplerConfig config)
+    : config_(validated(std::move(config))), guard_(config_.guard) {}
 
 void SetpointSampler::updateOdometry(const Eigen::Vector3d& position, double yaw, double stamp) {
   odom_position_ = position;
@@ -67,56 +87,37 @@ bool SetpointSampler::odometryFresh(double now, std::string* why) const {
 }
 
 Eigen::Vector2d SetpointSampler::clampJoints(const Eigen::Vector2d& q) const {
-  return q.cwiseMax(config_.joint_min).cwiseMin(config_.joint_max);
+  return q.cwiseMax(config_.guard.joint_min).cwiseMin(config_.guard.joint_max);
 }
 
 std::string SetpointSampler::offerTrajectory(CoupledTrajectory trajectory, uint32_t plan_id, double start, double now) {
   char buf[192];
-  if (trajectory.empty() || trajectory.position.dimension() != 3 || trajectory.yaw.dimension() != 1 ||
-      trajectory.joints.dimension() != 2)
-    return "trajectory is empty or has the wrong dimensions";
-  if (!(std::isfinite(start) && trajectory.duration() > 0.0)) return "trajectory start time or duration invalid";
+  if (!std::isfinite(start)) return "trajectory start time is not finite";
   std::string why;
   if (!odometryFresh(now, &why)) return why;
   if (fcu_known_ && !fcu_offboard_) return "FCU not in OFFBOARD";
+  if (!has_hold_joints_) return "no joint state yet (the arm's pose is unknown)";
   const double lag = now - start;
   if (lag > config_.max_start_lag_s) {
     std::snprintf(buf, sizeof(buf), "trajectory start lies %.2f s in the past (tolerance %.2f s)", lag,
                   config_.max_start_lag_s);
     return buf;
   }
+  // The whole trajectory, densely, against the envelope.
+  const GuardCheck whole = guard_.checkTrajectory(trajectory);
+  if (!whole.ok()) return whole.reason;
   // Continuity: where the new trajectory takes over (its start, or now if it started
-  // already), it must be close to what is commanded then (the active trajectory or the hold),
-  // and, from a hold, close to where the vehicle is.
+  // already), it must match what is commanded then (the active trajectory or the hold),
+  // and, from a hold, lie close to where the vehicle is.
   const double takeover = std::max(now, start);
-  const Eigen::Vector3d p_new = trajectory.position.evaluate(takeover - start, 0);
-  const Eigen::Vector3d p_ref = active_ ? Eigen::Vector3d(trajectory_.position.evaluate(takeover - start_, 0))
-                                        : hold_position_;
-  const double offset = (p_new - p_ref).norm();
-  if (offset > config_.max_start_offset_m) {
-    std::snprintf(buf, sizeof(buf), "trajectory starts %.2f m from the commanded position (tolerance %.2f m)", offset,
-                  config_.max_start_offset_m);
-    return buf;
-  }
-  const double odom_offset = (p_new - odom_position_).norm();
-  if (!active_ && odom_offset > config_.max_start_offset_m) {
+  const CoupledState s_new = trajectory.sample(config_.guard.robot, takeover - start);
+  const GuardCheck cont = guard_.checkStart(s_new, commandAt(takeover));
+  if (!cont.ok()) return cont.reason;
+  const double odom_offset = (s_new.position - odom_position_).norm();
+  if (!active_ && odom_offset > config_.guard.max_start_offset_m) {
     std::snprintf(buf, sizeof(buf), "trajectory starts %.2f m from the odometry position (tolerance %.2f m)",
-                  odom_offset, config_.max_start_offset_m);
+                  odom_offset, config_.guard.max_start_offset_m);
     return buf;
-  }
-  const double T = trajectory.duration();
-  const int n = std::max(2, static_cast<int>(std::ceil(T / 0.02)) + 1);
-  for (int i = 0; i < n; ++i) {
-    const double t = T * i / (n - 1);
-    const Eigen::VectorXd q = trajectory.joints.evaluate(t, 0);
-    for (int j = 0; j < 2; ++j)
-      if (!std::isfinite(q(j)) || q(j) < config_.joint_min(j) - config_.joint_limit_tolerance ||
-          q(j) > config_.joint_max(j) + config_.joint_limit_tolerance) {
-        std::snprintf(buf, sizeof(buf), "joint %d = %.3f rad at t = %.2f s leaves its limits [%.3f, %.3f]", j + 1,
-                      q(j), t, config_.joint_min(j), config_.joint_max(j));
-        return buf;
-      }
-    if (!trajectory.position.evaluate(t, 0).allFinite()) return "trajectory position is not finite";
   }
   if (start > now) {  // takes over at its start; until then the current command goes on
     pending_ = std::move(trajectory);
@@ -130,11 +131,22 @@ std::string SetpointSampler::offerTrajectory(CoupledTrajectory trajectory, uint3
   return "";
 }
 
+CoupledState SetpointSampler::commandAt(double t) const {
+  if (has_pending_ && t >= pending_start_) return pending_.sample(config_.guard.robot, t - pending_start_);
+  if (active_) return trajectory_.sample(config_.guard.robot, t - start_);
+  CoupledState s;  // the hold: at rest
+  s.position = hold_position_;
+  s.yaw = hold_yaw_;
+  s.joints = hold_joints_;
+  return s;
+}
+
 void SetpointSampler::activate(CoupledTrajectory trajectory, uint32_t plan_id, double start) {
   trajectory_ = std::move(trajectory);
   start_ = start;
   plan_id_ = plan_id;
   active_ = true;
+  ++activations_;
 }
 
 void SetpointSampler::holdAt(const CoupledState& s) {
@@ -146,6 +158,41 @@ void SetpointSampler::holdAt(const CoupledState& s) {
 }
 
 Setpoint SetpointSampler::sample(double now) {
+  Setpoint sp = compute(now);
+  // Never stream a setpoint that jumps from the previous one (those following the vehicle
+  // outside OFFBOARD are not flown and exempt).
+  if (sp.valid && has_last_ && !sp.follows_vehicle && !last_.follows_vehicle) {
+    const bool takeover = sp.tracking && activations_ != last_activations_;
+    const GuardCheck step =
+        guard_.checkStep(stateOf(last_), stateOf(sp), now - last_time_, takeover, sp.tracking && last_.tracking);
+    if (!step.ok()) {
+      ++jumps_refused_;
+      if (active_ || has_pending_)
+        hold_reason_ = step.reason + ": plan " + std::to_string(active_ ? plan_id_ : pending_id_) + " abandoned";
+      else
+        hold_reason_ = step.reason + ": holding the previous setpoint";
+      active_ = false;
+      has_pending_ = false;
+      hold_position_ = last_.position;
+      hold_yaw_ = last_.yaw;
+      has_hold_ = true;
+      if (last_.has_joints) {
+        hold_joints_ = last_.joints;
+        has_hold_joints_ = true;
+      }
+      sp = compute(now);
+    }
+  }
+  if (sp.valid) {
+    last_ = sp;
+    last_time_ = now;
+    last_activations_ = activations_;
+    has_last_ = true;
+  }
+  return sp;
+}
+
+Setpoint SetpointSampler::compute(double now) {
   Setpoint sp;
   std::string why;
   const bool fresh = odometryFresh(now, &why);
@@ -171,18 +218,18 @@ Setpoint SetpointSampler::sample(double now) {
   }
   if (active_ && !fresh) {
     // Freeze where the command was; the trajectory is abandoned (a replan must follow).
-    holdAt(trajectory_.sample(robot_, now - start_));
+    holdAt(trajectory_.sample(config_.guard.robot, now - start_));
     active_ = false;
     hold_reason_ = why + ", trajectory of plan " + std::to_string(plan_id_) + " abandoned";
   } else if (active_ && now - start_ > trajectory_.duration()) {
-    holdAt(trajectory_.sample(robot_, trajectory_.duration()));
+    holdAt(trajectory_.sample(config_.guard.robot, trajectory_.duration()));
     active_ = false;
     hold_reason_ = "trajectory of plan " + std::to_string(plan_id_) + " finished";
   }
   sp.plan_id = plan_id_;
   if (active_) {
     const double t = now - start_;
-    const CoupledState s = trajectory_.sample(robot_, t);
+    const CoupledState s = trajectory_.sample(config_.guard.robot, t);
     sp.valid = true;
     sp.tracking = true;
     sp.position = s.position;
@@ -201,6 +248,7 @@ Setpoint SetpointSampler::sample(double now) {
     return sp;
   }
   sp.valid = has_hold_;
+  sp.follows_vehicle = pilot && has_odom_;
   sp.position = hold_position_;
   sp.yaw = hold_yaw_;
   sp.has_joints = has_hold_joints_;

@@ -13,6 +13,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/String.h>
+#include <std_msgs/UInt32.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <trajectory_msgs/JointTrajectory.h>
 
@@ -20,6 +21,7 @@
 
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "am_planning/ros/bridge_simulator_config.h"
 #include "am_planning/ros/mavros_position_target.h"
@@ -57,6 +59,8 @@ class BridgeNodelet : public nodelet::Nodelet {
       setpoint_pub_ = nh_.advertise<geometry_msgs::PoseStamped>(config_.setpoint_position_topic, 10);
     arm_pub_ = nh_.advertise<trajectory_msgs::JointTrajectory>(config_.joint_trajectory_topic, 10);
     status_pub_ = pnh_.advertise<std_msgs::String>("status", 10, true);
+    refused_pub_ = pnh_.advertise<std_msgs::UInt32>("refused_count", 1, true);
+    publishRefusedCount();
 
     traj_sub_ = pnh_.subscribe("trajectory", 5, &BridgeNodelet::onTrajectory, this);
     odom_sub_ = nh_.subscribe(config_.odom_topic, 5, &BridgeNodelet::onOdometry, this,
@@ -75,7 +79,19 @@ class BridgeNodelet : public nodelet::Nodelet {
   }
 
   // ---- callbacks: store only ----
-  void onTrajectory(const am_msgs::CoupledTrajectory::ConstPtr& msg) { pending_traj_ = msg; }
+  void onTrajectory(const am_msgs::CoupledTrajectory::ConstPtr& msg) {
+    if (pending_trajs_.size() >= kMaxPendingTrajectories) {
+      ++refused_count_;
+      NODELET_WARN_THROTTLE(1.0, "plan %u refused: more than %zu trajectories arrived within one period", msg->plan_id,
+                            kMaxPendingTrajectories);
+      refusal_ = "plan " + std::to_string(msg->plan_id) + " refused: more than " +
+                 std::to_string(kMaxPendingTrajectories) + " trajectories within one period; " +
+                 std::to_string(refused_count_) + " refused so far";
+      publishRefusedCount();
+      return;
+    }
+    pending_trajs_.push_back(msg);
+  }
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) { odom_ = msg; }
   void onJointState(const sensor_msgs::JointState::ConstPtr& msg) { joints_ = msg; }
   void onState(const mavros_wire::State::ConstPtr& msg) { state_ = msg; }
@@ -95,9 +111,16 @@ class BridgeNodelet : public nodelet::Nodelet {
     if (odom_) {
       const auto& p = odom_->pose.pose.position;
       const auto& q = odom_->pose.pose.orientation;
-      const double yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
-      const double t = odom_->header.stamp.isZero() ? now : odom_->header.stamp.toSec();
-      sampler_->updateOdometry(Eigen::Vector3d(p.x, p.y, p.z), yaw, t);
+      const Eigen::Vector3d position(p.x, p.y, p.z);
+      const Eigen::Vector4d quat(q.x, q.y, q.z, q.w);
+      if (!position.allFinite() || !quat.allFinite() || quat.norm() < 1e-6) {
+        NODELET_WARN_THROTTLE(5.0, "odometry with a non-finite position or orientation (or a zero quaternion): ignored");
+      } else {
+        const double yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+        // A stamp from the future (a wrong clock) must not keep stale odometry "fresh".
+        const double t = odom_->header.stamp.isZero() ? now : std::min(now, odom_->header.stamp.toSec());
+        sampler_->updateOdometry(position, yaw, t);
+      }
       odom_.reset();
     }
     if (state_) {
@@ -106,47 +129,61 @@ class BridgeNodelet : public nodelet::Nodelet {
     }
     if (joints_) {
       Eigen::Vector2d q;
-      int found = 0;
+      bool found[2] = {false, false};
       for (std::size_t i = 0; i < joints_->name.size() && i < joints_->position.size(); ++i)
         for (int j = 0; j < 2; ++j)
           if (joints_->name[i] == config_.joint_names[j]) {
             q(j) = joints_->position[i];
-            ++found;
+            found[j] = true;
           }
-      if (found == 2)
-        sampler_->updateJoints(q, joints_->header.stamp.isZero() ? now : joints_->header.stamp.toSec());
+      if (!found[0] || !found[1])
+        NODELET_WARN_THROTTLE(5.0, "joint state without positions of joints %s and %s: ignored",
+                              config_.joint_names[0].c_str(), config_.joint_names[1].c_str());
+      else if (!q.allFinite())
+        NODELET_WARN_THROTTLE(5.0, "joint state with non-finite positions: ignored");
       else
-        NODELET_WARN_THROTTLE(5.0, "joint state without joints %s and %s: ignored", config_.joint_names[0].c_str(),
-                              config_.joint_names[1].c_str());
+        sampler_->updateJoints(q, now);
       joints_.reset();
     }
-    if (pending_traj_) {
-      const am_msgs::CoupledTrajectory& m = *pending_traj_;
+    // Every trajectory that arrived gets an answer, in order (the last accepted one wins).
+    for (const auto& msg : pending_trajs_) {
+      const am_msgs::CoupledTrajectory& m = *msg;
       CoupledTrajectory traj;
       std::string why;
       if (m.header.frame_id != config_.frame_id) {
         why = "frame '" + m.header.frame_id + "' is not '" + config_.frame_id + "'";
-      } else if (!m.joint_names.empty() && (m.joint_names[0] != config_.joint_names[0] ||
+      } else if (!m.joint_names.empty() && (m.joint_names.size() != 2 || m.joint_names[0] != config_.joint_names[0] ||
                                             m.joint_names[1] != config_.joint_names[1])) {
         why = "joint names do not match the configured " + config_.joint_names[0] + ", " + config_.joint_names[1];
       } else if (ros_conv::fromMsg(m, &traj, &why)) {
         why = sampler_->offerTrajectory(std::move(traj), m.plan_id, m.header.stamp.toSec(), now);
       }
-      if (why.empty())
+      if (why.empty()) {
         NODELET_INFO("plan %u accepted: %.2f s, starts in %.2f s", m.plan_id, trajectoryDuration(m),
                      m.header.stamp.toSec() - now);
-      else
-        NODELET_WARN("plan %u refused: %s", m.plan_id, why.c_str());
+        refusal_.clear();
+      } else {
+        ++refused_count_;
+        NODELET_WARN("plan %u refused whole (%u refused so far): %s", m.plan_id, refused_count_, why.c_str());
+        refusal_ = "plan " + std::to_string(m.plan_id) + " refused: " + why + "; " + std::to_string(refused_count_) +
+                   " refused so far";
+        publishRefusedCount();
+      }
       last_status_.clear();  // report the outcome at once
-      refusal_ = why.empty() ? "" : "plan " + std::to_string(m.plan_id) + " refused: " + why;
-      pending_traj_.reset();
     }
+    pending_trajs_.clear();
   }
 
   static double trajectoryDuration(const am_msgs::CoupledTrajectory& m) {
     double T = 0.0;
     for (double d : m.durations) T += d;
     return T;
+  }
+
+  void publishRefusedCount() {
+    std_msgs::UInt32 m;
+    m.data = refused_count_;
+    refused_pub_.publish(m);
   }
 
   void publishMultirotor(const Setpoint& sp, const ros::Time& stamp) {
@@ -206,16 +243,18 @@ class BridgeNodelet : public nodelet::Nodelet {
   ros_adapter::BridgeConfig config_;
   std::unique_ptr<SetpointSampler> sampler_;
   double arm_dt_{0.02};
-  ros::Publisher setpoint_pub_, arm_pub_, status_pub_;
+  ros::Publisher setpoint_pub_, arm_pub_, status_pub_, refused_pub_;
   ros::Subscriber traj_sub_, odom_sub_, joint_sub_, state_sub_;
   ros::SteadyTimer timer_;
   // Latest inputs, written by the callbacks, consumed by the timer (same thread).
-  am_msgs::CoupledTrajectory::ConstPtr pending_traj_;
+  static constexpr std::size_t kMaxPendingTrajectories = 5;  ///< per period; more are refused
+  std::vector<am_msgs::CoupledTrajectory::ConstPtr> pending_trajs_;
   nav_msgs::Odometry::ConstPtr odom_;
   sensor_msgs::JointState::ConstPtr joints_;
   mavros_wire::State::ConstPtr state_;
   std::string last_status_, refusal_;
   double last_status_time_{0.0};
+  uint32_t refused_count_{0};  ///< trajectories refused since start
 };
 
 }  // namespace am_planning

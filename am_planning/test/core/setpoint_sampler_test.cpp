@@ -32,10 +32,25 @@ CoupledTrajectory makeMove(const Eigen::Vector3d& p0, double dist, double T) {
   return t;
 }
 
+/// A generous envelope for these tests (the moves below are quick); the envelope itself is
+/// tested in trajectory_guard_test.cpp.
+SamplerConfig testConfig() {
+  SamplerConfig c;
+  c.guard.geofence_min = Eigen::Vector3d(-5, -5, -1);
+  c.guard.geofence_max = Eigen::Vector3d(5, 5, 4);
+  c.guard.v_max.setConstant(3.0);
+  c.guard.a_max.setConstant(3.0);
+  c.guard.yaw_rate_max = 1.0;
+  c.guard.joint_rate_max.setConstant(1.0);
+  c.guard.max_start_offset_m = 0.5;
+  c.guard.max_start_yaw_offset = 0.2;
+  return c;
+}
+
 }  // namespace
 
 TEST(SetpointSampler, NothingToHoldBeforeOdometry) {
-  SetpointSampler s{SamplerConfig{}};
+  SetpointSampler s{testConfig()};
   const Setpoint sp = s.sample(10.0);
   EXPECT_FALSE(sp.valid);
   EXPECT_EQ(sp.status, "hold: no odometry yet");
@@ -43,7 +58,7 @@ TEST(SetpointSampler, NothingToHoldBeforeOdometry) {
 }
 
 TEST(SetpointSampler, HoldsTheFirstOdometryPoseThenTracksThenHoldsTheEnd) {
-  SetpointSampler s{SamplerConfig{}};
+  SetpointSampler s{testConfig()};
   s.updateOdometry({-1, 0, 0.6}, 0.1, 9.95);
   s.updateJoints({0.6, -0.9}, 9.95);
   s.updateOdometry({-0.98, 0.01, 0.61}, 0.12, 9.99);  // later odometry does not move the hold pose
@@ -89,10 +104,11 @@ TEST(SetpointSampler, HoldsTheFirstOdometryPoseThenTracksThenHoldsTheEnd) {
 }
 
 TEST(SetpointSampler, RefusesTrajectoriesStartingTooLongAgoOrFarAway) {
-  SamplerConfig cfg;
+  SamplerConfig cfg = testConfig();
   cfg.max_start_lag_s = 0.3;
   SetpointSampler s{cfg};
   s.updateOdometry({-1, 0, 0.6}, 0.0, 20.0);
+  s.updateJoints({0.6, -0.9}, 20.0);
   const std::string why = s.offerTrajectory(makeMove({-1, 0, 0.6}, 1.0, 2.0), 1, 19.5, 20.0);
   EXPECT_NE(why.find("0.50 s in the past"), std::string::npos) << why;
   EXPECT_FALSE(s.sample(20.0).tracking);
@@ -104,13 +120,18 @@ TEST(SetpointSampler, RefusesTrajectoriesStartingTooLongAgoOrFarAway) {
 }
 
 TEST(SetpointSampler, AReplanStartingLaterTakesOverAtItsStart) {
-  SetpointSampler s{SamplerConfig{}};
+  SetpointSampler s{testConfig()};
   s.updateOdometry({-1, 0, 0.6}, 0.0, 30.0);
+  s.updateJoints({0.6, -0.9}, 30.0);
   ASSERT_EQ(s.offerTrajectory(makeMove({-1, 0, 0.6}, 1.0, 2.0), 1, 30.0, 30.0), "");
   EXPECT_TRUE(s.sample(30.5).tracking);
-  // Replan at 30.5 starting at 31.0 from where plan 1 is then (x = -0.5), going further.
+  // Replan at 30.5 starting at 31.0 from plan 1's state then (x = -0.5 at 0.94 m/s).
   s.updateOdometry({-0.8, 0, 0.6}, 0.0, 30.5);
-  ASSERT_EQ(s.offerTrajectory(makeMove({-0.5, 0, 0.6}, 1.0, 2.0), 2, 31.0, 30.5), "");
+  const CoupledTrajectory plan1 = makeMove({-1, 0, 0.6}, 1.0, 2.0);
+  // Starting at rest there would jump the velocity command: refused.
+  const std::string from_rest = s.offerTrajectory(makeMove({-0.5, 0, 0.6}, 1.0, 2.0), 2, 31.0, 30.5);
+  EXPECT_NE(from_rest.find("m/s from the commanded velocity"), std::string::npos) << from_rest;
+  ASSERT_EQ(s.offerTrajectory(plan1.tailFrom(1.0), 2, 31.0, 30.5), "");
   Setpoint sp = s.sample(30.8);  // still plan 1
   EXPECT_EQ(sp.plan_id, 1u);
   EXPECT_EQ(sp.status, "tracking plan 1 (T = 2.00 s), plan 2 queued");
@@ -124,17 +145,19 @@ TEST(SetpointSampler, AReplanStartingLaterTakesOverAtItsStart) {
 }
 
 TEST(SetpointSampler, RefusesJointLimitViolations) {
-  SamplerConfig cfg;
-  cfg.joint_max(0) = 0.8;  // the move goes to 0.9
+  SamplerConfig cfg = testConfig();
+  cfg.guard.joint_max(0) = 0.8;  // the move goes to 0.9
   SetpointSampler s{cfg};
   s.updateOdometry({-1, 0, 0.6}, 0.0, 5.0);
+  s.updateJoints({0.6, -0.9}, 5.0);
   const std::string why = s.offerTrajectory(makeMove({-1, 0, 0.6}, 1.0, 2.0), 1, 5.0, 5.0);
   EXPECT_NE(why.find("joint 1"), std::string::npos) << why;
 }
 
 TEST(SetpointSampler, StaleOdometryAbandonsTheTrajectoryAndHolds) {
-  SetpointSampler s{SamplerConfig{}};
+  SetpointSampler s{testConfig()};
   s.updateOdometry({-1, 0, 0.6}, 0.0, 5.0);
+  s.updateJoints({0.6, -0.9}, 5.0);
   ASSERT_EQ(s.offerTrajectory(makeMove({-1, 0, 0.6}, 1.0, 2.0), 7, 5.0, 5.0), "");
   EXPECT_TRUE(s.sample(5.4).tracking);
   Setpoint sp = s.sample(6.0);  // odometry 1.0 s old
@@ -153,8 +176,9 @@ TEST(SetpointSampler, StaleOdometryAbandonsTheTrajectoryAndHolds) {
 }
 
 TEST(SetpointSampler, OutsideOffboardTheHoldFollowsTheVehicle) {
-  SetpointSampler s{SamplerConfig{}};
+  SetpointSampler s{testConfig()};
   s.updateOdometry({-1, 0, 0.6}, 0.0, 1.0);
+  s.updateJoints({0.6, -0.9}, 1.0);
   EXPECT_NEAR(s.sample(1.0).position.z(), 0.6, 1e-12);  // no mode known: first odometry
   s.updateFcuMode(false);
   s.updateOdometry({-1, 0, 1.4}, 0.2, 2.0);  // the pilot climbs in POSCTL
@@ -180,11 +204,51 @@ TEST(SetpointSampler, OutsideOffboardTheHoldFollowsTheVehicle) {
 }
 
 TEST(SetpointSampler, ValidatesItsConfig) {
-  SamplerConfig cfg;
+  SamplerConfig cfg = testConfig();
   EXPECT_EQ(cfg.validate(), "");
   cfg.odom_timeout_s = 0.0;
-  cfg.joint_min(1) = 2.0;
+  cfg.guard.joint_min(1) = 2.0;
   const std::string why = cfg.validate();
   EXPECT_NE(why.find("odom_timeout_s"), std::string::npos);
   EXPECT_NE(why.find("joint_min[1]"), std::string::npos);
+}
+
+TEST(SetpointSampler, NeverStreamsASetpointThatJumps) {
+  // An 8 ms bump of 0.4 m between two dense-check samples: p(tau) = K tau^3 (T - tau)^3 has
+  // zero value, velocity and acceleration at both ends, so the whole-trajectory check (every
+  // 10 ms) cannot see it. The step check of each streamed setpoint does.
+  const double Tb = 0.008, K = 0.4 * 64.0 / std::pow(Tb, 6);
+  auto constant = [](int dim, double duration, const Eigen::VectorXd& value, int cols) {
+    PolynomialSegment s;
+    s.duration = duration;
+    s.coeffs = Eigen::MatrixXd::Zero(dim, cols);
+    s.coeffs.col(0) = value;
+    return s;
+  };
+  const Eigen::Vector3d p0(-1, 0, 0.6);
+  PolynomialSegment bump = constant(3, Tb, p0, 7);
+  // tau^3 (T - tau)^3 = T^3 tau^3 - 3 T^2 tau^4 + 3 T tau^5 - tau^6
+  bump.coeffs(0, 3) = K * std::pow(Tb, 3);
+  bump.coeffs(0, 4) = -3 * K * Tb * Tb;
+  bump.coeffs(0, 5) = 3 * K * Tb;
+  bump.coeffs(0, 6) = -K;
+  CoupledTrajectory t;
+  // Segments: 0.101 s still, the bump over [0.101, 0.109], 1 s still.
+  t.position = PiecewisePolynomial({constant(3, 0.101, p0, 7), bump, constant(3, 1.0, p0, 7)});
+  const Eigen::VectorXd yaw = Eigen::VectorXd::Zero(1), q = Eigen::Vector2d(0.6, -0.9);
+  t.yaw = PiecewisePolynomial({constant(1, 0.101, yaw, 1), constant(1, Tb, yaw, 1), constant(1, 1.0, yaw, 1)});
+  t.joints = PiecewisePolynomial({constant(2, 0.101, q, 1), constant(2, Tb, q, 1), constant(2, 1.0, q, 1)});
+
+  SetpointSampler s{testConfig()};
+  s.updateOdometry(p0, 0.0, 40.0);
+  s.updateJoints({0.6, -0.9}, 40.0);
+  ASSERT_EQ(s.offerTrajectory(t, 9, 40.0, 40.0), "");  // the dense check passes it
+  EXPECT_TRUE(s.sample(40.09).tracking);
+  const Setpoint sp = s.sample(40.105);  // the middle of the bump: x would be -0.6
+  EXPECT_FALSE(sp.tracking);
+  EXPECT_NEAR(sp.position.x(), -1.0, 1e-9);  // the previous setpoint, held
+  EXPECT_EQ(s.setpointJumpsRefused(), 1u);
+  EXPECT_NE(sp.status.find("setpoint x jumps"), std::string::npos) << sp.status;
+  EXPECT_NE(sp.status.find("plan 9 abandoned"), std::string::npos) << sp.status;
+  EXPECT_FALSE(s.sample(40.2).tracking);  // not resumed
 }

@@ -28,139 +28,41 @@
 #include <vector>
 
 #include "am_planning/robot_model.h"
-#include "am_planning/ros/mavros_position_target.h"
-#include "am_planning/ros/mavros_state.h"
-
-using am_planning::mavros_wire::PositionTarget;
-using am_planning::mavros_wire::State;
+#include "bridge_client.h"
 
 namespace {
 
-struct Stamped3 {
-  double t;
-  double x, y, z;
-  Eigen::Quaterniond q{Eigen::Quaterniond::Identity()};  ///< base_link in map
-  Eigen::Vector3d v_body{Eigen::Vector3d::Zero()};        ///< twist.linear (body frame)
-};
-
-/// Everything the client hears, under one lock.
-struct Recorder {
-  std::mutex m;
-  std::vector<PositionTarget> setpoints;
-  std::vector<Stamped3> odom;
-  std::vector<trajectory_msgs::JointTrajectory> arm;
-  sensor_msgs::JointState joints;
-  std::string status;
-  std::vector<std::string> statuses;
-  State state;
-  bool has_state{false};
-  std::string wire_md5, wire_type;
-
-  void onSetpoint(const ros::MessageEvent<PositionTarget const>& ev) {
-    std::lock_guard<std::mutex> l(m);
-    setpoints.push_back(*ev.getMessage());
-    const auto& h = ev.getConnectionHeader();
-    if (h.count("md5sum")) wire_md5 = h.at("md5sum");
-    if (h.count("type")) wire_type = h.at("type");
-  }
-  void onOdom(const nav_msgs::Odometry::ConstPtr& o) {
-    std::lock_guard<std::mutex> l(m);
-    const auto& q = o->pose.pose.orientation;
-    const auto& v = o->twist.twist.linear;
-    odom.push_back({o->header.stamp.toSec(), o->pose.pose.position.x, o->pose.pose.position.y, o->pose.pose.position.z,
-                    Eigen::Quaterniond(q.w, q.x, q.y, q.z), Eigen::Vector3d(v.x, v.y, v.z)});
-  }
-  void onArm(const trajectory_msgs::JointTrajectory::ConstPtr& a) {
-    std::lock_guard<std::mutex> l(m);
-    arm.push_back(*a);
-  }
-  void onJoints(const sensor_msgs::JointState::ConstPtr& j) {
-    std::lock_guard<std::mutex> l(m);
-    joints = *j;
-  }
-  void onStatus(const std_msgs::String::ConstPtr& s) {
-    std::lock_guard<std::mutex> l(m);
-    status = s->data;
-    statuses.push_back(s->data);
-  }
-  void onState(const State::ConstPtr& s) {
-    std::lock_guard<std::mutex> l(m);
-    state = *s;
-    has_state = true;
-  }
-};
+using namespace bridge_test;
 
 Recorder* rec = nullptr;
 tf2_ros::Buffer* tf_buffer = nullptr;
 ros::Publisher traj_pub;
 
-bool waitFor(const std::function<bool()>& cond, double timeout_s) {
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
-  while (ros::ok() && ros::WallTime::now() < end) {
-    if (cond()) return true;
-    ros::WallDuration(0.01).sleep();
-  }
-  return cond();
-}
+std::string status() { return bridge_test::status(rec); }
+std::vector<PositionTarget> setpointsIn(double a, double b) { return bridge_test::setpointsIn(rec, a, b); }
 
-std::string status() {
-  std::lock_guard<std::mutex> l(rec->m);
-  return rec->status;
-}
-
-bool startsWith(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
-
-/// Setpoints with header.stamp in [a, b]; waits until one past b was received.
-std::vector<PositionTarget> setpointsIn(double a, double b) {
-  waitFor([&] {
-    std::lock_guard<std::mutex> l(rec->m);
-    return !rec->setpoints.empty() && rec->setpoints.back().header.stamp.toSec() > b;
-  }, b - ros::Time::now().toSec() + 5.0);
-  std::lock_guard<std::mutex> l(rec->m);
-  std::vector<PositionTarget> out;
-  for (const auto& s : rec->setpoints)
-    if (s.header.stamp.toSec() >= a && s.header.stamp.toSec() <= b) out.push_back(s);
-  return out;
-}
-
-// The demo trajectory: rest to rest over T along a straight line (quintic per axis), yaw and
-// joints rest to rest (cubic). Built by hand in the documented layout of the message.
+// The demo trajectory: rest to rest over T along a straight line, yaw and joints rest to rest;
+// the yaw (0.25 rad, 0.094 rad/s at most: inside the bridge's 0.1 rad/s) makes body and map
+// twists differ.
 const double kT = 4.0;
 const double kP0[3] = {-1.0, 0.0, 0.6}, kP1[3] = {-0.2, 0.3, 0.9};
-const double kYaw0 = 0.0, kYaw1 = 1.0;  // a large yaw makes body and map twists differ clearly
+const double kYaw1 = 0.25;
 const double kQ0[2] = {0.6, -0.9}, kQ1[2] = {0.9, -0.6};
 
-am_msgs::CoupledTrajectory demoTrajectory(const ros::Time& start, uint32_t id) {
-  am_msgs::CoupledTrajectory m;
-  m.header.frame_id = "map";
-  m.header.stamp = start;
-  m.plan_id = id;
-  m.durations = {kT};
-  m.position_degree = 5;
-  m.yaw_degree = 3;
-  m.joint_degree = 3;
-  m.joint_names = {"joint1", "joint2"};
-  const double T = kT;
-  for (int d = 0; d < 3; ++d) {
-    const double D = kP1[d] - kP0[d];
-    const double c[6] = {kP0[d], 0, 0, 10 * D / std::pow(T, 3), -15 * D / std::pow(T, 4), 6 * D / std::pow(T, 5)};
-    m.position_coeffs.insert(m.position_coeffs.end(), c, c + 6);
-  }
-  auto cubic = [T](double a, double b, std::vector<double>* out) {
-    const double D = b - a;
-    const double c[4] = {a, 0, 3 * D / (T * T), -2 * D / (T * T * T)};
-    out->insert(out->end(), c, c + 4);
-  };
-  cubic(kYaw0, kYaw1, &m.yaw_coeffs);
-  cubic(kQ0[0], kQ1[0], &m.joint_coeffs);
-  cubic(kQ0[1], kQ1[1], &m.joint_coeffs);
+Move demoMove() {
+  Move m;
+  m.T = kT;
+  m.p0 = Eigen::Vector3d(kP0[0], kP0[1], kP0[2]);
+  m.p1 = Eigen::Vector3d(kP1[0], kP1[1], kP1[2]);
+  m.yaw1 = kYaw1;
+  m.q0 = Eigen::Vector2d(kQ0[0], kQ0[1]);
+  m.q1 = Eigen::Vector2d(kQ1[0], kQ1[1]);
   return m;
 }
 
-double refPosition(int d, double tau) {
-  const double r = std::clamp(tau / kT, 0.0, 1.0);
-  return kP0[d] + (kP1[d] - kP0[d]) * (10 * std::pow(r, 3) - 15 * std::pow(r, 4) + 6 * std::pow(r, 5));
-}
+am_msgs::CoupledTrajectory demoTrajectory(const ros::Time& start, uint32_t id) { return demoMove().msg(start, id); }
+
+double refPosition(int d, double tau) { return demoMove().position(tau)(d); }
 
 /// Busy threads on every core (plus one) until stopped.
 class CpuLoad {
@@ -360,13 +262,7 @@ int main(int argc, char** argv) {
   pnh.param("window_s", window_s, window_s);
   Recorder r;
   rec = &r;
-  const auto hints = ros::TransportHints().tcpNoDelay();
-  auto s1 = nh.subscribe("/mavros/setpoint_raw/local", 2000, &Recorder::onSetpoint, &r, hints);
-  auto s2 = nh.subscribe("/mavros/local_position/odom", 2000, &Recorder::onOdom, &r, hints);
-  auto s3 = nh.subscribe("/dynamixel_workbench/joint_trajectory", 2000, &Recorder::onArm, &r, hints);
-  auto s4 = nh.subscribe("/dynamixel_workbench/joint_states", 10, &Recorder::onJoints, &r, hints);
-  auto s5 = nh.subscribe("/bridge/status", 100, &Recorder::onStatus, &r);
-  auto s6 = nh.subscribe("/mavros/state", 10, &Recorder::onState, &r);
+  const auto subscriptions = subscribeAll(nh, &r);
   traj_pub = nh.advertise<am_msgs::CoupledTrajectory>("/planning/trajectory", 1, true);
   tf2_ros::Buffer buffer;
   tf2_ros::TransformListener listener(buffer);
