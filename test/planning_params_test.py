@@ -1,7 +1,8 @@
 #!/usr/bin/python3
-"""Rostest: the planning nodelet refuses bad parameters with a message naming each one (and
-starts with the shipped ones). Each case loads config/planning.yaml + config/robot.yaml into a
-fresh namespace, breaks some keys, and runs the nodelet standalone."""
+"""Rostest: the planning and bridge nodelets refuse bad or missing parameters with a message
+naming each one (and start with the shipped ones). Each case loads config/planning.yaml (or
+config/bridge.yaml + a geofence) + config/robot.yaml into a fresh namespace, breaks some keys,
+and runs the nodelet standalone."""
 import os
 import subprocess
 import time
@@ -27,13 +28,18 @@ class PlanningParamsTest(unittest.TestCase):
         rospy.init_node("planning_params_test")
         cls.case = 0
 
-    def start(self, changes, drop=()):
-        """Runs the nodelet with planning.yaml + robot.yaml, `changes` ({key: value}, '/'
-        separated) applied and the keys in `drop` removed. Returns (process, namespace)."""
+    BRIDGE = ("am_planning/BridgeNodelet", "bridge.yaml")
+
+    def start(self, changes, drop=(), nodelet=("am_planning/PlanningNodelet", "planning.yaml")):
+        """Runs the nodelet (type, config file) with its config + robot.yaml, `changes` ({key:
+        value}, '/' separated) applied and the keys in `drop` removed. The bridge also gets the
+        geofence the launch files give it (S1's map bounds). Returns (process, namespace)."""
         type(self).case += 1
         ns = f"/params_case_{self.case}"
-        params = load("planning.yaml")
+        params = load(nodelet[1])
         params["robot"] = load("robot.yaml")
+        if nodelet == self.BRIDGE:
+            params["geofence_min"], params["geofence_max"] = [-2.5, -3.5, -0.5], [2.5, 3.5, 3.0]
         for key, value in changes.items():
             node = params
             *path, last = key.split("/")
@@ -47,12 +53,12 @@ class PlanningParamsTest(unittest.TestCase):
                 node = node[p]
             del node[last]
         rospy.set_param(ns, params)
-        proc = subprocess.Popen(["rosrun", "nodelet", "nodelet", "standalone", "am_planning/PlanningNodelet",
+        proc = subprocess.Popen(["rosrun", "nodelet", "nodelet", "standalone", nodelet[0],
                                  f"__name:={ns[1:]}"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         return proc, ns
 
-    def expect_refused(self, changes, drop, words):
-        proc, ns = self.start(changes, drop)
+    def expect_refused(self, changes, drop, words, nodelet=("am_planning/PlanningNodelet", "planning.yaml")):
+        proc, ns = self.start(changes, drop, nodelet)
         try:
             out, _ = proc.communicate(timeout=30)
         except subprocess.TimeoutExpired:
@@ -63,19 +69,36 @@ class PlanningParamsTest(unittest.TestCase):
         for w in words:
             self.assertIn(w, out, f"the message should name {w}:\n{out}")
 
-    def test_shipped_config_starts(self):
-        proc, ns = self.start({})
+    def expect_up(self, nodelet, kind, name):
+        """The nodelet starts with its shipped config: `name` under its namespace appears among
+        the master's publishers (kind 0) or services (kind 2)."""
+        proc, ns = self.start({}, (), nodelet)
         try:
             master = rosgraph.Master("/planning_params_test")
             deadline = time.monotonic() + 30
             up = False
             while time.monotonic() < deadline and proc.poll() is None and not up:
-                up = any(s[0] == f"{ns}/plan_to_ee_pose" for s in master.getSystemState()[2])
+                up = any(s[0] == f"{ns}/{name}" for s in master.getSystemState()[kind])
                 time.sleep(0.1)
-            self.assertTrue(up, f"the nodelet did not come up (exit {proc.poll()})")
+            self.assertTrue(up, f"the nodelet {nodelet[0]} did not come up (exit {proc.poll()})")
         finally:
             proc.terminate()
             proc.wait(timeout=10)
+
+    def test_shipped_config_starts(self):
+        self.expect_up(("am_planning/PlanningNodelet", "planning.yaml"), 2, "plan_to_ee_pose")
+
+    def test_shipped_bridge_config_starts(self):
+        self.expect_up(self.BRIDGE, 0, "status")
+
+    def test_bridge_without_its_envelope_refuses_to_start(self):
+        self.expect_refused({}, ("geofence_min", "limits/v_max", "limits/tolerance", "max_start_offset_m"),
+                            ["geofence_min is required", "limits/v_max is required", "limits/tolerance is required",
+                             "max_start_offset_m is required"], self.BRIDGE)
+
+    def test_bridge_bad_envelope_values_are_named(self):
+        self.expect_refused({"geofence_max": [2.5, 3.5, -1.0], "limits/yaw_rate_max": -0.1, "limits/tolerance": 3.0},
+                            (), ["geofence_min", "yaw_rate_max", "limit_tolerance"], self.BRIDGE)
 
     def test_bad_values_are_named(self):
         self.expect_refused({"envelope": "cube", "limits/v_max": [1.0, 2.0],
