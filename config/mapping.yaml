@@ -12,6 +12,10 @@ shared_map_name: am_map           # in-process SharedMap the planning nodelet re
 # Point clouds (~cloud_in, transformed into frame_id with tf2)
 max_range: 5.0                    # m; longer beams only clear free space up to this range
 downsample_voxel: 0.0             # m, voxel-grid filter before insertion; 0 = resolution
+max_cloud_points: 200000          # larger clouds are dropped with a warning (a 20,000-point cloud inserts in
+                                  # ~0.1 s holding the map's write lock; planning waits for it). Clouds are
+                                  # checked before reading (float32 x/y/z inside point_step, data long
+                                  # enough); non-finite points are skipped with a warning
 insert_period: 0.2                # s, insertion timer (callbacks only queue clouds)
 markers_period: 1.0               # s, ~occupied_cells is refreshed at most this often (when changed)
 tf_timeout: 0.2                   # s, wait for a cloud's transform

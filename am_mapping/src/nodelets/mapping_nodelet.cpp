@@ -7,7 +7,6 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
-#include <sensor_msgs/point_cloud2_iterator.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/transform_listener.h>
@@ -22,6 +21,7 @@
 #include "am_mapping/io/map_spec_yaml.h"
 #include "am_mapping/ros/conversions.h"
 #include "am_mapping/ros/param_loader.h"
+#include "am_mapping/ros/reason_throttle.h"
 #include "am_mapping/shared_map.h"
 
 namespace am_mapping {
@@ -52,6 +52,7 @@ struct MappingConfig {
   double markers_period_s{1.0};                    ///< s, least time between ~occupied_cells updates
   double tf_timeout_s{0.2};                        ///< s, wait for the cloud's transform
   CloudInsertConfig cloud;                         ///< max_range (m), downsample_voxel (m, 0 = resolution)
+  int max_cloud_points{200000};                    ///< larger clouds are dropped with a warning
   CorridorConfig corridor;                         ///< inflation etc., see corridor_builder.h
   std::string search_method{"jps"};                ///< jps | rrt_connect | informed_rrt_star
 
@@ -70,6 +71,7 @@ struct MappingConfig {
     p.optional("tf_timeout", c.tf_timeout_s);
     p.optional("max_range", c.cloud.max_range);
     p.optional("downsample_voxel", c.cloud.downsample_voxel);
+    p.optional("max_cloud_points", c.max_cloud_points);
     p.optional("inflation_radius", c.corridor.inflation_radius);
     p.optional("local_box_half_size", c.corridor.local_box_half_size);
     p.optional("shrink_distance", c.corridor.shrink_distance);
@@ -92,6 +94,7 @@ struct MappingConfig {
     if (!(tf_timeout_s >= 0.0)) why << ns << "tf_timeout must be >= 0 (got " << tf_timeout_s << "); ";
     if (!(cloud.max_range > 0.0)) why << ns << "max_range must be > 0 (got " << cloud.max_range << "); ";
     if (!(cloud.downsample_voxel >= 0.0)) why << ns << "downsample_voxel must be >= 0; ";
+    if (max_cloud_points < 1) why << ns << "max_cloud_points must be >= 1 (got " << max_cloud_points << "); ";
     if (shared_map_name.empty()) why << ns << "shared_map_name must not be empty; ";
     SearchMethod m;
     if (!searchMethodFromString(search_method, &m))
@@ -177,21 +180,25 @@ class MappingNodelet : public nodelet::Nodelet {
       T = tf2::transformToEigen(tf_buffer_.lookupTransform(cfg_.frame_id, msg.header.frame_id, msg.header.stamp,
                                                            ros::Duration(cfg_.tf_timeout_s)));
     } catch (const tf2::TransformException& e) {
-      NODELET_WARN_STREAM_THROTTLE(5.0, "dropping cloud: no transform " << msg.header.frame_id << " -> "
-                                                                        << cfg_.frame_id << ": " << e.what());
+      warnDropped("no transform " + msg.header.frame_id + " -> " + cfg_.frame_id + ": " + e.what());
       return;
     }
     std::vector<Eigen::Vector3d> pts;
-    pts.reserve(size_t(msg.width) * msg.height);
-    try {
-      sensor_msgs::PointCloud2ConstIterator<float> x(msg, "x"), y(msg, "y"), z(msg, "z");
-      for (; x != x.end(); ++x, ++y, ++z) pts.push_back(T * Eigen::Vector3d(*x, *y, *z));
-    } catch (const std::exception& e) {
-      NODELET_WARN_STREAM_THROTTLE(5.0, "dropping cloud without float x/y/z fields: " << e.what());
+    std::size_t skipped = 0;
+    std::string why;
+    if (!ros_util::cloudPoints(msg, T, static_cast<std::size_t>(cfg_.max_cloud_points), &pts, &skipped, &why)) {
+      warnDropped(why);
       return;
     }
+    if (skipped > 0)
+      NODELET_WARN_STREAM_THROTTLE(5.0, "cloud with " << skipped << " non-finite points: those were skipped");
     const Eigen::Vector3d origin = T.translation();
     shared_->modify([&](OccupancyMap& m) { m.insertCloud(pts, origin, cfg_.cloud); });
+  }
+
+  /// Every dropped cloud is reported; the same reason again only after 5 s.
+  void warnDropped(const std::string& why) {
+    if (drop_throttle_.pass(why)) NODELET_WARN_STREAM("dropping cloud: " << why);
   }
 
   void publishMapIfChanged() {
@@ -285,6 +292,7 @@ class MappingNodelet : public nodelet::Nodelet {
   ros::Timer timer_;
   std::mutex cloud_mutex_, pub_mutex_;
   std::deque<sensor_msgs::PointCloud2::ConstPtr> pending_;
+  ros_util::ReasonThrottle drop_throttle_;
   uint64_t published_revision_{0};
   ros::WallTime last_markers_;
   CorridorResult published_;

@@ -1,5 +1,7 @@
 #include "am_mapping/ros/conversions.h"
 
+#include <cstring>
+
 #include <octomap/OcTree.h>
 
 #include <algorithm>
@@ -179,6 +181,58 @@ visualization_msgs::MarkerArray occupiedCellsToMarkers(const OccupancyMap& map, 
     m.action = m.points.empty() ? visualization_msgs::Marker::DELETE : visualization_msgs::Marker::ADD;
   }
   return arr;
+}
+
+bool cloudPoints(const sensor_msgs::PointCloud2& cloud, const Eigen::Isometry3d& T, std::size_t max_points,
+                 std::vector<Eigen::Vector3d>* points, std::size_t* skipped, std::string* why) {
+  points->clear();
+  *skipped = 0;
+  const sensor_msgs::PointField* fields[3] = {nullptr, nullptr, nullptr};
+  const char* names[3] = {"x", "y", "z"};
+  for (const auto& f : cloud.fields)
+    for (int a = 0; a < 3; ++a)
+      if (f.name == names[a]) fields[a] = &f;
+  for (int a = 0; a < 3; ++a) {
+    if (!fields[a] || fields[a]->datatype != sensor_msgs::PointField::FLOAT32 || fields[a]->count != 1) {
+      *why = std::string("no float32 field ") + names[a];
+      return false;
+    }
+    if (static_cast<std::size_t>(fields[a]->offset) + 4 > cloud.point_step) {
+      *why = std::string("field ") + names[a] + " at offset " + std::to_string(fields[a]->offset) +
+             " does not fit in point_step " + std::to_string(cloud.point_step);
+      return false;
+    }
+  }
+  if (cloud.is_bigendian) {
+    *why = "big-endian clouds are not supported";
+    return false;
+  }
+  const std::size_t n = static_cast<std::size_t>(cloud.width) * cloud.height;
+  if (n > max_points) {
+    *why = std::to_string(n) + " points, more than max_cloud_points " + std::to_string(max_points);
+    return false;
+  }
+  if (static_cast<std::size_t>(cloud.row_step) < static_cast<std::size_t>(cloud.width) * cloud.point_step ||
+      cloud.data.size() < static_cast<std::size_t>(cloud.row_step) * cloud.height) {
+    *why = "data of " + std::to_string(cloud.data.size()) + " bytes does not hold " + std::to_string(cloud.height) +
+           " rows of " + std::to_string(cloud.width) + " points (point_step " + std::to_string(cloud.point_step) +
+           ", row_step " + std::to_string(cloud.row_step) + ")";
+    return false;
+  }
+  points->reserve(n);
+  for (std::size_t r = 0; r < cloud.height; ++r)
+    for (std::size_t c = 0; c < cloud.width; ++c) {
+      const uint8_t* p = cloud.data.data() + r * cloud.row_step + c * cloud.point_step;
+      float v[3];
+      for (int a = 0; a < 3; ++a) std::memcpy(&v[a], p + fields[a]->offset, sizeof(float));
+      const Eigen::Vector3d q(v[0], v[1], v[2]);
+      if (!q.allFinite()) {
+        ++*skipped;
+        continue;
+      }
+      points->push_back(T * q);
+    }
+  return true;
 }
 
 }  // namespace am_mapping::ros_util

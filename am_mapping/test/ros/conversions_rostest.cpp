@@ -1,6 +1,10 @@
 // The conversions the mapping and planning nodelets share: round trips and marker layout.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
+
+#include <functional>
+#include <limits>
 
 #include "am_mapping/ros/conversions.h"
 
@@ -66,6 +70,65 @@ TEST(Conversions, OccupiedCellsFollowOctomapServer) {
   }
   EXPECT_EQ(points, 6u);  // 3 x 2 x 1 voxels at full depth, none merged
   EXPECT_NEAR(arr.markers[16].scale.x, 0.1, 1e-9);
+}
+
+namespace {
+
+/// n points (i, 2i, 3i) in "xyz" float32 layout (point_step 16: padded), point i NaN when nan(i).
+sensor_msgs::PointCloud2 cloudOf(int n, const std::function<bool(int)>& nan) {
+  sensor_msgs::PointCloud2 cloud;
+  sensor_msgs::PointCloud2Modifier mod(cloud);
+  mod.setPointCloud2FieldsByString(1, "xyz");
+  mod.resize(n);
+  sensor_msgs::PointCloud2Iterator<float> x(cloud, "x"), y(cloud, "y"), z(cloud, "z");
+  for (int i = 0; i < n; ++i, ++x, ++y, ++z) {
+    *x = nan(i) ? std::numeric_limits<float>::quiet_NaN() : float(i);
+    *y = 2.0f * i;
+    *z = i == 5 ? std::numeric_limits<float>::infinity() : 3.0f * i;
+  }
+  return cloud;
+}
+
+}  // namespace
+
+TEST(Conversions, CloudPointsAreReadOnlyFromAValidLayout) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(1, 0, 0);
+  std::vector<Eigen::Vector3d> pts;
+  std::size_t skipped = 0;
+  std::string why;
+  const sensor_msgs::PointCloud2 good = cloudOf(10, [](int i) { return i == 2 || i == 7; });
+  ASSERT_TRUE(ros_util::cloudPoints(good, T, 100, &pts, &skipped, &why)) << why;
+  EXPECT_EQ(skipped, 3u);  // two NaN x, one inf z
+  ASSERT_EQ(pts.size(), 7u);
+  EXPECT_TRUE(pts[2].isApprox(Eigen::Vector3d(4, 6, 9)));  // point 3, moved by T
+
+  auto refused = [&](sensor_msgs::PointCloud2 c, std::size_t max_points, const std::string& part) {
+    pts.assign(3, Eigen::Vector3d::Zero());
+    const bool ok = ros_util::cloudPoints(c, T, max_points, &pts, &skipped, &why);
+    EXPECT_FALSE(ok) << part;
+    EXPECT_NE(why.find(part), std::string::npos) << why;
+    EXPECT_TRUE(pts.empty());
+  };
+  refused(good, 9, "more than max_cloud_points 9");
+  sensor_msgs::PointCloud2 c = good;
+  c.point_step = 8;  // z at offset 8 no longer fits
+  refused(c, 100, "does not fit in point_step");
+  c = good;
+  c.data.resize(c.data.size() - 1);
+  refused(c, 100, "does not hold");
+  c = good;
+  c.width = 1000000;  // claims a million points in 160 bytes
+  refused(c, 2000000, "does not hold");
+  c = good;
+  c.row_step = 4;
+  refused(c, 100, "does not hold");
+  c = good;
+  c.fields.pop_back();
+  refused(c, 100, "no float32 field z");
+  c = good;
+  c.fields[1].datatype = sensor_msgs::PointField::FLOAT64;
+  refused(c, 100, "no float32 field y");
 }
 
 int main(int argc, char** argv) {

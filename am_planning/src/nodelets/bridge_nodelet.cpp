@@ -78,7 +78,6 @@ class BridgeNodelet : public nodelet::Nodelet {
                                   << " and " << config_.joint_trajectory_topic);
   }
 
-  // ---- callbacks: store only ----
   void onTrajectory(const am_msgs::CoupledTrajectory::ConstPtr& msg) {
     if (pending_trajs_.size() >= kMaxPendingTrajectories) {
       ++refused_count_;
@@ -92,8 +91,40 @@ class BridgeNodelet : public nodelet::Nodelet {
     }
     pending_trajs_.push_back(msg);
   }
-  void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) { odom_ = msg; }
-  void onJointState(const sensor_msgs::JointState::ConstPtr& msg) { joints_ = msg; }
+
+  // ---- callbacks: check and store only (every message is checked, even one replaced by a
+  // newer one before the next cycle) ----
+  void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
+    const auto& p = msg->pose.pose.position;
+    const auto& q = msg->pose.pose.orientation;
+    const Eigen::Vector4d quat(q.x, q.y, q.z, q.w);
+    if (!Eigen::Vector3d(p.x, p.y, p.z).allFinite() || !quat.allFinite() || quat.norm() < 1e-6) {
+      NODELET_WARN_THROTTLE(5.0, "odometry with a non-finite position or orientation (or a zero quaternion): ignored");
+      return;
+    }
+    odom_ = msg;
+  }
+
+  void onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
+    Eigen::Vector2d q;
+    bool found[2] = {false, false};
+    for (std::size_t i = 0; i < msg->name.size() && i < msg->position.size(); ++i)
+      for (int j = 0; j < 2; ++j)
+        if (msg->name[i] == config_.joint_names[j]) {
+          q(j) = msg->position[i];
+          found[j] = true;
+        }
+    if (!found[0] || !found[1]) {
+      NODELET_WARN_THROTTLE(5.0, "joint state without positions of joints %s and %s: ignored",
+                            config_.joint_names[0].c_str(), config_.joint_names[1].c_str());
+    } else if (!q.allFinite()) {
+      NODELET_WARN_THROTTLE(5.0, "joint state with non-finite positions: ignored");
+    } else {
+      joints_q_ = q;
+      has_joints_ = true;
+    }
+  }
+
   void onState(const mavros_wire::State::ConstPtr& msg) { state_ = msg; }
 
   // ---- the stream ----
@@ -111,39 +142,19 @@ class BridgeNodelet : public nodelet::Nodelet {
     if (odom_) {
       const auto& p = odom_->pose.pose.position;
       const auto& q = odom_->pose.pose.orientation;
-      const Eigen::Vector3d position(p.x, p.y, p.z);
-      const Eigen::Vector4d quat(q.x, q.y, q.z, q.w);
-      if (!position.allFinite() || !quat.allFinite() || quat.norm() < 1e-6) {
-        NODELET_WARN_THROTTLE(5.0, "odometry with a non-finite position or orientation (or a zero quaternion): ignored");
-      } else {
-        const double yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
-        // A stamp from the future (a wrong clock) must not keep stale odometry "fresh".
-        const double t = odom_->header.stamp.isZero() ? now : std::min(now, odom_->header.stamp.toSec());
-        sampler_->updateOdometry(position, yaw, t);
-      }
+      const double yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+      // A stamp from the future (a wrong clock) must not keep stale odometry "fresh".
+      const double t = odom_->header.stamp.isZero() ? now : std::min(now, odom_->header.stamp.toSec());
+      sampler_->updateOdometry(Eigen::Vector3d(p.x, p.y, p.z), yaw, t);
       odom_.reset();
     }
     if (state_) {
       sampler_->updateFcuMode(state_->mode == mavros_wire::State::MODE_PX4_OFFBOARD);
       state_.reset();
     }
-    if (joints_) {
-      Eigen::Vector2d q;
-      bool found[2] = {false, false};
-      for (std::size_t i = 0; i < joints_->name.size() && i < joints_->position.size(); ++i)
-        for (int j = 0; j < 2; ++j)
-          if (joints_->name[i] == config_.joint_names[j]) {
-            q(j) = joints_->position[i];
-            found[j] = true;
-          }
-      if (!found[0] || !found[1])
-        NODELET_WARN_THROTTLE(5.0, "joint state without positions of joints %s and %s: ignored",
-                              config_.joint_names[0].c_str(), config_.joint_names[1].c_str());
-      else if (!q.allFinite())
-        NODELET_WARN_THROTTLE(5.0, "joint state with non-finite positions: ignored");
-      else
-        sampler_->updateJoints(q, now);
-      joints_.reset();
+    if (has_joints_) {
+      sampler_->updateJoints(joints_q_, now);
+      has_joints_ = false;
     }
     // Every trajectory that arrived gets an answer, in order (the last accepted one wins).
     for (const auto& msg : pending_trajs_) {
@@ -155,6 +166,9 @@ class BridgeNodelet : public nodelet::Nodelet {
       } else if (!m.joint_names.empty() && (m.joint_names.size() != 2 || m.joint_names[0] != config_.joint_names[0] ||
                                             m.joint_names[1] != config_.joint_names[1])) {
         why = "joint names do not match the configured " + config_.joint_names[0] + ", " + config_.joint_names[1];
+      } else if (m.durations.size() > static_cast<std::size_t>(config_.sampler.guard.max_segments)) {
+        why = std::to_string(m.durations.size()) + " segments, more than max_segments " +
+              std::to_string(config_.sampler.guard.max_segments);  // before allocating them
       } else if (ros_conv::fromMsg(m, &traj, &why)) {
         why = sampler_->offerTrajectory(std::move(traj), m.plan_id, m.header.stamp.toSec(), now);
       }
@@ -250,7 +264,8 @@ class BridgeNodelet : public nodelet::Nodelet {
   static constexpr std::size_t kMaxPendingTrajectories = 5;  ///< per period; more are refused
   std::vector<am_msgs::CoupledTrajectory::ConstPtr> pending_trajs_;
   nav_msgs::Odometry::ConstPtr odom_;
-  sensor_msgs::JointState::ConstPtr joints_;
+  Eigen::Vector2d joints_q_{Eigen::Vector2d::Zero()};  ///< latest valid joint angles (rad)
+  bool has_joints_{false};
   mavros_wire::State::ConstPtr state_;
   std::string last_status_, refusal_;
   double last_status_time_{0.0};

@@ -40,6 +40,11 @@ bool goalFromPose(const geometry_msgs::PoseStamped& pose, DirectionMode mode, En
       return false;
     }
     q = Eigen::Quaterniond::Identity();
+  } else if (std::abs(q.norm() - 1.0) > 1e-3) {
+    std::ostringstream s;
+    s << "goal orientation quaternion has norm " << q.norm() << ", not 1 (a broken publisher?)";
+    set(why, s.str());
+    return false;
   }
   out->frame_id = pose.header.frame_id;
   out->envelope = envelope;

@@ -28,6 +28,7 @@
 #include <mutex>
 #include <thread>
 
+#include "am_mapping/ros/reason_throttle.h"
 #include "am_mapping/shared_map.h"
 #include "am_planning/planner.h"
 #include "am_planning/ros/planning_config.h"
@@ -106,14 +107,15 @@ class PlanningNodelet : public nodelet::Nodelet {
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
     std::string why;
     std::lock_guard<std::mutex> lock(state_mutex_);
-    if (!storeOdometry(*msg, ros::Time::now(), &state_, &why)) NODELET_WARN_THROTTLE(5.0, "%s", why.c_str());
+    if (!storeOdometry(*msg, ros::Time::now(), &state_, &why) && input_warnings_.pass(why))
+      NODELET_WARN("%s: ignored", why.c_str());
   }
 
   void onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
     std::string why;
     std::lock_guard<std::mutex> lock(state_mutex_);
-    if (!storeJointState(*msg, config_.joint_names, ros::Time::now(), &state_, &why))
-      NODELET_WARN_THROTTLE(5.0, "%s", why.c_str());
+    if (!storeJointState(*msg, config_.joint_names, ros::Time::now(), &state_, &why) && input_warnings_.pass(why))
+      NODELET_WARN("%s: ignored", why.c_str());
   }
 
   void onPoseGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
@@ -349,6 +351,7 @@ class PlanningNodelet : public nodelet::Nodelet {
 
   std::mutex state_mutex_;
   MeasuredState state_;
+  am_mapping::ros_util::ReasonThrottle input_warnings_;  ///< bad odometry / joint states, per reason
 
   std::mutex queue_mutex_;
   std::condition_variable queue_cv_;

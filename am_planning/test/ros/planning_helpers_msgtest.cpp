@@ -93,6 +93,12 @@ TEST(PlanningMessages, PoseGoalDirectionIsTheXAxis) {
   pose.pose.orientation.w = 0.0;
   EXPECT_FALSE(goalFromPose(pose, DirectionMode::kFixed, Envelope::kPolyhedron, &g, &why));
   EXPECT_TRUE(goalFromPose(pose, DirectionMode::kNone, Envelope::kPolyhedron, &g, &why));  // position only
+  pose.pose.orientation.w = 2.0;  // unnormalised: refused, whatever the mode
+  EXPECT_FALSE(goalFromPose(pose, DirectionMode::kFixed, Envelope::kPolyhedron, &g, &why));
+  EXPECT_NE(why.find("norm 2"), std::string::npos) << why;
+  EXPECT_FALSE(goalFromPose(pose, DirectionMode::kNone, Envelope::kPolyhedron, &g, &why));
+  pose.pose.orientation.w = 1.0005;  // rounding of a unit quaternion: accepted
+  EXPECT_TRUE(goalFromPose(pose, DirectionMode::kFixed, Envelope::kPolyhedron, &g, &why)) << why;
 }
 
 TEST(PlanningMessages, EeGoalMessagesAreValidated) {

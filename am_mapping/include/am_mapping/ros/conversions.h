@@ -9,9 +9,12 @@
 #include <geometry_msgs/Point.h>
 #include <nav_msgs/Path.h>
 #include <ros/time.h>
+#include <sensor_msgs/PointCloud2.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -57,5 +60,12 @@ nav_msgs::Path pathToMsg(const std::vector<Eigen::Vector3d>& path, const std::st
 /// DELETE for depths without occupied leaves; only leaves inside the map bounds.
 visualization_msgs::MarkerArray occupiedCellsToMarkers(const OccupancyMap& map, const std::string& frame_id,
                                                        const ros::Time& stamp);
+
+/// Points of a PointCloud2 read safely: the layout is checked before any byte is read
+/// (float32 x, y, z fields inside point_step, row_step >= width * point_step, data long
+/// enough, at most max_points points; otherwise false with the reason and nothing read).
+/// Non-finite points are skipped and counted in *skipped. Points are transformed by T.
+bool cloudPoints(const sensor_msgs::PointCloud2& cloud, const Eigen::Isometry3d& T, std::size_t max_points,
+                 std::vector<Eigen::Vector3d>* points, std::size_t* skipped, std::string* why);
 
 }  // namespace am_mapping::ros_util
