@@ -25,6 +25,7 @@ arm_point_dt: 0.0          # s between them and from now to the first (0: 0.75 /
 status_rate_hz: 2.0        # ~status repeat rate (also published on every change)
 max_start_lag_s: 0.5       # s: refuse a trajectory whose start already lies further in the past
 odom_timeout_s: 0.5        # s: older odometry is stale -> hold, abandon the trajectory, refuse new ones
+joint_state_timeout_s: 0.5 # s: joint states older than this (once seen) are stale: the same (the arm holds too)
 # Safety envelope (am_planning::TrajectoryGuard), independent of the planner. Every trajectory is
 # checked whole (every check_dt and at its end) before its first setpoint, and refused whole, with
 # the reason on ~status, when it is not finite, when the multirotor CoM or the end-effector leaves

@@ -8,6 +8,8 @@ shared_map_name: am_map            # in-process map published by the mapping nod
 # State. The odometry twist is in the body frame (mavros): it is rotated into the world frame.
 odom_topic: /mavros/local_position/odom
 joint_state_topic: /dynamixel_workbench/joint_states
+bridge_plan_topic: /bridge/active_plan   # std_msgs/UInt32: the plan the bridge flies; a replan starts from a
+                                   # reference only while the bridge reports that plan ("" = not checked)
 joint_names: [joint1, joint2]      # the two arm joints as the servos name them (bridge.yaml, simulator.yaml)
 state_timeout: 0.5                 # s; older odometry / joint states -> PlanResult NO_STATE
 

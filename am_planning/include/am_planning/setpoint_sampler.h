@@ -19,6 +19,10 @@ struct SamplerConfig {
   double max_start_lag_s{0.5};
   /// s: odometry older than this is stale: hold, drop the active trajectory, refuse new ones.
   double odom_timeout_s{0.5};
+  /// s: once joint states were received, older ones are stale: the same as stale odometry
+  /// (the coupled trajectory is abandoned, body and arm hold at the reference, new ones are
+  /// refused), so the arm never moves on without feedback.
+  double joint_state_timeout_s{0.5};
   /// The safety envelope every offered trajectory and every setpoint is checked against
   /// (geofence, limits, joint limits, start offsets; joint setpoints are clamped to the joint
   /// limits). A trajectory starting further than guard.max_start_offset_m from the odometry
@@ -76,7 +80,7 @@ class SetpointSampler {
   /// OFFBOARD keeps the vehicle where it is; an active trajectory is abandoned, new ones are
   /// refused. Never called: no such gating (setups without a mode report).
   void updateFcuMode(bool offboard);
-  /// Latest arm joint angles (rad) measured at `stamp` (s).
+  /// Latest arm joint angles (rad) measured (or received) at `stamp` (s).
   void updateJoints(const Eigen::Vector2d& joints, double stamp);
 
   /// The setpoint for time `now`; ends the active trajectory when now is past its end and
@@ -91,6 +95,11 @@ class SetpointSampler {
   bool jointsAt(double t, JointPoint* point) const;
 
   bool tracking() const { return active_; }
+  /// The plan whose reference is (or will be) commanded: the last accepted trajectory while
+  /// queued, tracked, or held at its end after finishing; 0 once a fault abandoned it (stale
+  /// input, FCU left OFFBOARD, a refused setpoint jump) or before any. Planners plan from a
+  /// reference only while it is this plan.
+  uint32_t committedPlan() const { return committed_plan_; }
   /// Setpoints refused by the step check since construction.
   uint64_t setpointJumpsRefused() const { return jumps_refused_; }
   const SamplerConfig& config() const { return config_; }
@@ -100,7 +109,8 @@ class SetpointSampler {
   void holdAt(const CoupledState& s);
   CoupledState commandAt(double t) const;
   void activate(CoupledTrajectory trajectory, uint32_t plan_id, double start);
-  bool odometryFresh(double now, std::string* why) const;
+  /// Odometry and (once seen) joint states fresh; else false with the reason.
+  bool stateFresh(double now, std::string* why) const;
   Eigen::Vector2d clampJoints(const Eigen::Vector2d& q) const;
 
   SamplerConfig config_;
@@ -114,6 +124,7 @@ class SetpointSampler {
   bool fcu_offboard_{false};
   bool has_joint_state_{false};
   Eigen::Vector2d joint_state_{Eigen::Vector2d::Zero()};
+  double joint_stamp_{0.0};
 
   bool active_{false};
   CoupledTrajectory trajectory_;
@@ -139,6 +150,7 @@ class SetpointSampler {
   uint64_t activations_{0};       ///< trajectories that took over
   uint64_t last_activations_{0};  ///< activations_ when last_ was sampled
   uint64_t jumps_refused_{0};
+  uint32_t committed_plan_{0};
 };
 
 }  // namespace am_planning

@@ -101,6 +101,10 @@ class Simulator {
   /// is dropped while the previous one is still being interpolated (servo_drop_while_moving).
   JointCommandResult commandJoints(const JointCommand& cmd, double now);
 
+  /// Fault injection for tests: a pilot switches the FCU out of OFFBOARD (on) and back (off).
+  /// While on, the vehicle ignores the setpoints and holds where it was (like LOITER).
+  void setPilotOverride(bool on) { pilot_override_ = on; }
+
   /// Integrates up to `now` in fixed steps (gaps over max_catch_up_s are skipped).
   void advance(double now);
 
@@ -128,6 +132,7 @@ class Simulator {
   std::deque<double> setpoint_times_;
   Eigen::Vector3d hold_position_;
   double hold_yaw_;
+  bool pilot_override_{false};
 
   JointCommand joint_cmd_;
   double joint_cmd_start_{0.0};  ///< s, arrival of joint_cmd_

@@ -13,6 +13,8 @@ std::string SamplerConfig::validate() const {
     why << "max_start_lag_s must be in [0, 10) s (got " << max_start_lag_s << "); ";
   if (!(odom_timeout_s > 0.0 && odom_timeout_s <= 5.0))
     why << "odom_timeout_s must be in (0, 5] s (got " << odom_timeout_s << "); ";
+  if (!(joint_state_timeout_s > 0.0 && joint_state_timeout_s <= 5.0))
+    why << "joint_state_timeout_s must be in (0, 5] s (got " << joint_state_timeout_s << "); ";
   const std::string guard_why = guard.validate();
   if (!guard_why.empty()) why << "guard: " << guard_why;
   return why.str();
@@ -62,8 +64,8 @@ void SetpointSampler::updateFcuMode(bool offboard) {
 }
 
 void SetpointSampler::updateJoints(const Eigen::Vector2d& joints, double stamp) {
-  (void)stamp;
   joint_state_ = joints;
+  joint_stamp_ = stamp;
   if (!has_joint_state_ && !has_hold_joints_) {
     hold_joints_ = clampJoints(joints);
     has_hold_joints_ = true;
@@ -71,7 +73,7 @@ void SetpointSampler::updateJoints(const Eigen::Vector2d& joints, double stamp) 
   has_joint_state_ = true;
 }
 
-bool SetpointSampler::odometryFresh(double now, std::string* why) const {
+bool SetpointSampler::stateFresh(double now, std::string* why) const {
   char buf[128];
   if (!has_odom_) {
     *why = "no odometry yet";
@@ -80,6 +82,11 @@ bool SetpointSampler::odometryFresh(double now, std::string* why) const {
   const double age = now - odom_stamp_;
   if (age > config_.odom_timeout_s) {
     std::snprintf(buf, sizeof(buf), "odometry stale (older than %.2f s)", config_.odom_timeout_s);
+    *why = buf;
+    return false;
+  }
+  if (has_joint_state_ && now - joint_stamp_ > config_.joint_state_timeout_s) {
+    std::snprintf(buf, sizeof(buf), "joint states stale (older than %.2f s)", config_.joint_state_timeout_s);
     *why = buf;
     return false;
   }
@@ -94,7 +101,7 @@ std::string SetpointSampler::offerTrajectory(CoupledTrajectory trajectory, uint3
   char buf[192];
   if (!std::isfinite(start)) return "trajectory start time is not finite";
   std::string why;
-  if (!odometryFresh(now, &why)) return why;
+  if (!stateFresh(now, &why)) return why;
   if (fcu_known_ && !fcu_offboard_) return "FCU not in OFFBOARD";
   if (!has_hold_joints_) return "no joint state yet (the arm's pose is unknown)";
   const double lag = now - start;
@@ -114,7 +121,8 @@ std::string SetpointSampler::offerTrajectory(CoupledTrajectory trajectory, uint3
   const GuardCheck cont = guard_.checkStart(s_new, commandAt(takeover));
   if (!cont.ok()) return cont.reason;
   const double odom_offset = (s_new.position - odom_position_).norm();
-  if (!active_ && odom_offset > config_.guard.max_start_offset_m) {
+  const bool from_hold = !active_ && !(has_pending_ && takeover >= pending_start_);
+  if (from_hold && odom_offset > config_.guard.max_start_offset_m) {
     std::snprintf(buf, sizeof(buf), "trajectory starts %.2f m from the odometry position (tolerance %.2f m)",
                   odom_offset, config_.guard.max_start_offset_m);
     return buf;
@@ -124,10 +132,12 @@ std::string SetpointSampler::offerTrajectory(CoupledTrajectory trajectory, uint3
     pending_start_ = start;
     pending_id_ = plan_id;
     has_pending_ = true;
+    committed_plan_ = plan_id;
     return "";
   }
   has_pending_ = false;
   activate(std::move(trajectory), plan_id, start);
+  committed_plan_ = plan_id;
   return "";
 }
 
@@ -173,6 +183,7 @@ Setpoint SetpointSampler::sample(double now) {
         hold_reason_ = step.reason + ": holding the previous setpoint";
       active_ = false;
       has_pending_ = false;
+      committed_plan_ = 0;
       hold_position_ = last_.position;
       hold_yaw_ = last_.yaw;
       has_hold_ = true;
@@ -195,11 +206,12 @@ Setpoint SetpointSampler::sample(double now) {
 Setpoint SetpointSampler::compute(double now) {
   Setpoint sp;
   std::string why;
-  const bool fresh = odometryFresh(now, &why);
+  const bool fresh = stateFresh(now, &why);
   const bool pilot = fcu_known_ && !fcu_offboard_;  // the FCU is not taking our setpoints
   if (pilot) {
     if (active_ || has_pending_)
       hold_reason_ = "FCU left OFFBOARD, plan " + std::to_string(active_ ? plan_id_ : pending_id_) + " abandoned";
+    if (active_ || has_pending_) committed_plan_ = 0;
     active_ = false;
     has_pending_ = false;
     if (has_odom_) {  // follow the vehicle, so engaging OFFBOARD keeps it where it is
@@ -210,6 +222,7 @@ Setpoint SetpointSampler::compute(double now) {
   }
   if (has_pending_ && !fresh) {
     has_pending_ = false;
+    committed_plan_ = 0;
     hold_reason_ = why + ", queued plan " + std::to_string(pending_id_) + " dropped";
   }
   if (has_pending_ && now >= pending_start_) {
@@ -220,6 +233,7 @@ Setpoint SetpointSampler::compute(double now) {
     // Freeze where the command was; the trajectory is abandoned (a replan must follow).
     holdAt(trajectory_.sample(config_.guard.robot, now - start_));
     active_ = false;
+    committed_plan_ = 0;
     hold_reason_ = why + ", trajectory of plan " + std::to_string(plan_id_) + " abandoned";
   } else if (active_ && now - start_ > trajectory_.duration()) {
     holdAt(trajectory_.sample(config_.guard.robot, trajectory_.duration()));
@@ -253,8 +267,8 @@ Setpoint SetpointSampler::compute(double now) {
   sp.yaw = hold_yaw_;
   sp.has_joints = has_hold_joints_;
   sp.joints = hold_joints_;
-  if (!fresh)
-    sp.status = "hold: " + why;
+  if (!fresh)  // with what it abandoned, when the stale input just did
+    sp.status = "hold: " + (hold_reason_.rfind(why, 0) == 0 ? hold_reason_ : why);
   else if (pilot)
     sp.status = "hold: FCU not in OFFBOARD, following the odometry" +
                 (hold_reason_.rfind("FCU left", 0) == 0 ? " (" + hold_reason_ + ")" : std::string());

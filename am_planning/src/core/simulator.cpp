@@ -132,8 +132,8 @@ void Simulator::step(double dt) {
     has_setpoint_ = true;
     pending_.pop_front();
   }
-  const bool offboard = offboardAt(t);
-  if (state_.offboard && !offboard) {  // stream lost: hold here
+  const bool offboard = offboardAt(t) && !pilot_override_;
+  if (state_.offboard && !offboard) {  // stream lost or pilot in control: hold here
     hold_position_ = state_.position;
     hold_yaw_ = state_.yaw;
   }

@@ -60,6 +60,7 @@ class BridgeNodelet : public nodelet::Nodelet {
     arm_pub_ = nh_.advertise<trajectory_msgs::JointTrajectory>(config_.joint_trajectory_topic, 10);
     status_pub_ = pnh_.advertise<std_msgs::String>("status", 10, true);
     refused_pub_ = pnh_.advertise<std_msgs::UInt32>("refused_count", 1, true);
+    active_plan_pub_ = pnh_.advertise<std_msgs::UInt32>("active_plan", 1, true);
     publishRefusedCount();
 
     traj_sub_ = pnh_.subscribe("trajectory", 5, &BridgeNodelet::onTrajectory, this);
@@ -136,6 +137,13 @@ class BridgeNodelet : public nodelet::Nodelet {
     if (sp.valid) publishMultirotor(sp, stamp);
     publishArm(now, stamp);
     publishStatus(sp.status, now);
+    if (sampler_->committedPlan() != active_plan_ || !active_plan_sent_) {
+      active_plan_ = sampler_->committedPlan();
+      active_plan_sent_ = true;
+      std_msgs::UInt32 m;
+      m.data = active_plan_;
+      active_plan_pub_.publish(m);
+    }
   }
 
   void absorbInputs(double now) {
@@ -257,7 +265,7 @@ class BridgeNodelet : public nodelet::Nodelet {
   ros_adapter::BridgeConfig config_;
   std::unique_ptr<SetpointSampler> sampler_;
   double arm_dt_{0.02};
-  ros::Publisher setpoint_pub_, arm_pub_, status_pub_, refused_pub_;
+  ros::Publisher setpoint_pub_, arm_pub_, status_pub_, refused_pub_, active_plan_pub_;
   ros::Subscriber traj_sub_, odom_sub_, joint_sub_, state_sub_;
   ros::SteadyTimer timer_;
   // Latest inputs, written by the callbacks, consumed by the timer (same thread).
@@ -270,6 +278,8 @@ class BridgeNodelet : public nodelet::Nodelet {
   std::string last_status_, refusal_;
   double last_status_time_{0.0};
   uint32_t refused_count_{0};  ///< trajectories refused since start
+  uint32_t active_plan_{0};    ///< last published SetpointSampler::committedPlan()
+  bool active_plan_sent_{false};
 };
 
 }  // namespace am_planning

@@ -49,6 +49,7 @@ BridgeConfig loadBridgeConfig(const ros::NodeHandle& nh, const std::string& owne
   p.positive("status_rate_hz", c.status_rate_hz);
   p.optional("max_start_lag_s", c.sampler.max_start_lag_s);
   p.optional("odom_timeout_s", c.sampler.odom_timeout_s);
+  p.optional("joint_state_timeout_s", c.sampler.joint_state_timeout_s);
   // The safety envelope: required, no silent defaults.
   TrajectoryGuardConfig& g = c.sampler.guard;
   p.fixedVector<3>("geofence_min", g.geofence_min, true);

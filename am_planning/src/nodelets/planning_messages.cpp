@@ -180,6 +180,23 @@ StartChoice chooseStart(const MeasuredState& measured, const ActivePlan& active,
   return c;
 }
 
+ActivePlan flownPlan(const std::deque<ActivePlan>& recent, const BridgeReport& report, const ros::Time& now,
+                     double grace, std::string* note) {
+  if (recent.empty()) return ActivePlan{};
+  const ActivePlan& newest = recent.back();
+  if (!report.known || report.plan_id == newest.plan_id || (now - newest.published).toSec() < grace) return newest;
+  for (auto it = recent.rbegin(); it != recent.rend(); ++it)
+    if (it->plan_id == report.plan_id) {
+      set(note, "the bridge flies plan " + std::to_string(report.plan_id) + ", not plan " +
+                    std::to_string(newest.plan_id) + " (refused): replanning from plan " +
+                    std::to_string(report.plan_id));
+      return *it;
+    }
+  set(note, "the bridge flies no plan of ours (it reports " + std::to_string(report.plan_id) + ", ours is " +
+                std::to_string(newest.plan_id) + "): planning from the measured state");
+  return ActivePlan{};
+}
+
 am_msgs::PlanResult failureResult(uint32_t goal_id, uint8_t status, const std::string& reason,
                                   const std::string& frame_id, const ros::Time& stamp) {
   am_msgs::PlanResult r;

@@ -15,6 +15,7 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
+#include <std_msgs/UInt32.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
@@ -77,7 +78,7 @@ class PlanningNodelet : public nodelet::Nodelet {
     shared_map_ = am_mapping::SharedMap::registry(config_.shared_map_name);
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(tf_buffer_);
 
-    result_pub_ = pnh.advertise<am_msgs::PlanResult>("result", 20);
+    result_pub_ = pnh.advertise<am_msgs::PlanResult>("result", 200);  // a goal flood answers each goal
     trajectory_pub_ = pnh.advertise<am_msgs::CoupledTrajectory>("trajectory", 1, true);
     markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
     corridor_pub_ = pnh.advertise<am_msgs::Corridor>("corridor", 1, true);
@@ -86,6 +87,8 @@ class PlanningNodelet : public nodelet::Nodelet {
 
     odom_sub_ = nh.subscribe(config_.odom_topic, 10, &PlanningNodelet::onOdometry, this);
     joints_sub_ = nh.subscribe(config_.joint_state_topic, 10, &PlanningNodelet::onJointState, this);
+    if (!config_.bridge_plan_topic.empty())
+      bridge_sub_ = nh.subscribe(config_.bridge_plan_topic, 10, &PlanningNodelet::onBridgePlan, this);
     pose_goal_sub_ = pnh.subscribe("ee_goal", 10, &PlanningNodelet::onPoseGoal, this);
     full_goal_sub_ = pnh.subscribe("ee_goal_full", 10, &PlanningNodelet::onFullGoal, this);
     robot_timer_ = nh.createTimer(ros::Duration(1.0 / config_.viz.robot_rate), &PlanningNodelet::onRobotTimer, this);
@@ -116,6 +119,12 @@ class PlanningNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(state_mutex_);
     if (!storeJointState(*msg, config_.joint_names, ros::Time::now(), &state_, &why) && input_warnings_.pass(why))
       NODELET_WARN("%s: ignored", why.c_str());
+  }
+
+  void onBridgePlan(const std_msgs::UInt32::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    bridge_report_.known = true;
+    bridge_report_.plan_id = msg->data;
   }
 
   void onPoseGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
@@ -225,9 +234,11 @@ class PlanningNodelet : public nodelet::Nodelet {
     if (!toPlanningFrame(&job.request, &why)) return fail(am_msgs::PlanResult::INVALID_REQUEST, why);
 
     MeasuredState measured;
+    BridgeReport bridge;
     {
       std::lock_guard<std::mutex> lock(state_mutex_);
       measured = state_;
+      bridge = bridge_report_;
     }
     if (!measured.has_odom || !measured.has_joints)
       return fail(kStatusNoState, std::string("no ") + (measured.has_odom ? "joint state on " : "odometry on ") +
@@ -243,7 +254,10 @@ class PlanningNodelet : public nodelet::Nodelet {
       NODELET_WARN_STREAM_THROTTLE(10.0, getName() << ": odometry is in frame '" << measured.odom_frame
                                                    << "', planning in '" << config_.frame_id << "': they must agree");
     const ros::Time t0 = begin + ros::Duration(config_.replan_lead_time);
-    const StartChoice start = chooseStart(measured, active_, t0, config_.robot, config_.reference_tolerance);
+    std::string flown_note;
+    const ActivePlan flown = flownPlan(recent_, bridge, begin, 0.3, &flown_note);
+    if (!flown_note.empty()) NODELET_WARN_STREAM(getName() << ": " << flown_note);
+    const StartChoice start = chooseStart(measured, flown, t0, config_.robot, config_.reference_tolerance);
     if (!start.note.empty()) NODELET_WARN_STREAM(getName() << ": " << start.note);
 
     PlanRequest request;
@@ -297,6 +311,10 @@ class PlanningNodelet : public nodelet::Nodelet {
       active_.trajectory = result.trajectory;
       active_.start = stamp;
       active_.valid = true;
+      active_.plan_id = info.plan_id;
+      active_.published = ros::Time::now();
+      recent_.push_back(active_);
+      while (recent_.size() > 8) recent_.pop_front();
       trajectory_pub_.publish(reply.trajectory);
     }
     markers_pub_.publish(
@@ -343,7 +361,7 @@ class PlanningNodelet : public nodelet::Nodelet {
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
 
   ros::Publisher result_pub_, trajectory_pub_, markers_pub_, corridor_pub_, corridor_markers_pub_, robot_pub_;
-  ros::Subscriber odom_sub_, joints_sub_, pose_goal_sub_, full_goal_sub_;
+  ros::Subscriber odom_sub_, joints_sub_, pose_goal_sub_, full_goal_sub_, bridge_sub_;
   ros::Timer robot_timer_;
   ros::CallbackQueue service_queue_;
   ros::ServiceServer service_;
@@ -351,6 +369,7 @@ class PlanningNodelet : public nodelet::Nodelet {
 
   std::mutex state_mutex_;
   MeasuredState state_;
+  BridgeReport bridge_report_;  ///< under state_mutex_
   am_mapping::ros_util::ReasonThrottle input_warnings_;  ///< bad odometry / joint states, per reason
 
   std::mutex queue_mutex_;
@@ -362,6 +381,7 @@ class PlanningNodelet : public nodelet::Nodelet {
 
   // Touched by the worker thread only.
   ActivePlan active_;
+  std::deque<ActivePlan> recent_;  ///< the last published plans, oldest first (which one flies: ~active_plan)
   uint32_t plan_id_{0};
 };
 

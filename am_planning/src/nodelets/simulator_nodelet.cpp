@@ -9,11 +9,14 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
+#include <std_srvs/SetBool.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <trajectory_msgs/JointTrajectory.h>
 
 #include <cmath>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "am_planning/ros/bridge_simulator_config.h"
 #include "am_planning/ros/mavros_position_target.h"
@@ -49,6 +52,11 @@ class SimulatorNodelet : public nodelet::Nodelet {
     joint_sub_ = nh_.subscribe(config_.joint_trajectory_topic, 20, &SimulatorNodelet::onJoints, this, hints);
     output_every_ = std::max(1, static_cast<int>(std::lround(config_.physics_rate_hz / config_.output_rate_hz)));
     state_every_ = std::max(1, static_cast<int>(std::lround(config_.physics_rate_hz / config_.state_rate_hz)));
+    // Fault injection for tests (std_srvs/SetBool): a pilot takes the FCU out of OFFBOARD,
+    // the odometry (odometry, pose and TF) or the joint states stop being published.
+    inject_srvs_ = {pnh_.advertiseService("inject/pilot_override", &SimulatorNodelet::onPilotOverride, this),
+                    pnh_.advertiseService("inject/mute_odometry", &SimulatorNodelet::onMuteOdometry, this),
+                    pnh_.advertiseService("inject/mute_joint_states", &SimulatorNodelet::onMuteJointStates, this)};
     timer_ = pnh_.createSteadyTimer(ros::WallDuration(1.0 / config_.physics_rate_hz), &SimulatorNodelet::onTimer, this);
     callbacks_.start();
     NODELET_INFO_STREAM(getName() << ": simulating from [" << config_.sim.initial_position.transpose() << "], yaw "
@@ -115,6 +123,25 @@ class SimulatorNodelet : public nodelet::Nodelet {
       NODELET_DEBUG_THROTTLE(2.0, "joint_trajectory dropped: the previous one is still running");
   }
 
+  bool onPilotOverride(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+    sim_->setPilotOverride(req.data);
+    return inject("pilot override", req.data, res);
+  }
+  bool onMuteOdometry(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+    mute_odometry_ = req.data;
+    return inject("odometry muted", req.data, res);
+  }
+  bool onMuteJointStates(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+    mute_joint_states_ = req.data;
+    return inject("joint states muted", req.data, res);
+  }
+  bool inject(const std::string& what, bool on, std_srvs::SetBool::Response& res) {
+    NODELET_WARN_STREAM(getName() << ": fault injection: " << what << (on ? " on" : " off"));
+    res.success = true;
+    res.message = what + (on ? " on" : " off");
+    return true;
+  }
+
   void onTimer(const ros::SteadyTimerEvent&) {
     const ros::Time now = ros::Time::now();
     sim_->advance(now.toSec());
@@ -125,6 +152,15 @@ class SimulatorNodelet : public nodelet::Nodelet {
   }
 
   void publishOutputs(const SimState& s, const ros::Time& stamp) {
+    if (!mute_joint_states_) {
+      sensor_msgs::JointState js;
+      js.header.stamp = stamp;
+      js.name = config_.joint_names;
+      js.position = {s.joints(0), s.joints(1)};
+      js.velocity = {s.joint_rates(0), s.joint_rates(1)};
+      joint_pub_.publish(js);
+    }
+    if (mute_odometry_) return;
     nav_msgs::Odometry odom;
     odom.header.stamp = stamp;
     odom.header.frame_id = config_.frame_id;
@@ -149,13 +185,6 @@ class SimulatorNodelet : public nodelet::Nodelet {
     pose.header = odom.header;
     pose.pose = odom.pose.pose;
     pose_pub_.publish(pose);
-
-    sensor_msgs::JointState js;
-    js.header.stamp = stamp;
-    js.name = config_.joint_names;
-    js.position = {s.joints(0), s.joints(1)};
-    js.velocity = {s.joint_rates(0), s.joint_rates(1)};
-    joint_pub_.publish(js);
 
     const RobotConfig& r = config_.sim.robot;
     std::vector<geometry_msgs::TransformStamped> tfs;
@@ -207,6 +236,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
   ros::Publisher odom_pub_, pose_pub_, state_pub_, joint_pub_;
   ros::Subscriber raw_sub_, pos_sub_, joint_sub_;
+  std::vector<ros::ServiceServer> inject_srvs_;
+  bool mute_odometry_{false}, mute_joint_states_{false};  ///< fault injection (own thread only)
   ros::SteadyTimer timer_;
   int output_every_{2}, state_every_{20};
   long ticks_{0};

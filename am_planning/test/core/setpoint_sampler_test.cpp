@@ -62,6 +62,7 @@ TEST(SetpointSampler, HoldsTheFirstOdometryPoseThenTracksThenHoldsTheEnd) {
   s.updateOdometry({-1, 0, 0.6}, 0.1, 9.95);
   s.updateJoints({0.6, -0.9}, 9.95);
   s.updateOdometry({-0.98, 0.01, 0.61}, 0.12, 9.99);  // later odometry does not move the hold pose
+  s.updateJoints({0.6, -0.9}, 9.99);
   Setpoint sp = s.sample(10.0);
   ASSERT_TRUE(sp.valid);
   EXPECT_FALSE(sp.tracking);
@@ -71,13 +72,16 @@ TEST(SetpointSampler, HoldsTheFirstOdometryPoseThenTracksThenHoldsTheEnd) {
   EXPECT_TRUE(sp.has_joints);
   EXPECT_TRUE(sp.velocity.isZero());
 
+  EXPECT_EQ(s.committedPlan(), 0u);
   ASSERT_EQ(s.offerTrajectory(makeMove({-1, 0, 0.6}, 1.0, 2.0), 4, 10.1, 10.0), "");
+  EXPECT_EQ(s.committedPlan(), 4u);  // queued
   sp = s.sample(10.05);  // before its start: still the hold
   EXPECT_FALSE(sp.tracking);
   EXPECT_EQ(sp.status, "hold: waiting for plan 4 to start");
   EXPECT_NEAR(sp.position.x(), -1.0, 1e-12);
 
   s.updateOdometry({-0.5, 0, 0.6}, 0.1, 11.1);
+  s.updateJoints({0.6, -0.9}, 11.1);
   sp = s.sample(11.1);  // mid-way (r = 0.5): half the distance, peak velocity 15/8 * dist / T
   EXPECT_TRUE(sp.tracking);
   EXPECT_EQ(sp.plan_id, 4u);
@@ -91,10 +95,12 @@ TEST(SetpointSampler, HoldsTheFirstOdometryPoseThenTracksThenHoldsTheEnd) {
   EXPECT_GT(jp.velocity(0), 0.0);
 
   s.updateOdometry({0.0, 0, 0.6}, 0.1, 12.2);
+  s.updateJoints({0.6, -0.9}, 12.2);
   sp = s.sample(12.2);  // past the end: hold the final state
   EXPECT_FALSE(sp.tracking);
   EXPECT_TRUE(sp.valid);
   EXPECT_EQ(sp.status, "hold: trajectory of plan 4 finished");
+  EXPECT_EQ(s.committedPlan(), 4u);  // held at its end
   EXPECT_NEAR(sp.position.x(), 0.0, 1e-9);
   EXPECT_NEAR(sp.joints(0), 0.9, 1e-9);
   EXPECT_TRUE(sp.velocity.isZero());
@@ -127,6 +133,7 @@ TEST(SetpointSampler, AReplanStartingLaterTakesOverAtItsStart) {
   EXPECT_TRUE(s.sample(30.5).tracking);
   // Replan at 30.5 starting at 31.0 from plan 1's state then (x = -0.5 at 0.94 m/s).
   s.updateOdometry({-0.8, 0, 0.6}, 0.0, 30.5);
+  s.updateJoints({0.6, -0.9}, 30.5);
   const CoupledTrajectory plan1 = makeMove({-1, 0, 0.6}, 1.0, 2.0);
   // Starting at rest there would jump the velocity command: refused.
   const std::string from_rest = s.offerTrajectory(makeMove({-0.5, 0, 0.6}, 1.0, 2.0), 2, 31.0, 30.5);
@@ -136,6 +143,7 @@ TEST(SetpointSampler, AReplanStartingLaterTakesOverAtItsStart) {
   EXPECT_EQ(sp.plan_id, 1u);
   EXPECT_EQ(sp.status, "tracking plan 1 (T = 2.00 s), plan 2 queued");
   s.updateOdometry({-0.5, 0, 0.6}, 0.0, 31.0);
+  s.updateJoints({0.6, -0.9}, 31.0);
   sp = s.sample(31.0);
   EXPECT_EQ(sp.plan_id, 2u);
   EXPECT_NEAR(sp.position.x(), -0.5, 1e-9);
@@ -169,6 +177,7 @@ TEST(SetpointSampler, StaleOdometryAbandonsTheTrajectoryAndHolds) {
   EXPECT_TRUE(sp.velocity.isZero());
   EXPECT_NE(s.offerTrajectory(makeMove({-0.5, 0, 0.6}, 1.0, 2.0), 8, 6.0, 6.0), "");
   s.updateOdometry({-0.5, 0, 0.6}, 0.0, 6.1);
+  s.updateJoints({0.6, -0.9}, 6.1);
   sp = s.sample(6.1);  // odometry back: still holding, reason kept
   EXPECT_FALSE(sp.tracking);
   EXPECT_NE(sp.status.find("abandoned"), std::string::npos) << sp.status;
@@ -182,6 +191,7 @@ TEST(SetpointSampler, OutsideOffboardTheHoldFollowsTheVehicle) {
   EXPECT_NEAR(s.sample(1.0).position.z(), 0.6, 1e-12);  // no mode known: first odometry
   s.updateFcuMode(false);
   s.updateOdometry({-1, 0, 1.4}, 0.2, 2.0);  // the pilot climbs in POSCTL
+  s.updateJoints({0.6, -0.9}, 2.0);
   Setpoint sp = s.sample(2.0);
   EXPECT_EQ(sp.status, "hold: FCU not in OFFBOARD, following the odometry");
   EXPECT_NEAR(sp.position.z(), 1.4, 1e-12);
@@ -189,12 +199,14 @@ TEST(SetpointSampler, OutsideOffboardTheHoldFollowsTheVehicle) {
   EXPECT_EQ(s.offerTrajectory(makeMove({-1, 0, 1.4}, 1.0, 2.0), 1, 2.0, 2.0), "FCU not in OFFBOARD");
   s.updateFcuMode(true);  // OFFBOARD engaged: hold where it is
   s.updateOdometry({-1, 0, 1.45}, 0.2, 2.1);
+  s.updateJoints({0.6, -0.9}, 2.1);
   sp = s.sample(2.1);
   EXPECT_NEAR(sp.position.z(), 1.4, 1e-12);
   ASSERT_EQ(s.offerTrajectory(makeMove({-1, 0, 1.4}, 1.0, 2.0), 2, 2.1, 2.1), "");
   EXPECT_TRUE(s.sample(2.5).tracking);
   s.updateFcuMode(false);  // pilot takes over mid-flight
   s.updateOdometry({-0.9, 0, 1.4}, 0.2, 2.6);
+  s.updateJoints({0.6, -0.9}, 2.6);
   sp = s.sample(2.6);
   EXPECT_FALSE(sp.tracking);
   EXPECT_NE(sp.status.find("plan 2 abandoned"), std::string::npos) << sp.status;
@@ -248,7 +260,49 @@ TEST(SetpointSampler, NeverStreamsASetpointThatJumps) {
   EXPECT_FALSE(sp.tracking);
   EXPECT_NEAR(sp.position.x(), -1.0, 1e-9);  // the previous setpoint, held
   EXPECT_EQ(s.setpointJumpsRefused(), 1u);
+  EXPECT_EQ(s.committedPlan(), 0u);  // abandoned
   EXPECT_NE(sp.status.find("setpoint x jumps"), std::string::npos) << sp.status;
   EXPECT_NE(sp.status.find("plan 9 abandoned"), std::string::npos) << sp.status;
   EXPECT_FALSE(s.sample(40.2).tracking);  // not resumed
+}
+
+TEST(SetpointSampler, StaleJointStatesHoldBodyAndArm) {
+  SetpointSampler s{testConfig()};
+  s.updateOdometry({-1, 0, 0.6}, 0.0, 5.0);
+  s.updateJoints({0.6, -0.9}, 5.0);
+  ASSERT_EQ(s.offerTrajectory(makeMove({-1, 0, 0.6}, 1.0, 2.0), 3, 5.0, 5.0), "");
+  s.updateOdometry({-0.9, 0, 0.6}, 0.0, 5.4);
+  s.updateJoints({0.62, -0.9}, 5.4);
+  EXPECT_TRUE(s.sample(5.4).tracking);
+  s.updateOdometry({-0.5, 0, 0.6}, 0.0, 6.0);  // odometry goes on, the joint states stopped at 5.4
+  Setpoint sp = s.sample(6.0);
+  EXPECT_FALSE(sp.tracking);
+  EXPECT_EQ(sp.status.rfind("hold: joint states stale", 0), 0u) << sp.status;
+  EXPECT_EQ(s.committedPlan(), 0u);
+  EXPECT_NEAR(sp.position.x(), -0.5, 1e-9);  // the reference at t = 1 s
+  EXPECT_NEAR(sp.joints(0), 0.75, 1e-9);     // the arm holds at its reference too
+  JointPoint jp;
+  ASSERT_TRUE(s.jointsAt(6.5, &jp));
+  EXPECT_NEAR(jp.position(0), 0.75, 1e-9);
+  EXPECT_TRUE(jp.velocity.isZero());
+  s.updateOdometry({-0.5, 0, 0.6}, 0.0, 6.1);
+  EXPECT_NE(s.offerTrajectory(makeMove({-0.5, 0, 0.6}, 0.5, 2.0), 4, 6.1, 6.1).find("joint states stale"),
+            std::string::npos);
+  s.updateJoints({0.75, -0.9}, 6.2);  // feedback back: still holding until a new trajectory
+  s.updateOdometry({-0.5, 0, 0.6}, 0.0, 6.2);
+  EXPECT_FALSE(s.sample(6.2).tracking);
+}
+
+TEST(SetpointSampler, AReplanOfAQueuedPlanContinuesIt) {
+  // From a hold, plan 1 is queued to start at 50.4; a replan arriving before that starts at
+  // 50.9 from plan 1's state then (moving, away from the odometry): it continues plan 1.
+  SetpointSampler s{testConfig()};
+  s.updateOdometry({-1, 0, 0.6}, 0.0, 50.0);
+  s.updateJoints({0.6, -0.9}, 50.0);
+  const CoupledTrajectory plan1 = makeMove({-1, 0, 0.6}, 1.0, 2.0);
+  ASSERT_EQ(s.offerTrajectory(plan1, 1, 50.4, 50.0), "");
+  ASSERT_EQ(s.offerTrajectory(plan1.tailFrom(0.5), 2, 50.9, 50.02), "");
+  EXPECT_EQ(s.committedPlan(), 2u);
+  // A replan from rest at the odometry, taking over after plan 1 started, would jump.
+  EXPECT_NE(s.offerTrajectory(makeMove({-1, 0, 0.6}, 0.2, 2.0), 3, 50.9, 50.04), "");
 }

@@ -246,3 +246,28 @@ TEST(PlanningVisualization, PlanMarkersShowPathsHullsArmsAndGoal) {
   EXPECT_EQ(count["arm_goal"], 3);
   EXPECT_EQ(count["ee_goal"], 1);
 }
+
+TEST(PlanningMessages, AReplanStartsFromThePlanTheBridgeFlies) {
+  std::deque<ActivePlan> recent(3);
+  for (int i = 0; i < 3; ++i) {
+    recent[i].valid = true;
+    recent[i].plan_id = 5 + i;
+    recent[i].published = ros::Time(100 + i, 0);
+  }
+  std::string note;
+  BridgeReport report;  // no bridge reports: the newest
+  EXPECT_EQ(flownPlan(recent, report, ros::Time(110, 0), 0.3, &note).plan_id, 7u);
+  report.known = true;
+  report.plan_id = 7;
+  EXPECT_EQ(flownPlan(recent, report, ros::Time(110, 0), 0.3, &note).plan_id, 7u);
+  report.plan_id = 6;  // plan 7 was refused: the bridge still flies 6
+  EXPECT_EQ(flownPlan(recent, report, ros::Time(102, 100000000), 0.3, &note).plan_id, 7u);  // not reported yet
+  const ActivePlan f = flownPlan(recent, report, ros::Time(102, 500000000), 0.3, &note);
+  EXPECT_TRUE(f.valid);
+  EXPECT_EQ(f.plan_id, 6u);
+  EXPECT_NE(note.find("replanning from plan 6"), std::string::npos) << note;
+  report.plan_id = 0;  // abandoned by the bridge
+  EXPECT_FALSE(flownPlan(recent, report, ros::Time(110, 0), 0.3, &note).valid);
+  EXPECT_NE(note.find("measured state"), std::string::npos) << note;
+  EXPECT_FALSE(flownPlan({}, report, ros::Time(110, 0), 0.3, &note).valid);
+}

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -69,7 +70,22 @@ struct ActivePlan {
   CoupledTrajectory trajectory;
   ros::Time start;
   bool valid{false};
+  uint32_t plan_id{0};
+  ros::Time published;  ///< when it was sent to the bridge
 };
+
+/// The bridge's report of the plan it flies (BridgeNodelet ~active_plan).
+struct BridgeReport {
+  bool known{false};  ///< a report was received
+  uint32_t plan_id{0};
+};
+
+/// Of the recently published plans (oldest first), the one the bridge flies: the newest
+/// while it was published less than `grace` s before `now` (not reported yet) or while there
+/// are no reports; else the one the bridge reports; none (invalid, the reason in *note) when
+/// it reports a plan not among them or none (0: refused or abandoned).
+ActivePlan flownPlan(const std::deque<ActivePlan>& recent, const BridgeReport& report, const ros::Time& now,
+                     double grace, std::string* note);
 
 struct StartChoice {
   StartState start;
