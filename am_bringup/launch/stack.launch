@@ -14,6 +14,9 @@
   <arg name="run_planning" default="true"/>   <!-- mapping + planning + goal marker -->
   <arg name="run_bridge" default="true"/>
   <arg name="run_simulator" default="false"/>
+  <arg name="simulator_manager" default="$(arg manager)"/>
+  <!-- false: the stack outlives a dead mapping / planning loader (the split-manager fault test) -->
+  <arg name="planning_required" default="true"/>
   <arg name="frame_id" default="map"/>
   <!-- Interfaces of the lab (REFERENCE.md section 5). -->
   <arg name="mavros_ns" default="/mavros"/>
@@ -33,13 +36,13 @@
   <node if="$(arg start_bridge_manager)" pkg="nodelet" type="nodelet" name="$(arg bridge_manager)" args="manager" output="screen"/>
 
   <group if="$(arg run_planning)">
-    <node pkg="nodelet" type="nodelet" name="mapping" args="load am_mapping/MappingNodelet $(arg manager)" output="screen" required="true">
+    <node pkg="nodelet" type="nodelet" name="mapping" args="load am_mapping/MappingNodelet $(arg manager)" output="screen" required="$(arg planning_required)">
       <rosparam command="load" file="$(arg config_dir)/mapping.yaml"/>
       <param name="frame_id" value="$(arg frame_id)"/>
       <param name="scenario" value="$(arg scenario_file)"/>
       <param name="map_file" value="$(arg map_file)"/>
     </node>
-    <node pkg="nodelet" type="nodelet" name="planning" args="load am_planning/PlanningNodelet $(arg manager)" output="screen" required="true">
+    <node pkg="nodelet" type="nodelet" name="planning" args="load am_planning/PlanningNodelet $(arg manager)" output="screen" required="$(arg planning_required)">
       <rosparam command="load" file="$(arg config_dir)/robot.yaml" ns="robot"/>
       <rosparam command="load" file="$(arg config_dir)/planning.yaml"/>
       <param name="frame_id" value="$(arg frame_id)"/>
@@ -71,7 +74,7 @@
     <remap from="bridge/trajectory" to="planning/trajectory"/>
   </node>
 
-  <node if="$(arg run_simulator)" pkg="nodelet" type="nodelet" name="simulator" args="load am_planning/SimulatorNodelet $(arg manager)" output="screen" required="true">
+  <node if="$(arg run_simulator)" pkg="nodelet" type="nodelet" name="simulator" args="load am_planning/SimulatorNodelet $(arg simulator_manager)" output="screen" required="true">
     <rosparam command="load" file="$(arg config_dir)/robot.yaml" ns="robot"/>
     <rosparam command="load" file="$(arg config_dir)/simulator.yaml"/>
     <!-- The simulated robot starts at the scenario's start state (read from the scenario file). -->

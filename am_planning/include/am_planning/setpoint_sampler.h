@@ -84,7 +84,8 @@ class SetpointSampler {
   void updateJoints(const Eigen::Vector2d& joints, double stamp);
 
   /// The setpoint for time `now`; ends the active trajectory when now is past its end and
-  /// drops it when the odometry has gone stale. Call once per cycle: each setpoint is checked
+  /// drops it when the odometry has gone stale. Time going backwards (a /clock reset) abandons
+  /// the trajectory and holds the last setpoint. Call once per cycle: each setpoint is checked
   /// against the previous one (TrajectoryGuard::checkStep); one that jumps further than the
   /// limits allow is never returned: the trajectory is abandoned and the previous setpoint
   /// held instead.
@@ -106,6 +107,7 @@ class SetpointSampler {
 
  private:
   Setpoint compute(double now);
+  void timeJumpedBack(double now);
   void holdAt(const CoupledState& s);
   CoupledState commandAt(double t) const;
   void activate(CoupledTrajectory trajectory, uint32_t plan_id, double start);

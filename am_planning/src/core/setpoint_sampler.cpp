@@ -168,6 +168,7 @@ void SetpointSampler::holdAt(const CoupledState& s) {
 }
 
 Setpoint SetpointSampler::sample(double now) {
+  if (has_last_ && now < last_time_) timeJumpedBack(now);
   Setpoint sp = compute(now);
   // Never stream a setpoint that jumps from the previous one (those following the vehicle
   // outside OFFBOARD are not flown and exempt).
@@ -201,6 +202,29 @@ Setpoint SetpointSampler::sample(double now) {
     has_last_ = true;
   }
   return sp;
+}
+
+void SetpointSampler::timeJumpedBack(double now) {
+  // The clock went backwards (e.g. a simulated /clock reset): every stored time is in the
+  // future. Abandon what was planned on the old clock, hold the last setpoint, and let the
+  // inputs count from now (fresh data must arrive within the timeouts of the new clock).
+  char buf[96];
+  std::snprintf(buf, sizeof(buf), "time jumped back by %.2f s", last_time_ - now);
+  hold_reason_ = buf;
+  if (active_ || has_pending_) hold_reason_ += ", plan " + std::to_string(active_ ? plan_id_ : pending_id_) + " abandoned";
+  active_ = false;
+  has_pending_ = false;
+  committed_plan_ = 0;
+  hold_position_ = last_.position;
+  hold_yaw_ = last_.yaw;
+  has_hold_ = true;
+  if (last_.has_joints) {
+    hold_joints_ = last_.joints;
+    has_hold_joints_ = true;
+  }
+  odom_stamp_ = std::min(odom_stamp_, now);
+  joint_stamp_ = std::min(joint_stamp_, now);
+  last_time_ = now;
 }
 
 Setpoint SetpointSampler::compute(double now) {

@@ -306,3 +306,30 @@ TEST(SetpointSampler, AReplanOfAQueuedPlanContinuesIt) {
   // A replan from rest at the odometry, taking over after plan 1 started, would jump.
   EXPECT_NE(s.offerTrajectory(makeMove({-1, 0, 0.6}, 0.2, 2.0), 3, 50.9, 50.04), "");
 }
+
+TEST(SetpointSampler, TimeJumpingBackHoldsAndRecoversOnANewTrajectory) {
+  SetpointSampler s{testConfig()};
+  s.updateOdometry({-1, 0, 0.6}, 0.0, 100.0);
+  s.updateJoints({0.6, -0.9}, 100.0);
+  ASSERT_EQ(s.offerTrajectory(makeMove({-1, 0, 0.6}, 1.0, 2.0), 5, 100.0, 100.0), "");
+  s.updateOdometry({-0.5, 0, 0.6}, 0.0, 101.0);
+  s.updateJoints({0.75, -0.9}, 101.0);
+  const Setpoint before = s.sample(101.0);
+  ASSERT_TRUE(before.tracking);
+  // The clock restarts at 10 s: no jump back to the trajectory's start, a hold at the last setpoint.
+  Setpoint sp = s.sample(10.0);
+  EXPECT_FALSE(sp.tracking);
+  EXPECT_NE(sp.status.find("time jumped back by 91.00 s, plan 5 abandoned"), std::string::npos) << sp.status;
+  EXPECT_NEAR((sp.position - before.position).norm(), 0.0, 1e-12);
+  EXPECT_EQ(s.committedPlan(), 0u);
+  // Inputs stamped on the old clock count as received now; without new ones they go stale.
+  EXPECT_EQ(s.sample(10.6).status.rfind("hold: odometry stale", 0), 0u);
+  // Fresh inputs on the new clock and a new trajectory: flown.
+  s.updateOdometry({-0.5, 0, 0.6}, 0.0, 10.7);
+  s.updateJoints({0.75, -0.9}, 10.7);
+  CoupledTrajectory back = makeMove(before.position, -0.5, 2.0);
+  back.joints = PiecewisePolynomial({PolynomialSegment{2.0, Eigen::Matrix<double, 2, 1>(before.joints)}});
+  back.yaw = PiecewisePolynomial({PolynomialSegment{2.0, Eigen::Matrix<double, 1, 1>(before.yaw)}});
+  ASSERT_EQ(s.offerTrajectory(back, 6, 10.7, 10.7), "");
+  EXPECT_TRUE(s.sample(10.8).tracking);
+}
