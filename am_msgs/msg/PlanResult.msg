@@ -10,8 +10,11 @@ uint8 ITERATION_LIMIT = 7
 uint8 TIME_LIMIT = 8
 uint8 NO_MAP = 9
 uint8 NO_STATE = 10              # no (fresh) odometry or joint state yet
+uint8 STOPPED = 11               # goal_id 0: the map changed, the active trajectory collides and no replan could
+                                 # take over: a braking trajectory to rest was sent instead
 std_msgs/Header header
-uint32 goal_id                   # id of the goal this answers
+uint32 goal_id                   # id of the goal this answers; 0: an event of the active trajectory (map change:
+                                 # replanned (SUCCESS) or STOPPED), not an answer to a goal
 uint8 status
 string reason                    # human-readable explanation
 am_msgs/PlanStats stats

@@ -27,10 +27,12 @@
 #include <future>
 #include <memory>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "am_mapping/ros/reason_throttle.h"
 #include "am_mapping/shared_map.h"
+#include "am_planning/map_guard.h"
 #include "am_planning/planner.h"
 #include "am_planning/ros/planning_config.h"
 #include "am_planning/ros/planning_corridor.h"
@@ -101,6 +103,8 @@ class PlanningNodelet : public nodelet::Nodelet {
     service_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &service_queue_);
     service_spinner_->start();
 
+    // Map-change guard: a new map revision re-checks the remaining active trajectory (worker).
+    map_guard_timer_ = nh.createWallTimer(ros::WallDuration(0.1), &PlanningNodelet::onMapGuardTimer, this);
     worker_ = std::thread(&PlanningNodelet::workerLoop, this);
     NODELET_INFO_STREAM(getName() << ": planning on shared map '" << config_.shared_map_name << "', state from "
                                   << config_.odom_topic << " + " << config_.joint_state_topic);
@@ -199,14 +203,36 @@ class PlanningNodelet : public nodelet::Nodelet {
                                     config_.frame_id, ros::Time::now()));
   }
 
+  void onMapGuardTimer(const ros::WallTimerEvent&) {
+    uint64_t revision = 0;
+    {
+      const am_mapping::SharedMap::ReadHandle map = shared_map_->read();
+      if (!map) return;
+      revision = map->revision();
+    }
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    if (revision == guard_revision_) return;
+    const bool first = guard_revision_ == 0;
+    guard_revision_ = revision;
+    if (first) return;  // the initial map: every plan was made on it
+    map_changed_ = true;
+    queue_cv_.notify_one();
+  }
+
   // ---- worker ----
   void workerLoop() {
     for (;;) {
       Job job;
       {
         std::unique_lock<std::mutex> lock(queue_mutex_);
-        queue_cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+        queue_cv_.wait(lock, [this] { return stopping_ || !queue_.empty() || map_changed_; });
         if (stopping_) break;
+        if (map_changed_) {  // before any queued goal
+          map_changed_ = false;
+          lock.unlock();
+          guardMapChange();
+          continue;
+        }
         job = std::move(queue_.front());
         queue_.pop_front();
       }
@@ -222,6 +248,65 @@ class PlanningNodelet : public nodelet::Nodelet {
                                                "planner is shutting down", config_.frame_id, ros::Time::now()),
                                  {}});
     queue_.clear();
+  }
+
+  /// The map changed: re-check the rest of the trajectory the bridge flies (hull vs occupied
+  /// voxels, map_guard.h); when it now collides, replan to its goal from the reference at
+  /// now + replan_lead_time; when that fails or is late, send a braking trajectory to rest.
+  /// Either is reported on ~result with goal_id 0 (SUCCESS: replanned, STOPPED: braking).
+  void guardMapChange() {
+    BridgeReport bridge;
+    {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      bridge = bridge_report_;
+    }
+    const ros::Time now = ros::Time::now();
+    std::string note;
+    const ActivePlan flown = flownPlan(recent_, bridge, now, 0.3, &note);
+    const double t_now = flown.valid ? (now - flown.start).toSec() : 0.0;
+    if (!flown.valid || t_now >= flown.trajectory.duration()) return;  // nothing in flight
+    MapCollision hit;
+    {
+      const am_mapping::SharedMap::ReadHandle map = shared_map_->read();
+      if (!map) return;
+      hit = firstMapCollision(config_.robot, flown.trajectory, t_now, flown.trajectory.duration(), *map);
+    }
+    if (!hit.collides) {
+      NODELET_INFO_STREAM(getName() << ": map changed: the rest of plan " << flown.plan_id << " is still clear");
+      return;
+    }
+    std::ostringstream why;
+    why << "map changed: plan " << flown.plan_id << " would touch an occupied voxel at ["
+        << hit.voxel.transpose() << "] in " << hit.t - t_now << " s";
+    NODELET_WARN_STREAM(getName() << ": " << why.str() << ": replanning");
+    Job job;  // the same goal, from the reference a lead time ahead (solve() checks lateness)
+    job.request = flown.request;
+    Reply replan = solve(job);
+    if (replan.result.status == am_msgs::PlanResult::SUCCESS) {
+      replan.result.reason = why.str() + "; replanned as plan " + std::to_string(plan_id_);
+      return publishResult(replan.result);
+    }
+    // Brake: from the reference shortly ahead, to rest within the limits, checked on the map.
+    const ros::Time tb = ros::Time::now() + ros::Duration(0.1);
+    const CoupledTrajectory brake = brakingTrajectory(
+        flown.trajectory.sample(config_.robot, (tb - flown.start).toSec()), config_.planner.limits);
+    MapCollision brake_hit;
+    {
+      const am_mapping::SharedMap::ReadHandle map = shared_map_->read();
+      if (map) brake_hit = firstMapCollision(config_.robot, brake, 0.0, brake.duration(), *map);
+    }
+    ros_conv::TrajectoryMsgInfo info;
+    info.frame_id = config_.frame_id;
+    info.start = tb;
+    info.joint_names = config_.joint_names;
+    info.plan_id = ++plan_id_;
+    trajectory_pub_.publish(ros_conv::toMsg(brake, info));
+    remember(brake, tb, info.plan_id, flown.request);
+    why << "; replanning failed (" << replan.result.reason << "): braking to rest in " << brake.duration()
+        << " s as plan " << info.plan_id
+        << (brake_hit.collides ? " (the braking path itself touches the map!)" : " (clear of the map)");
+    NODELET_ERROR_STREAM(getName() << ": " << why.str());
+    publishResult(failureResult(0, am_msgs::PlanResult::STOPPED, why.str(), config_.frame_id, ros::Time::now()));
   }
 
   Reply solve(Job& job) {
@@ -308,13 +393,7 @@ class PlanningNodelet : public nodelet::Nodelet {
     info.plan_id = job.execute ? ++plan_id_ : plan_id_;
     reply.trajectory = ros_conv::toMsg(result.trajectory, info);
     if (job.execute) {
-      active_.trajectory = result.trajectory;
-      active_.start = stamp;
-      active_.valid = true;
-      active_.plan_id = info.plan_id;
-      active_.published = ros::Time::now();
-      recent_.push_back(active_);
-      while (recent_.size() > 8) recent_.pop_front();
+      remember(result.trajectory, stamp, info.plan_id, job.request);
       trajectory_pub_.publish(reply.trajectory);
     }
     markers_pub_.publish(
@@ -324,6 +403,19 @@ class PlanningNodelet : public nodelet::Nodelet {
                                   << " segments, from " << (start.from_reference ? "the reference" : "the measured state")
                                   << (job.execute ? "" : " (not executed)"));
     return reply;
+  }
+
+  /// A trajectory sent to the bridge becomes the active plan (and one of the recent ones).
+  void remember(const CoupledTrajectory& trajectory, const ros::Time& start, uint32_t plan_id,
+                const GoalRequest& request) {
+    active_.trajectory = trajectory;
+    active_.start = start;
+    active_.valid = true;
+    active_.plan_id = plan_id;
+    active_.published = ros::Time::now();
+    active_.request = request;
+    recent_.push_back(active_);
+    while (recent_.size() > 8) recent_.pop_front();
   }
 
   /// Goals given in another frame are transformed into frame_id with TF.
@@ -377,6 +469,9 @@ class PlanningNodelet : public nodelet::Nodelet {
   std::deque<Job> queue_;
   bool stopping_{false};
   std::thread worker_;
+  ros::WallTimer map_guard_timer_;
+  uint64_t guard_revision_{0};  ///< map revision last seen by the guard (under queue_mutex_)
+  bool map_changed_{false};     ///< under queue_mutex_
   std::atomic<uint32_t> next_goal_id_{1};
 
   // Touched by the worker thread only.

@@ -72,6 +72,7 @@ struct ActivePlan {
   bool valid{false};
   uint32_t plan_id{0};
   ros::Time published;  ///< when it was sent to the bridge
+  GoalRequest request;  ///< the goal it flies to (in the planning frame), for replans
 };
 
 /// The bridge's report of the plan it flies (BridgeNodelet ~active_plan).
