@@ -105,7 +105,8 @@ class Simulator {
   /// While on, the vehicle ignores the setpoints and holds where it was (like LOITER).
   void setPilotOverride(bool on) { pilot_override_ = on; }
 
-  /// Integrates up to `now` in fixed steps (gaps over max_catch_up_s are skipped).
+  /// Integrates up to `now` in fixed steps (gaps over max_catch_up_s are skipped; a clock
+  /// that went backwards shifts every stored time by the jump, the state carries on).
   void advance(double now);
 
   const SimState& state() const { return state_; }

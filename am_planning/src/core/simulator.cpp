@@ -120,6 +120,15 @@ Eigen::Vector2d Simulator::jointTarget(double t, Eigen::Vector2d* rate_ff) const
 }
 
 void Simulator::advance(double now) {
+  if (now < state_.time - config_.physics_dt) {
+    // The clock went backwards (a /clock reset): move every stored time with it, so the
+    // vehicle carries on from its state instead of freezing until the old time comes back.
+    const double shift = now - state_.time;
+    state_.time = now;
+    for (auto& p : pending_) p.first += shift;
+    for (double& t : setpoint_times_) t += shift;
+    joint_cmd_start_ += shift;
+  }
   if (now - state_.time > config_.max_catch_up_s) state_.time = now - config_.max_catch_up_s;
   while (state_.time + config_.physics_dt <= now) step(config_.physics_dt);
 }

@@ -184,7 +184,8 @@ ActivePlan flownPlan(const std::deque<ActivePlan>& recent, const BridgeReport& r
                      double grace, std::string* note) {
   if (recent.empty()) return ActivePlan{};
   const ActivePlan& newest = recent.back();
-  if (!report.known || report.plan_id == newest.plan_id || (now - newest.published).toSec() < grace) return newest;
+  const double age = (now - newest.published).toSec();  // < 0: the clock jumped back, no grace
+  if (!report.known || report.plan_id == newest.plan_id || (age >= 0.0 && age < grace)) return newest;
   for (auto it = recent.rbegin(); it != recent.rend(); ++it)
     if (it->plan_id == report.plan_id) {
       set(note, "the bridge flies plan " + std::to_string(report.plan_id) + ", not plan " +

@@ -56,6 +56,39 @@ TEST(Simulator, OffboardNeedsMoreThanTwoHertz) {
   EXPECT_FALSE(sim.state().offboard);
 }
 
+TEST(Simulator, AClockJumpingBackShiftsItsTimesAndThePilotOverrideHolds) {
+  Simulator sim{SimulatorConfig{}};
+  const MultirotorSetpoint sp = full({-1, 0, 0.6}, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0);
+  for (double t = 100.0; t < 102.0; t += 0.02) {
+    sim.commandMultirotor(sp, t);
+    sim.advance(t);
+  }
+  ASSERT_TRUE(sim.state().offboard);
+  for (double t = 10.0; t < 11.0; t += 0.02) {  // the clock restarts at 10 s; the stream goes on
+    sim.commandMultirotor(sp, t);
+    sim.advance(t);
+  }
+  EXPECT_NEAR(sim.state().time, 11.0, 0.03);
+  EXPECT_TRUE(sim.state().offboard);
+  EXPECT_LT((sim.state().position - Eigen::Vector3d(-1.0, 0.0, 0.6)).norm(), 1e-3);
+  // A pilot takes over: out of OFFBOARD although setpoints keep arriving; it holds there.
+  sim.setPilotOverride(true);
+  MultirotorSetpoint away = sp;
+  away.position.x() = 0.0;
+  for (double t = 11.0; t < 13.0; t += 0.02) {
+    sim.commandMultirotor(away, t);
+    sim.advance(t);
+  }
+  EXPECT_FALSE(sim.state().offboard);
+  EXPECT_LT((sim.state().position - Eigen::Vector3d(-1.0, 0.0, 0.6)).norm(), 1e-2);
+  sim.setPilotOverride(false);
+  for (double t = 13.0; t < 14.0; t += 0.02) {
+    sim.commandMultirotor(away, t);
+    sim.advance(t);
+  }
+  EXPECT_TRUE(sim.state().offboard);
+}
+
 TEST(Simulator, TracksAMoveWithARealisticLag) {
   Simulator sim{SimulatorConfig{}};
   const Quintic q{-1.0, 1.5, 3.0};

@@ -270,4 +270,5 @@ TEST(PlanningMessages, AReplanStartsFromThePlanTheBridgeFlies) {
   EXPECT_FALSE(flownPlan(recent, report, ros::Time(110, 0), 0.3, &note).valid);
   EXPECT_NE(note.find("measured state"), std::string::npos) << note;
   EXPECT_FALSE(flownPlan({}, report, ros::Time(110, 0), 0.3, &note).valid);
+  EXPECT_FALSE(flownPlan(recent, report, ros::Time(50, 0), 0.3, &note).valid);  // the clock jumped back
 }

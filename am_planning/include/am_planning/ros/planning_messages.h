@@ -84,7 +84,8 @@ struct BridgeReport {
 /// Of the recently published plans (oldest first), the one the bridge flies: the newest
 /// while it was published less than `grace` s before `now` (not reported yet) or while there
 /// are no reports; else the one the bridge reports; none (invalid, the reason in *note) when
-/// it reports a plan not among them or none (0: refused or abandoned).
+/// it reports a plan not among them or none (0: refused or abandoned). A publish time after
+/// `now` (the clock jumped back) gets no grace.
 ActivePlan flownPlan(const std::deque<ActivePlan>& recent, const BridgeReport& report, const ros::Time& now,
                      double grace, std::string* note);
 
