@@ -6,7 +6,7 @@ JOBS ?= 2
 export WS BUILD_TYPE JOBS
 export PYENV_VERSION := system
 
-.PHONY: all deps build test demo bench clean
+.PHONY: all deps build test demo bench sanitize clean
 
 all: build
 
@@ -25,5 +25,8 @@ demo: build
 bench: build
 	@bash tools/bench.sh
 
+sanitize: deps
+	@bash tools/sanitize.sh
+
 clean:
-	rm -rf $(WS)
+	rm -rf $(WS) $(CURDIR)/.ws_asan $(CURDIR)/.ws_tsan

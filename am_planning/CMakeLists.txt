@@ -49,7 +49,7 @@ am_add_library(am_planning_io src/io LIBS am_planning_core ${YAML_CPP_LIBRARIES}
 am_add_library(am_planning_nodelets src/nodelets ROS LIBS am_planning_io am_planning_core ${catkin_LIBRARIES})
 
 # ---- Command-line tools and benchmarks (ROS-free): am_plan, am_bench_* ----
-am_add_tools(am_planning_io am_planning_core)
+am_add_tools(am_planning_io am_planning_core DEFINITIONS AM_FUZZ_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config")
 
 install(TARGETS am_planning_core am_planning_io am_planning_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
