@@ -6,7 +6,6 @@ last setpoint (saying so on ~status, streaming on with finite setpoints), and th
 planned, flown and reached."""
 import math
 import os
-import struct
 import sys
 import threading
 import time
@@ -19,10 +18,10 @@ import rospy
 import rostest
 from am_msgs.msg import PlanResult
 from rosgraph_msgs.msg import Clock
-from std_msgs.msg import String
 
 sys.path.insert(0, os.path.join(rospkg.RosPack().get_path("am_bringup"), "scripts"))
 import send_scenario_goal as sg  # noqa: E402
+from stack_client import StackClient  # noqa: E402
 
 JUMP_S = 5.0
 
@@ -51,51 +50,29 @@ class ClockJumpTest(unittest.TestCase):
         rospy.init_node("clock_jump_test")
         clock = SimClock()
         sc = sg.load_scenario(rospy.get_param("~scenario"))
-        lock = threading.Lock()
-        statuses, setpoints = [], []
-
-        def on_status(m):
-            with lock:
-                statuses.append(m.data)
-
-        def on_setpoint(m):
-            _, secs, nsecs, n = struct.unpack_from("<4I", m._buff, 0)
-            with lock:
-                setpoints.append(struct.unpack_from("<3d", m._buff, 16 + n + 3))
-
-        rospy.Subscriber("/bridge/status", String, on_status, queue_size=100)
-        rospy.Subscriber("/mavros/setpoint_raw/local", rospy.AnyMsg, on_setpoint, queue_size=1000)
-        robot = sg.Robot(rospy.get_param("/planning/robot"))
-        watcher = sg.RobotWatcher(robot, rospy.get_param("/planning/joint_names"), "/mavros/local_position/odom",
-                                  "/dynamixel_workbench/joint_states")
-        self.assertTrue(sg.wait_for(watcher.ready, 60.0))
-
-        def status():
-            with lock:
-                return statuses[-1] if statuses else ""
+        client = StackClient()
+        status = client.status
+        self.assertTrue(sg.wait_for(client.watcher.ready, 60.0))
 
         # Up on the simulated clock: the simulator back in OFFBOARD, the bridge holding.
-        with lock:
-            statuses.clear()
+        with client.lock:
+            client.statuses.clear()
         self.assertTrue(sg.wait_for(lambda: clock.now() > 1002.0 and status().startswith("hold: no trajectory yet"),
                                     30.0), status())
-        goal = sg.goal_message(sc, "polyhedron")
-        res = sg.plan("/planning/plan_to_ee_pose", goal, 60.0)
-        self.assertEqual(res.result.status, PlanResult.SUCCESS, res.result.reason)
+        goal, res = client.fly_goal(self, sc)
         pid, T = res.trajectory.plan_id, res.result.stats.arrival_time_s
         t0 = res.trajectory.header.stamp.to_sec()
-        self.assertTrue(sg.wait_for(lambda: status().startswith(f"tracking plan {pid}"), 5.0), status())
         self.assertTrue(sg.wait_for(lambda: clock.now() > t0 + 0.3 * T, T))
 
         clock.back += JUMP_S  # the simulated clock restarts 5 s back
         rospy.loginfo("clock jumped back %.1f s at tau = %.2f s", JUMP_S, clock.now() + JUMP_S - t0)
         self.assertTrue(sg.wait_for(lambda: "time jumped back" in status() and f"plan {pid} abandoned" in status(),
                                     5.0), status())
-        with lock:
-            n = len(setpoints)
-        self.assertTrue(sg.wait_for(lambda: len(setpoints) > n + 50, 5.0), "the bridge stopped streaming")
-        with lock:
-            self.assertTrue(all(math.isfinite(v) for p in setpoints for v in p))
+        with client.lock:
+            n = len(client.setpoints)
+        self.assertTrue(sg.wait_for(lambda: len(client.setpoints) > n + 50, 5.0), "the bridge stopped streaming")
+        with client.lock:
+            self.assertTrue(all(math.isfinite(v) for _, p in client.setpoints for v in p))
         master = rosgraph.Master("/clock_jump_test")
         _, _, manager_pid = xmlrpc.client.ServerProxy(master.lookupNode("/am_manager")).getPid("/clock_jump_test")
         self.assertGreater(manager_pid, 0)
@@ -107,9 +84,8 @@ class ClockJumpTest(unittest.TestCase):
         self.assertTrue(sg.wait_for(lambda: status().startswith(f"tracking plan {pid2}"), 5.0), status())
         self.assertTrue(sg.wait_for(lambda: status().startswith(f"hold: trajectory of plan {pid2} finished"),
                                     T2 + 10.0), status())
-        gp = [goal.position.x, goal.position.y, goal.position.z]
-        self.assertTrue(sg.wait_for(lambda: sg.norm(sg.sub(watcher.end_effector()[0], gp)) < 0.05, 10.0),
-                        f"end-effector {watcher.end_effector()[0]} not at {gp}")
+        self.assertTrue(sg.wait_for(lambda: client.at_goal(goal), 10.0),
+                        f"end-effector {client.watcher.end_effector()[0]} not at the goal")
         rospy.loginfo("recovered: plan %d flown to the goal after the clock reset", pid2)
 
 

@@ -21,10 +21,10 @@ import tf2_ros
 from am_msgs.msg import PlanResult
 from geometry_msgs.msg import TransformStamped
 from sensor_msgs.msg import PointCloud2, PointField
-from std_msgs.msg import String
 
 sys.path.insert(0, os.path.join(rospkg.RosPack().get_path("am_bringup"), "scripts"))
 import send_scenario_goal as sg  # noqa: E402
+from stack_client import StackClient  # noqa: E402
 
 
 def position_at(msg, tau):
@@ -44,30 +44,18 @@ class MapChangeTest(unittest.TestCase):
         sc = sg.load_scenario(rospy.get_param("~scenario"))
         half = 0.25
         lock = threading.Lock()
-        results, statuses = [], []
+        results = []
 
-        def keep(store, f=lambda m: m):
-            def cb(m):
-                with lock:
-                    store.append(f(m))
-            return cb
-
-        rospy.Subscriber("/planning/result", PlanResult, keep(results), queue_size=100)
-        rospy.Subscriber("/bridge/status", String, keep(statuses, lambda m: m.data), queue_size=100)
-        cloud_pub = rospy.Publisher("/mapping/cloud_in", PointCloud2, queue_size=2, latch=True)
-        robot = sg.Robot(rospy.get_param("/planning/robot"))
-        boxes = sg.scenario_boxes(sc)
-        watcher = sg.RobotWatcher(robot, rospy.get_param("/planning/joint_names"), "/mavros/local_position/odom",
-                                  "/dynamixel_workbench/joint_states")
-        self.assertTrue(sg.wait_for(watcher.ready, 60.0))
-
-        def status():
+        def on_result(m):
             with lock:
-                return statuses[-1] if statuses else ""
+                results.append(m)
 
-        goal = sg.goal_message(sc, "polyhedron")
-        res = sg.plan("/planning/plan_to_ee_pose", goal, 60.0)
-        self.assertEqual(res.result.status, PlanResult.SUCCESS, res.result.reason)
+        rospy.Subscriber("/planning/result", PlanResult, on_result, queue_size=100)
+        cloud_pub = rospy.Publisher("/mapping/cloud_in", PointCloud2, queue_size=2, latch=True)
+        boxes = sg.scenario_boxes(sc)
+        client = StackClient()
+        status, watcher = client.status, client.watcher
+        goal, res = client.fly_goal(self, sc)
         traj, T = res.trajectory, res.result.stats.arrival_time_s
         t0 = traj.header.stamp.to_sec()
         where = rospy.get_param("~obstacle_at", "path")
@@ -121,8 +109,7 @@ class MapChangeTest(unittest.TestCase):
         self.assertLessEqual(watcher.max_penetration, 0.0,
                              f"the hull touched box {watcher.worst} (penetration {watcher.max_penetration:.3f} m)")
         if event.status == PlanResult.SUCCESS:
-            gp = [goal.position.x, goal.position.y, goal.position.z]
-            self.assertTrue(sg.wait_for(lambda: sg.norm(sg.sub(watcher.end_effector()[0], gp)) < 0.05, 10.0))
+            self.assertTrue(sg.wait_for(lambda: client.at_goal(goal), 10.0))
         else:
             with lock:
                 odom_at_rest = watcher.position

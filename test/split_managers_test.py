@@ -7,9 +7,7 @@ accepted, and the robot arrives; its status says so."""
 import math
 import os
 import signal
-import struct
 import sys
-import threading
 import time
 import unittest
 import xmlrpc.client
@@ -18,52 +16,21 @@ import rosgraph
 import rospkg
 import rospy
 import rostest
-from am_msgs.msg import PlanResult
-from std_msgs.msg import String
 
 sys.path.insert(0, os.path.join(rospkg.RosPack().get_path("am_bringup"), "scripts"))
 import send_scenario_goal as sg  # noqa: E402
-
-
-def position_target(buff):
-    """(stamp, [x, y, z]) of a serialized mavros_msgs/PositionTarget (not installed here)."""
-    _, secs, nsecs, n = struct.unpack_from("<4I", buff, 0)
-    off = 16 + n + 1 + 2  # frame_id, coordinate_frame (uint8), type_mask (uint16)
-    return secs + 1e-9 * nsecs, list(struct.unpack_from("<3d", buff, off))
+from stack_client import StackClient  # noqa: E402
 
 
 class SplitManagersTest(unittest.TestCase):
     def test_bridge_outlives_the_planning_manager(self):
         rospy.init_node("split_managers_test")
         sc = sg.load_scenario(rospy.get_param("~scenario"))
-        lock = threading.Lock()
-        setpoints, statuses = [], []
-
-        def on_setpoint(m):
-            with lock:
-                setpoints.append(position_target(m._buff))
-
-        def on_status(m):
-            with lock:
-                statuses.append(m.data)
-
-        rospy.Subscriber("/mavros/setpoint_raw/local", rospy.AnyMsg, on_setpoint, queue_size=1000)
-        rospy.Subscriber("/bridge/status", String, on_status, queue_size=100)
-        robot = sg.Robot(rospy.get_param("/planning/robot"))
-        watcher = sg.RobotWatcher(robot, rospy.get_param("/planning/joint_names"),
-                                  "/mavros/local_position/odom", "/dynamixel_workbench/joint_states")
-        self.assertTrue(sg.wait_for(watcher.ready, 60.0))
-
-        def status():
-            with lock:
-                return statuses[-1] if statuses else ""
-
-        goal = sg.goal_message(sc, "polyhedron")
-        res = sg.plan("/planning/plan_to_ee_pose", goal, 60.0)
-        self.assertEqual(res.result.status, PlanResult.SUCCESS, res.result.reason)
+        client = StackClient()
+        status = client.status
+        goal, res = client.fly_goal(self, sc)
         pid, T = res.trajectory.plan_id, res.result.stats.arrival_time_s
         t0 = res.trajectory.header.stamp.to_sec()
-        self.assertTrue(sg.wait_for(lambda: status().startswith(f"tracking plan {pid}"), 5.0), status())
         self.assertTrue(sg.wait_for(lambda: rospy.Time.now().to_sec() > t0 + 0.3 * T, T))
 
         # Kill the planning manager (mapping + planning + goal marker) outright.
@@ -86,16 +53,15 @@ class SplitManagersTest(unittest.TestCase):
         # The bridge finishes the trajectory it had and the robot arrives.
         self.assertTrue(sg.wait_for(lambda: status().startswith(f"hold: trajectory of plan {pid} finished"),
                                     t0 + T + 10.0 - rospy.Time.now().to_sec()), status())
-        gp = [goal.position.x, goal.position.y, goal.position.z]
-        self.assertTrue(sg.wait_for(lambda: sg.norm(sg.sub(watcher.end_effector()[0], gp)) < 0.05, 5.0),
-                        f"end-effector {watcher.end_effector()[0]} not at {gp}")
+        self.assertTrue(sg.wait_for(lambda: client.at_goal(goal), 5.0),
+                        f"end-effector {client.watcher.end_effector()[0]} not at the goal")
         t_end = rospy.Time.now().to_sec() + 2.0
-        self.assertTrue(sg.wait_for(lambda: setpoints and setpoints[-1][0] > t_end, 5.0))
+        self.assertTrue(sg.wait_for(lambda: client.setpoints and client.setpoints[-1][0] > t_end, 5.0))
 
         # It never stopped streaming, and no setpoint jumped.
-        with lock:
-            after = [s for s in setpoints if t_kill <= s[0] <= t_end]
-            allsp = list(setpoints)
+        with client.lock:
+            after = [s for s in client.setpoints if t_kill <= s[0] <= t_end]
+            allsp = list(client.setpoints)
         rate = len(after) / (t_end - t_kill)
         rospy.loginfo("after the kill: %d setpoints in %.1f s (%.1f Hz); status '%s'", len(after), t_end - t_kill,
                       rate, status())

@@ -108,6 +108,8 @@ class SetpointSampler {
  private:
   Setpoint compute(double now);
   void timeJumpedBack(double now);
+  /// Drops the active and queued trajectory and holds the last returned setpoint.
+  void holdLastSetpoint();
   void holdAt(const CoupledState& s);
   CoupledState commandAt(double t) const;
   void activate(CoupledTrajectory trajectory, uint32_t plan_id, double start);

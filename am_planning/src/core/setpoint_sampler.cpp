@@ -182,16 +182,7 @@ Setpoint SetpointSampler::sample(double now) {
         hold_reason_ = step.reason + ": plan " + std::to_string(active_ ? plan_id_ : pending_id_) + " abandoned";
       else
         hold_reason_ = step.reason + ": holding the previous setpoint";
-      active_ = false;
-      has_pending_ = false;
-      committed_plan_ = 0;
-      hold_position_ = last_.position;
-      hold_yaw_ = last_.yaw;
-      has_hold_ = true;
-      if (last_.has_joints) {
-        hold_joints_ = last_.joints;
-        has_hold_joints_ = true;
-      }
+      holdLastSetpoint();
       sp = compute(now);
     }
   }
@@ -204,14 +195,7 @@ Setpoint SetpointSampler::sample(double now) {
   return sp;
 }
 
-void SetpointSampler::timeJumpedBack(double now) {
-  // The clock went backwards (e.g. a simulated /clock reset): every stored time is in the
-  // future. Abandon what was planned on the old clock, hold the last setpoint, and let the
-  // inputs count from now (fresh data must arrive within the timeouts of the new clock).
-  char buf[96];
-  std::snprintf(buf, sizeof(buf), "time jumped back by %.2f s", last_time_ - now);
-  hold_reason_ = buf;
-  if (active_ || has_pending_) hold_reason_ += ", plan " + std::to_string(active_ ? plan_id_ : pending_id_) + " abandoned";
+void SetpointSampler::holdLastSetpoint() {
   active_ = false;
   has_pending_ = false;
   committed_plan_ = 0;
@@ -222,6 +206,17 @@ void SetpointSampler::timeJumpedBack(double now) {
     hold_joints_ = last_.joints;
     has_hold_joints_ = true;
   }
+}
+
+void SetpointSampler::timeJumpedBack(double now) {
+  // The clock went backwards (e.g. a simulated /clock reset): every stored time is in the
+  // future. Abandon what was planned on the old clock, hold the last setpoint, and let the
+  // inputs count from now (fresh data must arrive within the timeouts of the new clock).
+  char buf[96];
+  std::snprintf(buf, sizeof(buf), "time jumped back by %.2f s", last_time_ - now);
+  hold_reason_ = buf;
+  if (active_ || has_pending_) hold_reason_ += ", plan " + std::to_string(active_ ? plan_id_ : pending_id_) + " abandoned";
+  holdLastSetpoint();
   odom_stamp_ = std::min(odom_stamp_, now);
   joint_stamp_ = std::min(joint_stamp_, now);
   last_time_ = now;
