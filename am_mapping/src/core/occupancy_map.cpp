@@ -1,5 +1,7 @@
 #include "am_mapping/occupancy_map.h"
 
+#include "am_mapping/bt_check.h"
+
 #include <octomap/OcTree.h>
 
 #include <atomic>
@@ -82,6 +84,8 @@ std::unique_ptr<OccupancyMap> OccupancyMap::fromSpec(const MapSpec& spec) {
 }
 
 std::unique_ptr<OccupancyMap> OccupancyMap::loadBt(const std::string& path) {
+  const std::string bad = checkBtFile(path);  // octomap's reader would trust corrupted data
+  if (!bad.empty()) throw std::runtime_error("cannot read OctoMap file: " + bad);
   auto tree = std::make_unique<octomap::OcTree>(0.1);
   if (!tree->readBinary(path)) throw std::runtime_error("cannot read OctoMap file '" + path + "'");
   double x0, y0, z0, x1, y1, z1;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <random>
 #include <set>
 #include <tuple>
@@ -9,6 +11,7 @@
 
 #include <octomap/OcTree.h>
 
+#include "am_mapping/bt_check.h"
 #include "am_mapping/occupancy_map.h"
 #include "am_mapping/voxel_grid.h"
 
@@ -218,4 +221,35 @@ TEST(OccupancyMap, CloudInsertionMatchesOctomapsOwn) {
     EXPECT_NEAR(theirs->getLogOdds(), it->getLogOdds(), 1e-4);
   }
   EXPECT_GT(compared, 10000u);
+}
+
+TEST(OccupancyMap, CorruptedBtFilesAreRefusedBeforeOctomapReadsThem) {
+  // Found by am_fuzz_readers: octomap's reader expands corrupted node bits past the end of the
+  // file until memory runs out. checkBtFile walks the records first.
+  OccupancyMap m(Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(1, 1, 1), 0.1);
+  BoxObstacle b;
+  b.min = Eigen::Vector3d(-0.3, -0.2, 0.0);
+  b.max = Eigen::Vector3d(0.4, 0.3, 0.5);
+  m.addBox(b);
+  const std::string path = ::testing::TempDir() + "/am_bt_check.bt";
+  ASSERT_TRUE(m.saveBt(path));
+  EXPECT_EQ(checkBtFile(path), "");
+  EXPECT_EQ(OccupancyMap::loadBt(path)->numOccupied(), m.numOccupied());
+  std::ifstream in(path, std::ios::binary);
+  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t data = good.find("data\n") + 5;
+  auto refused = [&](const std::string& bytes, const std::string& part) {
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    const std::string why = checkBtFile(path);
+    EXPECT_NE(why.find(part), std::string::npos) << why;
+    EXPECT_THROW(OccupancyMap::loadBt(path), std::runtime_error);
+  };
+  refused(good.substr(0, good.size() - 3), "truncated");
+  std::string all_inner = good.substr(0, data) + std::string(64, '\xff');  // every child "inner"
+  refused(all_inner, "truncated or deeper than 16 levels");
+  std::string wrong_size = good;
+  wrong_size.replace(wrong_size.find("size "), 5, "size 1");  // "size 1<N>": more than the records hold
+  refused(wrong_size, "the header says");
+  refused("# Octomap OcTree binary file\nid OcTree\nsize 3\nres -1\ndata\n", "incomplete header");
+  refused("not an octomap\n", "not an OctoMap binary file");
 }
