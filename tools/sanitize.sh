@@ -81,7 +81,9 @@ fi
 # ---- 2. TSan: the concurrency tests ----
 unset ASAN_OPTIONS LSAN_OPTIONS
 if [[ " $PARTS " != *" tsan "* ]]; then :
-elif build "$TSAN_WS" "-fsanitize=thread" am_mapping_corridor_builder_test am_planning_planner_test am_planning_random_worlds_test; then
+elif build "$TSAN_WS" "-fsanitize=thread" am_mapping_shared_map_test am_mapping_corridor_builder_test \
+    am_planning_planner_test am_planning_random_worlds_test; then
+  run "tsan_shared_map_readers_writers" "$TSAN_WS/devel/lib/am_mapping/am_mapping_shared_map_test"
   run "tsan_shared_map_and_cache" "$TSAN_WS/devel/lib/am_mapping/am_mapping_corridor_builder_test" --gtest_filter='SharedMap.*:CorridorBuilder.CacheFollowsMapChanges'
   run "tsan_concurrent_plans" "$TSAN_WS/devel/lib/am_planning/am_planning_planner_test" --gtest_filter='Planner.ConcurrentPlansOnOneMapAgree:Planner.PlanIsConstAndRepeatable'
   run "tsan_two_thread_sweep" "$TSAN_WS/devel/lib/am_planning/am_planning_random_worlds_test" --gtest_filter='RandomWorlds.TwoThreadSweepSmall'

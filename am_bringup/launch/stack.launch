@@ -14,6 +14,9 @@
   <arg name="run_planning" default="true"/>   <!-- mapping + planning + goal marker -->
   <arg name="run_bridge" default="true"/>
   <arg name="run_simulator" default="false"/>
+  <arg name="simulator_manager" default="$(arg manager)"/>
+  <!-- false: the stack outlives a dead mapping / planning loader (the split-manager fault test) -->
+  <arg name="planning_required" default="true"/>
   <arg name="frame_id" default="map"/>
   <!-- Interfaces of the lab (REFERENCE.md section 5). -->
   <arg name="mavros_ns" default="/mavros"/>
@@ -29,6 +32,12 @@
     <arg name="joint_state_topic" value="$(arg joint_state_topic)"/>
     <arg name="run_robot_state_publisher" value="$(arg run_robot_state_publisher)"/>
   </include>
+  <!-- The bridge's geofence, "[x, y, z]" in m (frame_id): by default the bounds of the map the
+       mapping nodelet builds (the scenario's map bounds, else the .bt's bounding box, else
+       mapping.yaml's empty-map bounds), computed by am_map_bounds. Give both to fly a smaller box. -->
+  <arg name="geofence_min" default=""/>
+  <arg name="geofence_max" default=""/>
+  <arg name="map_bounds_cmd" default="rosrun am_mapping am_map_bounds --scenario '$(arg scenario_file)' --map-file '$(arg map_file)' --mapping-config '$(arg config_dir)/mapping.yaml'"/>
 
   <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
     <param name="num_worker_threads" value="4"/>
@@ -36,13 +45,13 @@
   <node if="$(arg start_bridge_manager)" pkg="nodelet" type="nodelet" name="$(arg bridge_manager)" args="manager" output="screen"/>
 
   <group if="$(arg run_planning)">
-    <node pkg="nodelet" type="nodelet" name="mapping" args="load am_mapping/MappingNodelet $(arg manager)" output="screen" required="true">
+    <node pkg="nodelet" type="nodelet" name="mapping" args="load am_mapping/MappingNodelet $(arg manager)" output="screen" required="$(arg planning_required)">
       <rosparam command="load" file="$(arg config_dir)/mapping.yaml"/>
       <param name="frame_id" value="$(arg frame_id)"/>
       <param name="scenario" value="$(arg scenario_file)"/>
       <param name="map_file" value="$(arg map_file)"/>
     </node>
-    <node pkg="nodelet" type="nodelet" name="planning" args="load am_planning/PlanningNodelet $(arg manager)" output="screen" required="true">
+    <node pkg="nodelet" type="nodelet" name="planning" args="load am_planning/PlanningNodelet $(arg manager)" output="screen" required="$(arg planning_required)">
       <rosparam command="load" file="$(arg config_dir)/robot.yaml" ns="robot"/>
       <rosparam command="load" file="$(arg config_dir)/planning.yaml"/>
       <param name="frame_id" value="$(arg frame_id)"/>
@@ -67,10 +76,14 @@
     <param name="topics/setpoint_raw" value="$(arg mavros_ns)/setpoint_raw/local"/>
     <param name="topics/setpoint_position" value="$(arg mavros_ns)/setpoint_position/local"/>
     <param name="topics/joint_trajectory" value="$(arg dynamixel_ns)/joint_trajectory"/>
+    <param if="$(eval geofence_min == '')" name="geofence_min" type="yaml" command="$(arg map_bounds_cmd) min"/>
+    <param if="$(eval geofence_max == '')" name="geofence_max" type="yaml" command="$(arg map_bounds_cmd) max"/>
+    <param unless="$(eval geofence_min == '')" name="geofence_min" type="yaml" value="$(arg geofence_min)"/>
+    <param unless="$(eval geofence_max == '')" name="geofence_max" type="yaml" value="$(arg geofence_max)"/>
     <remap from="bridge/trajectory" to="planning/trajectory"/>
   </node>
 
-  <node if="$(arg run_simulator)" pkg="nodelet" type="nodelet" name="simulator" args="load am_planning/SimulatorNodelet $(arg manager)" output="screen" required="true">
+  <node if="$(arg run_simulator)" pkg="nodelet" type="nodelet" name="simulator" args="load am_planning/SimulatorNodelet $(arg simulator_manager)" output="screen" required="true">
     <rosparam command="load" file="$(arg config_dir)/robot.yaml" ns="robot"/>
     <rosparam command="load" file="$(arg config_dir)/simulator.yaml"/>
     <!-- The simulated robot starts at the scenario's start state (read from the scenario file). -->

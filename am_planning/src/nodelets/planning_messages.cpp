@@ -40,6 +40,11 @@ bool goalFromPose(const geometry_msgs::PoseStamped& pose, DirectionMode mode, En
       return false;
     }
     q = Eigen::Quaterniond::Identity();
+  } else if (std::abs(q.norm() - 1.0) > 1e-3) {
+    std::ostringstream s;
+    s << "goal orientation quaternion has norm " << q.norm() << ", not 1 (a broken publisher?)";
+    set(why, s.str());
+    return false;
   }
   out->frame_id = pose.header.frame_id;
   out->envelope = envelope;
@@ -167,6 +172,24 @@ StartChoice chooseStart(const MeasuredState& measured, const ActivePlan& active,
   c.start.yaw = yawOf(measured.orientation);
   c.start.joints = measured.joints;
   return c;
+}
+
+ActivePlan flownPlan(const std::deque<ActivePlan>& recent, const BridgeReport& report, const ros::Time& now,
+                     double grace, std::string* note) {
+  if (recent.empty()) return ActivePlan{};
+  const ActivePlan& newest = recent.back();
+  const double age = (now - newest.published).toSec();  // < 0: the clock jumped back, no grace
+  if (!report.known || report.plan_id == newest.plan_id || (age >= 0.0 && age < grace)) return newest;
+  for (auto it = recent.rbegin(); it != recent.rend(); ++it)
+    if (it->plan_id == report.plan_id) {
+      set(note, "the bridge flies plan " + std::to_string(report.plan_id) + ", not plan " +
+                    std::to_string(newest.plan_id) + " (refused): replanning from plan " +
+                    std::to_string(report.plan_id));
+      return *it;
+    }
+  set(note, "the bridge flies no plan of ours (it reports " + std::to_string(report.plan_id) + ", ours is " +
+                std::to_string(newest.plan_id) + "): planning from the measured state");
+  return ActivePlan{};
 }
 
 am_msgs::PlanResult failureResult(uint32_t goal_id, uint8_t status, const std::string& reason,

@@ -16,6 +16,7 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
+#include <std_msgs/UInt32.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
@@ -27,9 +28,12 @@
 #include <future>
 #include <memory>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
+#include "am_mapping/ros/reason_throttle.h"
 #include "am_mapping/shared_map.h"
+#include "am_planning/map_guard.h"
 #include "am_planning/planner.h"
 #include "am_planning/ros/planning_action.h"
 #include "am_planning/ros/planning_config.h"
@@ -77,7 +81,7 @@ class PlanningNodelet : public nodelet::Nodelet {
     shared_map_ = am_mapping::SharedMap::registry(config_.shared_map_name);
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(tf_buffer_);
 
-    result_pub_ = pnh.advertise<am_msgs::PlanResult>("result", 20);
+    result_pub_ = pnh.advertise<am_msgs::PlanResult>("result", 200);  // a goal flood answers each goal
     trajectory_pub_ = pnh.advertise<am_msgs::CoupledTrajectory>("trajectory", 1, true);
     markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
     corridor_pub_ = pnh.advertise<am_msgs::Corridor>("corridor", 1, true);
@@ -86,6 +90,8 @@ class PlanningNodelet : public nodelet::Nodelet {
 
     odom_sub_ = nh.subscribe(config_.odom_topic, 10, &PlanningNodelet::onOdometry, this);
     joints_sub_ = nh.subscribe(config_.joint_state_topic, 10, &PlanningNodelet::onJointState, this);
+    if (!config_.bridge_plan_topic.empty())
+      bridge_sub_ = nh.subscribe(config_.bridge_plan_topic, 10, &PlanningNodelet::onBridgePlan, this);
     pose_goal_sub_ = pnh.subscribe("ee_goal", 10, &PlanningNodelet::onPoseGoal, this);
     full_goal_sub_ = pnh.subscribe("ee_goal_full", 10, &PlanningNodelet::onFullGoal, this);
     robot_timer_ = nh.createTimer(ros::Duration(1.0 / config_.viz.robot_rate), &PlanningNodelet::onRobotTimer, this);
@@ -106,6 +112,8 @@ class PlanningNodelet : public nodelet::Nodelet {
     };
     action_ = std::make_unique<ExecuteEeGoalServer>(pnh, config_, getName(), std::move(hooks));
 
+    // Map-change guard: a new map revision re-checks the remaining active trajectory (worker).
+    map_guard_timer_ = nh.createWallTimer(ros::WallDuration(0.1), &PlanningNodelet::onMapGuardTimer, this);
     worker_ = std::thread(&PlanningNodelet::workerLoop, this);
     NODELET_INFO_STREAM(getName() << ": planning on shared map '" << config_.shared_map_name << "', state from "
                                   << config_.odom_topic << " + " << config_.joint_state_topic);
@@ -115,14 +123,21 @@ class PlanningNodelet : public nodelet::Nodelet {
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
     std::string why;
     std::lock_guard<std::mutex> lock(state_mutex_);
-    if (!storeOdometry(*msg, ros::Time::now(), &state_, &why)) NODELET_WARN_THROTTLE(5.0, "%s", why.c_str());
+    if (!storeOdometry(*msg, ros::Time::now(), &state_, &why) && input_warnings_.pass(why))
+      NODELET_WARN("%s: ignored", why.c_str());
   }
 
   void onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
     std::string why;
     std::lock_guard<std::mutex> lock(state_mutex_);
-    if (!storeJointState(*msg, config_.joint_names, ros::Time::now(), &state_, &why))
-      NODELET_WARN_THROTTLE(5.0, "%s", why.c_str());
+    if (!storeJointState(*msg, config_.joint_names, ros::Time::now(), &state_, &why) && input_warnings_.pass(why))
+      NODELET_WARN("%s: ignored", why.c_str());
+  }
+
+  void onBridgePlan(const std_msgs::UInt32::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    bridge_report_.known = true;
+    bridge_report_.plan_id = msg->data;
   }
 
   void onPoseGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
@@ -205,14 +220,36 @@ class PlanningNodelet : public nodelet::Nodelet {
                                     config_.frame_id, ros::Time::now()));
   }
 
+  void onMapGuardTimer(const ros::WallTimerEvent&) {
+    uint64_t revision = 0;
+    {
+      const am_mapping::SharedMap::ReadHandle map = shared_map_->read();
+      if (!map) return;
+      revision = map->revision();
+    }
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    if (revision == guard_revision_) return;
+    const bool first = guard_revision_ == 0;
+    guard_revision_ = revision;
+    if (first) return;  // the initial map: every plan was made on it
+    map_changed_ = true;
+    queue_cv_.notify_one();
+  }
+
   // ---- worker ----
   void workerLoop() {
     for (;;) {
       Job job;
       {
         std::unique_lock<std::mutex> lock(queue_mutex_);
-        queue_cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+        queue_cv_.wait(lock, [this] { return stopping_ || !queue_.empty() || map_changed_; });
         if (stopping_) break;
+        if (map_changed_) {  // before any queued goal
+          map_changed_ = false;
+          lock.unlock();
+          guardMapChange();
+          continue;
+        }
         job = std::move(queue_.front());
         queue_.pop_front();
       }
@@ -230,6 +267,65 @@ class PlanningNodelet : public nodelet::Nodelet {
     queue_.clear();
   }
 
+  /// The map changed: re-check the rest of the trajectory the bridge flies (hull vs occupied
+  /// voxels, map_guard.h); when it now collides, replan to its goal from the reference at
+  /// now + replan_lead_time; when that fails or is late, send a braking trajectory to rest.
+  /// Either is reported on ~result with goal_id 0 (SUCCESS: replanned, STOPPED: braking).
+  void guardMapChange() {
+    BridgeReport bridge;
+    {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      bridge = bridge_report_;
+    }
+    const ros::Time now = ros::Time::now();
+    std::string note;
+    const ActivePlan flown = flownPlan(recent_, bridge, now, 0.3, &note);
+    const double t_now = flown.valid ? (now - flown.start).toSec() : 0.0;
+    if (!flown.valid || t_now >= flown.trajectory.duration()) return;  // nothing in flight
+    MapCollision hit;
+    {
+      const am_mapping::SharedMap::ReadHandle map = shared_map_->read();
+      if (!map) return;
+      hit = firstMapCollision(config_.robot, flown.trajectory, t_now, flown.trajectory.duration(), *map);
+    }
+    if (!hit.collides) {
+      NODELET_INFO_STREAM(getName() << ": map changed: the rest of plan " << flown.plan_id << " is still clear");
+      return;
+    }
+    std::ostringstream why;
+    why << "map changed: plan " << flown.plan_id << " would touch an occupied voxel at ["
+        << hit.voxel.transpose() << "] in " << hit.t - t_now << " s";
+    NODELET_WARN_STREAM(getName() << ": " << why.str() << ": replanning");
+    Job job;  // the same goal, from the reference a lead time ahead (solve() checks lateness)
+    job.request = flown.request;
+    Reply replan = solve(job);
+    if (replan.result.status == am_msgs::PlanResult::SUCCESS) {
+      replan.result.reason = why.str() + "; replanned as plan " + std::to_string(plan_id_);
+      return publishResult(replan.result);
+    }
+    // Brake: from the reference shortly ahead, to rest within the limits, checked on the map.
+    const ros::Time tb = ros::Time::now() + ros::Duration(0.1);
+    const CoupledTrajectory brake = brakingTrajectory(
+        flown.trajectory.sample(config_.robot, (tb - flown.start).toSec()), config_.planner.limits);
+    MapCollision brake_hit;
+    {
+      const am_mapping::SharedMap::ReadHandle map = shared_map_->read();
+      if (map) brake_hit = firstMapCollision(config_.robot, brake, 0.0, brake.duration(), *map);
+    }
+    ros_conv::TrajectoryMsgInfo info;
+    info.frame_id = config_.frame_id;
+    info.start = tb;
+    info.joint_names = config_.joint_names;
+    info.plan_id = ++plan_id_;
+    trajectory_pub_.publish(ros_conv::toMsg(brake, info));
+    remember(brake, tb, info.plan_id, flown.request);
+    why << "; replanning failed (" << replan.result.reason << "): braking to rest in " << brake.duration()
+        << " s as plan " << info.plan_id
+        << (brake_hit.collides ? " (the braking path itself touches the map!)" : " (clear of the map)");
+    NODELET_ERROR_STREAM(getName() << ": " << why.str());
+    publishResult(failureResult(0, am_msgs::PlanResult::STOPPED, why.str(), config_.frame_id, ros::Time::now()));
+  }
+
   Reply solve(Job& job) {
     const ros::Time begin = ros::Time::now();
     auto fail = [&](uint8_t status, const std::string& why) {
@@ -240,9 +336,11 @@ class PlanningNodelet : public nodelet::Nodelet {
     if (!toPlanningFrame(&job.request, &why)) return fail(am_msgs::PlanResult::INVALID_REQUEST, why);
 
     MeasuredState measured;
+    BridgeReport bridge;
     {
       std::lock_guard<std::mutex> lock(state_mutex_);
       measured = state_;
+      bridge = bridge_report_;
     }
     if (!measured.has_odom || !measured.has_joints)
       return fail(kStatusNoState, std::string("no ") + (measured.has_odom ? "joint state on " : "odometry on ") +
@@ -258,7 +356,10 @@ class PlanningNodelet : public nodelet::Nodelet {
       NODELET_WARN_STREAM_THROTTLE(10.0, getName() << ": odometry is in frame '" << measured.odom_frame
                                                    << "', planning in '" << config_.frame_id << "': they must agree");
     const ros::Time t0 = begin + ros::Duration(config_.replan_lead_time);
-    const StartChoice start = chooseStart(measured, active_, t0, config_.robot, config_.reference_tolerance);
+    std::string flown_note;
+    const ActivePlan flown = flownPlan(recent_, bridge, begin, 0.3, &flown_note);
+    if (!flown_note.empty()) NODELET_WARN_STREAM(getName() << ": " << flown_note);
+    const StartChoice start = chooseStart(measured, flown, t0, config_.robot, config_.reference_tolerance);
     if (!start.note.empty()) NODELET_WARN_STREAM(getName() << ": " << start.note);
     const CoupledPlanner* chosen = planners_[job.request.envelope == Envelope::kSphere ? 1 : 0].get();
     if (job.goal_from_start && !(chosen = job.goal_from_start(start, &job.request, &why)))
@@ -312,9 +413,7 @@ class PlanningNodelet : public nodelet::Nodelet {
     info.plan_id = job.execute ? ++plan_id_ : plan_id_;
     reply.trajectory = ros_conv::toMsg(result.trajectory, info);
     if (job.execute) {
-      active_.trajectory = result.trajectory;
-      active_.start = stamp;
-      active_.valid = true;
+      remember(result.trajectory, stamp, info.plan_id, job.request);
       trajectory_pub_.publish(reply.trajectory);
     }
     markers_pub_.publish(
@@ -324,6 +423,19 @@ class PlanningNodelet : public nodelet::Nodelet {
                                   << " segments, from " << (start.from_reference ? "the reference" : "the measured state")
                                   << (job.execute ? "" : " (not executed)"));
     return reply;
+  }
+
+  /// A trajectory sent to the bridge becomes the active plan (and one of the recent ones).
+  void remember(const CoupledTrajectory& trajectory, const ros::Time& start, uint32_t plan_id,
+                const GoalRequest& request) {
+    active_.trajectory = trajectory;
+    active_.start = start;
+    active_.valid = true;
+    active_.plan_id = plan_id;
+    active_.published = ros::Time::now();
+    active_.request = request;
+    recent_.push_back(active_);
+    while (recent_.size() > 8) recent_.pop_front();
   }
 
   /// Goals given in another frame are transformed into frame_id with TF.
@@ -361,7 +473,7 @@ class PlanningNodelet : public nodelet::Nodelet {
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
 
   ros::Publisher result_pub_, trajectory_pub_, markers_pub_, corridor_pub_, corridor_markers_pub_, robot_pub_;
-  ros::Subscriber odom_sub_, joints_sub_, pose_goal_sub_, full_goal_sub_;
+  ros::Subscriber odom_sub_, joints_sub_, pose_goal_sub_, full_goal_sub_, bridge_sub_;
   ros::Timer robot_timer_;
   ros::CallbackQueue service_queue_;
   ros::ServiceServer service_;
@@ -370,16 +482,22 @@ class PlanningNodelet : public nodelet::Nodelet {
 
   std::mutex state_mutex_;
   MeasuredState state_;
+  BridgeReport bridge_report_;  ///< under state_mutex_
+  am_mapping::ros_util::ReasonThrottle input_warnings_;  ///< bad odometry / joint states, per reason
 
   std::mutex queue_mutex_;
   std::condition_variable queue_cv_;
   std::deque<Job> queue_;
   bool stopping_{false};
   std::thread worker_;
+  ros::WallTimer map_guard_timer_;
+  uint64_t guard_revision_{0};  ///< map revision last seen by the guard (under queue_mutex_)
+  bool map_changed_{false};     ///< under queue_mutex_
   std::atomic<uint32_t> next_goal_id_{1};
 
   // Touched by the worker thread only.
   ActivePlan active_;
+  std::deque<ActivePlan> recent_;  ///< the last published plans, oldest first (which one flies: ~active_plan)
   uint32_t plan_id_{0};
 };
 
