@@ -328,6 +328,7 @@ TEST(MapSpec, NonFiniteOrHugeInputIsRefused) {
   spec.resolution = 0.1;
   spec.bounds_max.x() = std::nan("");
   EXPECT_NE(spec.validate().find("finite"), std::string::npos);
+}
 
 TEST(OccupancyMap, CorruptedBtFilesAreRefusedBeforeOctomapReadsThem) {
   // Found by am_fuzz_readers: octomap's reader expands corrupted node bits past the end of the

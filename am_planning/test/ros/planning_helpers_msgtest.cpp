@@ -275,6 +275,7 @@ TEST(PlanningMessages, ResultCarriesTheAudit) {
   EXPECT_TRUE(resultToMsg(7, res, robot, "map", ros::Time(1.0)).stats.audit_passed);
   res.stats.audit.samples = 0;
   EXPECT_FALSE(resultToMsg(7, res, robot, "map", ros::Time(1.0)).stats.audit_passed);
+}
 
 TEST(PlanningMessages, AReplanStartsFromThePlanTheBridgeFlies) {
   std::deque<ActivePlan> recent(3);
