@@ -247,12 +247,49 @@ def wait_for(predicate, timeout, period=0.05):
     return predicate()
 
 
+def state_mode(raw):
+    """The `mode` field of a serialized mavros_msgs/State (Header, bool connected, armed, guided,
+    manual_input, string mode, ...); mavros_msgs is not in Debian, so the bytes are read here."""
+    import struct
+    n = struct.unpack_from("<I", raw, 12)[0]  # header: seq, stamp (2 x uint32), frame_id
+    at = 16 + n + 4                           # after frame_id and the four bools
+    m = struct.unpack_from("<I", raw, at)[0]
+    return raw[at + 4:at + 4 + m].decode("utf-8", "replace")
+
+
+_offboard_seen = [False]
+
+
+def wait_for_offboard(timeout, topic="/mavros/state"):
+    """Waits until the FCU reports OFFBOARD on `topic`, as a pilot would before sending a goal:
+    the bridge abandons a trajectory when a non-OFFBOARD state arrives, so a goal sent while
+    the (simulated) FCU is still switching is planned but never flown. Once seen, later calls
+    return at once. True when OFFBOARD was seen within the timeout."""
+    import rospy
+    if _offboard_seen[0]:
+        return True
+    mode = [""]
+
+    def on_state(msg):
+        try:
+            mode[0] = state_mode(msg._buff)
+        except Exception:  # noqa: BLE001 - a malformed message leaves the mode unknown
+            mode[0] = "?"
+    sub = rospy.Subscriber(topic, rospy.AnyMsg, on_state, queue_size=10)
+    _offboard_seen[0] = wait_for(lambda: mode[0] == "OFFBOARD", timeout)
+    sub.unregister()
+    return _offboard_seen[0]
+
+
 def plan(service, goal, timeout):
-    """Calls the plan service, retrying while the stack is still coming up (NO_MAP, NO_STATE)."""
+    """Calls the plan service once the FCU is in OFFBOARD (see wait_for_offboard), retrying
+    while the stack is still coming up (NO_MAP, NO_STATE)."""
     import rospy
     from am_msgs.msg import PlanResult
     from am_msgs.srv import PlanToEePose
     deadline = time.monotonic() + timeout
+    if not wait_for_offboard(timeout):
+        rospy.logwarn("the FCU did not report OFFBOARD within %.0f s: sending the goal anyway", timeout)
     rospy.wait_for_service(service, timeout=max(1.0, timeout))
     call = rospy.ServiceProxy(service, PlanToEePose)
     while True:

@@ -71,16 +71,6 @@ class PlannedTrajectory:
         return x, attitude(a, yaw), q
 
 
-def state_mode(raw):
-    """The `mode` field of a serialized mavros_msgs/State (Header, bool connected, armed, guided,
-    manual_input, string mode, ...); mavros_msgs is not in Debian, so the bytes are read here."""
-    import struct
-    n = struct.unpack_from("<I", raw, 12)[0]  # header: seq, stamp (2 x uint32), frame_id
-    at = 16 + n + 4                           # after frame_id and the four bools
-    m = struct.unpack_from("<I", raw, at)[0]
-    return raw[at + 4:at + 4 + m].decode("utf-8", "replace")
-
-
 def free_port():
     s = socket.socket()
     s.bind(("127.0.0.1", 0))
@@ -129,20 +119,11 @@ def fly(scenario, scenario_file, envelope, log_dir, sg):
         subs = [rospy.Subscriber("/mavros/setpoint_raw/local", rospy.AnyMsg, on_setpoint("raw"), queue_size=100),
                 rospy.Subscriber("/mavros/setpoint_position/local", rospy.AnyMsg, on_setpoint("pose"), queue_size=100),
                 rospy.Subscriber("/planning/trajectory", CoupledTrajectory, trajectories.append, queue_size=5)]
-        mode = [""]
-
-        def on_state(msg):
-            try:
-                mode[0] = state_mode(msg._buff)
-            except Exception:  # noqa: BLE001 - a malformed message leaves the mode unknown
-                mode[0] = "?"
-        subs.append(rospy.Subscriber("/mavros/state", rospy.AnyMsg, on_state, queue_size=10))
         if not sg.wait_for(watcher.ready, 30):
             return {"status": "failure", "reason": "no odometry / joint states within 30 s"}, None
-        # As a pilot would: send the goal once the (simulated) FCU is in OFFBOARD. A goal sent
-        # before is abandoned by the bridge when the first non-OFFBOARD state arrives.
-        if not sg.wait_for(lambda: mode[0] == "OFFBOARD", 30):
-            return {"status": "failure", "reason": f"FCU not in OFFBOARD within 30 s (mode '{mode[0]}')"}, None
+        # As a pilot would: send the goal once the (simulated) FCU is in OFFBOARD.
+        if not sg.wait_for_offboard(30):
+            return {"status": "failure", "reason": "FCU not in OFFBOARD within 30 s"}, None
         goal = sg.goal_message(sc, envelope)
         gp = np.array([goal.position.x, goal.position.y, goal.position.z])
         res = sg.plan("/planning/plan_to_ee_pose", goal, 30)
