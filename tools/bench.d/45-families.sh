@@ -10,5 +10,7 @@ rc=0
 "$WS/devel/lib/am_planning/am_bench_families" --config-dir "$repo/config" \
   --geb079 "$repo/am_mapping/test/data/geb079.bt" --scale 1 --json "$BENCH_OUT/families.json" \
   > "$BENCH_DATA/families.txt" || rc=$?
+# The family table also stands alone in docs/ (issue 12), beside results.json.
+[ -s "$BENCH_OUT/families.json" ] && cp "$BENCH_OUT/families.json" "${DOCS:-$repo/docs}/families.json"
 progress families
 exit $rc
