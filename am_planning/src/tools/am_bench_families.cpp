@@ -29,25 +29,12 @@
 #include "am_planning/planner.h"
 #include "am_planning/scene_families.h"
 #include "am_planning/trajectory_audit.h"
+#include "tool_paths.h"
 
 using namespace am_planning;
 namespace fam = am_planning::families;
 
 namespace {
-
-// <ws>/devel/lib/am_planning/<exe> -> <ws>/src/am_planning/.. (the workspace symlinks the
-// package sources), else the current directory.
-std::string defaultRepoDir() {
-  char buf[4096];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n > 0) {
-    std::string p(buf, static_cast<size_t>(n));
-    for (int up = 0; up < 4; ++up) p = p.substr(0, p.find_last_of('/'));
-    const std::string c = p + "/src/am_planning/..";
-    if (access((c + "/config/scenarios/s1.yaml").c_str(), R_OK) == 0) return c;
-  }
-  return ".";
-}
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;
@@ -119,7 +106,7 @@ struct Summary {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string repo = defaultRepoDir();
+  const std::string repo = tools::defaultRepoDir();
   std::string config_dir = repo + "/config", geb = repo + "/am_mapping/test/data/geb079.bt", json_out, only;
   int scale = 1;
   double max_time = 0.0;

@@ -29,6 +29,7 @@
 #include "am_planning/io/scenario_yaml.h"
 #include "am_planning/planner.h"
 #include "tool_json.h"
+#include "tool_paths.h"
 
 using namespace am_planning;
 using am_planning::tools::jnum;
@@ -50,19 +51,6 @@ struct Options {
   std::vector<double> gates{1, 2, 3, 4, 5, 6, 7, 8, 10, 12, 14, 16, 18, 20};
 };
 
-// <ws>/devel/lib/am_planning/<exe> -> <ws>/src/am_planning/../config (the workspace symlinks
-// the package sources), else ./config.
-std::string defaultConfigDir() {
-  char buf[4096];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n > 0) {
-    std::string p(buf, static_cast<size_t>(n));
-    for (int up = 0; up < 4; ++up) p = p.substr(0, p.find_last_of('/'));
-    const std::string c = p + "/src/am_planning/../config";
-    if (access((c + "/scenarios/s1.yaml").c_str(), R_OK) == 0) return c;
-  }
-  return "config";
-}
 
 std::vector<double> parseList(const std::string& text) {
   std::vector<double> out;
@@ -283,7 +271,7 @@ int usage(const std::string& why) {
 
 int main(int argc, char** argv) {
   Options o;
-  o.config_dir = defaultConfigDir();
+  o.config_dir = tools::defaultRepoDir() + "/config";
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
