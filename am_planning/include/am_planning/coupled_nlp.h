@@ -9,9 +9,15 @@
 // kinematics: x(T) = x_ed - Rz(yaw_T) p_ee(theta_T), so the end-effector position goal (and a
 // fixed direction) hold exactly at hover. Inequalities are sampled rows; every value and
 // gradient here is analytic. ROS-free; Eigen only.
+//
+// A window of a windowed solve (planner_window.cpp) is the same NLP over a run of consecutive
+// segments: it starts from the state the previous window reached and, unless it is the last
+// window, ends in a given state (`window_end`, e.g. at rest at a waypoint) instead of at the
+// end-effector goal.
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,6 +54,11 @@ struct NlpSetup {
   EeGoal goal;
   FinalConfigMap final_map;
   std::vector<am_mapping::Polyhedron> polyhedra;  ///< one per segment
+  /// When set, the spline ends in this state (position m, velocity m/s, acceleration m/s^2,
+  /// yaw rad, yaw rate rad/s, joints rad, joint rates rad/s) instead of at rest with the end
+  /// effector on the goal: final_map must then have no parameters, and there are no terminal
+  /// rows. Used by the windows of a windowed solve that do not reach the goal.
+  std::optional<StartState> window_end;
   /// m; extra inner margin of the sampled hull rows over config.safety_margin, so the
   /// continuous-time trajectory between samples keeps the required clearance.
   double sample_margin{0.01};

@@ -40,9 +40,20 @@ CoupledNlp::CoupledNlp(NlpSetup setup)
   // The position spline must reach acceleration (s >= 3) so the start acceleration and the
   // end-at-rest acceleration are imposed; yaw and joints need their rates (s >= 2).
   if (s_pos_ < 3 || s_yaw_ < 2 || s_joint_ < 2) throw std::invalid_argument("CoupledNlp: degrees too low");
+  if (setup_.window_end && np_ > 0)
+    throw std::invalid_argument("CoupledNlp: a window that ends in a given state has no final-configuration parameters");
+  if (setup_.window_end) {
+    setup_.final_map.J.resize(3, 0);
+    setup_.final_map.p_lower.resize(0);
+    setup_.final_map.p_upper.resize(0);
+  }
 }
 
 Eigen::Vector3d CoupledNlp::endPosition(const Eigen::VectorXd& z, Eigen::Matrix<double, 3, Eigen::Dynamic>* dp) const {
+  if (setup_.window_end) {
+    if (dp) dp->resize(3, 0);
+    return setup_.window_end->position;
+  }
   const Eigen::VectorXd p = z.tail(np_);
   const Eigen::Vector3d cfg = setup_.final_map.config(p);
   const Eigen::Vector2d th(cfg(1), cfg(2));
@@ -72,7 +83,8 @@ void CoupledNlp::update(const Eigen::VectorXd& z, bool with_gradient) {
     wy(j, 0) = z(idxYaw(j));
     for (int d = 0; d < 2; ++d) wj(j, d) = z(idxJoint(j, d));
   }
-  const Eigen::Vector3d cfg = setup_.final_map.config(z.tail(np_));
+  const std::optional<StartState>& we = setup_.window_end;
+  const Eigen::Vector3d cfg = we ? Eigen::Vector3d(we->yaw, we->joints(0), we->joints(1)) : setup_.final_map.config(z.tail(np_));
   Eigen::Matrix<double, 3, Eigen::Dynamic> dxT;
   const Eigen::Vector3d xT = endPosition(z, &dxT);
   dtail_pos_ = dxT;
@@ -84,15 +96,21 @@ void CoupledNlp::update(const Eigen::VectorXd& z, bool with_gradient) {
   hp.row(1) = st.velocity.transpose();
   hp.row(2) = st.acceleration.transpose();
   tp.row(0) = xT.transpose();
+  if (we) {
+    tp.row(1) = we->velocity.transpose();
+    tp.row(2) = we->acceleration.transpose();
+  }
   Eigen::MatrixXd hy = Eigen::MatrixXd::Zero(s_yaw_, 1), ty = Eigen::MatrixXd::Zero(s_yaw_, 1);
   hy(0, 0) = st.yaw;
   hy(1, 0) = st.yaw_rate;
   ty(0, 0) = cfg(0);
+  if (we) ty(1, 0) = we->yaw_rate;
   Eigen::MatrixXd hj = Eigen::MatrixXd::Zero(s_joint_, 2), tj = Eigen::MatrixXd::Zero(s_joint_, 2);
   hj.row(0) = st.joints.transpose();
   hj.row(1) = st.joint_rates.transpose();
   tj(0, 0) = cfg(1);
   tj(0, 1) = cfg(2);
+  if (we) tj.row(1) = we->joint_rates.transpose();
   pos_.build(hp, tp, wp, T, with_gradient);
   yaw_.build(hy, ty, wy, T, with_gradient);
   joint_.build(hj, tj, wj, T, with_gradient);
@@ -313,7 +331,9 @@ void CoupledNlp::sampleRows(const Eigen::VectorXd& z, const SamplePoint& sp, Eig
   }
 }
 
-int CoupledNlp::numTerminalRows() const { return setup_.goal.mode == DirectionMode::kRange ? 6 : 0; }
+int CoupledNlp::numTerminalRows() const {
+  return !setup_.window_end && setup_.goal.mode == DirectionMode::kRange ? 6 : 0;
+}
 
 void CoupledNlp::terminalRows(const Eigen::VectorXd& z, Eigen::VectorXd* values, Eigen::MatrixXd* jac) const {
   const int m = numTerminalRows();

@@ -163,10 +163,11 @@ TEST(RobotModel, HullVertexJacobianMatchesFiniteDifferences) {
 
 class NlpGradient : public ::testing::TestWithParam<std::tuple<DirectionMode, Envelope, int>> {};
 
-TEST_P(NlpGradient, CostAndRowsMatchFiniteDifferences) {
-  const auto [mode, env, n] = GetParam();
-  CoupledNlp nlp(makeSetup(mode, env, n));
-  std::mt19937 rng(42 + n);
+// Cost, every sampled row and the terminal rows of nlp against central differences at three
+// random points.
+void expectGradientsMatchFiniteDifferences(CoupledNlp& nlp, unsigned seed) {
+  const int n = nlp.numSegments();
+  std::mt19937 rng(seed);
   for (int trial = 0; trial < 3; ++trial) {
     const Eigen::VectorXd z = randomZ(nlp, rng);
     const int nz = nlp.numVariables();
@@ -196,8 +197,9 @@ TEST_P(NlpGradient, CostAndRowsMatchFiniteDifferences) {
           nlp.sampleRows(zm, {seg, frac}, &vm, nullptr);
           fd.col(i) = (vp - vm) / (2 * h);
         }
-        if (seg > 0 || frac > 0.0) {
-          EXPECT_GT(J.cwiseAbs().maxCoeff(), 1e-6);  // not vacuous (t = 0 is fixed)
+        const bool fixed_end = nlp.setup().window_end && seg == n - 1 && frac == 1.0;
+        if ((seg > 0 || frac > 0.0) && !fixed_end) {
+          EXPECT_GT(J.cwiseAbs().maxCoeff(), 1e-6);  // not vacuous (t = 0 and a window's end are fixed)
         }
         const double err = (fd - J).cwiseAbs().maxCoeff();
         EXPECT_LT(err, 1e-5 * (1.0 + fd.cwiseAbs().maxCoeff())) << "seg " << seg << " frac " << frac;
@@ -215,6 +217,63 @@ TEST_P(NlpGradient, CostAndRowsMatchFiniteDifferences) {
       EXPECT_LT(((vp - vm) / (2 * h) - J.col(i)).cwiseAbs().maxCoeff(), 1e-6);
     }
   }
+}
+
+TEST_P(NlpGradient, CostAndRowsMatchFiniteDifferences) {
+  const auto [mode, env, n] = GetParam();
+  CoupledNlp nlp(makeSetup(mode, env, n));
+  expectGradientsMatchFiniteDifferences(nlp, 42 + n);
+}
+
+StartState windowEnd() {
+  StartState e;
+  e.position = {2.5, 0.4, 1.3};
+  e.velocity = {0.3, 0.1, -0.05};
+  e.acceleration = {-0.2, 0.1, 0.05};
+  e.yaw = 0.5;
+  e.yaw_rate = -0.04;
+  e.joints = {1.0, -0.4};
+  e.joint_rates = {0.02, 0.06};
+  return e;
+}
+
+TEST(CoupledNlp, WindowEndGradientsMatchFiniteDifferences) {
+  for (int n : {1, 3}) {
+    NlpSetup s = makeSetup(DirectionMode::kNone, Envelope::kPolyhedron, n);
+    s.final_map = FinalConfigMap();
+    s.window_end = windowEnd();
+    CoupledNlp nlp(s);
+    EXPECT_EQ(nlp.numVariables(), n + 6 * (n - 1));
+    EXPECT_EQ(nlp.numTerminalRows(), 0);
+    expectGradientsMatchFiniteDifferences(nlp, 5 + n);
+  }
+}
+
+TEST(CoupledNlp, WindowEndsInItsGivenState) {
+  // A window that does not reach the goal ends exactly in window_end, whatever z is; a
+  // final-configuration parameter beside it is refused.
+  NlpSetup s = makeSetup(DirectionMode::kRange, Envelope::kPolyhedron, 3);
+  EXPECT_THROW(
+      {
+        NlpSetup bad = s;
+        bad.window_end = windowEnd();
+        CoupledNlp nlp(bad);
+      },
+      std::invalid_argument);
+  s.final_map = FinalConfigMap();
+  s.window_end = windowEnd();
+  CoupledNlp nlp(s);
+  std::mt19937 rng(11);
+  const CoupledTrajectory traj = nlp.trajectory(randomZ(nlp, rng));
+  const CoupledState e = traj.sample(s.robot, traj.duration());
+  const StartState& w = *s.window_end;
+  EXPECT_LT((e.position - w.position).norm(), 1e-9);
+  EXPECT_LT((e.velocity - w.velocity).norm(), 1e-9);
+  EXPECT_LT((e.acceleration - w.acceleration).norm(), 1e-9);
+  EXPECT_NEAR(e.yaw, w.yaw, 1e-9);
+  EXPECT_NEAR(e.yaw_rate, w.yaw_rate, 1e-9);
+  EXPECT_LT((e.joints - w.joints).norm(), 1e-9);
+  EXPECT_LT((e.joint_rates - w.joint_rates).norm(), 1e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, NlpGradient,
