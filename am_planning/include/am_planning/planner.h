@@ -77,6 +77,18 @@ struct PlannerConfig {
   /// generously, e.g. am_plan --max-time.
   double max_solve_time_s{2.0};
   int max_extra_segments{3};        ///< retries with more segments when infeasible
+  /// Windowed solve, so the NLP's cost grows about linearly with the corridor: a corridor of
+  /// more than window_segments polyhedra is solved as a sequence of coupled NLPs over
+  /// window_segments consecutive segments each. A window starts in the state the previous one
+  /// reached, ends at rest at the guess waypoint after its last segment (a look-ahead that can
+  /// always brake), and keeps only its first window_commit segments; the last window ends at
+  /// the end-effector goal and keeps all. 0 = always one NLP over the whole corridor.
+  /// The assembled trajectory is C^2 in position and C^1 in yaw and joints at the commit points
+  /// (the continuity of the paper's eq. 20i-k), C^4 / C^2 elsewhere; plan() first tries the one
+  /// MINCO spline through the same waypoints and durations (C^4 everywhere) and keeps it when it
+  /// passes the same dense check. Must be 0 or >= 2, with 1 <= window_commit < window_segments.
+  int window_segments{4};
+  int window_commit{2};
   /// The exact audit that gates every success (every 10 ms and at T; see TrajectoryAudit).
   /// audit.separation_m is the clearance (m) the hull must keep from the true geometry
   /// (boxes and occupied voxels); a shortfall is repaired by re-solving with a larger margin.
@@ -194,6 +206,11 @@ struct PlanStats {
   std::string audit_violation;  ///< the audit's first finding under config.audit ("" when it passed)
   int audit_repairs{0};  ///< re-solves with a larger margin after an audit finding
   double audit_time_ms{0.0};  ///< time spent in the exact audit(s), part of total_time_ms
+  /// Windows of the windowed solve that produced the result (0: one NLP over the corridor).
+  int windows{0};
+  /// True when a windowed result was replaced by the single MINCO spline through its waypoints
+  /// and durations (C^4 everywhere), which passed the same dense check.
+  bool window_refit{false};
 };
 
 struct PlanResult {

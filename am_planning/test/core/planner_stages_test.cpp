@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "../../src/core/planner_time_allocation.h"
+#include "../../src/core/planner_window.h"
 #include "am_planning/planner.h"
 
 using namespace am_planning;
@@ -62,4 +63,50 @@ TEST(TimeAllocation, StraightLineIsOneTrapezoidAndTurnsAreSlower) {
   const std::vector<double> z = detail::trapezoidalSegmentTimes({{0, 0, 0}, {0, 0, 0}, {1, 0, 0}}, v, a);
   EXPECT_EQ(z[0], 0.0);
   EXPECT_NEAR(z[1], 2.0, 1e-9);
+}
+
+TEST(SolveWindows, CoverEverySegmentOnceAndOnlyTheLastReachesTheGoal) {
+  using am_planning::detail::solveWindows;
+  EXPECT_EQ(solveWindows(3, 4, 2).size(), 1u);   // short corridor: one NLP
+  EXPECT_EQ(solveWindows(9, 0, 1).size(), 1u);   // windows off
+  EXPECT_THROW(solveWindows(9, 4, 4), std::invalid_argument);
+  EXPECT_THROW(solveWindows(9, 4, 0), std::invalid_argument);
+  EXPECT_THROW(solveWindows(0, 4, 2), std::invalid_argument);
+  for (int n = 1; n <= 41; ++n)
+    for (int size : {2, 3, 4, 6})
+      for (int stride = 1; stride < size; ++stride) {
+        const auto w = solveWindows(n, size, stride);
+        int next = 0;  // the kept segments tile [0, n) in order
+        for (size_t k = 0; k < w.size(); ++k) {
+          EXPECT_EQ(w[k].first, next) << n << " " << size << " " << stride;
+          EXPECT_LE(w[k].count, std::max(size, n <= size ? n : size));
+          EXPECT_LE(w[k].first + w[k].count, n);
+          EXPECT_EQ(w[k].last, k + 1 == w.size());
+          EXPECT_EQ(w[k].keep, w[k].last ? w[k].count : stride);
+          EXPECT_LT(w[k].keep, w[k].last ? w[k].count + 1 : w[k].count);  // a look-ahead remains
+          next += w[k].keep;
+        }
+        EXPECT_EQ(next, n);
+        EXPECT_EQ(w.back().first + w.back().count, n);
+        // about n / stride windows: the work grows linearly with the corridor
+        EXPECT_LE(static_cast<int>(w.size()), (n + stride - 1) / stride);
+      }
+}
+
+TEST(SolveWindows, AppendedSegmentsContinueInTime) {
+  using namespace am_planning;
+  auto channel = [](int dim, std::vector<double> durations, double value) {
+    std::vector<PolynomialSegment> segs;
+    for (double d : durations) segs.push_back({d, Eigen::MatrixXd::Constant(dim, 4, value)});
+    return PiecewisePolynomial(segs);
+  };
+  CoupledTrajectory a{channel(3, {1.0, 2.0, 3.0}, 1.0), channel(1, {1.0, 2.0, 3.0}, 1.0), channel(2, {1.0, 2.0, 3.0}, 1.0)};
+  CoupledTrajectory out;
+  detail::appendSegments(a, 2, &out);
+  detail::appendSegments(a, 3, &out);
+  EXPECT_EQ(out.position.numSegments(), 5);
+  EXPECT_EQ(out.joints.numSegments(), 5);
+  EXPECT_DOUBLE_EQ(out.duration(), 3.0 + 6.0);
+  EXPECT_DOUBLE_EQ(out.yaw.duration(), 9.0);
+  EXPECT_THROW(detail::appendSegments(a, 4, &out), std::invalid_argument);
 }

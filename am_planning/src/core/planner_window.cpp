@@ -1,0 +1,40 @@
+// Planner stage 4c: the windows of a windowed solve (which segments each NLP covers and keeps)
+// and the assembly of the kept segments. The window solves themselves run in planner_solve.cpp.
+#include "planner_window.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace am_planning::detail {
+
+std::vector<SolveWindow> solveWindows(int n, int size, int stride) {
+  if (n < 1) throw std::invalid_argument("solveWindows: no segments");
+  if (size > 0 && (stride < 1 || stride >= size))
+    throw std::invalid_argument("solveWindows: stride " + std::to_string(stride) + " not in [1, " + std::to_string(size) + ")");
+  std::vector<SolveWindow> out;
+  if (size <= 0 || n <= size) return {SolveWindow{0, n, n, true}};
+  for (int first = 0;; first += stride) {
+    if (first + size >= n) {
+      out.push_back({first, n - first, n - first, true});
+      return out;
+    }
+    out.push_back({first, size, stride, false});
+  }
+}
+
+namespace {
+void appendChannel(const PiecewisePolynomial& from, int count, PiecewisePolynomial* to) {
+  if (count < 0 || count > from.numSegments()) throw std::invalid_argument("appendSegments: segment count out of range");
+  std::vector<PolynomialSegment> segs = to->segments();
+  segs.insert(segs.end(), from.segments().begin(), from.segments().begin() + count);
+  *to = PiecewisePolynomial(std::move(segs));
+}
+}  // namespace
+
+void appendSegments(const CoupledTrajectory& from, int count, CoupledTrajectory* to) {
+  appendChannel(from.position, count, &to->position);
+  appendChannel(from.yaw, count, &to->yaw);
+  appendChannel(from.joints, count, &to->joints);
+}
+
+}  // namespace am_planning::detail

@@ -1,0 +1,29 @@
+// Planner stage 4c (private): the windows of a windowed solve and the assembly of their kept
+// segments into one trajectory (see PlannerConfig::window_segments).
+#pragma once
+
+#include <vector>
+
+#include "am_planning/coupled_trajectory.h"
+
+namespace am_planning::detail {
+
+/// One window: segments [first, first + count) of the corridor, of which the first `keep`
+/// are kept. Only the last window (last == true) reaches the end-effector goal.
+struct SolveWindow {
+  int first{0};
+  int count{0};
+  int keep{0};
+  bool last{false};
+};
+
+/// The windows over n segments: each of `size` segments, `stride` after the previous, the last
+/// one ending at segment n and keeping all of its segments. One window over all n when
+/// size == 0 or n <= size. Throws std::invalid_argument unless n >= 1 and, for size > 0,
+/// 1 <= stride < size.
+std::vector<SolveWindow> solveWindows(int n, int size, int stride);
+
+/// Appends the first `count` segments of every channel of `from` to `to` (to's time goes on).
+void appendSegments(const CoupledTrajectory& from, int count, CoupledTrajectory* to);
+
+}  // namespace am_planning::detail
