@@ -61,6 +61,8 @@ joint_degree: 3
 max_iterations: 500                # SLSQP evaluations per solve
 max_solve_time_s: 2.0              # s, wall-clock cap of one planning call
 max_extra_segments: 3              # retries with more segments when infeasible
+window_segments: 4                 # corridors longer than this are solved in windows of this many segments (0: one NLP)
+window_commit: 2                   # segments each window keeps (1 .. window_segments - 1); the rest is look-ahead
 corridor:
   method: jps                      # jps | rrt_connect | informed_rrt_star
   inflation_radius: 0.40           # m

@@ -31,6 +31,31 @@ void appendChannel(const PiecewisePolynomial& from, int count, PiecewisePolynomi
 }
 }  // namespace
 
+namespace {
+/// integral over every segment of |d^k/dt^k signal|^2 dt.
+double squaredDerivativeIntegral(const PiecewisePolynomial& p, int k) {
+  // 5-point Gauss-Legendre nodes and weights on [-1, 1].
+  static const double node[5] = {0.0, -0.5384693101056831, 0.5384693101056831, -0.9061798459386640, 0.9061798459386640};
+  static const double weight[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665, 0.2369268850561891,
+                                   0.2369268850561891};
+  double sum = 0.0;
+  for (const PolynomialSegment& s : p.segments())
+    for (int q = 0; q < 5; ++q) {
+      const double tau = 0.5 * s.duration * (1.0 + node[q]);
+      for (int d = 0; d < s.coeffs.rows(); ++d) {
+        const double v = evaluatePolynomial(s.coeffs.row(d), tau, k);
+        sum += 0.5 * s.duration * weight[q] * v * v;
+      }
+    }
+  return sum;
+}
+}  // namespace
+
+TrajectoryCosts trajectoryCosts(const CoupledTrajectory& traj) {
+  return {squaredDerivativeIntegral(traj.position, 3), squaredDerivativeIntegral(traj.yaw, 1),
+          squaredDerivativeIntegral(traj.joints, 1)};
+}
+
 void appendSegments(const CoupledTrajectory& from, int count, CoupledTrajectory* to) {
   appendChannel(from.position, count, &to->position);
   appendChannel(from.yaw, count, &to->yaw);

@@ -23,6 +23,14 @@ struct SolveWindow {
 /// 1 <= stride < size.
 std::vector<SolveWindow> solveWindows(int n, int size, int stride);
 
+/// The unweighted cost terms of eq. 20a of a trajectory: integrals of |x'''|^2, psi'^2 and
+/// |theta'|^2 over time, by 5-point Gauss-Legendre per segment (exact up to position degree 7
+/// and yaw / joint degree 5). For an assembled windowed result, whose terms no single NLP has.
+struct TrajectoryCosts {
+  double x{0.0}, psi{0.0}, theta{0.0};
+};
+TrajectoryCosts trajectoryCosts(const CoupledTrajectory& traj);
+
 /// Appends the first `count` segments of every channel of `from` to `to` (to's time goes on).
 void appendSegments(const CoupledTrajectory& from, int count, CoupledTrajectory* to);
 

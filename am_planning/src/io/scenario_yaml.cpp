@@ -20,7 +20,8 @@ namespace {
 void parsePlanner(const YAML::Node& node, const std::string& where, PlannerConfig* p) {
   rejectUnknownKeys(node,
                     {"envelope", "sphere_radius", "safety_margin", "position_degree", "yaw_degree", "joint_degree",
-                     "max_iterations", "max_solve_time_s", "max_extra_segments", "corridor"},
+                     "max_iterations", "max_solve_time_s", "max_extra_segments", "window_segments", "window_commit",
+                     "corridor"},
                     where, "planner");
   if (node["envelope"]) p->envelope = parseEnvelope(node["envelope"].Scalar(), where, "planner.envelope");
   if (node["sphere_radius"]) p->sphere_radius = number(node["sphere_radius"], where, "planner.sphere_radius");
@@ -32,6 +33,8 @@ void parsePlanner(const YAML::Node& node, const std::string& where, PlannerConfi
   if (node["max_solve_time_s"]) p->max_solve_time_s = number(node["max_solve_time_s"], where, "planner.max_solve_time_s");
   if (node["max_extra_segments"])
     p->max_extra_segments = integer(node["max_extra_segments"], where, "planner.max_extra_segments");
+  if (node["window_segments"]) p->window_segments = integer(node["window_segments"], where, "planner.window_segments");
+  if (node["window_commit"]) p->window_commit = integer(node["window_commit"], where, "planner.window_commit");
   if (node["corridor"]) {
     const YAML::Node c = node["corridor"];
     rejectUnknownKeys(c, {"method", "inflation_radius", "local_box_half_size", "shrink_distance", "ompl_time_limit_s"},

@@ -67,6 +67,8 @@ void loadPlanner(ParamLoader& p, const ros::NodeHandle& nh, PlannerConfig& c) {
   p.optional("max_iterations", c.max_iterations);
   p.optional("max_solve_time_s", c.max_solve_time_s);
   p.optional("max_extra_segments", c.max_extra_segments);
+  p.optional("window_segments", c.window_segments);
+  p.optional("window_commit", c.window_commit);
   auto& k = c.corridor;
   k.method = static_cast<am_mapping::SearchMethod>(choice(
       p, nh, "corridor/method", {"jps", "rrt_connect", "informed_rrt_star"}, static_cast<int>(k.method), false));

@@ -229,6 +229,8 @@ am_msgs::PlanResult resultToMsg(uint32_t goal_id, const PlanResult& result, cons
   r.stats.search_clearance_m = s.search_clearance_m;
   r.stats.corridor_attempts = static_cast<uint32_t>(std::max(0, s.corridor_attempts));
   r.stats.audit_time_ms = s.audit_time_ms;
+  r.stats.windows = static_cast<uint32_t>(std::max(0, s.windows));
+  r.stats.window_refit = s.window_refit;
   if (result.ok() && !result.trajectory.empty()) {
     const CoupledState end = result.trajectory.sample(robot, result.trajectory.duration());
     r.ee_final_position = tf2::toMsg(end.ee_position);

@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "../../src/core/planner_window.h"
 #include "am_planning/coupled_nlp.h"
 #include "am_planning/minco_spline.h"
 #include "am_planning/robot_model.h"
@@ -300,5 +301,21 @@ TEST(CoupledNlp, EndStateEliminatesTheGoal) {
     EXPECT_LT((b.acceleration - s.start.acceleration).norm(), 1e-12);
     EXPECT_NEAR(b.yaw_rate, s.start.yaw_rate, 1e-12);
     EXPECT_LT((b.joint_rates - s.start.joint_rates).norm(), 1e-12);
+  }
+}
+
+TEST(CoupledNlp, TrajectoryCostsMatchTheNlpTerms) {
+  // The quadrature of an assembled trajectory's cost terms agrees with the NLP's exact ones.
+  for (int n : {1, 3}) {
+    CoupledNlp nlp(makeSetup(DirectionMode::kRange, Envelope::kPolyhedron, n));
+    std::mt19937 rng(3 + n);
+    const Eigen::VectorXd z = randomZ(nlp, rng);
+    double cx = 0, cpsi = 0, cth = 0;
+    nlp.cost(z, nullptr, &cx, &cpsi, &cth);
+    const detail::TrajectoryCosts c = detail::trajectoryCosts(nlp.trajectory(z));
+    EXPECT_NEAR(c.x, cx, 1e-9 * (1 + cx));
+    EXPECT_NEAR(c.psi, cpsi, 1e-9 * (1 + cpsi));
+    EXPECT_NEAR(c.theta, cth, 1e-9 * (1 + cth));
+    EXPECT_GT(cx, 1e-6);
   }
 }

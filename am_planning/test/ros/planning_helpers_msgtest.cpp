@@ -260,10 +260,14 @@ TEST(PlanningMessages, ResultCarriesTheAudit) {
   res.stats.audit_time_ms = 1.5;
   res.stats.search_clearance_m = 0.35;
   res.stats.corridor_attempts = 2;
+  res.stats.windows = 5;
+  res.stats.window_refit = true;
   const RobotConfig robot;
   am_msgs::PlanResult m = resultToMsg(7, res, robot, "map", ros::Time(1.0));
   EXPECT_DOUBLE_EQ(m.stats.search_clearance_m, 0.35);
   EXPECT_EQ(m.stats.corridor_attempts, 2u);
+  EXPECT_EQ(m.stats.windows, 5u);
+  EXPECT_TRUE(m.stats.window_refit);
   EXPECT_FALSE(m.stats.audit_passed);
   EXPECT_EQ(m.stats.audit_violation, res.reason);
   EXPECT_DOUBLE_EQ(m.stats.audit_dt_s, 0.01);

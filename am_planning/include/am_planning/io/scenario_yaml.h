@@ -21,7 +21,8 @@ struct Scenario {
 
 /// Top-level keys: name, map, start, goal, limits, weights (as in the issue) and the optional
 /// robot (path), planner {envelope, sphere_radius, safety_margin, position_degree, yaw_degree,
-/// joint_degree, max_iterations, max_solve_time_s, max_extra_segments, corridor {method,
+/// joint_degree, max_iterations, max_solve_time_s, max_extra_segments, window_segments,
+/// window_commit, corridor {method,
 /// inflation_radius, local_box_half_size, shrink_distance, ompl_time_limit_s}}.
 /// start: position, yaw, joints (required); velocity, acceleration, yaw_rate, joint_rates.
 /// goal: ee_position (required); at most one of ee_direction, ee_direction_range {min, max}.
