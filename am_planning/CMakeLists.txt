@@ -39,6 +39,9 @@ foreach(lib ${am_mapping_LIBRARIES})
 endforeach()
 
 # ---- ROS-free core: Eigen + NLopt (+ am_mapping's core types) only ----
+# Every src/core/*.cpp (globbed). The planner is one file per stage: planner.cpp (the pipeline),
+# planner_checks, _end_config, _corridor (+ _clearance), _solve (+ _slsqp, _time_allocation),
+# _verify; planner_internal.h and planner_slsqp.h are private headers (not installed).
 am_add_library(am_planning_core src/core SYSTEM_INCLUDES ${am_mapping_INCLUDE_DIRS}
   LIBS Eigen3::Eigen ${AM_NLOPT} ${AM_MAPPING_CORE_LIBS})
 

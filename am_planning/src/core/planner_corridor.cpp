@@ -1,0 +1,150 @@
+// Planner stage 3: the corridor. The request from the body start to the body goal (keeping the
+// start and goal hulls, and along a moving start the predicted hulls, inside), tried at the
+// search clearances from generous to tight (planner_clearance.cpp), the corridor status mapped
+// to a plan status, and the interior waypoints inside the overlaps of consecutive polyhedra.
+#include <nlopt.h>
+
+#include <sstream>
+#include <vector>
+
+#include "planner_internal.h"
+
+namespace am_planning::detail {
+
+namespace {
+
+/// Chebyshev-like centre of the overlap of two polyhedra, pulled towards p_ref: maximise the
+/// inscribed radius t (capped, so that big overlaps do not drag the point far off the path).
+Eigen::Vector3d overlapPoint(const am_mapping::Polyhedron& a, const am_mapping::Polyhedron& b, const Eigen::Vector3d& p_ref,
+                             double t_cap) {
+  struct Data {
+    Eigen::Matrix<double, Eigen::Dynamic, 3> A;
+    Eigen::VectorXd b;
+    Eigen::Vector3d ref;
+  } d;
+  d.A.resize(a.numFaces() + b.numFaces(), 3);
+  d.A << a.A, b.A;
+  d.b.resize(d.A.rows());
+  d.b << a.b, b.b;
+  d.ref = p_ref;
+  nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, 4);
+  auto f = [](unsigned, const double* x, double* g, void* data) -> double {
+    const auto* dd = static_cast<const Data*>(data);
+    const Eigen::Vector3d p(x[0], x[1], x[2]);
+    const double w = 0.05;
+    if (g) {
+      for (int i = 0; i < 3; ++i) g[i] = 2.0 * w * (p(i) - dd->ref(i));
+      g[3] = -1.0;
+    }
+    return -x[3] + w * (p - dd->ref).squaredNorm();
+  };
+  auto c = [](unsigned m, double* res, unsigned, const double* x, double* g, void* data) {
+    const auto* dd = static_cast<const Data*>(data);
+    const Eigen::Vector3d p(x[0], x[1], x[2]);
+    for (unsigned r = 0; r < m; ++r) {
+      res[r] = dd->A.row(r).dot(p) + x[3] - dd->b(r);
+      if (g) {
+        for (int i = 0; i < 3; ++i) g[r * 4 + i] = dd->A(r, i);
+        g[r * 4 + 3] = 1.0;
+      }
+    }
+  };
+  nlopt_set_min_objective(opt, f, &d);
+  std::vector<double> tol(d.b.size(), 1e-9);
+  nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(d.b.size()), c, &d, tol.data());
+  const double lb[4] = {-1e4, -1e4, -1e4, -10.0}, ub[4] = {1e4, 1e4, 1e4, t_cap};
+  nlopt_set_lower_bounds(opt, lb);
+  nlopt_set_upper_bounds(opt, ub);
+  nlopt_set_maxeval(opt, 200);
+  nlopt_set_xtol_rel(opt, 1e-6);
+  double x[4] = {p_ref.x(), p_ref.y(), p_ref.z(), 0.0};
+  double fv;
+  nlopt_optimize(opt, x, &fv);
+  nlopt_destroy(opt);
+  const Eigen::Vector3d p(x[0], x[1], x[2]);
+  if (!p.allFinite()) return p_ref;
+  return p;
+}
+
+}  // namespace
+
+PlanStatus PlanRun::buildCorridor(const EndChoice& end, std::string* why) {
+  const StartState& st = req_.start;
+  // Corridor from the body start to the body goal; keep the start and goal hulls inside.
+  am_mapping::CorridorRequest creq;
+  creq.start = st.position;
+  creq.goal = end.body_goal;
+  {
+    const Eigen::Matrix3d R0 = attitudeFromFlatOutputs(st.acceleration, st.yaw);
+    for (const auto& v : robotHullVerticesBody(robot_, st.joints)) creq.start_keep_points.push_back(st.position + R0 * v);
+    const Eigen::Matrix3d RT = rotZ(end.yaw);
+    for (const auto& v : robotHullVerticesBody(robot_, end.theta)) creq.goal_keep_points.push_back(end.body_goal + RT * v);
+    creq.goal_keep_points.push_back(req_.goal.position);
+  }
+  const auto t_c = Clock::now();
+  // Search clearances from generous to tight (searchClearances()): a tighter search admits
+  // narrower openings, the polyhedra then decide whether the hull fits.
+  const std::vector<double> clearances = searchClearances(robot_, cfg_, st.joints, map_.resolution());
+  for (const double clearance : clearances) {
+    const auto builder = builders_->get(clearance);
+    ++result_.stats.corridor_attempts;
+    result_.stats.search_clearance_m = clearance;
+    // A moving start (in-flight replan): the first polyhedron must also hold where the robot
+    // is about to be, or its faces may touch the start hull on the side it is moving to,
+    // leaving SLSQP no feasible way to continue the motion. Keep the hull along the current
+    // motion (0.15-0.45 s ahead) in the first polyhedron too; planes are still placed only at
+    // obstacle voxels, so this never admits an obstacle. Without these points if that fails.
+    bool predicted = false;
+    if (st.velocity.norm() > 1e-3) {
+      am_mapping::CorridorRequest q = creq;
+      const Eigen::Matrix3d R0 = attitudeFromFlatOutputs(st.acceleration, st.yaw);
+      for (double tau : {0.15, 0.3, 0.45}) {
+        const Eigen::Vector3d p = st.position + st.velocity * tau + 0.5 * st.acceleration * tau * tau;
+        if (!map_.inBounds(p)) break;
+        const Eigen::Vector2d th = (st.joints + st.joint_rates * tau).cwiseMax(robot_.joint_min).cwiseMin(robot_.joint_max);
+        for (const auto& v : robotHullVerticesBody(robot_, th)) q.start_keep_points.push_back(p + R0 * v);
+      }
+      result_.corridor = builder->build(map_, q);
+      predicted = result_.corridor.ok();
+    }
+    if (!predicted) result_.corridor = builder->build(map_, creq);
+    const auto cs = result_.corridor.status;
+    // Only what a tighter search can change is retried (not bounds, time-outs, the time cap).
+    if (result_.corridor.ok() || cs == am_mapping::CorridorStatus::kTimeout || cs == am_mapping::CorridorStatus::kStartOutOfBounds ||
+        cs == am_mapping::CorridorStatus::kGoalOutOfBounds || remaining() <= 0.0)
+      break;
+  }
+  result_.stats.corridor_time_ms = msSince(t_c);
+  if (!result_.corridor.ok()) {
+    const auto cs = result_.corridor.status;
+    const PlanStatus ps = cs == am_mapping::CorridorStatus::kStartOccupied   ? PlanStatus::kStartInCollision
+                          : cs == am_mapping::CorridorStatus::kGoalOccupied  ? PlanStatus::kGoalInCollision
+                          : cs == am_mapping::CorridorStatus::kTimeout        ? PlanStatus::kTimeLimit
+                                                                              : PlanStatus::kNoCorridor;
+    std::string tried;
+    if (result_.stats.corridor_attempts > 1) {
+      std::ostringstream w;
+      w.precision(3);
+      w << " (search clearances tried: " << clearances.front() << " .. " << result_.stats.search_clearance_m << " m)";
+      tried = w.str();
+    }
+    *why = std::string("corridor: ") + am_mapping::toString(cs) + ": " + result_.corridor.reason + tried;
+    return ps;
+  }
+  return PlanStatus::kSuccess;
+}
+
+std::vector<Eigen::Vector3d> PlanRun::wayPoints(const std::vector<am_mapping::Polyhedron>& polys) const {
+  // Interior waypoints: inside the overlap of consecutive polyhedra, near the path.
+  std::vector<Eigen::Vector3d> wps;
+  const auto& path = result_.corridor.path;
+  for (size_t j = 0; j + 1 < polys.size(); ++j) {
+    Eigen::Vector3d ref = 0.5 * (polys[j].seed + polys[j + 1].seed);
+    if (result_.corridor.junctions.size() == polys.size() - 1) ref = result_.corridor.junctions[j];
+    else if (path.size() == polys.size() + 1) ref = path[j + 1];
+    wps.push_back(overlapPoint(polys[j], polys[j + 1], ref, 0.7));
+  }
+  return wps;
+}
+
+}  // namespace am_planning::detail

@@ -1,0 +1,293 @@
+// Planner stage 2: the end configuration. Candidate (yaw, theta1, theta2) hovering poses that put
+// the end effector on the goal with the requested direction (closed-form arm IK), scored by the
+// time the yaw and joint moves need at their rate limits, checked against the map (endPoseFree),
+// and the affine map of the free end parameters that the NLP optimises.
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include "planner_internal.h"
+
+namespace am_planning::detail {
+
+std::vector<Eigen::Vector3d> hullProbePoints(const RobotConfig& robot, const Eigen::Vector3d& x, const Eigen::Matrix3d& R,
+                                             const Eigen::Vector2d& theta, double spacing) {
+  const std::vector<Eigen::Vector3d> vb = robotHullVerticesBody(robot, theta);
+  std::vector<Eigen::Vector3d> w;
+  for (const auto& v : vb) w.push_back(x + R * v);
+  const size_t nv = w.size();
+  for (size_t i = 0; i < nv; ++i)
+    for (size_t j = i + 1; j < nv; ++j) {
+      const int k = static_cast<int>(std::ceil((w[i] - w[j]).norm() / spacing));
+      for (int m = 1; m < k; ++m) w.push_back(w[i] + (w[j] - w[i]) * (static_cast<double>(m) / k));
+    }
+  return w;
+}
+
+bool PlanRun::endPoseFree(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body,
+                          std::string* why) const {
+  const Eigen::Matrix3d R = rotZ(yaw);
+  const Eigen::Vector3d pee = armForwardKinematics(robot_, th).end_effector;
+  const Eigen::Vector3d x = req_.goal.position - R * pee;
+  *body = x;
+  const double reach = cfg_.envelope == Envelope::kSphere ? cfg_.sphere_radius : 0.35;
+  for (int d = 0; d < 3; ++d)
+    if (x(d) - reach < map_.boundsMin()(d) || x(d) + reach > map_.boundsMax()(d)) {
+      if (why) *why = "the robot at " + vecStr(x) + " would leave the map bounds";
+      return false;
+    }
+  const double res = map_.resolution();
+  if (cfg_.envelope == Envelope::kSphere) {
+    const double dist = map_.distanceToObstacle(x, cfg_.sphere_radius + 1.0);
+    if (dist >= cfg_.sphere_radius + cfg_.safety_margin + res) return true;
+    if (why) {
+      std::ostringstream w;
+      w.precision(3);
+      w << "the sphere envelope at " << vecStr(x) << " has " << dist << " m to the nearest obstacle, it needs "
+        << cfg_.sphere_radius + cfg_.safety_margin + res << " m";
+      *why = w.str();
+    }
+    return false;
+  }
+  // The hull must be free with room to spare: the last corridor polyhedron must hold it.
+  for (const auto& p : hullProbePoints(robot_, x, R, th, 0.5 * res))
+    if (map_.isOccupied(p)) {
+      if (why) *why = "the robot hull at " + vecStr(x) + " meets an occupied voxel near " + vecStr(p);
+      return false;
+    }
+  // Clearance for the corridor decomposition around the goal; the end effector itself sits
+  // on the goal point (already checked free), which may be right at an obstacle surface.
+  const std::vector<Eigen::Vector3d> vb = robotHullVerticesBody(robot_, th);
+  for (size_t k = 0; k + 1 < vb.size(); ++k) {
+    const double dist = map_.distanceToObstacle(x + R * vb[k], 1.0);
+    if (dist < cfg_.safety_margin + clearance) {
+      if (why) {
+        std::ostringstream w;
+        w.precision(3);
+        w << "the robot hull at " << vecStr(x) << " has a vertex " << dist << " m from an obstacle (needs "
+          << cfg_.safety_margin + clearance << " m)";
+        *why = w.str();
+      }
+      return false;
+    }
+  }
+  return true;
+}
+
+EndChoice PlanRun::chooseEnd() const {
+  EndChoice out;
+  const EeGoal& g = req_.goal;
+  const StartState& s = req_.start;
+  const Eigen::Vector2d jmin = robot_.joint_min, jmax = robot_.joint_max;
+  const double t12_min = jmin.sum(), t12_max = jmax.sum();
+  // Candidate (yaw, theta12) pairs that meet the direction goal; theta1 is gridded below.
+  struct Dir {
+    double yaw;
+    double t12;
+    bool yaw_free, t12_free;
+  };
+  std::vector<Dir> dirs;
+  auto nearYaw = [&](double yaw) { return s.yaw + wrapToPi(yaw - s.yaw); };
+  if (g.mode == DirectionMode::kNone) {
+    for (int k = -12; k <= 12; ++k) dirs.push_back({s.yaw + 0.25 * k, 0.0, true, true});
+  } else if (g.mode == DirectionMode::kFixed) {
+    const Eigen::Vector3d a = g.direction.normalized();
+    const double h = std::hypot(a.x(), a.y());
+    const double t12a = std::atan2(-a.z(), h);  // branch cos(t12) >= 0
+    const double t12b = M_PI - t12a;            // branch cos(t12) <= 0, heading flipped
+    for (int br = 0; br < 2; ++br) {
+      double t12 = br == 0 ? t12a : t12b;
+      // Bring t12 into the reachable interval if a 2 pi shift does it.
+      for (double sh : {0.0, 2 * M_PI, -2 * M_PI})
+        if (t12 + sh >= t12_min && t12 + sh <= t12_max) {
+          t12 += sh;
+          break;
+        }
+      if (t12 < t12_min || t12 > t12_max) continue;
+      if (h < 1e-6) {
+        for (int k = -12; k <= 12; ++k) dirs.push_back({s.yaw + 0.25 * k, t12, true, false});
+      } else {
+        const double yaw = br == 0 ? std::atan2(a.y(), a.x()) : std::atan2(-a.y(), -a.x());
+        dirs.push_back({nearYaw(yaw), t12, false, false});
+      }
+    }
+    if (dirs.empty()) {
+      out.status = PlanStatus::kGoalOutOfWorkspace;
+      out.reason = "goal direction " + vecStr(a) + " needs theta1+theta2 outside the joint limits [" +
+                   std::to_string(t12_min) + ", " + std::to_string(t12_max) + "] rad";
+      return out;
+    }
+  } else {
+    const bool t12_fixed = g.direction_max.z() - g.direction_min.z() < 1e-6;
+    std::vector<double> t12s;
+    if (t12_fixed) {
+      const double az = std::clamp(0.5 * (g.direction_min.z() + g.direction_max.z()), -1.0, 1.0);
+      for (double t : {std::asin(-az), M_PI - std::asin(-az)})
+        if (t >= t12_min && t <= t12_max) t12s.push_back(t);
+    } else {
+      for (double t = t12_min; t <= t12_max; t += 0.02) t12s.push_back(t);
+    }
+    // Keep directions inside the range with a margin of a fifth of each width.
+    for (double t12 : t12s)
+      for (double dy = -M_PI; dy < M_PI; dy += 0.01) {
+        const double yaw = s.yaw + dy;
+        const Eigen::Vector3d a(std::cos(yaw) * std::cos(t12), std::sin(yaw) * std::cos(t12), -std::sin(t12));
+        bool ok = true;
+        for (int c = 0; c < 3; ++c) {
+          const double m = 0.2 * (g.direction_max(c) - g.direction_min(c));
+          if (a(c) < g.direction_min(c) + m - 1e-9 || a(c) > g.direction_max(c) - m + 1e-9) ok = false;
+        }
+        if (ok) dirs.push_back({yaw, t12, true, !t12_fixed});
+      }
+    if (dirs.empty()) {
+      out.status = PlanStatus::kGoalOutOfWorkspace;
+      out.reason = "no reachable approach direction lies inside the goal direction range";
+      return out;
+    }
+  }
+  // Score by the time the yaw and joint moves need at their rate limits (the scarce resource).
+  std::vector<EndCandidate> cands;
+  const double step = 0.1;
+  // Without a direction goal the zero-move candidate (start yaw and joints, score 0) is the
+  // one tried first; when it is in the map and free at the first pass's clearance it is the
+  // choice, so the ~20k others need not be generated (about a millisecond).
+  bool zero_move_free = false;
+  if (g.mode == DirectionMode::kNone) {
+    const Eigen::Vector3d x = g.position - rotZ(s.yaw) * armForwardKinematics(robot_, s.joints).end_effector;
+    bool inb = true;
+    for (int d = 0; d < 3; ++d) inb = inb && x(d) > map_.boundsMin()(d) && x(d) < map_.boundsMax()(d);
+    Eigen::Vector3d body0;
+    if (inb && endPoseFree(s.yaw, s.joints, 0.1, &body0)) {
+      zero_move_free = true;
+      cands.push_back({s.yaw, s.joints(0), s.joints(1), 0.0, 0.0});
+    }
+  }
+  for (const Dir& d : zero_move_free ? std::vector<Dir>() : dirs) {
+    std::vector<double> t1s = {s.joints(0)};
+    for (double t1 = jmin(0); t1 <= jmax(0) + 1e-9; t1 += step) t1s.push_back(t1);
+    for (double t1 : t1s) {
+      std::vector<double> t2s;
+      if (g.mode == DirectionMode::kNone) {
+        t2s.push_back(s.joints(1));
+        for (double t2 = jmin(1); t2 <= jmax(1) + 1e-9; t2 += step) t2s.push_back(t2);
+      } else {
+        t2s.push_back(d.t12 - t1);
+      }
+      for (double t2 : t2s) {
+        if (t1 < jmin(0) || t1 > jmax(0) || t2 < jmin(1) || t2 > jmax(1)) continue;
+        const double my = std::abs(d.yaw - s.yaw) / cfg_.limits.yaw_rate_max;
+        const double m1 = std::abs(t1 - s.joints(0)) / cfg_.limits.joint_rate_max(0);
+        const double m2 = std::abs(t2 - s.joints(1)) / cfg_.limits.joint_rate_max(1);
+        cands.push_back({d.yaw, t1, t2, std::max({my, m1, m2}), my + m1 + m2});
+      }
+    }
+  }
+  // Usually the cheapest candidate is free: put it first in O(n) and sort the rest only if
+  // it is not (sorting ~20k candidates costs about a millisecond).
+  const auto by_score = [](const EndCandidate& a, const EndCandidate& b) {
+    return a.score < b.score || (a.score == b.score && a.tie < b.tie);
+  };
+  if (!cands.empty()) std::iter_swap(cands.begin(), std::min_element(cands.begin(), cands.end(), by_score));
+  bool sorted = false;
+  bool any_in_bounds = false;
+  const EndCandidate* best = nullptr;
+  Eigen::Vector3d body;
+  std::string first_why;  // why the cheapest in-map candidate is not free (for the reason)
+  int tested_total = 0;
+  // First pass wants 0.1 m around the hull (room for the goal polyhedron); the second accepts
+  // 0.02 m. Bounded work: the ordering puts the cheap moves first.
+  for (double clearance : {0.1, 0.02}) {
+    int tested = 0;
+    for (size_t ci = 0; ci < cands.size(); ++ci) {
+      if (ci == 1 && !sorted) {
+        std::sort(cands.begin() + 1, cands.end(), by_score);
+        sorted = true;
+      }
+      const EndCandidate& c = cands[ci];
+      if (remaining() <= 0.0) {
+        out.status = PlanStatus::kTimeLimit;
+        out.reason = "time limit of " + std::to_string(cfg_.max_solve_time_s) + " s reached choosing the end pose";
+        return out;
+      }
+      if (++tested > 20000) break;
+      Eigen::Vector3d x = req_.goal.position - rotZ(c.yaw) * armForwardKinematics(robot_, {c.theta1, c.theta2}).end_effector;
+      bool inb = true;
+      for (int d = 0; d < 3; ++d) inb = inb && x(d) > map_.boundsMin()(d) && x(d) < map_.boundsMax()(d);
+      any_in_bounds = any_in_bounds || inb;
+      if (!inb) continue;
+      ++tested_total;
+      if (endPoseFree(c.yaw, {c.theta1, c.theta2}, clearance, &body, first_why.empty() ? &first_why : nullptr)) {
+        best = &c;
+        break;
+      }
+    }
+    if (best) break;
+  }
+  if (!best) {
+    out.status = any_in_bounds ? PlanStatus::kGoalInCollision : PlanStatus::kGoalOutOfWorkspace;
+    out.reason = any_in_bounds ? "no collision-free robot pose reaches the end-effector goal " + vecStr(g.position) +
+                                     (g.mode == DirectionMode::kNone ? "" : " with the requested direction") + " (" +
+                                     std::to_string(tested_total) + " end poses tried; the cheapest: " + first_why + ")"
+                               : "the end-effector goal " + vecStr(g.position) + " needs the multirotor outside the map";
+    return out;
+  }
+  out.body_goal = body;
+  out.yaw = best->yaw;
+  out.theta = {best->theta1, best->theta2};
+  // Affine parametrisation of [yaw, theta1, theta2] by the free parameters p.
+  FinalConfigMap& fm = out.map;
+  std::vector<Eigen::Vector3d> cols;
+  std::vector<double> lo, hi, p0;
+  const double inf = HUGE_VAL;
+  const Dir* dsel = nullptr;
+  for (const Dir& d : dirs)
+    if (std::abs(d.yaw - best->yaw) < 1e-12 && (g.mode == DirectionMode::kNone || std::abs(d.t12 - best->theta1 - best->theta2) < 1e-9)) {
+      dsel = &d;
+      break;
+    }
+  const bool yaw_free = g.mode == DirectionMode::kNone || (dsel && dsel->yaw_free);
+  fm.offset.setZero();
+  if (yaw_free) {
+    cols.push_back(Eigen::Vector3d::UnitX());
+    lo.push_back(-inf);
+    hi.push_back(inf);
+    p0.push_back(best->yaw);
+  } else {
+    fm.offset(0) = best->yaw;
+  }
+  if (g.mode == DirectionMode::kNone) {
+    cols.push_back(Eigen::Vector3d::UnitY());
+    cols.push_back(Eigen::Vector3d::UnitZ());
+    lo.insert(lo.end(), {jmin(0), jmin(1)});
+    hi.insert(hi.end(), {jmax(0), jmax(1)});
+    p0.insert(p0.end(), {best->theta1, best->theta2});
+  } else {
+    const double t12 = best->theta1 + best->theta2;
+    const bool t12_free = dsel && dsel->t12_free;
+    // theta1 free, theta2 = t12 - theta1.
+    cols.push_back(Eigen::Vector3d(0, 1, -1));
+    if (t12_free) {
+      cols.push_back(Eigen::Vector3d(0, 0, 1));
+      lo.push_back(jmin(0));
+      hi.push_back(jmax(0));
+      lo.push_back(t12_min);
+      hi.push_back(t12_max);
+      p0.push_back(best->theta1);
+      p0.push_back(t12);
+    } else {
+      fm.offset(2) = t12;
+      lo.push_back(std::max(jmin(0), t12 - jmax(1)));
+      hi.push_back(std::min(jmax(0), t12 - jmin(1)));
+      p0.push_back(best->theta1);
+    }
+  }
+  fm.J.resize(3, static_cast<int>(cols.size()));
+  for (size_t k = 0; k < cols.size(); ++k) fm.J.col(static_cast<int>(k)) = cols[k];
+  fm.p_lower = Eigen::Map<Eigen::VectorXd>(lo.data(), static_cast<int>(lo.size()));
+  fm.p_upper = Eigen::Map<Eigen::VectorXd>(hi.data(), static_cast<int>(hi.size()));
+  out.p0 = Eigen::Map<Eigen::VectorXd>(p0.data(), static_cast<int>(p0.size()));
+  return out;
+}
+
+}  // namespace am_planning::detail
