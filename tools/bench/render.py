@@ -406,8 +406,14 @@ def section_scaling(rows, figs):
                        [[r.get("gates"), r.get("polyhedra"), r.get("segments"), r.get("status"), num(r.get("ms_median")),
                          num(r.get("ms_p95")), num(r.get("ms_nlp_median")), num(r.get("ms_corridor_median")),
                          num(r.get("T")), r.get("runs")] for r in rows]))
+    q40, t9, t40 = scaling_ratio(rows, 9, 40)
+    verdict = "not measured" if q40 is None else ("meets" if q40 <= 5.0 else "misses")
+    ok_ms = [r["ms_median"] for r in rows if r.get("status") == "success" and isinstance(r.get("ms_median"), (int, float))]
+    lines += ["", f"**t(40) / t(9) = {num(q40)}** (median total time at about 40 and 9 polyhedra, {num(t40)} ms / "
+              f"{num(t9)} ms; issue 12 asks <= 5: {verdict}). The slowest successful median: "
+              f"{num(max(ok_ms) if ok_ms else None)} ms."]
     q, ta, tb = scaling_ratio(rows)
-    lines += ["", f"**t(16) / t(4) = {num(q)}** (median total time at 16 and 4 polyhedra, {num(tb)} ms / {num(ta)} ms, "
+    lines += ["", f"t(16) / t(4) = {num(q)} (median total time at 16 and 4 polyhedra, {num(tb)} ms / {num(ta)} ms, "
               "linearly interpolated between measured polyhedron counts)."]
     k = growth_exponent(rows)
     if k is not None:

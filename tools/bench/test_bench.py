@@ -142,6 +142,12 @@ class RendererTest(unittest.TestCase):
         self.assertAlmostEqual(t4, 10 + 30 * (4 - 3) / 3)
         self.assertAlmostEqual(t16, 40 + 320 * (16 - 6) / 12)
         self.assertAlmostEqual(q, t16 / t4)
+        self.assertEqual(render.scaling_ratio(stages["scaling"], 9, 40)[0], None)  # 40 is beyond 18 polyhedra
+        rows = [dict(r, polyhedra=p, ms_median=m) for r, p, m in zip(stages["scaling"], (8, 10, 41), (50.0, 60.0, 200.0))]
+        q40, t9, t40 = render.scaling_ratio(rows, 9, 40)
+        self.assertAlmostEqual(t9, 55.0)
+        self.assertAlmostEqual(t40, 60.0 + 140.0 * 30 / 31)
+        self.assertAlmostEqual(q40, t40 / t9)
 
     def test_no_data_no_figures(self):
         with tempfile.TemporaryDirectory() as tmp:

@@ -108,8 +108,9 @@ class CoupledNlp {
   int numTerminalRows() const;
   void terminalRows(const Eigen::VectorXd& z, Eigen::VectorXd* values, Eigen::MatrixXd* jac) const;
 
-  /// Checks the continuous trajectory every dt (s) including t = T.
-  DenseCheck denseCheck(const Eigen::VectorXd& z, double dt);
+  /// Checks the continuous trajectory every dt (s) including t = T; with segments >= 0 only
+  /// its first `segments` segments (a window's kept part).
+  DenseCheck denseCheck(const Eigen::VectorXd& z, double dt, int segments = -1);
 
   CoupledTrajectory trajectory(const Eigen::VectorXd& z);
   /// The body end position x(T) and end configuration for z.

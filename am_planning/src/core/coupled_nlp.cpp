@@ -362,7 +362,7 @@ void CoupledNlp::terminalRows(const Eigen::VectorXd& z, Eigen::VectorXd* values,
   }
 }
 
-DenseCheck CoupledNlp::denseCheck(const Eigen::VectorXd& z, double dt) {
+DenseCheck CoupledNlp::denseCheck(const Eigen::VectorXd& z, double dt, int segments) {
   update(z, false);
   DenseCheck out;
   const PlannerConfig& cf = setup_.config;
@@ -381,7 +381,15 @@ DenseCheck CoupledNlp::denseCheck(const Eigen::VectorXd& z, double dt) {
   };
   const int Np = pos_.numCoeffs(), Ny = yaw_.numCoeffs(), Nj = joint_.numCoeffs();
   std::vector<Eigen::Vector3d> verts(setup_.robot.body_vertices.size() + 3);
-  for (int i = 0; i < n_; ++i) {
+  // Every hull vertex lies within r_hull of the CoM, whatever the attitude and joints: a face
+  // farther than r_hull + (the smallest slack so far, or the margin) from the CoM cannot lower
+  // the minimum nor be violated, so its vertex loop is skipped (and the attitude and arm
+  // kinematics too when every face is that far). The result is the same as the full loop.
+  double r_hull = setup_.robot.shoulder_offset + setup_.robot.link1_length + setup_.robot.link2_length;
+  for (const auto& bv : setup_.robot.body_vertices) r_hull = std::max(r_hull, bv.norm());
+  std::vector<double> face_dist;
+  const int checked = segments < 0 ? n_ : std::min(segments, n_);
+  for (int i = 0; i < checked; ++i) {
     const double Ti = z(idxT(i));
     const am_mapping::Polyhedron& poly = setup_.polyhedra[i];
     const int nf = poly.numFaces();
@@ -407,17 +415,29 @@ DenseCheck CoupledNlp::denseCheck(const Eigen::VectorXd& z, double dt) {
       }
       double slack = 1e9;  // smallest distance of the envelope to a face (m)
       if (poly_env) {
-        const Eigen::Matrix3d R = attitudeFromFlatOutputs(a, yaw);
-        const ArmKinematics arm = armForwardKinematics(setup_.robot, th);
-        size_t nv = 0;
-        for (const auto& bv : setup_.robot.body_vertices) verts[nv++] = x + R * bv;
-        verts[nv++] = x + R * arm.shoulder;
-        verts[nv++] = x + R * arm.elbow;
-        verts[nv++] = x + R * arm.end_effector;
-        // Plain loops: a dynamic-size Eigen temporary here would allocate per vertex and sample.
-        for (const auto& w : verts)
-          for (int f = 0; f < nf; ++f)
-            slack = std::min(slack, poly.b(f) - (poly.A(f, 0) * w.x() + poly.A(f, 1) * w.y() + poly.A(f, 2) * w.z()));
+        const double skip_above = r_hull + std::max(out.min_clearance, cf.safety_margin) + 1e-9;
+        face_dist.resize(static_cast<size_t>(nf));
+        bool any_near = false;
+        for (int f = 0; f < nf; ++f) {
+          face_dist[f] = poly.b(f) - (poly.A(f, 0) * x.x() + poly.A(f, 1) * x.y() + poly.A(f, 2) * x.z());
+          if (face_dist[f] < skip_above) any_near = true;
+          else slack = std::min(slack, face_dist[f] - r_hull);  // a lower bound, >= the threshold
+        }
+        if (any_near) {
+          const Eigen::Matrix3d R = attitudeFromFlatOutputs(a, yaw);
+          const ArmKinematics arm = armForwardKinematics(setup_.robot, th);
+          size_t nv = 0;
+          for (const auto& bv : setup_.robot.body_vertices) verts[nv++] = x + R * bv;
+          verts[nv++] = x + R * arm.shoulder;
+          verts[nv++] = x + R * arm.elbow;
+          verts[nv++] = x + R * arm.end_effector;
+          // Plain loops: a dynamic-size Eigen temporary here would allocate per vertex and sample.
+          for (int f = 0; f < nf; ++f) {
+            if (face_dist[f] >= skip_above) continue;
+            for (const auto& w : verts)
+              slack = std::min(slack, poly.b(f) - (poly.A(f, 0) * w.x() + poly.A(f, 1) * w.y() + poly.A(f, 2) * w.z()));
+          }
+        }
       } else {
         for (int f = 0; f < nf; ++f)
           slack = std::min(slack, poly.b(f) - (poly.A(f, 0) * x.x() + poly.A(f, 1) * x.y() + poly.A(f, 2) * x.z()));

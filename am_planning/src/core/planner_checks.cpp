@@ -58,6 +58,11 @@ std::string PlannerConfig::validate() const {
   if (!(max_solve_time_s > 0.0)) why << "max_solve_time_s must be > 0 (got " << max_solve_time_s << "); ";
   if (!(min_search_clearance >= 0.0)) why << "min_search_clearance must be >= 0 (got " << min_search_clearance << "); ";
   if (max_extra_segments < 0) why << "max_extra_segments must be >= 0 (got " << max_extra_segments << "); ";
+  if (window_segments != 0 && window_segments < 2)
+    why << "window_segments must be 0 (off) or >= 2 (got " << window_segments << "); ";
+  if (window_segments >= 2 && (window_commit < 1 || window_commit >= window_segments))
+    why << "window_commit must be in [1, window_segments - 1] (got " << window_commit << " with window_segments "
+        << window_segments << "); ";
   return why.str();
 }
 

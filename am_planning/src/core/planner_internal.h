@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,38 @@ struct EndChoice {
   Eigen::Vector2d theta{Eigen::Vector2d::Zero()};
 };
 
+/// The initial guess of an NLP over the whole corridor (PlanRun::initialGuess).
+struct InitialGuess {
+  std::vector<double> durations;           ///< s, one per segment
+  std::vector<Eigen::Vector3d> waypoints;  ///< m, the n - 1 interior waypoints
+  std::vector<double> yaws;                ///< rad, at the interior waypoints
+  std::vector<Eigen::Vector2d> joints;     ///< rad, at the interior waypoints
+  double T_total{0.0};                     ///< s
+};
+
+/// One coupled NLP: a run of corridor segments with its guess, from `head` to the end-effector
+/// goal or, for a look-ahead window, to `window_end` (see NlpSetup::window_end).
+struct NlpProblem {
+  std::vector<am_mapping::Polyhedron> polys;
+  std::vector<double> durations;           ///< s, guess, one per segment
+  std::vector<Eigen::Vector3d> waypoints;  ///< m, guess, interior
+  std::vector<double> yaws;                ///< rad, guess, interior
+  std::vector<Eigen::Vector2d> joints;     ///< rad, guess, interior
+  StartState head;
+  std::optional<StartState> window_end;
+  int keep{0};  ///< with window_end: the leading segments that are kept (and verified)
+};
+
+/// A verified NLP solution.
+struct NlpSolution {
+  CoupledTrajectory trajectory;
+  Eigen::VectorXd z;
+  DenseCheck dense;  ///< its 1 ms dense check
+  double cost_x{0.0}, cost_psi{0.0}, cost_theta{0.0};
+};
+
+struct SolveWindow;
+
 class PlanRun {
  public:
   PlanRun(const RobotConfig& robot, const PlannerConfig& cfg, const PlanRequest& req, const am_mapping::OccupancyMap& map,
@@ -93,7 +126,23 @@ class PlanRun {
                         const EndChoice& end, PlanStatus* fs, std::string* fr, bool* restarted);
   bool solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, const std::vector<Eigen::Vector3d>& wps,
                        const EndChoice& end, bool restart, PlanStatus* fail_status, std::string* fail_reason);
-  std::string verify(CoupledNlp& nlp, const Eigen::VectorXd& z, DenseCheck* dc) const;
+  /// The 1 ms check of a solution (of its first `segments` segments when >= 0: a window's kept
+  /// part) and of the end-effector goal; empty when it passes, else the reason.
+  std::string verify(CoupledNlp& nlp, const Eigen::VectorXd& z, DenseCheck* dc, int segments = -1) const;
+  /// Durations from a trapezoidal profile (or the limits, or the cost's optimum, whichever is
+  /// slowest; 1.5x slower on a restart), yaw and joints by path length to the end choice.
+  InitialGuess initialGuess(const std::vector<Eigen::Vector3d>& wps, const EndChoice& end, bool restart) const;
+  /// One coupled NLP: screened sampled rows, SLSQP rounds with dense refinement, verify().
+  bool solveNlp(const NlpProblem& prob, const EndChoice& end, NlpSolution* sol, PlanStatus* fail_status,
+                std::string* fail_reason);
+  /// The windows in turn, each from the state the previous one kept; then the assembled
+  /// trajectory, or the single spline through its waypoints when that verifies too.
+  bool solveWindowed(const std::vector<am_mapping::Polyhedron>& polys, const InitialGuess& guess, const EndChoice& end,
+                     const std::vector<SolveWindow>& windows, const std::vector<StartState>& rests, PlanStatus* fail_status,
+                     std::string* fail_reason);
+  /// A rest state near interior waypoint j whose level envelope fits `poly` (polyhedron j) with
+  /// the NLP's margins; false when none of the tried positions and yaws fits.
+  bool restPose(const am_mapping::Polyhedron& poly, const InitialGuess& guess, int j, StartState* rest) const;
 
   // Stage 5 (planner_verify.cpp).
   /// The exact audit of a solved trajectory (see trajectory_audit.h); empty when it passes.

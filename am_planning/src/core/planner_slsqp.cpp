@@ -4,6 +4,7 @@
 #include "planner_slsqp.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <map>
 
@@ -35,7 +36,8 @@ struct ActiveRow {
 
 struct SolveContext {
   CoupledNlp* nlp{nullptr};
-  Eigen::VectorXd scale;  // z = scale .* u: the solver sees u, of order one in every entry
+  SlsqpScaling scaling;
+  Eigen::VectorXd zOf(const double* x, unsigned n) const { return scaling.toZ(Eigen::Map<const Eigen::VectorXd>(x, n)); }
   const std::vector<SamplePoint>* samples{nullptr};
   std::vector<std::pair<int, std::vector<int>>> groups;  // sample -> its active local rows
   int num_rows{0};
@@ -48,10 +50,10 @@ struct SolveContext {
 double objectiveCb(unsigned n, const double* x, double* grad, void* data) {
   auto* ctx = static_cast<SolveContext*>(data);
   try {
-    const Eigen::VectorXd z = Eigen::Map<const Eigen::VectorXd>(x, n).cwiseProduct(ctx->scale);
+    const Eigen::VectorXd z = ctx->zOf(x, n);
     Eigen::VectorXd g;
-    const double f = ctx->nlp->cost(z, grad ? &g : nullptr);
-    if (grad) Eigen::Map<Eigen::VectorXd>(grad, n) = g.cwiseProduct(ctx->scale);
+    const double f = ctx->nlp->cost(z, grad ? &g : nullptr) / ctx->scaling.objective_scale;
+    if (grad) Eigen::Map<Eigen::VectorXd>(grad, n) = g.cwiseProduct(ctx->scaling.dzdu(z)) / ctx->scaling.objective_scale;
     return f;
   } catch (const std::exception& e) {
     // Never let an exception cross NLopt's C frames: stop the solver and report it.
@@ -64,7 +66,8 @@ double objectiveCb(unsigned n, const double* x, double* grad, void* data) {
 void constraintCb(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
   auto* ctx = static_cast<SolveContext*>(data);
   try {
-    const Eigen::VectorXd z = Eigen::Map<const Eigen::VectorXd>(x, n).cwiseProduct(ctx->scale);
+    const Eigen::VectorXd z = ctx->zOf(x, n);
+    const Eigen::RowVectorXd dzdu = ctx->scaling.dzdu(z).transpose();
     Eigen::VectorXd& vals = ctx->vals;  // persistent: no allocation per sample group
     Eigen::MatrixXd& jac = ctx->jac;
     unsigned r = 0;
@@ -74,7 +77,7 @@ void constraintCb(unsigned m, double* result, unsigned n, const double* x, doubl
         result[r] = vals(rows[i]);
         if (grad)
           Eigen::Map<Eigen::RowVectorXd>(grad + static_cast<size_t>(r) * n, n) =
-              jac.row(static_cast<int>(i)).cwiseProduct(ctx->scale.transpose());
+              jac.row(static_cast<int>(i)).cwiseProduct(dzdu);
         ++r;
       }
     }
@@ -84,7 +87,7 @@ void constraintCb(unsigned m, double* result, unsigned n, const double* x, doubl
       for (int k = 0; k < mt; ++k, ++r) {
         result[r] = vals(k);
         if (grad)
-          Eigen::Map<Eigen::RowVectorXd>(grad + static_cast<size_t>(r) * n, n) = jac.row(k).cwiseProduct(ctx->scale.transpose());
+          Eigen::Map<Eigen::RowVectorXd>(grad + static_cast<size_t>(r) * n, n) = jac.row(k).cwiseProduct(dzdu);
       }
     }
     (void)m;
@@ -97,8 +100,26 @@ void constraintCb(unsigned m, double* result, unsigned n, const double* x, doubl
 
 }  // namespace
 
+Eigen::VectorXd SlsqpScaling::toZ(const Eigen::VectorXd& u) const {
+  Eigen::VectorXd z = u.cwiseProduct(scale);
+  for (int i = 0; i < log_entries; ++i) z(i) = scale(i) * std::exp(u(i));
+  return z;
+}
+
+Eigen::VectorXd SlsqpScaling::toU(const Eigen::VectorXd& z) const {
+  Eigen::VectorXd u = z.cwiseQuotient(scale);
+  for (int i = 0; i < log_entries; ++i) u(i) = std::log(z(i) / scale(i));
+  return u;
+}
+
+Eigen::VectorXd SlsqpScaling::dzdu(const Eigen::VectorXd& z) const {
+  Eigen::VectorXd d = scale;
+  for (int i = 0; i < log_entries; ++i) d(i) = z(i);
+  return d;
+}
+
 SolveOutcome runSlsqp(CoupledNlp& nlp, const std::vector<SamplePoint>& samples, const std::set<std::pair<int, int>>& active,
-                      const Eigen::VectorXd& lb, const Eigen::VectorXd& ub, const Eigen::VectorXd& scale,
+                      const Eigen::VectorXd& lb, const Eigen::VectorXd& ub, const SlsqpScaling& scaling,
                       Eigen::VectorXd* z, int max_evals, double max_time_s) {
   SolveOutcome out;
   SolveContext ctx;
@@ -112,10 +133,10 @@ SolveOutcome runSlsqp(CoupledNlp& nlp, const std::vector<SamplePoint>& samples, 
   }
   const int m = ctx.num_rows + nlp.numTerminalRows();
   const unsigned n = static_cast<unsigned>(z->size());
-  ctx.scale = scale;
+  ctx.scaling = scaling;
   nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, n);
   ctx.opt = opt;
-  const Eigen::VectorXd lbu = lb.cwiseQuotient(scale), ubu = ub.cwiseQuotient(scale);
+  const Eigen::VectorXd lbu = scaling.toU(lb), ubu = scaling.toU(ub);
   nlopt_set_lower_bounds(opt, lbu.data());
   nlopt_set_upper_bounds(opt, ubu.data());
   nlopt_set_min_objective(opt, objectiveCb, &ctx);
@@ -123,15 +144,17 @@ SolveOutcome runSlsqp(CoupledNlp& nlp, const std::vector<SamplePoint>& samples, 
     std::vector<double> tol(m, 1e-7);
     nlopt_add_inequality_mconstraint(opt, m, constraintCb, &ctx, tol.data());
   }
-  nlopt_set_ftol_rel(opt, 1e-5);
+  // 1e-4 of the cost: the last digits of an optimum are worth less than the evaluations they
+  // take (1e-5 took about twice as many for a T shorter by under 1.5 %).
+  nlopt_set_ftol_rel(opt, 1e-4);
   nlopt_set_xtol_rel(opt, 1e-6);
   nlopt_set_maxeval(opt, std::max(1, max_evals));
   nlopt_set_maxtime(opt, std::max(1e-3, max_time_s));
   for (int i = 0; i < z->size(); ++i) (*z)(i) = std::clamp((*z)(i), lb(i), ub(i));
-  Eigen::VectorXd u = z->cwiseQuotient(scale);
+  Eigen::VectorXd u = scaling.toU(*z);
   double f = 0.0;
   out.code = nlopt_optimize(opt, u.data(), &f);
-  *z = u.cwiseProduct(scale);
+  *z = scaling.toZ(u);
   out.evals = nlopt_get_numevals(opt);
   nlopt_destroy(opt);
   out.error = ctx.error;

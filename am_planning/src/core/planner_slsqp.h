@@ -24,10 +24,22 @@ struct SolveOutcome {
   std::string error;
 };
 
+/// The variables the solver sees, u, of order one in every entry: z = scale .* u, except the
+/// first log_entries (the positive durations), z = scale .* exp(u). The objective is divided by
+/// objective_scale.
+struct SlsqpScaling {
+  Eigen::VectorXd scale;
+  int log_entries{0};
+  double objective_scale{1.0};
+  Eigen::VectorXd toZ(const Eigen::VectorXd& u) const;
+  Eigen::VectorXd toU(const Eigen::VectorXd& z) const;  ///< z's log entries must be > 0
+  Eigen::VectorXd dzdu(const Eigen::VectorXd& z) const;  ///< diagonal of dz/du at z
+};
+
 /// One SLSQP run from *z (clamped to [lb, ub]) on the rows `active` ((sample, local row)
-/// pairs) plus the terminal rows; the solver sees z ./ scale. *z gets the last iterate.
+/// pairs) plus the terminal rows; the solver sees u (see SlsqpScaling). *z gets the last iterate.
 SolveOutcome runSlsqp(CoupledNlp& nlp, const std::vector<SamplePoint>& samples, const std::set<std::pair<int, int>>& active,
-                      const Eigen::VectorXd& lb, const Eigen::VectorXd& ub, const Eigen::VectorXd& scale,
+                      const Eigen::VectorXd& lb, const Eigen::VectorXd& ub, const SlsqpScaling& scaling,
                       Eigen::VectorXd* z, int max_evals, double max_time_s);
 
 }  // namespace am_planning::detail

@@ -1,7 +1,9 @@
 // Planner stage 4: the NLP solve on one corridor. The initial guess (waypoints, yaw/joints by
 // path length, times from the limits, the cost's optimum and a trapezoidal profile), the start
 // check against the first polyhedron, row screening, SLSQP rounds with re-screening and dense
-// refinement, the final verification (verify), and the restart with the end pose pinned.
+// refinement, the final verification (verify), and the restart with the end pose pinned. Long
+// corridors are solved in windows (solveWindowed; PlannerConfig::window_segments), each window
+// the same coupled NLP (solveNlp) over a few segments.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +15,7 @@
 #include "planner_internal.h"
 #include "planner_slsqp.h"
 #include "planner_time_allocation.h"
+#include "planner_window.h"
 
 namespace am_planning::detail {
 
@@ -45,32 +48,9 @@ bool PlanRun::solveWithRestart(const std::vector<am_mapping::Polyhedron>& polys,
   return solved;
 }
 
-bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, const std::vector<Eigen::Vector3d>& wps,
-                              const EndChoice& end_in, bool restart, PlanStatus* fail_status, std::string* fail_reason) {
-  const int n = static_cast<int>(polys.size());
-  // A restart after SLSQP ended infeasible (typically: it traded arrival time for joint or yaw
-  // motion of the free end configuration and got stuck with a rate limit violated) pins the end
-  // configuration at the closed-form choice and starts from a slower time allocation: a
-  // different, much better conditioned problem whose initial guess is nearly feasible.
-  EndChoice end = end_in;
-  if (restart && end.map.numParams() > 0) {
-    end.map.offset = end.map.config(end.p0);
-    end.map.J.resize(3, 0);
-    end.map.p_lower.resize(0);
-    end.map.p_upper.resize(0);
-    end.p0.resize(0);
-  }
-  NlpSetup setup;
-  setup.robot = robot_;
-  setup.config = cfg_;
-  setup.start = req_.start;
-  setup.goal = req_.goal;
-  setup.final_map = end.map;
-  setup.polyhedra = polys;
-  CoupledNlp nlp(setup);
-  const int nz = nlp.numVariables();
-  Eigen::VectorXd z(nz), lb(nz), ub(nz);
-  // --- initial guess: waypoints given, yaw/joints interpolated by path length, times from limits.
+InitialGuess PlanRun::initialGuess(const std::vector<Eigen::Vector3d>& wps, const EndChoice& end, bool restart) const {
+  const int n = static_cast<int>(wps.size()) + 1;
+  // Waypoints given, yaw/joints interpolated by path length, times from the limits.
   std::vector<Eigen::Vector3d> pts;
   pts.push_back(req_.start.position);
   pts.insert(pts.end(), wps.begin(), wps.end());
@@ -103,30 +83,234 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
   for (double t : prof) prof_sum += t;
   const bool use_prof = prof_sum > 1e-9;
   const double T_path = use_prof ? 1.3 * prof_sum : 0.0;
-  const double T_total = (restart ? 1.5 : 1.0) * std::max({T_pos, T_path, T_yaw, T_joint, T_cost, 1.0});
+  InitialGuess g;
+  g.T_total = (restart ? 1.5 : 1.0) * std::max({T_pos, T_path, T_yaw, T_joint, T_cost, 1.0});
   for (int i = 0; i < n; ++i) {
     const double share = use_prof ? prof[i] / prof_sum : (cum[i + 1] - cum[i]) / L;
-    z(nlp.idxT(i)) = std::max(T_total * share, 0.2 * T_total / n);
+    g.durations.push_back(std::max(g.T_total * share, 0.2 * g.T_total / n));
+  }
+  for (int j = 0; j + 1 < n; ++j) {
+    const double f = cum[j + 1] / L;
+    g.waypoints.push_back(pts[j + 1]);
+    g.yaws.push_back(req_.start.yaw + f * (end.yaw - req_.start.yaw));
+    g.joints.push_back(req_.start.joints + f * (end.theta - req_.start.joints));
+  }
+  if (std::getenv("AM_PLANNER_DEBUG"))
+    std::fprintf(stderr, "[planner] initial T %.3f (pos %.2f path %.2f yaw %.2f joint %.2f cost %.2f)\n", g.T_total, T_pos,
+                 T_path, T_yaw, T_joint, T_cost);
+  return g;
+}
+
+bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, const std::vector<Eigen::Vector3d>& wps,
+                              const EndChoice& end_in, bool restart, PlanStatus* fail_status, std::string* fail_reason) {
+  const int n = static_cast<int>(polys.size());
+  // A restart after SLSQP ended infeasible (typically: it traded arrival time for joint or yaw
+  // motion of the free end configuration and got stuck with a rate limit violated) pins the end
+  // configuration at the closed-form choice and starts from a slower time allocation: a
+  // different, much better conditioned problem whose initial guess is nearly feasible.
+  EndChoice end = end_in;
+  if (restart && end.map.numParams() > 0) {
+    end.map.offset = end.map.config(end.p0);
+    end.map.J.resize(3, 0);
+    end.map.p_lower.resize(0);
+    end.map.p_upper.resize(0);
+    end.p0.resize(0);
+  }
+  const InitialGuess guess = initialGuess(wps, end, restart);
+  // A look-ahead may end at interior waypoint j only where the robot can rest in polyhedron j.
+  std::vector<StartState> rests(static_cast<size_t>(std::max(0, n - 1)));
+  std::vector<char> rest_known(rests.size(), 0), rest_fits(rests.size(), 0);
+  const RestTest rest_ok = [&](int j) {
+    if (!rest_known[j]) {
+      rest_known[j] = 1;
+      rest_fits[j] = restPose(polys[j], guess, j, &rests[j]);
+    }
+    return rest_fits[j] != 0;
+  };
+  const std::vector<SolveWindow> windows = solveWindows(n, cfg_.window_segments, cfg_.window_commit, rest_ok);
+  result_.stats.windows = 0;
+  result_.stats.window_refit = false;
+  if (windows.size() > 1) return solveWindowed(polys, guess, end, windows, rests, fail_status, fail_reason);
+  NlpProblem prob{polys, guess.durations, guess.waypoints, guess.yaws, guess.joints, req_.start, std::nullopt, n};
+  NlpSolution sol;
+  if (!solveNlp(prob, end, &sol, fail_status, fail_reason)) return false;
+  result_.trajectory = sol.trajectory;
+  result_.stats.segments = n;
+  result_.stats.cost_x = sol.cost_x;
+  result_.stats.cost_psi = sol.cost_psi;
+  result_.stats.cost_theta = sol.cost_theta;
+  result_.stats.arrival_time_s = result_.trajectory.duration();
+  result_.stats.path_length_m = sol.dense.path_length;
+  result_.stats.min_clearance_m = sol.dense.min_clearance;
+  result_.stats.max_violation = std::max(0.0, sol.dense.max_violation);
+  return true;
+}
+
+bool PlanRun::restPose(const am_mapping::Polyhedron& poly, const InitialGuess& guess, int j, StartState* rest) const {
+  // Level (at rest) envelope inside the polyhedron with the NLP's margins and 2 cm to spare.
+  const double margin = cfg_.safety_margin + NlpSetup().sample_margin + 0.02;
+  const bool sphere = cfg_.envelope == Envelope::kSphere;
+  const std::vector<Eigen::Vector3d> hull = robotHullVerticesBody(robot_, guess.joints[j]);
+  const auto fits = [&](const Eigen::Vector3d& p, double yaw) {
+    if (sphere) return ((poly.A * p - poly.b).array() <= -(cfg_.sphere_radius + margin)).all();
+    const Eigen::Matrix3d R = rotZ(yaw);
+    for (const Eigen::Vector3d& v : hull)
+      if (((poly.A * (p + R * v) - poly.b).array() > -margin).any()) return false;
+    return true;
+  };
+  // The guess pose first, then positions towards the polyhedron's seed (on the path, usually
+  // central) and turned yaws; the look-ahead is not kept, so only feasibility matters here.
+  const Eigen::Vector3d& wp = guess.waypoints[j];
+  for (double s : {0.0, 0.25, 0.5, 0.75, 1.0})
+    for (double dyaw : {0.0, M_PI / 2, -M_PI / 2, M_PI}) {
+      const Eigen::Vector3d p = wp + s * (poly.seed - wp);
+      if (!fits(p, guess.yaws[j] + dyaw)) continue;
+      *rest = StartState();
+      rest->position = p;
+      rest->yaw = guess.yaws[j] + dyaw;
+      rest->joints = guess.joints[j];
+      return true;
+    }
+  return false;
+}
+
+bool PlanRun::solveWindowed(const std::vector<am_mapping::Polyhedron>& polys, const InitialGuess& guess, const EndChoice& end,
+                            const std::vector<SolveWindow>& windows, const std::vector<StartState>& rests,
+                            PlanStatus* fail_status, std::string* fail_reason) {
+  const int n = static_cast<int>(polys.size());
+  StartState head = req_.start;
+  CoupledTrajectory assembled;
+  double min_clearance = 1e9, max_violation = 0.0;
+  Eigen::VectorXd end_params;
+  for (size_t k = 0; k < windows.size(); ++k) {
+    const SolveWindow& w = windows[k];
+    NlpProblem prob;
+    prob.polys.assign(polys.begin() + w.first, polys.begin() + w.first + w.count);
+    prob.durations.assign(guess.durations.begin() + w.first, guess.durations.begin() + w.first + w.count);
+    // Interior waypoint j joins segments j and j + 1.
+    for (int j = w.first; j + 1 < w.first + w.count; ++j) {
+      prob.waypoints.push_back(guess.waypoints[j]);
+      prob.yaws.push_back(guess.yaws[j]);
+      prob.joints.push_back(guess.joints[j]);
+    }
+    prob.head = head;
+    if (!w.last) {
+      // The look-ahead ends at rest near the waypoint after the window (restPose): a state
+      // that can always be reached by braking, so every window stays feasible whatever follows.
+      prob.window_end = rests[w.first + w.count - 1];
+      prob.keep = w.keep;
+    }
+    NlpSolution sol;
+    if (!solveNlp(prob, end, &sol, fail_status, fail_reason)) {
+      std::ostringstream w_why;
+      w_why << "window " << k + 1 << " of " << windows.size() << " (segments " << w.first + 1 << ".." << w.first + w.count
+            << " of " << n << "): " << *fail_reason;
+      *fail_reason = w_why.str();
+      return false;
+    }
+    appendSegments(sol.trajectory, w.keep, &assembled);
+    min_clearance = std::min(min_clearance, sol.dense.min_clearance);
+    max_violation = std::max(max_violation, sol.dense.max_violation);
+    if (w.last) {
+      end_params = sol.z.tail(end.map.numParams());
+    } else {
+      double t_keep = 0.0;
+      for (int i = 0; i < w.keep; ++i) t_keep += sol.trajectory.position.segments()[i].duration;
+      head = startStateFrom(sol.trajectory.sample(robot_, t_keep));
+    }
+  }
+  result_.stats.windows = static_cast<int>(windows.size());
+  result_.stats.segments = n;
+
+  // The one MINCO spline of the whole corridor through the same waypoints and durations (C^4
+  // everywhere, the windows' joins smoothed): kept when it passes the same verification.
+  {
+    NlpSetup setup;
+    setup.robot = robot_;
+    setup.config = cfg_;
+    setup.start = req_.start;
+    setup.goal = req_.goal;
+    setup.final_map = end.map;
+    setup.polyhedra = polys;
+    CoupledNlp full(setup);
+    Eigen::VectorXd z(full.numVariables());
+    const auto& ps = assembled.position.segments();
+    const auto& ys = assembled.yaw.segments();
+    const auto& js = assembled.joints.segments();
+    for (int i = 0; i < n; ++i) z(full.idxT(i)) = ps[i].duration;
+    for (int j = 0; j + 1 < n; ++j) {
+      for (int d = 0; d < 3; ++d) z(full.idxPos(j, d)) = evaluatePolynomial(ps[j].coeffs.row(d), ps[j].duration, 0);
+      z(full.idxYaw(j)) = evaluatePolynomial(ys[j].coeffs.row(0), ys[j].duration, 0);
+      for (int d = 0; d < 2; ++d) z(full.idxJoint(j, d)) = evaluatePolynomial(js[j].coeffs.row(d), js[j].duration, 0);
+    }
+    for (int m = 0; m < end_params.size(); ++m) z(full.idxParam(m)) = end_params(m);
+    DenseCheck dc;
+    if (verify(full, z, &dc).empty()) {
+      result_.trajectory = full.trajectory(z);
+      full.cost(z, nullptr, &result_.stats.cost_x, &result_.stats.cost_psi, &result_.stats.cost_theta);
+      result_.stats.window_refit = true;
+      result_.stats.arrival_time_s = result_.trajectory.duration();
+      result_.stats.path_length_m = dc.path_length;
+      result_.stats.min_clearance_m = dc.min_clearance;
+      result_.stats.max_violation = std::max(0.0, dc.max_violation);
+      return true;
+    }
+  }
+  result_.trajectory = assembled;
+  const TrajectoryCosts c = trajectoryCosts(assembled);
+  result_.stats.cost_x = c.x;
+  result_.stats.cost_psi = c.psi;
+  result_.stats.cost_theta = c.theta;
+  result_.stats.arrival_time_s = assembled.duration();
+  double length = 0.0;
+  Eigen::Vector3d prev = req_.start.position;
+  for (double t = 0.01; t < assembled.duration() + 0.01; t += 0.01) {
+    const Eigen::Vector3d x = assembled.position.evaluate(std::min(t, assembled.duration()));
+    length += (x - prev).norm();
+    prev = x;
+  }
+  result_.stats.path_length_m = length;
+  // Each window's own figures (look-ahead included, so conservative).
+  result_.stats.min_clearance_m = min_clearance;
+  result_.stats.max_violation = std::max(0.0, max_violation);
+  return true;
+}
+
+bool PlanRun::solveNlp(const NlpProblem& prob, const EndChoice& end, NlpSolution* sol, PlanStatus* fail_status,
+                       std::string* fail_reason) {
+  const int n = static_cast<int>(prob.polys.size());
+  NlpSetup setup;
+  setup.robot = robot_;
+  setup.config = cfg_;
+  setup.start = prob.head;
+  setup.goal = req_.goal;
+  if (!prob.window_end) setup.final_map = end.map;
+  setup.window_end = prob.window_end;
+  setup.polyhedra = prob.polys;
+  CoupledNlp nlp(setup);
+  const int nz = nlp.numVariables();
+  Eigen::VectorXd z(nz), lb(nz), ub(nz);
+  for (int i = 0; i < n; ++i) {
+    z(nlp.idxT(i)) = prob.durations[i];
     lb(nlp.idxT(i)) = 0.05;
     ub(nlp.idxT(i)) = 1000.0;
   }
   for (int j = 0; j + 1 < n; ++j) {
-    const double f = cum[j + 1] / L;
     for (int d = 0; d < 3; ++d) {
-      z(nlp.idxPos(j, d)) = pts[j + 1](d);
+      z(nlp.idxPos(j, d)) = prob.waypoints[j](d);
       lb(nlp.idxPos(j, d)) = map_.boundsMin()(d);
       ub(nlp.idxPos(j, d)) = map_.boundsMax()(d);
     }
-    z(nlp.idxYaw(j)) = req_.start.yaw + f * (end.yaw - req_.start.yaw);
+    z(nlp.idxYaw(j)) = prob.yaws[j];
     lb(nlp.idxYaw(j)) = req_.start.yaw - 2 * M_PI;
     ub(nlp.idxYaw(j)) = req_.start.yaw + 2 * M_PI;
     for (int d = 0; d < 2; ++d) {
-      z(nlp.idxJoint(j, d)) = req_.start.joints(d) + f * (end.theta(d) - req_.start.joints(d));
+      z(nlp.idxJoint(j, d)) = prob.joints[j](d);
       lb(nlp.idxJoint(j, d)) = robot_.joint_min(d);
       ub(nlp.idxJoint(j, d)) = robot_.joint_max(d);
     }
   }
-  const int np = end.map.numParams();
+  const int np = nlp.setup().final_map.numParams();
   for (int m = 0; m < np; ++m) {
     z(nlp.idxParam(m)) = end.p0(m);
     lb(nlp.idxParam(m)) = std::isfinite(end.map.p_lower(m)) ? end.map.p_lower(m) : req_.start.yaw - 2 * M_PI;
@@ -152,10 +336,16 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
 
   // Variable scaling: durations relative to their initial guess (seconds vary by segment);
   // lengths and angles are already of order one.
-  Eigen::VectorXd scale = Eigen::VectorXd::Ones(nz);
-  for (int i = 0; i < n; ++i) scale(nlp.idxT(i)) = z(nlp.idxT(i));
+  SlsqpScaling scale;
+  scale.scale = Eigen::VectorXd::Ones(nz);
+  for (int i = 0; i < n; ++i) scale.scale(nlp.idxT(i)) = z(nlp.idxT(i));
+  // The durations enter the jerk cost as T^-5: in log T the quasi-Newton model fits it far
+  // better, and the objective relative to its initial value gives SLSQP steps of order one
+  // (together they halve the evaluations of a solve; the first step of the plain scaling
+  // often jumped to 10x the time and spent dozens of evaluations walking back).
+  scale.log_entries = n;
+  scale.objective_scale = std::max(1e-9, std::abs(nlp.cost(z, nullptr)));
 
-  if (std::getenv("AM_PLANNER_DEBUG")) std::fprintf(stderr, "[planner] initial T %.3f (pos %.2f path %.2f yaw %.2f joint %.2f cost %.2f)\n", T_total, T_pos, T_path, T_yaw, T_joint, T_cost);
   // --- samples and screening.
   const int K = 12;
   std::vector<SamplePoint> samples;
@@ -193,13 +383,13 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
     }
     return added;
   };
-  // Generous first screen (hull rows within 0.7 m of a face and 0.4 m of the face's nearest
-  // vertex, limit rows above 15 % of the limit with the matching sign): re-solves, which
-  // restart SLSQP's quasi-Newton model, cost more than the extra rows. SLSQP's work per
-  // iteration grows with rows x variables^2, so the dominated vertex rows are left out.
-  // (0.25 m cut more rows but let round 0 of some slaloms end 0.6 m outside the corridor,
-  // and the repair rounds then ran into the time cap.)
-  screen(0.7, 0.85, 0.4, 0);
+  // First screen: hull rows within 0.4 m of a face and 0.2 m of the face's nearest vertex,
+  // limit rows above 40 % of the limit with the matching sign. SLSQP's work per iteration
+  // grows with rows x variables^2, so the dominated vertex rows are left out; the rounds below
+  // add what the solution comes near. (With one NLP over a whole slalom, 0.25 m let round 0
+  // end 0.6 m outside the corridor; with windows of four segments 0.4 m halves the work of
+  // 0.7 m on the slalom and building families at the same success.)
+  screen(0.4, 0.6, 0.2, 0);
 
   DenseCheck dc;
   const int max_rounds = 8;
@@ -294,25 +484,23 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
       return false;
     }
   }
-  const std::string bad = verify(nlp, z, &dc);
+  // A look-ahead window's last segments are solved but not kept: only its kept part must verify.
+  const std::string bad = verify(nlp, z, &dc, prob.window_end ? prob.keep : -1);
   if (!bad.empty()) {
     *fail_status = PlanStatus::kSolverFailure;
     *fail_reason = "final verification failed: " + bad;
     return false;
   }
-  result_.trajectory = nlp.trajectory(z);
-  result_.stats.segments = n;
-  nlp.cost(z, nullptr, &result_.stats.cost_x, &result_.stats.cost_psi, &result_.stats.cost_theta);
-  result_.stats.arrival_time_s = result_.trajectory.duration();
-  result_.stats.path_length_m = dc.path_length;
-  result_.stats.min_clearance_m = dc.min_clearance;
-  result_.stats.max_violation = std::max(0.0, dc.max_violation);
+  sol->trajectory = nlp.trajectory(z);
+  sol->z = z;
+  sol->dense = dc;
+  nlp.cost(z, nullptr, &sol->cost_x, &sol->cost_psi, &sol->cost_theta);
   return true;
 }
 
-std::string PlanRun::verify(CoupledNlp& nlp, const Eigen::VectorXd& z, DenseCheck* dc) const {
+std::string PlanRun::verify(CoupledNlp& nlp, const Eigen::VectorXd& z, DenseCheck* dc, int segments) const {
   // Limits within 0.5 % (the requirement is 1 %), clearance >= safety margin (- 0.1 mm), at 1 ms.
-  *dc = nlp.denseCheck(z, 1e-3);
+  *dc = nlp.denseCheck(z, 1e-3, segments);
   std::ostringstream why;
   if (dc->max_violation > 5e-3 || dc->min_clearance < cfg_.safety_margin - 1e-4) {
     why << "dense check: max normalised violation " << dc->max_violation << ", min clearance " << dc->min_clearance;
@@ -326,6 +514,8 @@ std::string PlanRun::verify(CoupledNlp& nlp, const Eigen::VectorXd& z, DenseChec
     why << "end-effector direction outside the range by " << vt;
     return why.str();
   }
+  // A look-ahead window ends where it was told to (exactly, by construction), not at the goal.
+  if (nlp.setup().window_end) return "";
   CoupledNlp& n = nlp;
   const CoupledTrajectory traj = n.trajectory(z);
   const CoupledState end = traj.sample(robot_, traj.duration());

@@ -7,18 +7,32 @@
 
 namespace am_planning::detail {
 
-std::vector<SolveWindow> solveWindows(int n, int size, int stride) {
+std::vector<SolveWindow> solveWindows(int n, int size, int stride, const RestTest& rest_ok) {
   if (n < 1) throw std::invalid_argument("solveWindows: no segments");
   if (size > 0 && (stride < 1 || stride >= size))
     throw std::invalid_argument("solveWindows: stride " + std::to_string(stride) + " not in [1, " + std::to_string(size) + ")");
   std::vector<SolveWindow> out;
   if (size <= 0 || n <= size) return {SolveWindow{0, n, n, true}};
   for (int first = 0;; first += stride) {
-    if (first + size >= n) {
+    // End (exclusive) of this window: the nominal one, else longer, else shorter.
+    int end = first + size;
+    if (end < n && rest_ok && !rest_ok(end - 1)) {
+      int found = -1;
+      for (int e : {end + 1, end + 2}) {
+        if (e >= n || rest_ok(e - 1)) {
+          found = e;
+          break;
+        }
+      }
+      for (int e = end - 1; found < 0 && e > first + stride; --e)
+        if (rest_ok(e - 1)) found = e;
+      end = found < 0 ? n : found;
+    }
+    if (end >= n) {
       out.push_back({first, n - first, n - first, true});
       return out;
     }
-    out.push_back({first, size, stride, false});
+    out.push_back({first, end - first, stride, false});
   }
 }
 

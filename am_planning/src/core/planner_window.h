@@ -2,6 +2,7 @@
 // segments into one trajectory (see PlannerConfig::window_segments).
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "am_planning/coupled_trajectory.h"
@@ -17,11 +18,15 @@ struct SolveWindow {
   bool last{false};
 };
 
+/// Whether a look-ahead may end at rest at interior waypoint j (which joins segments j and j+1).
+using RestTest = std::function<bool(int j)>;
+
 /// The windows over n segments: each of `size` segments, `stride` after the previous, the last
 /// one ending at segment n and keeping all of its segments. One window over all n when
-/// size == 0 or n <= size. Throws std::invalid_argument unless n >= 1 and, for size > 0,
-/// 1 <= stride < size.
-std::vector<SolveWindow> solveWindows(int n, int size, int stride);
+/// size == 0 or n <= size. With rest_ok, a window whose end waypoint fails it is made up to
+/// two segments longer, else shorter (keeping at least one look-ahead segment), else it runs to
+/// the goal. Throws std::invalid_argument unless n >= 1 and, for size > 0, 1 <= stride < size.
+std::vector<SolveWindow> solveWindows(int n, int size, int stride, const RestTest& rest_ok = nullptr);
 
 /// The unweighted cost terms of eq. 20a of a trajectory: integrals of |x'''|^2, psi'^2 and
 /// |theta'|^2 over time, by 5-point Gauss-Legendre per segment (exact up to position degree 7

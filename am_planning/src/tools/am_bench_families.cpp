@@ -90,7 +90,8 @@ bool writeScenario(const fam::SceneInstance& s, const std::string& dir, const st
 struct Run {
   std::string family, label, envelope, status, reason;
   uint32_t seed{0};
-  double total_ms{0}, nlp_ms{0}, T{NAN}, clearance{NAN}, route_m{0};
+  double total_ms{0}, nlp_ms{0}, corridor_ms{0}, audit_ms{0}, T{NAN}, clearance{NAN}, route_m{0};
+  int windows{0};
   int segments{0}, iterations{0};
   bool unsafe{false};
   std::string violation;
@@ -216,6 +217,9 @@ int main(int argc, char** argv) {
       r.reason = res.reason;
       r.total_ms = res.stats.total_time_ms;
       r.nlp_ms = res.stats.nlp_time_ms;
+      r.corridor_ms = res.stats.corridor_time_ms;
+      r.audit_ms = res.stats.audit_time_ms;
+      r.windows = res.stats.windows;
       r.segments = res.stats.segments;
       r.iterations = res.stats.iterations;
       if (res.ok()) {
@@ -300,6 +304,7 @@ int main(int argc, char** argv) {
     js << (i ? "," : "") << "\n    {\"family\": \"" << r.family << "\", \"seed\": " << r.seed << ", \"label\": \""
        << r.label << "\", \"envelope\": \"" << r.envelope << "\", \"status\": \"" << r.status
        << "\", \"total_ms\": " << jnum(r.total_ms) << ", \"nlp_ms\": " << jnum(r.nlp_ms)
+       << ", \"corridor_ms\": " << jnum(r.corridor_ms) << ", \"audit_ms\": " << jnum(r.audit_ms) << ", \"windows\": " << r.windows
        << ", \"segments\": " << r.segments << ", \"iterations\": " << r.iterations << ", \"T_s\": " << jnum(r.T)
        << ", \"clearance_m\": " << jnum(r.clearance) << ", \"route_m\": " << jnum(r.route_m)
        << ", \"unsafe\": " << (r.unsafe ? "true" : "false") << ", \"reason\": \"" << reason << "\"}";

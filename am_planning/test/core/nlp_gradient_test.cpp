@@ -319,3 +319,34 @@ TEST(CoupledNlp, TrajectoryCostsMatchTheNlpTerms) {
     EXPECT_GT(cx, 1e-6);
   }
 }
+
+TEST(CoupledNlp, DenseCheckClearanceIsTheExactMinimumOverItsSamples) {
+  // The dense check skips faces far from the CoM; its minimum must still be the brute-force
+  // minimum of hull vertex slack over every face at the same instants.
+  for (int n : {1, 3}) {
+    NlpSetup s = makeSetup(DirectionMode::kNone, Envelope::kPolyhedron, n);
+    CoupledNlp nlp(s);
+    std::mt19937 rng(21 + n);
+    const Eigen::VectorXd z = randomZ(nlp, rng);
+    const double dt = 0.01;
+    const DenseCheck dc = nlp.denseCheck(z, dt);
+    const CoupledTrajectory traj = nlp.trajectory(z);
+    double brute = 1e9, t0 = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double Ti = z(nlp.idxT(i));
+      const int steps = std::max(1, static_cast<int>(std::ceil(Ti / dt)));
+      const am_mapping::Polyhedron& poly = s.polyhedra[i];
+      for (int k = 0; k <= steps; ++k) {
+        // Evaluate inside segment i (the last instant of i belongs to it, not to i + 1).
+        const double t = std::min(t0 + Ti * k / steps, t0 + Ti * (1.0 - 1e-12));
+        const CoupledState st = traj.sample(s.robot, t);
+        for (const Eigen::Vector3d& v : robotHullVerticesBody(s.robot, st.joints)) {
+          const Eigen::Vector3d w = st.position + st.R_W_B * v;
+          brute = std::min(brute, (poly.b - poly.A * w).minCoeff());
+        }
+      }
+      t0 += Ti;
+    }
+    EXPECT_NEAR(dc.min_clearance, brute, 1e-6) << n;
+  }
+}

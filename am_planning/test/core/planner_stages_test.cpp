@@ -93,6 +93,29 @@ TEST(SolveWindows, CoverEverySegmentOnceAndOnlyTheLastReachesTheGoal) {
       }
 }
 
+TEST(SolveWindows, LookAheadsEndOnlyWhereTheRobotCanRest) {
+  using am_planning::detail::solveWindows;
+  for (int n = 5; n <= 30; ++n)
+    for (int mod : {2, 3, 5}) {
+      // Rest allowed at every mod-th waypoint only (mod = 5: often none within reach).
+      const auto ok = [mod](int j) { return j % mod == 0; };
+      const auto w = solveWindows(n, 4, 2, ok);
+      int next = 0;
+      for (const auto& win : w) {
+        EXPECT_EQ(win.first, next);
+        if (!win.last) {
+          EXPECT_TRUE(ok(win.first + win.count - 1)) << n << " " << mod;
+          EXPECT_GT(win.count, win.keep);
+          EXPECT_LE(win.count, 6);
+        }
+        next += win.keep;
+      }
+      EXPECT_EQ(next, n);
+    }
+  // Nowhere to rest: one window to the goal.
+  EXPECT_EQ(solveWindows(20, 4, 2, [](int) { return false; }).size(), 1u);
+}
+
 TEST(SolveWindows, AppendedSegmentsContinueInTime) {
   using namespace am_planning;
   auto channel = [](int dim, std::vector<double> durations, double value) {
@@ -109,4 +132,18 @@ TEST(SolveWindows, AppendedSegmentsContinueInTime) {
   EXPECT_DOUBLE_EQ(out.duration(), 3.0 + 6.0);
   EXPECT_DOUBLE_EQ(out.yaw.duration(), 9.0);
   EXPECT_THROW(detail::appendSegments(a, 4, &out), std::invalid_argument);
+}
+
+TEST(PlannerConfig, WindowParametersAreValidated) {
+  am_planning::PlannerConfig c;
+  EXPECT_EQ(c.validate(), "");
+  c.window_segments = 0;  // off
+  EXPECT_EQ(c.validate(), "");
+  c.window_segments = 1;
+  EXPECT_NE(c.validate().find("window_segments must be 0 (off) or >= 2"), std::string::npos);
+  c.window_segments = 4;
+  c.window_commit = 4;
+  EXPECT_NE(c.validate().find("window_commit must be in [1, window_segments - 1]"), std::string::npos);
+  c.window_commit = 0;
+  EXPECT_NE(c.validate().find("window_commit"), std::string::npos);
 }
