@@ -266,9 +266,17 @@ class CorridorBuilderSet {
 ///     configuration pinned at the closed-form choice and a 1.5x slower time allocation (this
 ///     rescues e.g. in-flight replans near the goal, where the free end configuration lures
 ///     SLSQP into a too-short T with a rate limit violated), then retried with up to
-///     max_extra_segments more segments;
-///  5. final verification at 1 ms (limits, hull in the corridor, end-effector goal) and against
-///     the map (rotated hull every 0.05 s). Only a verified trajectory is a success.
+///     max_extra_segments more segments. SLSQP works in log-durations with the objective
+///     relative to its initial value. A corridor of more than window_segments polyhedra is
+///     solved window by window (the same coupled NLP over window_segments segments each, from
+///     the state the previous window kept to a rest pose that fits the look-ahead's last
+///     polyhedron; the last window to the goal), so the work grows about linearly with the
+///     corridor; the assembled trajectory is replaced by the one C^4 spline through its
+///     waypoints and durations when that passes the same verification (PlanStats::windows,
+///     window_refit);
+///  5. final verification at 1 ms (limits, hull in the corridor, end-effector goal) and the
+///     exact audit against the map (rotated hull every 10 ms against boxes and occupied voxels,
+///     repaired by re-solving with a larger margin). Only an audited trajectory is a success.
 /// plan() is const and keeps all state on its own stack: safe to call from several threads
 /// on one map (the map must not change during the call). The only state kept across calls is
 /// the corridor builder's grids derived from the map (inflated and surface voxels), cached per
