@@ -140,8 +140,9 @@ class ExecuteEeGoalTest(unittest.TestCase):
         self.assertGreater(len(arrivals), 10)
         self.assertLessEqual(arrivals[0], r.plan.stats.arrival_time_s + self.lead + 0.1)
         self.assertTrue(all(b <= a for a, b in zip(arrivals, arrivals[1:])), "time to arrival must decrease")
-        # The distance to the goal shrinks to the measured final error.
-        self.assertGreater(mine[0].ee_distance, 1.0)
+        # The distance to the goal shrinks to the measured final error. (The largest one, not the
+        # first: on a loaded machine the first feedback can arrive when the flight is well along.)
+        self.assertGreater(max(f.ee_distance for f in mine), 1.0)
         self.assertLess(mine[-1].ee_distance, 0.05)
 
     def test_2_infeasible_and_malformed_goals_are_aborted_with_the_reason(self):
