@@ -8,7 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-set(ROS_DEPS roscpp nodelet pluginlib std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs
+set(ROS_DEPS roscpp nodelet pluginlib std_msgs std_srvs rosgraph_msgs geometry_msgs sensor_msgs nav_msgs
     visualization_msgs trajectory_msgs interactive_markers tf2 tf2_ros tf2_eigen actionlib actionlib_msgs am_msgs am_mapping)
 find_package(catkin REQUIRED COMPONENTS ${ROS_DEPS})
 find_package(Eigen3 REQUIRED)

@@ -13,6 +13,7 @@
   <depend>pluginlib</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
+  <depend>rosgraph_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>nav_msgs</depend>

@@ -15,6 +15,12 @@ joint_names: [joint1, joint2]
 physics_rate_hz: 100.0     # integration timer (fixed steps of dynamics/integration_step_s inside)
 output_rate_hz: 50.0       # odometry, pose, joint states, TF
 state_rate_hz: 5.0         # /mavros/state (and on every OFFBOARD change)
+clock:
+  time_scale: 0.0          # 0: physics on ROS time as it comes (wall clock, or a /clock from elsewhere).
+                           # > 0 (needs /use_sim_time true; headless.launch time_scale:=K sets both): the
+                           # simulator drives /clock, 1 / physics_rate_hz simulated s per physics tick, ticking
+                           # up to K x faster than real time; every rate above stays in simulated time, and the
+                           # bridge's stream follows /clock. A machine too slow for K slows simulated time down.
 initial:                   # scenario S1 start, hovering
   position: [-1.0, 0.0, 0.6]
   yaw: 0.0

@@ -44,7 +44,7 @@ ROS_PACKAGES = {
     "catkin", "roscpp", "rospy", "nodelet", "pluginlib", "std_msgs", "std_srvs", "geometry_msgs",
     "sensor_msgs", "nav_msgs", "visualization_msgs", "trajectory_msgs", "tf2", "tf2_ros",
     "tf2_eigen", "tf2_sensor_msgs", "interactive_markers", "octomap", "ompl", "rviz", "rosbash",
-    "rosgraph", "rostest", "rosunit", "message_generation", "message_runtime", "urdf",
+    "rosgraph", "rosgraph_msgs", "rostest", "rosunit", "message_generation", "message_runtime", "urdf",
     "robot_state_publisher", "kdl_parser", "actionlib", "actionlib_msgs",
 }
 TOOLS = ["python3-rosdep", "xvfb", "xauth", "mesa-utils", "imagemagick", "x11-utils"]

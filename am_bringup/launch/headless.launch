@@ -11,6 +11,10 @@
   <arg name="dynamixel_ns" default="/dynamixel_workbench"/>
   <arg name="run_simulator" default="true"/>
   <arg name="run_bridge" default="true"/>
+  <!-- > 0: accelerated simulated time. The simulator drives /clock (its clock/time_scale,
+       config/simulator.yaml) and every node runs on /use_sim_time; the soak uses it. -->
+  <arg name="time_scale" default="0"/>
+  <param if="$(eval float(time_scale) > 0)" name="/use_sim_time" value="true"/>
 
   <include file="$(find am_bringup)/launch/stack.launch">
     <arg name="config_dir" value="$(arg config_dir)"/>
@@ -21,5 +25,6 @@
     <arg name="dynamixel_ns" value="$(arg dynamixel_ns)"/>
     <arg name="run_simulator" value="$(arg run_simulator)"/>
     <arg name="run_bridge" value="$(arg run_bridge)"/>
+    <arg name="time_scale" value="$(arg time_scale)"/>
   </include>
 </launch>

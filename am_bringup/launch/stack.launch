@@ -15,6 +15,7 @@
   <arg name="run_bridge" default="true"/>
   <arg name="run_simulator" default="false"/>
   <arg name="simulator_manager" default="$(arg manager)"/>
+  <arg name="time_scale" default="0"/>  <!-- simulator clock/time_scale (needs /use_sim_time; headless.launch sets it) -->
   <!-- false: the stack outlives a dead mapping / planning loader (the split-manager fault test) -->
   <arg name="planning_required" default="true"/>
   <arg name="frame_id" default="map"/>
@@ -91,6 +92,7 @@
     <param name="initial/yaw" type="yaml" command="rosrun am_bringup scenario_start.py $(arg scenario_file) yaw"/>
     <param name="initial/joints" type="yaml" command="rosrun am_bringup scenario_start.py $(arg scenario_file) joints"/>
     <param name="frame_id" value="$(arg frame_id)"/>
+    <param name="clock/time_scale" type="double" value="$(arg time_scale)"/>
     <param name="topics/odometry" value="$(arg odom_topic)"/>
     <param name="topics/pose" value="$(arg mavros_ns)/local_position/pose"/>
     <param name="topics/state" value="$(arg mavros_ns)/state"/>

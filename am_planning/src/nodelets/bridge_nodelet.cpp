@@ -6,6 +6,10 @@
 // queue (a planning solve, a slow callback of another nodelet) can delay a setpoint. One
 // thread means the sampler needs no lock. Callbacks only store the latest message; the
 // timer does the work.
+//
+// The stream timer is a steady (monotonic wall-clock) timer, immune to system clock steps; on
+// /use_sim_time it is a ROS-time timer instead, so the stream keeps rate_hz in simulated time
+// when the clock runs faster or slower than the wall clock (the simulator's clock/time_scale).
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
@@ -39,6 +43,7 @@ class BridgeNodelet : public nodelet::Nodelet {
   ~BridgeNodelet() override {
     callbacks_.stop();
     timer_.stop();
+    sim_timer_.stop();
   }
 
  private:
@@ -70,7 +75,10 @@ class BridgeNodelet : public nodelet::Nodelet {
                                ros::TransportHints().tcpNoDelay());
     if (config_.gate_on_offboard)
       state_sub_ = nh_.subscribe(config_.state_topic, 5, &BridgeNodelet::onState, this);
-    timer_ = pnh_.createSteadyTimer(ros::WallDuration(1.0 / config_.rate_hz), &BridgeNodelet::onTimer, this);
+    if (ros::Time::isSimTime())
+      sim_timer_ = pnh_.createTimer(ros::Duration(1.0 / config_.rate_hz), &BridgeNodelet::onSimTimer, this);
+    else
+      timer_ = pnh_.createSteadyTimer(ros::WallDuration(1.0 / config_.rate_hz), &BridgeNodelet::onTimer, this);
     callbacks_.start();
     NODELET_INFO_STREAM(getName() << ": streaming at " << config_.rate_hz << " Hz to "
                                   << (config_.setpoint_mode == ros_adapter::SetpointMode::kRaw
@@ -129,7 +137,10 @@ class BridgeNodelet : public nodelet::Nodelet {
   void onState(const mavros_wire::State::ConstPtr& msg) { state_ = msg; }
 
   // ---- the stream ----
-  void onTimer(const ros::SteadyTimerEvent&) {
+  void onTimer(const ros::SteadyTimerEvent&) { tick(); }
+  void onSimTimer(const ros::TimerEvent&) { tick(); }
+
+  void tick() {
     const ros::Time stamp = ros::Time::now();
     const double now = stamp.toSec();
     absorbInputs(now);
@@ -268,6 +279,7 @@ class BridgeNodelet : public nodelet::Nodelet {
   ros::Publisher setpoint_pub_, arm_pub_, status_pub_, refused_pub_, active_plan_pub_;
   ros::Subscriber traj_sub_, odom_sub_, joint_sub_, state_sub_;
   ros::SteadyTimer timer_;
+  ros::Timer sim_timer_;  ///< instead of timer_ on /use_sim_time
   // Latest inputs, written by the callbacks, consumed by the timer (same thread).
   static constexpr std::size_t kMaxPendingTrajectories = 5;  ///< per period; more are refused
   std::vector<am_msgs::CoupledTrajectory::ConstPtr> pending_trajs_;

@@ -1,6 +1,8 @@
 // Fills BridgeConfig / SimulatorNodeConfig from the parameter server, fail-fast.
 #include "am_planning/ros/bridge_simulator_config.h"
 
+#include <ros/param.h>
+
 #include "am_mapping/ros/param_loader.h"
 #include "am_planning/ros/robot_params.h"
 
@@ -98,6 +100,12 @@ SimulatorNodeConfig loadSimulatorConfig(const ros::NodeHandle& nh, const std::st
   p.positive("output_rate_hz", c.output_rate_hz);
   p.positive("state_rate_hz", c.state_rate_hz);
   if (c.output_rate_hz > c.physics_rate_hz) p.reject(nh.resolveName("output_rate_hz") + " must be <= physics_rate_hz");
+  p.optional("clock/time_scale", c.time_scale);
+  if (!(c.time_scale >= 0.0 && c.time_scale <= 50.0))
+    p.reject(nh.resolveName("clock/time_scale") + " must be in [0, 50], is " + std::to_string(c.time_scale));
+  bool sim_time = false;
+  if (c.time_scale > 0.0 && !(ros::param::get("/use_sim_time", sim_time) && sim_time))
+    p.reject(nh.resolveName("clock/time_scale") + " > 0 drives /clock: it needs /use_sim_time true");
   SimulatorConfig& s = c.sim;
   loadRobotConfig(p, s.robot);
   p.fixedVector<3>("initial/position", s.initial_position, false);

@@ -2,12 +2,20 @@
 // names. Thin adapter around am_planning::Simulator. Like the bridge, it runs on its own
 // callback queue and thread (physics timer + subscriptions), so loaded managers do not
 // stall the simulated vehicle.
+//
+// Accelerated time (clock/time_scale > 0, with /use_sim_time): the simulator is the clock. Each
+// physics tick advances simulated time by exactly 1 / physics_rate_hz and publishes it on
+// /clock; the ticks come time_scale times faster on the wall clock. Every rate of the stack in
+// simulated time stays as configured (the bridge and the other ROS-time timers follow /clock),
+// only the wall clock is compressed; a machine too slow for the requested scale slows
+// simulated time down, the physics never skips. The soak (tools/bench/soak.py) runs this way.
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
 #include <std_srvs/SetBool.h>
 #include <tf2_ros/transform_broadcaster.h>
@@ -39,7 +47,12 @@ class SimulatorNodelet : public nodelet::Nodelet {
     nh_ = callbacks_.handle(getNodeHandle());
     pnh_ = callbacks_.handle(getPrivateNodeHandle());
     config_ = ros_adapter::loadSimulatorConfig(pnh_, getName());
-    sim_ = std::make_unique<Simulator>(config_.sim, ros::Time::now().toSec());
+    if (config_.time_scale > 0.0) {  // we drive /clock: start it at the wall time
+      clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+      clock_now_ = ros::WallTime::now().toSec();
+      publishClock();
+    }
+    sim_ = std::make_unique<Simulator>(config_.sim, now());
 
     odom_pub_ = nh_.advertise<nav_msgs::Odometry>(config_.odom_topic, 10);
     pose_pub_ = nh_.advertise<geometry_msgs::PoseStamped>(config_.pose_topic, 10);
@@ -57,8 +70,13 @@ class SimulatorNodelet : public nodelet::Nodelet {
     inject_srvs_ = {pnh_.advertiseService("inject/pilot_override", &SimulatorNodelet::onPilotOverride, this),
                     pnh_.advertiseService("inject/mute_odometry", &SimulatorNodelet::onMuteOdometry, this),
                     pnh_.advertiseService("inject/mute_joint_states", &SimulatorNodelet::onMuteJointStates, this)};
-    timer_ = pnh_.createSteadyTimer(ros::WallDuration(1.0 / config_.physics_rate_hz), &SimulatorNodelet::onTimer, this);
+    const double scale = config_.time_scale > 0.0 ? config_.time_scale : 1.0;
+    timer_ = pnh_.createSteadyTimer(ros::WallDuration(1.0 / (config_.physics_rate_hz * scale)),
+                                    &SimulatorNodelet::onTimer, this);
     callbacks_.start();
+    if (config_.time_scale > 0.0)
+      NODELET_WARN_STREAM(getName() << ": driving /clock at up to " << config_.time_scale
+                                    << " x the wall clock (clock/time_scale)");
     NODELET_INFO_STREAM(getName() << ": simulating from [" << config_.sim.initial_position.transpose() << "], yaw "
                                   << config_.sim.initial_yaw << ", joints [" << config_.sim.initial_joints.transpose()
                                   << "]");
@@ -84,7 +102,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
     sp.yaw = m->yaw;
     sp.yaw_rate = m->yaw_rate;
     if (!sp.position.allFinite() || !sp.velocity.allFinite() || !sp.acceleration.allFinite()) return;
-    sim_->commandMultirotor(sp, ros::Time::now().toSec());
+    sim_->commandMultirotor(sp, now());
   }
 
   void onPose(const geometry_msgs::PoseStamped::ConstPtr& m) {
@@ -93,7 +111,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
     const auto& q = m->pose.orientation;
     sp.yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
     if (!sp.position.allFinite()) return;
-    sim_->commandMultirotor(sp, ros::Time::now().toSec());
+    sim_->commandMultirotor(sp, now());
   }
 
   void onJoints(const trajectory_msgs::JointTrajectory::ConstPtr& m) {
@@ -116,7 +134,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
       if (with_vel) cmd.velocities.emplace_back(pt.velocities[idx[0]], pt.velocities[idx[1]]);
     }
     if (!with_vel) cmd.velocities.clear();
-    const auto result = sim_->commandJoints(cmd, ros::Time::now().toSec());
+    const auto result = sim_->commandJoints(cmd, now());
     if (result == Simulator::JointCommandResult::kMalformed)
       NODELET_WARN_THROTTLE(2.0, "malformed joint_trajectory (times must increase from > 0): ignored");
     else if (result == Simulator::JointCommandResult::kDroppedWhileMoving)
@@ -142,8 +160,22 @@ class SimulatorNodelet : public nodelet::Nodelet {
     return true;
   }
 
+  /// s: simulated time (our own clock with clock/time_scale, else ROS time). One thread: the
+  /// callbacks and the timer share this nodelet's own queue.
+  double now() const { return config_.time_scale > 0.0 ? clock_now_ : ros::Time::now().toSec(); }
+
+  void publishClock() {
+    rosgraph_msgs::Clock c;
+    c.clock = ros::Time(clock_now_);
+    clock_pub_.publish(c);
+  }
+
   void onTimer(const ros::SteadyTimerEvent&) {
-    const ros::Time now = ros::Time::now();
+    if (config_.time_scale > 0.0) {
+      clock_now_ += 1.0 / config_.physics_rate_hz;
+      publishClock();
+    }
+    const ros::Time now(this->now());
     sim_->advance(now.toSec());
     const SimState& s = sim_->state();
     if (++ticks_ % output_every_ == 0) publishOutputs(s, now);
@@ -225,7 +257,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
   ros_adapter::SimulatorNodeConfig config_;
   std::unique_ptr<Simulator> sim_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
-  ros::Publisher odom_pub_, pose_pub_, state_pub_, joint_pub_;
+  ros::Publisher odom_pub_, pose_pub_, state_pub_, joint_pub_, clock_pub_;
+  double clock_now_{0.0};  ///< s, simulated time when driving /clock
   ros::Subscriber raw_sub_, pos_sub_, joint_sub_;
   std::vector<ros::ServiceServer> inject_srvs_;
   bool mute_odometry_{false}, mute_joint_states_{false};  ///< fault injection (own thread only)

@@ -49,6 +49,11 @@ struct SimulatorNodeConfig {
   double physics_rate_hz{100.0};  ///< Hz, integration timer (fixed steps of sim.physics_dt inside)
   double output_rate_hz{50.0};    ///< Hz, odometry / pose / joint states / TF
   double state_rate_hz{5.0};      ///< Hz, /mavros/state (also on every change)
+  /// clock/time_scale: 0 (default) = physics on ROS time as it comes. > 0 (needs
+  /// /use_sim_time true): the simulator drives /clock itself, one physics step of
+  /// 1 / physics_rate_hz simulated seconds per tick, ticking time_scale times faster than that
+  /// on the wall clock (a loaded machine slows simulated time down, never the physics).
+  double time_scale{0.0};
   SimulatorConfig sim;            ///< robot/ + dynamics, initial pose
 };
 
