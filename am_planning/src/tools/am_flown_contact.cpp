@@ -1,0 +1,110 @@
+// am_flown_contact: did the flown robot touch the scenario's obstacles? Reads measured states
+// (odometry + joint states, e.g. recorded from the simulator) and tests the robot hull at each
+// against the scenario's boxes with the exact separating-axis test of the audit
+// (am_planning/trajectory_audit.h: robotHullVerticesBody + hullBoxSeparation).
+//   am_flown_contact --scenario FILE.yaml < samples
+// One sample per input line, whitespace separated:
+//   goal t x y z qx qy qz qw theta1 theta2
+// (goal: any integer label, e.g. the goal index; t: s; position m; orientation R_W_B as a
+// quaternion, normalised here; joints rad). Prints one JSON object: samples, nonfinite (lines
+// with a non-finite or zero-quaternion sample, not judged), contact_samples (separation <= 0),
+// min_separation_m and where (goal, t, box index), and per_goal {label: min separation}.
+// Exit 0 when it ran (whatever it found), 2 on bad input.
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "am_planning/io/scenario_yaml.h"
+#include "am_planning/robot_model.h"
+#include "am_planning/trajectory_audit.h"
+#include "tool_json.h"
+
+using namespace am_planning;
+using am_planning::tools::jnum;
+
+int main(int argc, char** argv) {
+  std::string scenario;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--scenario" && i + 1 < argc) {
+      scenario = argv[++i];
+    } else {
+      std::cerr << "am_flown_contact: unknown argument '" << a << "'\nusage: am_flown_contact --scenario FILE.yaml < samples\n";
+      return 2;
+    }
+  }
+  if (scenario.empty()) {
+    std::cerr << "am_flown_contact: --scenario is required\n";
+    return 2;
+  }
+  io::Scenario sc;
+  try {
+    sc = io::loadScenario(scenario);
+  } catch (const std::exception& e) {
+    std::cerr << "am_flown_contact: " << e.what() << "\n";
+    return 2;
+  }
+  long samples = 0, nonfinite = 0, contacts = 0, line_no = 0;
+  double min_sep = std::numeric_limits<double>::infinity(), worst_t = 0.0;
+  long worst_goal = -1;
+  int worst_box = -1;
+  std::map<long, double> per_goal;
+  std::string line;
+  while (std::getline(std::cin, line)) {
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::istringstream in(line);
+    long goal = 0;
+    double v[10];
+    in >> goal;
+    for (double& x : v) in >> x;
+    if (!in) {
+      std::cerr << "am_flown_contact: line " << line_no << ": expected 'goal t x y z qx qy qz qw theta1 theta2'\n";
+      return 2;
+    }
+    const Eigen::Vector3d p(v[1], v[2], v[3]);
+    Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
+    const Eigen::Vector2d theta(v[8], v[9]);
+    if (!p.allFinite() || !q.coeffs().allFinite() || q.norm() < 1e-9 || !theta.allFinite()) {
+      ++nonfinite;
+      continue;
+    }
+    q.normalize();
+    const Eigen::Matrix3d R = q.toRotationMatrix();
+    std::vector<Eigen::Vector3d> hull;
+    for (const auto& b : robotHullVerticesBody(sc.robot, theta)) hull.push_back(p + R * b);
+    ++samples;
+    double sep = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < sc.map.boxes.size(); ++i) {
+      const double s = hullBoxSeparation(hull, sc.map.boxes[i]);
+      if (s < sep) sep = s;
+      if (s < min_sep) {
+        min_sep = s;
+        worst_goal = goal;
+        worst_t = v[0];
+        worst_box = static_cast<int>(i);
+      }
+    }
+    if (sep <= 0.0) ++contacts;
+    auto it = per_goal.find(goal);
+    if (it == per_goal.end() || sep < it->second) per_goal[goal] = sep;
+  }
+  std::cout << "{\"scenario\": \"" << sc.name << "\", \"boxes\": " << sc.map.boxes.size() << ", \"samples\": " << samples
+            << ", \"nonfinite\": " << nonfinite << ", \"contact_samples\": " << contacts
+            << ", \"min_separation_m\": " << (std::isfinite(min_sep) ? jnum(min_sep) : "null")
+            << ", \"where\": {\"goal\": " << worst_goal << ", \"t\": " << jnum(worst_t) << ", \"box\": " << worst_box
+            << "}, \"per_goal\": {";
+  bool first = true;
+  for (const auto& [g, s] : per_goal) {
+    std::cout << (first ? "" : ", ") << "\"" << g << "\": " << (std::isfinite(s) ? jnum(s) : "null");
+    first = false;
+  }
+  std::cout << "}}\n";
+  return 0;
+}
