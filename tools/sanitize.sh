@@ -4,8 +4,12 @@
 #     gtests and message tests) and the reader fuzz harness (am_fuzz_readers, >= 10,000 seeded
 #     mutated scenario / robot / map-spec / .bt inputs). Any report aborts that binary.
 #  2. TSan ($TSAN_WS, default <repo>/.ws_tsan): the concurrency tests: SharedMap readers and
-#     writers and the corridor cache, concurrent plan() calls on one map, and the two-thread
-#     random-world sweep (one planner shared by both threads).
+#     writers and the corridor cache, concurrent plan() calls on one map, the two-thread
+#     random-world sweep (one planner shared by both threads), and the planning nodelet's
+#     worker queue (GoalQueue: producers on several threads, one worker, map revisions, stop).
+#     The bridge has no state shared between threads: its subscriptions and its timer run on
+#     one callback thread of its own (ros/own_callback_thread.h), so there is nothing of ours
+#     for TSan to see there; the ROS libraries themselves are not TSan-instrumented here.
 # Results are JUnit XML in $SAN_WS/test_results (one case per binary: pass = exit 0 and no
 # sanitizer report); prints 'N passed, N failed' last and exits 1 on any failure.
 set -o pipefail
@@ -82,11 +86,12 @@ fi
 unset ASAN_OPTIONS LSAN_OPTIONS
 if [[ " $PARTS " != *" tsan "* ]]; then :
 elif build "$TSAN_WS" "-fsanitize=thread" am_mapping_shared_map_test am_mapping_corridor_builder_test \
-    am_planning_planner_test am_planning_random_worlds_test; then
+    am_planning_planner_test am_planning_random_worlds_test am_planning_goal_queue_test; then
   run "tsan_shared_map_readers_writers" "$TSAN_WS/devel/lib/am_mapping/am_mapping_shared_map_test"
   run "tsan_shared_map_and_cache" "$TSAN_WS/devel/lib/am_mapping/am_mapping_corridor_builder_test" --gtest_filter='SharedMap.*:CorridorBuilder.CacheFollowsMapChanges'
   run "tsan_concurrent_plans" "$TSAN_WS/devel/lib/am_planning/am_planning_planner_test" --gtest_filter='Planner.ConcurrentPlansOnOneMapAgree:Planner.PlanIsConstAndRepeatable'
   run "tsan_two_thread_sweep" "$TSAN_WS/devel/lib/am_planning/am_planning_random_worlds_test" --gtest_filter='RandomWorlds.TwoThreadSweepSmall'
+  run "tsan_planning_goal_queue" "$TSAN_WS/devel/lib/am_planning/am_planning_goal_queue_test"
 else
   run "tsan_build" false
 fi

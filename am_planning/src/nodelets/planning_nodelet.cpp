@@ -23,7 +23,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <deque>
 #include <future>
 #include <memory>
@@ -33,6 +32,7 @@
 
 #include "am_mapping/ros/reason_throttle.h"
 #include "am_mapping/shared_map.h"
+#include "am_planning/goal_queue.h"
 #include "am_planning/map_guard.h"
 #include "am_planning/planner.h"
 #include "am_planning/ros/planning_action.h"
@@ -50,11 +50,7 @@ class PlanningNodelet : public nodelet::Nodelet {
  public:
   ~PlanningNodelet() override {
     action_.reset();  // ends a running action goal while the worker still answers
-    {
-      std::lock_guard<std::mutex> lock(queue_mutex_);
-      stopping_ = true;
-    }
-    queue_cv_.notify_all();
+    if (queue_) queue_->stop();
     if (worker_.joinable()) worker_.join();
     if (service_spinner_) service_spinner_->stop();
   }
@@ -73,6 +69,7 @@ class PlanningNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     config_ = loadPlanningConfig(pnh, getName());  // throws (nodelet fails to load) on bad params
+    queue_ = std::make_unique<GoalQueue<Job>>(static_cast<std::size_t>(config_.max_queued_goals));
     PlannerConfig poly = config_.planner, sphere = config_.planner;
     poly.envelope = Envelope::kPolyhedron;
     sphere.envelope = Envelope::kSphere;
@@ -190,23 +187,17 @@ class PlanningNodelet : public nodelet::Nodelet {
 
   /// False (and the goal's result published) when the queue is full or shutting down.
   bool enqueue(Job job) {
-    std::unique_lock<std::mutex> lock(queue_mutex_);
-    const bool stopping = stopping_;
-    if (stopping || static_cast<int>(queue_.size()) >= config_.max_queued_goals) {
-      lock.unlock();
-      auto r = failureResult(job.goal_id, am_msgs::PlanResult::INVALID_REQUEST,
-                             stopping ? "planner is shutting down"
-                                      : "too many goals queued (max_queued_goals " +
-                                            std::to_string(config_.max_queued_goals) + ")",
-                             config_.frame_id, ros::Time::now());
-      if (job.reply) job.reply->set_value(Reply{r, {}});
-      publishResult(r);
-      return false;
-    }
-    queue_.push_back(std::move(job));
-    lock.unlock();
-    queue_cv_.notify_one();
-    return true;
+    const GoalQueue<Job>::Push pushed = queue_->push(&job);
+    if (pushed == GoalQueue<Job>::Push::kQueued) return true;
+    auto r = failureResult(job.goal_id, am_msgs::PlanResult::INVALID_REQUEST,
+                           pushed == GoalQueue<Job>::Push::kStopping
+                               ? "planner is shutting down"
+                               : "too many goals queued (max_queued_goals " +
+                                     std::to_string(config_.max_queued_goals) + ")",
+                           config_.frame_id, ros::Time::now());
+    if (job.reply) job.reply->set_value(Reply{r, {}});
+    publishResult(r);
+    return false;
   }
 
   void onRobotTimer(const ros::TimerEvent&) {
@@ -227,44 +218,29 @@ class PlanningNodelet : public nodelet::Nodelet {
       if (!map) return;
       revision = map->revision();
     }
-    std::lock_guard<std::mutex> lock(queue_mutex_);
-    if (revision == guard_revision_) return;
-    const bool first = guard_revision_ == 0;
-    guard_revision_ = revision;
-    if (first) return;  // the initial map: every plan was made on it
-    map_changed_ = true;
-    queue_cv_.notify_one();
+    queue_->mapRevision(revision);  // the first one is the map every plan was made on
   }
 
   // ---- worker ----
   void workerLoop() {
     for (;;) {
       Job job;
-      {
-        std::unique_lock<std::mutex> lock(queue_mutex_);
-        queue_cv_.wait(lock, [this] { return stopping_ || !queue_.empty() || map_changed_; });
-        if (stopping_) break;
-        if (map_changed_) {  // before any queued goal
-          map_changed_ = false;
-          lock.unlock();
-          guardMapChange();
-          continue;
-        }
-        job = std::move(queue_.front());
-        queue_.pop_front();
+      const GoalQueue<Job>::Next next = queue_->next(&job);
+      if (next == GoalQueue<Job>::Next::kStopped) break;
+      if (next == GoalQueue<Job>::Next::kMapChanged) {  // before any queued goal
+        guardMapChange();
+        continue;
       }
       Reply reply = solve(job);
       publishResult(reply.result);
       if (job.reply) job.reply->set_value(std::move(reply));
     }
     // Shutdown: unblock waiting service calls (no publishing from a dying nodelet).
-    std::lock_guard<std::mutex> lock(queue_mutex_);
-    for (Job& j : queue_)
+    for (Job& j : queue_->takeAll())
       if (j.reply)
         j.reply->set_value(Reply{failureResult(j.goal_id, am_msgs::PlanResult::INVALID_REQUEST,
                                                "planner is shutting down", config_.frame_id, ros::Time::now()),
                                  {}});
-    queue_.clear();
   }
 
   /// The map changed: re-check the rest of the trajectory the bridge flies (hull vs occupied
@@ -485,14 +461,9 @@ class PlanningNodelet : public nodelet::Nodelet {
   BridgeReport bridge_report_;  ///< under state_mutex_
   am_mapping::ros_util::ReasonThrottle input_warnings_;  ///< bad odometry / joint states, per reason
 
-  std::mutex queue_mutex_;
-  std::condition_variable queue_cv_;
-  std::deque<Job> queue_;
-  bool stopping_{false};
+  std::unique_ptr<GoalQueue<Job>> queue_;  ///< callbacks -> worker (goal_queue.h)
   std::thread worker_;
   ros::WallTimer map_guard_timer_;
-  uint64_t guard_revision_{0};  ///< map revision last seen by the guard (under queue_mutex_)
-  bool map_changed_{false};     ///< under queue_mutex_
   std::atomic<uint32_t> next_goal_id_{1};
 
   // Touched by the worker thread only.
