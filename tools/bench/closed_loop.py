@@ -79,23 +79,52 @@ def free_port():
     return p
 
 
+def start_private_stack(launch_args, log_path):
+    """roslaunch am_bringup headless.launch <launch_args> on a private ROS master (a free port,
+    set as this process's ROS_MASTER_URI); returns (process, log file) once the master is up,
+    raises RuntimeError (after cleaning up) when it does not come up within 30 s."""
+    import rosgraph
+    port = free_port()
+    os.environ["ROS_MASTER_URI"] = f"http://localhost:{port}"
+    log = open(log_path, "w")
+    launch = subprocess.Popen(["roslaunch", "-p", str(port), "am_bringup", "headless.launch"] + list(launch_args),
+                              stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    deadline = time.monotonic() + 30
+    while not rosgraph.is_master_online():
+        if time.monotonic() > deadline or launch.poll() is not None:
+            stop_private_stack(launch, log)
+            raise RuntimeError("ROS master did not come up")
+        time.sleep(0.2)
+    return launch, log
+
+
+def stop_private_stack(launch, log):
+    """Shuts this process's rospy node down and the launch (SIGINT, then SIGKILL after 15 s)."""
+    try:
+        import rospy
+        rospy.signal_shutdown("flight done")
+    except Exception:  # noqa: BLE001 - best effort
+        pass
+    if launch.poll() is None:
+        os.killpg(launch.pid, signal.SIGINT)
+        try:
+            launch.wait(timeout=15)
+        except subprocess.TimeoutExpired:
+            os.killpg(launch.pid, signal.SIGKILL)
+            launch.wait()
+    log.close()
+
+
 def fly(scenario, scenario_file, envelope, log_dir, sg):
     """One flight; returns (CL dict, recording dict)."""
     import rospy
-    import rosgraph
     from am_msgs.msg import CoupledTrajectory
 
-    port = free_port()
-    os.environ["ROS_MASTER_URI"] = f"http://localhost:{port}"
-    log = open(Path(log_dir) / f"closed_loop_{scenario}_launch.log", "w")
-    launch = subprocess.Popen(["roslaunch", "-p", str(port), "am_bringup", "headless.launch", f"scenario:={scenario}"],
-                              stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     try:
-        deadline = time.monotonic() + 30
-        while not rosgraph.is_master_online():
-            if time.monotonic() > deadline or launch.poll() is not None:
-                return {"status": "failure", "reason": "ROS master did not come up"}, None
-            time.sleep(0.2)
+        launch, log = start_private_stack([f"scenario:={scenario}"], Path(log_dir) / f"closed_loop_{scenario}_launch.log")
+    except RuntimeError as e:
+        return {"status": "failure", "reason": str(e)}, None
+    try:
         rospy.init_node("bench_closed_loop", anonymous=True, disable_signals=True)
         sc = sg.load_scenario(scenario_file)
         deadline = time.monotonic() + 30
@@ -190,19 +219,7 @@ def fly(scenario, scenario_file, envelope, log_dir, sg):
                "flown": flown[::2], "tracking_error": errs[::2]}
         return cl, rec
     finally:
-        try:
-            import rospy
-            rospy.signal_shutdown("flight done")
-        except Exception:  # noqa: BLE001 - best effort
-            pass
-        if launch.poll() is None:
-            os.killpg(launch.pid, signal.SIGINT)
-            try:
-                launch.wait(timeout=15)
-            except subprocess.TimeoutExpired:
-                os.killpg(launch.pid, signal.SIGKILL)
-                launch.wait()
-        log.close()
+        stop_private_stack(launch, log)
 
 
 def main():

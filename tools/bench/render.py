@@ -7,7 +7,7 @@ in <docs>/figures/. Never edit the outputs by hand: re-run `make bench`.
     render.py --summary .ws/bench/table1.json      # the one progress line of a stage
 
 Known keys get their own section (table1, table2, s2b, table3, table4, scaling, closed_loop,
-replan); any other key (random_worlds, families, soak, ...) is rendered generically as a
+replan, soak); any other key (random_worlds, families, ...) is rendered generically as a
 table, followed by the stage's own figures <bench-out>/figures/<key>*.png (copied into
 docs/figures/); a key that is absent is skipped. Figures come from the stage data in <bench-out>/data/
 (am_plan --csv / --geometry output, closed-loop recordings); a figure without its data is
@@ -30,7 +30,7 @@ sys.path.insert(0, str(HERE))
 
 import bench_figures  # noqa: E402  (matplotlib is imported there, lazily per figure)
 
-KNOWN = ["table1", "table2", "s2b", "table3", "table4", "scaling", "closed_loop", "replan"]
+KNOWN = ["table1", "table2", "s2b", "table3", "table4", "scaling", "closed_loop", "replan", "soak"]
 UNITS = ("C_x = integral |x'''|^2 dt in m^2/s^5, C_psi = integral psi'^2 dt in rad^2/s, "
          "C_theta = integral |theta'|^2 dt in rad^2/s (unweighted, SI units)")
 
@@ -139,6 +139,11 @@ def summary(path):
             return f"{len(d)} rows"
         ok = sum(1 for s in st if s == "success")
         return f"{len(d)} cases, {ok} success" + ("" if ok == len(d) else f", others: {', '.join(sorted(set(str(s) for s in st if s != 'success')))}")
+    if isinstance(d, dict) and isinstance(d.get("status"), str) and "failures" in d:  # the soak
+        e = d.get("ee_error_m", {})
+        return (f"{d['status']}: {d.get('succeeded')}/{d.get('goals')} goals succeeded, max EE error "
+                f"{num(e.get('max'))} m, {(d.get('contact') or {}).get('contact_samples')} contact samples, RSS growth "
+                f"{num((d.get('rss_kb') or {}).get('growth'))}" + ("" if not d.get("failures") else f"; {'; '.join(d['failures'])}"))
     if isinstance(d, dict):
         parts = []
         for k, v in d.items():
@@ -465,6 +470,49 @@ def section_replan(r):
     return "\n".join(lines)
 
 
+def section_soak(r):
+    t, c, e, rss = r.get("time", {}), r.get("contact", {}), r.get("ee_error_m", {}), r.get("rss_kb", {})
+    lines = ["## Soak — consecutive goals through the whole stack", "",
+             f"`{r.get('command', 'tools/bench/soak.py')}`: {r.get('goals')} consecutive goals to the headless "
+             f"{r.get('scenario', 's2a')} stack (simulator, mapping, planning and bridge nodelets in one manager), each sent "
+             "once the previous one has been flown and has settled: seeded end-effector hops of 0.5-1.5 m clear of the boxes, "
+             "the direction modes none / fixed / range in turn, every 10th goal deliberately infeasible (end-effector inside a "
+             "box, outside the map, approach direction straight up). Simulated time runs faster than real time: the simulator "
+             f"drives /clock (time_scale {num(r.get('time_scale'))}), every rate of the stack stays as configured in "
+             f"simulated time; {num(t.get('simulated_s'))} s simulated in {num(t.get('wall_s'))} s wall "
+             f"({num(t.get('speedup'))} x). Contact: the robot hull (the planner's model) at every odometry sample with the "
+             "joint state then, against the scenario's boxes (am_flown_contact, exact separating-axis test).", "",
+             f"**{r.get('status')}**" + ("" if not r.get("failures") else ": " + "; ".join(r["failures"])), ""]
+    fz = r.get("feasible", {})
+    res = r.get("results", {})
+    rows = [["goals (feasible + infeasible)", f"{r.get('goals')} ({fz.get('sent')} + {r.get('goals', 0) - (fz.get('sent') or 0)})"],
+            ["exactly one PlanResult per goal", num(res.get("exactly_one_per_goal"))
+             + f" (missing {res.get('missing')}, duplicated {res.get('duplicated')})"],
+            ["feasible goals succeeded", f"{fz.get('succeeded')} / {fz.get('sent')}"],
+            ["successes flown (bridge plan active to the end)", f"{r.get('flown')} / {r.get('succeeded')}"],
+            ["final EE error on successes: median / p95 / max (m)",
+             f"{num(e.get('median'))} / {num(e.get('p95'))} / {num(e.get('max'))} (over {num(e.get('tolerance'))}: "
+             f"{e.get('over_tolerance')})"],
+            ["odometry samples checked, in contact", f"{c.get('samples')}, {c.get('contact_samples')}"],
+            ["smallest hull-box separation (m)", num(c.get("min_separation_m"))],
+            [f"manager VmRSS at goal {rss.get('from_goal')} / at the last (kB)",
+             f"{rss.get('at_from')} / {rss.get('at_last')} (growth {num(100 * rss['growth']) if isinstance(rss.get('growth'), (int, float)) else '—'} %)"],
+            ["plan time of successes: median / p95 (ms)",
+             f"{num(r.get('plan_ms', {}).get('median'))} / {num(r.get('plan_ms', {}).get('p95'))}"],
+            ["arrival time T of successes: median / max (s)",
+             f"{num(r.get('T_s', {}).get('median'))} / {num(r.get('T_s', {}).get('max'))}"]]
+    lines.append(table(["check", "value"], rows))
+    lines += ["", table(["direction mode (feasible)", "sent", "succeeded"],
+                        [[m, v.get("sent"), v.get("succeeded")] for m, v in r.get("by_mode", {}).items()])]
+    lines += ["", table(["infeasible kind", "sent", "refused", "PlanResult statuses"],
+                        [[k, v.get("sent"), v.get("refused"), ", ".join(str(x) for x in v.get("statuses", []))]
+                         for k, v in r.get("infeasible", {}).items()])]
+    if fz.get("failure_reasons"):
+        lines += ["", "Feasible goals that failed, by reason:", "",
+                  table(["reason", "goals"], [[k, v] for k, v in fz["failure_reasons"].items()])]
+    return "\n".join(lines)
+
+
 SCHEMA = """## Schema of results.json
 
 Top level: `commit` (string, short hash, `-dirty` when the tracked sources differed from it),
@@ -489,7 +537,16 @@ named; `null` = not available (e.g. a failed plan).
   min_box_clearance_m, odometry_samples}` (m, deg, Hz, ms).
 - `replan`: `{calls, ms_median, ms_p95, ms_max, replan_lead_time_s, success_fraction,
   accepted_fraction, states_fraction_of_T, goal_moves_m, failures}`.
-- any other key (e.g. `random_worlds`, `families`, `soak`): written by its own stage, rendered
+- `soak`: `{status (pass/fail), failures, goals, seed, scenario, time_scale, command, succeeded,
+  feasible {sent, succeeded, failure_reasons}, by_mode {none|fixed|range: {sent, succeeded}},
+  infeasible {inside_obstacle|outside_map|unreachable_direction: {sent, refused, statuses}},
+  statuses {PlanResult status: goals}, results {exactly_one_per_goal, missing, duplicated,
+  unexpected_ids}, flown, ee_error_m {median, p95, max, over_tolerance, tolerance},
+  direction_error_deg {median, max}, plan_ms {median, p95}, T_s {median, max}, contact {samples,
+  contact_samples, nonfinite, min_separation_m, where, goals_touching}, rss_kb {from_goal, at_from,
+  at_last, growth (fraction), limit, series}, time {wall_s, simulated_s, speedup}}`; the goals one by
+  one in `$BENCH_OUT/data/soak_goals.json`.
+- any other key (e.g. `random_worlds`, `families`): written by its own stage, rendered
   generically as a table (with the stage's own `$BENCH_OUT/figures/<key>*.png`, if any); its
   stage script documents its fields.
 """
@@ -541,6 +598,8 @@ def render(bench_out, docs, runs, repo):
         sections.append(section_closed_loop(results["closed_loop"], figs.get("closed_loop", [])))
     if "replan" in results and isinstance(results["replan"], dict):
         sections.append(section_replan(results["replan"]))
+    if "soak" in results and isinstance(results["soak"], dict):
+        sections.append(section_soak(results["soak"]))
     for k, v in results.items():
         if k in KNOWN:
             continue

@@ -129,6 +129,37 @@ class RendererTest(unittest.TestCase):
             self.assertTrue(md.rstrip().splitlines()[0].startswith("# Results"))
             self.assertTrue(md.split("\n## ")[-1].startswith("Schema of results.json"))  # the last section
 
+    def test_soak_section_and_progress_line(self):
+        soak = {"status": "fail", "failures": ["1 successes ended > 5 cm from the goal: [4]"], "goals": 10, "seed": 1,
+                "scenario": "s2a", "time_scale": 8.0, "command": "tools/bench/soak.py --goals 10", "succeeded": 8,
+                "feasible": {"sent": 9, "succeeded": 8, "failure_reasons": {"no corridor": 1}},
+                "by_mode": {"none": {"sent": 3, "succeeded": 3}, "fixed": {"sent": 3, "succeeded": 2},
+                            "range": {"sent": 3, "succeeded": 3}},
+                "infeasible": {"inside_obstacle": {"sent": 1, "refused": 1, "statuses": [3]}},
+                "results": {"exactly_one_per_goal": True, "missing": 0, "duplicated": 0, "unexpected_ids": []},
+                "flown": 8, "ee_error_m": {"median": 0.004, "p95": 0.02, "max": 0.07, "over_tolerance": 1, "tolerance": 0.05},
+                "plan_ms": {"median": 7.0, "p95": 30.0}, "T_s": {"median": 4.8, "max": 6.1},
+                "contact": {"samples": 3000, "contact_samples": 0, "min_separation_m": 0.44},
+                "rss_kb": {"from_goal": 2, "at_from": 30000, "at_last": 31500, "growth": 0.05},
+                "time": {"wall_s": 7.0, "simulated_s": 56.0, "speedup": 8.0}}
+        md = render.section_soak(soak)
+        self.assertIn("**fail**: 1 successes ended > 5 cm", md)
+        self.assertIn("| feasible goals succeeded | 8 / 9 |", md)
+        self.assertIn("30000 / 31500 (growth 5.00 %)", md)
+        self.assertIn("| fixed | 3 | 2 |", md)
+        self.assertIn("| inside_obstacle | 1 | 1 | 3 |", md)
+        self.assertIn("| no corridor | 1 |", md)
+        self.assertIn("56.0 s simulated in 7.00 s wall (8.00 x)", md)
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / "soak.json"
+            path.write_text(json.dumps(soak))
+            line = render.summary(path)
+            self.assertTrue(line.startswith("fail: 8/10 goals succeeded, max EE error 0.0700 m, 0 contact samples"), line)
+            path.write_text(json.dumps({"status": "fail", "failures": ["ROS master did not come up"]}))
+            self.assertIn("ROS master did not come up", render.summary(path))
+        self.assertIn("**fail**: ROS master did not come up",
+                      render.section_soak({"status": "fail", "failures": ["ROS master did not come up"]}))
+
     def test_verdicts_and_ratio_follow_the_numbers(self):
         with tempfile.TemporaryDirectory() as tmp:
             stages = write_small_bench(tmp, with_data=False)
