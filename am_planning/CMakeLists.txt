@@ -60,7 +60,8 @@ install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION
 
 if(CATKIN_ENABLE_TESTING)
   am_add_core_gtests(am_planning am_planning_io am_planning_core
-    DEFINITIONS AM_PLAN_EXE="${CATKIN_DEVEL_PREFIX}/lib/am_planning/am_plan")
+    DEFINITIONS AM_PLAN_EXE="${CATKIN_DEVEL_PREFIX}/lib/am_planning/am_plan"
+                AM_FLOWN_CONTACT_EXE="${CATKIN_DEVEL_PREFIX}/lib/am_planning/am_flown_contact")
   # ROS-side gtests without roscore (message round trips, wire MD5s): test/ros/*_msgtest.cpp
   file(GLOB AM_PLANNING_MSG_TESTS CONFIGURE_DEPENDS test/ros/*_msgtest.cpp)
   foreach(test_src ${AM_PLANNING_MSG_TESTS})

@@ -11,6 +11,7 @@
 // min_separation_m and where (goal, t, box index), and per_goal {label: min separation}.
 // Exit 0 when it ran (whatever it found), 2 on bad input.
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -59,12 +60,23 @@ int main(int argc, char** argv) {
   while (std::getline(std::cin, line)) {
     ++line_no;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    // strtod, not operator>>: "nan" and "inf" are samples (counted as non-finite), not errors.
     std::istringstream in(line);
+    std::string tok[11];
+    for (std::string& t : tok) in >> t;
     long goal = 0;
     double v[10];
-    in >> goal;
-    for (double& x : v) in >> x;
-    if (!in) {
+    bool ok = static_cast<bool>(in);
+    char* end = nullptr;
+    if (ok) {
+      goal = std::strtol(tok[0].c_str(), &end, 10);
+      ok = *end == '\0';
+    }
+    for (int k = 0; ok && k < 10; ++k) {
+      v[k] = std::strtod(tok[k + 1].c_str(), &end);
+      ok = *end == '\0';
+    }
+    if (!ok) {
       std::cerr << "am_flown_contact: line " << line_no << ": expected 'goal t x y z qx qy qz qw theta1 theta2'\n";
       return 2;
     }
