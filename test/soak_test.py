@@ -2,7 +2,8 @@
 """Rostest: a short soak (tools/bench/soak.py, issue 10 section 6) so the bench's 300-goal soak
 cannot rot: ~goals consecutive goals on the accelerated headless S2-A stack; every check of the
 soak must pass (one result per goal, successes flown and reached within 5 cm, the infeasible goal
-refused, no hull contact, manager RSS growth < 10 %), and most feasible goals must succeed."""
+refused, no hull contact; the manager's RSS is measured, but 10 goals cannot tell a leak from
+the allocator's ups and downs, so only the bench judges it), and most feasible goals must succeed."""
 import os
 import sys
 import tempfile
@@ -21,7 +22,7 @@ class SoakTest(unittest.TestCase):
         rospy.init_node("soak_test")
         goals = int(rospy.get_param("~goals", 10))
         with tempfile.TemporaryDirectory() as data:
-            res = soak.run_soak(goals, 1, rospy.get_param("~scenario"), data, log=rospy.loginfo)
+            res = soak.run_soak(goals, 1, rospy.get_param("~scenario"), data, log=rospy.loginfo, check_rss=False)
         res.pop("per_goal")
         rospy.loginfo("soak: %s", res)
         self.assertEqual(res["goals"], goals)
@@ -30,6 +31,7 @@ class SoakTest(unittest.TestCase):
         self.assertEqual(sum(k["sent"] for k in res["infeasible"].values()), goals // 10)
         self.assertGreaterEqual(res["feasible"]["succeeded"], 0.7 * res["feasible"]["sent"], res["feasible"])
         self.assertGreater(res["contact"]["samples"], 100)
+        self.assertGreater(res["rss_kb"]["at_last"], 0)  # measured (judged only by the 300-goal bench run)
 
 
 if __name__ == "__main__":

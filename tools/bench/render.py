@@ -497,6 +497,8 @@ def section_soak(r):
             ["smallest hull-box separation (m)", num(c.get("min_separation_m"))],
             [f"manager VmRSS at goal {rss.get('from_goal')} / at the last (kB)",
              f"{rss.get('at_from')} / {rss.get('at_last')} (growth {num(100 * rss['growth']) if isinstance(rss.get('growth'), (int, float)) else '—'} %)"],
+            ["manager VmRSS: largest from that goal on (kB), least-squares slope (kB per goal)",
+             f"{rss.get('max_from')}, {num(rss.get('slope_kb_per_goal'))}"],
             ["plan time of successes: median / p95 (ms)",
              f"{num(r.get('plan_ms', {}).get('median'))} / {num(r.get('plan_ms', {}).get('p95'))}"],
             ["arrival time T of successes: median / max (s)",

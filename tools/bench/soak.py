@@ -219,9 +219,11 @@ def contact_check(samples, scenario_file, data_dir):
     return json.loads(out.stdout)
 
 
-def run_soak(goals, seed, scenario_file, data_dir, log=print, settle_max=5.0):
+def run_soak(goals, seed, scenario_file, data_dir, log=print, settle_max=5.0, check_rss=True):
     """Sends `goals` goals to the running stack (rospy node initialised) and returns the soak
-    dict: the checks' figures and "failures" (empty when every check passed)."""
+    dict: the checks' figures and "failures" (empty when every check passed). check_rss=False:
+    the manager's RSS is measured but not judged (a few goals cannot tell a leak from the
+    allocator's +-2 MB)."""
     import rospy
     from am_msgs.msg import PlanResult
     from am_msgs.srv import PlanToEePose
@@ -273,9 +275,8 @@ def run_soak(goals, seed, scenario_file, data_dir, log=print, settle_max=5.0):
             with rec.lock:
                 g["flown"] = rec.active_plan == pid_plan
         g["wall_s"] = time.monotonic() - t_send
+        g["rss_kb"] = rss[i + 1] = vm_rss_kb(pid)  # after goal i + 1 (1-based) was answered and flown
         per_goal.append(g)
-        if i + 1 == rss_from_goal or i + 1 == goals or (i + 1) % 25 == 0:
-            rss[i + 1] = vm_rss_kb(pid)
         if (i + 1) % 25 == 0 or i + 1 == goals:
             ok = sum(1 for x in per_goal if x["status"] == PlanResult.SUCCESS)
             log(f"soak: {i + 1}/{goals} goals, {ok} succeeded, {time.monotonic() - wall0:.0f} s wall, "
@@ -292,10 +293,10 @@ def run_soak(goals, seed, scenario_file, data_dir, log=print, settle_max=5.0):
     rec.close()
     call.close()
     contact = contact_check(samples, scenario_file, data_dir)
-    return summarize(per_goal, results, contact, rss, rss_from_goal, wall_s, sim_s, seed)
+    return summarize(per_goal, results, contact, rss, rss_from_goal, wall_s, sim_s, seed, check_rss)
 
 
-def summarize(per_goal, results, contact, rss, rss_from_goal, wall_s, sim_s, seed):
+def summarize(per_goal, results, contact, rss, rss_from_goal, wall_s, sim_s, seed, check_rss=True):
     from am_msgs.msg import PlanResult
     goals = len(per_goal)
     ids = [g["goal_id"] for g in per_goal]
@@ -321,6 +322,14 @@ def summarize(per_goal, results, contact, rss, rss_from_goal, wall_s, sim_s, see
                                             if g["status"] != PlanResult.SUCCESS)
     rss_a, rss_b = rss.get(rss_from_goal), rss.get(goals)
     growth = (rss_b - rss_a) / rss_a if rss_a and rss_b else None
+    # A leak grows steadily; allocator noise goes up and down: the least-squares slope over the
+    # goals from rss_from_goal on, and the largest value, tell them apart.
+    xs = [k for k in sorted(rss) if k >= rss_from_goal and rss[k]]
+    slope = None
+    if len(xs) >= 2:
+        mx, my = sum(xs) / len(xs), sum(rss[k] for k in xs) / len(xs)
+        sxx = sum((k - mx) ** 2 for k in xs)
+        slope = sum((k - mx) * (rss[k] - my) for k in xs) / sxx if sxx > 0 else None
     per_goal_sep = contact.get("per_goal", {})
     touched = sorted(int(k) for k, v in per_goal_sep.items() if v is not None and v <= 0.0)
     failures = []
@@ -339,7 +348,7 @@ def summarize(per_goal, results, contact, rss, rss_from_goal, wall_s, sim_s, see
     if contact.get("contact_samples", 0) > 0 or contact.get("nonfinite", 0) > 0:
         failures.append(f"contact: {contact.get('contact_samples')} samples touched a box (goals {touched[:10]}), "
                         f"{contact.get('nonfinite')} non-finite samples")
-    if growth is None or growth >= RSS_GROWTH_LIMIT:
+    if check_rss and (growth is None or growth >= RSS_GROWTH_LIMIT):
         failures.append(f"manager RSS grew {growth} from goal {rss_from_goal} to goal {goals} (limit 10 %)")
     if not succ:
         failures.append("no goal succeeded")
@@ -362,7 +371,9 @@ def summarize(per_goal, results, contact, rss, rss_from_goal, wall_s, sim_s, see
                     "nonfinite": contact.get("nonfinite"), "min_separation_m": contact.get("min_separation_m"),
                     "where": contact.get("where"), "goals_touching": touched},
         "rss_kb": {"from_goal": rss_from_goal, "at_from": rss_a, "at_last": rss_b, "growth": growth,
-                   "limit": RSS_GROWTH_LIMIT, "series": {str(k): v for k, v in sorted(rss.items())}},
+                   "limit": RSS_GROWTH_LIMIT, "max_from": max((rss[k] for k in xs), default=None),
+                   "slope_kb_per_goal": slope,
+                   "series": {str(k): v for k, v in sorted(rss.items()) if k % 25 == 0 or k in (rss_from_goal, goals)}},
         "time": {"wall_s": wall_s, "simulated_s": sim_s, "speedup": sim_s / wall_s if wall_s > 0 else None},
         "per_goal": per_goal,
     }
