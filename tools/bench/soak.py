@@ -262,7 +262,13 @@ def run_soak(goals, seed, scenario_file, data_dir, log=print, settle_max=5.0, ch
         r = res.result
         g = {"goal": i, "goal_id": r.goal_id, "mode": mode, "infeasible": kind, "status": r.status,
              "reason": r.reason[:160], "plan_ms": r.stats.total_time_ms,
-             "position": [round(goal.position.x, 3), round(goal.position.y, 3), round(goal.position.z, 3)]}
+             "position": [round(goal.position.x, 3), round(goal.position.y, 3), round(goal.position.z, 3)],
+             "start_ee": [round(v, 3) for v in ee]}
+        if mode == "fixed":
+            g["direction"] = [round(goal.direction.x, 4), round(goal.direction.y, 4), round(goal.direction.z, 4)]
+        elif mode == "range":
+            g["direction_min"] = [round(v, 4) for v in (goal.direction_min.x, goal.direction_min.y, goal.direction_min.z)]
+            g["direction_max"] = [round(v, 4) for v in (goal.direction_max.x, goal.direction_max.y, goal.direction_max.z)]
         if r.status == PlanResult.SUCCESS:
             T = r.stats.arrival_time_s
             start = res.trajectory.header.stamp

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <future>
 #include <memory>
 #include <set>
@@ -101,9 +102,11 @@ TEST(GoalQueue, StopWakesTheWorkerRefusesPushesAndHandsBackTheRest) {
 }
 
 // Producers on several threads (the manager's callback threads, the service thread, the action
-// server) push while one worker solves and a timer thread reports map revisions; then stop.
-// Every job is answered exactly once: solved by the worker, refused as full at the push, or
-// handed back at the stop; the queue never holds more than its capacity.
+// server) push while one worker solves and a timer thread reports map revisions (every
+// millisecond: a change goes before every job, so changes in a tight loop would starve the
+// goals; the nodelet polls the map at 10 Hz); then the queue drains and stops. Every job is
+// answered exactly once: solved by the worker or refused as full at the push; the queue never
+// holds more than its capacity.
 TEST(GoalQueue, ManyProducersOneWorkerEveryJobAnsweredOnce) {
   constexpr int kProducers = 4, kJobs = 3000, kCapacity = 8;
   Queue q(kCapacity);
@@ -127,7 +130,7 @@ TEST(GoalQueue, ManyProducersOneWorkerEveryJobAnsweredOnce) {
     uint64_t rev = 1;
     while (producing.load()) {
       q.mapRevision(rev++);
-      std::this_thread::yield();
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
   });
   std::vector<std::vector<std::future<int>>> futures(kProducers);
@@ -152,6 +155,7 @@ TEST(GoalQueue, ManyProducersOneWorkerEveryJobAnsweredOnce) {
   for (auto& t : producers) t.join();
   producing = false;
   revisions.join();
+  while (q.size() > 0) std::this_thread::yield();  // the worker solves what is queued
   q.stop();
   worker.join();
   int handed_back = 0;
@@ -171,9 +175,9 @@ TEST(GoalQueue, ManyProducersOneWorkerEveryJobAnsweredOnce) {
       }
     }
   }
-  EXPECT_EQ(solved.load() + handed_back, queued);
+  EXPECT_EQ(handed_back, 0);  // drained before the stop
+  EXPECT_EQ(solved.load(), queued);
   EXPECT_EQ(static_cast<int>(answers.size()), solved.load());
   EXPECT_GT(solved.load(), 0);
   EXPECT_EQ(over_capacity.load(), 0);
-  EXPECT_LE(handed_back, kCapacity);
 }
