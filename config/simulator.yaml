@@ -21,6 +21,9 @@ clock:
                            # simulator drives /clock, 1 / physics_rate_hz simulated s per physics tick, ticking
                            # up to K x faster than real time; every rate above stays in simulated time, and the
                            # bridge's stream follows /clock. A machine too slow for K slows simulated time down.
+  max_setpoint_lead_s: 0.1 # with time_scale > 0: once setpoints arrive, the clock runs at most this far past the
+                           # latest (lockstep with the bridge: a stalled stream pauses time, not the failsafe);
+                           # must exceed the bridge's stream period (0.02 s)
 initial:                   # scenario S1 start, hovering
   position: [-1.0, 0.0, 0.6]
   yaw: 0.0

@@ -103,6 +103,8 @@ SimulatorNodeConfig loadSimulatorConfig(const ros::NodeHandle& nh, const std::st
   p.optional("clock/time_scale", c.time_scale);
   if (!(c.time_scale >= 0.0 && c.time_scale <= 50.0))
     p.reject(nh.resolveName("clock/time_scale") + " must be in [0, 50], is " + std::to_string(c.time_scale));
+  p.optional("clock/max_setpoint_lead_s", c.max_setpoint_lead_s);
+  p.positive("clock/max_setpoint_lead_s", c.max_setpoint_lead_s);
   bool sim_time = false;
   if (c.time_scale > 0.0 && !(ros::param::get("/use_sim_time", sim_time) && sim_time))
     p.reject(nh.resolveName("clock/time_scale") + " > 0 drives /clock: it needs /use_sim_time true");

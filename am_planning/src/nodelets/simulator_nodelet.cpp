@@ -8,7 +8,11 @@
 // /clock; the ticks come time_scale times faster on the wall clock. Every rate of the stack in
 // simulated time stays as configured (the bridge and the other ROS-time timers follow /clock),
 // only the wall clock is compressed; a machine too slow for the requested scale slows
-// simulated time down, the physics never skips. The soak (tools/bench/soak.py) runs this way.
+// simulated time down, the physics never skips. Once setpoints arrive, the clock waits for them
+// (at most clock/max_setpoint_lead_s past the latest), in lockstep with the bridge: a stall of
+// the bridge's thread, amplified time_scale times in simulated time, would otherwise look like
+// a setpoint gap to the simulated FCU. The soak (tools/bench/soak.py) runs this way; fault
+// tests of the setpoint stream run in real time.
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
@@ -103,6 +107,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
     sp.yaw_rate = m->yaw_rate;
     if (!sp.position.allFinite() || !sp.velocity.allFinite() || !sp.acceleration.allFinite()) return;
     sim_->commandMultirotor(sp, now());
+    last_setpoint_ = now();
   }
 
   void onPose(const geometry_msgs::PoseStamped::ConstPtr& m) {
@@ -112,6 +117,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
     sp.yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
     if (!sp.position.allFinite()) return;
     sim_->commandMultirotor(sp, now());
+    last_setpoint_ = now();
   }
 
   void onJoints(const trajectory_msgs::JointTrajectory::ConstPtr& m) {
@@ -172,7 +178,9 @@ class SimulatorNodelet : public nodelet::Nodelet {
 
   void onTimer(const ros::SteadyTimerEvent&) {
     if (config_.time_scale > 0.0) {
-      clock_now_ += 1.0 / config_.physics_rate_hz;
+      const double next = clock_now_ + 1.0 / config_.physics_rate_hz;
+      if (last_setpoint_ > 0.0 && next > last_setpoint_ + config_.max_setpoint_lead_s) return;  // wait for the bridge
+      clock_now_ = next;
       publishClock();
     }
     const ros::Time now(this->now());
@@ -259,6 +267,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
   ros::Publisher odom_pub_, pose_pub_, state_pub_, joint_pub_, clock_pub_;
   double clock_now_{0.0};  ///< s, simulated time when driving /clock
+  double last_setpoint_{0.0};  ///< s, arrival of the latest multirotor setpoint (0: none yet)
   ros::Subscriber raw_sub_, pos_sub_, joint_sub_;
   std::vector<ros::ServiceServer> inject_srvs_;
   bool mute_odometry_{false}, mute_joint_states_{false};  ///< fault injection (own thread only)

@@ -54,6 +54,11 @@ struct SimulatorNodeConfig {
   /// 1 / physics_rate_hz simulated seconds per tick, ticking time_scale times faster than that
   /// on the wall clock (a loaded machine slows simulated time down, never the physics).
   double time_scale{0.0};
+  /// clock/max_setpoint_lead_s (with time_scale > 0): once setpoints have arrived, the clock
+  /// runs at most this far (s, simulated) past the latest one, so a stalled setpoint stream
+  /// (e.g. a busy machine) pauses simulated time instead of tripping the simulated failsafe;
+  /// must exceed the bridge's stream period.
+  double max_setpoint_lead_s{0.1};
   SimulatorConfig sim;            ///< robot/ + dynamics, initial pose
 };
 
