@@ -15,6 +15,8 @@
        config/simulator.yaml) and every node runs on /use_sim_time; the soak uses it. -->
   <arg name="time_scale" default="0"/>
   <param if="$(eval float(time_scale) > 0)" name="/use_sim_time" value="true"/>
+  <!-- s, planning's state_timeout (default: planning.yaml's 0.5 s) -->
+  <arg name="planning_state_timeout" default=""/>
 
   <include file="$(find am_bringup)/launch/stack.launch">
     <arg name="config_dir" value="$(arg config_dir)"/>
@@ -26,5 +28,6 @@
     <arg name="run_simulator" value="$(arg run_simulator)"/>
     <arg name="run_bridge" value="$(arg run_bridge)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
+    <arg name="planning_state_timeout" value="$(arg planning_state_timeout)"/>
   </include>
 </launch>

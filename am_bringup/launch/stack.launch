@@ -16,6 +16,8 @@
   <arg name="run_simulator" default="false"/>
   <arg name="simulator_manager" default="$(arg manager)"/>
   <arg name="time_scale" default="0"/>  <!-- simulator clock/time_scale (needs /use_sim_time; headless.launch sets it) -->
+  <!-- s, overrides planning.yaml's state_timeout when set (the soak scales it with time_scale) -->
+  <arg name="planning_state_timeout" default=""/>
   <!-- false: the stack outlives a dead mapping / planning loader (the split-manager fault test) -->
   <arg name="planning_required" default="true"/>
   <arg name="frame_id" default="map"/>
@@ -58,6 +60,7 @@
       <param name="frame_id" value="$(arg frame_id)"/>
       <param name="odom_topic" value="$(arg odom_topic)"/>
       <param name="joint_state_topic" value="$(arg joint_state_topic)"/>
+      <param unless="$(eval planning_state_timeout == '')" name="state_timeout" type="double" value="$(arg planning_state_timeout)"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="goal_marker" args="load am_planning/GoalMarkerNodelet $(arg manager)" output="screen">
       <param name="frame_id" value="$(arg frame_id)"/>

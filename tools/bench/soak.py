@@ -402,7 +402,11 @@ def main():
         (out / d).mkdir(parents=True, exist_ok=True)
     scenario_file = f"{a.config_dir}/scenarios/{a.scenario}.yaml"
     try:
-        launch, log = start_private_stack([f"scenario:={a.scenario}", f"time_scale:={a.time_scale}"],
+        # planning's state_timeout (0.5 s) guards against stalled state callbacks, a wall-clock
+        # matter: scaled with the clock so that it tolerates the same scheduling delay as in
+        # real time (0.5 s of simulated time is 62 ms of wall time at 8 x).
+        launch, log = start_private_stack([f"scenario:={a.scenario}", f"time_scale:={a.time_scale}",
+                                           f"planning_state_timeout:={0.5 * max(1.0, a.time_scale)}"],
                                           out / "logs" / "soak_launch.log")
     except RuntimeError as e:
         res = {"status": "fail", "failures": [str(e)]}
