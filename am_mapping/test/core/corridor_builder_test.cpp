@@ -173,7 +173,9 @@ TEST(CorridorBuilder, EachFailureStatus) {
   spec.boxes.push_back({{-2.3, 1.7, 0.7}, {-0.7, 3.3, 0.9}, 0.0});
   spec.boxes.push_back({{-2.3, 1.7, 2.1}, {-0.7, 3.3, 2.3}, 0.0});
   const auto map = OccupancyMap::fromSpec(spec);
-  const CorridorBuilder jps{CorridorConfig{}};
+  CorridorConfig jps_config;
+  jps_config.jps_time_limit_s = 60.0;  // the outcome must not depend on the machine's load (JPS timed out under ASan at load 10)
+  const CorridorBuilder jps{jps_config};
   auto status = [&](const CorridorBuilder& b, Eigen::Vector3d s, Eigen::Vector3d g,
                     std::vector<Eigen::Vector3d> goal_keep = {}) {
     CorridorRequest req;
