@@ -8,7 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-set(ROS_DEPS roscpp nodelet pluginlib std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs
+set(ROS_DEPS roscpp nodelet pluginlib std_msgs std_srvs rosgraph_msgs geometry_msgs sensor_msgs nav_msgs
     visualization_msgs trajectory_msgs interactive_markers tf2 tf2_ros tf2_eigen actionlib actionlib_msgs am_msgs am_mapping)
 find_package(catkin REQUIRED COMPONENTS ${ROS_DEPS})
 find_package(Eigen3 REQUIRED)
@@ -63,7 +63,8 @@ install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION
 
 if(CATKIN_ENABLE_TESTING)
   am_add_core_gtests(am_planning am_planning_io am_planning_core
-    DEFINITIONS AM_PLAN_EXE="${CATKIN_DEVEL_PREFIX}/lib/am_planning/am_plan")
+    DEFINITIONS AM_PLAN_EXE="${CATKIN_DEVEL_PREFIX}/lib/am_planning/am_plan"
+                AM_FLOWN_CONTACT_EXE="${CATKIN_DEVEL_PREFIX}/lib/am_planning/am_flown_contact")
   # ROS-side gtests without roscore (message round trips, wire MD5s): test/ros/*_msgtest.cpp
   file(GLOB AM_PLANNING_MSG_TESTS CONFIGURE_DEPENDS test/ros/*_msgtest.cpp)
   foreach(test_src ${AM_PLANNING_MSG_TESTS})
