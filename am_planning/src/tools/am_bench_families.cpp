@@ -147,10 +147,11 @@ int main(int argc, char** argv) {
     if (want("slalom"))
       for (int i = 0; i < 15 * scale; ++i) scenes.push_back(fam::makeSlalom(fc, seed++, 1 + i % 15));
     // geb079.bt routes, anchored in the central hallway at flight height (the map also holds
-    // the space around the building), generated and planned with the space the map never
-    // observed taken as free ("building"), then the same instances planned (and audited) with
-    // it taken as occupied ("building_unknown_occ": no longer feasible by construction; the
-    // failures there are the price of that policy).
+    // the space around the building). "building": the space the map never observed is taken
+    // as free (the generator and the planner both see it so). "building_unknown_occ": it is
+    // taken as occupied, and the routes are drawn on that map, so that start, goal and the
+    // whole known motion (hull + clearance) lie in space the map observed free: feasible by
+    // construction under that policy too (same seeds, different routes).
     if (want("building") || want("building_unknown_occ")) {
       const std::shared_ptr<const am_mapping::OccupancyMap> map(am_mapping::OccupancyMap::loadBt(geb));
       std::shared_ptr<am_mapping::OccupancyMap> occ(am_mapping::OccupancyMap::loadBt(geb));
@@ -160,17 +161,18 @@ int main(int argc, char** argv) {
       spec.bounds_max = map->boundsMax();
       spec.resolution = map->resolution();
       spec.octomap_file = geb;
-      const fam::RouteGenerator gen(fc, "building", spec, map, 15.0, Eigen::Vector3d(-5.6, 0.0, 1.1), 0.4);
-      std::vector<fam::SceneInstance> uo;
-      for (int i = 0; i < 8 * scale; ++i) {
-        fam::SceneInstance s = gen.make(seed++, false);
-        if (want("building")) scenes.push_back(s);
-        s.family = "building_unknown_occ";
-        s.map.unknown_occupied = true;
-        s.occupancy = occ;
-        uo.push_back(s);
+      const Eigen::Vector3d anchor(-5.6, 0.0, 1.1);
+      const uint32_t seed0 = seed;
+      if (want("building")) {
+        const fam::RouteGenerator gen(fc, "building", spec, map, 15.0, anchor, 0.4);
+        for (int i = 0; i < 8 * scale; ++i) scenes.push_back(gen.make(seed0 + i, false));
       }
-      if (want("building_unknown_occ")) scenes.insert(scenes.end(), uo.begin(), uo.end());
+      if (want("building_unknown_occ")) {
+        spec.unknown_occupied = true;
+        const fam::RouteGenerator gen(fc, "building_unknown_occ", spec, occ, 8.0, anchor, 0.4);
+        for (int i = 0; i < 8 * scale; ++i) scenes.push_back(gen.make(seed0 + i, false));
+      }
+      seed = seed0 + 8 * scale;
     }
     for (const char* p : {"s1", "s2a"}) {
       const std::string name = std::string("paper_") + p;

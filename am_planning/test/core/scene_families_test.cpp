@@ -3,6 +3,7 @@
 // seeds per family the planner succeeds and the result passes the exact audit (hull vs boxes,
 // or vs voxels for the real map). Functional only: generous time caps, no timing.
 #include <gtest/gtest.h>
+#include <octomap/OcTree.h>
 
 #include <cmath>
 #include <memory>
@@ -142,4 +143,70 @@ TEST(SceneFamilies, BuildingRoute) {
   expectFeasibleByConstruction(fc, s);
   EXPECT_GE((s.witness.back() - s.witness.front()).norm(), 15.0);
   expectPlannedSafely(fc, s);
+}
+
+TEST(SceneFamilies, BuildingRouteWithUnknownSpaceOccupied) {
+  // Unknown space taken as occupied: the routes are drawn on that map, so start, goal and the
+  // known motion lie in observed free space (the known hallway around the anchor allows
+  // about 10 m between start and goal, not 15: it ends at unobserved gaps). The plan must keep
+  // out of every unobserved voxel too (the audit runs against the marked map), and the same
+  // request on the map with unknown space free is planned as well (that policy only adds room).
+  const fam::FamilyConfig fc = familyConfig();
+  const std::string file = std::string(AM_CONFIG_DIR) + "/../am_mapping/test/data/geb079.bt";
+  const std::shared_ptr<const am_mapping::OccupancyMap> free_map(am_mapping::OccupancyMap::loadBt(file));
+  std::shared_ptr<am_mapping::OccupancyMap> occ(am_mapping::OccupancyMap::loadBt(file));
+  ASSERT_GT(occ->markUnknownOccupied(occ->tree()), 1000u);
+  am_mapping::MapSpec spec;
+  spec.bounds_min = occ->boundsMin();
+  spec.bounds_max = occ->boundsMax();
+  spec.resolution = occ->resolution();
+  spec.unknown_occupied = true;
+  const fam::RouteGenerator gen(fc, "building_unknown_occ", spec, occ, 8.0, Eigen::Vector3d(-5.6, 0.0, 1.1), 0.4);
+  const fam::SceneInstance s = gen.make(1006, false);
+  expectFeasibleByConstruction(fc, s);
+  EXPECT_GE((s.witness.back() - s.witness.front()).norm(), 8.0);
+  // Every witness point is observed free in the file itself (not merely free when unknown is free).
+  for (const auto& p : s.witness) {
+    const octomap::OcTreeNode* n = free_map->tree().search(p.x(), p.y(), p.z());
+    ASSERT_NE(n, nullptr) << "unobserved witness point " << p.transpose();
+    EXPECT_FALSE(free_map->tree().isNodeOccupied(n));
+  }
+  expectPlannedSafely(fc, s);
+  fam::SceneInstance as_free = s;
+  as_free.occupancy = free_map;
+  expectPlannedSafely(fc, as_free);
+}
+
+TEST(SceneFamilies, UnknownSpaceOccupiedKeepsRoutesOutOfUnobservedSpace) {
+  // A route drawn with unknown space free that crosses unobserved voxels, planned on the map
+  // with them occupied: whatever the planner answers, a success never enters an unobserved voxel.
+  const fam::FamilyConfig fc = familyConfig();
+  const std::string file = std::string(AM_CONFIG_DIR) + "/../am_mapping/test/data/geb079.bt";
+  const std::shared_ptr<const am_mapping::OccupancyMap> free_map(am_mapping::OccupancyMap::loadBt(file));
+  std::shared_ptr<am_mapping::OccupancyMap> occ(am_mapping::OccupancyMap::loadBt(file));
+  occ->markUnknownOccupied(occ->tree());
+  am_mapping::MapSpec spec;
+  spec.bounds_min = free_map->boundsMin();
+  spec.bounds_max = free_map->boundsMax();
+  spec.resolution = free_map->resolution();
+  const fam::RouteGenerator gen(fc, "building", spec, free_map, 15.0, Eigen::Vector3d(-5.6, 0.0, 1.1), 0.4);
+  const fam::SceneInstance s = gen.make(61, false);
+  int unobserved = 0;
+  for (size_t k = 0; k + 1 < s.witness.size(); ++k)
+    for (int i = 0; i <= 20; ++i) {
+      const Eigen::Vector3d p = s.witness[k] + (s.witness[k + 1] - s.witness[k]) * (i / 20.0);
+      unobserved += free_map->tree().search(p.x(), p.y(), p.z()) == nullptr ? 1 : 0;
+    }
+  ASSERT_GT(unobserved, 0) << "seed 61 no longer crosses unobserved space; pick another seed";
+  PlannerConfig pc;
+  pc.max_solve_time_s = 3.0;
+  const PlanResult r = CoupledPlanner(fc.robot, pc).plan(s.request, *occ);
+  if (!r.ok()) {
+    EXPECT_FALSE(r.reason.empty());
+    return;
+  }
+  AuditGeometry geo;
+  geo.map = occ.get();
+  const TrajectoryAudit a = auditTrajectory(fc.robot, pc.limits, s.request, r.trajectory, geo, 0.005);
+  EXPECT_EQ(a.voxel_collisions, 0) << "enters an unobserved or occupied voxel at t = " << a.first_voxel_collision_t;
 }
