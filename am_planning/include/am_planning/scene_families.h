@@ -61,9 +61,21 @@ struct FamilyConfig {
 /// yaw with `clearance` + one voxel each side (likewise h); random wall position and yaw.
 /// `sweep` in [0, 1] picks the size along that range (0: 1.2 m, 1: the smallest). No direction.
 SceneInstance makeWindow(const FamilyConfig& cfg, uint32_t seed, double sweep);
-/// Shelf bay (width, height, depth sweep) in a block, EE goal 0-0.2 m inside it, approach
-/// heading along one of the map axes; fixed direction into the bay, or a range around it.
-SceneInstance makeRecess(const FamilyConfig& cfg, uint32_t seed, bool range_direction);
+/// Kinds of recess an EE goal lies in.
+enum class RecessKind {
+  kShelfBay,    ///< a bay in a block, random 0.45-0.9 x 0.3-0.6 x 0.3-0.6 m, EE 0-0.2 m inside
+  kDeepBay,     ///< a bay the hull enters: EE 0.2-0.45 m inside, opening swept down to the hull
+  kWallHole,    ///< a hole through a thick wall (no back), as the deep bay otherwise
+  kUnderTable,  ///< a table top on four legs, the robot flies under it, EE 0.2-0.45 m in
+};
+const char* toString(RecessKind k);
+/// A recess of the given kind, approach heading along one of the map axes; fixed direction
+/// into the recess, or a range around it. For the kinds the hull enters, `sweep` in [0, 1]
+/// picks the opening (the table's free height) from generous (0) to the smallest the level
+/// hull passes with the clearance + one voxel each side (1). The known motion ends with a
+/// pre-approach 1 m out on the approach axis and a straight move in along it.
+SceneInstance makeRecess(const FamilyConfig& cfg, uint32_t seed, bool range_direction,
+                         RecessKind kind = RecessKind::kShelfBay, double sweep = 0.0);
 /// An 8 m x 8 m field of yawed 0.3 m pillars (floor to ceiling) at `density` per m^2, corner
 /// to corner; pillars that would block the known motion are left out.
 SceneInstance makePillars(const FamilyConfig& cfg, uint32_t seed, double density);

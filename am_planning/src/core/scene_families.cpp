@@ -220,33 +220,119 @@ SceneInstance makeWindow(const FamilyConfig& cfg, uint32_t seed, double sweep) {
   giveUp("window", seed);
 }
 
-SceneInstance makeRecess(const FamilyConfig& cfg, uint32_t seed, bool range_direction) {
+const char* toString(RecessKind k) {
+  switch (k) {
+    case RecessKind::kShelfBay: return "bay";
+    case RecessKind::kDeepBay: return "deep bay";
+    case RecessKind::kWallHole: return "wall hole";
+    case RecessKind::kUnderTable: return "under table";
+  }
+  return "?";
+}
+
+namespace {
+
+/// The boxes of one recess kind in the local frame (the opening at x = 0, the robot on x < 0),
+/// the end effector (local) and the label; false when the kind's sizes leave no room.
+struct RecessScene {
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boxes;  ///< local (min, max)
+  Eigen::Vector3d ee{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d lmax{Eigen::Vector3d::Zero()};  ///< local bounds max (min is (-4, -2, 0))
+  std::string label;
+};
+
+/// Shelf bay, deep bay or wall hole: an opening of W x H at height zb in a block of depth X;
+/// a back wall at D (none for a hole through the block).
+RecessScene bayScene(double W, double H, double D, double X, double zb, bool back_wall) {
+  const double Y = 2.5, top = 2.8;
+  RecessScene r;
+  r.boxes = {{{0, -Y, -0.2}, {X, Y, zb}}, {{0, -Y, zb + H}, {X, Y, top}}, {{0, -Y, zb}, {X, -W / 2, zb + H}},
+             {{0, W / 2, zb}, {X, Y, zb + H}}};
+  if (back_wall) r.boxes.push_back({{D, -W / 2, zb}, {X, W / 2, zb + H}});
+  r.lmax = Eigen::Vector3d(X + 0.3, 2.0, 2.6);
+  return r;
+}
+
+}  // namespace
+
+SceneInstance makeRecess(const FamilyConfig& cfg, uint32_t seed, bool range_direction, RecessKind kind, double sweep) {
   Rng rng(seed);
+  const double pad = 2.0 * (cfg.clearance + cfg.resolution) + 0.02;
   for (int attempt = 0; attempt < cfg.max_attempts; ++attempt) {
-    SceneInstance s = blank("recess", seed, cfg);
-    const double W = uni(rng, 0.45, 0.9), H = uni(rng, 0.3, 0.6), D = uni(rng, 0.3, 0.6), e = uni(rng, 0.0, 0.2);
+    SceneInstance s = blank(kind == RecessKind::kShelfBay   ? "recess"
+                            : kind == RecessKind::kDeepBay  ? "recess_deep"
+                            : kind == RecessKind::kWallHole ? "recess_hole"
+                                                            : "recess_table",
+                            seed, cfg);
     Frame f;
-    f.heading = 0.5 * M_PI * std::uniform_int_distribution<int>(0, 3)(rng);
-    // Local: the shelf front at x = 0, the robot on x < 0; world bounds from the local ones.
-    const Eigen::Vector3d lmin(-4.0, -2.0, 0.0), lmax(D + 0.3, 2.0, 2.6);
-    f.worldBounds(lmin, lmax, &s.map);
-    const double zb = uni(rng, 0.6, 1.4), X = D + 0.4, Y = 2.5, top = 2.8;
-    s.map.boxes = {f.box({0, -Y, -0.2}, {X, Y, zb}), f.box({0, -Y, zb + H}, {X, Y, top}),
-                   f.box({0, -Y, zb}, {X, -W / 2, zb + H}), f.box({0, W / 2, zb}, {X, Y, zb + H}),
-                   f.box({D, -W / 2, zb}, {X, W / 2, zb + H})};
+    RecessScene rs;
+    Eigen::Vector2d joints;
+    Eigen::Vector3d pee;
     // Arm straight out (theta1 + theta2 = 0: horizontal approach along the body x axis).
-    const double th1 = uni(rng, 0.4, 0.8);
-    const Eigen::Vector2d joints(th1, -th1);
-    const Eigen::Vector3d pee = armForwardKinematics(cfg.robot, joints).end_effector;
-    const double zee = zb + 0.5 * H + 0.5 * pee.z();  // EE .. rotor plane centred in the bay
-    const Eigen::Vector3d ee(e, uni(rng, -0.1, 0.1) * W, zee);
-    const Eigen::Vector3d body = ee - pee;
+    auto straightArm = [&](double th1) {
+      joints = Eigen::Vector2d(th1, -th1);
+      pee = armForwardKinematics(cfg.robot, joints).end_effector;
+    };
+    if (kind == RecessKind::kShelfBay) {
+      const double W = uni(rng, 0.45, 0.9), H = uni(rng, 0.3, 0.6), D = uni(rng, 0.3, 0.6), e = uni(rng, 0.0, 0.2);
+      f.heading = 0.5 * M_PI * std::uniform_int_distribution<int>(0, 3)(rng);
+      const double zb = uni(rng, 0.6, 1.4);
+      rs = bayScene(W, H, D, D + 0.4, zb, true);
+      straightArm(uni(rng, 0.4, 0.8));
+      const double zee = zb + 0.5 * H + 0.5 * pee.z();  // EE .. rotor plane centred in the bay
+      rs.ee = Eigen::Vector3d(e, uni(rng, -0.1, 0.1) * W, zee);
+      rs.label = fmt("bay %.2fx%.2fx%.2f m, EE %.2f m in", W, H, D, e);
+    } else {
+      // The hull enters the opening: sizes from generous (sweep 0) to the smallest the level
+      // hull passes with the clearance + one voxel each side (sweep 1); EE 0.2-0.45 m inside.
+      f.heading = 0.5 * M_PI * std::uniform_int_distribution<int>(0, 3)(rng);
+      straightArm(uni(rng, 0.4, 0.8));
+      Eigen::Vector2d ylim, zlim;
+      crossSection(cfg.robot, 0.0, joints, &ylim, &zlim);
+      const double sw = std::clamp(sweep + uni(rng, -0.05, 0.05), 0.0, 1.0);
+      const double w_min = ylim(1) - ylim(0) + pad, h_min = zlim(1) - zlim(0) + pad;
+      const double W = w_min + (1.0 - sw) * 0.4, H = h_min + (1.0 - std::clamp(sweep + uni(rng, -0.05, 0.05), 0.0, 1.0)) * 0.3;
+      const double e = uni(rng, 0.2, 0.45);
+      if (kind == RecessKind::kUnderTable) {
+        // A table top (0.05 m thick) on four legs; the robot flies under it at 0.45-0.8 m, the
+        // EE e inside its edge, the hull top (H - h_min) + clearance + one voxel under the top.
+        const double Wt = std::max(1.2, W + 0.3), Dt = uni(rng, 0.8, 1.2);
+        const double zbody = uni(rng, 0.45, 0.8);
+        const double zt = zbody + zlim(1) + 0.5 * pad + (H - h_min);
+        const double leg = 0.05;
+        rs.boxes = {{{0, -Wt / 2, zt}, {Dt, Wt / 2, zt + 0.05}},
+                    {{0, -Wt / 2, -0.2}, {leg, -Wt / 2 + leg, zt}},
+                    {{0, Wt / 2 - leg, -0.2}, {leg, Wt / 2, zt}},
+                    {{Dt - leg, -Wt / 2, -0.2}, {Dt, -Wt / 2 + leg, zt}},
+                    {{Dt - leg, Wt / 2 - leg, -0.2}, {Dt, Wt / 2, zt}}};
+        rs.lmax = Eigen::Vector3d(Dt + 1.0, 2.0, 2.6);
+        rs.ee = Eigen::Vector3d(e, uni(rng, -0.1, 0.1), zbody + pee.z());
+        rs.label = fmt("table %.2fx%.2f m top at %.2f m, EE %.2f m in", Wt, Dt, zt, e);
+      } else {
+        const bool hole = kind == RecessKind::kWallHole;
+        const double D = hole ? e + uni(rng, 0.2, 0.5) : e + uni(rng, 0.2, 0.35);
+        const double zb = uni(rng, 0.6, 1.2);
+        rs = bayScene(W, H, D, hole ? D : D + 0.4, zb, !hole);
+        if (hole) rs.lmax.x() = D + 1.5;  // room behind the wall
+        const double zc = zb + 0.5 * H - 0.5 * (zlim(0) + zlim(1));  // hull centred in the opening
+        rs.ee = Eigen::Vector3d(e, uni(rng, -0.3, 0.3) * (W - w_min), zc + pee.z());
+        rs.label = fmt(hole ? "hole %.2fx%.2f m in a %.2f m wall, EE %.2f m in" : "deep bay %.2fx%.2fx%.2f m, EE %.2f m in",
+                       W, H, D, e);
+      }
+    }
+    const Eigen::Vector3d lmin(-4.0, -2.0, 0.0);
+    // Local: the opening at x = 0, the robot on x < 0; world bounds from the local ones.
+    f.worldBounds(lmin, rs.lmax, &s.map);
+    for (const auto& [a, b] : rs.boxes) s.map.boxes.push_back(f.box(a, b));
+    const Eigen::Vector3d body = rs.ee - pee;
+    // The known motion: from a random start to a pre-approach 1 m out on the approach axis,
+    // then straight in along it.
     s.witness = {f.toWorld({uni(rng, -3.4, -2.6), uni(rng, -1.2, 1.2), uni(rng, 0.7, 1.8)}),
                  f.toWorld(body - Eigen::Vector3d(1.0, 0, 0)), f.toWorld(body)};
     ObstacleSet obs;
     obs.boxes = s.map.boxes;
     if (!motionClear(cfg, s.witness, f.heading, joints, obs, cfg.clearance + cfg.resolution, s.map)) continue;
-    s.label = fmt("bay %.2fx%.2fx%.2f m, EE %.2f m in", W, H, D, e);
+    s.label = rs.label;
     finish(cfg, &s, f.heading, joints, range_direction ? DirectionMode::kRange : DirectionMode::kFixed);
     if (range_direction) {
       // Along the heading within [0.8, 1]; the other two components within +-0.4.

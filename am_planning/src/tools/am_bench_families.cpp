@@ -142,6 +142,14 @@ int main(int argc, char** argv) {
       for (int i = 0; i < 12 * scale; ++i) scenes.push_back(fam::makeWindow(fc, seed++, (i % 12) / 11.0));
     if (want("recess"))
       for (int i = 0; i < 12 * scale; ++i) scenes.push_back(fam::makeRecess(fc, seed++, i % 2 == 1));
+    // Recesses the hull enters (EE 0.2-0.45 m in), openings swept down to the smallest the
+    // hull passes; seeds of their own (after the others) so the families above keep theirs.
+    uint32_t rseed = 5000;
+    for (const auto& [kind, name] : {std::make_pair(fam::RecessKind::kDeepBay, "recess_deep"),
+                                      std::make_pair(fam::RecessKind::kWallHole, "recess_hole"),
+                                      std::make_pair(fam::RecessKind::kUnderTable, "recess_table")})
+      for (int i = 0; i < 8 * scale; ++i, ++rseed)
+        if (want(name)) scenes.push_back(fam::makeRecess(fc, rseed, i % 2 == 1, kind, (i % 4) / 3.0));
     if (want("pillars"))
       for (int i = 0; i < 10 * scale; ++i) scenes.push_back(fam::makePillars(fc, seed++, 0.1 + 0.4 * (i % 10) / 9.0));
     if (want("slalom"))
