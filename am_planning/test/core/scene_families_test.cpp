@@ -84,6 +84,9 @@ TEST(SceneFamilies, GeneratorsAreFeasibleByConstructionAndSeeded) {
   for (uint32_t seed = 1; seed <= 8; ++seed) {
     expectFeasibleByConstruction(fc, fam::makeWindow(fc, seed, (seed % 4) / 3.0));
     expectFeasibleByConstruction(fc, fam::makeRecess(fc, seed, seed % 2 == 0));
+    expectFeasibleByConstruction(fc, fam::makeRecess(fc, seed, seed % 2 == 1, fam::RecessKind::kDeepBay, (seed % 4) / 3.0));
+    expectFeasibleByConstruction(fc, fam::makeRecess(fc, seed, seed % 2 == 1, fam::RecessKind::kWallHole, (seed % 4) / 3.0));
+    expectFeasibleByConstruction(fc, fam::makeRecess(fc, seed, seed % 2 == 1, fam::RecessKind::kUnderTable, (seed % 4) / 3.0));
     expectFeasibleByConstruction(fc, fam::makePillars(fc, seed, 0.1 + 0.05 * seed));
     expectFeasibleByConstruction(fc, fam::makeSlalom(fc, seed, 1 + static_cast<int>(seed)));
   }
@@ -102,6 +105,24 @@ TEST(SceneFamilies, WindowsAreFlownThrough) {
 TEST(SceneFamilies, RecessGoalsAreReachedWithFixedAndRangeDirections) {
   const fam::FamilyConfig fc = familyConfig();
   for (uint32_t seed : {21u, 22u, 23u, 24u}) expectPlannedSafely(fc, fam::makeRecess(fc, seed, seed % 2 == 0));
+}
+
+TEST(SceneFamilies, DeepRecessGoalsAreReachedAlongTheApproach) {
+  // Recesses the hull enters (EE 0.2-0.45 m in): a deep shelf bay, a hole through a thick wall
+  // and the room under a table, generous and tightest openings, fixed and range directions.
+  const fam::FamilyConfig fc = familyConfig();
+  uint32_t seed = 71;
+  for (fam::RecessKind kind : {fam::RecessKind::kDeepBay, fam::RecessKind::kWallHole, fam::RecessKind::kUnderTable})
+    for (double sweep : {0.0, 1.0}) {
+      const fam::SceneInstance s = fam::makeRecess(fc, seed, seed % 2 == 0, kind, sweep);
+      ++seed;
+      SCOPED_TRACE(std::string(fam::toString(kind)) + ": " + s.label);
+      expectFeasibleByConstruction(fc, s);
+      // The known motion ends moving along the approach axis, the EE ahead of the body on it.
+      const Eigen::Vector3d dir = (s.witness.back() - s.witness[s.witness.size() - 2]).normalized();
+      EXPECT_GT(dir.dot(s.request.goal.position - s.witness.back()), 0.0);
+      expectPlannedSafely(fc, s);
+    }
 }
 
 TEST(SceneFamilies, PillarForestsAreCrossed) {
