@@ -125,6 +125,35 @@ TEST(SceneFamilies, DeepRecessGoalsAreReachedAlongTheApproach) {
     }
 }
 
+TEST(SceneFamilies, RecessWithNoRoomForTheHullIsAGoalInCollision) {
+  // The deep bay with a block filling it up to 8 cm before the EE goal: no end pose fits (the
+  // arm reaches at most ~0.14 m past the rotors), so the answer is GOAL_IN_COLLISION with the
+  // reason, not a solver failure, for both directions modes and both envelopes.
+  const fam::FamilyConfig fc = familyConfig();
+  for (uint32_t seed : {81u, 82u}) {
+    fam::SceneInstance s = fam::makeRecess(fc, seed, seed == 82u, fam::RecessKind::kDeepBay, 0.5);
+    const Eigen::Vector3d d = (s.witness.back() - s.witness[s.witness.size() - 2]).normalized();
+    const Eigen::Vector3d g = s.request.goal.position;
+    am_mapping::BoxObstacle b;
+    b.min = b.max = g - 0.08 * d;
+    for (const Eigen::Vector3d& p : {Eigen::Vector3d(g - 0.6 * d), Eigen::Vector3d(g - 0.08 * d)}) {
+      b.min = b.min.cwiseMin(p);
+      b.max = b.max.cwiseMax(p);
+    }
+    for (int c = 0; c < 3; ++c)
+      if (std::abs(d(c)) < 0.5) b.min(c) -= 0.5, b.max(c) += 0.5;
+    s.map.boxes.push_back(b);
+    const std::unique_ptr<am_mapping::OccupancyMap> map = am_mapping::OccupancyMap::fromSpec(s.map);
+    for (Envelope env : {Envelope::kPolyhedron, Envelope::kSphere}) {
+      PlannerConfig pc;
+      pc.envelope = env;
+      const PlanResult r = CoupledPlanner(fc.robot, pc).plan(s.request, *map);
+      EXPECT_EQ(r.status, PlanStatus::kGoalInCollision) << s.label << ": " << toString(r.status) << ": " << r.reason;
+      EXPECT_NE(r.reason.find("no collision-free robot pose"), std::string::npos) << r.reason;
+    }
+  }
+}
+
 TEST(SceneFamilies, PillarForestsAreCrossed) {
   const fam::FamilyConfig fc = familyConfig();
   for (uint32_t seed : {31u, 32u}) expectPlannedSafely(fc, fam::makePillars(fc, seed, seed == 31 ? 0.2 : 0.45));
