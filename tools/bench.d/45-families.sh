@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Stage families (issue 12): the scene-family benchmark, am_bench_families --scale 1: 81 seeded
-# instances, each feasible by construction (12 windows, 12 shelf-bay recesses, 10 pillar
+# Stage families (issue 12): the scene-family benchmark, am_bench_families --scale 1: 105 seeded
+# instances, each feasible by construction (12 windows, 12 shelf-bay recesses, 8 + 8 + 8
+# recesses the hull enters (deep bay, hole through a wall, under a table), 10 pillar
 # forests, 15 slaloms k=1..15, 8 geb079.bt routes with unknown space free and 8 drawn in
-# its observed free space with unknown space occupied, 8 + 8 routes on the paper's two maps), polyhedron and sphere envelopes, default
-# planner caps (2 s); every success re-checked by the exact audit every 10 ms. About 2-4
-# minutes on 2 cores. The table goes to $BENCH_OUT/data/families.txt.
+# its observed free space with unknown space occupied, 8 + 8 routes on the paper's two maps),
+# polyhedron and sphere envelopes, default planner caps (2 s); every success re-checked by the
+# exact audit every 10 ms. About 2-4 minutes on 2 cores. The table goes to $BENCH_OUT/data/families.txt.
 source "$(dirname "$0")/stage_lib.sh"
 rc=0
 "$WS/devel/lib/am_planning/am_bench_families" --config-dir "$repo/config" \

@@ -4,13 +4,14 @@
 // (--min-search-clearance 0.4 searches at the configured inflation radius only: the behaviour
 // before the search-clearance ladder.)
 // Seeded generators (am_planning/scene_families.h) build instances that are feasible by
-// construction: windows, recesses, pillar forests, slaloms, routes on the real building map
+// construction: windows, recesses (shelf bays; deep bays, holes through walls and the room
+// under a table that the hull enters), pillar forests, slaloms, routes on the real building map
 // geb079.bt and on the paper's two maps. Each instance is planned with the polyhedron and the
 // sphere envelope (PlannerConfig defaults = config/planning.yaml); every success is
 // re-verified against the exact geometry (hull vs boxes, or vs occupied voxels for .bt maps)
 // every 10 ms (auditTrajectory). Prints one table (per family and envelope: instances, success %, failures by
 // status, median/p95 total ms, median T, the smallest clearance, unsafe successes) and writes
-// it as JSON (--json). Size: --scale 1 = 81 instances (two envelopes each), a few minutes.
+// it as JSON (--json). Size: --scale 1 = 105 instances (two envelopes each), a few minutes.
 #include <unistd.h>
 
 #include <algorithm>
