@@ -77,6 +77,28 @@ void expectPlannedSafely(const fam::FamilyConfig& fc, const fam::SceneInstance& 
   EXPECT_GT(r.stats.search_clearance_m, 0.0);
 }
 
+/// The repository's copy of the real map (am_mapping/test/data/geb079.bt): as loaded (unknown
+/// space free), the same with unknown space marked occupied, and the spec of its extent.
+struct Geb079 {
+  std::shared_ptr<const am_mapping::OccupancyMap> free_map;
+  std::shared_ptr<am_mapping::OccupancyMap> occ;
+  am_mapping::MapSpec spec;
+  Geb079() {
+    const std::string file = std::string(AM_CONFIG_DIR) + "/../am_mapping/test/data/geb079.bt";
+    free_map = am_mapping::OccupancyMap::loadBt(file);
+    occ = am_mapping::OccupancyMap::loadBt(file);
+    unknown = occ->markUnknownOccupied(occ->tree());
+    spec.bounds_min = free_map->boundsMin();
+    spec.bounds_max = free_map->boundsMax();
+    spec.resolution = free_map->resolution();
+  }
+  std::size_t unknown{0};  ///< voxels marked occupied in `occ`
+  /// A route of >= 15 m along the hallway drawn with unknown space free.
+  fam::SceneInstance freeRoute(const fam::FamilyConfig& fc, uint32_t seed) const {
+    return fam::RouteGenerator(fc, "building", spec, free_map, 15.0, Eigen::Vector3d(-5.6, 0.0, 1.1), 0.4).make(seed, false);
+  }
+};
+
 }  // namespace
 
 TEST(SceneFamilies, GeneratorsAreFeasibleByConstructionAndSeeded) {
@@ -182,14 +204,8 @@ TEST(SceneFamilies, BuildingRoute) {
   // The repository's copy of the real map (am_mapping/test/data), a route of >= 15 m along the
   // hallway; audited against the occupied voxels themselves.
   const fam::FamilyConfig fc = familyConfig();
-  const std::shared_ptr<const am_mapping::OccupancyMap> map(
-      am_mapping::OccupancyMap::loadBt(std::string(AM_CONFIG_DIR) + "/../am_mapping/test/data/geb079.bt"));
-  am_mapping::MapSpec spec;
-  spec.bounds_min = map->boundsMin();
-  spec.bounds_max = map->boundsMax();
-  spec.resolution = map->resolution();
-  const fam::RouteGenerator gen(fc, "building", spec, map, 15.0, Eigen::Vector3d(-5.6, 0.0, 1.1), 0.4);
-  const fam::SceneInstance s = gen.make(61, false);
+  const Geb079 geb;
+  const fam::SceneInstance s = geb.freeRoute(fc, 61);
   expectFeasibleByConstruction(fc, s);
   EXPECT_GE((s.witness.back() - s.witness.front()).norm(), 15.0);
   expectPlannedSafely(fc, s);
@@ -202,28 +218,23 @@ TEST(SceneFamilies, BuildingRouteWithUnknownSpaceOccupied) {
   // out of every unobserved voxel too (the audit runs against the marked map), and the same
   // request on the map with unknown space free is planned as well (that policy only adds room).
   const fam::FamilyConfig fc = familyConfig();
-  const std::string file = std::string(AM_CONFIG_DIR) + "/../am_mapping/test/data/geb079.bt";
-  const std::shared_ptr<const am_mapping::OccupancyMap> free_map(am_mapping::OccupancyMap::loadBt(file));
-  std::shared_ptr<am_mapping::OccupancyMap> occ(am_mapping::OccupancyMap::loadBt(file));
-  ASSERT_GT(occ->markUnknownOccupied(occ->tree()), 1000u);
-  am_mapping::MapSpec spec;
-  spec.bounds_min = occ->boundsMin();
-  spec.bounds_max = occ->boundsMax();
-  spec.resolution = occ->resolution();
+  const Geb079 geb;
+  ASSERT_GT(geb.unknown, 1000u);
+  am_mapping::MapSpec spec = geb.spec;
   spec.unknown_occupied = true;
-  const fam::RouteGenerator gen(fc, "building_unknown_occ", spec, occ, 8.0, Eigen::Vector3d(-5.6, 0.0, 1.1), 0.4);
+  const fam::RouteGenerator gen(fc, "building_unknown_occ", spec, geb.occ, 8.0, Eigen::Vector3d(-5.6, 0.0, 1.1), 0.4);
   const fam::SceneInstance s = gen.make(1006, false);
   expectFeasibleByConstruction(fc, s);
   EXPECT_GE((s.witness.back() - s.witness.front()).norm(), 8.0);
   // Every witness point is observed free in the file itself (not merely free when unknown is free).
   for (const auto& p : s.witness) {
-    const octomap::OcTreeNode* n = free_map->tree().search(p.x(), p.y(), p.z());
+    const octomap::OcTreeNode* n = geb.free_map->tree().search(p.x(), p.y(), p.z());
     ASSERT_NE(n, nullptr) << "unobserved witness point " << p.transpose();
-    EXPECT_FALSE(free_map->tree().isNodeOccupied(n));
+    EXPECT_FALSE(geb.free_map->tree().isNodeOccupied(n));
   }
   expectPlannedSafely(fc, s);
   fam::SceneInstance as_free = s;
-  as_free.occupancy = free_map;
+  as_free.occupancy = geb.free_map;
   expectPlannedSafely(fc, as_free);
 }
 
@@ -231,32 +242,24 @@ TEST(SceneFamilies, UnknownSpaceOccupiedKeepsRoutesOutOfUnobservedSpace) {
   // A route drawn with unknown space free that crosses unobserved voxels, planned on the map
   // with them occupied: whatever the planner answers, a success never enters an unobserved voxel.
   const fam::FamilyConfig fc = familyConfig();
-  const std::string file = std::string(AM_CONFIG_DIR) + "/../am_mapping/test/data/geb079.bt";
-  const std::shared_ptr<const am_mapping::OccupancyMap> free_map(am_mapping::OccupancyMap::loadBt(file));
-  std::shared_ptr<am_mapping::OccupancyMap> occ(am_mapping::OccupancyMap::loadBt(file));
-  occ->markUnknownOccupied(occ->tree());
-  am_mapping::MapSpec spec;
-  spec.bounds_min = free_map->boundsMin();
-  spec.bounds_max = free_map->boundsMax();
-  spec.resolution = free_map->resolution();
-  const fam::RouteGenerator gen(fc, "building", spec, free_map, 15.0, Eigen::Vector3d(-5.6, 0.0, 1.1), 0.4);
-  const fam::SceneInstance s = gen.make(61, false);
+  const Geb079 geb;
+  const fam::SceneInstance s = geb.freeRoute(fc, 61);
   int unobserved = 0;
   for (size_t k = 0; k + 1 < s.witness.size(); ++k)
     for (int i = 0; i <= 20; ++i) {
       const Eigen::Vector3d p = s.witness[k] + (s.witness[k + 1] - s.witness[k]) * (i / 20.0);
-      unobserved += free_map->tree().search(p.x(), p.y(), p.z()) == nullptr ? 1 : 0;
+      unobserved += geb.free_map->tree().search(p.x(), p.y(), p.z()) == nullptr ? 1 : 0;
     }
   ASSERT_GT(unobserved, 0) << "seed 61 no longer crosses unobserved space; pick another seed";
   PlannerConfig pc;
   pc.max_solve_time_s = 3.0;
-  const PlanResult r = CoupledPlanner(fc.robot, pc).plan(s.request, *occ);
+  const PlanResult r = CoupledPlanner(fc.robot, pc).plan(s.request, *geb.occ);
   if (!r.ok()) {
     EXPECT_FALSE(r.reason.empty());
     return;
   }
   AuditGeometry geo;
-  geo.map = occ.get();
+  geo.map = geb.occ.get();
   const TrajectoryAudit a = auditTrajectory(fc.robot, pc.limits, s.request, r.trajectory, geo, 0.005);
   EXPECT_EQ(a.voxel_collisions, 0) << "enters an unobserved or occupied voxel at t = " << a.first_voxel_collision_t;
 }
