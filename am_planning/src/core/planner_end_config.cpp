@@ -128,7 +128,10 @@ EndChoice PlanRun::chooseEnd() const {
     } else {
       for (double t = t12_min; t <= t12_max; t += 0.02) t12s.push_back(t);
     }
-    // Keep directions inside the range with a margin of a fifth of each width.
+    // Keep directions inside the range with a margin of a fifth of each width, except at a
+    // bound of -1 or 1: a unit vector cannot pass it, and a margin there would exclude the
+    // axis itself (a range "within 0.8 of +x" would never approach along +x, the one
+    // direction a narrow recess may leave room for).
     for (double t12 : t12s)
       for (double dy = -M_PI; dy < M_PI; dy += 0.01) {
         const double yaw = s.yaw + dy;
@@ -136,7 +139,9 @@ EndChoice PlanRun::chooseEnd() const {
         bool ok = true;
         for (int c = 0; c < 3; ++c) {
           const double m = 0.2 * (g.direction_max(c) - g.direction_min(c));
-          if (a(c) < g.direction_min(c) + m - 1e-9 || a(c) > g.direction_max(c) - m + 1e-9) ok = false;
+          const double m_lo = g.direction_min(c) <= -1.0 + 1e-9 ? 0.0 : m;
+          const double m_hi = g.direction_max(c) >= 1.0 - 1e-9 ? 0.0 : m;
+          if (a(c) < g.direction_min(c) + m_lo - 1e-9 || a(c) > g.direction_max(c) - m_hi + 1e-9) ok = false;
         }
         if (ok) dirs.push_back({yaw, t12, true, !t12_fixed});
       }
