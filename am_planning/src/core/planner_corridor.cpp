@@ -66,6 +66,34 @@ Eigen::Vector3d overlapPoint(const am_mapping::Polyhedron& a, const am_mapping::
   return p;
 }
 
+/// The pre-approach of a goal with a direction: the end hull moved back along the approach
+/// axis (the EE direction at the end pose) by the longest of a few distances over which the
+/// straight move keeps every hull probe out of occupied voxels and inside the map. Its hull
+/// points, added to the goal keep points, make the last polyhedron hold the whole straight
+/// approach (it is convex), so the arm can enter a recess along the direction. Empty when no
+/// such move is free (e.g. a goal with a wall behind the robot).
+std::vector<Eigen::Vector3d> preApproachPoints(const RobotConfig& robot, const am_mapping::OccupancyMap& map,
+                                               const Eigen::Vector3d& body, double yaw, const Eigen::Vector2d& theta) {
+  const double t12 = theta.sum();
+  const Eigen::Vector3d a(std::cos(yaw) * std::cos(t12), std::sin(yaw) * std::cos(t12), -std::sin(t12));
+  const Eigen::Matrix3d R = rotZ(yaw);
+  const double res = map.resolution();
+  for (double len : {0.6, 0.4, 0.25}) {
+    bool free = true;
+    for (double d = 0.0; d <= len + 1e-9 && free; d += 0.5 * res)
+      for (const auto& p : hullProbePoints(robot, body - d * a, R, theta, 0.5 * res))
+        if (!map.inBounds(p) || map.isOccupied(p)) {
+          free = false;
+          break;
+        }
+    if (!free) continue;
+    std::vector<Eigen::Vector3d> pts;
+    for (const auto& v : robotHullVerticesBody(robot, theta)) pts.push_back(body - len * a + R * v);
+    return pts;
+  }
+  return {};
+}
+
 }  // namespace
 
 PlanStatus PlanRun::buildCorridor(const EndChoice& end, std::string* why) {
@@ -81,6 +109,17 @@ PlanStatus PlanRun::buildCorridor(const EndChoice& end, std::string* why) {
     for (const auto& v : robotHullVerticesBody(robot_, end.theta)) creq.goal_keep_points.push_back(end.body_goal + RT * v);
     creq.goal_keep_points.push_back(req_.goal.position);
   }
+  // With a direction goal, first with the pre-approach in the last polyhedron (see
+  // preApproachPoints), then, if that polyhedron cannot be grown, without it.
+  std::vector<am_mapping::CorridorRequest> requests;
+  if (req_.goal.mode != DirectionMode::kNone) {
+    const std::vector<Eigen::Vector3d> pre = preApproachPoints(robot_, map_, end.body_goal, end.yaw, end.theta);
+    if (!pre.empty()) {
+      requests.push_back(creq);
+      requests.back().goal_keep_points.insert(requests.back().goal_keep_points.end(), pre.begin(), pre.end());
+    }
+  }
+  requests.push_back(creq);
   const auto t_c = Clock::now();
   // Search clearances from generous to tight (searchClearances()): a tighter search admits
   // narrower openings, the polyhedra then decide whether the hull fits.
@@ -94,20 +133,23 @@ PlanStatus PlanRun::buildCorridor(const EndChoice& end, std::string* why) {
     // leaving SLSQP no feasible way to continue the motion. Keep the hull along the current
     // motion (0.15-0.45 s ahead) in the first polyhedron too; planes are still placed only at
     // obstacle voxels, so this never admits an obstacle. Without these points if that fails.
-    bool predicted = false;
-    if (st.velocity.norm() > 1e-3) {
-      am_mapping::CorridorRequest q = creq;
-      const Eigen::Matrix3d R0 = attitudeFromFlatOutputs(st.acceleration, st.yaw);
-      for (double tau : {0.15, 0.3, 0.45}) {
-        const Eigen::Vector3d p = st.position + st.velocity * tau + 0.5 * st.acceleration * tau * tau;
-        if (!map_.inBounds(p)) break;
-        const Eigen::Vector2d th = (st.joints + st.joint_rates * tau).cwiseMax(robot_.joint_min).cwiseMin(robot_.joint_max);
-        for (const auto& v : robotHullVerticesBody(robot_, th)) q.start_keep_points.push_back(p + R0 * v);
+    for (const am_mapping::CorridorRequest& base : requests) {
+      bool predicted = false;
+      if (st.velocity.norm() > 1e-3) {
+        am_mapping::CorridorRequest q = base;
+        const Eigen::Matrix3d R0 = attitudeFromFlatOutputs(st.acceleration, st.yaw);
+        for (double tau : {0.15, 0.3, 0.45}) {
+          const Eigen::Vector3d p = st.position + st.velocity * tau + 0.5 * st.acceleration * tau * tau;
+          if (!map_.inBounds(p)) break;
+          const Eigen::Vector2d th = (st.joints + st.joint_rates * tau).cwiseMax(robot_.joint_min).cwiseMin(robot_.joint_max);
+          for (const auto& v : robotHullVerticesBody(robot_, th)) q.start_keep_points.push_back(p + R0 * v);
+        }
+        result_.corridor = builder->build(map_, q);
+        predicted = result_.corridor.ok();
       }
-      result_.corridor = builder->build(map_, q);
-      predicted = result_.corridor.ok();
+      if (!predicted) result_.corridor = builder->build(map_, base);
+      if (result_.corridor.status != am_mapping::CorridorStatus::kDecompositionFailed) break;
     }
-    if (!predicted) result_.corridor = builder->build(map_, creq);
     const auto cs = result_.corridor.status;
     // Only what a tighter search can change is retried (not bounds, time-outs, the time cap).
     if (result_.corridor.ok() || cs == am_mapping::CorridorStatus::kTimeout || cs == am_mapping::CorridorStatus::kStartOutOfBounds ||
