@@ -120,31 +120,43 @@ EndChoice PlanRun::chooseEnd() const {
     }
   } else {
     const bool t12_fixed = g.direction_max.z() - g.direction_min.z() < 1e-6;
-    std::vector<double> t12s;
-    if (t12_fixed) {
-      const double az = std::clamp(0.5 * (g.direction_min.z() + g.direction_max.z()), -1.0, 1.0);
-      for (double t : {std::asin(-az), M_PI - std::asin(-az)})
-        if (t >= t12_min && t <= t12_max) t12s.push_back(t);
-    } else {
-      for (double t = t12_min; t <= t12_max; t += 0.02) t12s.push_back(t);
-    }
     // Keep directions inside the range with a margin of a fifth of each width, except at a
     // bound of -1 or 1: a unit vector cannot pass it, and a margin there would exclude the
     // axis itself (a range "within 0.8 of +x" would never approach along +x, the one
-    // direction a narrow recess may leave room for).
-    for (double t12 : t12s)
-      for (double dy = -M_PI; dy < M_PI; dy += 0.01) {
-        const double yaw = s.yaw + dy;
-        const Eigen::Vector3d a(std::cos(yaw) * std::cos(t12), std::sin(yaw) * std::cos(t12), -std::sin(t12));
-        bool ok = true;
-        for (int c = 0; c < 3; ++c) {
-          const double m = 0.2 * (g.direction_max(c) - g.direction_min(c));
-          const double m_lo = g.direction_min(c) <= -1.0 + 1e-9 ? 0.0 : m;
-          const double m_hi = g.direction_max(c) >= 1.0 - 1e-9 ? 0.0 : m;
-          if (a(c) < g.direction_min(c) + m_lo - 1e-9 || a(c) > g.direction_max(c) - m_hi + 1e-9) ok = false;
-        }
-        if (ok) dirs.push_back({yaw, t12, true, !t12_fixed});
+    // direction a narrow recess may leave room for). Gridded from the start yaw and joints
+    // (on the grid) in 0.01 rad of yaw and 0.02 rad of theta1+theta2, coarser (x2, x4, ...)
+    // while that gives more than kMaxDirs directions: bounded work when no end pose is free.
+    constexpr size_t kMaxDirs = 300;
+    auto inRange = [&](const Eigen::Vector3d& a) {
+      for (int c = 0; c < 3; ++c) {
+        const double m = 0.2 * (g.direction_max(c) - g.direction_min(c));
+        const double m_lo = g.direction_min(c) <= -1.0 + 1e-9 ? 0.0 : m;
+        const double m_hi = g.direction_max(c) >= 1.0 - 1e-9 ? 0.0 : m;
+        if (a(c) < g.direction_min(c) + m_lo - 1e-9 || a(c) > g.direction_max(c) - m_hi + 1e-9) return false;
       }
+      return true;
+    };
+    for (double k = 1.0; dirs.empty() || (dirs.size() > kMaxDirs && k <= 16.0); k *= 2.0) {
+      dirs.clear();
+      std::vector<double> t12s;
+      if (t12_fixed) {
+        const double az = std::clamp(0.5 * (g.direction_min.z() + g.direction_max.z()), -1.0, 1.0);
+        for (double t : {std::asin(-az), M_PI - std::asin(-az)})
+          if (t >= t12_min && t <= t12_max) t12s.push_back(t);
+      } else {
+        const double t0 = std::clamp(s.joints.sum(), t12_min, t12_max);  // the start's, on the grid
+        for (double t = t0; t <= t12_max + 1e-9; t += 0.02 * k) t12s.push_back(t);
+        for (double t = t0 - 0.02 * k; t >= t12_min - 1e-9; t -= 0.02 * k) t12s.push_back(t);
+      }
+      const int n = static_cast<int>(std::floor(M_PI / (0.01 * k)));
+      for (double t12 : t12s)
+        for (int i = -n; i <= n; ++i) {
+          const double yaw = s.yaw + 0.01 * k * i;
+          const Eigen::Vector3d a(std::cos(yaw) * std::cos(t12), std::sin(yaw) * std::cos(t12), -std::sin(t12));
+          if (inRange(a)) dirs.push_back({yaw, t12, true, !t12_fixed});
+        }
+      if (dirs.empty()) break;
+    }
     if (dirs.empty()) {
       out.status = PlanStatus::kGoalOutOfWorkspace;
       out.reason = "no reachable approach direction lies inside the goal direction range";
