@@ -147,6 +147,20 @@ TEST(SceneFamilies, DeepRecessGoalsAreReachedAlongTheApproach) {
     }
 }
 
+TEST(SceneFamilies, TightRecessesWithADirectionRange) {
+  // The tightest openings with a direction range around the recess axis, seeds that failed
+  // before the end pose could lie on the axis itself and before the last polyhedron held the
+  // pre-approach (deep bay 5019: SLSQP infeasible; hole 5055: time limit; hole 5059).
+  const fam::FamilyConfig fc = familyConfig();
+  for (const auto& [seed, kind] : {std::make_pair(5019u, fam::RecessKind::kDeepBay),
+                                   std::make_pair(5055u, fam::RecessKind::kWallHole),
+                                   std::make_pair(5059u, fam::RecessKind::kWallHole)}) {
+    const fam::SceneInstance s = fam::makeRecess(fc, seed, true, kind, 1.0);
+    SCOPED_TRACE(s.label);
+    expectPlannedSafely(fc, s);
+  }
+}
+
 TEST(SceneFamilies, RecessWithNoRoomForTheHullIsAGoalInCollision) {
   // The deep bay with a block filling it up to 8 cm before the EE goal: no end pose fits (the
   // arm reaches at most ~0.14 m past the rotors), so the answer is GOAL_IN_COLLISION with the
