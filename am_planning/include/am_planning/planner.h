@@ -256,8 +256,8 @@ class CorridorBuilderSet {
 ///     yaw/joint motion time and checked against the map; body goal x_ed - Rz(yaw_T) p_ee(theta_T);
 ///     a direction range is sampled with a margin inside its bounds except at a bound of -1 / 1
 ///     (so the axis of a range around it, e.g. into a recess, is a candidate);
-///  3. corridor (CorridorBuilder) with the start and goal hulls as keep points (with a direction
-///     goal also the end hull moved back 0.25-0.6 m along the approach axis when that straight
+///  3. corridor (CorridorBuilder) with the start and goal hulls as keep points (for the hull
+///     envelope with a direction goal also the end hull moved back 0.25-0.6 m along the approach axis when that straight
 ///     move is free: the last polyhedron then holds the whole entry into a recess; without it
 ///     when that polyhedron cannot be grown), searched at each
 ///     of searchClearances() in turn until one is found (kNoCorridor / kTimeLimit when the

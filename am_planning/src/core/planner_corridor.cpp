@@ -110,9 +110,10 @@ PlanStatus PlanRun::buildCorridor(const EndChoice& end, std::string* why) {
     creq.goal_keep_points.push_back(req_.goal.position);
   }
   // With a direction goal, first with the pre-approach in the last polyhedron (see
-  // preApproachPoints), then, if that polyhedron cannot be grown, without it.
+  // preApproachPoints), then, if that polyhedron cannot be grown, without it. The hull
+  // envelope only: the sphere baseline keeps the paper's corridor.
   std::vector<am_mapping::CorridorRequest> requests;
-  if (req_.goal.mode != DirectionMode::kNone) {
+  if (req_.goal.mode != DirectionMode::kNone && cfg_.envelope == Envelope::kPolyhedron) {
     const std::vector<Eigen::Vector3d> pre = preApproachPoints(robot_, map_, end.body_goal, end.yaw, end.theta);
     if (!pre.empty()) {
       requests.push_back(creq);
