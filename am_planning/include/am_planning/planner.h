@@ -257,9 +257,9 @@ class CorridorBuilderSet {
 ///     a direction range is sampled with a margin inside its bounds except at a bound of -1 / 1
 ///     (so the axis of a range around it, e.g. into a recess, is a candidate);
 ///  3. corridor (CorridorBuilder) with the start and goal hulls as keep points (for the hull
-///     envelope with a direction goal also the end hull moved back 0.25-0.6 m along the approach axis when that straight
-///     move is free: the last polyhedron then holds the whole entry into a recess; without it
-///     when that polyhedron cannot be grown), searched at each
+///     envelope with a direction goal also the end hull moved back 0.25-0.6 m along the
+///     approach axis when that straight move is free: the last polyhedron then holds the whole
+///     entry into a recess; without it when that polyhedron cannot be grown), searched at each
 ///     of searchClearances() in turn until one is found (kNoCorridor / kTimeLimit when the
 ///     tightest fails too; PlanStats::search_clearance_m says which was used); a moving start also
 ///     keeps its hull 0.15-0.45 s ahead along the current motion in the first polyhedron (so no
