@@ -3,6 +3,7 @@
 // seeds per family the planner succeeds and the result passes the exact audit (hull vs boxes,
 // or vs voxels for the real map). Functional only: generous time caps, no timing.
 #include <gtest/gtest.h>
+#include <octomap/OcTree.h>
 
 #include <cmath>
 #include <memory>
@@ -76,6 +77,28 @@ void expectPlannedSafely(const fam::FamilyConfig& fc, const fam::SceneInstance& 
   EXPECT_GT(r.stats.search_clearance_m, 0.0);
 }
 
+/// The repository's copy of the real map (am_mapping/test/data/geb079.bt): as loaded (unknown
+/// space free), the same with unknown space marked occupied, and the spec of its extent.
+struct Geb079 {
+  std::shared_ptr<const am_mapping::OccupancyMap> free_map;
+  std::shared_ptr<am_mapping::OccupancyMap> occ;
+  am_mapping::MapSpec spec;
+  Geb079() {
+    const std::string file = std::string(AM_CONFIG_DIR) + "/../am_mapping/test/data/geb079.bt";
+    free_map = am_mapping::OccupancyMap::loadBt(file);
+    occ = am_mapping::OccupancyMap::loadBt(file);
+    unknown = occ->markUnknownOccupied(occ->tree());
+    spec.bounds_min = free_map->boundsMin();
+    spec.bounds_max = free_map->boundsMax();
+    spec.resolution = free_map->resolution();
+  }
+  std::size_t unknown{0};  ///< voxels marked occupied in `occ`
+  /// A route of >= 15 m along the hallway drawn with unknown space free.
+  fam::SceneInstance freeRoute(const fam::FamilyConfig& fc, uint32_t seed) const {
+    return fam::RouteGenerator(fc, "building", spec, free_map, 15.0, Eigen::Vector3d(-5.6, 0.0, 1.1), 0.4).make(seed, false);
+  }
+};
+
 }  // namespace
 
 TEST(SceneFamilies, GeneratorsAreFeasibleByConstructionAndSeeded) {
@@ -83,6 +106,9 @@ TEST(SceneFamilies, GeneratorsAreFeasibleByConstructionAndSeeded) {
   for (uint32_t seed = 1; seed <= 8; ++seed) {
     expectFeasibleByConstruction(fc, fam::makeWindow(fc, seed, (seed % 4) / 3.0));
     expectFeasibleByConstruction(fc, fam::makeRecess(fc, seed, seed % 2 == 0));
+    expectFeasibleByConstruction(fc, fam::makeRecess(fc, seed, seed % 2 == 1, fam::RecessKind::kDeepBay, (seed % 4) / 3.0));
+    expectFeasibleByConstruction(fc, fam::makeRecess(fc, seed, seed % 2 == 1, fam::RecessKind::kWallHole, (seed % 4) / 3.0));
+    expectFeasibleByConstruction(fc, fam::makeRecess(fc, seed, seed % 2 == 1, fam::RecessKind::kUnderTable, (seed % 4) / 3.0));
     expectFeasibleByConstruction(fc, fam::makePillars(fc, seed, 0.1 + 0.05 * seed));
     expectFeasibleByConstruction(fc, fam::makeSlalom(fc, seed, 1 + static_cast<int>(seed)));
   }
@@ -101,6 +127,67 @@ TEST(SceneFamilies, WindowsAreFlownThrough) {
 TEST(SceneFamilies, RecessGoalsAreReachedWithFixedAndRangeDirections) {
   const fam::FamilyConfig fc = familyConfig();
   for (uint32_t seed : {21u, 22u, 23u, 24u}) expectPlannedSafely(fc, fam::makeRecess(fc, seed, seed % 2 == 0));
+}
+
+TEST(SceneFamilies, DeepRecessGoalsAreReachedAlongTheApproach) {
+  // Recesses the hull enters (EE 0.2-0.45 m in): a deep shelf bay, a hole through a thick wall
+  // and the room under a table, generous and tightest openings, fixed and range directions.
+  const fam::FamilyConfig fc = familyConfig();
+  uint32_t seed = 71;
+  for (fam::RecessKind kind : {fam::RecessKind::kDeepBay, fam::RecessKind::kWallHole, fam::RecessKind::kUnderTable})
+    for (double sweep : {0.0, 1.0}) {
+      const fam::SceneInstance s = fam::makeRecess(fc, seed, seed % 2 == 0, kind, sweep);
+      ++seed;
+      SCOPED_TRACE(std::string(fam::toString(kind)) + ": " + s.label);
+      expectFeasibleByConstruction(fc, s);
+      // The known motion ends moving along the approach axis, the EE ahead of the body on it.
+      const Eigen::Vector3d dir = (s.witness.back() - s.witness[s.witness.size() - 2]).normalized();
+      EXPECT_GT(dir.dot(s.request.goal.position - s.witness.back()), 0.0);
+      expectPlannedSafely(fc, s);
+    }
+}
+
+TEST(SceneFamilies, TightRecessesWithADirectionRange) {
+  // The tightest openings with a direction range around the recess axis, seeds that failed
+  // before the end pose could lie on the axis itself and before the last polyhedron held the
+  // pre-approach (deep bay 5019: SLSQP infeasible; hole 5055: time limit; hole 5059).
+  const fam::FamilyConfig fc = familyConfig();
+  for (const auto& [seed, kind] : {std::make_pair(5019u, fam::RecessKind::kDeepBay),
+                                   std::make_pair(5055u, fam::RecessKind::kWallHole),
+                                   std::make_pair(5059u, fam::RecessKind::kWallHole)}) {
+    const fam::SceneInstance s = fam::makeRecess(fc, seed, true, kind, 1.0);
+    SCOPED_TRACE(s.label);
+    expectPlannedSafely(fc, s);
+  }
+}
+
+TEST(SceneFamilies, RecessWithNoRoomForTheHullIsAGoalInCollision) {
+  // The deep bay with a block filling it up to 8 cm before the EE goal: no end pose fits (the
+  // arm reaches at most ~0.14 m past the rotors), so the answer is GOAL_IN_COLLISION with the
+  // reason, not a solver failure, for both directions modes and both envelopes.
+  const fam::FamilyConfig fc = familyConfig();
+  for (uint32_t seed : {81u, 82u}) {
+    fam::SceneInstance s = fam::makeRecess(fc, seed, seed == 82u, fam::RecessKind::kDeepBay, 0.5);
+    const Eigen::Vector3d d = (s.witness.back() - s.witness[s.witness.size() - 2]).normalized();
+    const Eigen::Vector3d g = s.request.goal.position;
+    am_mapping::BoxObstacle b;
+    b.min = b.max = g - 0.08 * d;
+    for (const Eigen::Vector3d& p : {Eigen::Vector3d(g - 0.6 * d), Eigen::Vector3d(g - 0.08 * d)}) {
+      b.min = b.min.cwiseMin(p);
+      b.max = b.max.cwiseMax(p);
+    }
+    for (int c = 0; c < 3; ++c)
+      if (std::abs(d(c)) < 0.5) b.min(c) -= 0.5, b.max(c) += 0.5;
+    s.map.boxes.push_back(b);
+    const std::unique_ptr<am_mapping::OccupancyMap> map = am_mapping::OccupancyMap::fromSpec(s.map);
+    for (Envelope env : {Envelope::kPolyhedron, Envelope::kSphere}) {
+      PlannerConfig pc;
+      pc.envelope = env;
+      const PlanResult r = CoupledPlanner(fc.robot, pc).plan(s.request, *map);
+      EXPECT_EQ(r.status, PlanStatus::kGoalInCollision) << s.label << ": " << toString(r.status) << ": " << r.reason;
+      EXPECT_NE(r.reason.find("no collision-free robot pose"), std::string::npos) << r.reason;
+    }
+  }
 }
 
 TEST(SceneFamilies, PillarForestsAreCrossed) {
@@ -131,15 +218,62 @@ TEST(SceneFamilies, BuildingRoute) {
   // The repository's copy of the real map (am_mapping/test/data), a route of >= 15 m along the
   // hallway; audited against the occupied voxels themselves.
   const fam::FamilyConfig fc = familyConfig();
-  const std::shared_ptr<const am_mapping::OccupancyMap> map(
-      am_mapping::OccupancyMap::loadBt(std::string(AM_CONFIG_DIR) + "/../am_mapping/test/data/geb079.bt"));
-  am_mapping::MapSpec spec;
-  spec.bounds_min = map->boundsMin();
-  spec.bounds_max = map->boundsMax();
-  spec.resolution = map->resolution();
-  const fam::RouteGenerator gen(fc, "building", spec, map, 15.0, Eigen::Vector3d(-5.6, 0.0, 1.1), 0.4);
-  const fam::SceneInstance s = gen.make(61, false);
+  const Geb079 geb;
+  const fam::SceneInstance s = geb.freeRoute(fc, 61);
   expectFeasibleByConstruction(fc, s);
   EXPECT_GE((s.witness.back() - s.witness.front()).norm(), 15.0);
   expectPlannedSafely(fc, s);
+}
+
+TEST(SceneFamilies, BuildingRouteWithUnknownSpaceOccupied) {
+  // Unknown space taken as occupied: the routes are drawn on that map, so start, goal and the
+  // known motion lie in observed free space (the known hallway around the anchor allows
+  // about 10 m between start and goal, not 15: it ends at unobserved gaps). The plan must keep
+  // out of every unobserved voxel too (the audit runs against the marked map), and the same
+  // request on the map with unknown space free is planned as well (that policy only adds room).
+  const fam::FamilyConfig fc = familyConfig();
+  const Geb079 geb;
+  ASSERT_GT(geb.unknown, 1000u);
+  am_mapping::MapSpec spec = geb.spec;
+  spec.unknown_occupied = true;
+  const fam::RouteGenerator gen(fc, "building_unknown_occ", spec, geb.occ, 8.0, Eigen::Vector3d(-5.6, 0.0, 1.1), 0.4);
+  const fam::SceneInstance s = gen.make(1006, false);
+  expectFeasibleByConstruction(fc, s);
+  EXPECT_GE((s.witness.back() - s.witness.front()).norm(), 8.0);
+  // Every witness point is observed free in the file itself (not merely free when unknown is free).
+  for (const auto& p : s.witness) {
+    const octomap::OcTreeNode* n = geb.free_map->tree().search(p.x(), p.y(), p.z());
+    ASSERT_NE(n, nullptr) << "unobserved witness point " << p.transpose();
+    EXPECT_FALSE(geb.free_map->tree().isNodeOccupied(n));
+  }
+  expectPlannedSafely(fc, s);
+  fam::SceneInstance as_free = s;
+  as_free.occupancy = geb.free_map;
+  expectPlannedSafely(fc, as_free);
+}
+
+TEST(SceneFamilies, UnknownSpaceOccupiedKeepsRoutesOutOfUnobservedSpace) {
+  // A route drawn with unknown space free that crosses unobserved voxels, planned on the map
+  // with them occupied: whatever the planner answers, a success never enters an unobserved voxel.
+  const fam::FamilyConfig fc = familyConfig();
+  const Geb079 geb;
+  const fam::SceneInstance s = geb.freeRoute(fc, 61);
+  int unobserved = 0;
+  for (size_t k = 0; k + 1 < s.witness.size(); ++k)
+    for (int i = 0; i <= 20; ++i) {
+      const Eigen::Vector3d p = s.witness[k] + (s.witness[k + 1] - s.witness[k]) * (i / 20.0);
+      unobserved += geb.free_map->tree().search(p.x(), p.y(), p.z()) == nullptr ? 1 : 0;
+    }
+  ASSERT_GT(unobserved, 0) << "seed 61 no longer crosses unobserved space; pick another seed";
+  PlannerConfig pc;
+  pc.max_solve_time_s = 3.0;
+  const PlanResult r = CoupledPlanner(fc.robot, pc).plan(s.request, *geb.occ);
+  if (!r.ok()) {
+    EXPECT_FALSE(r.reason.empty());
+    return;
+  }
+  AuditGeometry geo;
+  geo.map = geb.occ.get();
+  const TrajectoryAudit a = auditTrajectory(fc.robot, pc.limits, s.request, r.trajectory, geo, 0.005);
+  EXPECT_EQ(a.voxel_collisions, 0) << "enters an unobserved or occupied voxel at t = " << a.first_voxel_collision_t;
 }
