@@ -39,8 +39,9 @@ struct CorridorConfig {
   /// m; faces are pulled in by this much after the decomposition (safety "shrink").
   double shrink_distance{0.0};
   double ompl_time_limit_s{0.5};  ///< s, for the OMPL planners
-  /// s; JPS gives up (kTimeout) after this long. Only a huge map with an unreachable goal
-  /// gets near it: JPS then has to exhaust the start's free region.
+  /// s; JPS gives up (kTimeout) after this long. An unreachable goal never gets near it (the
+  /// free components of the inflated grid, cached per map revision, answer that before any
+  /// search); only a very long route through a huge map could.
   double jps_time_limit_s{1.0};
   /// Validates; empty when fine, else the reason naming the field and value.
   std::string validate() const;

@@ -18,9 +18,40 @@ struct GridSearchResult {
   bool timed_out{false};               ///< gave up at the time limit (found is false)
 };
 
+/// A VoxelGrid prepared for jpsSearch: a copy with a blocked border two cells wide, so that
+/// the jumps step by linear offsets without bounds checks. Build it once per grid and share
+/// it (immutable, thread-safe) when searching the same grid many times.
+class JpsGrid {
+ public:
+  explicit JpsGrid(const VoxelGrid& grid);
+  const Eigen::Vector3i& size() const { return size_; }  ///< of the source grid (cells)
+  /// Padded linear index of local cell c (c inside the source grid).
+  int64_t index(const Eigen::Vector3i& c) const {
+    return (int64_t(c.z()) + kPad) * sz_ + (int64_t(c.y()) + kPad) * sy_ + c.x() + kPad;
+  }
+  Eigen::Vector3i cellOf(int64_t i) const {
+    return Eigen::Vector3i(int(i % sy_) - kPad, int((i / sy_) % (sz_ / sy_)) - kPad, int(i / sz_) - kPad);
+  }
+  bool blocked(const Eigen::Vector3i& c) const {
+    return !((c.array() >= 0).all() && (c.array() < size_.array()).all()) || cells_[size_t(index(c))] != 0;
+  }
+  const uint8_t* cells() const { return cells_.data(); }
+  int64_t strideY() const { return sy_; }
+  int64_t strideZ() const { return sz_; }
+  static constexpr int kPad = 2;
+
+ private:
+  Eigen::Vector3i size_;
+  int64_t sy_{0}, sz_{0};
+  std::vector<uint8_t> cells_;
+};
+
 /// Optimal (shortest 26-connected) path from start to goal through free cells of `grid`.
 /// found == false when start or goal is blocked or no path exists, or (timed_out) when
-/// time_limit_s > 0 passed first.
+/// time_limit_s > 0 passed first. Deterministic: equal-cost ties go to the smaller cell index.
+GridSearchResult jpsSearch(const JpsGrid& grid, const Eigen::Vector3i& start, const Eigen::Vector3i& goal,
+                           double time_limit_s = 0.0);
+/// The same on a plain grid (prepares a JpsGrid first: a copy of the grid per call).
 GridSearchResult jpsSearch(const VoxelGrid& grid, const Eigen::Vector3i& start, const Eigen::Vector3i& goal,
                            double time_limit_s = 0.0);
 

@@ -55,7 +55,33 @@ VoxelGrid inflate(const VoxelGrid& grid, double radius);
 VoxelGrid surfaceCells(const VoxelGrid& grid);
 
 /// 26-connected components of the free cells: labels[i] = component id (0, 1, ...) or -1
-/// for blocked cells. Returns the size (cells) of each component.
+/// for blocked cells. Returns the size (cells) of each component. Ids are numbered in the
+/// order of each component's first cell (linear index).
 std::vector<int64_t> labelFreeComponents(const VoxelGrid& grid, std::vector<int>* labels);
+
+/// The same 26-connected components as labelFreeComponents(), held compactly as runs of free
+/// cells along x (union-find over the runs of neighbouring rows): a few milliseconds and a
+/// few hundred kB for a building map, so a path search can tell "unreachable" at once.
+/// Immutable after construction (safe to share between threads).
+class FreeComponents {
+ public:
+  explicit FreeComponents(const VoxelGrid& grid);
+  /// Component id of local cell c (the ids of labelFreeComponents()), -1 when c is blocked
+  /// or outside the grid. O(log runs in its row).
+  int label(const Eigen::Vector3i& c) const;
+  /// Cells per component, by id.
+  const std::vector<int64_t>& sizes() const { return sizes_; }
+
+ private:
+  struct Run {
+    int x0, x1;  ///< free cells x0 .. x1 (inclusive)
+    int id;
+  };
+  Eigen::Vector3i size_;
+  std::vector<Run> runs_;            ///< rows in linear order, runs by x
+  std::vector<int64_t> row_begin_;   ///< first run of row (y, z) at row_begin_[z * ny + y]
+  std::vector<int64_t> sizes_;
+  friend std::vector<int64_t> labelFreeComponents(const VoxelGrid&, std::vector<int>*);
+};
 
 }  // namespace am_mapping

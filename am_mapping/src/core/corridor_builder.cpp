@@ -76,6 +76,8 @@ struct CorridorBuilder::Cache {
   std::mutex mutex;
   uint64_t revision{0};
   std::shared_ptr<const VoxelGrid> occupied, inflated, surface;
+  std::shared_ptr<const FreeComponents> components;  ///< of `inflated`
+  std::shared_ptr<const JpsGrid> jps;                ///< `inflated`, prepared for jpsSearch
 };
 
 CorridorBuilder::CorridorBuilder(const CorridorConfig& config) : config_(config), cache_(std::make_shared<Cache>()) {
@@ -337,6 +339,8 @@ void CorridorBuilder::refresh(Cache& cache, const OccupancyMap& map, double infl
   cache.occupied = map.occupancyGrid();
   cache.inflated = std::make_shared<VoxelGrid>(inflate(*cache.occupied, inflation_radius));
   cache.surface = std::make_shared<VoxelGrid>(surfaceCells(*cache.occupied));
+  cache.components = std::make_shared<FreeComponents>(*cache.inflated);
+  cache.jps = std::make_shared<JpsGrid>(*cache.inflated);
   cache.revision = map.revision();
 }
 
@@ -358,12 +362,16 @@ CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorReq
 
   // Derived grids, once per map revision.
   std::shared_ptr<const VoxelGrid> occ, infl, surf;
+  std::shared_ptr<const FreeComponents> comps;
+  std::shared_ptr<const JpsGrid> jgrid;
   {
     std::lock_guard<std::mutex> lock(cache_->mutex);
     refresh(*cache_, map, config_.inflation_radius);
     occ = cache_->occupied;
     infl = cache_->inflated;
     surf = cache_->surface;
+    comps = cache_->components;
+    jgrid = cache_->jps;
   }
 
   const Eigen::Vector3i gmax = occ->size - Eigen::Vector3i::Ones();
@@ -392,9 +400,21 @@ CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorReq
                                                    std::to_string(config_.inflation_radius) +
                                                    " m to obstacles and no free point is in straight reach");
 
+  // Different free components of the inflated grid: no search can connect them (every
+  // method searches that grid), so say so at once instead of exhausting the start's region.
+  const int comp_s = comps->label(infl->cellAt(s)), comp_t = comps->label(infl->cellAt(t));
+  if (comp_s < 0 || comp_t < 0 || comp_s != comp_t) {
+    auto cells = [&](int c) { return c < 0 ? std::string("no") : std::to_string(comps->sizes()[size_t(c)]); };
+    res.search_time_ms = msSince(t0);
+    return fail(CorridorStatus::kUnreachable,
+                "no collision-free path from " + fmt(req.start) + " to " + fmt(req.goal) + " keeping " +
+                    std::to_string(config_.inflation_radius) + " m from obstacles: they lie in different free regions (" +
+                    cells(comp_s) + " and " + cells(comp_t) + " cells) of the map inflated by that much");
+  }
+
   std::vector<Eigen::Vector3d> mid;  // search path from s to t
   if (config_.method == SearchMethod::kJps) {
-    const GridSearchResult r = jpsSearch(*infl, infl->cellAt(s), infl->cellAt(t), config_.jps_time_limit_s);
+    const GridSearchResult r = jpsSearch(*jgrid, infl->cellAt(s), infl->cellAt(t), config_.jps_time_limit_s);
     if (r.timed_out) {
       res.search_time_ms = msSince(t0);
       return fail(CorridorStatus::kTimeout, "JPS found no path from " + fmt(req.start) + " to " + fmt(req.goal) +

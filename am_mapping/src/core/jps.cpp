@@ -15,7 +15,6 @@
 #include <cmath>
 #include <queue>
 #include <tuple>
-#include <unordered_map>
 
 namespace am_mapping {
 namespace {
@@ -93,92 +92,135 @@ double octile(const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
   return std::sqrt(3.0) * v[0] + std::sqrt(2.0) * (v[1] - v[0]) + (v[2] - v[1]);
 }
 
+// Open-addressing map from padded cell index to search node (linear probing, capacity a
+// power of two): only jump points get a node, so it stays small on large grids.
+struct Node {
+  double g;
+  int64_t parent;
+  int dir;
+  bool closed;
+};
+class NodeMap {
+ public:
+  NodeMap() { rehash(4096); }
+  // The node of key k, inserted (with `fresh`) when absent; second = true when inserted.
+  std::pair<Node*, bool> insert(int64_t k, const Node& fresh) {
+    if (2 * (count_ + 1) > keys_.size()) rehash(2 * keys_.size());
+    size_t h = slot(k);
+    while (keys_[h] != -1) {
+      if (keys_[h] == k) return {&vals_[h], false};
+      h = (h + 1) & (keys_.size() - 1);
+    }
+    keys_[h] = k;
+    vals_[h] = fresh;
+    ++count_;
+    return {&vals_[h], true};
+  }
+  Node* find(int64_t k) {
+    for (size_t h = slot(k); keys_[h] != -1; h = (h + 1) & (keys_.size() - 1))
+      if (keys_[h] == k) return &vals_[h];
+    return nullptr;
+  }
+
+ private:
+  size_t slot(int64_t k) const { return size_t((uint64_t(k) * 0x9E3779B97F4A7C15ull) >> shift_); }
+  void rehash(size_t cap) {
+    std::vector<int64_t> keys(cap, -1);
+    std::vector<Node> vals(cap);
+    shift_ = 64;
+    for (size_t c = cap; c > 1; c >>= 1) --shift_;
+    keys.swap(keys_);
+    vals.swap(vals_);
+    count_ = 0;
+    for (size_t i = 0; i < keys.size(); ++i)
+      if (keys[i] != -1) insert(keys[i], vals[i]);
+  }
+  std::vector<int64_t> keys_;
+  std::vector<Node> vals_;
+  size_t count_{0};
+  int shift_{64};
+};
+
+// The pruning rules as linear offsets of a JpsGrid (valid everywhere: a jump only stands on
+// free cells, which lie inside the source grid, and the rules look at most kPad cells away).
 class Jps {
  public:
-  Jps(const VoxelGrid& g, const Eigen::Vector3i& goal) : g_(g), t_(tables()), goal_(goal) {
-    // The same rules as linear index offsets, for cells away from the grid's border.
-    const int64_t sx = 1, sy = g.size.x(), sz = int64_t(g.size.x()) * g.size.y();
-    auto off = [&](const Eigen::Vector3i& v) { return v.x() * sx + v.y() * sy + v.z() * sz; };
-    fast_.resize(27);
-    for (int di = 0; di < 27; ++di)
-      for (const ForcedRule& r : t_.forced[di]) {
-        FastRule f{off(r.move), {}};
-        for (const auto& w : r.alts) f.alts.push_back(off(w));
-        fast_[size_t(di)].push_back(std::move(f));
+  Jps(const JpsGrid& g, int64_t goal) : c_(g.cells()), t_(tables()), goal_(goal) {
+    const int64_t sy = g.strideY(), sz = g.strideZ();
+    auto off = [&](const Eigen::Vector3i& v) { return v.x() + v.y() * sy + v.z() * sz; };
+    for (int di = 0; di < 27; ++di) {
+      step_[di] = off(t_.dirs[size_t(di)]);
+      diagonal_[di] = t_.dirs[size_t(di)].cwiseAbs().sum() >= 2;
+      rule_begin_[di] = rules_.size();
+      for (const ForcedRule& r : t_.forced[size_t(di)]) {
+        Rule f{off(r.move), dirIndex(r.move), alts_.size(), alts_.size() + r.alts.size()};
+        for (const auto& w : r.alts) alts_.push_back(off(w));
+        rules_.push_back(f);
       }
-  }
-
-  bool hasForced(const Eigen::Vector3i& n, int di) const {
-    // Rules look at most 2 cells away (the alternatives' intermediate cells).
-    if ((n.array() >= 2).all() && (n.array() < g_.size.array() - 2).all()) {
-      const uint8_t* c = g_.cells.data() + g_.index(n);
-      for (const FastRule& r : fast_[size_t(di)]) {
-        bool all_blocked = true;
-        for (const int64_t w : r.alts)
-          if (!c[w]) {
-            all_blocked = false;
-            break;
-          }
-        if (all_blocked && !c[r.move]) return true;
-      }
-      return false;
+      rule_end_[di] = rules_.size();
     }
-    for (const ForcedRule& r : t_.forced[di])
-      if (altsBlocked(n, r) && !g_.blocked(n + r.move)) return true;
-    return false;
   }
 
-  // True when every alternative route of rule r around n is blocked (bounds-checked).
-  bool altsBlocked(const Eigen::Vector3i& n, const ForcedRule& r) const {
-    for (const auto& w : r.alts)
-      if (!g_.blocked(n + w)) return false;
+  // True when every alternative route of rule r around cell n is blocked.
+  bool altsBlocked(int64_t n, size_t r) const {
+    for (size_t k = rules_[r].alt_begin; k < rules_[r].alt_end; ++k)
+      if (!c_[n + alts_[k]]) return false;
     return true;
   }
 
-  // Walks from c along dir; returns true with the jump point in out.
-  bool jump(Eigen::Vector3i c, int di, Eigen::Vector3i& out) const {
-    const Eigen::Vector3i d = t_.dirs[di];
-    const bool diagonal = d.cwiseAbs().sum() >= 2;
-    while (true) {
+  bool hasForced(int64_t n, int di) const {
+    for (size_t r = rule_begin_[di]; r < rule_end_[di]; ++r)
+      if (altsBlocked(n, r) && !c_[n + rules_[r].move]) return true;
+    return false;
+  }
+
+  // Walks from c along di; returns the jump point (and its distance in steps) or -1.
+  int64_t jump(int64_t c, int di, int* steps) const {
+    const int64_t d = step_[di];
+    for (int k = 1;; ++k) {
       c += d;
-      if (g_.blocked(c)) return false;
-      if (c == goal_ || hasForced(c, di)) {
-        out = c;
-        return true;
-      }
-      if (diagonal) {
-        Eigen::Vector3i tmp;
-        for (int sub : t_.natural[di])
-          if (sub != di && jump(c, sub, tmp)) {
-            out = c;
-            return true;
-          }
+      if (c_[c]) return -1;
+      if (c == goal_ || hasForced(c, di) || (diagonal_[di] && subJump(c, di))) {
+        *steps = k;
+        return c;
       }
     }
   }
 
-  // Successor directions of n reached by di (-1: the start, every direction).
-  void successors(const Eigen::Vector3i& n, int di, std::vector<int>& out) const {
+  // Successor directions of node n reached by di (-1: the start, every direction).
+  void successors(int64_t n, int di, std::vector<int>& out) const {
     out.clear();
     if (di < 0) {
       for (int i = 0; i < 27; ++i)
         if (i != 13) out.push_back(i);
       return;
     }
-    out = t_.natural[di];
-    for (const ForcedRule& r : t_.forced[di])
-      if (altsBlocked(n, r)) out.push_back(dirIndex(r.move));
+    out = t_.natural[size_t(di)];
+    for (size_t r = rule_begin_[di]; r < rule_end_[di]; ++r)
+      if (altsBlocked(n, r)) out.push_back(rules_[r].move_dir);
   }
 
  private:
-  struct FastRule {
+  // A diagonal move's natural sub-directions from c reach a jump point.
+  bool subJump(int64_t c, int di) const {
+    int steps;
+    for (int sub : t_.natural[size_t(di)])
+      if (sub != di && jump(c, sub, &steps) >= 0) return true;
+    return false;
+  }
+  struct Rule {
     int64_t move;
-    std::vector<int64_t> alts;
+    int move_dir;
+    size_t alt_begin, alt_end;
   };
-  const VoxelGrid& g_;
+  const uint8_t* c_;
   const DirTables& t_;
-  Eigen::Vector3i goal_;
-  std::vector<std::vector<FastRule>> fast_;
+  int64_t goal_;
+  int64_t step_[27];
+  bool diagonal_[27];
+  size_t rule_begin_[27], rule_end_[27];
+  std::vector<Rule> rules_;
+  std::vector<int64_t> alts_;
 };
 
 }  // namespace
@@ -189,7 +231,25 @@ std::vector<Eigen::Vector3i> jpsNaturalDirections(const Eigen::Vector3i& move) {
   return out;
 }
 
+JpsGrid::JpsGrid(const VoxelGrid& grid) : size_(grid.size) {
+  const Eigen::Vector3i p = size_.array() + 2 * kPad;
+  sy_ = p.x();
+  sz_ = int64_t(p.x()) * p.y();
+  cells_.assign(size_t(sz_ * p.z()), 1);
+  for (int z = 0; z < size_.z(); ++z)
+    for (int y = 0; y < size_.y(); ++y) {
+      const uint8_t* src = grid.cells.data() + grid.index({0, y, z});
+      std::copy(src, src + size_.x(), cells_.begin() + index({0, y, z}));
+    }
+}
+
 GridSearchResult jpsSearch(const VoxelGrid& grid, const Eigen::Vector3i& start, const Eigen::Vector3i& goal,
+                           double time_limit_s) {
+  if (grid.blocked(start) || grid.blocked(goal)) return GridSearchResult{};
+  return jpsSearch(JpsGrid(grid), start, goal, time_limit_s);
+}
+
+GridSearchResult jpsSearch(const JpsGrid& grid, const Eigen::Vector3i& start, const Eigen::Vector3i& goal,
                            double time_limit_s) {
   const auto t0 = std::chrono::steady_clock::now();
   GridSearchResult res;
@@ -199,60 +259,54 @@ GridSearchResult jpsSearch(const VoxelGrid& grid, const Eigen::Vector3i& start, 
     res.cells = {start};
     return res;
   }
-  struct Node {
-    double g;
-    int64_t parent;
-    int dir;
-    bool closed;
-  };
-  const Jps jps(grid, goal);
-  const DirTables& t = tables();
-  std::unordered_map<int64_t, Node> nodes;
-  nodes.reserve(4096);
-  using Entry = std::pair<double, int64_t>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
   const int64_t si = grid.index(start), gi = grid.index(goal);
-  nodes[si] = Node{0.0, -1, -1, false};
+  const Jps jps(grid, gi);
+  const DirTables& t = tables();
+  NodeMap nodes;
+  // (f, padded index): the padded index orders cells like the grid's linear index.
+  using Entry = std::pair<double, int64_t>;
+  std::vector<Entry> heap;
+  heap.reserve(4096);
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open(std::greater<Entry>(), std::move(heap));
+  nodes.insert(si, Node{0.0, -1, -1, false});
   open.push({octile(start, goal), si});
   std::vector<int> dirs;
+  bool reached = false;
   while (!open.empty()) {
     const int64_t ni = open.top().second;
     open.pop();
-    Node& node = nodes[ni];
-    if (node.closed) continue;
-    node.closed = true;
+    Node* node = nodes.find(ni);
+    if (node->closed) continue;
+    node->closed = true;
     ++res.expansions;
-    if (ni == gi) break;
+    if (ni == gi) {
+      reached = true;
+      break;
+    }
     if (time_limit_s > 0.0 && (res.expansions & 255) == 0 &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > time_limit_s) {
       res.timed_out = true;
       return res;
     }
-    const Eigen::Vector3i n = grid.cellOf(ni);
-    const double gn = node.g;
-    jps.successors(n, node.dir, dirs);
+    const double gn = node->g;
+    jps.successors(ni, node->dir, dirs);
     for (int di : dirs) {
-      Eigen::Vector3i jp;
-      if (!jps.jump(n, di, jp)) continue;
-      const int64_t ji = grid.index(jp);
-      const double steps = (jp - n).cwiseAbs().maxCoeff();
-      const double gj = gn + steps * stepCost(t.dirs[di]);
-      auto it = nodes.find(ji);
-      if (it == nodes.end()) {
-        nodes.emplace(ji, Node{gj, ni, di, false});
-      } else if (it->second.closed || gj >= it->second.g - 1e-12) {
-        continue;
-      } else {
-        it->second = Node{gj, ni, di, false};
+      int steps = 0;
+      const int64_t ji = jps.jump(ni, di, &steps);
+      if (ji < 0) continue;
+      const double gj = gn + double(steps) * stepCost(t.dirs[size_t(di)]);
+      const auto [jn, inserted] = nodes.insert(ji, Node{gj, ni, di, false});  // may move `node`
+      if (!inserted) {
+        if (jn->closed || gj >= jn->g - 1e-12) continue;
+        *jn = Node{gj, ni, di, false};
       }
-      open.push({gj + octile(jp, goal), ji});
+      open.push({gj + octile(grid.cellOf(ji), goal), ji});
     }
   }
-  auto git = nodes.find(gi);
-  if (git == nodes.end() || !git->second.closed) return res;
+  if (!reached) return res;
   res.found = true;
-  res.cost = git->second.g;
-  for (int64_t i = gi; i >= 0; i = nodes[i].parent) res.cells.push_back(grid.cellOf(i));
+  res.cost = nodes.find(gi)->g;
+  for (int64_t i = gi; i >= 0; i = nodes.find(i)->parent) res.cells.push_back(grid.cellOf(i));
   std::reverse(res.cells.begin(), res.cells.end());
   return res;
 }

@@ -254,30 +254,86 @@ VoxelGrid surfaceCells(const VoxelGrid& grid) {
   return out;
 }
 
-std::vector<int64_t> labelFreeComponents(const VoxelGrid& grid, std::vector<int>* labels) {
-  labels->assign(grid.cells.size(), -1);
-  std::vector<int64_t> sizes, queue;
-  for (int64_t seed = 0; seed < grid.numCells(); ++seed) {
-    if (grid.cells[size_t(seed)] || (*labels)[size_t(seed)] >= 0) continue;
-    const int id = int(sizes.size());
-    queue.assign(1, seed);
-    (*labels)[size_t(seed)] = id;
-    for (size_t qi = 0; qi < queue.size(); ++qi) {
-      const Eigen::Vector3i c = grid.cellOf(queue[qi]);
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
-            if (grid.blocked(n)) continue;
-            const int64_t ni = grid.index(n);
-            if ((*labels)[size_t(ni)] >= 0) continue;
-            (*labels)[size_t(ni)] = id;
-            queue.push_back(ni);
-          }
+FreeComponents::FreeComponents(const VoxelGrid& grid) : size_(grid.size) {
+  const int nx = size_.x(), ny = size_.y(), nz = size_.z();
+  const int64_t rows = int64_t(ny) * nz;
+  row_begin_.assign(size_t(rows) + 1, 0);
+  for (int64_t r = 0; r < rows; ++r) {
+    row_begin_[size_t(r)] = int64_t(runs_.size());
+    const uint8_t* c = grid.cells.data() + r * nx;
+    for (int x = 0; x < nx;) {
+      if (c[x]) {
+        ++x;
+        continue;
+      }
+      const int x0 = x;
+      while (x < nx && !c[x]) ++x;
+      runs_.push_back({x0, x - 1, -1});
     }
-    sizes.push_back(int64_t(queue.size()));
   }
-  return sizes;
+  row_begin_[size_t(rows)] = int64_t(runs_.size());
+  // Union-find over runs: two runs of rows that differ by at most one in y and z touch
+  // (26-connected) when their x ranges, one widened by a cell, overlap.
+  std::vector<int64_t> parent(runs_.size());
+  for (size_t i = 0; i < parent.size(); ++i) parent[i] = int64_t(i);
+  auto find = [&](int64_t a) {
+    while (parent[size_t(a)] != a) a = parent[size_t(a)] = parent[size_t(parent[size_t(a)])];
+    return a;
+  };
+  auto unite = [&](int64_t a, int64_t b) {
+    a = find(a), b = find(b);
+    if (a != b) parent[size_t(std::max(a, b))] = std::min(a, b);  // the root is the first run
+  };
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y) {
+      const int64_t r = int64_t(z) * ny + y;
+      // The earlier neighbour rows: (y-1, z) and (y-1 .. y+1, z-1).
+      const int nb[4][2] = {{y - 1, z}, {y - 1, z - 1}, {y, z - 1}, {y + 1, z - 1}};
+      for (const auto& q : nb) {
+        if (q[0] < 0 || q[0] >= ny || q[1] < 0) continue;
+        const int64_t o = int64_t(q[1]) * ny + q[0];
+        int64_t i = row_begin_[size_t(r)], j = row_begin_[size_t(o)];
+        const int64_t ie = row_begin_[size_t(r) + 1], je = row_begin_[size_t(o) + 1];
+        while (i < ie && j < je) {
+          const Run &a = runs_[size_t(i)], &b = runs_[size_t(j)];
+          if (a.x1 + 1 >= b.x0 && b.x1 + 1 >= a.x0) unite(i, j);
+          if (a.x1 < b.x1) ++i; else ++j;
+        }
+      }
+    }
+  // Ids in the order of the components' first runs (= first cells in linear order).
+  for (size_t i = 0; i < runs_.size(); ++i) {
+    const int64_t root = find(int64_t(i));
+    if (root == int64_t(i)) {
+      runs_[i].id = int(sizes_.size());
+      sizes_.push_back(0);
+    } else {
+      runs_[i].id = runs_[size_t(root)].id;
+    }
+    sizes_[size_t(runs_[i].id)] += runs_[i].x1 - runs_[i].x0 + 1;
+  }
+}
+
+int FreeComponents::label(const Eigen::Vector3i& c) const {
+  if (!((c.array() >= 0).all() && (c.array() < size_.array()).all())) return -1;
+  const int64_t r = int64_t(c.z()) * size_.y() + c.y();
+  const auto b = runs_.begin() + row_begin_[size_t(r)], e = runs_.begin() + row_begin_[size_t(r) + 1];
+  const auto it = std::upper_bound(b, e, c.x(), [](int x, const Run& run) { return x < run.x0; });
+  if (it == b) return -1;
+  const Run& run = *(it - 1);
+  return c.x() <= run.x1 ? run.id : -1;
+}
+
+std::vector<int64_t> labelFreeComponents(const VoxelGrid& grid, std::vector<int>* labels) {
+  const FreeComponents fc(grid);
+  labels->assign(grid.cells.size(), -1);
+  const int nx = grid.size.x();
+  for (size_t r = 0; r + 1 < fc.row_begin_.size(); ++r)
+    for (int64_t i = fc.row_begin_[r]; i < fc.row_begin_[r + 1]; ++i) {
+      const FreeComponents::Run& run = fc.runs_[size_t(i)];
+      std::fill(labels->begin() + int64_t(r) * nx + run.x0, labels->begin() + int64_t(r) * nx + run.x1 + 1, run.id);
+    }
+  return fc.sizes_;
 }
 
 }  // namespace am_mapping

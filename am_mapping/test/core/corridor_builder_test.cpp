@@ -197,7 +197,11 @@ TEST(CorridorBuilder, EachFailureStatus) {
   CorridorConfig ompl;
   ompl.method = SearchMethod::kOmplRrtConnect;
   ompl.ompl_time_limit_s = 0.05;
-  EXPECT_EQ(status(CorridorBuilder(ompl), s, {-1.5, 2.5, 1.5}), CorridorStatus::kTimeout);
+  // The sealed goal is unreachable for every method (the free components say so first); a
+  // reachable goal behind the wall with a microsecond's budget times out.
+  EXPECT_EQ(status(CorridorBuilder(ompl), s, {-1.5, 2.5, 1.5}), CorridorStatus::kUnreachable);
+  ompl.ompl_time_limit_s = 1e-6;
+  EXPECT_EQ(status(CorridorBuilder(ompl), s, g), CorridorStatus::kTimeout);
   // The end-effector goal inside the wall cannot be held by any obstacle-free polyhedron.
   EXPECT_EQ(status(jps, s, g, {Eigen::Vector3d(0.55, 0.0, 1.1)}), CorridorStatus::kDecompositionFailed);
   CorridorConfig bad;
@@ -263,6 +267,51 @@ TEST(CorridorBuilder, CacheFollowsMapChanges) {
   ASSERT_TRUE(builder.build(*map, req).ok());
   map->addBox({{0.0, -0.8, 0.5}, {0.4, 0.8, 1.5}, 0.0});  // close the opening
   EXPECT_EQ(builder.build(*map, req).status, CorridorStatus::kUnreachable);
+}
+
+TEST(CorridorBuilder, UnreachableAcrossFreeRegionsAnsweredBeforeTheSearch) {
+  // A wall with a 1.2 m x 1.0 m opening: passable at 0.4 m clearance, not at 0.6 m (the
+  // inflated opening closes), and closed for both after a map change. A search time limit of
+  // a nanosecond would turn any search into kTimeout: kUnreachable with the regions' reason
+  // shows the free components of the cached inflated grid answered first.
+  MapSpec spec;
+  spec.boxes.push_back({{0.0, -3.5, -0.5}, {0.4, -0.6, 3.0}, 0.0});
+  spec.boxes.push_back({{0.0, 0.6, -0.5}, {0.4, 3.5, 3.0}, 0.0});
+  spec.boxes.push_back({{0.0, -0.6, -0.5}, {0.4, 0.6, 0.5}, 0.0});
+  spec.boxes.push_back({{0.0, -0.6, 1.5}, {0.4, 0.6, 3.0}, 0.0});
+  auto map = OccupancyMap::fromSpec(spec);
+  CorridorRequest req;
+  req.start = {-1.5, 0.0, 1.0};
+  req.goal = {1.5, 0.0, 1.0};
+  CorridorConfig wide, narrow;
+  wide.inflation_radius = 0.6;
+  wide.jps_time_limit_s = 1e-9;
+  narrow.inflation_radius = 0.4;
+  const CorridorBuilder at06{wide}, at04{narrow};
+  const CorridorResult ok = at04.build(*map, req);
+  ASSERT_TRUE(ok.ok()) << ok.reason;
+  EXPECT_EQ(checkCorridor(*map, req, ok), "");
+  const CorridorResult far = at06.build(*map, req);
+  EXPECT_EQ(far.status, CorridorStatus::kUnreachable) << far.reason;
+  EXPECT_NE(far.reason.find("different free regions"), std::string::npos) << far.reason;
+  EXPECT_TRUE(far.polyhedra.empty());
+  // Same side of the wall at 0.6 m: one region, searched (and found) as before.
+  CorridorConfig wide_search = wide;
+  wide_search.jps_time_limit_s = 1.0;
+  CorridorRequest same = req;
+  same.goal = {-1.5, 2.0, 1.5};
+  EXPECT_TRUE(CorridorBuilder(wide_search).build(*map, same).ok());
+  // Close the opening: the cached components follow the new revision.
+  map->addBox({{0.0, -0.6, 0.5}, {0.4, 0.6, 1.5}, 0.0});
+  CorridorConfig narrow_fast = narrow;
+  narrow_fast.jps_time_limit_s = 1e-9;
+  const CorridorBuilder at04_fast{narrow_fast};
+  at04_fast.prepare(*map);
+  for (const CorridorBuilder* b : {&at04, &at04_fast}) {
+    const CorridorResult closed = b->build(*map, req);
+    EXPECT_EQ(closed.status, CorridorStatus::kUnreachable) << closed.reason;
+    EXPECT_NE(closed.reason.find("different free regions"), std::string::npos) << closed.reason;
+  }
 }
 
 TEST(SharedMap, RegistryAndLocking) {

@@ -169,3 +169,34 @@ TEST(Jps, OptimalOnLargerGridsAwayFromTheBorder) {
     expectOptimalBetweenRandomCells(g, rng, trial);
   }
 }
+
+TEST(Jps, PreparedGridGivesThePlainGridsResult) {
+  // JpsGrid pads the grid with a blocked border: paths along the border, through it, and
+  // from cells outside must be what the plain grid (out-of-grid = blocked) gives.
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 40; ++trial) {
+    VoxelGrid g = VoxelGrid::covering({0, 0, 0}, {0.1 * (4 + trial % 7), 0.1 * (3 + trial % 5), 0.1 * (2 + trial % 4)}, 0.1);
+    std::bernoulli_distribution occ(0.1 + 0.02 * trial);
+    for (auto& c : g.cells) c = occ(rng);
+    const JpsGrid jg(g);
+    EXPECT_EQ(jg.size(), g.size);
+    std::uniform_int_distribution<int> ux(-1, g.size.x()), uy(-1, g.size.y()), uz(-1, g.size.z());
+    for (int k = 0; k < 10; ++k) {
+      const Eigen::Vector3i s(ux(rng), uy(rng), uz(rng)), t(ux(rng), uy(rng), uz(rng));
+      EXPECT_EQ(jg.blocked(s), g.blocked(s));
+      const auto a = jpsSearch(jg, s, t), b = jpsSearch(g, s, t);
+      ASSERT_EQ(a.found, b.found) << "trial " << trial;
+      EXPECT_EQ(a.cells, b.cells);
+      EXPECT_EQ(a.cost, b.cost);
+      EXPECT_EQ(a.expansions, b.expansions);
+      const double best = dijkstra(g, s, t);
+      EXPECT_EQ(a.found, best >= 0.0);
+      if (a.found) {
+        EXPECT_NEAR(a.cost, best, 1e-6);
+      }
+      if (g.inside(s)) {
+        EXPECT_EQ(jg.cellOf(jg.index(s)), s);
+      }
+    }
+  }
+}
