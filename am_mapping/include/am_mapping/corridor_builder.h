@@ -43,6 +43,10 @@ struct CorridorConfig {
   /// free components of the inflated grid, cached per map revision, answer that before any
   /// search); only a very long route through a huge map could.
   double jps_time_limit_s{1.0};
+  /// cells (1 .. 16); on grids of more than 1e6 cells JPS is guided by distances on a grid this
+  /// many times coarser (jpsSearchGuided: near-shortest paths, fewer jump points on building
+  /// maps); 1 = always the exact shortest-path search. Smaller grids always search exactly.
+  int jps_coarse_factor{4};
   /// Validates; empty when fine, else the reason naming the field and value.
   std::string validate() const;
 };
@@ -86,7 +90,7 @@ class CorridorBuilder {
 
  private:
   struct Cache;
-  static void refresh(Cache& cache, const OccupancyMap& map, double inflation_radius);
+  static void refresh(Cache& cache, const OccupancyMap& map, double inflation_radius, int coarse_factor);
   CorridorConfig config_;
   std::shared_ptr<Cache> cache_;
 };

@@ -55,6 +55,20 @@ GridSearchResult jpsSearch(const JpsGrid& grid, const Eigen::Vector3i& start, co
 GridSearchResult jpsSearch(const VoxelGrid& grid, const Eigen::Vector3i& start, const Eigen::Vector3i& goal,
                            double time_limit_s = 0.0);
 
+/// A grid `factor` times coarser per axis for jpsSearchGuided(): coarse cell b covers fine
+/// cells factor * b .. factor * b + factor - 1 and is free when any of them is free
+/// (optimistic: every fine path maps onto a coarse one, so the coarse search cannot miss).
+VoxelGrid coarsenFree(const VoxelGrid& fine, int factor);
+
+/// Near-shortest path for large grids: jpsSearch on `fine` with a heuristic that knows the
+/// detours, factor * (the 26-connected distance of the cell's block to the goal's block in
+/// `coarse` = coarsenFree(fine, factor), by Dijkstra) less one block, or the octile distance
+/// when larger. That estimate may exceed the true remaining cost by a little, so the path is
+/// near-shortest (geb079 routes: within 0.3 % of the shortest, about half the jump points);
+/// found / cells / cost / timed_out as for jpsSearch. Deterministic.
+GridSearchResult jpsSearchGuided(const JpsGrid& fine, const JpsGrid& coarse, int factor, const Eigen::Vector3i& start,
+                                 const Eigen::Vector3i& goal, double time_limit_s = 0.0);
+
 /// Neighbour-pruning tables (exposed for tests): the natural successor directions of a
 /// move, as offsets. For an unobstructed grid these are the non-zero sub-vectors of it.
 std::vector<Eigen::Vector3i> jpsNaturalDirections(const Eigen::Vector3i& move);

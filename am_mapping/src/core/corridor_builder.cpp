@@ -68,6 +68,8 @@ std::string CorridorConfig::validate() const {
   if (!(shrink_distance >= 0.0)) why << "shrink_distance must be >= 0 (got " << shrink_distance << "); ";
   if (!(ompl_time_limit_s > 0.0)) why << "ompl_time_limit_s must be > 0 (got " << ompl_time_limit_s << "); ";
   if (!(jps_time_limit_s > 0.0)) why << "jps_time_limit_s must be > 0 (got " << jps_time_limit_s << "); ";
+  if (jps_coarse_factor < 1 || jps_coarse_factor > 16)
+    why << "jps_coarse_factor must be in 1 .. 16 (got " << jps_coarse_factor << "); ";
   return why.str();
 }
 
@@ -78,7 +80,12 @@ struct CorridorBuilder::Cache {
   std::shared_ptr<const VoxelGrid> occupied, inflated, surface;
   std::shared_ptr<const FreeComponents> components;  ///< of `inflated`
   std::shared_ptr<const JpsGrid> jps;                ///< `inflated`, prepared for jpsSearch
+  std::shared_ptr<const JpsGrid> coarse;  ///< coarsenFree(inflated), when the search is guided
 };
+
+namespace {
+constexpr int64_t kGuidedMinCells = 1000000;  // smaller grids: the exact search is fast anyway
+}  // namespace
 
 CorridorBuilder::CorridorBuilder(const CorridorConfig& config) : config_(config), cache_(std::make_shared<Cache>()) {
   const std::string why = config.validate();
@@ -334,19 +341,22 @@ bool omplSearch(const VoxelGrid& g, const Eigen::Vector3d& s, const Eigen::Vecto
 
 }  // namespace
 
-void CorridorBuilder::refresh(Cache& cache, const OccupancyMap& map, double inflation_radius) {
+void CorridorBuilder::refresh(Cache& cache, const OccupancyMap& map, double inflation_radius, int coarse_factor) {
   if (cache.occupied && cache.revision == map.revision()) return;
   cache.occupied = map.occupancyGrid();
   cache.inflated = std::make_shared<VoxelGrid>(inflate(*cache.occupied, inflation_radius));
   cache.surface = std::make_shared<VoxelGrid>(surfaceCells(*cache.occupied));
   cache.components = std::make_shared<FreeComponents>(*cache.inflated);
   cache.jps = std::make_shared<JpsGrid>(*cache.inflated);
+  cache.coarse.reset();
+  if (coarse_factor > 1 && cache.inflated->numCells() > kGuidedMinCells)
+    cache.coarse = std::make_shared<JpsGrid>(coarsenFree(*cache.inflated, coarse_factor));
   cache.revision = map.revision();
 }
 
 void CorridorBuilder::prepare(const OccupancyMap& map) const {
   std::lock_guard<std::mutex> lock(cache_->mutex);
-  refresh(*cache_, map, config_.inflation_radius);
+  refresh(*cache_, map, config_.inflation_radius, config_.jps_coarse_factor);
 }
 
 CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorRequest& req) const {
@@ -363,15 +373,16 @@ CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorReq
   // Derived grids, once per map revision.
   std::shared_ptr<const VoxelGrid> occ, infl, surf;
   std::shared_ptr<const FreeComponents> comps;
-  std::shared_ptr<const JpsGrid> jgrid;
+  std::shared_ptr<const JpsGrid> jgrid, coarse;
   {
     std::lock_guard<std::mutex> lock(cache_->mutex);
-    refresh(*cache_, map, config_.inflation_radius);
+    refresh(*cache_, map, config_.inflation_radius, config_.jps_coarse_factor);
     occ = cache_->occupied;
     infl = cache_->inflated;
     surf = cache_->surface;
     comps = cache_->components;
     jgrid = cache_->jps;
+    coarse = cache_->coarse;
   }
 
   const Eigen::Vector3i gmax = occ->size - Eigen::Vector3i::Ones();
@@ -414,7 +425,10 @@ CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorReq
 
   std::vector<Eigen::Vector3d> mid;  // search path from s to t
   if (config_.method == SearchMethod::kJps) {
-    const GridSearchResult r = jpsSearch(*jgrid, infl->cellAt(s), infl->cellAt(t), config_.jps_time_limit_s);
+    const GridSearchResult r =
+        coarse ? jpsSearchGuided(*jgrid, *coarse, config_.jps_coarse_factor, infl->cellAt(s), infl->cellAt(t),
+                                 config_.jps_time_limit_s)
+               : jpsSearch(*jgrid, infl->cellAt(s), infl->cellAt(t), config_.jps_time_limit_s);
     if (r.timed_out) {
       res.search_time_ms = msSince(t0);
       return fail(CorridorStatus::kTimeout, "JPS found no path from " + fmt(req.start) + " to " + fmt(req.goal) +

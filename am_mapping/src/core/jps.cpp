@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <queue>
 #include <tuple>
 
@@ -249,8 +250,12 @@ GridSearchResult jpsSearch(const VoxelGrid& grid, const Eigen::Vector3i& start, 
   return jpsSearch(JpsGrid(grid), start, goal, time_limit_s);
 }
 
-GridSearchResult jpsSearch(const JpsGrid& grid, const Eigen::Vector3i& start, const Eigen::Vector3i& goal,
-                           double time_limit_s) {
+namespace {
+
+// The search; h(cell) estimates the cost (cells) from a cell to the goal.
+template <class Heuristic>
+GridSearchResult search(const JpsGrid& grid, const Eigen::Vector3i& start, const Eigen::Vector3i& goal,
+                        double time_limit_s, const Heuristic& h) {
   const auto t0 = std::chrono::steady_clock::now();
   GridSearchResult res;
   if (grid.blocked(start) || grid.blocked(goal)) return res;
@@ -269,7 +274,7 @@ GridSearchResult jpsSearch(const JpsGrid& grid, const Eigen::Vector3i& start, co
   heap.reserve(4096);
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open(std::greater<Entry>(), std::move(heap));
   nodes.insert(si, Node{0.0, -1, -1, false});
-  open.push({octile(start, goal), si});
+  open.push({h(start), si});
   std::vector<int> dirs;
   bool reached = false;
   while (!open.empty()) {
@@ -300,7 +305,7 @@ GridSearchResult jpsSearch(const JpsGrid& grid, const Eigen::Vector3i& start, co
         if (jn->closed || gj >= jn->g - 1e-12) continue;
         *jn = Node{gj, ni, di, false};
       }
-      open.push({gj + octile(grid.cellOf(ji), goal), ji});
+      open.push({gj + h(grid.cellOf(ji)), ji});
     }
   }
   if (!reached) return res;
@@ -309,6 +314,79 @@ GridSearchResult jpsSearch(const JpsGrid& grid, const Eigen::Vector3i& start, co
   for (int64_t i = gi; i >= 0; i = nodes.find(i)->parent) res.cells.push_back(grid.cellOf(i));
   std::reverse(res.cells.begin(), res.cells.end());
   return res;
+}
+
+}  // namespace
+
+GridSearchResult jpsSearch(const JpsGrid& grid, const Eigen::Vector3i& start, const Eigen::Vector3i& goal,
+                           double time_limit_s) {
+  return search(grid, start, goal, time_limit_s, [&](const Eigen::Vector3i& c) { return octile(c, goal); });
+}
+
+VoxelGrid coarsenFree(const VoxelGrid& fine, int factor) {
+  VoxelGrid c;
+  c.resolution = fine.resolution * factor;
+  c.offset = Eigen::Vector3i::Zero();  // local indices only: coarse b covers fine factor * b ..
+  c.size = (fine.size + Eigen::Vector3i::Constant(factor - 1)) / factor;
+  c.cells.assign(size_t(c.numCells()), 1);
+  for (int z = 0; z < fine.size.z(); ++z)
+    for (int y = 0; y < fine.size.y(); ++y) {
+      const uint8_t* row = fine.cells.data() + fine.index({0, y, z});
+      uint8_t* crow = c.cells.data() + c.index({0, y / factor, z / factor});
+      for (int x = 0; x < fine.size.x(); ++x)
+        if (!row[x]) crow[x / factor] = 0;
+    }
+  return c;
+}
+
+GridSearchResult jpsSearchGuided(const JpsGrid& fine, const JpsGrid& coarse, int factor, const Eigen::Vector3i& start,
+                                 const Eigen::Vector3i& goal, double time_limit_s) {
+  if (factor <= 1 || fine.blocked(start) || fine.blocked(goal) || start == goal)
+    return jpsSearch(fine, start, goal, time_limit_s);
+  auto down = [&](const Eigen::Vector3i& c) {
+    return Eigen::Vector3i(c.x() / factor, c.y() / factor, c.z() / factor);  // local cells are >= 0
+  };
+  // Coarse distances to the goal's block (Dijkstra, 26-connected, in coarse cells).
+  const int64_t n = coarse.strideZ() * (coarse.size().z() + 2 * JpsGrid::kPad);
+  std::vector<float> dist(size_t(n), std::numeric_limits<float>::infinity());
+  const DirTables& t = tables();
+  int64_t off[27];
+  float len[27];
+  for (int di = 0; di < 27; ++di) {
+    const Eigen::Vector3i& d = t.dirs[size_t(di)];
+    off[di] = d.x() + d.y() * coarse.strideY() + d.z() * coarse.strideZ();
+    len[di] = float(stepCost(d));
+  }
+  using Entry = std::pair<float, int64_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> q;
+  const int64_t g0 = coarse.index(down(goal));
+  dist[size_t(g0)] = 0.0f;
+  q.push({0.0f, g0});
+  const uint8_t* cc = coarse.cells();
+  while (!q.empty()) {
+    const auto [d, i] = q.top();
+    q.pop();
+    if (d > dist[size_t(i)]) continue;
+    for (int di = 0; di < 27; ++di) {
+      if (di == 13) continue;
+      const int64_t j = i + off[di];
+      if (cc[j]) continue;
+      const float nd = d + len[di];
+      if (nd < dist[size_t(j)]) {
+        dist[size_t(j)] = nd;
+        q.push({nd, j});
+      }
+    }
+  }
+  // Coarse distance in fine cells, less a block (a fine cell may lie anywhere in its block): a
+  // close estimate of the detours that the straight-line octile bound ignores. Not strictly a
+  // lower bound (coarse moves between blocks can cost more than the fine moves), hence near-
+  // shortest rather than shortest paths.
+  const double slack = factor;
+  return search(fine, start, goal, time_limit_s, [&](const Eigen::Vector3i& c) {
+    const double hc = factor * double(dist[size_t(coarse.index(down(c)))]) - slack;
+    return std::max(octile(c, goal), hc);
+  });
 }
 
 }  // namespace am_mapping

@@ -207,6 +207,9 @@ TEST(CorridorBuilder, EachFailureStatus) {
   CorridorConfig bad;
   bad.inflation_radius = -1.0;
   EXPECT_THROW(CorridorBuilder{bad}, std::invalid_argument);
+  CorridorConfig bad_factor;
+  bad_factor.jps_coarse_factor = 0;
+  EXPECT_THROW(CorridorBuilder{bad_factor}, std::invalid_argument);
 }
 
 TEST(CorridorBuilder, ShrinkKeepsEveryVoxelThatFarOutside) {

@@ -200,3 +200,60 @@ TEST(Jps, PreparedGridGivesThePlainGridsResult) {
     }
   }
 }
+
+TEST(Jps, CoarseGridIsFreeWhereAnyFineCellIs) {
+  std::mt19937 rng(8);
+  VoxelGrid g = VoxelGrid::covering({0, 0, 0}, {1.09, 0.79, 0.59}, 0.1);  // 11 x 8 x 6: partial blocks
+  std::bernoulli_distribution occ(0.9);
+  for (auto& c : g.cells) c = occ(rng);
+  for (int f : {2, 3, 4}) {
+    const VoxelGrid c = coarsenFree(g, f);
+    ASSERT_EQ(c.size, ((g.size.array() + f - 1) / f).matrix());
+    for (int64_t i = 0; i < c.numCells(); ++i) {
+      const Eigen::Vector3i b = c.cellOf(i);
+      bool any_free = false;
+      for (int64_t k = 0; k < g.numCells(); ++k)
+        if (g.cellOf(k).x() / f == b.x() && g.cellOf(k).y() / f == b.y() && g.cellOf(k).z() / f == b.z())
+          any_free = any_free || !g.cells[size_t(k)];
+      EXPECT_EQ(c.cells[size_t(i)] == 0, any_free) << "factor " << f << " block " << b.transpose();
+    }
+  }
+}
+
+TEST(Jps, GuidedSearchFindsNearShortestValidPaths) {
+  // Rooms behind walls with holes (detours the coarse distances know about) and clutter.
+  std::mt19937 rng(21);
+  int found = 0;
+  double worst = 1.0;
+  for (int trial = 0; trial < 60; ++trial) {
+    VoxelGrid g = VoxelGrid::covering({0, 0, 0}, {2.99, 1.99, 0.99}, 0.1);
+    std::bernoulli_distribution occ(0.02 * (trial % 8));
+    for (auto& c : g.cells) c = occ(rng);
+    for (int x : {8, 16, 24})
+      for (int z = 0; z < g.size.z(); ++z)
+        for (int y = 0; y < g.size.y(); ++y) g.cells[size_t(g.index({x, y, z}))] = !(y == (x * 7 + trial) % 20 && z < 4);
+    std::uniform_int_distribution<int> ux(0, g.size.x() - 1), uy(0, g.size.y() - 1), uz(0, g.size.z() - 1);
+    const Eigen::Vector3i s(ux(rng), uy(rng), uz(rng)), t(ux(rng), uy(rng), uz(rng));
+    g.cells[size_t(g.index(s))] = 0;
+    g.cells[size_t(g.index(t))] = 0;
+    const JpsGrid fine(g);
+    const int f = 2 + trial % 3;
+    const JpsGrid coarse(coarsenFree(g, f));
+    const double best = dijkstra(g, s, t);
+    const auto r = jpsSearchGuided(fine, coarse, f, s, t);
+    ASSERT_EQ(r.found, best >= 0.0) << "trial " << trial;
+    EXPECT_FALSE(r.timed_out);
+    if (!r.found) continue;
+    ++found;
+    EXPECT_EQ(r.cells.front(), s);
+    EXPECT_EQ(r.cells.back(), t);
+    EXPECT_NEAR(walk(g, r.cells), r.cost, 1e-6) << "trial " << trial;  // a valid free path
+    EXPECT_GE(r.cost, best - 1e-6);
+    EXPECT_LE(r.cost, 1.05 * best + 1e-6) << "trial " << trial;
+    worst = std::max(worst, r.cost / std::max(best, 1e-9));
+    // Factor 1 is the exact search.
+    EXPECT_EQ(jpsSearchGuided(fine, fine, 1, s, t).cost, jpsSearch(fine, s, t).cost);
+  }
+  EXPECT_GT(found, 20);
+  RecordProperty("worst_cost_ratio", std::to_string(worst));
+}
