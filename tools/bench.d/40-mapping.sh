@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Stage mapping: am_bench_mapping's figures (corridor time on the S1 and S2 maps, distance
+# Stage mapping: am_bench_mapping's figures (corridor time on the S1 and S2 maps, geb079 routes
+# between random free points with exact and guided JPS at 0.40 / 0.60 m, distance
 # queries, 20,000-point cloud insertion), medians of 21 repeats, one row per printed line.
 # and the real building map shipped in the repository (am_mapping/test/data/geb079.bt; set
 # GEB079='' to skip it).

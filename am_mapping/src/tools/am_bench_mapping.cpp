@@ -4,7 +4,8 @@
 // boxes); --geb079: the map file (default: the repository's am_mapping/test/data/geb079.bt);
 // --geb079 '' skips the geb079 figures.
 // Figures: corridor time for the S1 and S2 maps (REFERENCE.md section 3), load + corridor
-// on geb079.bt between its two far ends, insertion of a 20,000-point cloud at 5 m range.
+// on geb079.bt between its two far ends, corridors on geb079 routes between random free points
+// (exact and guided JPS), insertion of a 20,000-point cloud at 5 m range.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -109,6 +110,79 @@ void corridorCase(const char* name, const MapSpec& spec, const Eigen::Vector3d& 
   if (!r.ok()) std::printf("         reason: %s\n", r.reason.c_str());
 }
 
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * double(v.size() - 1);
+  const size_t i = size_t(pos);
+  return i + 1 < v.size() ? v[i] + (pos - double(i)) * (v[i + 1] - v[i]) : v[i];
+}
+
+void routeCases(const std::string& geb, int routes) {
+  const auto map = OccupancyMap::loadBt(geb);
+  const Eigen::Vector3d anchor(-5.6, 0.0, 1.1);
+  const VoxelGrid pick = inflate(*map->occupancyGrid(), 0.4);
+  std::vector<int> labels;
+  labelFreeComponents(pick, &labels);
+  if (pick.blockedAt(anchor)) {
+    std::printf("geb079 routes: the hallway anchor %s is not free\n", fmtv(anchor).c_str());
+    return;
+  }
+  const int comp = labels[size_t(pick.index(pick.cellAt(anchor)))];
+  std::vector<Eigen::Vector3d> cells;
+  for (int64_t i = 0; i < pick.numCells(); ++i) {
+    if (labels[size_t(i)] != comp) continue;
+    const Eigen::Vector3d p = pick.centre(pick.cellOf(i));
+    if (std::abs(p.z() - anchor.z()) <= 0.4) cells.push_back(p);
+  }
+  std::mt19937 rng(12);
+  std::uniform_int_distribution<size_t> any(0, cells.size() - 1);
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pairs;
+  while (int(pairs.size()) < routes) {
+    const Eigen::Vector3d a = cells[any(rng)], b = cells[any(rng)];
+    if ((a - b).norm() >= 15.0) pairs.emplace_back(a, b);
+  }
+  std::printf("geb079 grid %d x %d x %d cells; routes: %zu pairs >= 15 m\n", pick.size.x(), pick.size.y(),
+              pick.size.z(), pairs.size());
+  for (const double clearance : {0.4, 0.6})
+    for (const int factor : {1, 4}) {
+      CorridorConfig cfg;
+      cfg.inflation_radius = clearance;
+      cfg.jps_coarse_factor = factor;
+      const CorridorBuilder builder{cfg};
+      auto t0 = Clock::now();
+      builder.prepare(*map);
+      const double prep = ms(t0, Clock::now());
+      std::vector<double> ok_ms, fail_ms;
+      double length = 0.0;
+      int ok = 0, unreachable = 0, timeout = 0, other = 0;
+      for (const auto& [a, b] : pairs) {
+        CorridorRequest req;
+        req.start = a;
+        req.goal = b;
+        req.start_keep_points = hullAt(a);
+        req.goal_keep_points = hullAt(b);
+        const auto t1 = Clock::now();
+        const CorridorResult r = builder.build(*map, req);
+        const double t = ms(t1, Clock::now());
+        if (r.ok()) {
+          ++ok;
+          ok_ms.push_back(t);
+          for (size_t k = 1; k < r.path.size(); ++k) length += (r.path[k] - r.path[k - 1]).norm();
+        } else {
+          (r.status == CorridorStatus::kUnreachable ? unreachable : r.status == CorridorStatus::kTimeout ? timeout : other) += 1;
+          fail_ms.push_back(t);
+        }
+      }
+      std::printf("geb079 routes clearance %.2f m, %s: prepare %.1f ms; %d corridors: median %.1f ms, p95 %.1f ms,"
+                  " path %.2f m in all; failures: %d unreachable, %d timeouts, %d other (median %.1f ms, max %.1f ms)"
+                  "  [target p95 <= 100 ms]\n",
+                  clearance, factor > 1 ? "guided JPS (coarse factor 4)" : "exact JPS", prep, ok, quantile(ok_ms, 0.5),
+                  quantile(ok_ms, 0.95), length, unreachable, timeout, other, quantile(fail_ms, 0.5),
+                  quantile(fail_ms, 1.0));
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -184,6 +258,13 @@ int main(int argc, char** argv) {
       if (!r.ok()) std::printf("         reason: %s\n", r.reason.c_str());
     }
   }
+
+  // geb079 routes: seeded random pairs of free points at least 15 m apart at flight height
+  // (z 0.7 .. 1.5 m) in the central hallway's free component at 0.4 m, as the building family
+  // of am_bench_families draws them; corridors at the planner's two first search clearances
+  // (0.40 m: polyhedron, 0.60 m: sphere) with the per-clearance grids prepared (once per map
+  // revision in the planner). Unreachable pairs (mostly at 0.60 m) must be answered fast.
+  if (!geb.empty()) routeCases(geb, 24);
 
   // distanceToObstacle, as the planner's clearance checks call it (S2 map, cap 1 m).
   {
