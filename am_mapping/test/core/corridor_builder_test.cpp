@@ -254,14 +254,21 @@ TEST(CorridorBuilder, StartInsideTheInflationMarginEscapes) {
   EXPECT_EQ(checkCorridor(*map, req, r), "");
 }
 
-TEST(CorridorBuilder, CacheFollowsMapChanges) {
+namespace {
+// A full-height wall at x in [0, 0.4] with one opening, y in [-half_width, half_width] and
+// z in [0.5, 1.5].
+MapSpec wallWithOpening(double half_width) {
   MapSpec spec;
-  // A full-height wall at x in [0, 0.4] with one opening around y = 0.
-  spec.boxes.push_back({{0.0, -3.5, -0.5}, {0.4, -0.8, 3.0}, 0.0});
-  spec.boxes.push_back({{0.0, 0.8, -0.5}, {0.4, 3.5, 3.0}, 0.0});
-  spec.boxes.push_back({{0.0, -0.8, -0.5}, {0.4, 0.8, 0.5}, 0.0});
-  spec.boxes.push_back({{0.0, -0.8, 1.5}, {0.4, 0.8, 3.0}, 0.0});
-  auto map = OccupancyMap::fromSpec(spec);
+  spec.boxes.push_back({{0.0, -3.5, -0.5}, {0.4, -half_width, 3.0}, 0.0});
+  spec.boxes.push_back({{0.0, half_width, -0.5}, {0.4, 3.5, 3.0}, 0.0});
+  spec.boxes.push_back({{0.0, -half_width, -0.5}, {0.4, half_width, 0.5}, 0.0});
+  spec.boxes.push_back({{0.0, -half_width, 1.5}, {0.4, half_width, 3.0}, 0.0});
+  return spec;
+}
+}  // namespace
+
+TEST(CorridorBuilder, CacheFollowsMapChanges) {
+  auto map = OccupancyMap::fromSpec(wallWithOpening(0.8));
   const CorridorBuilder builder{CorridorConfig{}};
   CorridorRequest req;
   req.start = {-1.5, 0.0, 1.0};
@@ -277,12 +284,7 @@ TEST(CorridorBuilder, UnreachableAcrossFreeRegionsAnsweredBeforeTheSearch) {
   // inflated opening closes), and closed for both after a map change. A search time limit of
   // a nanosecond would turn any search into kTimeout: kUnreachable with the regions' reason
   // shows the free components of the cached inflated grid answered first.
-  MapSpec spec;
-  spec.boxes.push_back({{0.0, -3.5, -0.5}, {0.4, -0.6, 3.0}, 0.0});
-  spec.boxes.push_back({{0.0, 0.6, -0.5}, {0.4, 3.5, 3.0}, 0.0});
-  spec.boxes.push_back({{0.0, -0.6, -0.5}, {0.4, 0.6, 0.5}, 0.0});
-  spec.boxes.push_back({{0.0, -0.6, 1.5}, {0.4, 0.6, 3.0}, 0.0});
-  auto map = OccupancyMap::fromSpec(spec);
+  auto map = OccupancyMap::fromSpec(wallWithOpening(0.6));
   CorridorRequest req;
   req.start = {-1.5, 0.0, 1.0};
   req.goal = {1.5, 0.0, 1.0};
