@@ -120,7 +120,7 @@ Eigen::VectorXd SlsqpScaling::dzdu(const Eigen::VectorXd& z) const {
 
 SolveOutcome runSlsqp(CoupledNlp& nlp, const std::vector<SamplePoint>& samples, const std::set<std::pair<int, int>>& active,
                       const Eigen::VectorXd& lb, const Eigen::VectorXd& ub, const SlsqpScaling& scaling,
-                      Eigen::VectorXd* z, int max_evals, double max_time_s) {
+                      Eigen::VectorXd* z, int max_evals, double max_time_s, double ftol_rel) {
   SolveOutcome out;
   SolveContext ctx;
   ctx.nlp = &nlp;
@@ -144,9 +144,7 @@ SolveOutcome runSlsqp(CoupledNlp& nlp, const std::vector<SamplePoint>& samples, 
     std::vector<double> tol(m, 1e-7);
     nlopt_add_inequality_mconstraint(opt, m, constraintCb, &ctx, tol.data());
   }
-  // 1e-4 of the cost: the last digits of an optimum are worth less than the evaluations they
-  // take (1e-5 took about twice as many for a T shorter by under 1.5 %).
-  nlopt_set_ftol_rel(opt, 1e-4);
+  nlopt_set_ftol_rel(opt, ftol_rel);
   nlopt_set_xtol_rel(opt, 1e-6);
   nlopt_set_maxeval(opt, std::max(1, max_evals));
   nlopt_set_maxtime(opt, std::max(1e-3, max_time_s));

@@ -38,8 +38,11 @@ struct SlsqpScaling {
 
 /// One SLSQP run from *z (clamped to [lb, ub]) on the rows `active` ((sample, local row)
 /// pairs) plus the terminal rows; the solver sees u (see SlsqpScaling). *z gets the last iterate.
+/// ftol_rel: relative cost change that ends the run; 1e-4 by default, as the last digits of an
+/// optimum are worth less than the evaluations they take (1e-5 took about twice as many for a
+/// T shorter by under 1.5 %).
 SolveOutcome runSlsqp(CoupledNlp& nlp, const std::vector<SamplePoint>& samples, const std::set<std::pair<int, int>>& active,
                       const Eigen::VectorXd& lb, const Eigen::VectorXd& ub, const SlsqpScaling& scaling,
-                      Eigen::VectorXd* z, int max_evals, double max_time_s);
+                      Eigen::VectorXd* z, int max_evals, double max_time_s, double ftol_rel = 1e-4);
 
 }  // namespace am_planning::detail

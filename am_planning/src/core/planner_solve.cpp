@@ -393,6 +393,10 @@ bool PlanRun::solveNlp(const NlpProblem& prob, const EndChoice& end, NlpSolution
 
   DenseCheck dc;
   const int max_rounds = 8;
+  // NLopt 2.6.1's SLSQP also stops on the cost tolerance at an infeasible iterate; after a
+  // round that ended infeasible, the next one runs with a much tighter tolerance so that it
+  // keeps going until the constraints are met.
+  double ftol_rel = 1e-4;
   int stalls = 0;
   for (int round = 0; round < max_rounds; ++round) {
     if (remaining() <= 0.0) {
@@ -401,7 +405,7 @@ bool PlanRun::solveNlp(const NlpProblem& prob, const EndChoice& end, NlpSolution
       return false;
     }
     const auto t_nlp = Clock::now();
-    const SolveOutcome so = runSlsqp(nlp, samples, active, lb, ub, scale, &z, cfg_.max_iterations, remaining());
+    const SolveOutcome so = runSlsqp(nlp, samples, active, lb, ub, scale, &z, cfg_.max_iterations, remaining(), ftol_rel);
     result_.stats.nlp_time_ms += msSince(t_nlp);
     result_.stats.iterations += so.evals;
     if (!so.error.empty()) {
@@ -461,6 +465,7 @@ bool PlanRun::solveNlp(const NlpProblem& prob, const EndChoice& end, NlpSolution
       for (const auto& w : dc.worst) std::fprintf(stderr, "  dense worst: seg %d frac %.4f\n", w.segment, w.fraction);
     }
     if (!violated) break;
+    ftol_rel = 1e-7;
     // Only the sampled rows are short, by less than their extra inner margin (sample_margin),
     // while the continuous trajectory itself keeps the required clearance and limits: that
     // is what verify() and the exact audit certify, so let them decide instead of failing
