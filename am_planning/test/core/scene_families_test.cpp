@@ -15,17 +15,14 @@
 #include "am_planning/planner.h"
 #include "am_planning/scene_families.h"
 #include "am_planning/trajectory_audit.h"
+#include "family_test_support.h"
 
 using namespace am_planning;
 namespace fam = am_planning::families;
 
 namespace {
 
-fam::FamilyConfig familyConfig() {
-  fam::FamilyConfig fc;
-  fc.robot = io::loadRobotConfig(std::string(AM_CONFIG_DIR) + "/robot.yaml");
-  return fc;
-}
+using am_planning::test::familyConfig;
 
 /// The generator's promise, checked independently: the level hull along the known motion is
 /// clear of the obstacles (grown by the clearance; for boxes also by one voxel), and the
@@ -52,9 +49,7 @@ void expectFeasibleByConstruction(const fam::FamilyConfig& fc, const fam::SceneI
 
 /// Plans with the shipped defaults (generous caps) and audits the result exactly.
 void expectPlannedSafely(const fam::FamilyConfig& fc, const fam::SceneInstance& s) {
-  PlannerConfig pc;
-  pc.max_solve_time_s = 60.0;
-  pc.corridor.jps_time_limit_s = 60.0;
+  const PlannerConfig pc = am_planning::test::generousPlannerConfig();
   const PlanResult r = CoupledPlanner(fc.robot, pc).plan(s.request, *s.occupancy);
   ASSERT_TRUE(r.ok()) << s.family << " seed " << s.seed << " (" << s.label << "): " << toString(r.status) << ": "
                       << r.reason;

@@ -8,28 +8,18 @@
 #include <cmath>
 #include <string>
 
-#include "am_planning/io/robot_config_yaml.h"
 #include "am_planning/planner.h"
 #include "am_planning/scene_families.h"
 #include "am_planning/trajectory_audit.h"
+#include "family_test_support.h"
 
 using namespace am_planning;
 namespace fam = am_planning::families;
 
 namespace {
 
-fam::FamilyConfig familyConfig() {
-  fam::FamilyConfig fc;
-  fc.robot = io::loadRobotConfig(std::string(AM_CONFIG_DIR) + "/robot.yaml");
-  return fc;
-}
-
-PlannerConfig generous() {
-  PlannerConfig pc;
-  pc.max_solve_time_s = 60.0;
-  pc.corridor.jps_time_limit_s = 60.0;
-  return pc;
-}
+using am_planning::test::familyConfig;
+using am_planning::test::generousPlannerConfig;
 
 /// Largest jump of derivatives 0..k of p across its segment boundaries.
 double largestJump(const PiecewisePolynomial& p, int k) {
@@ -52,7 +42,7 @@ TEST(WindowedSolve, LongSlalomIsOneContinuousAuditedTrajectory) {
   const fam::FamilyConfig fc = familyConfig();
   for (uint32_t seed : {7001u, 7002u}) {
     const fam::SceneInstance s = fam::makeSlalom(fc, seed, 7);
-    const PlannerConfig pc = generous();
+    const PlannerConfig pc = generousPlannerConfig();
     const PlanResult r = CoupledPlanner(fc.robot, pc).plan(s.request, *s.occupancy);
     ASSERT_TRUE(r.ok()) << s.label << ": " << toString(r.status) << ": " << r.reason;
     EXPECT_GT(r.stats.segments, pc.window_segments);
@@ -79,11 +69,11 @@ TEST(WindowedSolve, LongSlalomIsOneContinuousAuditedTrajectory) {
 TEST(WindowedSolve, ArrivalTimeStaysNearTheSingleNlp) {
   const fam::FamilyConfig fc = familyConfig();
   const fam::SceneInstance s = fam::makeSlalom(fc, 7003u, 3);
-  PlannerConfig one = generous();
+  PlannerConfig one = generousPlannerConfig();
   one.window_segments = 0;
   const PlanResult single = CoupledPlanner(fc.robot, one).plan(s.request, *s.occupancy);
   ASSERT_TRUE(single.ok()) << single.reason;
-  const PlannerConfig win = generous();  // the shipped windows: 4 segments, 2 kept
+  const PlannerConfig win = generousPlannerConfig();  // the shipped windows: 4 segments, 2 kept
   const PlanResult windowed = CoupledPlanner(fc.robot, win).plan(s.request, *s.occupancy);
   ASSERT_TRUE(windowed.ok()) << windowed.reason;
   EXPECT_EQ(single.stats.windows, 0);
