@@ -25,6 +25,7 @@ float64 audit_time_ms           # time spent in the audit (part of total_time_ms
 # planner.corridor.inflation_radius down to what the hull passes), and how many were tried.
 float64 search_clearance_m      # m
 uint32 corridor_attempts
+bool corridor_regrown           # grown again holding the hull along its segments: an overlap of the first corridor was too thin for the hull at any yaw
 # Windowed solve (issue 12): long corridors are solved as consecutive coupled NLPs over a few
 # segments each (planner.window_segments); 0 = one NLP over the whole corridor.
 uint32 windows

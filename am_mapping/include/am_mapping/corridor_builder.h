@@ -59,6 +59,16 @@ struct CorridorRequest {
   /// Points (m) that must lie inside the LAST polyhedron, e.g. the goal robot hull and
   /// the end-effector goal, so the whole robot fits where the arm reaches the goal.
   std::vector<Eigen::Vector3d> goal_keep_points;
+  /// Robot shapes around a path point, each as offsets (m, world axes), the most generous
+  /// first (e.g. the robot hull swept over every yaw, then the hull at one yaw or another).
+  /// When given, each polyhedron is grown to also hold the first shape that fits placed at both
+  /// ends of its path segment (none where none fits: a tight search clearance, an opening the
+  /// robot passes only in some attitude). By convexity it then holds that shape all along the
+  /// segment, and two consecutive ones that hold the same shape share it at their junction:
+  /// the robot fits across the join, not only a point. It costs more, smaller polyhedra, so a
+  /// caller asks for it when a corridor grown without shapes has an overlap too thin for the
+  /// robot (the planner does). Empty: polyhedra around the path alone.
+  std::vector<std::vector<Eigen::Vector3d>> path_shapes;
 };
 
 struct CorridorResult {
@@ -71,6 +81,7 @@ struct CorridorResult {
   /// (path.size() need not be polyhedra.size() + 1: segments already covered by the
   /// previous polyhedron are merged, and keep points may get a polyhedron of their own.)
   std::vector<Eigen::Vector3d> junctions;
+  int polyhedra_holding_shape{0};  ///< polyhedra grown holding one of the request's path_shapes
   double search_time_ms{0.0};
   double decomposition_time_ms{0.0};
   bool ok() const { return status == CorridorStatus::kSuccess; }

@@ -106,6 +106,63 @@ TEST(CorridorBuilder, S1CorridorHoldsTheRobot) {
       EXPECT_GT(map->distanceToObstacle(r.path[s] + (r.path[s + 1] - r.path[s]) * (k / 20.0)), 0.25);
 }
 
+TEST(CorridorBuilder, PathShapesAreHeldAlongTheSegmentsWhereTheyFit) {
+  // An L-shaped hallway (walls 1.2 m apart): with a robot shape, every polyhedron that can
+  // holds it placed anywhere along its segment, so the shape fits at every junction; a shape
+  // wider than the hallway fits nowhere and the corridor is the one grown without it.
+  MapSpec spec;
+  spec.bounds_min = {-1.0, -1.0, 0.0};
+  spec.bounds_max = {6.0, 6.0, 2.0};
+  spec.resolution = 0.1;
+  spec.boxes.push_back({{-1.0, -1.0, 0.0}, {6.0, 0.0, 2.0}, 0.0});  // outer wall along x
+  spec.boxes.push_back({{1.2, 1.2, 0.0}, {6.0, 6.0, 2.0}, 0.0});    // inner block of the L
+  spec.boxes.push_back({{-1.0, -1.0, 0.0}, {0.0, 6.0, 2.0}, 0.0});  // outer wall along y
+  const auto map = OccupancyMap::fromSpec(spec);
+  CorridorConfig cfg;
+  cfg.inflation_radius = 0.3;
+  const CorridorBuilder builder(cfg);
+  CorridorRequest req;
+  req.start = {5.0, 0.6, 1.0};
+  req.goal = {0.6, 5.0, 1.0};
+  const CorridorResult plain = builder.build(*map, req);
+  ASSERT_TRUE(plain.ok()) << plain.reason;
+  EXPECT_EQ(plain.polyhedra_holding_shape, 0);
+
+  std::vector<Eigen::Vector3d> shape;  // a 0.3 m cube around the path point
+  for (int k = 0; k < 8; ++k)
+    shape.emplace_back((k & 1 ? 0.15 : -0.15), (k & 2 ? 0.15 : -0.15), (k & 4 ? 0.15 : -0.15));
+  req.path_shapes = {shape};
+  const CorridorResult held = builder.build(*map, req);
+  ASSERT_TRUE(held.ok()) << held.reason;
+  EXPECT_EQ(checkCorridor(*map, req, held), "");
+  EXPECT_EQ(held.polyhedra_holding_shape, static_cast<int>(held.polyhedra.size()));
+  for (size_t j = 0; j < held.junctions.size(); ++j)
+    for (const auto& o : shape) {
+      EXPECT_TRUE(held.polyhedra[j].contains(held.junctions[j] + o, -1e-9)) << "junction " << j;
+      EXPECT_TRUE(held.polyhedra[j + 1].contains(held.junctions[j] + o, -1e-9)) << "junction " << j;
+    }
+  // Along each segment too (convexity): the shape at path points inside a polyhedron's reach.
+  for (size_t s = 0; s + 1 < held.path.size(); ++s)
+    for (int k = 0; k <= 10; ++k) {
+      const Eigen::Vector3d q = held.path[s] + (held.path[s + 1] - held.path[s]) * (k / 10.0);
+      bool some = false;
+      for (const auto& p : held.polyhedra) {
+        bool all = true;
+        for (const auto& o : shape) all = all && p.contains(q + o, -1e-9);
+        some = some || all;
+      }
+      EXPECT_TRUE(some) << "path point " << q.transpose();
+    }
+
+  for (auto& o : shape) o *= 5.0;  // 1.5 m: wider than the hallway
+  req.path_shapes = {shape};
+  const CorridorResult none = builder.build(*map, req);
+  ASSERT_TRUE(none.ok()) << none.reason;
+  EXPECT_EQ(none.polyhedra_holding_shape, 0);
+  EXPECT_EQ(none.polyhedra.size(), plain.polyhedra.size());
+  EXPECT_EQ(checkCorridor(*map, req, none), "");
+}
+
 TEST(CorridorBuilder, OmplPlannersGiveValidCorridors) {
   const auto map = OccupancyMap::fromSpec(s1Spec());
   for (SearchMethod m : {SearchMethod::kOmplRrtConnect, SearchMethod::kOmplInformedRrtStar}) {

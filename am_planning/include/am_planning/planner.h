@@ -199,6 +199,9 @@ struct PlanStats {
   /// one tried when none was found; see searchClearances().
   double search_clearance_m{0.0};
   int corridor_attempts{0};     ///< corridors searched (one per search clearance tried)
+  /// True when the corridor was grown again holding the hull along its segments, because an
+  /// overlap of the first one was too thin for the hull at any yaw (CorridorRequest::path_shapes).
+  bool corridor_regrown{false};
   /// The exact audit of the returned trajectory (every 10 ms and at T; hull against the
   /// map's boxes and occupied voxels). A success always passed it; after a failure it is the
   /// audit of the last rejected candidate, if any (samples == 0 when none was audited).

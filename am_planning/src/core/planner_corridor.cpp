@@ -4,6 +4,7 @@
 // to a plan status, and the interior waypoints inside the overlaps of consecutive polyhedra.
 #include <nlopt.h>
 
+#include <cmath>
 #include <sstream>
 #include <vector>
 
@@ -15,8 +16,11 @@ namespace {
 
 /// Chebyshev-like centre of the overlap of two polyhedra, pulled towards p_ref: maximise the
 /// inscribed radius t (capped, so that big overlaps do not drag the point far off the path).
+/// With `shape` (offsets from the point, m), the shape placed at the point must fit with
+/// clearance t instead (each face's right-hand side is reduced by the shape's support along
+/// it). `t_out`, when given, receives the t reached (< 0: the shape does not fit anywhere).
 Eigen::Vector3d overlapPoint(const am_mapping::Polyhedron& a, const am_mapping::Polyhedron& b, const Eigen::Vector3d& p_ref,
-                             double t_cap) {
+                             double t_cap, const std::vector<Eigen::Vector3d>& shape = {}, double* t_out = nullptr) {
   struct Data {
     Eigen::Matrix<double, Eigen::Dynamic, 3> A;
     Eigen::VectorXd b;
@@ -26,6 +30,11 @@ Eigen::Vector3d overlapPoint(const am_mapping::Polyhedron& a, const am_mapping::
   d.A << a.A, b.A;
   d.b.resize(d.A.rows());
   d.b << a.b, b.b;
+  for (int r = 0; r < d.A.rows() && !shape.empty(); ++r) {
+    double support = -1e300;
+    for (const auto& o : shape) support = std::max(support, d.A.row(r).dot(o));
+    d.b(r) -= support;
+  }
   d.ref = p_ref;
   nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, 4);
   auto f = [](unsigned, const double* x, double* g, void* data) -> double {
@@ -61,6 +70,8 @@ Eigen::Vector3d overlapPoint(const am_mapping::Polyhedron& a, const am_mapping::
   double fv;
   nlopt_optimize(opt, x, &fv);
   nlopt_destroy(opt);
+  // The clearance actually met at the point (unit normals; SLSQP may stop short of its t).
+  if (t_out) *t_out = (d.b - d.A * Eigen::Vector3d(x[0], x[1], x[2])).minCoeff();
   const Eigen::Vector3d p(x[0], x[1], x[2]);
   if (!p.allFinite()) return p_ref;
   return p;
@@ -94,6 +105,49 @@ std::vector<Eigen::Vector3d> preApproachPoints(const RobotConfig& robot, const a
   return {};
 }
 
+/// The level hull at `theta` swept over every yaw, grown by `margin`: each hull vertex at
+/// horizontal radius rho becomes a ring of 12 points at radius (rho + margin) / cos(15 deg)
+/// (the 12-gon then circumscribes the vertex's circle) at its height +- margin. Offsets from
+/// the multirotor position, world axes (CorridorRequest::path_shape).
+std::vector<Eigen::Vector3d> yawSweptHull(const RobotConfig& robot, const Eigen::Vector2d& theta, double margin) {
+  constexpr int kRing = 12;
+  const double scale = 1.0 / std::cos(M_PI / kRing);
+  std::vector<Eigen::Vector3d> out;
+  for (const Eigen::Vector3d& v : robotHullVerticesBody(robot, theta)) {
+    const double rho = (v.head<2>().norm() + margin) * scale;
+    for (const double dz : {-margin, margin}) {
+      for (int k = 0; k < kRing; ++k) {
+        const double a = 2.0 * M_PI * k / kRing;
+        out.emplace_back(rho * std::cos(a), rho * std::sin(a), v.z() + dz);
+      }
+      if (margin == 0.0) break;
+    }
+  }
+  return out;
+}
+
+/// Junctions of `c` where the level hull at `theta` fits the overlap of the two polyhedra at
+/// none of 8 yaws (with `margin` to spare): overlaps too thin for the robot to cross, though
+/// the path passes.
+int thinJunctions(const RobotConfig& robot, const am_mapping::CorridorResult& c, const Eigen::Vector2d& theta, double margin) {
+  const std::vector<Eigen::Vector3d> hull = robotHullVerticesBody(robot, theta);
+  int thin = 0;
+  for (size_t j = 0; j + 1 < c.polyhedra.size(); ++j) {
+    const Eigen::Vector3d ref = j < c.junctions.size() ? c.junctions[j] : c.polyhedra[j].seed;
+    bool fits = false;
+    // The hull is symmetric under half turns but for the arm: 8 yaws over a full turn.
+    for (int k = 0; k < 8 && !fits; ++k) {
+      std::vector<Eigen::Vector3d> shape;
+      for (const auto& v : hull) shape.push_back(rotZ(k * M_PI / 4) * v);
+      double t = -1.0;
+      overlapPoint(c.polyhedra[j], c.polyhedra[j + 1], ref, margin, shape, &t);
+      fits = t >= margin - 1e-6;
+    }
+    thin += fits ? 0 : 1;
+  }
+  return thin;
+}
+
 }  // namespace
 
 PlanStatus PlanRun::buildCorridor(const EndChoice& end, std::string* why) {
@@ -108,6 +162,20 @@ PlanStatus PlanRun::buildCorridor(const EndChoice& end, std::string* why) {
     const Eigen::Matrix3d RT = rotZ(end.yaw);
     for (const auto& v : robotHullVerticesBody(robot_, end.theta)) creq.goal_keep_points.push_back(end.body_goal + RT * v);
     creq.goal_keep_points.push_back(req_.goal.position);
+  }
+  // When an overlap of the corridor is too thin for the hull (at the start joints, with the
+  // NLP's margins) at any yaw, the corridor is grown again with polyhedra that hold the hull
+  // all along their segments where it fits: at any yaw, else at the start yaw, else turned by
+  // 45 deg (the rotor tips then point elsewhere). The hull envelope only: the sphere baseline
+  // keeps the paper's corridor.
+  const double hull_margin = cfg_.safety_margin + NlpSetup().sample_margin;
+  std::vector<std::vector<Eigen::Vector3d>> robot_shapes;
+  if (cfg_.envelope == Envelope::kPolyhedron) {
+    robot_shapes.push_back(yawSweptHull(robot_, st.joints, hull_margin));
+    for (const double yaw : {st.yaw, st.yaw + M_PI / 4}) {
+      robot_shapes.emplace_back();
+      for (const auto& v : robotHullVerticesBody(robot_, st.joints)) robot_shapes.back().push_back(rotZ(yaw) * v);
+    }
   }
   // With a direction goal, first with the pre-approach in the last polyhedron (see
   // preApproachPoints), then, if that polyhedron cannot be grown, without it. The hull
@@ -134,6 +202,7 @@ PlanStatus PlanRun::buildCorridor(const EndChoice& end, std::string* why) {
     // leaving SLSQP no feasible way to continue the motion. Keep the hull along the current
     // motion (0.15-0.45 s ahead) in the first polyhedron too; planes are still placed only at
     // obstacle voxels, so this never admits an obstacle. Without these points if that fails.
+    am_mapping::CorridorRequest used;  // the request result_.corridor was built from
     for (const am_mapping::CorridorRequest& base : requests) {
       bool predicted = false;
       if (st.velocity.norm() > 1e-3) {
@@ -147,9 +216,24 @@ PlanStatus PlanRun::buildCorridor(const EndChoice& end, std::string* why) {
         }
         result_.corridor = builder->build(map_, q);
         predicted = result_.corridor.ok();
+        if (predicted) used = q;
       }
-      if (!predicted) result_.corridor = builder->build(map_, base);
+      if (!predicted) {
+        result_.corridor = builder->build(map_, base);
+        used = base;
+      }
       if (result_.corridor.status != am_mapping::CorridorStatus::kDecompositionFailed) break;
+    }
+    if (result_.corridor.ok() && !robot_shapes.empty()) {
+      const int thin = thinJunctions(robot_, result_.corridor, st.joints, hull_margin);
+      if (thin > 0 && remaining() > 0.0) {
+        used.path_shapes = robot_shapes;
+        am_mapping::CorridorResult grown = builder->build(map_, used);
+        if (grown.ok() && thinJunctions(robot_, grown, st.joints, hull_margin) < thin) {
+          result_.corridor = std::move(grown);
+          result_.stats.corridor_regrown = true;
+        }
+      }
     }
     const auto cs = result_.corridor.status;
     // Only what a tighter search can change is retried (not bounds, time-outs, the time cap).

@@ -228,6 +228,7 @@ am_msgs::PlanResult resultToMsg(uint32_t goal_id, const PlanResult& result, cons
   r.stats.audit_repairs = static_cast<uint32_t>(std::max(0, s.audit_repairs));
   r.stats.search_clearance_m = s.search_clearance_m;
   r.stats.corridor_attempts = static_cast<uint32_t>(std::max(0, s.corridor_attempts));
+  r.stats.corridor_regrown = s.corridor_regrown;
   r.stats.audit_time_ms = s.audit_time_ms;
   r.stats.windows = static_cast<uint32_t>(std::max(0, s.windows));
   r.stats.window_refit = s.window_refit;

@@ -93,6 +93,7 @@ struct Run {
   uint32_t seed{0};
   double total_ms{0}, nlp_ms{0}, corridor_ms{0}, audit_ms{0}, T{NAN}, clearance{NAN}, route_m{0};
   int windows{0};
+  bool corridor_regrown{false};
   int segments{0}, iterations{0};
   bool unsafe{false};
   std::string violation;
@@ -172,17 +173,28 @@ int main(int argc, char** argv) {
       spec.resolution = map->resolution();
       spec.octomap_file = geb;
       const Eigen::Vector3d anchor(-5.6, 0.0, 1.1);
+      // A seed whose draws never give a route the known motion clears (a rare pair of
+      // regions the search connects only through a gap the level hull does not fit) is
+      // skipped and said so, and the next seed is drawn: the family keeps its size.
       const uint32_t seed0 = seed;
-      if (want("building")) {
-        const fam::RouteGenerator gen(fc, "building", spec, map, 15.0, anchor, 0.4);
-        for (int i = 0; i < 8 * scale; ++i) scenes.push_back(gen.make(seed0 + i, false));
-      }
+      auto drawRoutes = [&](const fam::RouteGenerator& gen) {
+        uint32_t s = seed0;
+        for (int made = 0; made < 8 * scale; ++s) {
+          try {
+            scenes.push_back(gen.make(s, false));
+            ++made;
+          } catch (const std::runtime_error& e) {
+            std::printf("skipped: %s\n", e.what());
+          }
+          if (s > seed0 + 100 * static_cast<uint32_t>(scale)) throw std::runtime_error("too many route seeds skipped");
+        }
+      };
+      if (want("building")) drawRoutes(fam::RouteGenerator(fc, "building", spec, map, 15.0, anchor, 0.4));
       if (want("building_unknown_occ")) {
         spec.unknown_occupied = true;
-        const fam::RouteGenerator gen(fc, "building_unknown_occ", spec, occ, 8.0, anchor, 0.4);
-        for (int i = 0; i < 8 * scale; ++i) scenes.push_back(gen.make(seed0 + i, false));
+        drawRoutes(fam::RouteGenerator(fc, "building_unknown_occ", spec, occ, 8.0, anchor, 0.4));
       }
-      seed = seed0 + 8 * scale;
+      seed = seed0 + 8 * scale;  // the paper maps' seeds do not depend on the skips
     }
     for (const char* p : {"s1", "s2a"}) {
       const std::string name = std::string("paper_") + p;
@@ -231,6 +243,7 @@ int main(int argc, char** argv) {
       r.corridor_ms = res.stats.corridor_time_ms;
       r.audit_ms = res.stats.audit_time_ms;
       r.windows = res.stats.windows;
+      r.corridor_regrown = res.stats.corridor_regrown;
       r.segments = res.stats.segments;
       r.iterations = res.stats.iterations;
       if (res.ok()) {
@@ -316,6 +329,7 @@ int main(int argc, char** argv) {
        << r.label << "\", \"envelope\": \"" << r.envelope << "\", \"status\": \"" << r.status
        << "\", \"total_ms\": " << jnum(r.total_ms) << ", \"nlp_ms\": " << jnum(r.nlp_ms)
        << ", \"corridor_ms\": " << jnum(r.corridor_ms) << ", \"audit_ms\": " << jnum(r.audit_ms) << ", \"windows\": " << r.windows
+       << ", \"corridor_regrown\": " << (r.corridor_regrown ? "true" : "false")
        << ", \"segments\": " << r.segments << ", \"iterations\": " << r.iterations << ", \"T_s\": " << jnum(r.T)
        << ", \"clearance_m\": " << jnum(r.clearance) << ", \"route_m\": " << jnum(r.route_m)
        << ", \"unsafe\": " << (r.unsafe ? "true" : "false") << ", \"reason\": \"" << reason << "\"}";

@@ -215,7 +215,8 @@ int main(int argc, char** argv) {
   // The planner's own audit, which gated the success (10 ms), and its repairs.
   js << ", \"plan_audit\": " << (st.audit.samples > 0 ? auditJson(st.audit) : std::string("null"))
      << ", \"audit_repairs\": " << st.audit_repairs << ", \"windows\": " << st.windows
-     << ", \"window_refit\": " << (st.window_refit ? "true" : "false");
+     << ", \"window_refit\": " << (st.window_refit ? "true" : "false")
+     << ", \"corridor_regrown\": " << (st.corridor_regrown ? "true" : "false");
   js << "}";
   std::cout << js.str() << std::endl;
 

@@ -48,9 +48,10 @@ void expectFeasibleByConstruction(const fam::FamilyConfig& fc, const fam::SceneI
 }
 
 /// Plans with the shipped defaults (generous caps) and audits the result exactly.
-void expectPlannedSafely(const fam::FamilyConfig& fc, const fam::SceneInstance& s) {
+void expectPlannedSafely(const fam::FamilyConfig& fc, const fam::SceneInstance& s, PlanResult* out = nullptr) {
   const PlannerConfig pc = am_planning::test::generousPlannerConfig();
   const PlanResult r = CoupledPlanner(fc.robot, pc).plan(s.request, *s.occupancy);
+  if (out) *out = r;
   ASSERT_TRUE(r.ok()) << s.family << " seed " << s.seed << " (" << s.label << "): " << toString(r.status) << ": "
                       << r.reason;
   // The exact audit against the scene's truth: its boxes, or the .bt voxels.
@@ -218,6 +219,21 @@ TEST(SceneFamilies, BuildingRoute) {
   expectFeasibleByConstruction(fc, s);
   EXPECT_GE((s.witness.back() - s.witness.front()).norm(), 15.0);
   expectPlannedSafely(fc, s);
+}
+
+TEST(SceneFamilies, BuildingRoutesThroughOverlapsTooThinForTheHull) {
+  // Routes whose first corridor has a junction where consecutive polyhedra overlap in a slab
+  // the hull fits at no yaw (the search hugs a corner of the hallway): SLSQP ended infeasible
+  // or ran out of time there. The corridor is grown again holding the hull along its segments.
+  const fam::FamilyConfig fc = familyConfig();
+  const Geb079 geb;
+  for (uint32_t seed : {1004u, 1052u}) {
+    const fam::SceneInstance s = geb.freeRoute(fc, seed);
+    expectFeasibleByConstruction(fc, s);
+    PlanResult r;
+    expectPlannedSafely(fc, s, &r);
+    EXPECT_TRUE(r.stats.corridor_regrown) << "seed " << seed;
+  }
 }
 
 TEST(SceneFamilies, BuildingRouteWithUnknownSpaceOccupied) {
