@@ -30,3 +30,4 @@ local_box_half_size: 2.0          # m, each polyhedron is clipped to this box ar
 shrink_distance: 0.0              # m, faces pulled inwards after the decomposition
 ompl_time_limit: 0.5              # s, for the OMPL planners
 jps_time_limit: 1.0               # s, JPS gives up (TIMEOUT) after this long
+jps_coarse_factor: 4              # 1 .. 16; grids of > 1e6 cells: JPS guided by a grid this many times coarser (1: exact search)

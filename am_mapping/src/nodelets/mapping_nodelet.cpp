@@ -79,6 +79,7 @@ struct MappingConfig {
     p.optional("shrink_distance", c.corridor.shrink_distance);
     p.optional("ompl_time_limit", c.corridor.ompl_time_limit_s);
     p.optional("jps_time_limit", c.corridor.jps_time_limit_s);
+    p.optional("jps_coarse_factor", c.corridor.jps_coarse_factor);
     p.optional("search_method", c.search_method);
     p.reject(c.validate(pnh));
     p.finish();

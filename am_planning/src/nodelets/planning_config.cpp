@@ -76,6 +76,8 @@ void loadPlanner(ParamLoader& p, const ros::NodeHandle& nh, PlannerConfig& c) {
   p.optional("corridor/local_box_half_size", k.local_box_half_size);
   p.optional("corridor/shrink_distance", k.shrink_distance);
   p.optional("corridor/ompl_time_limit_s", k.ompl_time_limit_s);
+  p.optional("corridor/jps_time_limit_s", k.jps_time_limit_s);
+  p.optional("corridor/jps_coarse_factor", k.jps_coarse_factor);
   const std::string why = c.validate();
   if (!why.empty()) p.reject(resolved(nh, "") + " planner parameters: " + why);
 }
