@@ -182,16 +182,19 @@ bool PlanRun::solveWindowed(const std::vector<am_mapping::Polyhedron>& polys, co
   CoupledTrajectory assembled;
   double min_clearance = 1e9, max_violation = 0.0;
   Eigen::VectorXd end_params;
+  // The guess, where a window's look-ahead has solved a segment the next window starts with
+  // replaced by that solution (it starts from the state the look-ahead continues).
+  InitialGuess warm = guess;
   for (size_t k = 0; k < windows.size(); ++k) {
     const SolveWindow& w = windows[k];
     NlpProblem prob;
     prob.polys.assign(polys.begin() + w.first, polys.begin() + w.first + w.count);
-    prob.durations.assign(guess.durations.begin() + w.first, guess.durations.begin() + w.first + w.count);
+    prob.durations.assign(warm.durations.begin() + w.first, warm.durations.begin() + w.first + w.count);
     // Interior waypoint j joins segments j and j + 1.
     for (int j = w.first; j + 1 < w.first + w.count; ++j) {
-      prob.waypoints.push_back(guess.waypoints[j]);
-      prob.yaws.push_back(guess.yaws[j]);
-      prob.joints.push_back(guess.joints[j]);
+      prob.waypoints.push_back(warm.waypoints[j]);
+      prob.yaws.push_back(warm.yaws[j]);
+      prob.joints.push_back(warm.joints[j]);
     }
     prob.head = head;
     if (!w.last) {
@@ -217,6 +220,17 @@ bool PlanRun::solveWindowed(const std::vector<am_mapping::Polyhedron>& polys, co
       double t_keep = 0.0;
       for (int i = 0; i < w.keep; ++i) t_keep += sol.trajectory.position.segments()[i].duration;
       head = startStateFrom(sol.trajectory.sample(robot_, t_keep));
+      const auto& ps = sol.trajectory.position.segments();
+      const auto& ys = sol.trajectory.yaw.segments();
+      const auto& js = sol.trajectory.joints.segments();
+      // Not the look-ahead's last segment: it brakes to the rest end, which the next window
+      // does not (that end is no waypoint of it).
+      for (int i = w.keep; i + 1 < w.count; ++i) {
+        warm.durations[w.first + i] = ps[i].duration;
+        for (int d = 0; d < 3; ++d) warm.waypoints[w.first + i](d) = evaluatePolynomial(ps[i].coeffs.row(d), ps[i].duration, 0);
+        warm.yaws[w.first + i] = evaluatePolynomial(ys[i].coeffs.row(0), ys[i].duration, 0);
+        for (int d = 0; d < 2; ++d) warm.joints[w.first + i](d) = evaluatePolynomial(js[i].coeffs.row(d), js[i].duration, 0);
+      }
     }
   }
   result_.stats.windows = static_cast<int>(windows.size());
