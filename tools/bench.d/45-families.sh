@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Stage families (issue 12): the scene-family benchmark, am_bench_families --scale 1: 105 seeded
+# Stage families (issue 12): the scene-family benchmark, am_bench_families --scale 1: 137 seeded
 # instances, each feasible by construction (12 windows, 12 shelf-bay recesses, 8 + 8 + 8
 # recesses the hull enters (deep bay, hole through a wall, under a table), 10 pillar
-# forests, 15 slaloms k=1..15, 8 geb079.bt routes with unknown space free and 8 drawn in
+# forests, 15 slaloms k=1..15, 24 geb079.bt routes with unknown space free and 24 drawn in
 # its observed free space with unknown space occupied, 8 + 8 routes on the paper's two maps),
 # polyhedron and sphere envelopes, default planner caps (2 s); every success re-checked by the
 # exact audit every 10 ms. About 2-4 minutes on 2 cores. The table goes to $BENCH_OUT/data/families.txt.

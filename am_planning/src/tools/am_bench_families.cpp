@@ -11,7 +11,7 @@
 // re-verified against the exact geometry (hull vs boxes, or vs occupied voxels for .bt maps)
 // every 10 ms (auditTrajectory). Prints one table (per family and envelope: instances, success %, failures by
 // status, median/p95 total ms, median T, the smallest clearance, unsafe successes) and writes
-// it as JSON (--json). Size: --scale 1 = 105 instances (two envelopes each), a few minutes.
+// it as JSON (--json). Size: --scale 1 = 137 instances (two envelopes each), a few minutes.
 #include <unistd.h>
 
 #include <algorithm>
@@ -179,7 +179,7 @@ int main(int argc, char** argv) {
       const uint32_t seed0 = seed;
       auto drawRoutes = [&](const fam::RouteGenerator& gen) {
         uint32_t s = seed0;
-        for (int made = 0; made < 8 * scale; ++s) {
+        for (int made = 0; made < 24 * scale; ++s) {
           try {
             scenes.push_back(gen.make(s, false));
             ++made;
@@ -194,7 +194,9 @@ int main(int argc, char** argv) {
         spec.unknown_occupied = true;
         drawRoutes(fam::RouteGenerator(fc, "building_unknown_occ", spec, occ, 8.0, anchor, 0.4));
       }
-      seed = seed0 + 8 * scale;  // the paper maps' seeds do not depend on the skips
+      // The paper maps' seeds do not depend on the skips (nor on the route count: they keep
+      // the seeds of the runs with 8 routes per map).
+      seed = seed0 + 8 * scale;
     }
     for (const char* p : {"s1", "s2a"}) {
       const std::string name = std::string("paper_") + p;
