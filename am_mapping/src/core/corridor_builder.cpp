@@ -463,77 +463,71 @@ CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorReq
   const auto t1 = Clock::now();
   std::vector<Eigen::Vector3d> entry;  // per polyhedron: the path point it shares with the previous one
   const size_t nseg = path.size() - 1;
-  // One decomposition: a polyhedron per path segment not already held by the previous one.
-  // With `with_shapes`, each is first grown to also hold the first of req.path_shapes that
-  // fits placed at both ends of its segment (else none), and a segment counts as held only
-  // when the previous polyhedron holds its shape at the segment's end too.
-  auto decompose = [&](bool with_shapes) -> std::string {
-    res.polyhedra.clear();
-    entry.clear();
-    std::vector<int> holds;  // per polyhedron: the path_shapes index it was grown with, or -1
-    auto shapeAt = [&](int shape, const Eigen::Vector3d& x, std::vector<Eigen::Vector3d>* out) {
-      for (const auto& o : req.path_shapes[size_t(shape)]) out->push_back(x + o);
-    };
-    // Grows one polyhedron and appends it; `shared` is the point it shares with the previous one.
-    auto grow = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const std::vector<Eigen::Vector3d>& keep,
-                    const Eigen::Vector3d& shared, int shape) -> std::string {
-      Polyhedron poly;
-      const std::string why = growPolyhedron(*surf, map.boundsMin(), map.boundsMax(), a, b, keep,
-                                             config_.local_box_half_size, config_.shrink_distance + 1e-4, &poly);
-      if (!why.empty()) return why;
-      if (config_.shrink_distance > 0.0) poly.b.array() -= config_.shrink_distance;
-      res.polyhedra.push_back(std::move(poly));
-      entry.push_back(shared);
-      holds.push_back(shape);
-      if (shape >= 0) ++res.polyhedra_holding_shape;
-      return "";
-    };
-    for (size_t i = 0; i < nseg; ++i) {
-      const bool last = i + 1 == nseg;
-      if (!res.polyhedra.empty()) {
-        // Redundant when the previous polyhedron already holds this segment (and, for the
-        // last one, the goal keep points): convexity makes the end point enough.
-        const Polyhedron& prev = res.polyhedra.back();
-        std::vector<Eigen::Vector3d> need = {path[i + 1]};
-        if (holds.back() >= 0) shapeAt(holds.back(), path[i + 1], &need);
-        if (last) need.insert(need.end(), req.goal_keep_points.begin(), req.goal_keep_points.end());
-        bool covers = true;
-        for (size_t k = 0; k < need.size(); ++k) covers = covers && prev.contains(need[k], k == 0 ? 1e-3 : 1e-4);
-        if (covers) continue;
-      }
-      // Keep points ride on the segment's polyhedron when they fit; otherwise (the hull of
-      // segment and keep points grazes an obstacle) they get a polyhedron of their own
-      // grown around the path end point, which overlaps the segment's one around that point.
-      const std::vector<Eigen::Vector3d> none;
-      const auto& skeep = i == 0 ? req.start_keep_points : none;
-      const auto& gkeep = last ? req.goal_keep_points : none;
-      std::vector<Eigen::Vector3d> both = skeep;
-      both.insert(both.end(), gkeep.begin(), gkeep.end());
-      bool grown = false;
-      for (int k = 0; with_shapes && k < static_cast<int>(req.path_shapes.size()) && !grown; ++k) {
-        std::vector<Eigen::Vector3d> with_shape = both;
-        shapeAt(k, path[i], &with_shape);
-        shapeAt(k, path[i + 1], &with_shape);
-        grown = grow(path[i], path[i + 1], with_shape, path[i], k).empty();
-      }
-      if (grown) continue;
-      std::string why = grow(path[i], path[i + 1], both, path[i], -1);
-      if (!why.empty() && !both.empty()) {
-        why.clear();
-        if (!skeep.empty()) why = grow(path[i], path[i], skeep, path[i], -1);
-        if (why.empty()) why = grow(path[i], path[i + 1], gkeep, path[i], -1);
-        if (!why.empty() && !gkeep.empty()) {
-          why = grow(path[i], path[i + 1], none, path[i], -1);
-          if (why.empty()) why = grow(path[i + 1], path[i + 1], gkeep, path[i + 1], -1);
-        }
-      }
-      if (!why.empty()) return why;
-    }
+  // A polyhedron per path segment not already held by the previous one. With path shapes,
+  // each is first grown to also hold the first of req.path_shapes that fits placed at both
+  // ends of its segment (else none), and a segment counts as held only when the previous
+  // polyhedron holds its shape at the segment's end too.
+  std::vector<int> holds;  // per polyhedron: the path_shapes index it was grown with, or -1
+  auto shapeAt = [&](int shape, const Eigen::Vector3d& x, std::vector<Eigen::Vector3d>* out) {
+    for (const auto& o : req.path_shapes[size_t(shape)]) out->push_back(x + o);
+  };
+  // Grows one polyhedron and appends it; `shared` is the point it shares with the previous one.
+  auto grow = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const std::vector<Eigen::Vector3d>& keep,
+                  const Eigen::Vector3d& shared, int shape) -> std::string {
+    Polyhedron poly;
+    const std::string why = growPolyhedron(*surf, map.boundsMin(), map.boundsMax(), a, b, keep,
+                                           config_.local_box_half_size, config_.shrink_distance + 1e-4, &poly);
+    if (!why.empty()) return why;
+    if (config_.shrink_distance > 0.0) poly.b.array() -= config_.shrink_distance;
+    res.polyhedra.push_back(std::move(poly));
+    entry.push_back(shared);
+    holds.push_back(shape);
+    if (shape >= 0) ++res.polyhedra_holding_shape;
     return "";
   };
-  if (const std::string why = decompose(!req.path_shapes.empty()); !why.empty()) {
-    res.decomposition_time_ms = msSince(t1);
-    return fail(CorridorStatus::kDecompositionFailed, why);
+  for (size_t i = 0; i < nseg; ++i) {
+    const bool last = i + 1 == nseg;
+    if (!res.polyhedra.empty()) {
+      // Redundant when the previous polyhedron already holds this segment (and, for the
+      // last one, the goal keep points): convexity makes the end point enough.
+      const Polyhedron& prev = res.polyhedra.back();
+      std::vector<Eigen::Vector3d> need = {path[i + 1]};
+      if (holds.back() >= 0) shapeAt(holds.back(), path[i + 1], &need);
+      if (last) need.insert(need.end(), req.goal_keep_points.begin(), req.goal_keep_points.end());
+      bool covers = true;
+      for (size_t k = 0; k < need.size(); ++k) covers = covers && prev.contains(need[k], k == 0 ? 1e-3 : 1e-4);
+      if (covers) continue;
+    }
+    // Keep points ride on the segment's polyhedron when they fit; otherwise (the hull of
+    // segment and keep points grazes an obstacle) they get a polyhedron of their own
+    // grown around the path end point, which overlaps the segment's one around that point.
+    const std::vector<Eigen::Vector3d> none;
+    const auto& skeep = i == 0 ? req.start_keep_points : none;
+    const auto& gkeep = last ? req.goal_keep_points : none;
+    std::vector<Eigen::Vector3d> both = skeep;
+    both.insert(both.end(), gkeep.begin(), gkeep.end());
+    bool grown = false;
+    for (int k = 0; k < static_cast<int>(req.path_shapes.size()) && !grown; ++k) {
+      std::vector<Eigen::Vector3d> with_shape = both;
+      shapeAt(k, path[i], &with_shape);
+      shapeAt(k, path[i + 1], &with_shape);
+      grown = grow(path[i], path[i + 1], with_shape, path[i], k).empty();
+    }
+    if (grown) continue;
+    std::string why = grow(path[i], path[i + 1], both, path[i], -1);
+    if (!why.empty() && !both.empty()) {
+      why.clear();
+      if (!skeep.empty()) why = grow(path[i], path[i], skeep, path[i], -1);
+      if (why.empty()) why = grow(path[i], path[i + 1], gkeep, path[i], -1);
+      if (!why.empty() && !gkeep.empty()) {
+        why = grow(path[i], path[i + 1], none, path[i], -1);
+        if (why.empty()) why = grow(path[i + 1], path[i + 1], gkeep, path[i + 1], -1);
+      }
+    }
+    if (!why.empty()) {
+      res.decomposition_time_ms = msSince(t1);
+      return fail(CorridorStatus::kDecompositionFailed, why);
+    }
   }
   // Certify what the planner relies on.
   for (const auto& k : req.start_keep_points)

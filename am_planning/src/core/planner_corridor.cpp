@@ -108,7 +108,7 @@ std::vector<Eigen::Vector3d> preApproachPoints(const RobotConfig& robot, const a
 /// The level hull at `theta` swept over every yaw, grown by `margin`: each hull vertex at
 /// horizontal radius rho becomes a ring of 12 points at radius (rho + margin) / cos(15 deg)
 /// (the 12-gon then circumscribes the vertex's circle) at its height +- margin. Offsets from
-/// the multirotor position, world axes (CorridorRequest::path_shape).
+/// the multirotor position, world axes (one of CorridorRequest::path_shapes).
 std::vector<Eigen::Vector3d> yawSweptHull(const RobotConfig& robot, const Eigen::Vector2d& theta, double margin) {
   constexpr int kRing = 12;
   const double scale = 1.0 / std::cos(M_PI / kRing);

@@ -220,16 +220,14 @@ bool PlanRun::solveWindowed(const std::vector<am_mapping::Polyhedron>& polys, co
       double t_keep = 0.0;
       for (int i = 0; i < w.keep; ++i) t_keep += sol.trajectory.position.segments()[i].duration;
       head = startStateFrom(sol.trajectory.sample(robot_, t_keep));
-      const auto& ps = sol.trajectory.position.segments();
-      const auto& ys = sol.trajectory.yaw.segments();
-      const auto& js = sol.trajectory.joints.segments();
       // Not the look-ahead's last segment: it brakes to the rest end, which the next window
       // does not (that end is no waypoint of it).
       for (int i = w.keep; i + 1 < w.count; ++i) {
-        warm.durations[w.first + i] = ps[i].duration;
-        for (int d = 0; d < 3; ++d) warm.waypoints[w.first + i](d) = evaluatePolynomial(ps[i].coeffs.row(d), ps[i].duration, 0);
-        warm.yaws[w.first + i] = evaluatePolynomial(ys[i].coeffs.row(0), ys[i].duration, 0);
-        for (int d = 0; d < 2; ++d) warm.joints[w.first + i](d) = evaluatePolynomial(js[i].coeffs.row(d), js[i].duration, 0);
+        const SegmentEnd e = segmentEnd(sol.trajectory, i);
+        warm.durations[w.first + i] = sol.trajectory.position.segments()[i].duration;
+        warm.waypoints[w.first + i] = e.position;
+        warm.yaws[w.first + i] = e.yaw;
+        warm.joints[w.first + i] = e.joints;
       }
     }
   }
@@ -248,14 +246,12 @@ bool PlanRun::solveWindowed(const std::vector<am_mapping::Polyhedron>& polys, co
     setup.polyhedra = polys;
     CoupledNlp full(setup);
     Eigen::VectorXd z(full.numVariables());
-    const auto& ps = assembled.position.segments();
-    const auto& ys = assembled.yaw.segments();
-    const auto& js = assembled.joints.segments();
-    for (int i = 0; i < n; ++i) z(full.idxT(i)) = ps[i].duration;
+    for (int i = 0; i < n; ++i) z(full.idxT(i)) = assembled.position.segments()[i].duration;
     for (int j = 0; j + 1 < n; ++j) {
-      for (int d = 0; d < 3; ++d) z(full.idxPos(j, d)) = evaluatePolynomial(ps[j].coeffs.row(d), ps[j].duration, 0);
-      z(full.idxYaw(j)) = evaluatePolynomial(ys[j].coeffs.row(0), ys[j].duration, 0);
-      for (int d = 0; d < 2; ++d) z(full.idxJoint(j, d)) = evaluatePolynomial(js[j].coeffs.row(d), js[j].duration, 0);
+      const SegmentEnd e = segmentEnd(assembled, j);
+      for (int d = 0; d < 3; ++d) z(full.idxPos(j, d)) = e.position(d);
+      z(full.idxYaw(j)) = e.yaw;
+      for (int d = 0; d < 2; ++d) z(full.idxJoint(j, d)) = e.joints(d);
     }
     for (int m = 0; m < end_params.size(); ++m) z(full.idxParam(m)) = end_params(m);
     DenseCheck dc;

@@ -70,6 +70,17 @@ TrajectoryCosts trajectoryCosts(const CoupledTrajectory& traj) {
           squaredDerivativeIntegral(traj.joints, 1)};
 }
 
+SegmentEnd segmentEnd(const CoupledTrajectory& traj, int i) {
+  const PolynomialSegment& p = traj.position.segments().at(static_cast<size_t>(i));
+  const PolynomialSegment& y = traj.yaw.segments().at(static_cast<size_t>(i));
+  const PolynomialSegment& j = traj.joints.segments().at(static_cast<size_t>(i));
+  SegmentEnd e;
+  for (int d = 0; d < 3; ++d) e.position(d) = evaluatePolynomial(p.coeffs.row(d), p.duration, 0);
+  e.yaw = evaluatePolynomial(y.coeffs.row(0), y.duration, 0);
+  for (int d = 0; d < 2; ++d) e.joints(d) = evaluatePolynomial(j.coeffs.row(d), j.duration, 0);
+  return e;
+}
+
 void appendSegments(const CoupledTrajectory& from, int count, CoupledTrajectory* to) {
   appendChannel(from.position, count, &to->position);
   appendChannel(from.yaw, count, &to->yaw);

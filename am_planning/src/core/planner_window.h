@@ -36,6 +36,14 @@ struct TrajectoryCosts {
 };
 TrajectoryCosts trajectoryCosts(const CoupledTrajectory& traj);
 
+/// The flat outputs at the end of segment i of `traj`: the waypoint it shares with segment i + 1.
+struct SegmentEnd {
+  Eigen::Vector3d position{Eigen::Vector3d::Zero()};  ///< m
+  double yaw{0.0};                                    ///< rad
+  Eigen::Vector2d joints{Eigen::Vector2d::Zero()};    ///< rad
+};
+SegmentEnd segmentEnd(const CoupledTrajectory& traj, int i);
+
 /// Appends the first `count` segments of every channel of `from` to `to` (to's time goes on).
 void appendSegments(const CoupledTrajectory& from, int count, CoupledTrajectory* to);
 
