@@ -26,7 +26,8 @@ endif()
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES am_planning_core am_planning_io am_planning_nodelets
+  LIBRARIES am_planning_model am_planning_trajectory am_planning_safety am_planning_planner am_planning_execution
+            am_planning_sim am_planning_io am_planning_ros
   CATKIN_DEPENDS ${ROS_DEPS})
 
 # AM_WARNINGS and the am_add_* helpers come from am_mapping (cmake/am_build.cmake, CFG_EXTRAS).
@@ -38,23 +39,39 @@ foreach(lib ${am_mapping_LIBRARIES})
   endif()
 endforeach()
 
-# ---- ROS-free core: Eigen + NLopt (+ am_mapping's core types) only ----
-# Every src/core/*.cpp (globbed). The planner is one file per stage: planner.cpp (the pipeline),
-# planner_checks, _end_config, _corridor (+ _clearance), _solve (+ _slsqp, _time_allocation),
-# _verify; planner_internal.h and planner_slsqp.h are private headers (not installed).
-am_add_library(am_planning_core src/core SYSTEM_INCLUDES ${am_mapping_INCLUDE_DIRS}
-  LIBS Eigen3::Eigen ${AM_NLOPT} ${AM_MAPPING_CORE_LIBS})
+# One library per folder (concern), linked one way only; tools/check_layers.py checks the
+# includes against the same order (src/README.md):
+#   model <- trajectory <- safety <- planner <- io <- scenes (tools and tests only)
+#   safety <- execution;  model <- sim;  ROS-free layers <- ros <- nodelets/<nodelet>
+# ---- ROS-free: Eigen, NLopt, yaml-cpp and am_mapping's core only ----
+am_add_library(am_planning_model src/model LIBS Eigen3::Eigen)
+am_add_library(am_planning_trajectory src/trajectory LIBS am_planning_model)
+am_add_library(am_planning_safety src/safety SYSTEM_INCLUDES ${am_mapping_INCLUDE_DIRS}
+  LIBS am_planning_trajectory ${AM_MAPPING_CORE_LIBS})
+am_add_library(am_planning_planner src/planner SYSTEM_INCLUDES ${am_mapping_INCLUDE_DIRS}
+  LIBS am_planning_safety ${AM_NLOPT} ${AM_MAPPING_CORE_LIBS})
+am_add_library(am_planning_execution src/execution LIBS am_planning_safety)
+am_add_library(am_planning_sim src/sim LIBS am_planning_model)
+am_add_library(am_planning_io src/io LIBS am_planning_planner ${YAML_CPP_LIBRARIES})
+# Scene generators for benchmarks and tests: never linked by a nodelet.
+am_add_library(am_planning_scenes src/scenes LIBS am_planning_io am_planning_planner)
 
-# ---- ROS-free file I/O: robot config and scenario files (yaml-cpp) ----
-am_add_library(am_planning_io src/io LIBS am_planning_core ${YAML_CPP_LIBRARIES})
-
-# ---- Nodelets: thin ROS adapters around the core ----
-am_add_library(am_planning_nodelets src/nodelets ROS LIBS am_planning_io am_planning_core ${catkin_LIBRARIES})
+# ---- ROS adapters: shared helpers, then one library per nodelet (nodelet_plugins.xml) ----
+am_add_library(am_planning_ros src/ros ROS LIBS am_planning_trajectory ${catkin_LIBRARIES})
+am_add_library(am_planning_planning_nodelet src/nodelets/planning ROS
+  LIBS am_planning_ros am_planning_planner ${catkin_LIBRARIES})
+am_add_library(am_planning_bridge_nodelet src/nodelets/bridge ROS
+  LIBS am_planning_ros am_planning_execution ${catkin_LIBRARIES})
+am_add_library(am_planning_sim_nodelet src/nodelets/sim ROS LIBS am_planning_ros am_planning_sim ${catkin_LIBRARIES})
+am_add_library(am_planning_goal_marker_nodelet src/nodelets/goal_marker ROS LIBS am_planning_ros ${catkin_LIBRARIES})
+set(AM_PLANNING_NODELETS am_planning_planning_nodelet am_planning_bridge_nodelet am_planning_sim_nodelet
+    am_planning_goal_marker_nodelet)
 
 # ---- Command-line tools and benchmarks (ROS-free): am_plan, am_bench_* ----
-am_add_tools(am_planning_io am_planning_core)
+am_add_tools(am_planning_scenes am_planning_io am_planning_planner)
 
-install(TARGETS am_planning_core am_planning_io am_planning_nodelets
+install(TARGETS am_planning_model am_planning_trajectory am_planning_safety am_planning_planner am_planning_execution
+        am_planning_sim am_planning_io am_planning_scenes am_planning_ros ${AM_PLANNING_NODELETS}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -62,7 +79,7 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  am_add_core_gtests(am_planning am_planning_io am_planning_core
+  am_add_core_gtests(am_planning am_planning_scenes am_planning_io am_planning_planner am_planning_execution am_planning_sim
     DEFINITIONS AM_PLAN_EXE="${CATKIN_DEVEL_PREFIX}/lib/am_planning/am_plan"
                 AM_FLOWN_CONTACT_EXE="${CATKIN_DEVEL_PREFIX}/lib/am_planning/am_flown_contact")
   # ROS-side gtests without roscore (message round trips, wire MD5s): test/ros/*_msgtest.cpp
@@ -76,7 +93,7 @@ if(CATKIN_ENABLE_TESTING)
     target_include_directories(am_planning_${test_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
     # Message tests exercise the ROS-side helpers (trajectory conversions, wire-compatible
     # mavros messages) that live in the nodelet library.
-    target_link_libraries(am_planning_${test_name} am_planning_nodelets am_planning_io am_planning_core ${catkin_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
+    target_link_libraries(am_planning_${test_name} ${AM_PLANNING_NODELETS} am_planning_ros am_planning_io ${catkin_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
     target_compile_options(am_planning_${test_name} PRIVATE ${AM_WARNINGS})
     # .msg sources for recomputing wire MD5 sums (mavros_msgs: official text kept as test data).
     target_compile_definitions(am_planning_${test_name} PRIVATE
@@ -87,7 +104,7 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   # Rostests of the real nodelets: test/*.test, with gtest clients test/ros/*_rostest.cpp.
   find_package(rostest REQUIRED)
-  am_add_rostest_clients(am_planning am_planning_io am_planning_core)
+  am_add_rostest_clients(am_planning am_planning_io am_planning_planner)
   # The URDF check (test/urdf_model.test, run by am_bringup) parses robot_description.
   if(TARGET am_planning_urdf_rostest)
     find_package(urdf REQUIRED)

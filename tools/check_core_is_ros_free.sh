@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
-# Fails when a ROS-free core library (src/core, src/io, src/tools and the headers under
-# include/<pkg>/ except include/<pkg>/ros/) includes a ROS header. Writes a JUnit XML.
+# Fails when a ROS-free library includes a ROS header: every folder of src/ and include/<pkg>/
+# except the ROS adapters (src/ros, src/nodelets, include/<pkg>/ros, include/<pkg>/nodelets).
+# Writes a JUnit XML.
 set -eo pipefail
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 out="${1:-/dev/null}"
 cd "$repo"
 ros='#include\s*[<"](ros/|nodelet/|tf2_ros/|pluginlib/|rosbag/|interactive_markers/|[a-z_]+_msgs/|[a-z_]+_srvs/)'
-files=$(find am_mapping am_planning \( -path '*/src/core/*' -o -path '*/src/io/*' -o -path '*/src/tools/*' \
-          -o \( -path '*/include/*' -a -not -path '*/include/*/ros/*' \) \) -type f \( -name '*.h' -o -name '*.hpp' -o -name '*.cpp' \))
+files=$(find am_mapping/src am_mapping/include am_planning/src am_planning/include \
+          -not -path '*/src/ros/*' -not -path '*/src/nodelets/*' -not -path '*/include/*/ros/*' \
+          -not -path '*/include/*/nodelets/*' -type f \( -name '*.h' -o -name '*.hpp' -o -name '*.cpp' \))
 bad=$(grep -lE "$ros" $files || true)
 mkdir -p "$(dirname "$out")"
 if [ -n "$bad" ]; then

@@ -10,6 +10,8 @@ rm -rf "$results"
 mkdir -p "$results/checks"
 
 bash "$repo/tools/check_core_is_ros_free.sh" "$results/checks/core_is_ros_free.xml"
+# The folders include each other one way only (the order is in tools/check_layers.py).
+/usr/bin/python3 "$repo/tools/check_layers.py" "$results/checks/layers.xml" || true
 # `make deps` on Ubuntu 20.04 + Noetic and Debian 12, against stub apt-get/rosdep/sudo/dpkg-query.
 if /usr/bin/python3 "$repo/tools/test_deps.py" "$results/checks/deps_sh.xml" > "$WS/test_deps.log" 2>&1; then
   tail -1 "$WS/test_deps.log"

@@ -3,7 +3,7 @@
 //                     [--max-time S] [--min-search-clearance M] [--verbose] [--write-scenarios DIR]
 // (--min-search-clearance 0.4 searches at the configured inflation radius only: the behaviour
 // before the search-clearance ladder.)
-// Seeded generators (am_planning/scene_families.h) build instances that are feasible by
+// Seeded generators (am_planning/scenes/scene_families.h) build instances that are feasible by
 // construction: windows, recesses (shelf bays; deep bays, holes through walls and the room
 // under a table that the hull enters), pillar forests, slaloms, routes on the real building map
 // geb079.bt and on the paper's two maps. Each instance is planned with the polyhedron and the
@@ -27,9 +27,9 @@
 #include "am_mapping/occupancy_map.h"
 #include "am_planning/io/robot_config_yaml.h"
 #include "am_planning/io/scenario_yaml.h"
-#include "am_planning/planner.h"
-#include "am_planning/scene_families.h"
-#include "am_planning/trajectory_audit.h"
+#include "am_planning/planner/planner.h"
+#include "am_planning/safety/trajectory_audit.h"
+#include "am_planning/scenes/scene_families.h"
 #include "tool_paths.h"
 
 using namespace am_planning;

@@ -27,7 +27,7 @@
 
 #include "am_mapping/occupancy_map.h"
 #include "am_planning/io/scenario_yaml.h"
-#include "am_planning/planner.h"
+#include "am_planning/planner/planner.h"
 #include "tool_json.h"
 #include "tool_paths.h"
 

@@ -18,8 +18,8 @@
 #include <vector>
 
 #include "am_mapping/occupancy_map.h"
-#include "am_planning/planner.h"
-#include "am_planning/random_world.h"
+#include "am_planning/planner/planner.h"
+#include "am_planning/scenes/random_world.h"
 
 using namespace am_planning;
 

@@ -1,7 +1,7 @@
 // am_flown_contact: did the flown robot touch the scenario's obstacles? Reads measured states
 // (odometry + joint states, e.g. recorded from the simulator) and tests the robot hull at each
 // against the scenario's boxes with the exact separating-axis test of the audit
-// (am_planning/trajectory_audit.h: robotHullVerticesBody + hullBoxSeparation).
+// (am_planning/safety/trajectory_audit.h: robotHullVerticesBody + hullBoxSeparation).
 //   am_flown_contact --scenario FILE.yaml < samples
 // One sample per input line, whitespace separated:
 //   goal t x y z qx qy qz qw theta1 theta2
@@ -22,8 +22,8 @@
 #include <Eigen/Geometry>
 
 #include "am_planning/io/scenario_yaml.h"
-#include "am_planning/robot_model.h"
-#include "am_planning/trajectory_audit.h"
+#include "am_planning/model/robot_model.h"
+#include "am_planning/safety/trajectory_audit.h"
 #include "tool_json.h"
 
 using namespace am_planning;

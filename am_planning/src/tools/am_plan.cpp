@@ -19,8 +19,8 @@
 
 #include "am_mapping/occupancy_map.h"
 #include "am_planning/io/scenario_yaml.h"
-#include "am_planning/planner.h"
-#include "am_planning/trajectory_audit.h"
+#include "am_planning/planner/planner.h"
+#include "am_planning/safety/trajectory_audit.h"
 #include "tool_json.h"
 
 using namespace am_planning;

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "am_planning/io/scenario_yaml.h"
-#include "am_planning/trajectory_audit.h"
+#include "am_planning/safety/trajectory_audit.h"
 
 using namespace am_planning;
 

@@ -6,8 +6,8 @@
 #include <string>
 
 #include "am_planning/io/robot_config_yaml.h"
-#include "am_planning/planner.h"
-#include "am_planning/scene_families.h"
+#include "am_planning/planner/planner.h"
+#include "am_planning/scenes/scene_families.h"
 
 namespace am_planning::test {
 

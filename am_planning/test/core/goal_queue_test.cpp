@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-#include "am_planning/goal_queue.h"
+#include "am_planning/planner/goal_queue.h"
 
 using am_planning::GoalQueue;
 

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "am_planning/map_guard.h"
-#include "am_planning/trajectory_audit.h"
+#include "am_planning/safety/map_guard.h"
+#include "am_planning/safety/trajectory_audit.h"
 
 using namespace am_planning;
 

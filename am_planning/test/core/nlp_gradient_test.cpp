@@ -4,10 +4,10 @@
 
 #include <random>
 
-#include "../../src/core/planner_window.h"
-#include "am_planning/coupled_nlp.h"
-#include "am_planning/minco_spline.h"
-#include "am_planning/robot_model.h"
+#include "../../src/planner/planner_window.h"
+#include "am_planning/model/robot_model.h"
+#include "am_planning/planner/coupled_nlp.h"
+#include "am_planning/trajectory/minco_spline.h"
 
 using namespace am_planning;
 

@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "../../src/core/planner_time_allocation.h"
-#include "../../src/core/planner_window.h"
-#include "am_planning/planner.h"
+#include "../../src/planner/planner_time_allocation.h"
+#include "../../src/planner/planner_window.h"
+#include "am_planning/planner/planner.h"
 
 using namespace am_planning;
 

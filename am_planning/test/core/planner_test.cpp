@@ -9,8 +9,8 @@
 #include <thread>
 
 #include "am_mapping/occupancy_map.h"
-#include "am_planning/planner.h"
-#include "am_planning/trajectory_audit.h"
+#include "am_planning/planner/planner.h"
+#include "am_planning/safety/trajectory_audit.h"
 
 using namespace am_planning;
 using am_mapping::BoxObstacle;

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "am_planning/coupled_trajectory.h"
-#include "am_planning/robot_model.h"
+#include "am_planning/model/robot_model.h"
+#include "am_planning/trajectory/coupled_trajectory.h"
 
 using namespace am_planning;
 

@@ -12,9 +12,9 @@
 #include "am_mapping/occupancy_map.h"
 #include "am_planning/io/robot_config_yaml.h"
 #include "am_planning/io/scenario_yaml.h"
-#include "am_planning/planner.h"
-#include "am_planning/scene_families.h"
-#include "am_planning/trajectory_audit.h"
+#include "am_planning/planner/planner.h"
+#include "am_planning/safety/trajectory_audit.h"
+#include "am_planning/scenes/scene_families.h"
 #include "family_test_support.h"
 
 using namespace am_planning;

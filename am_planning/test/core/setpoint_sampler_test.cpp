@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "am_planning/setpoint_sampler.h"
+#include "am_planning/execution/setpoint_sampler.h"
 
 using namespace am_planning;
 

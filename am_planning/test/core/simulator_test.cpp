@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "am_planning/simulator.h"
+#include "am_planning/sim/simulator.h"
 
 using namespace am_planning;
 

@@ -9,8 +9,8 @@
 
 #include "am_mapping/occupancy_map.h"
 #include "am_planning/io/scenario_yaml.h"
-#include "am_planning/planner.h"
-#include "am_planning/trajectory_guard.h"
+#include "am_planning/planner/planner.h"
+#include "am_planning/safety/trajectory_guard.h"
 
 using namespace am_planning;
 

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <string>
 
-#include "am_planning/planner.h"
-#include "am_planning/scene_families.h"
-#include "am_planning/trajectory_audit.h"
+#include "am_planning/planner/planner.h"
+#include "am_planning/safety/trajectory_audit.h"
+#include "am_planning/scenes/scene_families.h"
 #include "family_test_support.h"
 
 using namespace am_planning;

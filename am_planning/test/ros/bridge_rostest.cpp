@@ -27,7 +27,7 @@
 #include <thread>
 #include <vector>
 
-#include "am_planning/robot_model.h"
+#include "am_planning/model/robot_model.h"
 #include "bridge_client.h"
 
 namespace {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "am_planning/ros/planning_action.h"
+#include "am_planning/nodelets/planning/planning_action.h"
 
 using namespace am_planning;
 using namespace am_planning::ros_adapter;

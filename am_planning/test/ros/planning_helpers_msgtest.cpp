@@ -5,8 +5,8 @@
 #include <cmath>
 #include <set>
 
-#include "am_planning/ros/planning_messages.h"
-#include "am_planning/ros/planning_visualization.h"
+#include "am_planning/nodelets/planning/planning_messages.h"
+#include "am_planning/nodelets/planning/planning_visualization.h"
 
 using namespace am_planning;
 using namespace am_planning::ros_adapter;

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "am_planning/io/robot_config_yaml.h"
-#include "am_planning/robot_model.h"
+#include "am_planning/model/robot_model.h"
 
 namespace {
 

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "am_mapping/io/map_spec_yaml.h"  // ScenarioError
-#include "am_planning/robot_model.h"
+#include "am_planning/model/robot_model.h"
 
 namespace YAML {
 class Node;

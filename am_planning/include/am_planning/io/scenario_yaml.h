@@ -6,7 +6,7 @@
 
 #include "am_mapping/map_spec.h"
 #include "am_planning/io/robot_config_yaml.h"
-#include "am_planning/planner.h"
+#include "am_planning/planner/planner.h"
 
 namespace am_planning::io {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "am_planning/coupled_trajectory.h"
+#include "am_planning/trajectory/coupled_trajectory.h"
 
 namespace am_planning::ros_conv {
 

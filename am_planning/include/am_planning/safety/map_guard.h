@@ -1,0 +1,34 @@
+// The map-change guard of the planning nodelet, ROS-free: does the remaining part of a
+// trajectory still clear the (changed) map, and a braking trajectory to rest within the
+// limits when it does not and no replan can take over. Eigen + the am_mapping core only.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "am_mapping/occupancy_map.h"
+#include "am_planning/model/plan_request.h"
+#include "am_planning/trajectory/coupled_trajectory.h"
+
+namespace am_planning {
+
+struct MapCollision {
+  bool collides{false};
+  double t{0.0};  ///< s (trajectory time) of the first sample in contact
+  Eigen::Vector3d voxel{Eigen::Vector3d::Zero()};  ///< m, centre of an occupied voxel touched then
+};
+
+/// The first sample of `traj` in [t_from, t_to] (every dt, and t_to) at which the robot hull
+/// (body vertices, shoulder, elbow, end-effector; full attitude) intersects an occupied voxel
+/// of `map`, each voxel grown by `margin` m per side (covers the motion between samples:
+/// margin >= v_max dt / 2). Exact hull-vs-box test per voxel (hullIntersectsBox).
+MapCollision firstMapCollision(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
+                               const am_mapping::OccupancyMap& map, double dt = 0.02, double margin = 0.03);
+
+/// A trajectory from state `s` (position, velocity, acceleration, yaw, yaw rate, joints,
+/// joint rates; its t is ignored) to rest: each velocity and rate goes to zero along a cubic
+/// with zero end slope (position, yaw and joints quartic), continuous in position, velocity
+/// and acceleration at the start. The duration is the shortest (in 5 % steps from the
+/// analytic bound) keeping |a| <= a_max and every rate within its limit per axis.
+CoupledTrajectory brakingTrajectory(const CoupledState& s, const DynamicLimits& limits);
+
+}  // namespace am_planning

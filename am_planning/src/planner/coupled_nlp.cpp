@@ -1,0 +1,480 @@
+#include "am_planning/planner/coupled_nlp.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace am_planning {
+
+namespace {
+// Degree 2s-1 <-> minimised derivative s.
+int orderFromDegree(int degree) { return (degree + 1) / 2; }
+
+Eigen::Matrix3d rotZ(double yaw) {
+  Eigen::Matrix3d R;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  R << c, -s, 0, s, c, 0, 0, 0, 1;
+  return R;
+}
+Eigen::Matrix3d rotZDerivative(double yaw) {
+  Eigen::Matrix3d R;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  R << -s, -c, 0, c, -s, 0, 0, 0, 0;
+  return R;
+}
+
+}  // namespace
+
+CoupledNlp::CoupledNlp(NlpSetup setup)
+    : setup_(std::move(setup)),
+      n_(static_cast<int>(setup_.polyhedra.size())),
+      np_(setup_.final_map.numParams()),
+      nz_(n_ + 6 * (n_ - 1) + np_),
+      s_pos_(orderFromDegree(setup_.config.position_degree)),
+      s_yaw_(orderFromDegree(setup_.config.yaw_degree)),
+      s_joint_(orderFromDegree(setup_.config.joint_degree)),
+      pos_(s_pos_, 3),
+      yaw_(s_yaw_, 1),
+      joint_(s_joint_, 2) {
+  if (n_ < 1) throw std::invalid_argument("CoupledNlp: no segments");
+  // The position spline must reach acceleration (s >= 3) so the start acceleration and the
+  // end-at-rest acceleration are imposed; yaw and joints need their rates (s >= 2).
+  if (s_pos_ < 3 || s_yaw_ < 2 || s_joint_ < 2) throw std::invalid_argument("CoupledNlp: degrees too low");
+  if (setup_.window_end && np_ > 0)
+    throw std::invalid_argument("CoupledNlp: a window that ends in a given state has no final-configuration parameters");
+  if (setup_.window_end) {
+    setup_.final_map.J.resize(3, 0);
+    setup_.final_map.p_lower.resize(0);
+    setup_.final_map.p_upper.resize(0);
+  }
+}
+
+Eigen::Vector3d CoupledNlp::endPosition(const Eigen::VectorXd& z, Eigen::Matrix<double, 3, Eigen::Dynamic>* dp) const {
+  if (setup_.window_end) {
+    if (dp) dp->resize(3, 0);
+    return setup_.window_end->position;
+  }
+  const Eigen::VectorXd p = z.tail(np_);
+  const Eigen::Vector3d cfg = setup_.final_map.config(p);
+  const Eigen::Vector2d th(cfg(1), cfg(2));
+  std::vector<Eigen::Matrix<double, 3, 2>> dv;
+  const std::vector<Eigen::Vector3d> v = robotHullVerticesBody(setup_.robot, th, &dv);
+  const Eigen::Vector3d& pee = v.back();
+  const Eigen::Matrix3d Rz = rotZ(cfg(0));
+  if (dp) {
+    Eigen::Matrix3d dcfg;
+    dcfg.col(0) = -rotZDerivative(cfg(0)) * pee;
+    dcfg.rightCols<2>() = -Rz * dv.back();
+    *dp = dcfg * setup_.final_map.J;
+  }
+  return setup_.goal.position - Rz * pee;
+}
+
+void CoupledNlp::update(const Eigen::VectorXd& z, bool with_gradient) {
+  if (z.size() != nz_) throw std::invalid_argument("CoupledNlp: wrong variable count");
+  if (cached_z_.size() == nz_ && (cached_grad_ || !with_gradient) && cached_z_ == z) return;
+  const StartState& st = setup_.start;
+  const Eigen::VectorXd T = z.head(n_);
+  for (int i = 0; i < n_; ++i)
+    if (!(T(i) > 0.0) || !std::isfinite(T(i))) throw std::domain_error("CoupledNlp: non-positive duration");
+  Eigen::MatrixXd wp(n_ - 1, 3), wy(n_ - 1, 1), wj(n_ - 1, 2);
+  for (int j = 0; j + 1 < n_; ++j) {
+    for (int d = 0; d < 3; ++d) wp(j, d) = z(idxPos(j, d));
+    wy(j, 0) = z(idxYaw(j));
+    for (int d = 0; d < 2; ++d) wj(j, d) = z(idxJoint(j, d));
+  }
+  const std::optional<StartState>& we = setup_.window_end;
+  const Eigen::Vector3d cfg = we ? Eigen::Vector3d(we->yaw, we->joints(0), we->joints(1)) : setup_.final_map.config(z.tail(np_));
+  Eigen::Matrix<double, 3, Eigen::Dynamic> dxT;
+  const Eigen::Vector3d xT = endPosition(z, &dxT);
+  dtail_pos_ = dxT;
+  dtail_yaw_ = setup_.final_map.J.topRows(1);
+  dtail_joint_ = setup_.final_map.J.bottomRows(2);
+
+  Eigen::MatrixXd hp = Eigen::MatrixXd::Zero(s_pos_, 3), tp = Eigen::MatrixXd::Zero(s_pos_, 3);
+  hp.row(0) = st.position.transpose();
+  hp.row(1) = st.velocity.transpose();
+  hp.row(2) = st.acceleration.transpose();
+  tp.row(0) = xT.transpose();
+  if (we) {
+    tp.row(1) = we->velocity.transpose();
+    tp.row(2) = we->acceleration.transpose();
+  }
+  Eigen::MatrixXd hy = Eigen::MatrixXd::Zero(s_yaw_, 1), ty = Eigen::MatrixXd::Zero(s_yaw_, 1);
+  hy(0, 0) = st.yaw;
+  hy(1, 0) = st.yaw_rate;
+  ty(0, 0) = cfg(0);
+  if (we) ty(1, 0) = we->yaw_rate;
+  Eigen::MatrixXd hj = Eigen::MatrixXd::Zero(s_joint_, 2), tj = Eigen::MatrixXd::Zero(s_joint_, 2);
+  hj.row(0) = st.joints.transpose();
+  hj.row(1) = st.joint_rates.transpose();
+  tj(0, 0) = cfg(1);
+  tj(0, 1) = cfg(2);
+  if (we) tj.row(1) = we->joint_rates.transpose();
+  pos_.build(hp, tp, wp, T, with_gradient);
+  yaw_.build(hy, ty, wy, T, with_gradient);
+  joint_.build(hj, tj, wj, T, with_gradient);
+  cached_z_ = z;
+  cached_grad_ = with_gradient;
+}
+
+void CoupledNlp::channel(const MincoSpline& sp, int which, int seg, double frac, int k, bool grad,
+                         ChannelEval* out) const {
+  // Hot path (every sample of every SLSQP evaluation): bases on the stack, plain loops.
+  const int N = sp.numCoeffs();
+  if (N > 16) throw std::invalid_argument("CoupledNlp: polynomial degree above 15");
+  const double Ti = sp.durations()(seg);
+  const double tau = frac * Ti;
+  double beta[16] = {0.0}, beta1[16] = {0.0};
+  {
+    double p = 1.0;
+    for (int j = k; j < N; ++j, p *= tau) {
+      double f = 1.0;
+      for (int m = 0; m < k; ++m) f *= static_cast<double>(j - m);
+      beta[j] = f * p;
+    }
+    p = 1.0;
+    for (int j = k + 1; j < N; ++j, p *= tau) {
+      double f = 1.0;
+      for (int m = 0; m < k + 1; ++m) f *= static_cast<double>(j - m);
+      beta1[j] = f * p;
+    }
+  }
+  const int dim = sp.dim();
+  const int r0 = N * seg;
+  const Eigen::MatrixXd& C = sp.coeffs();
+  auto dotCol = [&](const double* b, const Eigen::MatrixXd& M, int col) {
+    double acc = 0.0;
+    const double* m = M.data() + static_cast<size_t>(col) * M.rows() + r0;  // column-major
+    for (int j = 0; j < N; ++j) acc += b[j] * m[j];
+    return acc;
+  };
+  out->value.resize(dim);
+  for (int d = 0; d < dim; ++d) out->value(d) = dotCol(beta, C, d);
+  if (!grad) return;
+  out->jac.setZero(dim, nz_);
+  const Eigen::MatrixXd& dtail = which == 0 ? dtail_pos_ : which == 1 ? dtail_yaw_ : dtail_joint_;
+  double g_tail = 0.0;
+  {
+    const double* t = sp.dCdTailValue().data() + r0;
+    for (int j = 0; j < N; ++j) g_tail += beta[j] * t[j];
+  }
+  for (int d = 0; d < dim; ++d) {
+    for (int j = 0; j + 1 < n_; ++j) {
+      const int idx = which == 0 ? idxPos(j, d) : which == 1 ? idxYaw(j) : idxJoint(j, d);
+      out->jac(d, idx) = dotCol(beta, sp.dCdWaypoint(), j);
+    }
+    if (np_ > 0) out->jac.row(d).segment(idxParam(0), np_) += g_tail * dtail.row(d);
+    for (int l = 0; l < n_; ++l) out->jac(d, idxT(l)) += dotCol(beta, sp.dCdDuration(l), d);
+    // Direct dependence through tau = frac * T_seg.
+    out->jac(d, idxT(seg)) += frac * dotCol(beta1, C, d);
+  }
+}
+
+double CoupledNlp::cost(const Eigen::VectorXd& z, Eigen::VectorXd* grad, double* c_x, double* c_psi,
+                        double* c_theta) {
+  update(z, grad != nullptr);
+  const CostWeights& w = setup_.config.weights;
+  // l1 penalises the jerk x''' (3rd derivative of position), l2 the yaw rate psi' (1st
+  // derivative), l3 the joint rates theta' (1st derivative), l4 the arrival time.
+  Eigen::MatrixXd dCx, dCy, dCj;
+  Eigen::VectorXd dTx, dTy, dTj;
+  const double ex = pos_.effort(3, grad ? &dCx : nullptr, grad ? &dTx : nullptr);
+  const double ey = yaw_.effort(1, grad ? &dCy : nullptr, grad ? &dTy : nullptr);
+  const double ej = joint_.effort(1, grad ? &dCj : nullptr, grad ? &dTj : nullptr);
+  if (c_x) *c_x = ex;
+  if (c_psi) *c_psi = ey;
+  if (c_theta) *c_theta = ej;
+  const double Ttot = z.head(n_).sum();
+  const double J = w.jerk * ex + w.yaw_rate * ey + w.joint_rate * ej + w.time * Ttot;
+  if (!grad) return J;
+  grad->setZero(nz_);
+  auto accumulate = [&](const MincoSpline& sp, int which, double weight, const Eigen::MatrixXd& dJdC,
+                        const Eigen::VectorXd& dJdT) {
+    const Eigen::MatrixXd& dtail = which == 0 ? dtail_pos_ : which == 1 ? dtail_yaw_ : dtail_joint_;
+    for (int d = 0; d < sp.dim(); ++d) {
+      const auto g = dJdC.col(d);
+      for (int j = 0; j + 1 < n_; ++j) {
+        const int idx = which == 0 ? idxPos(j, d) : which == 1 ? idxYaw(j) : idxJoint(j, d);
+        (*grad)(idx) += weight * g.dot(sp.dCdWaypoint().col(j));
+      }
+      if (np_ > 0) grad->segment(idxParam(0), np_) += weight * g.dot(sp.dCdTailValue()) * dtail.row(d).transpose();
+      for (int l = 0; l < n_; ++l) (*grad)(idxT(l)) += weight * g.dot(sp.dCdDuration(l).col(d));
+    }
+    grad->head(n_) += weight * dJdT;
+  };
+  accumulate(pos_, 0, w.jerk, dCx, dTx);
+  accumulate(yaw_, 1, w.yaw_rate, dCy, dTy);
+  accumulate(joint_, 2, w.joint_rate, dCj, dTj);
+  grad->head(n_).array() += w.time;
+  return J;
+}
+
+int CoupledNlp::rowsPerSample(int segment) const {
+  const int nf = setup_.polyhedra[segment].numFaces();
+  const int nv = static_cast<int>(setup_.robot.body_vertices.size()) + 3;
+  return (setup_.config.envelope == Envelope::kPolyhedron ? nv * nf : nf) + kLimitRows;
+}
+
+RowKind CoupledNlp::rowKind(int segment, int r) const {
+  const int geo = rowsPerSample(segment) - kLimitRows;
+  if (r < geo) return RowKind::kHull;
+  r -= geo;
+  if (r < 6) return RowKind::kVelocity;
+  if (r < 12) return RowKind::kAcceleration;
+  if (r < 14) return RowKind::kYawRate;
+  if (r < 18) return RowKind::kJointRate;
+  return RowKind::kJointLimit;
+}
+
+void CoupledNlp::sampleRows(const Eigen::VectorXd& z, const SamplePoint& sp, Eigen::VectorXd* values,
+                            Eigen::MatrixXd* jac, const std::vector<int>* rows) {
+  const bool g = jac != nullptr;
+  update(z, g);
+  const PlannerConfig& cf = setup_.config;
+  const am_mapping::Polyhedron& poly = setup_.polyhedra[sp.segment];
+  // Persistent buffers (this runs for every screened sample at every SLSQP evaluation).
+  ChannelEval &x = ce_[0], &v = ce_[1], &a = ce_[2], &y = ce_[3], &yd = ce_[4], &th = ce_[5], &thd = ce_[6];
+  channel(pos_, 0, sp.segment, sp.fraction, 0, g, &x);
+  channel(pos_, 0, sp.segment, sp.fraction, 1, g, &v);
+  channel(pos_, 0, sp.segment, sp.fraction, 2, g, &a);
+  channel(yaw_, 1, sp.segment, sp.fraction, 0, g, &y);
+  channel(yaw_, 1, sp.segment, sp.fraction, 1, g, &yd);
+  channel(joint_, 2, sp.segment, sp.fraction, 0, g, &th);
+  channel(joint_, 2, sp.segment, sp.fraction, 1, g, &thd);
+  const int m = rowsPerSample(sp.segment);
+  values->resize(m);
+  const double margin = cf.safety_margin + setup_.sample_margin;
+  const int nf = poly.numFaces();
+  const bool poly_env = cf.envelope == Envelope::kPolyhedron;
+  const int geo = m - kLimitRows;
+  // Values of every row.
+  std::vector<Eigen::Vector3d> verts;
+  std::vector<Eigen::Matrix<double, 3, 2>> dv;
+  AttitudeJacobian att;
+  if (poly_env) {
+    verts = robotHullVerticesBody(setup_.robot, th.value, g ? &dv : nullptr);
+    att = attitudeWithJacobian(a.value, y.value(0));
+    for (size_t k = 0; k < verts.size(); ++k) {
+      const Eigen::Vector3d w = x.value + att.R * verts[k];
+      values->segment(static_cast<int>(k) * nf, nf) = poly.A * w - (poly.b.array() - margin).matrix();
+    }
+  } else {
+    values->head(nf) = poly.A * x.value - (poly.b.array() - cf.sphere_radius - margin).matrix();
+  }
+  // Limit rows in pairs (+value, -value), normalised by the limit so that every row is
+  // dimensionless and of order one. Joint limits are hard: sampled with a small inner margin
+  // so the continuous trajectory stays inside (none where the start itself is closer).
+  const DynamicLimits& L = cf.limits;
+  double lim_scale[11];
+  double lim_val[11], lim_hi[11], lim_lo[11];
+  int q = 0;
+  for (int d = 0; d < 3; ++d, ++q) lim_val[q] = v.value(d), lim_hi[q] = L.v_max(d), lim_lo[q] = -L.v_max(d), lim_scale[q] = L.v_max(d);
+  for (int d = 0; d < 3; ++d, ++q) lim_val[q] = a.value(d), lim_hi[q] = L.a_max(d), lim_lo[q] = -L.a_max(d), lim_scale[q] = L.a_max(d);
+  lim_val[q] = yd.value(0), lim_hi[q] = L.yaw_rate_max, lim_lo[q] = -L.yaw_rate_max, lim_scale[q] = L.yaw_rate_max, ++q;
+  for (int d = 0; d < 2; ++d, ++q)
+    lim_val[q] = thd.value(d), lim_hi[q] = L.joint_rate_max(d), lim_lo[q] = -L.joint_rate_max(d), lim_scale[q] = L.joint_rate_max(d);
+  for (int d = 0; d < 2; ++d, ++q) {
+    const double q0 = setup_.start.joints(d);
+    lim_val[q] = th.value(d);
+    lim_hi[q] = setup_.robot.joint_max(d) - std::clamp(0.5 * (setup_.robot.joint_max(d) - q0), 0.0, 2e-3);
+    lim_lo[q] = setup_.robot.joint_min(d) + std::clamp(0.5 * (q0 - setup_.robot.joint_min(d)), 0.0, 2e-3);
+    lim_scale[q] = 1.0;
+  }
+  for (int k = 0; k < 11; ++k) {
+    (*values)(geo + 2 * k) = (lim_val[k] - lim_hi[k]) / lim_scale[k];
+    (*values)(geo + 2 * k + 1) = (lim_lo[k] - lim_val[k]) / lim_scale[k];
+  }
+  if (!g) return;
+  // Gradient sources of the limit rows: (channel Jacobian, row), no copies.
+  const Eigen::MatrixXd* src[11];
+  int srow[11];
+  {
+    int k = 0;
+    for (int d = 0; d < 3; ++d, ++k) src[k] = &v.jac, srow[k] = d;
+    for (int d = 0; d < 3; ++d, ++k) src[k] = &a.jac, srow[k] = d;
+    src[k] = &yd.jac, srow[k] = 0, ++k;
+    for (int d = 0; d < 2; ++d, ++k) src[k] = &thd.jac, srow[k] = d;
+    for (int d = 0; d < 2; ++d, ++k) src[k] = &th.jac, srow[k] = d;
+  }
+  // d(world vertex)/dz, lazily per needed vertex, in persistent buffers.
+  std::vector<Eigen::MatrixXd>& Jw = jw_;
+  if (Jw.size() < verts.size()) Jw.resize(verts.size());
+  jw_ok_.assign(verts.size(), 0);
+  auto rowGrad = [&](int r, auto out) {  // out: a row block of jac, written through
+    if (r < geo) {
+      if (!poly_env) {
+        out = poly.A.row(r) * x.jac;
+        return;
+      }
+      const int k = r / nf, f = r % nf;
+      if (!jw_ok_[k]) {
+        jw_ok_[k] = 1;
+        Jw[k] = x.jac;
+        for (int c = 0; c < 3; ++c) Jw[k] += (att.dR_dacc[c] * verts[k]) * a.jac.row(c);
+        Jw[k] += (att.dR_dyaw * verts[k]) * y.jac;
+        Jw[k] += (att.R * dv[k]) * th.jac;
+      }
+      out = poly.A.row(f) * Jw[k];
+      return;
+    }
+    const int k = (r - geo) / 2;
+    const double sign = (r - geo) % 2 == 0 ? 1.0 : -1.0;
+    out = (sign / lim_scale[k]) * src[k]->row(srow[k]);
+  };
+  if (rows) {
+    jac->resize(static_cast<int>(rows->size()), nz_);
+    for (size_t i = 0; i < rows->size(); ++i) rowGrad((*rows)[i], jac->row(static_cast<int>(i)));
+  } else {
+    jac->resize(m, nz_);
+    for (int r = 0; r < m; ++r) rowGrad(r, jac->row(r));
+  }
+}
+
+int CoupledNlp::numTerminalRows() const {
+  return !setup_.window_end && setup_.goal.mode == DirectionMode::kRange ? 6 : 0;
+}
+
+void CoupledNlp::terminalRows(const Eigen::VectorXd& z, Eigen::VectorXd* values, Eigen::MatrixXd* jac) const {
+  const int m = numTerminalRows();
+  values->resize(m);
+  if (jac) jac->setZero(m, nz_);
+  if (m == 0) return;
+  const Eigen::Vector3d cfg = setup_.final_map.config(z.tail(np_));
+  const double psi = cfg(0), t12 = cfg(1) + cfg(2);
+  // At rest R(T) = Rz(psi), so a_e(T) = [cos psi cos t12, sin psi cos t12, -sin t12].
+  const Eigen::Vector3d ae(std::cos(psi) * std::cos(t12), std::sin(psi) * std::cos(t12), -std::sin(t12));
+  Eigen::Matrix3d dae_dcfg;  // columns: d/dpsi, d/dtheta1, d/dtheta2
+  dae_dcfg.col(0) << -std::sin(psi) * std::cos(t12), std::cos(psi) * std::cos(t12), 0.0;
+  dae_dcfg.col(1) << -std::cos(psi) * std::sin(t12), -std::sin(psi) * std::sin(t12), -std::cos(t12);
+  dae_dcfg.col(2) = dae_dcfg.col(1);
+  const Eigen::MatrixXd dae = dae_dcfg * setup_.final_map.J;
+  // Aim a hair inside the range, so that rounding never leaves a_e(T) just outside it; a
+  // zero-width component (enforced exactly through p, e.g. a_z = 0) gets no inner margin.
+  for (int c = 0; c < 3; ++c) {
+    const double inner = std::min(1e-8, 0.25 * (setup_.goal.direction_max(c) - setup_.goal.direction_min(c)));
+    (*values)(2 * c) = ae(c) - (setup_.goal.direction_max(c) - inner);
+    (*values)(2 * c + 1) = (setup_.goal.direction_min(c) + inner) - ae(c);
+    if (jac) {
+      jac->row(2 * c).segment(idxParam(0), np_) = dae.row(c);
+      jac->row(2 * c + 1).segment(idxParam(0), np_) = -dae.row(c);
+    }
+  }
+}
+
+DenseCheck CoupledNlp::denseCheck(const Eigen::VectorXd& z, double dt, int segments) {
+  update(z, false);
+  DenseCheck out;
+  const PlannerConfig& cf = setup_.config;
+  const DynamicLimits& L = cf.limits;
+  const bool poly_env = cf.envelope == Envelope::kPolyhedron;
+  Eigen::Vector3d prev = setup_.start.position;
+  // Lean value-only evaluation (Horner, no allocation in the loop): this runs at 1 ms.
+  auto horner = [](const double* c, int nc, double tau, int k) {
+    double v = 0.0;
+    for (int j = nc - 1; j >= k; --j) {
+      double f = 1.0;
+      for (int m = 0; m < k; ++m) f *= static_cast<double>(j - m);
+      v = v * tau + f * c[j];
+    }
+    return v;
+  };
+  const int Np = pos_.numCoeffs(), Ny = yaw_.numCoeffs(), Nj = joint_.numCoeffs();
+  std::vector<Eigen::Vector3d> verts(setup_.robot.body_vertices.size() + 3);
+  // Every hull vertex lies within r_hull of the CoM, whatever the attitude and joints: a face
+  // farther than r_hull + (the smallest slack so far, or the margin) from the CoM cannot lower
+  // the minimum nor be violated, so its vertex loop is skipped (and the attitude and arm
+  // kinematics too when every face is that far). The result is the same as the full loop.
+  double r_hull = setup_.robot.shoulder_offset + setup_.robot.link1_length + setup_.robot.link2_length;
+  for (const auto& bv : setup_.robot.body_vertices) r_hull = std::max(r_hull, bv.norm());
+  std::vector<double> face_dist;
+  const int checked = segments < 0 ? n_ : std::min(segments, n_);
+  for (int i = 0; i < checked; ++i) {
+    const double Ti = z(idxT(i));
+    const am_mapping::Polyhedron& poly = setup_.polyhedra[i];
+    const int nf = poly.numFaces();
+    const int steps = std::max(1, static_cast<int>(std::ceil(Ti / dt)));
+    Eigen::MatrixXd cp = pos_.coeffs().middleRows(Np * i, Np);  // column-major: column d is contiguous
+    Eigen::MatrixXd cy = yaw_.coeffs().middleRows(Ny * i, Ny);
+    Eigen::MatrixXd cj = joint_.coeffs().middleRows(Nj * i, Nj);
+    double worst = 0.0, worst_frac = -1.0;
+    for (int k = 0; k <= steps; ++k) {
+      const double frac = static_cast<double>(k) / steps;
+      const double tau = frac * Ti;
+      Eigen::Vector3d x, v, a;
+      for (int d = 0; d < 3; ++d) {
+        x(d) = horner(cp.col(d).data(), Np, tau, 0);
+        v(d) = horner(cp.col(d).data(), Np, tau, 1);
+        a(d) = horner(cp.col(d).data(), Np, tau, 2);
+      }
+      const double yaw = horner(cy.data(), Ny, tau, 0), yawd = horner(cy.data(), Ny, tau, 1);
+      Eigen::Vector2d th, thd;
+      for (int d = 0; d < 2; ++d) {
+        th(d) = horner(cj.col(d).data(), Nj, tau, 0);
+        thd(d) = horner(cj.col(d).data(), Nj, tau, 1);
+      }
+      double slack = 1e9;  // smallest distance of the envelope to a face (m)
+      if (poly_env) {
+        const double skip_above = r_hull + std::max(out.min_clearance, cf.safety_margin) + 1e-9;
+        face_dist.resize(static_cast<size_t>(nf));
+        bool any_near = false;
+        for (int f = 0; f < nf; ++f) {
+          face_dist[f] = poly.b(f) - (poly.A(f, 0) * x.x() + poly.A(f, 1) * x.y() + poly.A(f, 2) * x.z());
+          if (face_dist[f] < skip_above) any_near = true;
+          else slack = std::min(slack, face_dist[f] - r_hull);  // a lower bound, >= the threshold
+        }
+        if (any_near) {
+          const Eigen::Matrix3d R = attitudeFromFlatOutputs(a, yaw);
+          const ArmKinematics arm = armForwardKinematics(setup_.robot, th);
+          size_t nv = 0;
+          for (const auto& bv : setup_.robot.body_vertices) verts[nv++] = x + R * bv;
+          verts[nv++] = x + R * arm.shoulder;
+          verts[nv++] = x + R * arm.elbow;
+          verts[nv++] = x + R * arm.end_effector;
+          // Plain loops: a dynamic-size Eigen temporary here would allocate per vertex and sample.
+          for (int f = 0; f < nf; ++f) {
+            if (face_dist[f] >= skip_above) continue;
+            for (const auto& w : verts)
+              slack = std::min(slack, poly.b(f) - (poly.A(f, 0) * w.x() + poly.A(f, 1) * w.y() + poly.A(f, 2) * w.z()));
+          }
+        }
+      } else {
+        for (int f = 0; f < nf; ++f)
+          slack = std::min(slack, poly.b(f) - (poly.A(f, 0) * x.x() + poly.A(f, 1) * x.y() + poly.A(f, 2) * x.z()));
+        slack -= cf.sphere_radius;
+      }
+      out.min_clearance = std::min(out.min_clearance, slack);
+      double viol = cf.safety_margin - slack;
+      for (int d = 0; d < 3; ++d) {
+        viol = std::max(viol, std::abs(v(d)) / L.v_max(d) - 1.0);
+        viol = std::max(viol, std::abs(a(d)) / L.a_max(d) - 1.0);
+      }
+      viol = std::max(viol, std::abs(yawd) / L.yaw_rate_max - 1.0);
+      for (int d = 0; d < 2; ++d) {
+        viol = std::max(viol, std::abs(thd(d)) / L.joint_rate_max(d) - 1.0);
+        // Joint limits are hard (no 1 % tolerance): scale so 1e-6 rad counts as 5e-3.
+        viol = std::max({viol, 5e3 * (th(d) - setup_.robot.joint_max(d)), 5e3 * (setup_.robot.joint_min(d) - th(d))});
+      }
+      out.max_violation = std::max(out.max_violation, viol);
+      if (viol > worst) {
+        worst = viol;
+        worst_frac = frac;
+      }
+      out.path_length += (x - prev).norm();
+      prev = x;
+    }
+    if (worst_frac >= 0.0) out.worst.push_back({i, worst_frac});
+  }
+  return out;
+}
+
+CoupledTrajectory CoupledNlp::trajectory(const Eigen::VectorXd& z) {
+  update(z, false);
+  CoupledTrajectory traj;
+  traj.position = pos_.toPolynomial();
+  traj.yaw = yaw_.toPolynomial();
+  traj.joints = joint_.toPolynomial();
+  return traj;
+}
+
+}  // namespace am_planning

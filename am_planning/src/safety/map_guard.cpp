@@ -1,0 +1,88 @@
+#include "am_planning/safety/map_guard.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "am_planning/safety/trajectory_audit.h"
+
+namespace am_planning {
+namespace {
+
+/// Quartic coefficients (value, rate r0 -> 0 with slope d0 at 0 and 0 at T) in tau.
+Eigen::Matrix<double, 1, 5> toRest(double x0, double r0, double d0, double T) {
+  // r(tau) = r0 (1 - 3 u^2 + 2 u^3) + d0 T (u - 2 u^2 + u^3), u = tau / T; x = x0 + integral.
+  Eigen::Matrix<double, 1, 5> c;
+  c << x0, r0, d0 / 2.0, -r0 / (T * T) - 2.0 * d0 / (3.0 * T), r0 / (2.0 * T * T * T) + d0 / (4.0 * T * T);
+  return c;
+}
+
+}  // namespace
+
+MapCollision firstMapCollision(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
+                               const am_mapping::OccupancyMap& map, double dt, double margin) {
+  MapCollision out;
+  const double res = map.resolution();
+  t_from = std::max(0.0, t_from);
+  t_to = std::min(t_to, traj.duration());
+  for (double t = t_from;; t = std::min(t + dt, t_to)) {
+    const std::vector<Eigen::Vector3d> hull = robotHullWorld(robot, traj.sample(robot, t));
+    Eigen::Vector3d lo = hull.front(), hi = hull.front();
+    for (const auto& p : hull) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    lo.array() -= margin;
+    hi.array() += margin;
+    const Eigen::Vector3i a = (lo / res).array().floor().cast<int>(), b = (hi / res).array().floor().cast<int>();
+    for (int x = a.x(); x <= b.x(); ++x)
+      for (int y = a.y(); y <= b.y(); ++y)
+        for (int z = a.z(); z <= b.z(); ++z) {
+          const Eigen::Vector3d c = (Eigen::Vector3d(x, y, z).array() + 0.5) * res;
+          if (!map.isOccupied(c)) continue;
+          am_mapping::BoxObstacle box;
+          box.min = c.array() - (0.5 * res + margin);
+          box.max = c.array() + (0.5 * res + margin);
+          if (hullIntersectsBox(hull, box)) {
+            out.collides = true;
+            out.t = t;
+            out.voxel = c;
+            return out;
+          }
+        }
+    if (t >= t_to) break;
+  }
+  return out;
+}
+
+CoupledTrajectory brakingTrajectory(const CoupledState& s, const DynamicLimits& limits) {
+  // Lower bound: the cubic's peak deceleration is 1.5 |v0| / T (+ |a0| at the start).
+  double T = 0.2;
+  for (int i = 0; i < 3; ++i) {
+    const double room = std::max(0.2 * limits.a_max(i), limits.a_max(i) - std::abs(s.acceleration(i)));
+    T = std::max(T, 1.5 * std::abs(s.velocity(i)) / room);
+  }
+  for (int iter = 0;; ++iter, T *= 1.05) {
+    PolynomialSegment pos, yaw, jnt;
+    pos.duration = yaw.duration = jnt.duration = T;
+    pos.coeffs.resize(3, 5);
+    for (int i = 0; i < 3; ++i) pos.coeffs.row(i) = toRest(s.position(i), s.velocity(i), s.acceleration(i), T);
+    yaw.coeffs = toRest(s.yaw, s.yaw_rate, 0.0, T);
+    jnt.coeffs.resize(2, 5);
+    for (int j = 0; j < 2; ++j) jnt.coeffs.row(j) = toRest(s.joints(j), s.joint_rates(j), 0.0, T);
+    CoupledTrajectory traj;
+    traj.position = PiecewisePolynomial({pos});
+    traj.yaw = PiecewisePolynomial({yaw});
+    traj.joints = PiecewisePolynomial({jnt});
+    bool ok = true;
+    for (int k = 0; k <= 50 && ok; ++k) {
+      const double t = T * k / 50.0;
+      const Eigen::Vector3d a = traj.position.evaluate(t, 2), v = traj.position.evaluate(t, 1);
+      for (int i = 0; i < 3; ++i)
+        ok = ok && std::abs(a(i)) <= std::max(limits.a_max(i), std::abs(s.acceleration(i))) + 1e-9 &&
+             std::abs(v(i)) <= std::max(limits.v_max(i), std::abs(s.velocity(i))) + 1e-9;
+    }
+    if (ok || iter > 200) return traj;
+  }
+}
+
+}  // namespace am_planning
