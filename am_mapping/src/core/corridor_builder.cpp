@@ -1,9 +1,7 @@
-// Path search + convex decomposition. The decomposition grows one polyhedron per path
-// segment by greedy half-space cutting (in the spirit of Liu et al.'s safe flight
-// corridors): obstacle voxels are visited nearest-to-the-segment first; each one not yet
-// cut off gets the plane through its cube's support point facing the segment, so the
-// whole voxel cube is excluded, the segment and the keep points stay inside, and the
-// polyhedron reaches as far as the obstacles allow instead of forming a thin tube.
+// Path search + convex decomposition. build() runs its steps in order: the end-point checks,
+// the escape out of the inflation margin, the free-region check, the path search (JPS or OMPL)
+// and its pruning, then the decomposition, one polyhedron per path segment not already held
+// (grown in corridor_grow.cpp), and the certification of what the planner relies on.
 #include "am_mapping/corridor_builder.h"
 
 #include <Eigen/Geometry>
@@ -23,9 +21,11 @@
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "am_mapping/jps.h"
 #include "am_mapping/voxel_grid.h"
+#include "corridor_internal.h"
 
 namespace am_mapping {
 
@@ -92,18 +92,20 @@ CorridorBuilder::CorridorBuilder(const CorridorConfig& config) : config_(config)
   if (!why.empty()) throw std::invalid_argument("CorridorConfig: " + why);
 }
 
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-std::string fmt(const Eigen::Vector3d& p) {
+std::string detail::fmt(const Eigen::Vector3d& p) {
   std::ostringstream s;
   s.precision(3);
   s << std::fixed << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
   return s.str();
+}
+
+namespace {
+
+using detail::fmt;
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
 // True when the straight segment a-b only crosses free cells of g (sampled at a third of
@@ -138,127 +140,6 @@ bool escapePoint(const VoxelGrid& occupied, const VoxelGrid& inflated, const Eig
         found = true;
       }
   return found;
-}
-
-Eigen::Vector3d closestOnSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& q) {
-  const Eigen::Vector3d ab = b - a;
-  const double l2 = ab.squaredNorm();
-  if (l2 < 1e-18) return a;
-  return a + ab * std::clamp((q - a).dot(ab) / l2, 0.0, 1.0);
-}
-
-// Closest point of conv(pts) to q (Frank-Wolfe with exact line search; the result only
-// steers a plane normal, the plane itself is then checked exactly).
-Eigen::Vector3d closestOnHull(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& q) {
-  Eigen::Vector3d x = pts[0];
-  for (const auto& p : pts)
-    if ((p - q).squaredNorm() < (x - q).squaredNorm()) x = p;
-  for (int it = 0; it < 200; ++it) {
-    const Eigen::Vector3d grad = x - q;
-    const Eigen::Vector3d* s = &pts[0];
-    for (const auto& p : pts)
-      if (grad.dot(p) < grad.dot(*s)) s = &p;
-    const Eigen::Vector3d dir = x - *s;
-    const double gap = grad.dot(dir);
-    if (gap < 1e-12) break;
-    const double gamma = std::clamp(gap / dir.squaredNorm(), 0.0, 1.0);
-    x -= gamma * dir;
-  }
-  return x;
-}
-
-struct Voxel {
-  double d2;
-  Eigen::Vector3d c;
-};
-
-// One polyhedron around segment a-b that also contains `keep`. Empty reason on success.
-std::string growPolyhedron(const VoxelGrid& surface, const Eigen::Vector3d& bmin, const Eigen::Vector3d& bmax,
-                           const Eigen::Vector3d& a, const Eigen::Vector3d& b, const std::vector<Eigen::Vector3d>& keep,
-                           double box_half, double keep_margin, Polyhedron* out) {
-  std::vector<Eigen::Vector3d> seeds = {a, b};
-  seeds.insert(seeds.end(), keep.begin(), keep.end());
-  Eigen::Vector3d lo = a.cwiseMin(b), hi = a.cwiseMax(b);
-  for (const auto& k : keep) {
-    lo = lo.cwiseMin(k);
-    hi = hi.cwiseMax(k);
-  }
-  lo = (lo.array() - box_half).matrix().cwiseMax(bmin);
-  hi = (hi.array() + box_half).matrix().cwiseMin(bmax);
-  Polyhedron poly = Polyhedron::fromBox(lo, hi);
-  for (const auto& s : seeds)
-    if (!poly.contains(s, keep_margin)) return "point " + fmt(s) + " lies outside the map bounds (or within the shrink distance of them)";
-
-  const double h = 0.5 * surface.resolution;
-  const Eigen::Vector3i c0 = surface.cellAt((lo.array() - h).matrix()).cwiseMax(Eigen::Vector3i::Zero());
-  const Eigen::Vector3i c1 = surface.cellAt((hi.array() + h).matrix()).cwiseMin(surface.size - Eigen::Vector3i::Ones());
-  std::vector<Voxel> voxels;
-  for (int z = c0.z(); z <= c1.z(); ++z)
-    for (int y = c0.y(); y <= c1.y(); ++y) {
-      const int64_t row = surface.index({0, y, z});
-      for (int x = c0.x(); x <= c1.x(); ++x) {
-        if (!surface.cells[size_t(row + x)]) continue;
-        const Eigen::Vector3d q = surface.centre({x, y, z});
-        voxels.push_back({(q - closestOnSegment(a, b, q)).squaredNorm(), q});
-      }
-    }
-  auto excludedBy = [h](const Polyhedron& p, int first_face, const Eigen::Vector3d& c) {
-    // Cut off when a single face leaves the whole voxel cube outside.
-    for (int f = first_face; f < p.numFaces(); ++f) {
-      const Eigen::Vector3d n = p.A.row(f).transpose();
-      if (n.dot(c) - h * n.cwiseAbs().sum() >= p.b(f) - 1e-9) return true;
-    }
-    return false;
-  };
-  // Nearest first, in chunks: after each chunk the voxels that the new planes already cut
-  // off are dropped, so only a small part of a large box is ever sorted.
-  const size_t kChunk = 1024;
-  size_t begin = 0;
-  int faces_seen = 0;
-  while (begin < voxels.size()) {
-    size_t end = std::min(voxels.size(), begin + kChunk);
-    auto by_d2 = [](const Voxel& u, const Voxel& v) { return u.d2 < v.d2; };
-    if (end < voxels.size()) std::nth_element(voxels.begin() + long(begin), voxels.begin() + long(end), voxels.end(), by_d2);
-    std::sort(voxels.begin() + long(begin), voxels.begin() + long(end), by_d2);
-    for (size_t vi = begin; vi < end; ++vi) {
-      const Voxel& v = voxels[vi];
-      if (excludedBy(poly, 0, v.c)) continue;
-      bool placed = false;
-      for (int attempt = 0; attempt < 2 && !placed; ++attempt) {
-        const Eigen::Vector3d foot = attempt == 0 ? closestOnSegment(a, b, v.c) : closestOnHull(seeds, v.c);
-        Eigen::Vector3d n = v.c - foot;
-        if (n.norm() < 1e-9) continue;
-        n.normalize();
-        const double d = n.dot(v.c) - h * n.cwiseAbs().sum();  // the cube's support towards the seeds
-        bool ok = true;
-        for (const auto& s : seeds)
-          if (n.dot(s) > d - keep_margin) {
-            ok = false;
-            break;
-          }
-        if (!ok) continue;
-        poly.addHalfSpace(n, d);
-        placed = true;
-      }
-      if (!placed) {
-        const bool on_path = (v.c - closestOnSegment(a, b, v.c)).cwiseAbs().maxCoeff() <= h + 1e-9;
-        return std::string(on_path ? "path segment " : "keep points with segment ") + fmt(a) + " - " + fmt(b) +
-               " cannot be separated from the occupied voxel at " + fmt(v.c);
-      }
-    }
-    begin = end;
-    if (poly.numFaces() > faces_seen && begin < voxels.size()) {
-      // Drop what the planes added since the last filtering already exclude.
-      const int from = faces_seen;
-      auto keep_end = std::remove_if(voxels.begin() + long(begin), voxels.end(),
-                                     [&](const Voxel& v) { return excludedBy(poly, from, v.c); });
-      voxels.erase(keep_end, voxels.end());
-      faces_seen = poly.numFaces();
-    }
-  }
-  poly.seed = 0.5 * (a + b);
-  *out = std::move(poly);
-  return "";
 }
 
 // Removes points that lie on the line through their neighbours.
@@ -339,6 +220,289 @@ bool omplSearch(const VoxelGrid& g, const Eigen::Vector3d& s, const Eigen::Vecto
   return true;
 }
 
+// The derived grids of one map revision that one build() works on (held: a build on a newer
+// revision meanwhile replaces the cached ones).
+struct Grids {
+  std::shared_ptr<const VoxelGrid> occ, infl, surf;
+  std::shared_ptr<const FreeComponents> comps;
+  std::shared_ptr<const JpsGrid> jgrid, coarse;
+};
+
+// Where the search starts and ends: the start and the goal, or the points they escape to.
+struct SearchEnds {
+  Eigen::Vector3d s, t;
+  bool s_escape{false}, t_escape{false};  ///< s (t) is the start's (goal's) escape point
+};
+
+// Fails the build with `status` and `why`: no corridor. False, for the steps' `return fail(...)`.
+bool fail(CorridorResult* res, CorridorStatus status, const std::string& why) {
+  res->status = status;
+  res->reason = why;
+  res->polyhedra.clear();
+  res->junctions.clear();
+  return false;
+}
+
+// Start and goal inside the map's grid and not in an occupied voxel.
+bool checkEndpoints(const OccupancyMap& map, const VoxelGrid& occ, const CorridorRequest& req, CorridorResult* res) {
+  const Eigen::Vector3i gmax = occ.size - Eigen::Vector3i::Ones();
+  auto inGrid = [&](const Eigen::Vector3d& p) { return map.inBounds(p) && occ.inside(occ.cellAt(p)); };
+  if (!inGrid(req.start))
+    return fail(res, CorridorStatus::kStartOutOfBounds, "start " + fmt(req.start) + " is outside the map bounds " +
+                                                            fmt(occ.centre(Eigen::Vector3i::Zero())) + " .. " + fmt(occ.centre(gmax)));
+  if (!inGrid(req.goal))
+    return fail(res, CorridorStatus::kGoalOutOfBounds, "goal " + fmt(req.goal) + " is outside the map bounds " +
+                                                           fmt(occ.centre(Eigen::Vector3i::Zero())) + " .. " + fmt(occ.centre(gmax)));
+  if (occ.blockedAt(req.start))
+    return fail(res, CorridorStatus::kStartOccupied, "start " + fmt(req.start) + " is inside an occupied voxel");
+  if (occ.blockedAt(req.goal))
+    return fail(res, CorridorStatus::kGoalOccupied, "goal " + fmt(req.goal) + " is inside an occupied voxel");
+  return true;
+}
+
+// Leave the inflation margin first when start or goal lie inside it.
+bool escapeInflationMargin(const Grids& g, double inflation_radius, const CorridorRequest& req, SearchEnds* ends,
+                           CorridorResult* res) {
+  const double escape_dist = inflation_radius + 2.0 * g.occ->resolution;
+  ends->s = req.start;
+  ends->t = req.goal;
+  ends->s_escape = g.infl->blockedAt(ends->s);
+  ends->t_escape = g.infl->blockedAt(ends->t);
+  if (ends->s_escape && !escapePoint(*g.occ, *g.infl, req.start, escape_dist, &ends->s))
+    return fail(res, CorridorStatus::kStartOccupied, "start " + fmt(req.start) + " is closer than the inflation radius " +
+                                                         std::to_string(inflation_radius) +
+                                                         " m to obstacles and no free point is in straight reach");
+  if (ends->t_escape && !escapePoint(*g.occ, *g.infl, req.goal, escape_dist, &ends->t))
+    return fail(res, CorridorStatus::kGoalOccupied, "goal " + fmt(req.goal) + " is closer than the inflation radius " +
+                                                        std::to_string(inflation_radius) +
+                                                        " m to obstacles and no free point is in straight reach");
+  return true;
+}
+
+// Different free components of the inflated grid: no search can connect them (every
+// method searches that grid), so say so at once instead of exhausting the start's region.
+bool checkOneFreeRegion(const Grids& g, double inflation_radius, const CorridorRequest& req, const SearchEnds& ends,
+                        CorridorResult* res) {
+  const int comp_s = g.comps->label(g.infl->cellAt(ends.s)), comp_t = g.comps->label(g.infl->cellAt(ends.t));
+  if (comp_s < 0 || comp_t < 0 || comp_s != comp_t) {
+    auto cells = [&](int c) { return c < 0 ? std::string("no") : std::to_string(g.comps->sizes()[size_t(c)]); };
+    return fail(res, CorridorStatus::kUnreachable,
+                "no collision-free path from " + fmt(req.start) + " to " + fmt(req.goal) + " keeping " +
+                    std::to_string(inflation_radius) + " m from obstacles: they lie in different free regions (" +
+                    cells(comp_s) + " and " + cells(comp_t) + " cells) of the map inflated by that much");
+  }
+  return true;
+}
+
+// JPS on the inflated grid, guided by the coarse grid when there is one.
+bool jpsPath(const Grids& g, const CorridorConfig& cfg, const CorridorRequest& req, const SearchEnds& ends,
+             std::vector<Eigen::Vector3d>* mid, CorridorResult* res) {
+  const GridSearchResult r =
+      g.coarse ? jpsSearchGuided(*g.jgrid, *g.coarse, cfg.jps_coarse_factor, g.infl->cellAt(ends.s),
+                                 g.infl->cellAt(ends.t), cfg.jps_time_limit_s)
+               : jpsSearch(*g.jgrid, g.infl->cellAt(ends.s), g.infl->cellAt(ends.t), cfg.jps_time_limit_s);
+  if (r.timed_out)
+    return fail(res, CorridorStatus::kTimeout, "JPS found no path from " + fmt(req.start) + " to " + fmt(req.goal) +
+                                                   " within " + std::to_string(cfg.jps_time_limit_s) + " s (" +
+                                                   std::to_string(r.expansions) + " jump points)");
+  if (!r.found)
+    return fail(res, CorridorStatus::kUnreachable, "no collision-free path from " + fmt(req.start) + " to " +
+                                                       fmt(req.goal) + " keeping " +
+                                                       std::to_string(cfg.inflation_radius) + " m from obstacles");
+  for (const auto& c : r.cells) mid->push_back(g.infl->centre(c));
+  mid->front() = ends.s;  // the exact points instead of their cell centres
+  mid->back() = ends.t;
+  return true;
+}
+
+// The search path from s to t on the inflated grid, by the configured method.
+bool searchPath(const Grids& g, const CorridorConfig& cfg, const CorridorRequest& req, const SearchEnds& ends,
+                std::vector<Eigen::Vector3d>* mid, CorridorResult* res) {
+  if (cfg.method == SearchMethod::kJps) return jpsPath(g, cfg, req, ends, mid, res);
+  if (!omplSearch(*g.infl, ends.s, ends.t, cfg.method, cfg.ompl_time_limit_s, mid))
+    return fail(res, CorridorStatus::kTimeout, std::string(toString(cfg.method)) + " found no path from " +
+                                                   fmt(req.start) + " to " + fmt(req.goal) + " within " +
+                                                   std::to_string(cfg.ompl_time_limit_s) + " s");
+  return true;
+}
+
+// The corridor's path: the pruned search path, from the start and to the goal themselves where
+// it begins or ends at their escape points.
+std::vector<Eigen::Vector3d> corridorPath(const VoxelGrid& infl, const std::vector<Eigen::Vector3d>& search_path,
+                                          const CorridorRequest& req, const SearchEnds& ends) {
+  const std::vector<Eigen::Vector3d> mid = shortcut(infl, dropCollinear(search_path));
+  std::vector<Eigen::Vector3d> path;
+  if (ends.s_escape) path.push_back(req.start);
+  path.insert(path.end(), mid.begin(), mid.end());
+  if (ends.t_escape) path.push_back(req.goal);
+  if (path.size() == 1) path.push_back(path.back());  // start and goal in one cell: a segment all the same
+  return path;
+}
+
+// A polyhedron per path segment not already held by the previous one. With path shapes,
+// each is first grown to also hold the first of req.path_shapes that fits placed at both
+// ends of its segment (else none), and a segment counts as held only when the previous
+// polyhedron holds its shape at the segment's end too.
+class Decomposition {
+ public:
+  Decomposition(const CorridorConfig& cfg, const OccupancyMap& map, const VoxelGrid& surface,
+                const CorridorRequest& req, CorridorResult* res)
+      : cfg_(cfg), map_(map), surface_(surface), req_(req), res_(res) {}
+  /// Grows the polyhedra along `path` into res->polyhedra; empty on success, else why a
+  /// segment got none.
+  std::string alongPath(const std::vector<Eigen::Vector3d>& path);
+  /// Certifies what the planner relies on: empty when it holds, else why not.
+  std::string certify() const;
+  const std::vector<Eigen::Vector3d>& entry() const { return entry_; }
+
+ private:
+  void shapeAt(int shape, const Eigen::Vector3d& x, std::vector<Eigen::Vector3d>* out) const;
+  std::string grow(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const std::vector<Eigen::Vector3d>& keep,
+                   const Eigen::Vector3d& shared, int shape);
+  bool previousHolds(const Eigen::Vector3d& end, bool last) const;
+  std::string growSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b, bool first, bool last);
+  bool growHoldingAShape(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const std::vector<Eigen::Vector3d>& keep);
+  std::string growKeepPointsApart(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                  const std::vector<Eigen::Vector3d>& skeep, const std::vector<Eigen::Vector3d>& gkeep);
+
+  const CorridorConfig& cfg_;
+  const OccupancyMap& map_;
+  const VoxelGrid& surface_;
+  const CorridorRequest& req_;
+  CorridorResult* res_;
+  std::vector<Eigen::Vector3d> entry_;  ///< per polyhedron: the path point it shares with the previous one
+  std::vector<int> holds_;              ///< per polyhedron: the path_shapes index it was grown with, or -1
+};
+
+// Appends path shape `shape` placed at x.
+void Decomposition::shapeAt(int shape, const Eigen::Vector3d& x, std::vector<Eigen::Vector3d>* out) const {
+  for (const auto& o : req_.path_shapes[size_t(shape)]) out->push_back(x + o);
+}
+
+// Grows one polyhedron and appends it; `shared` is the point it shares with the previous one.
+std::string Decomposition::grow(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                const std::vector<Eigen::Vector3d>& keep, const Eigen::Vector3d& shared, int shape) {
+  Polyhedron poly;
+  const std::string why = detail::growPolyhedron(surface_, map_.boundsMin(), map_.boundsMax(), a, b, keep,
+                                                 cfg_.local_box_half_size, cfg_.shrink_distance + 1e-4, &poly);
+  if (!why.empty()) return why;
+  if (cfg_.shrink_distance > 0.0) poly.b.array() -= cfg_.shrink_distance;
+  res_->polyhedra.push_back(std::move(poly));
+  entry_.push_back(shared);
+  holds_.push_back(shape);
+  if (shape >= 0) ++res_->polyhedra_holding_shape;
+  return "";
+}
+
+std::string Decomposition::alongPath(const std::vector<Eigen::Vector3d>& path) {
+  const size_t nseg = path.size() - 1;
+  for (size_t i = 0; i < nseg; ++i) {
+    const bool last = i + 1 == nseg;
+    if (!res_->polyhedra.empty() && previousHolds(path[i + 1], last)) continue;
+    const std::string why = growSegment(path[i], path[i + 1], i == 0, last);
+    if (!why.empty()) return why;
+  }
+  return "";
+}
+
+// Redundant when the previous polyhedron already holds this segment (and, for the
+// last one, the goal keep points): convexity makes the end point enough.
+bool Decomposition::previousHolds(const Eigen::Vector3d& end, bool last) const {
+  const Polyhedron& prev = res_->polyhedra.back();
+  std::vector<Eigen::Vector3d> need = {end};
+  if (holds_.back() >= 0) shapeAt(holds_.back(), end, &need);
+  if (last) need.insert(need.end(), req_.goal_keep_points.begin(), req_.goal_keep_points.end());
+  bool covers = true;
+  for (size_t k = 0; k < need.size(); ++k) covers = covers && prev.contains(need[k], k == 0 ? 1e-3 : 1e-4);
+  return covers;
+}
+
+// Keep points ride on the segment's polyhedron when they fit; otherwise (the hull of
+// segment and keep points grazes an obstacle) they get a polyhedron of their own
+// grown around the path end point, which overlaps the segment's one around that point.
+std::string Decomposition::growSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b, bool first, bool last) {
+  const std::vector<Eigen::Vector3d> none;
+  const auto& skeep = first ? req_.start_keep_points : none;
+  const auto& gkeep = last ? req_.goal_keep_points : none;
+  std::vector<Eigen::Vector3d> both = skeep;
+  both.insert(both.end(), gkeep.begin(), gkeep.end());
+  if (growHoldingAShape(a, b, both)) return "";
+  const std::string why = grow(a, b, both, a, -1);
+  if (why.empty() || both.empty()) return why;
+  return growKeepPointsApart(a, b, skeep, gkeep);
+}
+
+// With path shapes: grown holding the first that fits placed at both ends of a-b; false when
+// none fits (or there are none).
+bool Decomposition::growHoldingAShape(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                      const std::vector<Eigen::Vector3d>& keep) {
+  for (int k = 0; k < static_cast<int>(req_.path_shapes.size()); ++k) {
+    std::vector<Eigen::Vector3d> with_shape = keep;
+    shapeAt(k, a, &with_shape);
+    shapeAt(k, b, &with_shape);
+    if (grow(a, b, with_shape, a, k).empty()) return true;
+  }
+  return false;
+}
+
+// The start keep points around the start point a, then the goal keep points with the segment;
+// failing that, the segment alone and the goal keep points around the goal point b.
+std::string Decomposition::growKeepPointsApart(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                               const std::vector<Eigen::Vector3d>& skeep,
+                                               const std::vector<Eigen::Vector3d>& gkeep) {
+  std::string why;
+  if (!skeep.empty()) why = grow(a, a, skeep, a, -1);
+  if (why.empty()) why = grow(a, b, gkeep, a, -1);
+  if (!why.empty() && !gkeep.empty()) {
+    why = grow(a, b, {}, a, -1);
+    if (why.empty()) why = grow(b, b, gkeep, b, -1);
+  }
+  return why;
+}
+
+std::string Decomposition::certify() const {
+  const Corridor& polys = res_->polyhedra;
+  for (const auto& k : req_.start_keep_points)
+    if (!polys.front().contains(k))
+      return "start keep point " + fmt(k) + " does not fit in the first polyhedron (shrink " +
+             std::to_string(cfg_.shrink_distance) + " m)";
+  for (const auto& k : req_.goal_keep_points)
+    if (!polys.back().contains(k))
+      return "goal keep point " + fmt(k) + " does not fit in the last polyhedron (shrink " +
+             std::to_string(cfg_.shrink_distance) + " m)";
+  for (size_t k = 1; k < polys.size(); ++k)
+    if (!polys[k - 1].contains(entry_[k], 1e-4) || !polys[k].contains(entry_[k], 1e-4))
+      return "polyhedra " + std::to_string(k - 1) + " and " + std::to_string(k) +
+             " do not overlap with an interior around path point " + fmt(entry_[k]);
+  return "";
+}
+
+// Decomposes res->path into the corridor and certifies it: kSuccess, or kDecompositionFailed
+// with the reason.
+void decompose(const CorridorConfig& cfg, const OccupancyMap& map, const VoxelGrid& surface, const CorridorRequest& req,
+               CorridorResult* res) {
+  const auto t1 = Clock::now();
+  Decomposition decomposition(cfg, map, surface, req, res);
+  std::string why = decomposition.alongPath(res->path);
+  if (!why.empty()) {
+    res->decomposition_time_ms = msSince(t1);
+    fail(res, CorridorStatus::kDecompositionFailed, why);
+    return;
+  }
+  why = decomposition.certify();
+  if (!why.empty()) {
+    fail(res, CorridorStatus::kDecompositionFailed, why);
+    return;
+  }
+  res->junctions.assign(decomposition.entry().begin() + 1, decomposition.entry().end());
+  res->decomposition_time_ms = msSince(t1);
+  res->status = CorridorStatus::kSuccess;
+  res->reason = "corridor of " + std::to_string(res->polyhedra.size()) + " polyhedra along " +
+                std::to_string(res->path.size()) + " path points";
+  if (!req.path_shapes.empty())
+    res->reason += " (" + std::to_string(res->polyhedra_holding_shape) + " hold a robot shape along their segment)";
+}
+
 }  // namespace
 
 void CorridorBuilder::refresh(Cache& cache, const OccupancyMap& map, double inflation_radius, int coarse_factor) {
@@ -362,196 +526,31 @@ void CorridorBuilder::prepare(const OccupancyMap& map) const {
 CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorRequest& req) const {
   CorridorResult res;
   const auto t0 = Clock::now();
-  auto fail = [&](CorridorStatus st, const std::string& why) {
-    res.status = st;
-    res.reason = why;
-    res.polyhedra.clear();
-    res.junctions.clear();
-    return res;
-  };
 
   // Derived grids, once per map revision.
-  std::shared_ptr<const VoxelGrid> occ, infl, surf;
-  std::shared_ptr<const FreeComponents> comps;
-  std::shared_ptr<const JpsGrid> jgrid, coarse;
+  Grids g;
   {
     std::lock_guard<std::mutex> lock(cache_->mutex);
     refresh(*cache_, map, config_.inflation_radius, config_.jps_coarse_factor);
-    occ = cache_->occupied;
-    infl = cache_->inflated;
-    surf = cache_->surface;
-    comps = cache_->components;
-    jgrid = cache_->jps;
-    coarse = cache_->coarse;
+    g.occ = cache_->occupied;
+    g.infl = cache_->inflated;
+    g.surf = cache_->surface;
+    g.comps = cache_->components;
+    g.jgrid = cache_->jps;
+    g.coarse = cache_->coarse;
   }
 
-  const Eigen::Vector3i gmax = occ->size - Eigen::Vector3i::Ones();
-  auto inGrid = [&](const Eigen::Vector3d& p) { return map.inBounds(p) && occ->inside(occ->cellAt(p)); };
-  if (!inGrid(req.start))
-    return fail(CorridorStatus::kStartOutOfBounds, "start " + fmt(req.start) + " is outside the map bounds " +
-                                                       fmt(occ->centre(Eigen::Vector3i::Zero())) + " .. " + fmt(occ->centre(gmax)));
-  if (!inGrid(req.goal))
-    return fail(CorridorStatus::kGoalOutOfBounds, "goal " + fmt(req.goal) + " is outside the map bounds " +
-                                                      fmt(occ->centre(Eigen::Vector3i::Zero())) + " .. " + fmt(occ->centre(gmax)));
-  if (occ->blockedAt(req.start))
-    return fail(CorridorStatus::kStartOccupied, "start " + fmt(req.start) + " is inside an occupied voxel");
-  if (occ->blockedAt(req.goal))
-    return fail(CorridorStatus::kGoalOccupied, "goal " + fmt(req.goal) + " is inside an occupied voxel");
-
-  // Leave the inflation margin first when start or goal lie inside it.
-  const double escape_dist = config_.inflation_radius + 2.0 * occ->resolution;
-  Eigen::Vector3d s = req.start, t = req.goal;
-  const bool s_escape = infl->blockedAt(s), t_escape = infl->blockedAt(t);
-  if (s_escape && !escapePoint(*occ, *infl, req.start, escape_dist, &s))
-    return fail(CorridorStatus::kStartOccupied, "start " + fmt(req.start) + " is closer than the inflation radius " +
-                                                    std::to_string(config_.inflation_radius) +
-                                                    " m to obstacles and no free point is in straight reach");
-  if (t_escape && !escapePoint(*occ, *infl, req.goal, escape_dist, &t))
-    return fail(CorridorStatus::kGoalOccupied, "goal " + fmt(req.goal) + " is closer than the inflation radius " +
-                                                   std::to_string(config_.inflation_radius) +
-                                                   " m to obstacles and no free point is in straight reach");
-
-  // Different free components of the inflated grid: no search can connect them (every
-  // method searches that grid), so say so at once instead of exhausting the start's region.
-  const int comp_s = comps->label(infl->cellAt(s)), comp_t = comps->label(infl->cellAt(t));
-  if (comp_s < 0 || comp_t < 0 || comp_s != comp_t) {
-    auto cells = [&](int c) { return c < 0 ? std::string("no") : std::to_string(comps->sizes()[size_t(c)]); };
-    res.search_time_ms = msSince(t0);
-    return fail(CorridorStatus::kUnreachable,
-                "no collision-free path from " + fmt(req.start) + " to " + fmt(req.goal) + " keeping " +
-                    std::to_string(config_.inflation_radius) + " m from obstacles: they lie in different free regions (" +
-                    cells(comp_s) + " and " + cells(comp_t) + " cells) of the map inflated by that much");
-  }
-
+  SearchEnds ends;
+  if (!checkEndpoints(map, *g.occ, req, &res) || !escapeInflationMargin(g, config_.inflation_radius, req, &ends, &res))
+    return res;
   std::vector<Eigen::Vector3d> mid;  // search path from s to t
-  if (config_.method == SearchMethod::kJps) {
-    const GridSearchResult r =
-        coarse ? jpsSearchGuided(*jgrid, *coarse, config_.jps_coarse_factor, infl->cellAt(s), infl->cellAt(t),
-                                 config_.jps_time_limit_s)
-               : jpsSearch(*jgrid, infl->cellAt(s), infl->cellAt(t), config_.jps_time_limit_s);
-    if (r.timed_out) {
-      res.search_time_ms = msSince(t0);
-      return fail(CorridorStatus::kTimeout, "JPS found no path from " + fmt(req.start) + " to " + fmt(req.goal) +
-                                                " within " + std::to_string(config_.jps_time_limit_s) + " s (" +
-                                                std::to_string(r.expansions) + " jump points)");
-    }
-    if (!r.found) {
-      res.search_time_ms = msSince(t0);
-      return fail(CorridorStatus::kUnreachable, "no collision-free path from " + fmt(req.start) + " to " +
-                                                    fmt(req.goal) + " keeping " +
-                                                    std::to_string(config_.inflation_radius) + " m from obstacles");
-    }
-    for (const auto& c : r.cells) mid.push_back(infl->centre(c));
-    mid.front() = s;  // the exact points instead of their cell centres
-    mid.back() = t;
-  } else if (!omplSearch(*infl, s, t, config_.method, config_.ompl_time_limit_s, &mid)) {
-    res.search_time_ms = msSince(t0);
-    return fail(CorridorStatus::kTimeout, std::string(toString(config_.method)) + " found no path from " +
-                                              fmt(req.start) + " to " + fmt(req.goal) + " within " +
-                                              std::to_string(config_.ompl_time_limit_s) + " s");
-  }
-  mid = shortcut(*infl, dropCollinear(mid));
-  std::vector<Eigen::Vector3d> path;
-  if (s_escape) path.push_back(req.start);
-  path.insert(path.end(), mid.begin(), mid.end());
-  if (t_escape) path.push_back(req.goal);
-  if (path.size() == 1) path.push_back(path.back());
-  res.path = path;
+  const bool found =
+      checkOneFreeRegion(g, config_.inflation_radius, req, ends, &res) && searchPath(g, config_, req, ends, &mid, &res);
+  if (found) res.path = corridorPath(*g.infl, mid, req, ends);
   res.search_time_ms = msSince(t0);
+  if (!found) return res;
 
-  // Decomposition.
-  const auto t1 = Clock::now();
-  std::vector<Eigen::Vector3d> entry;  // per polyhedron: the path point it shares with the previous one
-  const size_t nseg = path.size() - 1;
-  // A polyhedron per path segment not already held by the previous one. With path shapes,
-  // each is first grown to also hold the first of req.path_shapes that fits placed at both
-  // ends of its segment (else none), and a segment counts as held only when the previous
-  // polyhedron holds its shape at the segment's end too.
-  std::vector<int> holds;  // per polyhedron: the path_shapes index it was grown with, or -1
-  auto shapeAt = [&](int shape, const Eigen::Vector3d& x, std::vector<Eigen::Vector3d>* out) {
-    for (const auto& o : req.path_shapes[size_t(shape)]) out->push_back(x + o);
-  };
-  // Grows one polyhedron and appends it; `shared` is the point it shares with the previous one.
-  auto grow = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const std::vector<Eigen::Vector3d>& keep,
-                  const Eigen::Vector3d& shared, int shape) -> std::string {
-    Polyhedron poly;
-    const std::string why = growPolyhedron(*surf, map.boundsMin(), map.boundsMax(), a, b, keep,
-                                           config_.local_box_half_size, config_.shrink_distance + 1e-4, &poly);
-    if (!why.empty()) return why;
-    if (config_.shrink_distance > 0.0) poly.b.array() -= config_.shrink_distance;
-    res.polyhedra.push_back(std::move(poly));
-    entry.push_back(shared);
-    holds.push_back(shape);
-    if (shape >= 0) ++res.polyhedra_holding_shape;
-    return "";
-  };
-  for (size_t i = 0; i < nseg; ++i) {
-    const bool last = i + 1 == nseg;
-    if (!res.polyhedra.empty()) {
-      // Redundant when the previous polyhedron already holds this segment (and, for the
-      // last one, the goal keep points): convexity makes the end point enough.
-      const Polyhedron& prev = res.polyhedra.back();
-      std::vector<Eigen::Vector3d> need = {path[i + 1]};
-      if (holds.back() >= 0) shapeAt(holds.back(), path[i + 1], &need);
-      if (last) need.insert(need.end(), req.goal_keep_points.begin(), req.goal_keep_points.end());
-      bool covers = true;
-      for (size_t k = 0; k < need.size(); ++k) covers = covers && prev.contains(need[k], k == 0 ? 1e-3 : 1e-4);
-      if (covers) continue;
-    }
-    // Keep points ride on the segment's polyhedron when they fit; otherwise (the hull of
-    // segment and keep points grazes an obstacle) they get a polyhedron of their own
-    // grown around the path end point, which overlaps the segment's one around that point.
-    const std::vector<Eigen::Vector3d> none;
-    const auto& skeep = i == 0 ? req.start_keep_points : none;
-    const auto& gkeep = last ? req.goal_keep_points : none;
-    std::vector<Eigen::Vector3d> both = skeep;
-    both.insert(both.end(), gkeep.begin(), gkeep.end());
-    bool grown = false;
-    for (int k = 0; k < static_cast<int>(req.path_shapes.size()) && !grown; ++k) {
-      std::vector<Eigen::Vector3d> with_shape = both;
-      shapeAt(k, path[i], &with_shape);
-      shapeAt(k, path[i + 1], &with_shape);
-      grown = grow(path[i], path[i + 1], with_shape, path[i], k).empty();
-    }
-    if (grown) continue;
-    std::string why = grow(path[i], path[i + 1], both, path[i], -1);
-    if (!why.empty() && !both.empty()) {
-      why.clear();
-      if (!skeep.empty()) why = grow(path[i], path[i], skeep, path[i], -1);
-      if (why.empty()) why = grow(path[i], path[i + 1], gkeep, path[i], -1);
-      if (!why.empty() && !gkeep.empty()) {
-        why = grow(path[i], path[i + 1], none, path[i], -1);
-        if (why.empty()) why = grow(path[i + 1], path[i + 1], gkeep, path[i + 1], -1);
-      }
-    }
-    if (!why.empty()) {
-      res.decomposition_time_ms = msSince(t1);
-      return fail(CorridorStatus::kDecompositionFailed, why);
-    }
-  }
-  // Certify what the planner relies on.
-  for (const auto& k : req.start_keep_points)
-    if (!res.polyhedra.front().contains(k))
-      return fail(CorridorStatus::kDecompositionFailed,
-                  "start keep point " + fmt(k) + " does not fit in the first polyhedron (shrink " +
-                      std::to_string(config_.shrink_distance) + " m)");
-  for (const auto& k : req.goal_keep_points)
-    if (!res.polyhedra.back().contains(k))
-      return fail(CorridorStatus::kDecompositionFailed,
-                  "goal keep point " + fmt(k) + " does not fit in the last polyhedron (shrink " +
-                      std::to_string(config_.shrink_distance) + " m)");
-  for (size_t k = 1; k < res.polyhedra.size(); ++k)
-    if (!res.polyhedra[k - 1].contains(entry[k], 1e-4) || !res.polyhedra[k].contains(entry[k], 1e-4))
-      return fail(CorridorStatus::kDecompositionFailed,
-                  "polyhedra " + std::to_string(k - 1) + " and " + std::to_string(k) +
-                      " do not overlap with an interior around path point " + fmt(entry[k]));
-  res.junctions.assign(entry.begin() + 1, entry.end());
-  res.decomposition_time_ms = msSince(t1);
-  res.status = CorridorStatus::kSuccess;
-  res.reason = "corridor of " + std::to_string(res.polyhedra.size()) + " polyhedra along " +
-               std::to_string(path.size()) + " path points";
-  if (!req.path_shapes.empty())
-    res.reason += " (" + std::to_string(res.polyhedra_holding_shape) + " hold a robot shape along their segment)";
+  decompose(config_, map, *g.surf, req, &res);
   return res;
 }
 
