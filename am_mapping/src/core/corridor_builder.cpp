@@ -248,11 +248,13 @@ bool checkEndpoints(const OccupancyMap& map, const VoxelGrid& occ, const Corrido
   const Eigen::Vector3i gmax = occ.size - Eigen::Vector3i::Ones();
   auto inGrid = [&](const Eigen::Vector3d& p) { return map.inBounds(p) && occ.inside(occ.cellAt(p)); };
   if (!inGrid(req.start))
-    return fail(res, CorridorStatus::kStartOutOfBounds, "start " + fmt(req.start) + " is outside the map bounds " +
-                                                            fmt(occ.centre(Eigen::Vector3i::Zero())) + " .. " + fmt(occ.centre(gmax)));
+    return fail(res, CorridorStatus::kStartOutOfBounds,
+                "start " + fmt(req.start) + " is outside the map bounds " + fmt(occ.centre(Eigen::Vector3i::Zero())) +
+                    " .. " + fmt(occ.centre(gmax)));
   if (!inGrid(req.goal))
-    return fail(res, CorridorStatus::kGoalOutOfBounds, "goal " + fmt(req.goal) + " is outside the map bounds " +
-                                                           fmt(occ.centre(Eigen::Vector3i::Zero())) + " .. " + fmt(occ.centre(gmax)));
+    return fail(res, CorridorStatus::kGoalOutOfBounds,
+                "goal " + fmt(req.goal) + " is outside the map bounds " + fmt(occ.centre(Eigen::Vector3i::Zero())) +
+                    " .. " + fmt(occ.centre(gmax)));
   if (occ.blockedAt(req.start))
     return fail(res, CorridorStatus::kStartOccupied, "start " + fmt(req.start) + " is inside an occupied voxel");
   if (occ.blockedAt(req.goal))
@@ -269,13 +271,13 @@ bool escapeInflationMargin(const Grids& g, double inflation_radius, const Corrid
   ends->s_escape = g.infl->blockedAt(ends->s);
   ends->t_escape = g.infl->blockedAt(ends->t);
   if (ends->s_escape && !escapePoint(*g.occ, *g.infl, req.start, escape_dist, &ends->s))
-    return fail(res, CorridorStatus::kStartOccupied, "start " + fmt(req.start) + " is closer than the inflation radius " +
-                                                         std::to_string(inflation_radius) +
-                                                         " m to obstacles and no free point is in straight reach");
+    return fail(res, CorridorStatus::kStartOccupied,
+                "start " + fmt(req.start) + " is closer than the inflation radius " + std::to_string(inflation_radius) +
+                    " m to obstacles and no free point is in straight reach");
   if (ends->t_escape && !escapePoint(*g.occ, *g.infl, req.goal, escape_dist, &ends->t))
-    return fail(res, CorridorStatus::kGoalOccupied, "goal " + fmt(req.goal) + " is closer than the inflation radius " +
-                                                        std::to_string(inflation_radius) +
-                                                        " m to obstacles and no free point is in straight reach");
+    return fail(res, CorridorStatus::kGoalOccupied,
+                "goal " + fmt(req.goal) + " is closer than the inflation radius " + std::to_string(inflation_radius) +
+                    " m to obstacles and no free point is in straight reach");
   return true;
 }
 
