@@ -183,128 +183,156 @@ void routeCases(const std::string& geb, int routes) {
     }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   int repeat = 11;
   std::string geb = AM_BENCH_GEB079;
   std::string config_dir;
+};
+
+// False (after the usage line) on an unknown flag or a flag without its value.
+bool parseArgs(int argc, char** argv, Options* opt) {
   for (int i = 1; i < argc; ++i) {
     const bool has_value = i + 1 < argc;
-    if (!std::strcmp(argv[i], "--repeat") && has_value) repeat = std::max(1, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--geb079") && has_value) geb = argv[++i];
-    else if (!std::strcmp(argv[i], "--config-dir") && has_value) config_dir = argv[++i];
+    if (!std::strcmp(argv[i], "--repeat") && has_value) opt->repeat = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--geb079") && has_value) opt->geb = argv[++i];
+    else if (!std::strcmp(argv[i], "--config-dir") && has_value) opt->config_dir = argv[++i];
     else {
       std::fprintf(stderr, "usage: %s [--repeat N] [--config-dir DIR] [--geb079 PATH]\n", argv[0]);
-      return 2;
+      return false;
     }
   }
-  MapSpec s1 = s1Spec(), s2 = s2Spec();
-  if (!config_dir.empty()) {
-    try {
-      s1 = io::loadMapSpecFromScenario(config_dir + "/scenarios/s1.yaml");
-      s2 = io::loadMapSpecFromScenario(config_dir + "/scenarios/s2a.yaml");
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "%s\n", e.what());
-      return 2;
-    }
-  }
-  corridorCase("S1", s1, {-1.0, 0.0, 0.6}, {1.2, 0.0, 1.4}, repeat);
-  corridorCase("S2", s2, {1.2, 2.4, 0.6}, {-1.6, -1.6, 1.2}, repeat);
+  return true;
+}
 
-  // geb079: load + corridor between far ends. Two cases: the two ends of the central
-  // hallway (31 m; inflation 0.3 m, since at 0.4 m a cupboard at x ~ 11 m closes the
-  // hallway), and the extreme-x free cells of the largest free component (39 m, default
-  // inflation; that component includes the space around the building).
-  if (geb.empty()) {
+// The S1 and S2 maps of the scenario files in config_dir; false (after the error) when one
+// cannot be read.
+bool loadScenarioMaps(const std::string& config_dir, MapSpec* s1, MapSpec* s2) {
+  try {
+    *s1 = io::loadMapSpecFromScenario(config_dir + "/scenarios/s1.yaml");
+    *s2 = io::loadMapSpecFromScenario(config_dir + "/scenarios/s2a.yaml");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return false;
+  }
+  return true;
+}
+
+struct FarEndCase {
+  const char* name;
+  Eigen::Vector3d s, g;
+  CorridorConfig cfg;
+};
+
+// Load + cold corridor (inflation and surfaces included), median of max(3, repeat / 2) runs.
+void farEndCase(const std::string& geb, const FarEndCase& c, int repeat) {
+  std::vector<double> total, load;
+  CorridorResult r;
+  for (int i = 0; i < std::max(3, repeat / 2); ++i) {
+    auto t0 = Clock::now();
+    const auto map = OccupancyMap::loadBt(geb);
+    auto t1 = Clock::now();
+    const CorridorBuilder builder{c.cfg};  // cold: inflation and surfaces included
+    CorridorRequest req;
+    req.start = c.s;
+    req.goal = c.g;
+    r = builder.build(*map, req);
+    auto t2 = Clock::now();
+    load.push_back(ms(t0, t1));
+    total.push_back(ms(t0, t2));
+  }
+  std::printf("geb079 %-8s %s -> %s (%.1f m, inflation %.2f m): status=%s polyhedra=%zu path_points=%zu\n"
+              "         median load %.1f ms, load + corridor %.1f ms (search %.1f, decomposition %.1f)"
+              "  [target <= 200 ms]\n",
+              c.name, fmtv(c.s).c_str(), fmtv(c.g).c_str(), (c.g - c.s).norm(), c.cfg.inflation_radius,
+              toString(r.status), r.polyhedra.size(), r.path.size(), median(load), median(total),
+              r.search_time_ms, r.decomposition_time_ms);
+  if (!r.ok()) std::printf("         reason: %s\n", r.reason.c_str());
+}
+
+// geb079: load + corridor between far ends. Two cases: the two ends of the central
+// hallway (31 m; inflation 0.3 m, since at 0.4 m a cupboard at x ~ 11 m closes the
+// hallway), and the extreme-x free cells of the largest free component (39 m, default
+// inflation; that component includes the space around the building). False when the map
+// has no free component.
+bool farEndCases(const std::string& geb, int repeat) {
+  const auto map0 = OccupancyMap::loadBt(geb);
+  CorridorConfig hall_cfg;
+  hall_cfg.inflation_radius = 0.3;
+  Eigen::Vector3d fs, fg;
+  if (!farFreePoints(inflate(*map0->occupancyGrid(), CorridorConfig{}.inflation_radius), &fs, &fg)) {
+    std::printf("geb079: no free component found\n");
+    return false;
+  }
+  const FarEndCase cases[] = {{"hallway", {-5.6, 0.0, 1.1}, {25.6, 0.0, 1.1}, hall_cfg},
+                              {"extremes", fs, fg, CorridorConfig{}}};
+  for (const FarEndCase& c : cases) farEndCase(geb, c, repeat);
+  return true;
+}
+
+// distanceToObstacle, as the planner's clearance checks call it (S2 map, cap 1 m).
+void distanceQueries() {
+  const auto map = OccupancyMap::fromSpec(s2Spec());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> ux(-2.4, 2.4), uy(-3.4, 3.4), uz(-0.4, 2.9);
+  std::vector<Eigen::Vector3d> q;
+  for (int i = 0; i < 10000; ++i) q.emplace_back(ux(rng), uy(rng), uz(rng));
+  auto t0 = Clock::now();
+  double sum = map->distanceToObstacle(q[0], 1.0);  // first call builds the distance transform
+  auto t1 = Clock::now();
+  for (const auto& p : q) sum += map->distanceToObstacle(p, 1.0);
+  auto t2 = Clock::now();
+  std::printf("distance S2 map: first call %.2f ms (distance transform), then %.2f us per query (mean %.3f m)\n",
+              ms(t0, t1), 1e3 * ms(t1, t2) / double(q.size()), sum / double(q.size() + 1));
+}
+
+// Cloud insertion: 20,000 points on a 5 m sphere around the sensor, max range 5 m.
+void cloudInsertion(int repeat) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n01;
+  std::vector<Eigen::Vector3d> cloud;
+  for (int i = 0; i < 20000; ++i) {
+    Eigen::Vector3d d(n01(rng), n01(rng), n01(rng));
+    cloud.push_back(d.normalized() * 4.99);
+  }
+  std::vector<double> t;
+  size_t occupied = 0;
+  for (int i = 0; i < std::max(3, repeat / 2); ++i) {
+    OccupancyMap map(Eigen::Vector3d::Constant(-6.0), Eigen::Vector3d::Constant(6.0), 0.1);
+    CloudInsertConfig cfg;
+    cfg.max_range = 5.0;
+    auto t0 = Clock::now();
+    map.insertCloud(cloud, Eigen::Vector3d::Zero(), cfg);
+    t.push_back(ms(t0, Clock::now()));
+    occupied = map.numOccupied();
+  }
+  std::printf("cloud    20000 points at 5 m, res 0.1 m, voxel-grid filter 0.1 m: median insertion %.1f ms"
+              " (%zu occupied voxels)\n",
+              median(t), occupied);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  if (!parseArgs(argc, argv, &opt)) return 2;
+  MapSpec s1 = s1Spec(), s2 = s2Spec();
+  if (!opt.config_dir.empty() && !loadScenarioMaps(opt.config_dir, &s1, &s2)) return 2;
+  corridorCase("S1", s1, {-1.0, 0.0, 0.6}, {1.2, 0.0, 1.4}, opt.repeat);
+  corridorCase("S2", s2, {1.2, 2.4, 0.6}, {-1.6, -1.6, 1.2}, opt.repeat);
+
+  if (opt.geb.empty()) {
     std::printf("geb079: skipped (--geb079 '')\n");
   } else {
-    const auto map0 = OccupancyMap::loadBt(geb);
-    CorridorConfig hall_cfg;
-    hall_cfg.inflation_radius = 0.3;
-    Eigen::Vector3d fs, fg;
-    if (!farFreePoints(inflate(*map0->occupancyGrid(), CorridorConfig{}.inflation_radius), &fs, &fg)) {
-      std::printf("geb079: no free component found\n");
-      return 1;
-    }
-    struct Case {
-      const char* name;
-      Eigen::Vector3d s, g;
-      CorridorConfig cfg;
-    };
-    const Case cases[] = {{"hallway", {-5.6, 0.0, 1.1}, {25.6, 0.0, 1.1}, hall_cfg}, {"extremes", fs, fg, CorridorConfig{}}};
-    for (const Case& c : cases) {
-      std::vector<double> total, load;
-      CorridorResult r;
-      for (int i = 0; i < std::max(3, repeat / 2); ++i) {
-        auto t0 = Clock::now();
-        const auto map = OccupancyMap::loadBt(geb);
-        auto t1 = Clock::now();
-        const CorridorBuilder builder{c.cfg};  // cold: inflation and surfaces included
-        CorridorRequest req;
-        req.start = c.s;
-        req.goal = c.g;
-        r = builder.build(*map, req);
-        auto t2 = Clock::now();
-        load.push_back(ms(t0, t1));
-        total.push_back(ms(t0, t2));
-      }
-      std::printf("geb079 %-8s %s -> %s (%.1f m, inflation %.2f m): status=%s polyhedra=%zu path_points=%zu\n"
-                  "         median load %.1f ms, load + corridor %.1f ms (search %.1f, decomposition %.1f)"
-                  "  [target <= 200 ms]\n",
-                  c.name, fmtv(c.s).c_str(), fmtv(c.g).c_str(), (c.g - c.s).norm(), c.cfg.inflation_radius,
-                  toString(r.status), r.polyhedra.size(), r.path.size(), median(load), median(total),
-                  r.search_time_ms, r.decomposition_time_ms);
-      if (!r.ok()) std::printf("         reason: %s\n", r.reason.c_str());
-    }
+    if (!farEndCases(opt.geb, opt.repeat)) return 1;
+    // geb079 routes: seeded random pairs of free points at least 15 m apart at flight height
+    // (z 0.7 .. 1.5 m) in the central hallway's free component at 0.4 m, as the building family
+    // of am_bench_families draws them; corridors at the planner's two first search clearances
+    // (0.40 m: polyhedron, 0.60 m: sphere) with the per-clearance grids prepared (once per map
+    // revision in the planner). Unreachable pairs (mostly at 0.60 m) must be answered fast.
+    routeCases(opt.geb, 24);
   }
 
-  // geb079 routes: seeded random pairs of free points at least 15 m apart at flight height
-  // (z 0.7 .. 1.5 m) in the central hallway's free component at 0.4 m, as the building family
-  // of am_bench_families draws them; corridors at the planner's two first search clearances
-  // (0.40 m: polyhedron, 0.60 m: sphere) with the per-clearance grids prepared (once per map
-  // revision in the planner). Unreachable pairs (mostly at 0.60 m) must be answered fast.
-  if (!geb.empty()) routeCases(geb, 24);
-
-  // distanceToObstacle, as the planner's clearance checks call it (S2 map, cap 1 m).
-  {
-    const auto map = OccupancyMap::fromSpec(s2Spec());
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<double> ux(-2.4, 2.4), uy(-3.4, 3.4), uz(-0.4, 2.9);
-    std::vector<Eigen::Vector3d> q;
-    for (int i = 0; i < 10000; ++i) q.emplace_back(ux(rng), uy(rng), uz(rng));
-    auto t0 = Clock::now();
-    double sum = map->distanceToObstacle(q[0], 1.0);  // first call builds the distance transform
-    auto t1 = Clock::now();
-    for (const auto& p : q) sum += map->distanceToObstacle(p, 1.0);
-    auto t2 = Clock::now();
-    std::printf("distance S2 map: first call %.2f ms (distance transform), then %.2f us per query (mean %.3f m)\n",
-                ms(t0, t1), 1e3 * ms(t1, t2) / double(q.size()), sum / double(q.size() + 1));
-  }
-
-  // Cloud insertion: 20,000 points on a 5 m sphere around the sensor, max range 5 m.
-  {
-    std::mt19937 rng(7);
-    std::normal_distribution<double> n01;
-    std::vector<Eigen::Vector3d> cloud;
-    for (int i = 0; i < 20000; ++i) {
-      Eigen::Vector3d d(n01(rng), n01(rng), n01(rng));
-      cloud.push_back(d.normalized() * 4.99);
-    }
-    std::vector<double> t;
-    size_t occupied = 0;
-    for (int i = 0; i < std::max(3, repeat / 2); ++i) {
-      OccupancyMap map(Eigen::Vector3d::Constant(-6.0), Eigen::Vector3d::Constant(6.0), 0.1);
-      CloudInsertConfig cfg;
-      cfg.max_range = 5.0;
-      auto t0 = Clock::now();
-      map.insertCloud(cloud, Eigen::Vector3d::Zero(), cfg);
-      t.push_back(ms(t0, Clock::now()));
-      occupied = map.numOccupied();
-    }
-    std::printf("cloud    20000 points at 5 m, res 0.1 m, voxel-grid filter 0.1 m: median insertion %.1f ms"
-                " (%zu occupied voxels)\n",
-                median(t), occupied);
-  }
+  distanceQueries();
+  cloudInsertion(opt.repeat);
   return 0;
 }
