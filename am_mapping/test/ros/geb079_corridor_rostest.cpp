@@ -9,6 +9,7 @@
 
 #include <functional>
 #include <mutex>
+#include <vector>
 
 #include "am_mapping/occupancy_map.h"
 #include "am_mapping/polyhedron.h"
@@ -36,35 +37,100 @@ geometry_msgs::Point pt(double x, double y, double z) {
   return p;
 }
 
+Eigen::Vector3d toEigen(const geometry_msgs::Point& p) { return Eigen::Vector3d(p.x, p.y, p.z); }
+
+// The nodelet's latched outputs, as last received: the corridor, its path and the number of
+// points in the occupied_cells markers.
+class LatchedOutputs {
+ public:
+  explicit LatchedOutputs(ros::NodeHandle& nh) {
+    corridor_sub_ =
+        nh.subscribe<am_msgs::Corridor>("/mapping/corridor", 1, [this](const am_msgs::Corridor::ConstPtr& c) {
+          std::lock_guard<std::mutex> l(m_);
+          corridor_ = c;
+        });
+    path_sub_ = nh.subscribe<nav_msgs::Path>("/mapping/path", 1, [this](const nav_msgs::Path::ConstPtr& p) {
+      std::lock_guard<std::mutex> l(m_);
+      path_ = p;
+    });
+    cells_sub_ = nh.subscribe<visualization_msgs::MarkerArray>(
+        "/mapping/occupied_cells", 1, [this](const visualization_msgs::MarkerArray::ConstPtr& a) {
+          std::lock_guard<std::mutex> l(m_);
+          cell_points_ = 0;
+          for (const auto& mk : a->markers) cell_points_ += mk.points.size();
+        });
+  }
+  LatchedOutputs(const LatchedOutputs&) = delete;  // the callbacks hold `this`
+  LatchedOutputs& operator=(const LatchedOutputs&) = delete;
+
+  bool waitForCellPoints(size_t more_than, double timeout_s) {
+    return waitFor([&] { std::lock_guard<std::mutex> l(m_); return cell_points_ > more_than; }, timeout_s);
+  }
+  bool waitForCorridor(size_t polyhedra, double timeout_s) {
+    return waitFor(
+        [&] { std::lock_guard<std::mutex> l(m_); return corridor_ && corridor_->polyhedra.size() == polyhedra; },
+        timeout_s);
+  }
+  bool waitForPath(size_t poses, double timeout_s) {
+    return waitFor([&] { std::lock_guard<std::mutex> l(m_); return path_ && path_->poses.size() == poses; }, timeout_s);
+  }
+
+ private:
+  std::mutex m_;
+  am_msgs::Corridor::ConstPtr corridor_;
+  nav_msgs::Path::ConstPtr path_;
+  size_t cell_points_ = 0;
+  ros::Subscriber corridor_sub_, path_sub_, cells_sub_;
+};
+
+// No occupied voxel of the map inside any polyhedron: near ones have their centre and 8 points
+// near their corners outside.
+void expectNoVoxelInside(const am_mapping::OccupancyMap& map, const std::vector<am_mapping::Polyhedron>& polys) {
+  const double h = 0.5 * map.resolution();
+  for (size_t i = 0; i < polys.size(); ++i)
+    for (const auto& v : map.occupiedVoxelCentres()) {
+      if (polys[i].maxViolation(v) > 2.0 * h) continue;
+      for (int k = 0; k < 9; ++k) {
+        Eigen::Vector3d q = v;
+        if (k < 8)
+          for (int a = 0; a < 3; ++a) q(a) += ((k >> a) & 1 ? 0.98 : -0.98) * h;
+        ASSERT_GE(polys[i].maxViolation(q), -1e-9) << "polyhedron " << i << " contains voxel " << v.transpose();
+      }
+    }
+}
+
+// Every path segment, sampled at 101 points, inside the corridor.
+void expectPathInside(const std::vector<geometry_msgs::Point>& path, const std::vector<am_mapping::Polyhedron>& polys) {
+  for (size_t s = 0; s + 1 < path.size(); ++s)
+    for (int k = 0; k <= 100; ++k) {
+      const Eigen::Vector3d a = toEigen(path[s]), b = toEigen(path[s + 1]);
+      const Eigen::Vector3d q = a + (b - a) * (k / 100.0);
+      bool in = false;
+      for (const auto& p : polys) in = in || p.contains(q);
+      ASSERT_TRUE(in) << q.transpose();
+    }
+}
+
+// Consecutive polyhedra share a path point inside both: an overlap with an interior.
+void expectNeighboursShareAPathPoint(const std::vector<geometry_msgs::Point>& path,
+                                     const std::vector<am_mapping::Polyhedron>& polys) {
+  for (size_t i = 1; i < polys.size(); ++i) {
+    bool shared = false;
+    for (const auto& p : path)
+      shared = shared || (polys[i - 1].contains(toEigen(p), 1e-4) && polys[i].contains(toEigen(p), 1e-4));
+    EXPECT_TRUE(shared) << "polyhedra " << i - 1 << " and " << i;
+  }
+}
+
 }  // namespace
 
 TEST(Geb079Corridor, HallwayCorridorIsValidAndPublished) {
   ros::NodeHandle nh, pnh("~");
   std::string map_file;
   ASSERT_TRUE(pnh.getParam("map_file", map_file));
-
-  std::mutex m;
-  am_msgs::Corridor::ConstPtr latched;
-  nav_msgs::Path::ConstPtr path_msg;
-  size_t cell_points = 0;
-  auto s1 = nh.subscribe<am_msgs::Corridor>("/mapping/corridor", 1, [&](const am_msgs::Corridor::ConstPtr& c) {
-    std::lock_guard<std::mutex> l(m);
-    latched = c;
-  });
-  auto s2 = nh.subscribe<nav_msgs::Path>("/mapping/path", 1, [&](const nav_msgs::Path::ConstPtr& p) {
-    std::lock_guard<std::mutex> l(m);
-    path_msg = p;
-  });
-  auto s3 = nh.subscribe<visualization_msgs::MarkerArray>(
-      "/mapping/occupied_cells", 1, [&](const visualization_msgs::MarkerArray::ConstPtr& a) {
-        std::lock_guard<std::mutex> l(m);
-        cell_points = 0;
-        for (const auto& mk : a->markers) cell_points += mk.points.size();
-      });
-
+  LatchedOutputs latched(nh);
   ASSERT_TRUE(ros::service::waitForService("/mapping/compute_corridor", ros::Duration(60.0)));
-  ASSERT_TRUE(waitFor([&] { std::lock_guard<std::mutex> l(m); return cell_points > 1000; }, 30.0))
-      << "no occupied_cells markers of the loaded map";
+  ASSERT_TRUE(latched.waitForCellPoints(1000, 30.0)) << "no occupied_cells markers of the loaded map";
 
   am_msgs::ComputeCorridor srv;
   srv.request.start = pt(-5.6, 0.0, 1.1);
@@ -82,36 +148,14 @@ TEST(Geb079Corridor, HallwayCorridorIsValidAndPublished) {
   const auto map = am_mapping::OccupancyMap::loadBt(map_file);
   std::vector<am_mapping::Polyhedron> polys;
   for (const auto& pm : c.polyhedra) polys.push_back(fromMsg(pm));
-  const double h = 0.5 * map->resolution();
-  for (size_t i = 0; i < polys.size(); ++i)
-    for (const auto& v : map->occupiedVoxelCentres()) {
-      if (polys[i].maxViolation(v) > 2.0 * h) continue;
-      for (int k = 0; k < 9; ++k) {
-        Eigen::Vector3d q = v;
-        if (k < 8)
-          for (int a = 0; a < 3; ++a) q(a) += ((k >> a) & 1 ? 0.98 : -0.98) * h;
-        ASSERT_GE(polys[i].maxViolation(q), -1e-9) << "polyhedron " << i << " contains voxel " << v.transpose();
-      }
-    }
+  ASSERT_NO_FATAL_FAILURE(expectNoVoxelInside(*map, polys));
   // The path is inside the corridor and consecutive polyhedra share an inner point.
-  for (size_t s = 0; s + 1 < c.path.size(); ++s)
-    for (int k = 0; k <= 100; ++k) {
-      const Eigen::Vector3d a(c.path[s].x, c.path[s].y, c.path[s].z), b(c.path[s + 1].x, c.path[s + 1].y, c.path[s + 1].z);
-      const Eigen::Vector3d q = a + (b - a) * (k / 100.0);
-      bool in = false;
-      for (const auto& p : polys) in = in || p.contains(q);
-      ASSERT_TRUE(in) << q.transpose();
-    }
-  for (size_t i = 1; i < polys.size(); ++i) {
-    bool shared = false;
-    for (const auto& p : c.path)
-      shared = shared || (polys[i - 1].contains({p.x, p.y, p.z}, 1e-4) && polys[i].contains({p.x, p.y, p.z}, 1e-4));
-    EXPECT_TRUE(shared) << "polyhedra " << i - 1 << " and " << i;
-  }
+  ASSERT_NO_FATAL_FAILURE(expectPathInside(c.path, polys));
+  expectNeighboursShareAPathPoint(c.path, polys);
 
   // Latched outputs follow the new corridor.
-  EXPECT_TRUE(waitFor([&] { std::lock_guard<std::mutex> l(m); return latched && latched->polyhedra.size() == c.polyhedra.size(); }, 10.0));
-  EXPECT_TRUE(waitFor([&] { std::lock_guard<std::mutex> l(m); return path_msg && path_msg->poses.size() == c.path.size(); }, 10.0));
+  EXPECT_TRUE(latched.waitForCorridor(c.polyhedra.size(), 10.0));
+  EXPECT_TRUE(latched.waitForPath(c.path.size(), 10.0));
 
   // Failure statuses come back with reasons.
   srv.request.start = pt(-50.0, 0.0, 1.1);
