@@ -545,6 +545,7 @@ CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorReq
   SearchEnds ends;
   if (!checkEndpoints(map, *g.occ, req, &res) || !escapeInflationMargin(g, config_.inflation_radius, req, &ends, &res))
     return res;
+  // The search time covers the free-region check, the search and the pruning, found or not.
   std::vector<Eigen::Vector3d> mid;  // search path from s to t
   const bool found =
       checkOneFreeRegion(g, config_.inflation_radius, req, ends, &res) && searchPath(g, config_, req, ends, &mid, &res);
