@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs every test of am_planner: the ROS-free-core check, the deps.sh test, all gtests, all rostests
+# Runs every test of am_planner: the ROS-free-core, layer and size checks, the deps.sh test, all gtests, all rostests
 # (which include the off-screen RViz tests), and the benchmark framework test
 # (tools/bench/test_bench.py). Prints 'N passed, N failed' last; exits 1 on any failure.
 set -o pipefail
@@ -12,6 +12,8 @@ mkdir -p "$results/checks"
 bash "$repo/tools/check_core_is_ros_free.sh" "$results/checks/core_is_ros_free.xml"
 # The folders include each other one way only (the order is in tools/check_layers.py).
 /usr/bin/python3 "$repo/tools/check_layers.py" "$results/checks/layers.xml" || true
+# No C++ file over 600 lines, no function over 80 (tools/check_sizes.py).
+/usr/bin/python3 "$repo/tools/check_sizes.py" "$results/checks/sizes.xml" || true
 # `make deps` on Ubuntu 20.04 + Noetic and Debian 12, against stub apt-get/rosdep/sudo/dpkg-query.
 if /usr/bin/python3 "$repo/tools/test_deps.py" "$results/checks/deps_sh.xml" > "$WS/test_deps.log" 2>&1; then
   tail -1 "$WS/test_deps.log"
