@@ -148,21 +148,39 @@ int thinJunctions(const RobotConfig& robot, const am_mapping::CorridorResult& c,
   return thin;
 }
 
+/// The shapes a corridor is grown again with when one of its overlaps is too thin for the
+/// hull at the start joints (see buildCorridor): the hull swept over every yaw, grown by
+/// `hull_margin`, then the hull at the start yaw and turned by 45 deg.
+std::vector<std::vector<Eigen::Vector3d>> regrowShapes(const RobotConfig& robot, const StartState& st, double hull_margin) {
+  std::vector<std::vector<Eigen::Vector3d>> shapes;
+  shapes.push_back(yawSweptHull(robot, st.joints, hull_margin));
+  for (const double yaw : {st.yaw, st.yaw + M_PI / 4}) {
+    shapes.emplace_back();
+    for (const auto& v : robotHullVerticesBody(robot, st.joints)) shapes.back().push_back(rotZ(yaw) * v);
+  }
+  return shapes;
+}
+
+/// `base` with the hulls along a moving start's current motion (0.15-0.45 s ahead, while in
+/// the map) added to the start keep points.
+am_mapping::CorridorRequest predictedStartRequest(const RobotConfig& robot, const am_mapping::OccupancyMap& map,
+                                                  const StartState& st, const am_mapping::CorridorRequest& base) {
+  am_mapping::CorridorRequest q = base;
+  const Eigen::Matrix3d R0 = attitudeFromFlatOutputs(st.acceleration, st.yaw);
+  for (double tau : {0.15, 0.3, 0.45}) {
+    const Eigen::Vector3d p = st.position + st.velocity * tau + 0.5 * st.acceleration * tau * tau;
+    if (!map.inBounds(p)) break;
+    const Eigen::Vector2d th = (st.joints + st.joint_rates * tau).cwiseMax(robot.joint_min).cwiseMin(robot.joint_max);
+    for (const auto& v : robotHullVerticesBody(robot, th)) q.start_keep_points.push_back(p + R0 * v);
+  }
+  return q;
+}
+
 }  // namespace
 
 PlanStatus PlanRun::buildCorridor(const EndChoice& end, std::string* why) {
   const StartState& st = req_.start;
-  // Corridor from the body start to the body goal; keep the start and goal hulls inside.
-  am_mapping::CorridorRequest creq;
-  creq.start = st.position;
-  creq.goal = end.body_goal;
-  {
-    const Eigen::Matrix3d R0 = attitudeFromFlatOutputs(st.acceleration, st.yaw);
-    for (const auto& v : robotHullVerticesBody(robot_, st.joints)) creq.start_keep_points.push_back(st.position + R0 * v);
-    const Eigen::Matrix3d RT = rotZ(end.yaw);
-    for (const auto& v : robotHullVerticesBody(robot_, end.theta)) creq.goal_keep_points.push_back(end.body_goal + RT * v);
-    creq.goal_keep_points.push_back(req_.goal.position);
-  }
+  const std::vector<am_mapping::CorridorRequest> requests = corridorRequests(end);
   // When an overlap of the corridor is too thin for the hull (at the start joints, with the
   // NLP's margins) at any yaw, the corridor is grown again with polyhedra that hold the hull
   // all along their segments where it fits: at any yaw, else at the start yaw, else turned by
@@ -170,13 +188,39 @@ PlanStatus PlanRun::buildCorridor(const EndChoice& end, std::string* why) {
   // keeps the paper's corridor.
   const double hull_margin = cfg_.safety_margin + NlpSetup().sample_margin;
   std::vector<std::vector<Eigen::Vector3d>> robot_shapes;
-  if (cfg_.envelope == Envelope::kPolyhedron) {
-    robot_shapes.push_back(yawSweptHull(robot_, st.joints, hull_margin));
-    for (const double yaw : {st.yaw, st.yaw + M_PI / 4}) {
-      robot_shapes.emplace_back();
-      for (const auto& v : robotHullVerticesBody(robot_, st.joints)) robot_shapes.back().push_back(rotZ(yaw) * v);
-    }
+  if (cfg_.envelope == Envelope::kPolyhedron) robot_shapes = regrowShapes(robot_, st, hull_margin);
+  const auto t_c = Clock::now();
+  // Search clearances from generous to tight (searchClearances()): a tighter search admits
+  // narrower openings, the polyhedra then decide whether the hull fits.
+  const std::vector<double> clearances = searchClearances(robot_, cfg_, st.joints, map_.resolution());
+  for (const double clearance : clearances) {
+    const auto builder = builders_->get(clearance);
+    ++result_.stats.corridor_attempts;
+    result_.stats.search_clearance_m = clearance;
+    const am_mapping::CorridorRequest used = buildFirstCorridor(*builder, requests);
+    if (result_.corridor.ok() && !robot_shapes.empty()) regrowThinCorridor(*builder, used, robot_shapes, hull_margin);
+    const auto cs = result_.corridor.status;
+    // Only what a tighter search can change is retried (not bounds, time-outs, the time cap).
+    if (result_.corridor.ok() || cs == am_mapping::CorridorStatus::kTimeout || cs == am_mapping::CorridorStatus::kStartOutOfBounds ||
+        cs == am_mapping::CorridorStatus::kGoalOutOfBounds || remaining() <= 0.0)
+      break;
   }
+  result_.stats.corridor_time_ms = msSince(t_c);
+  if (!result_.corridor.ok()) return corridorFailure(clearances, why);
+  return PlanStatus::kSuccess;
+}
+
+std::vector<am_mapping::CorridorRequest> PlanRun::corridorRequests(const EndChoice& end) const {
+  const StartState& st = req_.start;
+  // Corridor from the body start to the body goal; keep the start and goal hulls inside.
+  am_mapping::CorridorRequest creq;
+  creq.start = st.position;
+  creq.goal = end.body_goal;
+  const Eigen::Matrix3d R0 = attitudeFromFlatOutputs(st.acceleration, st.yaw);
+  for (const auto& v : robotHullVerticesBody(robot_, st.joints)) creq.start_keep_points.push_back(st.position + R0 * v);
+  const Eigen::Matrix3d RT = rotZ(end.yaw);
+  for (const auto& v : robotHullVerticesBody(robot_, end.theta)) creq.goal_keep_points.push_back(end.body_goal + RT * v);
+  creq.goal_keep_points.push_back(req_.goal.position);
   // With a direction goal, first with the pre-approach in the last polyhedron (see
   // preApproachPoints), then, if that polyhedron cannot be grown, without it. The hull
   // envelope only: the sphere baseline keeps the paper's corridor.
@@ -189,76 +233,63 @@ PlanStatus PlanRun::buildCorridor(const EndChoice& end, std::string* why) {
     }
   }
   requests.push_back(creq);
-  const auto t_c = Clock::now();
-  // Search clearances from generous to tight (searchClearances()): a tighter search admits
-  // narrower openings, the polyhedra then decide whether the hull fits.
-  const std::vector<double> clearances = searchClearances(robot_, cfg_, st.joints, map_.resolution());
-  for (const double clearance : clearances) {
-    const auto builder = builders_->get(clearance);
-    ++result_.stats.corridor_attempts;
-    result_.stats.search_clearance_m = clearance;
-    // A moving start (in-flight replan): the first polyhedron must also hold where the robot
-    // is about to be, or its faces may touch the start hull on the side it is moving to,
-    // leaving SLSQP no feasible way to continue the motion. Keep the hull along the current
-    // motion (0.15-0.45 s ahead) in the first polyhedron too; planes are still placed only at
-    // obstacle voxels, so this never admits an obstacle. Without these points if that fails.
-    am_mapping::CorridorRequest used;  // the request result_.corridor was built from
-    for (const am_mapping::CorridorRequest& base : requests) {
-      bool predicted = false;
-      if (st.velocity.norm() > 1e-3) {
-        am_mapping::CorridorRequest q = base;
-        const Eigen::Matrix3d R0 = attitudeFromFlatOutputs(st.acceleration, st.yaw);
-        for (double tau : {0.15, 0.3, 0.45}) {
-          const Eigen::Vector3d p = st.position + st.velocity * tau + 0.5 * st.acceleration * tau * tau;
-          if (!map_.inBounds(p)) break;
-          const Eigen::Vector2d th = (st.joints + st.joint_rates * tau).cwiseMax(robot_.joint_min).cwiseMin(robot_.joint_max);
-          for (const auto& v : robotHullVerticesBody(robot_, th)) q.start_keep_points.push_back(p + R0 * v);
-        }
-        result_.corridor = builder->build(map_, q);
-        predicted = result_.corridor.ok();
-        if (predicted) used = q;
-      }
-      if (!predicted) {
-        result_.corridor = builder->build(map_, base);
-        used = base;
-      }
-      if (result_.corridor.status != am_mapping::CorridorStatus::kDecompositionFailed) break;
+  return requests;
+}
+
+am_mapping::CorridorRequest PlanRun::buildFirstCorridor(const am_mapping::CorridorBuilder& builder,
+                                                        const std::vector<am_mapping::CorridorRequest>& requests) {
+  const StartState& st = req_.start;
+  // A moving start (in-flight replan): the first polyhedron must also hold where the robot
+  // is about to be, or its faces may touch the start hull on the side it is moving to,
+  // leaving SLSQP no feasible way to continue the motion. Keep the hull along the current
+  // motion (0.15-0.45 s ahead) in the first polyhedron too; planes are still placed only at
+  // obstacle voxels, so this never admits an obstacle. Without these points if that fails.
+  am_mapping::CorridorRequest used;  // the request result_.corridor was built from
+  for (const am_mapping::CorridorRequest& base : requests) {
+    bool predicted = false;
+    if (st.velocity.norm() > 1e-3) {
+      const am_mapping::CorridorRequest q = predictedStartRequest(robot_, map_, st, base);
+      result_.corridor = builder.build(map_, q);
+      predicted = result_.corridor.ok();
+      if (predicted) used = q;
     }
-    if (result_.corridor.ok() && !robot_shapes.empty()) {
-      const int thin = thinJunctions(robot_, result_.corridor, st.joints, hull_margin);
-      if (thin > 0 && remaining() > 0.0) {
-        used.path_shapes = robot_shapes;
-        am_mapping::CorridorResult grown = builder->build(map_, used);
-        if (grown.ok() && thinJunctions(robot_, grown, st.joints, hull_margin) < thin) {
-          result_.corridor = std::move(grown);
-          result_.stats.corridor_regrown = true;
-        }
-      }
+    if (!predicted) {
+      result_.corridor = builder.build(map_, base);
+      used = base;
     }
-    const auto cs = result_.corridor.status;
-    // Only what a tighter search can change is retried (not bounds, time-outs, the time cap).
-    if (result_.corridor.ok() || cs == am_mapping::CorridorStatus::kTimeout || cs == am_mapping::CorridorStatus::kStartOutOfBounds ||
-        cs == am_mapping::CorridorStatus::kGoalOutOfBounds || remaining() <= 0.0)
-      break;
+    if (result_.corridor.status != am_mapping::CorridorStatus::kDecompositionFailed) break;
   }
-  result_.stats.corridor_time_ms = msSince(t_c);
-  if (!result_.corridor.ok()) {
-    const auto cs = result_.corridor.status;
-    const PlanStatus ps = cs == am_mapping::CorridorStatus::kStartOccupied   ? PlanStatus::kStartInCollision
-                          : cs == am_mapping::CorridorStatus::kGoalOccupied  ? PlanStatus::kGoalInCollision
-                          : cs == am_mapping::CorridorStatus::kTimeout        ? PlanStatus::kTimeLimit
-                                                                              : PlanStatus::kNoCorridor;
-    std::string tried;
-    if (result_.stats.corridor_attempts > 1) {
-      std::ostringstream w;
-      w.precision(3);
-      w << " (search clearances tried: " << clearances.front() << " .. " << result_.stats.search_clearance_m << " m)";
-      tried = w.str();
-    }
-    *why = std::string("corridor: ") + am_mapping::toString(cs) + ": " + result_.corridor.reason + tried;
-    return ps;
+  return used;
+}
+
+void PlanRun::regrowThinCorridor(const am_mapping::CorridorBuilder& builder, am_mapping::CorridorRequest used,
+                                 const std::vector<std::vector<Eigen::Vector3d>>& shapes, double hull_margin) {
+  const Eigen::Vector2d& joints = req_.start.joints;
+  const int thin = thinJunctions(robot_, result_.corridor, joints, hull_margin);
+  if (thin <= 0 || remaining() <= 0.0) return;
+  used.path_shapes = shapes;
+  am_mapping::CorridorResult grown = builder.build(map_, used);
+  if (grown.ok() && thinJunctions(robot_, grown, joints, hull_margin) < thin) {
+    result_.corridor = std::move(grown);
+    result_.stats.corridor_regrown = true;
   }
-  return PlanStatus::kSuccess;
+}
+
+PlanStatus PlanRun::corridorFailure(const std::vector<double>& clearances, std::string* why) const {
+  const auto cs = result_.corridor.status;
+  const PlanStatus ps = cs == am_mapping::CorridorStatus::kStartOccupied   ? PlanStatus::kStartInCollision
+                        : cs == am_mapping::CorridorStatus::kGoalOccupied  ? PlanStatus::kGoalInCollision
+                        : cs == am_mapping::CorridorStatus::kTimeout        ? PlanStatus::kTimeLimit
+                                                                            : PlanStatus::kNoCorridor;
+  std::string tried;
+  if (result_.stats.corridor_attempts > 1) {
+    std::ostringstream w;
+    w.precision(3);
+    w << " (search clearances tried: " << clearances.front() << " .. " << result_.stats.search_clearance_m << " m)";
+    tried = w.str();
+  }
+  *why = std::string("corridor: ") + am_mapping::toString(cs) + ": " + result_.corridor.reason + tried;
+  return ps;
 }
 
 std::vector<Eigen::Vector3d> PlanRun::wayPoints(const std::vector<am_mapping::Polyhedron>& polys) const {

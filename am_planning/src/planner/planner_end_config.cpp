@@ -75,236 +75,303 @@ bool PlanRun::endPoseFree(double yaw, const Eigen::Vector2d& th, double clearanc
   return true;
 }
 
-EndChoice PlanRun::chooseEnd() const {
-  EndChoice out;
-  const EeGoal& g = req_.goal;
-  const StartState& s = req_.start;
-  const Eigen::Vector2d jmin = robot_.joint_min, jmax = robot_.joint_max;
-  const double t12_min = jmin.sum(), t12_max = jmax.sum();
-  // Candidate (yaw, theta12) pairs that meet the direction goal; theta1 is gridded below.
+/// One chooseEnd() call: the approach directions that meet the direction goal, the candidate
+/// end poses on them, the cheapest free one, and the affine map of its free parameters;
+/// choose() runs the steps in order.
+class PlanRun::EndChooser {
+ public:
+  explicit EndChooser(const PlanRun& run);
+  EndChoice choose();
+
+ private:
+  /// A candidate (yaw, theta12) pair that meets the direction goal; theta1 is gridded later.
   struct Dir {
     double yaw;
     double t12;
     bool yaw_free, t12_free;
   };
-  std::vector<Dir> dirs;
-  auto nearYaw = [&](double yaw) { return s.yaw + wrapToPi(yaw - s.yaw); };
-  if (g.mode == DirectionMode::kNone) {
-    for (int k = -12; k <= 12; ++k) dirs.push_back({s.yaw + 0.25 * k, 0.0, true, true});
-  } else if (g.mode == DirectionMode::kFixed) {
-    const Eigen::Vector3d a = g.direction.normalized();
-    const double h = std::hypot(a.x(), a.y());
-    const double t12a = std::atan2(-a.z(), h);  // branch cos(t12) >= 0
-    const double t12b = M_PI - t12a;            // branch cos(t12) <= 0, heading flipped
-    for (int br = 0; br < 2; ++br) {
-      double t12 = br == 0 ? t12a : t12b;
-      // Bring t12 into the reachable interval if a 2 pi shift does it.
-      for (double sh : {0.0, 2 * M_PI, -2 * M_PI})
-        if (t12 + sh >= t12_min && t12 + sh <= t12_max) {
-          t12 += sh;
-          break;
-        }
-      if (t12 < t12_min || t12 > t12_max) continue;
-      if (h < 1e-6) {
-        for (int k = -12; k <= 12; ++k) dirs.push_back({s.yaw + 0.25 * k, t12, true, false});
-      } else {
-        const double yaw = br == 0 ? std::atan2(a.y(), a.x()) : std::atan2(-a.y(), -a.x());
-        dirs.push_back({nearYaw(yaw), t12, false, false});
+  /// dirs_ for the goal's direction mode; false (and out_'s failure set) when there is none.
+  bool directions();
+  bool fixedDirections();
+  bool rangeDirections();
+  void candidates();
+  /// The multirotor position at an end pose (yaw, joints th) with the end effector on the goal.
+  Eigen::Vector3d bodyAt(double yaw, const Eigen::Vector2d& th) const;
+  /// Whether `x` lies strictly inside the map bounds.
+  bool inMap(const Eigen::Vector3d& x) const;
+  bool zeroMoveFree() const;
+  void gridCandidates();
+  /// The cheapest candidate that is free (body_ gets its multirotor position); null (and
+  /// out_'s failure set) when none is.
+  const EndCandidate* firstFree();
+  /// out_.map and out_.p0: the affine map of [yaw, theta1, theta2] by the free parameters.
+  void finalMap(const EndCandidate& best);
+
+  const PlanRun& run_;
+  const EeGoal& g_;
+  const StartState& s_;
+  const Eigen::Vector2d jmin_, jmax_;
+  const double t12_min_, t12_max_;
+  std::vector<Dir> dirs_;
+  std::vector<EndCandidate> cands_;
+  Eigen::Vector3d body_;
+  EndChoice out_;
+};
+
+PlanRun::EndChooser::EndChooser(const PlanRun& run)
+    : run_(run),
+      g_(run.req_.goal),
+      s_(run.req_.start),
+      jmin_(run.robot_.joint_min),
+      jmax_(run.robot_.joint_max),
+      t12_min_(jmin_.sum()),
+      t12_max_(jmax_.sum()) {}
+
+EndChoice PlanRun::EndChooser::choose() {
+  if (!directions()) return out_;
+  candidates();
+  const EndCandidate* best = firstFree();
+  if (!best) return out_;
+  out_.body_goal = body_;
+  out_.yaw = best->yaw;
+  out_.theta = {best->theta1, best->theta2};
+  finalMap(*best);
+  return out_;
+}
+
+bool PlanRun::EndChooser::directions() {
+  if (g_.mode == DirectionMode::kNone) {
+    for (int k = -12; k <= 12; ++k) dirs_.push_back({s_.yaw + 0.25 * k, 0.0, true, true});
+    return true;
+  }
+  if (g_.mode == DirectionMode::kFixed) return fixedDirections();
+  return rangeDirections();
+}
+
+bool PlanRun::EndChooser::fixedDirections() {
+  auto nearYaw = [&](double yaw) { return s_.yaw + wrapToPi(yaw - s_.yaw); };
+  const Eigen::Vector3d a = g_.direction.normalized();
+  const double h = std::hypot(a.x(), a.y());
+  const double t12a = std::atan2(-a.z(), h);  // branch cos(t12) >= 0
+  const double t12b = M_PI - t12a;            // branch cos(t12) <= 0, heading flipped
+  for (int br = 0; br < 2; ++br) {
+    double t12 = br == 0 ? t12a : t12b;
+    // Bring t12 into the reachable interval if a 2 pi shift does it.
+    for (double sh : {0.0, 2 * M_PI, -2 * M_PI})
+      if (t12 + sh >= t12_min_ && t12 + sh <= t12_max_) {
+        t12 += sh;
+        break;
       }
-    }
-    if (dirs.empty()) {
-      out.status = PlanStatus::kGoalOutOfWorkspace;
-      out.reason = "goal direction " + vecStr(a) + " needs theta1+theta2 outside the joint limits [" +
-                   std::to_string(t12_min) + ", " + std::to_string(t12_max) + "] rad";
-      return out;
-    }
-  } else {
-    const bool t12_fixed = g.direction_max.z() - g.direction_min.z() < 1e-6;
-    // Keep directions inside the range with a margin of a fifth of each width, except at a
-    // bound of -1 or 1: a unit vector cannot pass it, and a margin there would exclude the
-    // axis itself (a range "within 0.8 of +x" would never approach along +x, the one
-    // direction a narrow recess may leave room for). Gridded from the start yaw and joints
-    // (on the grid) in 0.01 rad of yaw and 0.02 rad of theta1+theta2, coarser (x2, x4, ...)
-    // while that gives more than kMaxDirs directions: bounded work when no end pose is free.
-    constexpr size_t kMaxDirs = 300;
-    auto inRange = [&](const Eigen::Vector3d& a) {
-      for (int c = 0; c < 3; ++c) {
-        const double m = 0.2 * (g.direction_max(c) - g.direction_min(c));
-        const double m_lo = g.direction_min(c) <= -1.0 + 1e-9 ? 0.0 : m;
-        const double m_hi = g.direction_max(c) >= 1.0 - 1e-9 ? 0.0 : m;
-        if (a(c) < g.direction_min(c) + m_lo - 1e-9 || a(c) > g.direction_max(c) - m_hi + 1e-9) return false;
-      }
-      return true;
-    };
-    for (double k = 1.0; dirs.empty() || (dirs.size() > kMaxDirs && k <= 16.0); k *= 2.0) {
-      dirs.clear();
-      std::vector<double> t12s;
-      if (t12_fixed) {
-        const double az = std::clamp(0.5 * (g.direction_min.z() + g.direction_max.z()), -1.0, 1.0);
-        for (double t : {std::asin(-az), M_PI - std::asin(-az)})
-          if (t >= t12_min && t <= t12_max) t12s.push_back(t);
-      } else {
-        const double t0 = std::clamp(s.joints.sum(), t12_min, t12_max);  // the start's, on the grid
-        for (double t = t0; t <= t12_max + 1e-9; t += 0.02 * k) t12s.push_back(t);
-        for (double t = t0 - 0.02 * k; t >= t12_min - 1e-9; t -= 0.02 * k) t12s.push_back(t);
-      }
-      const int n = static_cast<int>(std::floor(M_PI / (0.01 * k)));
-      for (double t12 : t12s)
-        for (int i = -n; i <= n; ++i) {
-          const double yaw = s.yaw + 0.01 * k * i;
-          const Eigen::Vector3d a(std::cos(yaw) * std::cos(t12), std::sin(yaw) * std::cos(t12), -std::sin(t12));
-          if (inRange(a)) dirs.push_back({yaw, t12, true, !t12_fixed});
-        }
-      if (dirs.empty()) break;
-    }
-    if (dirs.empty()) {
-      out.status = PlanStatus::kGoalOutOfWorkspace;
-      out.reason = "no reachable approach direction lies inside the goal direction range";
-      return out;
+    if (t12 < t12_min_ || t12 > t12_max_) continue;
+    if (h < 1e-6) {
+      for (int k = -12; k <= 12; ++k) dirs_.push_back({s_.yaw + 0.25 * k, t12, true, false});
+    } else {
+      const double yaw = br == 0 ? std::atan2(a.y(), a.x()) : std::atan2(-a.y(), -a.x());
+      dirs_.push_back({nearYaw(yaw), t12, false, false});
     }
   }
-  // Score by the time the yaw and joint moves need at their rate limits (the scarce resource).
-  std::vector<EndCandidate> cands;
-  const double step = 0.1;
+  if (!dirs_.empty()) return true;
+  out_.status = PlanStatus::kGoalOutOfWorkspace;
+  out_.reason = "goal direction " + vecStr(a) + " needs theta1+theta2 outside the joint limits [" +
+                std::to_string(t12_min_) + ", " + std::to_string(t12_max_) + "] rad";
+  return false;
+}
+
+bool PlanRun::EndChooser::rangeDirections() {
+  const bool t12_fixed = g_.direction_max.z() - g_.direction_min.z() < 1e-6;
+  // Keep directions inside the range with a margin of a fifth of each width, except at a
+  // bound of -1 or 1: a unit vector cannot pass it, and a margin there would exclude the
+  // axis itself (a range "within 0.8 of +x" would never approach along +x, the one
+  // direction a narrow recess may leave room for). Gridded from the start yaw and joints
+  // (on the grid) in 0.01 rad of yaw and 0.02 rad of theta1+theta2, coarser (x2, x4, ...)
+  // while that gives more than kMaxDirs directions: bounded work when no end pose is free.
+  constexpr size_t kMaxDirs = 300;
+  auto inRange = [&](const Eigen::Vector3d& a) {
+    for (int c = 0; c < 3; ++c) {
+      const double m = 0.2 * (g_.direction_max(c) - g_.direction_min(c));
+      const double m_lo = g_.direction_min(c) <= -1.0 + 1e-9 ? 0.0 : m;
+      const double m_hi = g_.direction_max(c) >= 1.0 - 1e-9 ? 0.0 : m;
+      if (a(c) < g_.direction_min(c) + m_lo - 1e-9 || a(c) > g_.direction_max(c) - m_hi + 1e-9) return false;
+    }
+    return true;
+  };
+  for (double k = 1.0; dirs_.empty() || (dirs_.size() > kMaxDirs && k <= 16.0); k *= 2.0) {
+    dirs_.clear();
+    std::vector<double> t12s;
+    if (t12_fixed) {
+      const double az = std::clamp(0.5 * (g_.direction_min.z() + g_.direction_max.z()), -1.0, 1.0);
+      for (double t : {std::asin(-az), M_PI - std::asin(-az)})
+        if (t >= t12_min_ && t <= t12_max_) t12s.push_back(t);
+    } else {
+      const double t0 = std::clamp(s_.joints.sum(), t12_min_, t12_max_);  // the start's, on the grid
+      for (double t = t0; t <= t12_max_ + 1e-9; t += 0.02 * k) t12s.push_back(t);
+      for (double t = t0 - 0.02 * k; t >= t12_min_ - 1e-9; t -= 0.02 * k) t12s.push_back(t);
+    }
+    const int n = static_cast<int>(std::floor(M_PI / (0.01 * k)));
+    for (double t12 : t12s)
+      for (int i = -n; i <= n; ++i) {
+        const double yaw = s_.yaw + 0.01 * k * i;
+        const Eigen::Vector3d a(std::cos(yaw) * std::cos(t12), std::sin(yaw) * std::cos(t12), -std::sin(t12));
+        if (inRange(a)) dirs_.push_back({yaw, t12, true, !t12_fixed});
+      }
+    if (dirs_.empty()) break;
+  }
+  if (!dirs_.empty()) return true;
+  out_.status = PlanStatus::kGoalOutOfWorkspace;
+  out_.reason = "no reachable approach direction lies inside the goal direction range";
+  return false;
+}
+
+Eigen::Vector3d PlanRun::EndChooser::bodyAt(double yaw, const Eigen::Vector2d& th) const {
+  return g_.position - rotZ(yaw) * armForwardKinematics(run_.robot_, th).end_effector;
+}
+
+bool PlanRun::EndChooser::inMap(const Eigen::Vector3d& x) const {
+  bool inb = true;
+  for (int d = 0; d < 3; ++d) inb = inb && x(d) > run_.map_.boundsMin()(d) && x(d) < run_.map_.boundsMax()(d);
+  return inb;
+}
+
+void PlanRun::EndChooser::candidates() {
   // Without a direction goal the zero-move candidate (start yaw and joints, score 0) is the
   // one tried first; when it is in the map and free at the first pass's clearance it is the
   // choice, so the ~20k others need not be generated (about a millisecond).
-  bool zero_move_free = false;
-  if (g.mode == DirectionMode::kNone) {
-    const Eigen::Vector3d x = g.position - rotZ(s.yaw) * armForwardKinematics(robot_, s.joints).end_effector;
-    bool inb = true;
-    for (int d = 0; d < 3; ++d) inb = inb && x(d) > map_.boundsMin()(d) && x(d) < map_.boundsMax()(d);
-    Eigen::Vector3d body0;
-    if (inb && endPoseFree(s.yaw, s.joints, 0.1, &body0)) {
-      zero_move_free = true;
-      cands.push_back({s.yaw, s.joints(0), s.joints(1), 0.0, 0.0});
-    }
+  if (g_.mode == DirectionMode::kNone && zeroMoveFree()) {
+    cands_.push_back({s_.yaw, s_.joints(0), s_.joints(1), 0.0, 0.0});
+    return;
   }
-  for (const Dir& d : zero_move_free ? std::vector<Dir>() : dirs) {
-    std::vector<double> t1s = {s.joints(0)};
-    for (double t1 = jmin(0); t1 <= jmax(0) + 1e-9; t1 += step) t1s.push_back(t1);
+  gridCandidates();
+}
+
+bool PlanRun::EndChooser::zeroMoveFree() const {
+  Eigen::Vector3d body0;
+  return inMap(bodyAt(s_.yaw, s_.joints)) && run_.endPoseFree(s_.yaw, s_.joints, 0.1, &body0);
+}
+
+void PlanRun::EndChooser::gridCandidates() {
+  // Score by the time the yaw and joint moves need at their rate limits (the scarce resource).
+  const double step = 0.1;
+  const DynamicLimits& lim = run_.cfg_.limits;
+  for (const Dir& d : dirs_) {
+    std::vector<double> t1s = {s_.joints(0)};
+    for (double t1 = jmin_(0); t1 <= jmax_(0) + 1e-9; t1 += step) t1s.push_back(t1);
     for (double t1 : t1s) {
       std::vector<double> t2s;
-      if (g.mode == DirectionMode::kNone) {
-        t2s.push_back(s.joints(1));
-        for (double t2 = jmin(1); t2 <= jmax(1) + 1e-9; t2 += step) t2s.push_back(t2);
+      if (g_.mode == DirectionMode::kNone) {
+        t2s.push_back(s_.joints(1));
+        for (double t2 = jmin_(1); t2 <= jmax_(1) + 1e-9; t2 += step) t2s.push_back(t2);
       } else {
         t2s.push_back(d.t12 - t1);
       }
       for (double t2 : t2s) {
-        if (t1 < jmin(0) || t1 > jmax(0) || t2 < jmin(1) || t2 > jmax(1)) continue;
-        const double my = std::abs(d.yaw - s.yaw) / cfg_.limits.yaw_rate_max;
-        const double m1 = std::abs(t1 - s.joints(0)) / cfg_.limits.joint_rate_max(0);
-        const double m2 = std::abs(t2 - s.joints(1)) / cfg_.limits.joint_rate_max(1);
-        cands.push_back({d.yaw, t1, t2, std::max({my, m1, m2}), my + m1 + m2});
+        if (t1 < jmin_(0) || t1 > jmax_(0) || t2 < jmin_(1) || t2 > jmax_(1)) continue;
+        const double my = std::abs(d.yaw - s_.yaw) / lim.yaw_rate_max;
+        const double m1 = std::abs(t1 - s_.joints(0)) / lim.joint_rate_max(0);
+        const double m2 = std::abs(t2 - s_.joints(1)) / lim.joint_rate_max(1);
+        cands_.push_back({d.yaw, t1, t2, std::max({my, m1, m2}), my + m1 + m2});
       }
     }
   }
+}
+
+const EndCandidate* PlanRun::EndChooser::firstFree() {
   // Usually the cheapest candidate is free: put it first in O(n) and sort the rest only if
   // it is not (sorting ~20k candidates costs about a millisecond).
   const auto by_score = [](const EndCandidate& a, const EndCandidate& b) {
     return a.score < b.score || (a.score == b.score && a.tie < b.tie);
   };
-  if (!cands.empty()) std::iter_swap(cands.begin(), std::min_element(cands.begin(), cands.end(), by_score));
+  if (!cands_.empty()) std::iter_swap(cands_.begin(), std::min_element(cands_.begin(), cands_.end(), by_score));
   bool sorted = false;
   bool any_in_bounds = false;
-  const EndCandidate* best = nullptr;
-  Eigen::Vector3d body;
   std::string first_why;  // why the cheapest in-map candidate is not free (for the reason)
   int tested_total = 0;
   // First pass wants 0.1 m around the hull (room for the goal polyhedron); the second accepts
   // 0.02 m. Bounded work: the ordering puts the cheap moves first.
   for (double clearance : {0.1, 0.02}) {
     int tested = 0;
-    for (size_t ci = 0; ci < cands.size(); ++ci) {
+    for (size_t ci = 0; ci < cands_.size(); ++ci) {
       if (ci == 1 && !sorted) {
-        std::sort(cands.begin() + 1, cands.end(), by_score);
+        std::sort(cands_.begin() + 1, cands_.end(), by_score);
         sorted = true;
       }
-      const EndCandidate& c = cands[ci];
-      if (remaining() <= 0.0) {
-        out.status = PlanStatus::kTimeLimit;
-        out.reason = "time limit of " + std::to_string(cfg_.max_solve_time_s) + " s reached choosing the end pose";
-        return out;
+      const EndCandidate& c = cands_[ci];
+      if (run_.remaining() <= 0.0) {
+        out_.status = PlanStatus::kTimeLimit;
+        out_.reason = "time limit of " + std::to_string(run_.cfg_.max_solve_time_s) + " s reached choosing the end pose";
+        return nullptr;
       }
       if (++tested > 20000) break;
-      Eigen::Vector3d x = req_.goal.position - rotZ(c.yaw) * armForwardKinematics(robot_, {c.theta1, c.theta2}).end_effector;
-      bool inb = true;
-      for (int d = 0; d < 3; ++d) inb = inb && x(d) > map_.boundsMin()(d) && x(d) < map_.boundsMax()(d);
+      const bool inb = inMap(bodyAt(c.yaw, {c.theta1, c.theta2}));
       any_in_bounds = any_in_bounds || inb;
       if (!inb) continue;
       ++tested_total;
-      if (endPoseFree(c.yaw, {c.theta1, c.theta2}, clearance, &body, first_why.empty() ? &first_why : nullptr)) {
-        best = &c;
-        break;
-      }
+      if (run_.endPoseFree(c.yaw, {c.theta1, c.theta2}, clearance, &body_, first_why.empty() ? &first_why : nullptr))
+        return &c;
     }
-    if (best) break;
   }
-  if (!best) {
-    out.status = any_in_bounds ? PlanStatus::kGoalInCollision : PlanStatus::kGoalOutOfWorkspace;
-    out.reason = any_in_bounds ? "no collision-free robot pose reaches the end-effector goal " + vecStr(g.position) +
-                                     (g.mode == DirectionMode::kNone ? "" : " with the requested direction") + " (" +
-                                     std::to_string(tested_total) + " end poses tried; the cheapest: " + first_why + ")"
-                               : "the end-effector goal " + vecStr(g.position) + " needs the multirotor outside the map";
-    return out;
-  }
-  out.body_goal = body;
-  out.yaw = best->yaw;
-  out.theta = {best->theta1, best->theta2};
+  out_.status = any_in_bounds ? PlanStatus::kGoalInCollision : PlanStatus::kGoalOutOfWorkspace;
+  out_.reason = any_in_bounds ? "no collision-free robot pose reaches the end-effector goal " + vecStr(g_.position) +
+                                    (g_.mode == DirectionMode::kNone ? "" : " with the requested direction") + " (" +
+                                    std::to_string(tested_total) + " end poses tried; the cheapest: " + first_why + ")"
+                              : "the end-effector goal " + vecStr(g_.position) + " needs the multirotor outside the map";
+  return nullptr;
+}
+
+void PlanRun::EndChooser::finalMap(const EndCandidate& best) {
   // Affine parametrisation of [yaw, theta1, theta2] by the free parameters p.
-  FinalConfigMap& fm = out.map;
+  FinalConfigMap& fm = out_.map;
   std::vector<Eigen::Vector3d> cols;
   std::vector<double> lo, hi, p0;
   const double inf = HUGE_VAL;
   const Dir* dsel = nullptr;
-  for (const Dir& d : dirs)
-    if (std::abs(d.yaw - best->yaw) < 1e-12 && (g.mode == DirectionMode::kNone || std::abs(d.t12 - best->theta1 - best->theta2) < 1e-9)) {
+  for (const Dir& d : dirs_)
+    if (std::abs(d.yaw - best.yaw) < 1e-12 && (g_.mode == DirectionMode::kNone || std::abs(d.t12 - best.theta1 - best.theta2) < 1e-9)) {
       dsel = &d;
       break;
     }
-  const bool yaw_free = g.mode == DirectionMode::kNone || (dsel && dsel->yaw_free);
+  const bool yaw_free = g_.mode == DirectionMode::kNone || (dsel && dsel->yaw_free);
   fm.offset.setZero();
   if (yaw_free) {
     cols.push_back(Eigen::Vector3d::UnitX());
     lo.push_back(-inf);
     hi.push_back(inf);
-    p0.push_back(best->yaw);
+    p0.push_back(best.yaw);
   } else {
-    fm.offset(0) = best->yaw;
+    fm.offset(0) = best.yaw;
   }
-  if (g.mode == DirectionMode::kNone) {
+  if (g_.mode == DirectionMode::kNone) {
     cols.push_back(Eigen::Vector3d::UnitY());
     cols.push_back(Eigen::Vector3d::UnitZ());
-    lo.insert(lo.end(), {jmin(0), jmin(1)});
-    hi.insert(hi.end(), {jmax(0), jmax(1)});
-    p0.insert(p0.end(), {best->theta1, best->theta2});
+    lo.insert(lo.end(), {jmin_(0), jmin_(1)});
+    hi.insert(hi.end(), {jmax_(0), jmax_(1)});
+    p0.insert(p0.end(), {best.theta1, best.theta2});
   } else {
-    const double t12 = best->theta1 + best->theta2;
+    const double t12 = best.theta1 + best.theta2;
     const bool t12_free = dsel && dsel->t12_free;
     // theta1 free, theta2 = t12 - theta1.
     cols.push_back(Eigen::Vector3d(0, 1, -1));
     if (t12_free) {
       cols.push_back(Eigen::Vector3d(0, 0, 1));
-      lo.push_back(jmin(0));
-      hi.push_back(jmax(0));
-      lo.push_back(t12_min);
-      hi.push_back(t12_max);
-      p0.push_back(best->theta1);
+      lo.push_back(jmin_(0));
+      hi.push_back(jmax_(0));
+      lo.push_back(t12_min_);
+      hi.push_back(t12_max_);
+      p0.push_back(best.theta1);
       p0.push_back(t12);
     } else {
       fm.offset(2) = t12;
-      lo.push_back(std::max(jmin(0), t12 - jmax(1)));
-      hi.push_back(std::min(jmax(0), t12 - jmin(1)));
-      p0.push_back(best->theta1);
+      lo.push_back(std::max(jmin_(0), t12 - jmax_(1)));
+      hi.push_back(std::min(jmax_(0), t12 - jmin_(1)));
+      p0.push_back(best.theta1);
     }
   }
   fm.J.resize(3, static_cast<int>(cols.size()));
   for (size_t k = 0; k < cols.size(); ++k) fm.J.col(static_cast<int>(k)) = cols[k];
   fm.p_lower = Eigen::Map<Eigen::VectorXd>(lo.data(), static_cast<int>(lo.size()));
   fm.p_upper = Eigen::Map<Eigen::VectorXd>(hi.data(), static_cast<int>(hi.size()));
-  out.p0 = Eigen::Map<Eigen::VectorXd>(p0.data(), static_cast<int>(p0.size()));
-  return out;
+  out_.p0 = Eigen::Map<Eigen::VectorXd>(p0.data(), static_cast<int>(p0.size()));
 }
+
+EndChoice PlanRun::chooseEnd() const { return EndChooser(*this).choose(); }
 
 }  // namespace am_planning::detail

@@ -1,8 +1,9 @@
 // Planner internals (private to src/planner, not installed): the PlanRun class that runs one
 // CoupledPlanner::plan() call stage by stage, the end-configuration types, and the small helpers
 // the stage files share. Stages: 1 planner_checks.cpp, 2 planner_end_config.cpp, 3
-// planner_corridor.cpp (+ planner_clearance.cpp), 4 planner_solve.cpp (+ planner_slsqp.cpp,
-// planner_time_allocation.cpp), 5 planner_verify.cpp; the pipeline itself is in planner.cpp.
+// planner_corridor.cpp (+ planner_clearance.cpp), 4 planner_solve.cpp (+ planner_nlp_solve.cpp,
+// planner_slsqp.cpp, planner_time_allocation.cpp), 5 planner_verify.cpp; the pipeline itself is
+// in planner.cpp.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -112,7 +113,7 @@ class PlanRun {
   double remaining() const { return cfg_.max_solve_time_s - msSince(t0_) / 1000.0; }
   /// True when a diagnostics sink is set (format nothing otherwise).
   bool diagnosing() const { return diagnostics_ != nullptr; }
-  /// One printf-style diagnostic line to the sink, if any (planner_solve.cpp).
+  /// One printf-style diagnostic line to the sink, if any (planner.cpp).
   void diagnose(const char* format, ...) const __attribute__((format(printf, 2, 3)));
 
   // Stage 1 (planner_checks.cpp). checkInputs() returns kSuccess, or the status and in *why
@@ -121,12 +122,25 @@ class PlanRun {
   std::string checkRequest() const;
   // Stage 2 (planner_end_config.cpp).
   EndChoice chooseEnd() const;
+  class EndChooser;  ///< chooseEnd()'s state and steps
   /// `why` (optional) gets the reason when the pose is not free.
   bool endPoseFree(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body,
                    std::string* why = nullptr) const;
   // Stage 3 (planner_corridor.cpp): fills result_.corridor and its stats; kSuccess, or the
   // status and in *why the reason.
   PlanStatus buildCorridor(const EndChoice& end, std::string* why);
+  /// The corridor requests to try in turn (buildCorridor): with the pre-approach, then without.
+  std::vector<am_mapping::CorridorRequest> corridorRequests(const EndChoice& end) const;
+  /// result_.corridor from the first of `requests` whose decomposition does not fail (each
+  /// with a moving start's predicted hulls first); returns the request it was built from.
+  am_mapping::CorridorRequest buildFirstCorridor(const am_mapping::CorridorBuilder& builder,
+                                                 const std::vector<am_mapping::CorridorRequest>& requests);
+  /// result_.corridor grown again from `used` with `shapes` when that leaves fewer overlaps
+  /// too thin for the hull at the start joints.
+  void regrowThinCorridor(const am_mapping::CorridorBuilder& builder, am_mapping::CorridorRequest used,
+                          const std::vector<std::vector<Eigen::Vector3d>>& shapes, double hull_margin);
+  /// The plan status and in *why the reason of a failed result_.corridor.
+  PlanStatus corridorFailure(const std::vector<double>& clearances, std::string* why) const;
   /// Interior waypoints: one inside the overlap of each pair of consecutive polyhedra.
   std::vector<Eigen::Vector3d> wayPoints(const std::vector<am_mapping::Polyhedron>& polys) const;
   // Stage 4 (planner_solve.cpp).
@@ -142,14 +156,24 @@ class PlanRun {
   /// Durations from a trapezoidal profile (or the limits, or the cost's optimum, whichever is
   /// slowest; 1.5x slower on a restart), yaw and joints by path length to the end choice.
   InitialGuess initialGuess(const std::vector<Eigen::Vector3d>& wps, const EndChoice& end, bool restart) const;
-  /// One coupled NLP: screened sampled rows, SLSQP rounds with dense refinement, verify().
+  /// One coupled NLP: screened sampled rows, SLSQP rounds with dense refinement, verify()
+  /// (planner_nlp_solve.cpp).
   bool solveNlp(const NlpProblem& prob, const EndChoice& end, NlpSolution* sol, PlanStatus* fail_status,
                 std::string* fail_reason);
+  class NlpSolve;  ///< solveNlp()'s state and steps
+  /// The NLP setup of this run (robot, config, goal) over `polys` from `start`.
+  NlpSetup nlpSetup(const StartState& start, const std::vector<am_mapping::Polyhedron>& polys) const;
   /// The windows in turn, each from the state the previous one kept; then the assembled
   /// trajectory, or the single spline through its waypoints when that verifies too.
   bool solveWindowed(const std::vector<am_mapping::Polyhedron>& polys, const InitialGuess& guess, const EndChoice& end,
                      const std::vector<SolveWindow>& windows, const std::vector<StartState>& rests, PlanStatus* fail_status,
                      std::string* fail_reason);
+  /// The single spline through the assembled windows' waypoints and durations (and the last
+  /// window's end parameters) into result_ when it verifies; false when it does not.
+  bool refitWindows(const std::vector<am_mapping::Polyhedron>& polys, const EndChoice& end,
+                    const CoupledTrajectory& assembled, const Eigen::VectorXd& end_params);
+  /// The assembled windows into result_, with their own clearance and violation figures.
+  void keepAssembled(const CoupledTrajectory& assembled, double min_clearance, double max_violation);
   /// A rest state near interior waypoint j whose level envelope fits `poly` (polyhedron j) with
   /// the NLP's margins; false when none of the tried positions and yaws fits.
   bool restPose(const am_mapping::Polyhedron& poly, const InitialGuess& guess, int j, StartState* rest) const;
