@@ -31,6 +31,7 @@
 #include "am_planning/safety/trajectory_audit.h"
 #include "am_planning/scenes/scene_families.h"
 #include "tool_paths.h"
+#include "tool_plan.h"
 
 using namespace am_planning;
 namespace fam = am_planning::families;
@@ -88,6 +89,163 @@ bool writeScenario(const fam::SceneInstance& s, const std::string& dir, const st
   return static_cast<bool>(o);
 }
 
+struct Options {
+  std::string config_dir, geb, json_out, only;
+  int scale{1};
+  double max_time{0.0};
+  double min_clearance{0.0};  // PlannerConfig::min_search_clearance (0: from the robot)
+  bool verbose{false};
+  std::string scenario_dir;  // --write-scenarios DIR: each instance as DIR/<family>_<seed>.yaml, no planning
+
+  bool want(const std::string& family) const { return only.empty() || only == family; }
+};
+
+/// Fills `o` from the command line (defaults: the repository's config and geb079.bt); false
+/// (usage on stderr) on an unknown argument or a missing value.
+bool parseOptions(int argc, char** argv, Options* o) {
+  const std::string repo = tools::defaultRepoDir();
+  o->config_dir = repo + "/config";
+  o->geb = repo + "/am_mapping/test/data/geb079.bt";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool has = i + 1 < argc;
+    if (a == "--config-dir" && has) o->config_dir = argv[++i];
+    else if (a == "--geb079" && has) o->geb = argv[++i];
+    else if (a == "--scale" && has) o->scale = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--family" && has) o->only = argv[++i];
+    else if (a == "--json" && has) o->json_out = argv[++i];
+    else if (a == "--max-time" && has) o->max_time = std::atof(argv[++i]);
+    else if (a == "--min-search-clearance" && has) o->min_clearance = std::atof(argv[++i]);
+    else if (a == "--write-scenarios" && has) o->scenario_dir = argv[++i];
+    else if (a == "--verbose") o->verbose = true;
+    else {
+      std::fprintf(stderr,
+                   "usage: am_bench_families [--config-dir DIR] [--geb079 FILE.bt] [--scale K] [--family NAME] "
+                   "[--json OUT] [--max-time S] [--min-search-clearance M] [--verbose] [--write-scenarios DIR]\n");
+      return false;
+    }
+  }
+  return true;
+}
+
+/// The instances of the wanted families, in the benchmark's order; each family keeps its
+/// seeds whichever families are wanted. Throws when a file cannot be read.
+class SceneList {
+ public:
+  SceneList(const Options& o, const fam::FamilyConfig& fc) : o_(o), fc_(fc) {}
+
+  std::vector<fam::SceneInstance> make() {
+    addBoxFamilies();
+    addBuildingRoutes();
+    addPaperRoutes();
+    return std::move(scenes_);
+  }
+
+ private:
+  void addBoxFamilies() {
+    const int scale = o_.scale;
+    if (o_.want("window"))
+      for (int i = 0; i < 12 * scale; ++i) scenes_.push_back(fam::makeWindow(fc_, seed_++, (i % 12) / 11.0));
+    if (o_.want("recess"))
+      for (int i = 0; i < 12 * scale; ++i) scenes_.push_back(fam::makeRecess(fc_, seed_++, i % 2 == 1));
+    // Recesses the hull enters (EE 0.2-0.45 m in), openings swept down to the smallest the
+    // hull passes; seeds of their own (after the others) so the families above keep theirs.
+    uint32_t rseed = 5000;
+    for (const auto& [kind, name] : {std::make_pair(fam::RecessKind::kDeepBay, "recess_deep"),
+                                      std::make_pair(fam::RecessKind::kWallHole, "recess_hole"),
+                                      std::make_pair(fam::RecessKind::kUnderTable, "recess_table")})
+      for (int i = 0; i < 8 * scale; ++i, ++rseed)
+        if (o_.want(name)) scenes_.push_back(fam::makeRecess(fc_, rseed, i % 2 == 1, kind, (i % 4) / 3.0));
+    if (o_.want("pillars"))
+      for (int i = 0; i < 10 * scale; ++i) scenes_.push_back(fam::makePillars(fc_, seed_++, 0.1 + 0.4 * (i % 10) / 9.0));
+    if (o_.want("slalom"))
+      for (int i = 0; i < 15 * scale; ++i) scenes_.push_back(fam::makeSlalom(fc_, seed_++, 1 + i % 15));
+  }
+
+  // geb079.bt routes, anchored in the central hallway at flight height (the map also holds
+  // the space around the building). "building": the space the map never observed is taken
+  // as free (the generator and the planner both see it so). "building_unknown_occ": it is
+  // taken as occupied, and the routes are drawn on that map, so that start, goal and the
+  // whole known motion (hull + clearance) lie in space the map observed free: feasible by
+  // construction under that policy too (same seeds, different routes).
+  void addBuildingRoutes() {
+    if (!o_.want("building") && !o_.want("building_unknown_occ")) return;
+    const std::shared_ptr<const am_mapping::OccupancyMap> map(am_mapping::OccupancyMap::loadBt(o_.geb));
+    std::shared_ptr<am_mapping::OccupancyMap> occ(am_mapping::OccupancyMap::loadBt(o_.geb));
+    occ->markUnknownOccupied(occ->tree());
+    am_mapping::MapSpec spec;
+    spec.bounds_min = map->boundsMin();
+    spec.bounds_max = map->boundsMax();
+    spec.resolution = map->resolution();
+    spec.octomap_file = o_.geb;
+    const Eigen::Vector3d anchor(-5.6, 0.0, 1.1);
+    const uint32_t seed0 = seed_;
+    if (o_.want("building")) drawRoutes(fam::RouteGenerator(fc_, "building", spec, map, 15.0, anchor, 0.4), seed0);
+    if (o_.want("building_unknown_occ")) {
+      spec.unknown_occupied = true;
+      drawRoutes(fam::RouteGenerator(fc_, "building_unknown_occ", spec, occ, 8.0, anchor, 0.4), seed0);
+    }
+    // The paper maps' seeds do not depend on the skips (nor on the route count: they keep
+    // the seeds of the runs with 8 routes per map).
+    seed_ = seed0 + 8 * o_.scale;
+  }
+
+  // A seed whose draws never give a route the known motion clears (a rare pair of
+  // regions the search connects only through a gap the level hull does not fit) is
+  // skipped and said so, and the next seed is drawn: the family keeps its size.
+  void drawRoutes(const fam::RouteGenerator& gen, uint32_t seed0) {
+    uint32_t s = seed0;
+    for (int made = 0; made < 24 * o_.scale; ++s) {
+      try {
+        scenes_.push_back(gen.make(s, false));
+        ++made;
+      } catch (const std::runtime_error& e) {
+        std::printf("skipped: %s\n", e.what());
+      }
+      if (s > seed0 + 100 * static_cast<uint32_t>(o_.scale)) throw std::runtime_error("too many route seeds skipped");
+    }
+  }
+
+  void addPaperRoutes() {
+    for (const char* p : {"s1", "s2a"}) {
+      const std::string name = std::string("paper_") + p;
+      if (!o_.want(name)) continue;
+      const io::Scenario sc = io::loadScenario(o_.config_dir + "/scenarios/" + p + ".yaml");
+      auto map = std::shared_ptr<const am_mapping::OccupancyMap>(am_mapping::OccupancyMap::fromSpec(sc.map));
+      const fam::RouteGenerator gen(fc_, name, sc.map, map, 2.5, sc.request.start.position, 1e9);
+      for (int i = 0; i < 8 * o_.scale; ++i) scenes_.push_back(gen.make(seed_++, i % 2 == 1));
+    }
+  }
+
+  const Options& o_;
+  const fam::FamilyConfig& fc_;
+  std::vector<fam::SceneInstance> scenes_;
+  uint32_t seed_{1000};
+};
+
+/// The robot and the instances; false (said on stderr) when a file cannot be read.
+bool makeScenes(const Options& o, fam::FamilyConfig* fc, std::vector<fam::SceneInstance>* scenes) {
+  try {
+    fc->robot = io::loadRobotConfig(o.config_dir + "/robot.yaml");
+    *scenes = SceneList(o, *fc).make();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "am_bench_families: %s\n", e.what());
+    return false;
+  }
+  return true;
+}
+
+/// --write-scenarios: every instance as a scenario file; the exit code.
+int writeScenarios(const Options& o, const std::vector<fam::SceneInstance>& scenes) {
+  for (const auto& s : scenes)
+    if (!writeScenario(s, o.scenario_dir, o.config_dir + "/robot.yaml")) {
+      std::fprintf(stderr, "am_bench_families: cannot write into %s\n", o.scenario_dir.c_str());
+      return 2;
+    }
+  std::printf("%zu scenarios written to %s\n", scenes.size(), o.scenario_dir.c_str());
+  return 0;
+}
+
 struct Run {
   std::string family, label, envelope, status, reason;
   uint32_t seed{0};
@@ -95,9 +253,59 @@ struct Run {
   int windows{0};
   bool corridor_regrown{false};
   int segments{0}, iterations{0};
+  bool ok{false};
   bool unsafe{false};
   std::string violation;
 };
+
+/// The exact audit of a success against the scene's truth: its boxes, or the .bt voxels.
+void auditSuccess(const fam::FamilyConfig& fc, const PlannerConfig& pc, const fam::SceneInstance& s,
+                  const PlanResult& res, Run* r) {
+  r->T = res.trajectory.duration();
+  AuditGeometry geo;
+  geo.boxes = s.map.boxes;
+  if (s.map.boxes.empty()) geo.map = s.occupancy.get();
+  const TrajectoryAudit a = auditTrajectory(fc.robot, pc.limits, s.request, res.trajectory, geo, 0.01);
+  const bool boxes = !s.map.boxes.empty();
+  r->clearance = boxes ? a.min_box_separation_m : a.min_voxel_separation_m;
+  const int hits = boxes ? a.box_collisions : a.voxel_collisions;
+  std::ostringstream v;
+  if (hits > 0)
+    v << "hull meets an obstacle at t=" << (boxes ? a.first_collision_t : a.first_voxel_collision_t) << " s; ";
+  if (!a.limitsWithin(0.01)) v << "limits exceeded; ";
+  if (a.ee_position_error > 1e-3) v << "EE misses the goal by " << a.ee_position_error << " m; ";
+  r->violation = v.str();
+  r->unsafe = !r->violation.empty();
+}
+
+/// Plans one instance with one envelope (PlannerConfig defaults and the command line's caps).
+Run planInstance(const Options& o, const fam::FamilyConfig& fc, const fam::SceneInstance& s, Envelope env) {
+  PlannerConfig pc;
+  pc.envelope = env;
+  if (o.max_time > 0.0) pc.max_solve_time_s = o.max_time;
+  pc.min_search_clearance = o.min_clearance;
+  const CoupledPlanner planner(fc.robot, pc);
+  const PlanResult res = planner.plan(s.request, *s.occupancy);
+  Run r;
+  r.family = s.family;
+  r.label = s.label;
+  r.seed = s.seed;
+  r.route_m = s.route_length_m;
+  r.envelope = tools::envelopeName(env);
+  r.status = toString(res.status);
+  r.reason = res.reason;
+  r.total_ms = res.stats.total_time_ms;
+  r.nlp_ms = res.stats.nlp_time_ms;
+  r.corridor_ms = res.stats.corridor_time_ms;
+  r.audit_ms = res.stats.audit_time_ms;
+  r.windows = res.stats.windows;
+  r.corridor_regrown = res.stats.corridor_regrown;
+  r.segments = res.stats.segments;
+  r.iterations = res.stats.iterations;
+  r.ok = res.ok();
+  if (res.ok()) auditSuccess(fc, pc, s, res, &r);
+  return r;
+}
 
 struct Summary {
   int instances{0}, success{0}, unsafe{0};
@@ -106,245 +314,144 @@ struct Summary {
   double min_clearance{NAN};
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const std::string repo = tools::defaultRepoDir();
-  std::string config_dir = repo + "/config", geb = repo + "/am_mapping/test/data/geb079.bt", json_out, only;
-  int scale = 1;
-  double max_time = 0.0;
-  double min_clearance = 0.0;  // PlannerConfig::min_search_clearance (0: from the robot)
-  bool verbose = false;
-  std::string scenario_dir;  // --write-scenarios DIR: each instance as DIR/<family>_<seed>.yaml, no planning
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has = i + 1 < argc;
-    if (a == "--config-dir" && has) config_dir = argv[++i];
-    else if (a == "--geb079" && has) geb = argv[++i];
-    else if (a == "--scale" && has) scale = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--family" && has) only = argv[++i];
-    else if (a == "--json" && has) json_out = argv[++i];
-    else if (a == "--max-time" && has) max_time = std::atof(argv[++i]);
-    else if (a == "--min-search-clearance" && has) min_clearance = std::atof(argv[++i]);
-    else if (a == "--write-scenarios" && has) scenario_dir = argv[++i];
-    else if (a == "--verbose") verbose = true;
-    else {
-      std::fprintf(stderr,
-                   "usage: am_bench_families [--config-dir DIR] [--geb079 FILE.bt] [--scale K] [--family NAME] "
-                   "[--json OUT] [--max-time S] [--min-search-clearance M] [--verbose] [--write-scenarios DIR]\n");
-      return 2;
-    }
-  }
-  fam::FamilyConfig fc;
-  std::vector<fam::SceneInstance> scenes;
-  auto want = [&](const std::string& f) { return only.empty() || only == f; };
-  try {
-    fc.robot = io::loadRobotConfig(config_dir + "/robot.yaml");
-    uint32_t seed = 1000;
-    if (want("window"))
-      for (int i = 0; i < 12 * scale; ++i) scenes.push_back(fam::makeWindow(fc, seed++, (i % 12) / 11.0));
-    if (want("recess"))
-      for (int i = 0; i < 12 * scale; ++i) scenes.push_back(fam::makeRecess(fc, seed++, i % 2 == 1));
-    // Recesses the hull enters (EE 0.2-0.45 m in), openings swept down to the smallest the
-    // hull passes; seeds of their own (after the others) so the families above keep theirs.
-    uint32_t rseed = 5000;
-    for (const auto& [kind, name] : {std::make_pair(fam::RecessKind::kDeepBay, "recess_deep"),
-                                      std::make_pair(fam::RecessKind::kWallHole, "recess_hole"),
-                                      std::make_pair(fam::RecessKind::kUnderTable, "recess_table")})
-      for (int i = 0; i < 8 * scale; ++i, ++rseed)
-        if (want(name)) scenes.push_back(fam::makeRecess(fc, rseed, i % 2 == 1, kind, (i % 4) / 3.0));
-    if (want("pillars"))
-      for (int i = 0; i < 10 * scale; ++i) scenes.push_back(fam::makePillars(fc, seed++, 0.1 + 0.4 * (i % 10) / 9.0));
-    if (want("slalom"))
-      for (int i = 0; i < 15 * scale; ++i) scenes.push_back(fam::makeSlalom(fc, seed++, 1 + i % 15));
-    // geb079.bt routes, anchored in the central hallway at flight height (the map also holds
-    // the space around the building). "building": the space the map never observed is taken
-    // as free (the generator and the planner both see it so). "building_unknown_occ": it is
-    // taken as occupied, and the routes are drawn on that map, so that start, goal and the
-    // whole known motion (hull + clearance) lie in space the map observed free: feasible by
-    // construction under that policy too (same seeds, different routes).
-    if (want("building") || want("building_unknown_occ")) {
-      const std::shared_ptr<const am_mapping::OccupancyMap> map(am_mapping::OccupancyMap::loadBt(geb));
-      std::shared_ptr<am_mapping::OccupancyMap> occ(am_mapping::OccupancyMap::loadBt(geb));
-      occ->markUnknownOccupied(occ->tree());
-      am_mapping::MapSpec spec;
-      spec.bounds_min = map->boundsMin();
-      spec.bounds_max = map->boundsMax();
-      spec.resolution = map->resolution();
-      spec.octomap_file = geb;
-      const Eigen::Vector3d anchor(-5.6, 0.0, 1.1);
-      // A seed whose draws never give a route the known motion clears (a rare pair of
-      // regions the search connects only through a gap the level hull does not fit) is
-      // skipped and said so, and the next seed is drawn: the family keeps its size.
-      const uint32_t seed0 = seed;
-      auto drawRoutes = [&](const fam::RouteGenerator& gen) {
-        uint32_t s = seed0;
-        for (int made = 0; made < 24 * scale; ++s) {
-          try {
-            scenes.push_back(gen.make(s, false));
-            ++made;
-          } catch (const std::runtime_error& e) {
-            std::printf("skipped: %s\n", e.what());
-          }
-          if (s > seed0 + 100 * static_cast<uint32_t>(scale)) throw std::runtime_error("too many route seeds skipped");
-        }
-      };
-      if (want("building")) drawRoutes(fam::RouteGenerator(fc, "building", spec, map, 15.0, anchor, 0.4));
-      if (want("building_unknown_occ")) {
-        spec.unknown_occupied = true;
-        drawRoutes(fam::RouteGenerator(fc, "building_unknown_occ", spec, occ, 8.0, anchor, 0.4));
-      }
-      // The paper maps' seeds do not depend on the skips (nor on the route count: they keep
-      // the seeds of the runs with 8 routes per map).
-      seed = seed0 + 8 * scale;
-    }
-    for (const char* p : {"s1", "s2a"}) {
-      const std::string name = std::string("paper_") + p;
-      if (!want(name)) continue;
-      const io::Scenario sc = io::loadScenario(config_dir + "/scenarios/" + p + ".yaml");
-      auto map = std::shared_ptr<const am_mapping::OccupancyMap>(am_mapping::OccupancyMap::fromSpec(sc.map));
-      const fam::RouteGenerator gen(fc, name, sc.map, map, 2.5, sc.request.start.position, 1e9);
-      for (int i = 0; i < 8 * scale; ++i) scenes.push_back(gen.make(seed++, i % 2 == 1));
-    }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "am_bench_families: %s\n", e.what());
-    return 2;
-  }
-
-  if (!scenario_dir.empty()) {
-    for (const auto& s : scenes)
-      if (!writeScenario(s, scenario_dir, config_dir + "/robot.yaml")) {
-        std::fprintf(stderr, "am_bench_families: cannot write into %s\n", scenario_dir.c_str());
-        return 2;
-      }
-    std::printf("%zu scenarios written to %s\n", scenes.size(), scenario_dir.c_str());
-    return 0;
-  }
+/// Every run, and the summary per family (in the order met) and envelope.
+struct Bench {
   std::vector<Run> runs;
   std::map<std::string, std::map<std::string, Summary>> table;
   std::vector<std::string> order;
+
+  void add(const Run& r) {
+    Summary& sm = table[r.family][r.envelope];
+    ++sm.instances;
+    if (r.ok) {
+      ++sm.success;
+      sm.T.push_back(r.T);
+      if (r.unsafe) ++sm.unsafe;
+      sm.min_clearance = std::isnan(sm.min_clearance) ? r.clearance : std::min(sm.min_clearance, r.clearance);
+    } else {
+      ++sm.failures[r.status];
+    }
+    sm.total_ms.push_back(r.total_ms);
+    runs.push_back(r);
+  }
+};
+
+Bench runAll(const Options& o, const fam::FamilyConfig& fc, const std::vector<fam::SceneInstance>& scenes) {
+  Bench bench;
   for (const auto& s : scenes) {
-    if (std::find(order.begin(), order.end(), s.family) == order.end()) order.push_back(s.family);
+    if (std::find(bench.order.begin(), bench.order.end(), s.family) == bench.order.end()) bench.order.push_back(s.family);
     for (Envelope env : {Envelope::kPolyhedron, Envelope::kSphere}) {
-      PlannerConfig pc;
-      pc.envelope = env;
-      if (max_time > 0.0) pc.max_solve_time_s = max_time;
-      pc.min_search_clearance = min_clearance;
-      const CoupledPlanner planner(fc.robot, pc);
-      const PlanResult res = planner.plan(s.request, *s.occupancy);
-      Run r;
-      r.family = s.family;
-      r.label = s.label;
-      r.seed = s.seed;
-      r.route_m = s.route_length_m;
-      r.envelope = env == Envelope::kSphere ? "sphere" : "polyhedron";
-      r.status = toString(res.status);
-      r.reason = res.reason;
-      r.total_ms = res.stats.total_time_ms;
-      r.nlp_ms = res.stats.nlp_time_ms;
-      r.corridor_ms = res.stats.corridor_time_ms;
-      r.audit_ms = res.stats.audit_time_ms;
-      r.windows = res.stats.windows;
-      r.corridor_regrown = res.stats.corridor_regrown;
-      r.segments = res.stats.segments;
-      r.iterations = res.stats.iterations;
-      if (res.ok()) {
-        r.T = res.trajectory.duration();
-        // The exact audit against the scene's truth: its boxes, or the .bt voxels.
-        AuditGeometry geo;
-        geo.boxes = s.map.boxes;
-        if (s.map.boxes.empty()) geo.map = s.occupancy.get();
-        const TrajectoryAudit a = auditTrajectory(fc.robot, pc.limits, s.request, res.trajectory, geo, 0.01);
-        const bool boxes = !s.map.boxes.empty();
-        r.clearance = boxes ? a.min_box_separation_m : a.min_voxel_separation_m;
-        const int hits = boxes ? a.box_collisions : a.voxel_collisions;
-        std::ostringstream v;
-        if (hits > 0)
-          v << "hull meets an obstacle at t=" << (boxes ? a.first_collision_t : a.first_voxel_collision_t) << " s; ";
-        if (!a.limitsWithin(0.01)) v << "limits exceeded; ";
-        if (a.ee_position_error > 1e-3) v << "EE misses the goal by " << a.ee_position_error << " m; ";
-        r.violation = v.str();
-        r.unsafe = !r.violation.empty();
-      }
-      Summary& sm = table[s.family][r.envelope];
-      ++sm.instances;
-      if (res.ok()) {
-        ++sm.success;
-        sm.T.push_back(r.T);
-        if (r.unsafe) ++sm.unsafe;
-        sm.min_clearance = std::isnan(sm.min_clearance) ? r.clearance : std::min(sm.min_clearance, r.clearance);
-      } else {
-        ++sm.failures[r.status];
-      }
-      sm.total_ms.push_back(r.total_ms);
-      if (verbose)
+      const Run r = planInstance(o, fc, s, env);
+      if (o.verbose)
         std::printf("%-9s %-10s seed %u %-42s %-15s %8.1f ms segs %2d T %6.2f clr %6.3f %s%s\n", r.family.c_str(),
                     r.envelope.c_str(), r.seed, r.label.c_str(), r.status.c_str(), r.total_ms, r.segments, r.T,
-                    r.clearance, res.ok() ? "" : r.reason.c_str(), r.violation.c_str());
-      runs.push_back(r);
+                    r.clearance, r.ok ? "" : r.reason.c_str(), r.violation.c_str());
+      bench.add(r);
     }
   }
+  return bench;
+}
 
+const char* const kEnvelopes[] = {"polyhedron", "sphere"};
+
+double successPct(const Summary& sm) { return sm.instances ? 100.0 * sm.success / sm.instances : 0.0; }
+
+/// Prints the table on stdout; returns the number of unsafe successes.
+int printTable(const Bench& bench) {
   std::printf("%-9s %-10s %5s %7s %7s %8s %8s %7s %8s  %s\n", "family", "envelope", "inst", "succ%", "unsafe",
               "med_ms", "p95_ms", "med_T", "min_clr", "failures");
   int unsafe_total = 0;
+  for (const auto& f : bench.order) {
+    for (const char* env : kEnvelopes) {
+      const Summary& sm = bench.table.at(f).at(env);
+      std::string fails;
+      for (const auto& [k, v] : sm.failures) fails += k + ":" + std::to_string(v) + " ";
+      std::printf("%-9s %-10s %5d %6.1f%% %7d %8.1f %8.1f %7.2f %8.3f  %s\n", f.c_str(), env, sm.instances,
+                  successPct(sm), sm.unsafe, quantile(sm.total_ms, 0.5), quantile(sm.total_ms, 0.95),
+                  quantile(sm.T, 0.5), sm.min_clearance, fails.c_str());
+      unsafe_total += sm.unsafe;
+    }
+  }
+  return unsafe_total;
+}
+
+std::string summaryJson(const Summary& sm) {
   std::ostringstream js;
-  js << "{\n  \"command\": \"am_bench_families --scale " << scale << (min_clearance > 0 ? " --min-search-clearance " + jnum(min_clearance) : std::string())
+  js << "{\"instances\": " << sm.instances << ", \"success\": " << sm.success
+     << ", \"success_pct\": " << jnum(successPct(sm)) << ", \"unsafe\": " << sm.unsafe
+     << ", \"median_total_ms\": " << jnum(quantile(sm.total_ms, 0.5))
+     << ", \"p95_total_ms\": " << jnum(quantile(sm.total_ms, 0.95))
+     << ", \"median_T_s\": " << jnum(quantile(sm.T, 0.5)) << ", \"min_clearance_m\": " << jnum(sm.min_clearance)
+     << ", \"failures\": {";
+  bool first_k = true;
+  for (const auto& [k, v] : sm.failures) {
+    js << (first_k ? "" : ", ") << "\"" << k << "\": " << v;
+    first_k = false;
+  }
+  js << "}}";
+  return js.str();
+}
+
+std::string runJson(const Run& r) {
+  std::string reason = r.reason + r.violation;
+  for (char& c : reason)
+    if (c == '"' || c == '\\' || static_cast<unsigned char>(c) < 0x20) c = ' ';
+  std::ostringstream js;
+  js << "{\"family\": \"" << r.family << "\", \"seed\": " << r.seed << ", \"label\": \""
+     << r.label << "\", \"envelope\": \"" << r.envelope << "\", \"status\": \"" << r.status
+     << "\", \"total_ms\": " << jnum(r.total_ms) << ", \"nlp_ms\": " << jnum(r.nlp_ms)
+     << ", \"corridor_ms\": " << jnum(r.corridor_ms) << ", \"audit_ms\": " << jnum(r.audit_ms) << ", \"windows\": " << r.windows
+     << ", \"corridor_regrown\": " << (r.corridor_regrown ? "true" : "false")
+     << ", \"segments\": " << r.segments << ", \"iterations\": " << r.iterations << ", \"T_s\": " << jnum(r.T)
+     << ", \"clearance_m\": " << jnum(r.clearance) << ", \"route_m\": " << jnum(r.route_m)
+     << ", \"unsafe\": " << (r.unsafe ? "true" : "false") << ", \"reason\": \"" << reason << "\"}";
+  return js.str();
+}
+
+/// The --json text: the command, the summaries per family and envelope, and every run.
+std::string benchJson(const Options& o, const Bench& bench, int unsafe_total) {
+  std::ostringstream js;
+  js << "{\n  \"command\": \"am_bench_families --scale " << o.scale
+     << (o.min_clearance > 0 ? " --min-search-clearance " + jnum(o.min_clearance) : std::string())
      << "\",\n  \"families\": {";
   bool first_f = true;
-  for (const auto& f : order) {
+  for (const auto& f : bench.order) {
     js << (first_f ? "" : ",") << "\n    \"" << f << "\": {";
     first_f = false;
     bool first_e = true;
-    for (const char* env : {"polyhedron", "sphere"}) {
-      const Summary& sm = table[f][env];
-      std::string fails;
-      for (const auto& [k, v] : sm.failures) fails += k + ":" + std::to_string(v) + " ";
-      const double pct = sm.instances ? 100.0 * sm.success / sm.instances : 0.0;
-      std::printf("%-9s %-10s %5d %6.1f%% %7d %8.1f %8.1f %7.2f %8.3f  %s\n", f.c_str(), env, sm.instances, pct, sm.unsafe,
-                  quantile(sm.total_ms, 0.5), quantile(sm.total_ms, 0.95), quantile(sm.T, 0.5), sm.min_clearance,
-                  fails.c_str());
-      unsafe_total += sm.unsafe;
-      js << (first_e ? "" : ",") << "\n      \"" << env << "\": {\"instances\": " << sm.instances
-         << ", \"success\": " << sm.success << ", \"success_pct\": " << jnum(pct) << ", \"unsafe\": " << sm.unsafe
-         << ", \"median_total_ms\": " << jnum(quantile(sm.total_ms, 0.5))
-         << ", \"p95_total_ms\": " << jnum(quantile(sm.total_ms, 0.95))
-         << ", \"median_T_s\": " << jnum(quantile(sm.T, 0.5)) << ", \"min_clearance_m\": " << jnum(sm.min_clearance)
-         << ", \"failures\": {";
-      bool first_k = true;
-      for (const auto& [k, v] : sm.failures) {
-        js << (first_k ? "" : ", ") << "\"" << k << "\": " << v;
-        first_k = false;
-      }
-      js << "}}";
+    for (const char* env : kEnvelopes) {
+      js << (first_e ? "" : ",") << "\n      \"" << env << "\": " << summaryJson(bench.table.at(f).at(env));
       first_e = false;
     }
     js << "\n    }";
   }
   js << "\n  },\n  \"unsafe_successes\": " << unsafe_total << ",\n  \"runs\": [";
-  for (size_t i = 0; i < runs.size(); ++i) {
-    const Run& r = runs[i];
-    std::string reason = r.reason + r.violation;
-    for (char& c : reason)
-      if (c == '"' || c == '\\' || static_cast<unsigned char>(c) < 0x20) c = ' ';
-    js << (i ? "," : "") << "\n    {\"family\": \"" << r.family << "\", \"seed\": " << r.seed << ", \"label\": \""
-       << r.label << "\", \"envelope\": \"" << r.envelope << "\", \"status\": \"" << r.status
-       << "\", \"total_ms\": " << jnum(r.total_ms) << ", \"nlp_ms\": " << jnum(r.nlp_ms)
-       << ", \"corridor_ms\": " << jnum(r.corridor_ms) << ", \"audit_ms\": " << jnum(r.audit_ms) << ", \"windows\": " << r.windows
-       << ", \"corridor_regrown\": " << (r.corridor_regrown ? "true" : "false")
-       << ", \"segments\": " << r.segments << ", \"iterations\": " << r.iterations << ", \"T_s\": " << jnum(r.T)
-       << ", \"clearance_m\": " << jnum(r.clearance) << ", \"route_m\": " << jnum(r.route_m)
-       << ", \"unsafe\": " << (r.unsafe ? "true" : "false") << ", \"reason\": \"" << reason << "\"}";
-  }
+  for (size_t i = 0; i < bench.runs.size(); ++i) js << (i ? "," : "") << "\n    " << runJson(bench.runs[i]);
   js << "\n  ]\n}\n";
+  return js.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  if (!parseOptions(argc, argv, &o)) return 2;
+  fam::FamilyConfig fc;
+  std::vector<fam::SceneInstance> scenes;
+  if (!makeScenes(o, &fc, &scenes)) return 2;
+  if (!o.scenario_dir.empty()) return writeScenarios(o, scenes);
+
+  const Bench bench = runAll(o, fc, scenes);
+  const int unsafe_total = printTable(bench);
+  const std::string js = benchJson(o, bench, unsafe_total);
   std::printf("unsafe successes: %d\n", unsafe_total);
-  if (!json_out.empty()) {
-    std::ofstream o(json_out);
-    if (!o) {
-      std::fprintf(stderr, "am_bench_families: cannot write %s\n", json_out.c_str());
+  if (!o.json_out.empty()) {
+    std::ofstream out(o.json_out);
+    if (!out) {
+      std::fprintf(stderr, "am_bench_families: cannot write %s\n", o.json_out.c_str());
       return 2;
     }
-    o << js.str();
+    out << js;
   }
   return unsafe_total == 0 ? 0 : 1;
 }

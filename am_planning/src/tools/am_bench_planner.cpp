@@ -30,6 +30,7 @@
 #include "am_planning/planner/planner.h"
 #include "tool_json.h"
 #include "tool_paths.h"
+#include "tool_plan.h"
 
 using namespace am_planning;
 using am_planning::tools::jnum;
@@ -73,22 +74,11 @@ io::Scenario load(const Options& o, const std::string& name) {
   return sc;
 }
 
-/// One benchmarked case: the last result and the timings of every run.
-struct Measured {
-  PlanResult res;
-  std::vector<double> corridor_ms, nlp_ms, total_ms;
-};
+using tools::Measured;
 
 Measured measure(const io::Scenario& sc, const PlanRequest& request, const am_mapping::OccupancyMap& map, int runs) {
   const CoupledPlanner planner(sc.robot, sc.planner);
-  Measured m;
-  for (int r = 0; r < runs; ++r) {
-    m.res = planner.plan(request, map);
-    m.corridor_ms.push_back(m.res.stats.corridor_time_ms);
-    m.nlp_ms.push_back(m.res.stats.nlp_time_ms);
-    m.total_ms.push_back(m.res.stats.total_time_ms);
-  }
-  return m;
+  return tools::measure(planner, request, map, runs);
 }
 
 std::string weightsJson(const CostWeights& w) {

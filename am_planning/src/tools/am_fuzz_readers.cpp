@@ -141,100 +141,139 @@ void attempt(Counts* c, const char* reader, const std::string& file, F&& load) {
   }
 }
 
+struct Options {
+  std::string config_dir, work_dir;
+  int inputs{10000};
+  uint32_t seed{1};
+};
+
+/// Fills `o` from the command line (flag-value pairs); false (usage on stderr) on bad arguments.
+bool parseOptions(int argc, char** argv, Options* o) {
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    if (a == "--config-dir") o->config_dir = argv[i + 1];
+    else if (a == "--inputs") o->inputs = std::max(1, std::atoi(argv[i + 1]));
+    else if (a == "--seed") o->seed = static_cast<uint32_t>(std::strtoul(argv[i + 1], nullptr, 10));
+    else if (a == "--work-dir") o->work_dir = argv[i + 1];
+    else {
+      std::fprintf(stderr, "usage: am_fuzz_readers --config-dir DIR [--inputs N] [--seed S] [--work-dir DIR]\n");
+      return false;
+    }
+  }
+  if (o->config_dir.empty() || (argc - 1) % 2 != 0) {
+    std::fprintf(stderr, "usage: am_fuzz_readers --config-dir DIR [--inputs N] [--seed S] [--work-dir DIR]\n");
+    return false;
+  }
+  return true;
+}
+
+/// The unmutated inputs: the shipped scenarios and robot file, and a small .bt.
+struct Seeds {
+  std::vector<std::string> yaml;
+  std::string robot, bt;
+};
+
+/// Reads the seeds, and writes into the work directory the robot file the mutated scenarios
+/// name and the .bt seed; false when that fails.
+bool makeSeeds(const Options& o, Seeds* seeds) {
+  for (const char* f : {"scenarios/s1.yaml", "scenarios/s2a.yaml", "scenarios/s2b.yaml"})
+    seeds->yaml.push_back(readFile(o.config_dir + "/" + f));
+  seeds->robot = readFile(o.config_dir + "/robot.yaml");
+  if (seeds->robot.empty() || seeds->yaml[0].empty()) {
+    std::fprintf(stderr, "am_fuzz_readers: cannot read the seed files in %s\n", o.config_dir.c_str());
+    return false;
+  }
+  // The robot file next to the mutated scenarios (a scenario's `robot:` path is relative).
+  writeFile(o.work_dir + "/robot.yaml", seeds->robot);
+  am_mapping::MapSpec spec;
+  spec.bounds_min = {-1, -1, 0};
+  spec.bounds_max = {1, 1, 1};
+  spec.boxes.push_back({{-0.33, -0.2, 0.0}, {0.27, 0.4, 0.71}, 0.4});
+  const std::string bt = o.work_dir + "/seed.bt";
+  if (!am_mapping::OccupancyMap::fromSpec(spec)->saveBt(bt)) return false;
+  seeds->bt = readFile(bt);
+  return true;
+}
+
+/// The outcome counts of each reader.
+struct Tally {
+  Counts scenario, robot, mapspec, bt;
+  int findings() const { return scenario.findings + robot.findings + mapspec.findings + bt.findings; }
+};
+
+/// The files the mutated inputs are written to. Mutated scenarios live in <work>/scenarios/,
+/// so that their `robot: ../robot.yaml` resolves.
+struct InputFiles {
+  explicit InputFiles(const std::string& work_dir)
+      : scen_dir(work_dir + "/scenarios"), file(scen_dir + "/input.yaml"), robot_file(work_dir + "/input_robot.yaml"),
+        bt_file(work_dir + "/input.bt") {}
+  std::string scen_dir, file, robot_file, bt_file;
+};
+
+/// Input i: the readers take turns (scenario, robot, map spec, .bt).
+void fuzzOne(int i, const Seeds& seeds, const InputFiles& in, std::mt19937& rng, Tally* t) {
+  const std::string& file = in.file;
+  switch (i % 4) {
+    case 0:
+      writeFile(file, mutateText(seeds.yaml[rng() % seeds.yaml.size()], rng));
+      attempt(&t->scenario, "loadScenario", file, [&] {
+        const auto sc = am_planning::io::loadScenario(file);
+        (void)sc.planner.validate();
+        (void)sc.robot.validate();
+      });
+      break;
+    case 1:
+      writeFile(in.robot_file, mutateText(seeds.robot, rng));
+      attempt(&t->robot, "loadRobotConfig", in.robot_file,
+              [&] { (void)am_planning::io::loadRobotConfig(in.robot_file).validate(); });
+      break;
+    case 2:
+      writeFile(file, mutateText(seeds.yaml[rng() % seeds.yaml.size()], rng));
+      attempt(&t->mapspec, "loadMapSpecFromScenario", file, [&] {
+        const am_mapping::MapSpec spec = am_mapping::io::loadMapSpecFromScenario(file);
+        const std::string why = spec.validate();
+        if (!why.empty()) throw std::runtime_error(why);
+        const Eigen::Vector3d cells = (spec.bounds_max - spec.bounds_min) / spec.resolution;
+        if (cells.prod() <= 1e6) (void)am_mapping::OccupancyMap::fromSpec(spec)->numOccupied();
+      });
+      break;
+    default:
+      writeFile(in.bt_file, mutateBinary(seeds.bt, rng));
+      attempt(&t->bt, "loadBt", in.bt_file, [&] { (void)am_mapping::OccupancyMap::loadBt(in.bt_file)->numOccupied(); });
+  }
+}
+
+void removeWorkFiles(const std::string& work_dir, const InputFiles& in) {
+  std::remove(in.file.c_str());
+  std::remove(in.robot_file.c_str());
+  std::remove(in.bt_file.c_str());
+  std::remove((work_dir + "/robot.yaml").c_str());
+  std::remove((work_dir + "/seed.bt").c_str());
+  rmdir(in.scen_dir.c_str());
+  rmdir(work_dir.c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string config_dir, work_dir;
-  int inputs = 10000;
-  uint32_t seed = 1;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i];
-    if (a == "--config-dir") config_dir = argv[i + 1];
-    else if (a == "--inputs") inputs = std::max(1, std::atoi(argv[i + 1]));
-    else if (a == "--seed") seed = static_cast<uint32_t>(std::strtoul(argv[i + 1], nullptr, 10));
-    else if (a == "--work-dir") work_dir = argv[i + 1];
-    else {
-      std::fprintf(stderr, "usage: am_fuzz_readers --config-dir DIR [--inputs N] [--seed S] [--work-dir DIR]\n");
-      return 2;
-    }
-  }
-  if (config_dir.empty() || (argc - 1) % 2 != 0) {
-    std::fprintf(stderr, "usage: am_fuzz_readers --config-dir DIR [--inputs N] [--seed S] [--work-dir DIR]\n");
-    return 2;
-  }
-  if (work_dir.empty()) {
+  Options o;
+  if (!parseOptions(argc, argv, &o)) return 2;
+  if (o.work_dir.empty()) {
     char tmpl[] = "/tmp/am_fuzz_XXXXXX";
     if (!mkdtemp(tmpl)) return 2;
-    work_dir = tmpl;
+    o.work_dir = tmpl;
   }
-  // Seeds: the shipped scenarios and robot file, and a small .bt written here.
-  std::vector<std::string> yaml_seeds;
-  for (const char* f : {"scenarios/s1.yaml", "scenarios/s2a.yaml", "scenarios/s2b.yaml"})
-    yaml_seeds.push_back(readFile(config_dir + "/" + f));
-  const std::string robot_seed = readFile(config_dir + "/robot.yaml");
-  if (robot_seed.empty() || yaml_seeds[0].empty()) {
-    std::fprintf(stderr, "am_fuzz_readers: cannot read the seed files in %s\n", config_dir.c_str());
-    return 2;
-  }
-  // The robot file next to the mutated scenarios (a scenario's `robot:` path is relative).
-  writeFile(work_dir + "/robot.yaml", robot_seed);
-  std::string bt_seed;
-  {
-    am_mapping::MapSpec spec;
-    spec.bounds_min = {-1, -1, 0};
-    spec.bounds_max = {1, 1, 1};
-    spec.boxes.push_back({{-0.33, -0.2, 0.0}, {0.27, 0.4, 0.71}, 0.4});
-    const std::string bt = work_dir + "/seed.bt";
-    if (!am_mapping::OccupancyMap::fromSpec(spec)->saveBt(bt)) return 2;
-    bt_seed = readFile(bt);
-  }
-  std::mt19937 rng(seed);
-  Counts scenario, robot, mapspec, bt;
-  // Mutated scenarios live in <work>/scenarios/, so that their `robot: ../robot.yaml` resolves.
-  const std::string scen_dir = work_dir + "/scenarios";
-  if (mkdir(scen_dir.c_str(), 0700) != 0) return 2;
-  const std::string file = scen_dir + "/input.yaml", robot_file = work_dir + "/input_robot.yaml",
-                    bt_file = work_dir + "/input.bt";
-  for (int i = 0; i < inputs; ++i) {
-    switch (i % 4) {
-      case 0:
-        writeFile(file, mutateText(yaml_seeds[rng() % yaml_seeds.size()], rng));
-        attempt(&scenario, "loadScenario", file, [&] {
-          const auto sc = am_planning::io::loadScenario(file);
-          (void)sc.planner.validate();
-          (void)sc.robot.validate();
-        });
-        break;
-      case 1:
-        writeFile(robot_file, mutateText(robot_seed, rng));
-        attempt(&robot, "loadRobotConfig", robot_file, [&] { (void)am_planning::io::loadRobotConfig(robot_file).validate(); });
-        break;
-      case 2:
-        writeFile(file, mutateText(yaml_seeds[rng() % yaml_seeds.size()], rng));
-        attempt(&mapspec, "loadMapSpecFromScenario", file, [&] {
-          const am_mapping::MapSpec spec = am_mapping::io::loadMapSpecFromScenario(file);
-          const std::string why = spec.validate();
-          if (!why.empty()) throw std::runtime_error(why);
-          const Eigen::Vector3d cells = (spec.bounds_max - spec.bounds_min) / spec.resolution;
-          if (cells.prod() <= 1e6) (void)am_mapping::OccupancyMap::fromSpec(spec)->numOccupied();
-        });
-        break;
-      default:
-        writeFile(bt_file, mutateBinary(bt_seed, rng));
-        attempt(&bt, "loadBt", bt_file, [&] { (void)am_mapping::OccupancyMap::loadBt(bt_file)->numOccupied(); });
-    }
-  }
-  std::remove(file.c_str());
-  std::remove(robot_file.c_str());
-  std::remove(bt_file.c_str());
-  std::remove((work_dir + "/robot.yaml").c_str());
-  std::remove((work_dir + "/seed.bt").c_str());
-  rmdir(scen_dir.c_str());
-  rmdir(work_dir.c_str());
-  const int findings = scenario.findings + robot.findings + mapspec.findings + bt.findings;
+  Seeds seeds;
+  if (!makeSeeds(o, &seeds)) return 2;
+  std::mt19937 rng(o.seed);
+  Tally t;
+  const InputFiles in(o.work_dir);
+  if (mkdir(in.scen_dir.c_str(), 0700) != 0) return 2;
+  for (int i = 0; i < o.inputs; ++i) fuzzOne(i, seeds, in, rng, &t);
+  removeWorkFiles(o.work_dir, in);
   std::printf("fuzz: %d inputs (seed %u): scenario %d loaded / %d refused, robot %d / %d, map spec %d / %d, "
               ".bt %d / %d; %d findings\n",
-              inputs, seed, scenario.loaded, scenario.refused, robot.loaded, robot.refused, mapspec.loaded, mapspec.refused,
-              bt.loaded, bt.refused, findings);
-  return findings == 0 ? 0 : 1;
+              o.inputs, o.seed, t.scenario.loaded, t.scenario.refused, t.robot.loaded, t.robot.refused,
+              t.mapspec.loaded, t.mapspec.refused, t.bt.loaded, t.bt.refused, t.findings());
+  return t.findings() == 0 ? 0 : 1;
 }

@@ -1,10 +1,12 @@
 // am_plan: plan one coupled trajectory for a scenario file and print one JSON object.
 //   am_plan --scenario FILE.yaml [--envelope polyhedron|sphere] [--csv OUT.csv] [--dt 0.01] [--repeat N]
-//           [--max-time S] [--geometry OUT.json] [--snapshots N]
+//           [--max-time S] [--geometry OUT.json] [--snapshots N] [--diagnostics]
 // --geometry writes the scene for figures (bounds, boxes, corridor polyhedra A v <= b, path,
 // limits, the world hull vertices at N = --snapshots (default 6) instants from 0 to T).
 // --max-time overrides the wall-clock caps (planner.max_solve_time_s and the corridor's JPS
 // limit) of the scenario: tests pass a generous value so their outcome never depends on load.
+// --diagnostics prints the planner's diagnostic lines (initial times, NLP rounds, violated
+// samples) on stderr, each prefixed by "[planner] "; stdout is the same JSON.
 // Exit 0 on success, 1 when no feasible plan exists (reason given), 2 on bad input.
 #include <algorithm>
 #include <chrono>
@@ -13,6 +15,8 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -22,8 +26,10 @@
 #include "am_planning/planner/planner.h"
 #include "am_planning/safety/trajectory_audit.h"
 #include "tool_json.h"
+#include "tool_plan.h"
 
 using namespace am_planning;
+using am_planning::tools::envelopeName;
 using am_planning::tools::jnum;
 using am_planning::tools::jstr;
 using am_planning::tools::jvec;
@@ -33,7 +39,8 @@ namespace {
 
 int usage(const std::string& why) {
   std::cerr << "am_plan: " << why << "\nusage: am_plan --scenario FILE.yaml [--envelope polyhedron|sphere] "
-               "[--csv OUT.csv] [--dt 0.01] [--repeat N] [--max-time S] [--geometry OUT.json] [--snapshots N]\n";
+               "[--csv OUT.csv] [--dt 0.01] [--repeat N] [--max-time S] [--geometry OUT.json] [--snapshots N] "
+               "[--diagnostics]\n";
   return 2;
 }
 
@@ -47,7 +54,7 @@ std::string jmat(const Eigen::Matrix3d& m) {
 std::string geometryJson(const io::Scenario& sc, const PlanResult& res, int snapshots) {
   std::ostringstream g;
   g << "{\"scenario\": " << jstr(sc.name) << ", \"envelope\": "
-    << jstr(sc.planner.envelope == Envelope::kSphere ? "sphere" : "polyhedron")
+    << jstr(envelopeName(sc.planner.envelope))
     << ", \"sphere_radius_m\": " << jnum(sc.planner.sphere_radius) << ", \"bounds\": {\"min\": " << jvec(sc.map.bounds_min)
     << ", \"max\": " << jvec(sc.map.bounds_max) << "}, \"boxes\": [";
   for (size_t i = 0; i < sc.map.boxes.size(); ++i) {
@@ -108,14 +115,18 @@ std::string auditJson(const TrajectoryAudit& a) {
   return js.str();
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   std::string scenario_file, csv_file, envelope_arg, geometry_file;
-  double dt = 0.01;
-  int snapshots = 6;
-  int repeat = 1;
-  double max_time = 0.0;  // 0: the scenario's caps
+  double dt{0.01};
+  int snapshots{6};
+  int repeat{1};
+  double max_time{0.0};  // 0: the scenario's caps
+  bool diagnostics{false};
+};
+
+/// Fills `o` from the command line; returns the exit code when the program should stop here
+/// (bad arguments: 2, --help: 0).
+std::optional<int> parseOptions(int argc, char** argv, Options* o) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&](const char* name) -> std::string {
@@ -123,27 +134,28 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     try {
-      if (a == "--scenario") scenario_file = next("--scenario");
-      else if (a == "--envelope") envelope_arg = next("--envelope");
-      else if (a == "--csv") csv_file = next("--csv");
-      else if (a == "--geometry") geometry_file = next("--geometry");
+      if (a == "--scenario") o->scenario_file = next("--scenario");
+      else if (a == "--envelope") o->envelope_arg = next("--envelope");
+      else if (a == "--csv") o->csv_file = next("--csv");
+      else if (a == "--geometry") o->geometry_file = next("--geometry");
+      else if (a == "--diagnostics") o->diagnostics = true;
       else if (a == "--snapshots") {
         const std::string v = next("--snapshots");
-        snapshots = std::stoi(v);
-        if (snapshots < 1 || snapshots > 1000) return usage("--snapshots must be in 1..1000 (got " + v + ")");
-      }
-      else if (a == "--dt") {
+        o->snapshots = std::stoi(v);
+        if (o->snapshots < 1 || o->snapshots > 1000) return usage("--snapshots must be in 1..1000 (got " + v + ")");
+      } else if (a == "--dt") {
         const std::string v = next("--dt");
-        dt = std::stod(v);
-        if (!(dt > 0.0)) return usage("--dt must be > 0 (got " + v + ")");
+        o->dt = std::stod(v);
+        if (!(o->dt > 0.0)) return usage("--dt must be > 0 (got " + v + ")");
       } else if (a == "--repeat") {
         const std::string v = next("--repeat");
-        repeat = std::stoi(v);
-        if (repeat < 1) return usage("--repeat must be >= 1 (got " + v + ")");
+        o->repeat = std::stoi(v);
+        if (o->repeat < 1) return usage("--repeat must be >= 1 (got " + v + ")");
       } else if (a == "--max-time") {
         const std::string v = next("--max-time");
-        max_time = std::stod(v);
-        if (!(max_time > 0.0) || !std::isfinite(max_time)) return usage("--max-time must be > 0 s (got " + v + ")");
+        o->max_time = std::stod(v);
+        if (!(o->max_time > 0.0) || !std::isfinite(o->max_time))
+          return usage("--max-time must be > 0 s (got " + v + ")");
       } else if (a == "-h" || a == "--help") {
         usage("help");
         return 0;
@@ -154,44 +166,44 @@ int main(int argc, char** argv) {
       return usage(std::string("bad value for ") + a + ": " + e.what());
     }
   }
-  if (scenario_file.empty()) return usage("--scenario is required");
+  if (o->scenario_file.empty()) return usage("--scenario is required");
+  return std::nullopt;
+}
 
-  io::Scenario sc;
-  std::unique_ptr<am_mapping::OccupancyMap> map;
+/// The scenario with the command line's overrides, and its map; false (said on stderr and as
+/// an invalid_input JSON object on stdout) when either cannot be read.
+bool loadInputs(const Options& o, io::Scenario* sc, std::unique_ptr<am_mapping::OccupancyMap>* map) {
   try {
-    sc = io::loadScenario(scenario_file);
-    if (!envelope_arg.empty()) sc.planner.envelope = io::parseEnvelope(envelope_arg, "command line", "--envelope");
-    if (max_time > 0.0) {
-      sc.planner.max_solve_time_s = max_time;
-      sc.planner.corridor.jps_time_limit_s = max_time;
+    *sc = io::loadScenario(o.scenario_file);
+    if (!o.envelope_arg.empty()) sc->planner.envelope = io::parseEnvelope(o.envelope_arg, "command line", "--envelope");
+    if (o.max_time > 0.0) {
+      sc->planner.max_solve_time_s = o.max_time;
+      sc->planner.corridor.jps_time_limit_s = o.max_time;
     }
-    map = am_mapping::OccupancyMap::fromSpec(sc.map);
+    *map = am_mapping::OccupancyMap::fromSpec(sc->map);
   } catch (const std::exception& e) {
     std::cerr << "am_plan: " << e.what() << "\n";
     std::cout << "{\"status\": \"invalid_input\", \"reason\": " << jstr(e.what()) << "}\n";
-    return 2;
+    return false;
   }
+  return true;
+}
 
-  const CoupledPlanner planner(sc.robot, sc.planner);
-  PlanResult res;
-  std::vector<double> tc, tn, tt, ta;
-  for (int r = 0; r < repeat; ++r) {
-    res = planner.plan(sc.request, *map);
-    tc.push_back(res.stats.corridor_time_ms);
-    tn.push_back(res.stats.nlp_time_ms);
-    tt.push_back(res.stats.total_time_ms);
-    ta.push_back(res.stats.audit_time_ms);
-  }
+/// The printed result: status, figures of the last run, median timings over the runs, the
+/// independent 1 ms audit of a success and the planner's own audit.
+std::string resultJson(const io::Scenario& sc, const am_mapping::OccupancyMap& map, const tools::Measured& m) {
+  const PlanResult& res = m.res;
   const PlanStats& st = res.stats;
   std::ostringstream js;
   js << "{\"scenario\": " << jstr(sc.name) << ", \"envelope\": "
-     << jstr(sc.planner.envelope == Envelope::kSphere ? "sphere" : "polyhedron") << ", \"status\": "
+     << jstr(envelopeName(sc.planner.envelope)) << ", \"status\": "
      << jstr(toString(res.status)) << ", \"status_code\": " << static_cast<int>(res.status)
      << ", \"reason\": " << jstr(res.reason);
   js << ", \"arrival_time_s\": " << jnum(res.ok() ? st.arrival_time_s : NAN)
      << ", \"path_length_m\": " << jnum(res.ok() ? st.path_length_m : NAN);
-  js << ", \"time_ms\": {\"corridor\": " << jnum(median(tc)) << ", \"nlp\": " << jnum(median(tn))
-     << ", \"total\": " << jnum(median(tt)) << ", \"audit\": " << jnum(median(ta)) << "}, \"repeat\": " << repeat;
+  js << ", \"time_ms\": {\"corridor\": " << jnum(median(m.corridor_ms)) << ", \"nlp\": " << jnum(median(m.nlp_ms))
+     << ", \"total\": " << jnum(median(m.total_ms)) << ", \"audit\": " << jnum(median(m.audit_ms))
+     << "}, \"repeat\": " << m.total_ms.size();
   js << ", \"iterations\": " << st.iterations << ", \"segments\": " << st.segments
      << ", \"refinements\": " << st.refinements << ", \"search_clearance_m\": " << jnum(st.search_clearance_m)
      << ", \"corridor_attempts\": " << st.corridor_attempts;
@@ -207,7 +219,7 @@ int main(int argc, char** argv) {
     // and against the occupied voxels.
     AuditGeometry geo;
     geo.boxes = sc.map.boxes;
-    geo.map = map.get();
+    geo.map = &map;
     js << ", \"audit\": " << auditJson(auditTrajectory(sc.robot, sc.planner.limits, sc.request, res.trajectory, geo, 1e-3));
   } else {
     js << ", \"ee_final\": null";
@@ -218,38 +230,64 @@ int main(int argc, char** argv) {
      << ", \"window_refit\": " << (st.window_refit ? "true" : "false")
      << ", \"corridor_regrown\": " << (st.corridor_regrown ? "true" : "false");
   js << "}";
-  std::cout << js.str() << std::endl;
+  return js.str();
+}
 
-  if (res.ok() && !csv_file.empty()) {
-    std::ofstream f(csv_file);
-    if (!f) {
-      std::cerr << "am_plan: cannot write --csv file '" << csv_file << "'\n";
-      return 2;
-    }
-    f << "t,x,y,z,vx,vy,vz,ax,ay,az,yaw,yaw_rate,theta1,theta2,theta1_rate,theta2_rate,ee_x,ee_y,ee_z,ee_dx,ee_dy,ee_dz\n";
-    const double T = res.trajectory.duration();
-    const int steps = std::max(1, static_cast<int>(std::ceil(T / dt - 1e-9)));
-    char buf[1024];
-    for (int k = 0; k <= steps; ++k) {
-      const double t = std::min(T, k * dt);
-      const CoupledState s = res.trajectory.sample(sc.robot, t);
-      std::snprintf(buf, sizeof buf,
-                    "%.6f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f\n",
-                    t, s.position.x(), s.position.y(), s.position.z(), s.velocity.x(), s.velocity.y(), s.velocity.z(),
-                    s.acceleration.x(), s.acceleration.y(), s.acceleration.z(), s.yaw, s.yaw_rate, s.joints(0),
-                    s.joints(1), s.joint_rates(0), s.joint_rates(1), s.ee_position.x(), s.ee_position.y(),
-                    s.ee_position.z(), s.ee_direction.x(), s.ee_direction.y(), s.ee_direction.z());
-      f << buf;
-    }
+/// The --csv file: the trajectory sampled every `dt` from 0 to T inclusive.
+void writeCsv(std::ofstream& f, const io::Scenario& sc, const PlanResult& res, double dt) {
+  f << "t,x,y,z,vx,vy,vz,ax,ay,az,yaw,yaw_rate,theta1,theta2,theta1_rate,theta2_rate,ee_x,ee_y,ee_z,ee_dx,ee_dy,ee_dz\n";
+  const double T = res.trajectory.duration();
+  const int steps = std::max(1, static_cast<int>(std::ceil(T / dt - 1e-9)));
+  char buf[1024];
+  for (int k = 0; k <= steps; ++k) {
+    const double t = std::min(T, k * dt);
+    const CoupledState s = res.trajectory.sample(sc.robot, t);
+    std::snprintf(buf, sizeof buf,
+                  "%.6f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f\n",
+                  t, s.position.x(), s.position.y(), s.position.z(), s.velocity.x(), s.velocity.y(), s.velocity.z(),
+                  s.acceleration.x(), s.acceleration.y(), s.acceleration.z(), s.yaw, s.yaw_rate, s.joints(0),
+                  s.joints(1), s.joint_rates(0), s.joint_rates(1), s.ee_position.x(), s.ee_position.y(),
+                  s.ee_position.z(), s.ee_direction.x(), s.ee_direction.y(), s.ee_direction.z());
+    f << buf;
   }
-  if (!geometry_file.empty()) {
-    std::ofstream f(geometry_file);
+}
+
+/// The --csv (of a success) and --geometry files; false (said on stderr) when one cannot be written.
+bool writeFiles(const Options& o, const io::Scenario& sc, const PlanResult& res) {
+  if (res.ok() && !o.csv_file.empty()) {
+    std::ofstream f(o.csv_file);
     if (!f) {
-      std::cerr << "am_plan: cannot write --geometry file '" << geometry_file << "'\n";
-      return 2;
+      std::cerr << "am_plan: cannot write --csv file '" << o.csv_file << "'\n";
+      return false;
     }
-    f << geometryJson(sc, res, snapshots) << "\n";
+    writeCsv(f, sc, res, o.dt);
   }
+  if (!o.geometry_file.empty()) {
+    std::ofstream f(o.geometry_file);
+    if (!f) {
+      std::cerr << "am_plan: cannot write --geometry file '" << o.geometry_file << "'\n";
+      return false;
+    }
+    f << geometryJson(sc, res, o.snapshots) << "\n";
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  if (const std::optional<int> stop = parseOptions(argc, argv, &o)) return *stop;
+  io::Scenario sc;
+  std::unique_ptr<am_mapping::OccupancyMap> map;
+  if (!loadInputs(o, &sc, &map)) return 2;
+
+  CoupledPlanner planner(sc.robot, sc.planner);
+  if (o.diagnostics) planner.setDiagnostics([](const std::string& line) { std::cerr << "[planner] " << line << "\n"; });
+  const tools::Measured m = tools::measure(planner, sc.request, *map, o.repeat);
+  std::cout << resultJson(sc, *map, m) << std::endl;
+  if (!writeFiles(o, sc, m.res)) return 2;
+  const PlanResult& res = m.res;
   if (res.ok()) return 0;
   return res.status == PlanStatus::kInvalidRequest ? 2 : 1;
 }

@@ -26,11 +26,12 @@ struct PlanRun {
   std::string out;
 };
 
-/// Runs am_plan with `args`; planning runs get a generous wall-clock cap (--max-time 60) so the
-/// outcome never depends on the machine's load.
-PlanRun runPlan(const std::string& args, bool generous_cap = true) {
+/// Runs am_plan with `args`, its stderr to `stderr_file`; planning runs get a generous
+/// wall-clock cap (--max-time 60) so the outcome never depends on the machine's load.
+PlanRun runPlan(const std::string& args, bool generous_cap = true, const std::string& stderr_file = "/dev/null") {
   PlanRun r;
-  const std::string cmd = std::string(AM_PLAN_EXE) + " " + args + (generous_cap ? " --max-time 60" : "") + " 2>/dev/null";
+  const std::string cmd =
+      std::string(AM_PLAN_EXE) + " " + args + (generous_cap ? " --max-time 60" : "") + " 2>" + stderr_file;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
   char buf[4096];
@@ -70,35 +71,20 @@ struct Outcome {
   double T{NAN}, path{NAN};
 };
 
-/// Plans, then re-checks the 1 ms CSV independently of the planner's own checks.
-Outcome planAndAudit(const std::string& scenario, const std::string& envelope, bool expect_success) {
-  Outcome o;
-  const std::string csv = ::testing::TempDir() + "/am_plan_" + scenario + "_" + envelope + ".csv";
-  std::remove(csv.c_str());
-  const PlanRun r = runPlan("--scenario " + scenarioPath(scenario) + " --envelope " + envelope + " --dt 0.001 --csv " + csv);
-  o.json = r.out;
-  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << "one JSON object on one line";
+/// The output is one JSON line holding every key the tests read.
+void expectJsonLine(const std::string& out) {
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << "one JSON object on one line";
   for (const char* key : {"status", "reason", "arrival_time_s", "path_length_m", "time_ms", "corridor", "nlp", "total",
                           "iterations", "segments", "cost", "x", "psi", "theta", "min_clearance_m", "ee_final"})
-    EXPECT_NE(r.out.find("\"" + std::string(key) + "\":"), std::string::npos) << key;
-  const std::string status = jsonString(r.out, "status");
-  if (!expect_success && status != "success") {
-    // The sphere may be infeasible, but then explicitly so.
-    EXPECT_EQ(r.exit_code, 1) << r.out;
-    EXPECT_FALSE(jsonString(r.out, "reason").empty());
-    return o;
-  }
-  EXPECT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_EQ(status, "success") << r.out;
-  o.T = jsonNumber(r.out, "arrival_time_s");
-  o.path = jsonNumber(r.out, "path_length_m");
+    EXPECT_NE(out.find("\"" + std::string(key) + "\":"), std::string::npos) << key;
+}
 
-  const io::Scenario sc = io::loadScenario(scenarioPath(scenario));
+/// The rows of the CSV written by --csv, after checking its header.
+std::vector<std::vector<double>> readCsv(const std::string& csv) {
   std::ifstream f(csv);
   std::string line;
   std::getline(f, line);
   EXPECT_EQ(line, kHeader);
-  const DynamicLimits& L = sc.planner.limits;
   std::vector<std::vector<double>> rows;
   while (std::getline(f, line)) {
     std::vector<double> v;
@@ -108,10 +94,13 @@ Outcome planAndAudit(const std::string& scenario, const std::string& envelope, b
     EXPECT_EQ(v.size(), 22u);
     rows.push_back(v);
   }
-  EXPECT_GT(rows.size(), 100u);
-  if (rows.empty()) return o;
+  return rows;
+}
+
+/// The samples run from 0 to T, start at the requested state and end at rest.
+void expectStartAndEnd(const std::vector<std::vector<double>>& rows, const io::Scenario& sc, double T) {
   EXPECT_NEAR(rows.front()[0], 0.0, 1e-12);
-  EXPECT_NEAR(rows.back()[0], o.T, 1e-5);  // 0 to T inclusive
+  EXPECT_NEAR(rows.back()[0], T, 1e-5);  // 0 to T inclusive
   const StartState& st = sc.request.start;
   const auto& r0 = rows.front();
   for (int d = 0; d < 3; ++d) {
@@ -125,6 +114,11 @@ Outcome planAndAudit(const std::string& scenario, const std::string& envelope, b
   EXPECT_NEAR(r0[13], st.joints(1), 1e-8);
   const auto& rT = rows.back();
   for (int c : {4, 5, 6, 7, 8, 9, 11, 14, 15}) EXPECT_NEAR(rT[c], 0.0, 1e-6) << "end rate column " << c;
+}
+
+/// Every sample within the limits (1 %) and the joint range, its hull clear of every box.
+void expectLimitsAndNoCollision(const std::vector<std::vector<double>>& rows, const io::Scenario& sc) {
+  const DynamicLimits& L = sc.planner.limits;
   int collisions = 0;
   double worst = 0.0;
   for (const auto& v : rows) {
@@ -153,7 +147,57 @@ Outcome planAndAudit(const std::string& scenario, const std::string& envelope, b
   }
   EXPECT_LE(worst, 1.01) << "a limit is exceeded by more than 1 %";
   EXPECT_EQ(collisions, 0);
+}
+
+/// Plans, then re-checks the 1 ms CSV independently of the planner's own checks.
+Outcome planAndAudit(const std::string& scenario, const std::string& envelope, bool expect_success) {
+  Outcome o;
+  const std::string csv = ::testing::TempDir() + "/am_plan_" + scenario + "_" + envelope + ".csv";
+  std::remove(csv.c_str());
+  const PlanRun r = runPlan("--scenario " + scenarioPath(scenario) + " --envelope " + envelope + " --dt 0.001 --csv " + csv);
+  o.json = r.out;
+  expectJsonLine(r.out);
+  const std::string status = jsonString(r.out, "status");
+  if (!expect_success && status != "success") {
+    // The sphere may be infeasible, but then explicitly so.
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_FALSE(jsonString(r.out, "reason").empty());
+    return o;
+  }
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(status, "success") << r.out;
+  o.T = jsonNumber(r.out, "arrival_time_s");
+  o.path = jsonNumber(r.out, "path_length_m");
+
+  const io::Scenario sc = io::loadScenario(scenarioPath(scenario));
+  const std::vector<std::vector<double>> rows = readCsv(csv);
+  EXPECT_GT(rows.size(), 100u);
+  if (rows.empty()) return o;
+  expectStartAndEnd(rows, sc, o.T);
+  expectLimitsAndNoCollision(rows, sc);
   return o;
+}
+
+/// The JSON without its wall-clock timings ("time_ms": {...}).
+std::string withoutTimings(std::string js) {
+  const auto k = js.find("\"time_ms\": {");
+  if (k != std::string::npos) js.erase(k, js.find('}', k) + 1 - k);
+  return js;
+}
+
+/// Lines of `text` that start with "[planner] ".
+int plannerLines(const std::string& text) {
+  int n = 0;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) n += line.rfind("[planner] ", 0) == 0 ? 1 : 0;
+  return n;
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
 }
 
 }  // namespace
@@ -232,6 +276,21 @@ TEST(AmPlan, BadInputExitsTwoNamingFileKeyAndValue) {
   EXPECT_EQ(r.exit_code, 2);
   r = runPlan("--scenario " + scenarioPath("s1") + " --max-time 0", false);
   EXPECT_EQ(r.exit_code, 2);
+}
+
+// --diagnostics: the planner's diagnostic lines on stderr, prefixed "[planner] " (none
+// without it), and the same JSON on stdout.
+TEST(AmPlan, DiagnosticsGoToStderrAndLeaveTheJson) {
+  const std::string plain_err = ::testing::TempDir() + "/am_plan_plain.err";
+  const std::string diag_err = ::testing::TempDir() + "/am_plan_diagnostics.err";
+  const PlanRun plain = runPlan("--scenario " + scenarioPath("s1"), true, plain_err);
+  const PlanRun diag = runPlan("--scenario " + scenarioPath("s1") + " --diagnostics", true, diag_err);
+  EXPECT_EQ(plain.exit_code, 0) << plain.out;
+  EXPECT_EQ(diag.exit_code, plain.exit_code) << diag.out;
+  EXPECT_EQ(withoutTimings(diag.out), withoutTimings(plain.out));
+  EXPECT_NE(withoutTimings(diag.out).find("\"status\": \"success\""), std::string::npos) << diag.out;
+  EXPECT_GE(plannerLines(readText(diag_err)), 1) << readText(diag_err);
+  EXPECT_EQ(plannerLines(readText(plain_err)), 0) << readText(plain_err);
 }
 
 TEST(AmPlan, TinyTimeCapExitsOneWithTimeLimit) {

@@ -112,46 +112,49 @@ TEST(Bridge, HoldsBeforeTheFirstTrajectoryAndTheSimulatorIsOffboard) {
   EXPECT_NEAR(rec->arm.back().points[0].positions[0], kQ0[0], 0.02);
 }
 
-TEST(Bridge, StreamsAtFullRateUnderLoadAndTheRobotFollows) {
-  const ros::Time start = ros::Time::now() + ros::Duration(0.3);
-  std::size_t arm_before;
-  {
-    std::lock_guard<std::mutex> l(rec->m);
-    arm_before = rec->arm.size();
-    rec->odom.clear();
-  }
-  traj_pub.publish(demoTrajectory(start, 42));
-  ASSERT_TRUE(waitFor([] { return startsWith(status(), "tracking plan 42"); }, 5.0)) << status();
+namespace {
 
-  std::vector<PositionTarget> window;
+/// The setpoints stamped in a window [a, b] while every core is kept busy, and the arm
+/// trajectories sent meanwhile (since `arm_before` of them).
+struct LoadWindow {
+  std::vector<PositionTarget> setpoints;
   double a, b;
   std::size_t arm_count;
-  {
-    CpuLoad load(std::thread::hardware_concurrency() + 1);
-    a = ros::Time::now().toSec() + 0.2;
-    b = a + window_s;
-    window = setpointsIn(a, b);
-    std::lock_guard<std::mutex> l(rec->m);
-    arm_count = rec->arm.size() - arm_before;
-  }
-  const double rate = window.size() / window_s;
-  RecordProperty("setpoint_rate_under_load_hz", std::to_string(rate));
-  std::printf("setpoint rate under load: %.1f Hz (%zu in %.1f s), %zu arm trajectories\n", rate, window.size(),
-              window_s, arm_count);
+};
+
+LoadWindow setpointsUnderLoad(std::size_t arm_before) {
+  LoadWindow w;
+  CpuLoad load(std::thread::hardware_concurrency() + 1);
+  w.a = ros::Time::now().toSec() + 0.2;
+  w.b = w.a + window_s;
+  w.setpoints = setpointsIn(w.a, w.b);
+  std::lock_guard<std::mutex> l(rec->m);
+  w.arm_count = rec->arm.size() - arm_before;
+  return w;
+}
+
+/// Full rate for the setpoints and the arm, and the setpoints are the trajectory started at `start`.
+void expectFullRateOnTheTrajectory(const LoadWindow& w, const ros::Time& start) {
+  const double rate = w.setpoints.size() / window_s;
+  testing::Test::RecordProperty("setpoint_rate_under_load_hz", std::to_string(rate));
+  std::printf("setpoint rate under load: %.1f Hz (%zu in %.1f s), %zu arm trajectories\n", rate, w.setpoints.size(),
+              window_s, w.arm_count);
   EXPECT_GE(rate, min_rate_hz);
-  EXPECT_GE(arm_count / (b - a + 0.5), min_rate_hz * 0.8);
+  EXPECT_GE(w.arm_count / (w.b - w.a + 0.5), min_rate_hz * 0.8);
   // The setpoints are the trajectory: compare with the reference at their stamps.
-  for (const auto& s : window) {
+  for (const auto& s : w.setpoints) {
     const double tau = s.header.stamp.toSec() - start.toSec();
     EXPECT_NEAR(s.position.x, refPosition(0, tau), 1e-6);
     EXPECT_NEAR(s.position.z, refPosition(2, tau), 1e-6);
   }
+}
 
-  // The end: hold at the final point.
+/// After the end of the trajectory started at `start`: the simulated robot arrives within a
+/// few cm, the arm at its goal, and the bridge holds the final point.
+void expectArrivalAndHold(const ros::Time& start) {
   ASSERT_TRUE(waitFor([] { return startsWith(status(), "hold: trajectory of plan 42 finished"); }, kT + 5.0))
       << status();
   const double t_end = start.toSec() + kT;
-  // The simulated robot arrives within a few cm, and the arm at its goal.
   const bool arrived = waitFor([] {
     std::lock_guard<std::mutex> l(rec->m);
     if (rec->odom.empty() || rec->joints.position.size() != 2) return false;
@@ -176,32 +179,32 @@ TEST(Bridge, StreamsAtFullRateUnderLoadAndTheRobotFollows) {
     EXPECT_DOUBLE_EQ(s.velocity.x, 0.0);
     EXPECT_DOUBLE_EQ(s.yaw_rate, 0.0);
   }
+}
 
-  // The end-effector frame on TF is the forward kinematics of odometry + joint states.
+/// The end-effector frame on TF is the forward kinematics of odometry + joint states.
+void expectEndEffectorOnTf() {
   geometry_msgs::TransformStamped ee;
   ASSERT_NO_THROW(ee = tf_buffer->lookupTransform("map", "end_effector", ros::Time(0), ros::Duration(2.0)));
-  {
-    std::lock_guard<std::mutex> l(rec->m);
-    const Stamped3& o = rec->odom.back();
-    am_planning::RobotConfig robot;  // config/robot.yaml holds the same (REFERENCE.md) values
-    ros::param::get("/simulator/robot/shoulder_offset", robot.shoulder_offset);
-    ros::param::get("/simulator/robot/link1_length", robot.link1_length);
-    ros::param::get("/simulator/robot/link2_length", robot.link2_length);
-    const Eigen::Vector2d theta(rec->joints.position[0], rec->joints.position[1]);
-    const Eigen::Vector3d expected =
-        Eigen::Vector3d(o.x, o.y, o.z) + o.q * am_planning::armForwardKinematics(robot, theta).end_effector;
-    EXPECT_NEAR(ee.transform.translation.x, expected.x(), 0.01);
-    EXPECT_NEAR(ee.transform.translation.y, expected.y(), 0.01);
-    EXPECT_NEAR(ee.transform.translation.z, expected.z(), 0.01);
-  }
-
-  // Tracking lag: the delay that best aligns the odometry with the reference.
   std::lock_guard<std::mutex> l(rec->m);
-  // The odometry twist is in the body frame (as mavros publishes it): rotated into map it
-  // matches the velocity seen in the positions.
+  const Stamped3& o = rec->odom.back();
+  am_planning::RobotConfig robot;  // config/robot.yaml holds the same (REFERENCE.md) values
+  ros::param::get("/simulator/robot/shoulder_offset", robot.shoulder_offset);
+  ros::param::get("/simulator/robot/link1_length", robot.link1_length);
+  ros::param::get("/simulator/robot/link2_length", robot.link2_length);
+  const Eigen::Vector2d theta(rec->joints.position[0], rec->joints.position[1]);
+  const Eigen::Vector3d expected =
+      Eigen::Vector3d(o.x, o.y, o.z) + o.q * am_planning::armForwardKinematics(robot, theta).end_effector;
+  EXPECT_NEAR(ee.transform.translation.x, expected.x(), 0.01);
+  EXPECT_NEAR(ee.transform.translation.y, expected.y(), 0.01);
+  EXPECT_NEAR(ee.transform.translation.z, expected.z(), 0.01);
+}
+
+/// The odometry twist is in the body frame (as mavros publishes it): rotated into map it
+/// matches the velocity seen in the positions.
+void expectBodyTwistMatchesPositions(const std::vector<Stamped3>& odom, const ros::Time& start) {
   int checked = 0;
-  for (std::size_t i = 5; i + 5 < rec->odom.size(); i += 10) {
-    const Stamped3 &a = rec->odom[i - 5], &o = rec->odom[i], &b = rec->odom[i + 5];
+  for (std::size_t i = 5; i + 5 < odom.size(); i += 10) {
+    const Stamped3 &a = odom[i - 5], &o = odom[i], &b = odom[i + 5];
     const double tau = o.t - start.toSec();
     if (tau < 1.0 || tau > kT - 1.0 || b.t - a.t < 1e-3) continue;
     const Eigen::Vector3d fd = (Eigen::Vector3d(b.x, b.y, b.z) - Eigen::Vector3d(a.x, a.y, a.z)) / (b.t - a.t);
@@ -209,11 +212,15 @@ TEST(Bridge, StreamsAtFullRateUnderLoadAndTheRobotFollows) {
     ++checked;
   }
   EXPECT_GE(checked, 5);
+}
+
+/// Tracking lag: the delay (0 to 0.6 s) that best aligns the odometry with the reference.
+double trackingLag(const std::vector<Stamped3>& odom, const ros::Time& start) {
   double best_delay = 0.0, best = 1e18;
   for (double d = 0.0; d <= 0.6; d += 0.01) {
     double e = 0.0;
     int n = 0;
-    for (const auto& o : rec->odom) {
+    for (const auto& o : odom) {
       const double tau = o.t - start.toSec();
       if (tau < 0.0 || tau > kT) continue;
       e += std::pow(o.x - refPosition(0, tau - d), 2) + std::pow(o.z - refPosition(2, tau - d), 2);
@@ -221,6 +228,30 @@ TEST(Bridge, StreamsAtFullRateUnderLoadAndTheRobotFollows) {
     }
     if (n > 0 && e < best) best = e, best_delay = d;
   }
+  return best_delay;
+}
+
+}  // namespace
+
+TEST(Bridge, StreamsAtFullRateUnderLoadAndTheRobotFollows) {
+  const ros::Time start = ros::Time::now() + ros::Duration(0.3);
+  std::size_t arm_before;
+  {
+    std::lock_guard<std::mutex> l(rec->m);
+    arm_before = rec->arm.size();
+    rec->odom.clear();
+  }
+  traj_pub.publish(demoTrajectory(start, 42));
+  ASSERT_TRUE(waitFor([] { return startsWith(status(), "tracking plan 42"); }, 5.0)) << status();
+
+  expectFullRateOnTheTrajectory(setpointsUnderLoad(arm_before), start);
+  // The end: hold at the final point.
+  ASSERT_NO_FATAL_FAILURE(expectArrivalAndHold(start));
+  ASSERT_NO_FATAL_FAILURE(expectEndEffectorOnTf());
+
+  std::lock_guard<std::mutex> l(rec->m);
+  expectBodyTwistMatchesPositions(rec->odom, start);
+  const double best_delay = trackingLag(rec->odom, start);
   RecordProperty("tracking_lag_s", std::to_string(best_delay));
   std::printf("tracking lag %.2f s\n", best_delay);
   EXPECT_LE(best_delay, 0.4);
