@@ -51,7 +51,7 @@ am_add_library(am_planning_safety src/safety SYSTEM_INCLUDES ${am_mapping_INCLUD
 am_add_library(am_planning_planner src/planner SYSTEM_INCLUDES ${am_mapping_INCLUDE_DIRS}
   LIBS am_planning_safety ${AM_NLOPT} ${AM_MAPPING_CORE_LIBS})
 am_add_library(am_planning_execution src/execution LIBS am_planning_safety)
-am_add_library(am_planning_sim src/sim LIBS am_planning_model)
+am_add_library(am_planning_sim src/sim SYSTEM_INCLUDES ${am_mapping_INCLUDE_DIRS} LIBS am_planning_model ${AM_MAPPING_CORE_LIBS})
 am_add_library(am_planning_io src/io LIBS am_planning_planner ${YAML_CPP_LIBRARIES})
 # Scene generators for benchmarks and tests: never linked by a nodelet.
 am_add_library(am_planning_scenes src/scenes LIBS am_planning_io am_planning_planner)
@@ -64,11 +64,12 @@ am_add_library(am_planning_bridge_nodelet src/nodelets/bridge ROS
   LIBS am_planning_ros am_planning_execution ${catkin_LIBRARIES})
 am_add_library(am_planning_sim_nodelet src/nodelets/sim ROS LIBS am_planning_ros am_planning_sim ${catkin_LIBRARIES})
 am_add_library(am_planning_goal_marker_nodelet src/nodelets/goal_marker ROS LIBS am_planning_ros ${catkin_LIBRARIES})
+am_add_library(am_planning_sensor_nodelet src/nodelets/sensor ROS LIBS am_planning_ros am_planning_sim ${catkin_LIBRARIES})
 set(AM_PLANNING_NODELETS am_planning_planning_nodelet am_planning_bridge_nodelet am_planning_sim_nodelet
-    am_planning_goal_marker_nodelet)
+    am_planning_goal_marker_nodelet am_planning_sensor_nodelet)
 
 # ---- Command-line tools and benchmarks (ROS-free): am_plan, am_bench_* ----
-am_add_tools(am_planning_scenes am_planning_io am_planning_planner)
+am_add_tools(am_planning_scenes am_planning_io am_planning_planner am_planning_sim)
 
 install(TARGETS am_planning_model am_planning_trajectory am_planning_safety am_planning_planner am_planning_execution
         am_planning_sim am_planning_io am_planning_scenes am_planning_ros ${AM_PLANNING_NODELETS}
@@ -104,7 +105,7 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   # Rostests of the real nodelets: test/*.test, with gtest clients test/ros/*_rostest.cpp.
   find_package(rostest REQUIRED)
-  am_add_rostest_clients(am_planning am_planning_io am_planning_planner)
+  am_add_rostest_clients(am_planning am_planning_io am_planning_planner am_planning_sim)
   # The URDF check (test/urdf_model.test, run by am_bringup) parses robot_description.
   if(TARGET am_planning_urdf_rostest)
     find_package(urdf REQUIRED)

@@ -20,4 +20,9 @@
     <description>Stands in for PX4 + mavros + Dynamixel servos: multirotor dynamics under a cascaded controller, rate-limited servos; publishes mavros odometry/pose/state, joint states and TF.</description>
   </class>
 </library>
+<library path="lib/libam_planning_sensor_nodelet">
+  <class name="am_planning/SensorNodelet" type="am_planning::SensorNodelet" base_class_type="nodelet::Nodelet">
+    <description>Simulated onboard depth camera or 360-degree lidar: ray-casts the simulated world (scenario boxes, .bt voxels) with occlusion from the odometry pose and publishes PointCloud2 in the sensor frame.</description>
+  </class>
+</library>
 </class_libraries>

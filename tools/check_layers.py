@@ -43,7 +43,7 @@ _BELOW["scenes"] = _BELOW["io"] | {"io"}
 _ROS_FREE = set(_BELOW) - {"scenes"}
 _BELOW["ros"] = set(_ROS_FREE)
 _BELOW["tools"] = set(_ROS_FREE) | {"scenes"}
-for nodelet in ("planning", "bridge", "sim", "goal_marker"):
+for nodelet in ("planning", "bridge", "sim", "goal_marker", "sensor"):
     _BELOW["nodelets/" + nodelet] = _ROS_FREE | {"ros"}
 PLANNING = _BELOW
 

@@ -17,6 +17,9 @@
   <param if="$(eval float(time_scale) > 0)" name="/use_sim_time" value="true"/>
   <!-- s, planning's state_timeout (default: planning.yaml's 0.5 s) -->
   <arg name="planning_state_timeout" default=""/>
+  <!-- none | camera | lidar: the simulated onboard sensor builds the map in flight (stack.launch) -->
+  <arg name="sensing" default="none"/>
+  <arg name="world_file" default=""/>
 
   <include file="$(find am_bringup)/launch/stack.launch">
     <arg name="config_dir" value="$(arg config_dir)"/>
@@ -29,5 +32,7 @@
     <arg name="run_bridge" value="$(arg run_bridge)"/>
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="planning_state_timeout" value="$(arg planning_state_timeout)"/>
+    <arg name="sensing" value="$(arg sensing)"/>
+    <arg name="world_file" value="$(arg world_file)"/>
   </include>
 </launch>

@@ -21,6 +21,15 @@
   <!-- false: the stack outlives a dead mapping / planning loader (the split-manager fault test) -->
   <arg name="planning_required" default="true"/>
   <arg name="frame_id" default="map"/>
+  <!-- Flying into the unknown with the simulated onboard sensor (config/sensor.yaml): none (the
+       map is given: the scenario's boxes and/or map_file), camera or lidar (with run_simulator:
+       the scenario's geometry, or world_file's .bt, becomes the simulated world that only the
+       sensor nodelet sees; the mapping nodelet starts from an empty map of the scenario's bounds
+       and builds it from the sensor's clouds). -->
+  <arg name="sensing" default="none"/>
+  <arg name="world_file" default=""/>
+  <!-- m, the mapping nodelet's max_range: must equal sensor.yaml's <model>/max_range -->
+  <arg name="sensor_max_range" default="$(eval 10.0 if sensing == 'lidar' else 5.0)"/>
   <!-- Interfaces of the lab (REFERENCE.md section 5). -->
   <arg name="mavros_ns" default="/mavros"/>
   <arg name="dynamixel_ns" default="/dynamixel_workbench"/>
@@ -51,8 +60,13 @@
     <node pkg="nodelet" type="nodelet" name="mapping" args="load am_mapping/MappingNodelet $(arg manager)" output="screen" required="$(arg planning_required)">
       <rosparam command="load" file="$(arg config_dir)/mapping.yaml"/>
       <param name="frame_id" value="$(arg frame_id)"/>
-      <param name="scenario" value="$(arg scenario_file)"/>
-      <param name="map_file" value="$(arg map_file)"/>
+      <param if="$(eval sensing == 'none')" name="scenario" value="$(arg scenario_file)"/>
+      <param if="$(eval sensing == 'none')" name="map_file" value="$(arg map_file)"/>
+      <!-- With a sensor: no geometry given, an empty map of the scenario's bounds from its clouds. -->
+      <param unless="$(eval sensing == 'none')" name="bounds_min" type="yaml" command="rosrun am_mapping am_map_bounds --scenario '$(arg scenario_file)' --map-file '$(arg world_file)' --mapping-config '$(arg config_dir)/mapping.yaml' min"/>
+      <param unless="$(eval sensing == 'none')" name="bounds_max" type="yaml" command="rosrun am_mapping am_map_bounds --scenario '$(arg scenario_file)' --map-file '$(arg world_file)' --mapping-config '$(arg config_dir)/mapping.yaml' max"/>
+      <param unless="$(eval sensing == 'none')" name="max_range" type="double" value="$(arg sensor_max_range)"/>
+      <remap unless="$(eval sensing == 'none')" from="mapping/cloud_in" to="sensor/cloud"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="planning" args="load am_planning/PlanningNodelet $(arg manager)" output="screen" required="$(arg planning_required)">
       <rosparam command="load" file="$(arg config_dir)/robot.yaml" ns="robot"/>
@@ -104,4 +118,14 @@
     <param name="topics/setpoint_position" value="$(arg mavros_ns)/setpoint_position/local"/>
     <param name="topics/joint_trajectory" value="$(arg dynamixel_ns)/joint_trajectory"/>
   </node>
+  <group if="$(arg run_simulator)">
+    <node unless="$(eval sensing == 'none')" pkg="nodelet" type="nodelet" name="sensor" args="load am_planning/SensorNodelet $(arg simulator_manager)" output="screen" required="true">
+      <rosparam command="load" file="$(arg config_dir)/sensor.yaml"/>
+      <param name="model" value="$(arg sensing)"/>
+      <param name="frame_id" value="$(arg frame_id)"/>
+      <param name="odom_topic" value="$(arg odom_topic)"/>
+      <param name="world_scenario" value="$(arg scenario_file)"/>
+      <param name="world_file" value="$(arg world_file)"/>
+    </node>
+  </group>
 </launch>

@@ -17,6 +17,7 @@ body +x towards body -z, so theta1 = pi/2 hangs straight down):
         shoulder_link   (joint1)      revolute, joint_min[0]..joint_max[0]; link 1 along its +x
           elbow_link    (joint2)      revolute at link1_length, joint_min[1]..joint_max[1]
             end_effector              fixed at link2_length; its +x is the approach direction
+      camera_link, lidar_link         fixed, with --sensor SENSOR.yaml: the sensors' mounts
 
 Sizes that robot.yaml does not give (body plate, tube radii, rotor discs) only shape the
 visuals. No inertias: nothing here simulates dynamics (the simulator nodelet does, from
@@ -113,9 +114,31 @@ def link(name, visuals=""):
     return f'  <link name="{name}">\n{visuals}  </link>\n' if visuals else f'  <link name="{name}"/>\n'
 
 
-def fixed(name, parent, child, origin):
+def fixed(name, parent, child, origin, rpy=(0.0, 0.0, 0.0)):
     return (f'  <joint name="{name}" type="fixed">\n    <parent link="{parent}"/>\n    <child link="{child}"/>\n'
-            f'    <origin xyz="{xyz(origin)}" rpy="0 0 0"/>\n  </joint>\n')
+            f'    <origin xyz="{xyz(origin)}" rpy="{xyz(rpy)}"/>\n  </joint>\n')
+
+
+def load_sensor_mounts(path):
+    """[(frame, xyz, rpy)] of the camera and lidar sections of config/sensor.yaml."""
+    with open(path) as f:
+        node = yaml.safe_load(f)
+    if not isinstance(node, dict):
+        raise ConfigError(f"{path}: not a mapping")
+    mounts = []
+    for model in ("camera", "lidar"):
+        where = f"{path}: {model}"
+        section = node.get(model)
+        if not isinstance(section, dict):
+            raise ConfigError(f"{where}: missing section")
+        frame = section.get("frame")
+        if not isinstance(frame, str) or not frame:
+            raise ConfigError(f"{where}: 'frame' must be a frame name, got {frame!r}")
+        mount = section.get("mount")
+        if not isinstance(mount, dict):
+            raise ConfigError(f"{where}: missing 'mount' {{xyz, rpy}}")
+        mounts.append((frame, _vector(mount.get("xyz"), 3, "mount/xyz", where), _vector(mount.get("rpy"), 3, "mount/rpy", where)))
+    return mounts
 
 
 def revolute(name, parent, child, origin, lower, upper, velocity):
@@ -125,7 +148,7 @@ def revolute(name, parent, child, origin, lower, upper, velocity):
             f'    <limit lower="{f(lower)}" upper="{f(upper)}" velocity="{f(velocity)}" effort="0"/>\n  </joint>\n')
 
 
-def urdf(robot, joint_rates, source):
+def urdf(robot, joint_rates, source, sensor_mounts=()):
     d0, d1, d2 = robot["shoulder_offset"], robot["link1_length"], robot["link2_length"]
     o = [0.0, 0.0, 0.0]
     out = ['<?xml version="1.0"?>\n',
@@ -157,6 +180,10 @@ def urdf(robot, joint_rates, source):
     out.append(link("end_effector", '    <visual>\n      <geometry><sphere radius="0.015"/></geometry>\n'
                                     '      <material name="am_tool"/>\n    </visual>\n'))
     out.append(fixed("end_effector_joint", "elbow_link", "end_effector", [d2, 0.0, 0.0]))
+    for frame, origin, rpy in sensor_mounts:  # the simulated (or real) sensors' mounts
+        out.append(link(frame, '    <visual>\n      <geometry><box size="0.025 0.09 0.025"/></geometry>\n'
+                               '      <material name="am_tool"/>\n    </visual>\n'))
+        out.append(fixed(f"{frame}_joint", "base_link", frame, origin, rpy))
     out.append("</robot>\n")
     return "".join(out)
 
@@ -165,14 +192,16 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description="URDF of the aerial manipulator from robot.yaml")
     ap.add_argument("robot_yaml")
     ap.add_argument("planning_yaml", help="planning.yaml: joint velocity limits from limits/joint_rate_max")
+    ap.add_argument("--sensor", metavar="SENSOR_YAML", help="sensor.yaml: the camera and lidar mounts (fixed joints)")
     args = ap.parse_args(argv)
     try:
         robot = load_robot(args.robot_yaml)
         rates = load_joint_rates(args.planning_yaml)
+        mounts = load_sensor_mounts(args.sensor) if args.sensor else ()
     except (OSError, ConfigError, yaml.YAMLError) as e:
         sys.stderr.write(f"robot_urdf.py: {e}\n")
         return 2
-    sys.stdout.write(urdf(robot, rates, args.robot_yaml))
+    sys.stdout.write(urdf(robot, rates, args.robot_yaml, mounts))
     return 0
 
 
