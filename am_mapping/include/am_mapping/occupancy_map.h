@@ -100,6 +100,14 @@ class OccupancyMap {
   // The squared distance transform of `grid` (this revision's occupancyGrid()), cached.
   std::shared_ptr<const std::vector<float>> distanceCells(const std::shared_ptr<const VoxelGrid>& grid) const;
 
+  /// insertCloud()'s marking volume around the sensor, kept all zero between calls, and the
+  /// cells a call touched (not copied with the map).
+  struct InsertScratch {
+    std::vector<uint8_t> mark;
+    std::vector<uint32_t> touched;
+  };
+  InsertScratch insert_scratch_;
+
   mutable std::mutex cache_mutex_;
   mutable std::shared_ptr<const VoxelGrid> grid_cache_;
   mutable uint64_t grid_cache_revision_{0};

@@ -4,6 +4,7 @@
 
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <stdexcept>
@@ -273,7 +274,11 @@ void OccupancyMap::insertCloud(const std::vector<Eigen::Vector3d>& points, const
   // Ray casting into a dense byte volume around the sensor (1 = free, 2 = occupied;
   // occupied wins as in OctoMap) instead of hash sets, then one tree update per voxel in
   // scan order, which keeps the tree descents cache-friendly. About 2-3x faster than
-  // OcTree::insertPointCloud with the same result.
+  // OcTree::insertPointCloud with the same result. The volume is kept between calls and only
+  // the cells a cloud touched are visited and reset, so a 10 m lidar's 8.6 M-cell volume costs
+  // nothing per cloud; and each update keeps its own path's inner nodes (non-lazy), so the cost
+  // grows with the cloud, not with the map (a whole-tree updateInnerOccupancy() + prune() after
+  // every cloud took ~0.5 s per lidar cloud on a growing map).
   double extent = range;
   if (extent <= 0.0)
     for (const auto& kv : cells) extent = std::max(extent, (kv.second.sum / kv.second.n - sensor_origin).norm());
@@ -281,21 +286,25 @@ void OccupancyMap::insertCloud(const std::vector<Eigen::Vector3d>& points, const
   const int64_t side = 2 * int64_t(half) + 1;
   octomap::OcTreeKey okey;
   if (!tree_->coordToKeyChecked(origin, okey)) return;
-  std::vector<uint8_t> mark;
   const bool dense = side * side * side <= (int64_t(1) << 25);
+  std::vector<uint8_t>& mark = insert_scratch_.mark;
+  std::vector<uint32_t>& touched = insert_scratch_.touched;
+  touched.clear();
+  if (dense && mark.size() != size_t(side * side * side)) mark.assign(size_t(side * side * side), 0);
   std::unordered_map<uint64_t, uint8_t> sparse;
   auto put = [&](const octomap::OcTreeKey& k, uint8_t v) {
     const int dx = int(k[0]) - int(okey[0]) + half, dy = int(k[1]) - int(okey[1]) + half,
               dz = int(k[2]) - int(okey[2]) + half;
     if (dense && dx >= 0 && dy >= 0 && dz >= 0 && dx < side && dy < side && dz < side) {
-      uint8_t& m = mark[size_t((int64_t(dz) * side + dy) * side + dx)];
+      const uint32_t i = uint32_t((int64_t(dz) * side + dy) * side + dx);
+      uint8_t& m = mark[i];
+      if (m == 0) touched.push_back(i);
       m = std::max(m, v);
     } else {
       uint8_t& m = sparse[(uint64_t(k[0]) << 32) | (uint64_t(k[1]) << 16) | k[2]];
       m = std::max(m, v);
     }
   };
-  if (dense) mark.assign(size_t(side * side * side), 0);
   octomap::KeyRay ray;
   for (const auto& kv : cells) {
     const Eigen::Vector3d c = kv.second.sum / kv.second.n;
@@ -308,22 +317,18 @@ void OccupancyMap::insertCloud(const std::vector<Eigen::Vector3d>& points, const
     octomap::OcTreeKey ek;
     if (hit && tree_->coordToKeyChecked(end, ek)) put(ek, 2);
   }
-  auto update = [&](const octomap::OcTreeKey& k, uint8_t v) { tree_->updateNode(k, v == 2, true); };
-  if (dense)
-    for (int64_t z = 0; z < side; ++z)
-      for (int64_t y = 0; y < side; ++y)
-        for (int64_t x = 0; x < side; ++x) {
-          const uint8_t v = mark[size_t((z * side + y) * side + x)];
-          if (v)
-            update(octomap::OcTreeKey(uint16_t(int(okey[0]) - half + int(x)), uint16_t(int(okey[1]) - half + int(y)),
-                                      uint16_t(int(okey[2]) - half + int(z))),
-                   v);
-        }
+  auto update = [&](const octomap::OcTreeKey& k, uint8_t v) { tree_->updateNode(k, v == 2, false); };
+  std::sort(touched.begin(), touched.end());  // scan order (z, y, x)
+  for (const uint32_t i : touched) {
+    const int64_t x = i % side, y = (i / side) % side, z = i / (side * side);
+    update(octomap::OcTreeKey(uint16_t(int(okey[0]) - half + int(x)), uint16_t(int(okey[1]) - half + int(y)),
+                              uint16_t(int(okey[2]) - half + int(z))),
+           mark[i]);
+    mark[i] = 0;  // the volume stays all zero between calls
+  }
   for (const auto& kv : sparse)
     update(octomap::OcTreeKey(uint16_t(kv.first >> 32), uint16_t((kv.first >> 16) & 0xFFFF), uint16_t(kv.first & 0xFFFF)),
            kv.second);
-  tree_->updateInnerOccupancy();
-  tree_->prune();  // merge uniform subtrees, as the non-lazy update would have done
   touch();
 }
 

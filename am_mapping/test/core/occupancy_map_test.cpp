@@ -271,41 +271,45 @@ TEST(OccupancyMap, CopyKeepsContentAndRevision) {
 
 TEST(OccupancyMap, CloudInsertionMatchesOctomapsOwn) {
   // Points one per voxel-grid cell (the filter then keeps them as they are), some beyond
-  // the range: the tree must equal OcTree::insertPointCloud's, voxel by voxel.
+  // the range, three clouds in turn from three origins into one growing map (the marking
+  // volume is reused, the tree updated cloud by cloud): the tree must equal
+  // OcTree::insertPointCloud's, voxel by voxel, after each.
   std::mt19937 rng(17);
   std::normal_distribution<double> n01;
-  std::vector<Eigen::Vector3d> pts;
-  octomap::Pointcloud pc;
-  std::set<std::tuple<long, long, long>> used;
-  while (pts.size() < 3000) {
-    Eigen::Vector3d d(n01(rng), n01(rng), n01(rng));
-    const Eigen::Vector3d p = d.normalized() * (1.0 + 5.0 * std::abs(n01(rng)));
-    const auto cell = std::make_tuple(std::lround(std::floor(p.x() / 0.1)), std::lround(std::floor(p.y() / 0.1)),
-                                      std::lround(std::floor(p.z() / 0.1)));
-    if (!used.insert(cell).second) continue;
-    pts.push_back(p);
-    pc.push_back(float(p.x()), float(p.y()), float(p.z()));
-  }
-  const Eigen::Vector3d origin(0.05, -0.02, 0.01);
   OccupancyMap map({-12, -12, -12}, {12, 12, 12}, 0.1);
+  octomap::OcTree ref(0.1);
   CloudInsertConfig cfg;
   cfg.max_range = 4.0;
-  map.insertCloud(pts, origin, cfg);
-  octomap::OcTree ref(0.1);
-  ref.insertPointCloud(pc, octomap::point3d(0.05f, -0.02f, 0.01f), 4.0, false, false);
-  size_t compared = 0;
-  for (auto it = ref.begin_leafs(16), end = ref.end_leafs(); it != end; ++it) {
-    const octomap::OcTreeNode* ours = map.tree().search(it.getKey());
-    ASSERT_NE(ours, nullptr);
-    EXPECT_NEAR(ours->getLogOdds(), it->getLogOdds(), 1e-4);
-    ++compared;
+  const Eigen::Vector3d origins[] = {{0.05, -0.02, 0.01}, {1.33, 0.71, -0.4}, {0.05, -0.02, 0.01}};
+  for (const Eigen::Vector3d& origin : origins) {
+    std::vector<Eigen::Vector3d> pts;
+    octomap::Pointcloud pc;
+    std::set<std::tuple<long, long, long>> used;
+    while (pts.size() < 3000) {
+      Eigen::Vector3d d(n01(rng), n01(rng), n01(rng));
+      const Eigen::Vector3d p = origin + d.normalized() * (1.0 + 5.0 * std::abs(n01(rng)));
+      const auto cell = std::make_tuple(std::lround(std::floor(p.x() / 0.1)), std::lround(std::floor(p.y() / 0.1)),
+                                        std::lround(std::floor(p.z() / 0.1)));
+      if (!used.insert(cell).second) continue;
+      pts.push_back(p);
+      pc.push_back(float(p.x()), float(p.y()), float(p.z()));
+    }
+    map.insertCloud(pts, origin, cfg);
+    ref.insertPointCloud(pc, octomap::point3d(float(origin.x()), float(origin.y()), float(origin.z())), 4.0, false, false);
+    size_t compared = 0;
+    for (auto it = ref.begin_leafs(16), end = ref.end_leafs(); it != end; ++it) {
+      const octomap::OcTreeNode* ours = map.tree().search(it.getKey());
+      ASSERT_NE(ours, nullptr);
+      EXPECT_NEAR(ours->getLogOdds(), it->getLogOdds(), 1e-4);
+      ++compared;
+    }
+    for (auto it = map.tree().begin_leafs(), end = map.tree().end_leafs(); it != end; ++it) {
+      const octomap::OcTreeNode* theirs = ref.search(it.getKey());
+      ASSERT_NE(theirs, nullptr);
+      EXPECT_NEAR(theirs->getLogOdds(), it->getLogOdds(), 1e-4);
+    }
+    EXPECT_GT(compared, 10000u);
   }
-  for (auto it = map.tree().begin_leafs(), end = map.tree().end_leafs(); it != end; ++it) {
-    const octomap::OcTreeNode* theirs = ref.search(it.getKey());
-    ASSERT_NE(theirs, nullptr);
-    EXPECT_NEAR(theirs->getLogOdds(), it->getLogOdds(), 1e-4);
-  }
-  EXPECT_GT(compared, 10000u);
 }
 
 TEST(MapSpec, NonFiniteOrHugeInputIsRefused) {
