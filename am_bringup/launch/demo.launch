@@ -11,6 +11,9 @@
   <arg name="mavros_ns" default="/mavros"/>
   <arg name="dynamixel_ns" default="/dynamixel_workbench"/>
   <arg name="gui" default="true"/>
+  <!-- none | camera | lidar: the simulated onboard sensor builds the map in flight (stack.launch) -->
+  <arg name="sensing" default="none"/>
+  <arg name="world_file" default=""/>
   <arg name="rviz_config" default="$(arg rviz_dir)/demo.rviz"/>
   <!-- Send the scenario's goal once everything is up and print the outcome. -->
   <arg name="send_goal" default="false"/>
@@ -22,6 +25,8 @@
     <arg name="frame_id" value="$(arg frame_id)"/>
     <arg name="mavros_ns" value="$(arg mavros_ns)"/>
     <arg name="dynamixel_ns" value="$(arg dynamixel_ns)"/>
+    <arg name="sensing" value="$(arg sensing)"/>
+    <arg name="world_file" value="$(arg world_file)"/>
   </include>
 
   <node if="$(arg gui)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)"/>
