@@ -227,105 +227,135 @@ RowKind CoupledNlp::rowKind(int segment, int r) const {
   return RowKind::kJointLimit;
 }
 
+/// One sample of sampleRows: the channel evaluations (the persistent buffers, under the names
+/// of the flat outputs), and the hull geometry and limit normalisation that the row values
+/// leave to the row gradients.
+struct CoupledNlp::SampleState {
+  static constexpr int kLimitPairs = kLimitRows / 2;
+  SampleState(ChannelEval* ce, const am_mapping::Polyhedron& p, bool poly, int rows)
+      : x(ce[0]), v(ce[1]), a(ce[2]), y(ce[3]), yd(ce[4]), th(ce[5]), thd(ce[6]), poly(p), poly_env(poly),
+        nf(p.numFaces()), geo(rows - kLimitRows) {}
+  ChannelEval &x, &v, &a, &y, &yd, &th, &thd;
+  const am_mapping::Polyhedron& poly;
+  const bool poly_env;
+  const int nf, geo;
+  std::vector<Eigen::Vector3d> verts;
+  std::vector<Eigen::Matrix<double, 3, 2>> dv;
+  AttitudeJacobian att;
+  double lim_scale[kLimitPairs];
+  // Gradient sources of the limit rows: (channel Jacobian, row), no copies.
+  const Eigen::MatrixXd* src[kLimitPairs];
+  int srow[kLimitPairs];
+};
+
 void CoupledNlp::sampleRows(const Eigen::VectorXd& z, const SamplePoint& sp, Eigen::VectorXd* values,
                             Eigen::MatrixXd* jac, const std::vector<int>* rows) {
   const bool g = jac != nullptr;
   update(z, g);
-  const PlannerConfig& cf = setup_.config;
-  const am_mapping::Polyhedron& poly = setup_.polyhedra[sp.segment];
-  // Persistent buffers (this runs for every screened sample at every SLSQP evaluation).
-  ChannelEval &x = ce_[0], &v = ce_[1], &a = ce_[2], &y = ce_[3], &yd = ce_[4], &th = ce_[5], &thd = ce_[6];
-  channel(pos_, 0, sp.segment, sp.fraction, 0, g, &x);
-  channel(pos_, 0, sp.segment, sp.fraction, 1, g, &v);
-  channel(pos_, 0, sp.segment, sp.fraction, 2, g, &a);
-  channel(yaw_, 1, sp.segment, sp.fraction, 0, g, &y);
-  channel(yaw_, 1, sp.segment, sp.fraction, 1, g, &yd);
-  channel(joint_, 2, sp.segment, sp.fraction, 0, g, &th);
-  channel(joint_, 2, sp.segment, sp.fraction, 1, g, &thd);
   const int m = rowsPerSample(sp.segment);
+  // Persistent buffers (this runs for every screened sample at every SLSQP evaluation).
+  SampleState s(ce_, setup_.polyhedra[sp.segment], setup_.config.envelope == Envelope::kPolyhedron, m);
+  channel(pos_, 0, sp.segment, sp.fraction, 0, g, &s.x);
+  channel(pos_, 0, sp.segment, sp.fraction, 1, g, &s.v);
+  channel(pos_, 0, sp.segment, sp.fraction, 2, g, &s.a);
+  channel(yaw_, 1, sp.segment, sp.fraction, 0, g, &s.y);
+  channel(yaw_, 1, sp.segment, sp.fraction, 1, g, &s.yd);
+  channel(joint_, 2, sp.segment, sp.fraction, 0, g, &s.th);
+  channel(joint_, 2, sp.segment, sp.fraction, 1, g, &s.thd);
   values->resize(m);
-  const double margin = cf.safety_margin + setup_.sample_margin;
-  const int nf = poly.numFaces();
-  const bool poly_env = cf.envelope == Envelope::kPolyhedron;
-  const int geo = m - kLimitRows;
   // Values of every row.
-  std::vector<Eigen::Vector3d> verts;
-  std::vector<Eigen::Matrix<double, 3, 2>> dv;
-  AttitudeJacobian att;
-  if (poly_env) {
-    verts = robotHullVerticesBody(setup_.robot, th.value, g ? &dv : nullptr);
-    att = attitudeWithJacobian(a.value, y.value(0));
-    for (size_t k = 0; k < verts.size(); ++k) {
-      const Eigen::Vector3d w = x.value + att.R * verts[k];
+  envelopeRowValues(g, &s, values);
+  limitRowValues(&s, values);
+  if (!g) return;
+  limitGradientSources(&s);
+  rowGradients(s, rows, jac);
+}
+
+void CoupledNlp::envelopeRowValues(bool grad, SampleState* s, Eigen::VectorXd* values) const {
+  const PlannerConfig& cf = setup_.config;
+  const am_mapping::Polyhedron& poly = s->poly;
+  const double margin = cf.safety_margin + setup_.sample_margin;
+  const int nf = s->nf;
+  if (s->poly_env) {
+    s->verts = robotHullVerticesBody(setup_.robot, s->th.value, grad ? &s->dv : nullptr);
+    s->att = attitudeWithJacobian(s->a.value, s->y.value(0));
+    for (size_t k = 0; k < s->verts.size(); ++k) {
+      const Eigen::Vector3d w = s->x.value + s->att.R * s->verts[k];
       values->segment(static_cast<int>(k) * nf, nf) = poly.A * w - (poly.b.array() - margin).matrix();
     }
   } else {
-    values->head(nf) = poly.A * x.value - (poly.b.array() - cf.sphere_radius - margin).matrix();
+    values->head(nf) = poly.A * s->x.value - (poly.b.array() - cf.sphere_radius - margin).matrix();
   }
+}
+
+void CoupledNlp::limitRowValues(SampleState* s, Eigen::VectorXd* values) const {
   // Limit rows in pairs (+value, -value), normalised by the limit so that every row is
   // dimensionless and of order one. Joint limits are hard: sampled with a small inner margin
   // so the continuous trajectory stays inside (none where the start itself is closer).
-  const DynamicLimits& L = cf.limits;
-  double lim_scale[11];
-  double lim_val[11], lim_hi[11], lim_lo[11];
+  const DynamicLimits& L = setup_.config.limits;
+  double* lim_scale = s->lim_scale;
+  double lim_val[SampleState::kLimitPairs], lim_hi[SampleState::kLimitPairs], lim_lo[SampleState::kLimitPairs];
   int q = 0;
-  for (int d = 0; d < 3; ++d, ++q) lim_val[q] = v.value(d), lim_hi[q] = L.v_max(d), lim_lo[q] = -L.v_max(d), lim_scale[q] = L.v_max(d);
-  for (int d = 0; d < 3; ++d, ++q) lim_val[q] = a.value(d), lim_hi[q] = L.a_max(d), lim_lo[q] = -L.a_max(d), lim_scale[q] = L.a_max(d);
-  lim_val[q] = yd.value(0), lim_hi[q] = L.yaw_rate_max, lim_lo[q] = -L.yaw_rate_max, lim_scale[q] = L.yaw_rate_max, ++q;
+  for (int d = 0; d < 3; ++d, ++q) lim_val[q] = s->v.value(d), lim_hi[q] = L.v_max(d), lim_lo[q] = -L.v_max(d), lim_scale[q] = L.v_max(d);
+  for (int d = 0; d < 3; ++d, ++q) lim_val[q] = s->a.value(d), lim_hi[q] = L.a_max(d), lim_lo[q] = -L.a_max(d), lim_scale[q] = L.a_max(d);
+  lim_val[q] = s->yd.value(0), lim_hi[q] = L.yaw_rate_max, lim_lo[q] = -L.yaw_rate_max, lim_scale[q] = L.yaw_rate_max, ++q;
   for (int d = 0; d < 2; ++d, ++q)
-    lim_val[q] = thd.value(d), lim_hi[q] = L.joint_rate_max(d), lim_lo[q] = -L.joint_rate_max(d), lim_scale[q] = L.joint_rate_max(d);
+    lim_val[q] = s->thd.value(d), lim_hi[q] = L.joint_rate_max(d), lim_lo[q] = -L.joint_rate_max(d), lim_scale[q] = L.joint_rate_max(d);
   for (int d = 0; d < 2; ++d, ++q) {
     const double q0 = setup_.start.joints(d);
-    lim_val[q] = th.value(d);
+    lim_val[q] = s->th.value(d);
     lim_hi[q] = setup_.robot.joint_max(d) - std::clamp(0.5 * (setup_.robot.joint_max(d) - q0), 0.0, 2e-3);
     lim_lo[q] = setup_.robot.joint_min(d) + std::clamp(0.5 * (q0 - setup_.robot.joint_min(d)), 0.0, 2e-3);
     lim_scale[q] = 1.0;
   }
-  for (int k = 0; k < 11; ++k) {
+  const int geo = s->geo;
+  for (int k = 0; k < SampleState::kLimitPairs; ++k) {
     (*values)(geo + 2 * k) = (lim_val[k] - lim_hi[k]) / lim_scale[k];
     (*values)(geo + 2 * k + 1) = (lim_lo[k] - lim_val[k]) / lim_scale[k];
   }
-  if (!g) return;
-  // Gradient sources of the limit rows: (channel Jacobian, row), no copies.
-  const Eigen::MatrixXd* src[11];
-  int srow[11];
-  {
-    int k = 0;
-    for (int d = 0; d < 3; ++d, ++k) src[k] = &v.jac, srow[k] = d;
-    for (int d = 0; d < 3; ++d, ++k) src[k] = &a.jac, srow[k] = d;
-    src[k] = &yd.jac, srow[k] = 0, ++k;
-    for (int d = 0; d < 2; ++d, ++k) src[k] = &thd.jac, srow[k] = d;
-    for (int d = 0; d < 2; ++d, ++k) src[k] = &th.jac, srow[k] = d;
-  }
+}
+
+void CoupledNlp::limitGradientSources(SampleState* s) {
+  int k = 0;
+  for (int d = 0; d < 3; ++d, ++k) s->src[k] = &s->v.jac, s->srow[k] = d;
+  for (int d = 0; d < 3; ++d, ++k) s->src[k] = &s->a.jac, s->srow[k] = d;
+  s->src[k] = &s->yd.jac, s->srow[k] = 0, ++k;
+  for (int d = 0; d < 2; ++d, ++k) s->src[k] = &s->thd.jac, s->srow[k] = d;
+  for (int d = 0; d < 2; ++d, ++k) s->src[k] = &s->th.jac, s->srow[k] = d;
+}
+
+void CoupledNlp::rowGradients(const SampleState& s, const std::vector<int>* rows, Eigen::MatrixXd* jac) {
+  const int geo = s.geo, nf = s.nf;
   // d(world vertex)/dz, lazily per needed vertex, in persistent buffers.
   std::vector<Eigen::MatrixXd>& Jw = jw_;
-  if (Jw.size() < verts.size()) Jw.resize(verts.size());
-  jw_ok_.assign(verts.size(), 0);
+  if (Jw.size() < s.verts.size()) Jw.resize(s.verts.size());
+  jw_ok_.assign(s.verts.size(), 0);
   auto rowGrad = [&](int r, auto out) {  // out: a row block of jac, written through
     if (r < geo) {
-      if (!poly_env) {
-        out = poly.A.row(r) * x.jac;
+      if (!s.poly_env) {
+        out = s.poly.A.row(r) * s.x.jac;
         return;
       }
       const int k = r / nf, f = r % nf;
       if (!jw_ok_[k]) {
         jw_ok_[k] = 1;
-        Jw[k] = x.jac;
-        for (int c = 0; c < 3; ++c) Jw[k] += (att.dR_dacc[c] * verts[k]) * a.jac.row(c);
-        Jw[k] += (att.dR_dyaw * verts[k]) * y.jac;
-        Jw[k] += (att.R * dv[k]) * th.jac;
+        Jw[k] = s.x.jac;
+        for (int c = 0; c < 3; ++c) Jw[k] += (s.att.dR_dacc[c] * s.verts[k]) * s.a.jac.row(c);
+        Jw[k] += (s.att.dR_dyaw * s.verts[k]) * s.y.jac;
+        Jw[k] += (s.att.R * s.dv[k]) * s.th.jac;
       }
-      out = poly.A.row(f) * Jw[k];
+      out = s.poly.A.row(f) * Jw[k];
       return;
     }
     const int k = (r - geo) / 2;
     const double sign = (r - geo) % 2 == 0 ? 1.0 : -1.0;
-    out = (sign / lim_scale[k]) * src[k]->row(srow[k]);
+    out = (sign / s.lim_scale[k]) * s.src[k]->row(s.srow[k]);
   };
   if (rows) {
     jac->resize(static_cast<int>(rows->size()), nz_);
     for (size_t i = 0; i < rows->size(); ++i) rowGrad((*rows)[i], jac->row(static_cast<int>(i)));
   } else {
+    const int m = geo + kLimitRows;
     jac->resize(m, nz_);
     for (int r = 0; r < m; ++r) rowGrad(r, jac->row(r));
   }
@@ -362,108 +392,167 @@ void CoupledNlp::terminalRows(const Eigen::VectorXd& z, Eigen::VectorXd* values,
   }
 }
 
-DenseCheck CoupledNlp::denseCheck(const Eigen::VectorXd& z, double dt, int segments) {
-  update(z, false);
-  DenseCheck out;
-  const PlannerConfig& cf = setup_.config;
-  const DynamicLimits& L = cf.limits;
-  const bool poly_env = cf.envelope == Envelope::kPolyhedron;
-  Eigen::Vector3d prev = setup_.start.position;
-  // Lean value-only evaluation (Horner, no allocation in the loop): this runs at 1 ms.
-  auto horner = [](const double* c, int nc, double tau, int k) {
-    double v = 0.0;
-    for (int j = nc - 1; j >= k; --j) {
-      double f = 1.0;
-      for (int m = 0; m < k; ++m) f *= static_cast<double>(j - m);
-      v = v * tau + f * c[j];
+namespace {
+
+// Lean value-only evaluation (Horner, no allocation in the loop): this runs at 1 ms.
+double horner(const double* c, int nc, double tau, int k) {
+  double v = 0.0;
+  for (int j = nc - 1; j >= k; --j) {
+    double f = 1.0;
+    for (int m = 0; m < k; ++m) f *= static_cast<double>(j - m);
+    v = v * tau + f * c[j];
+  }
+  return v;
+}
+
+/// The flat outputs and their rates at one instant of denseCheck.
+struct FlatSample {
+  Eigen::Vector3d x, v, a;
+  double yaw, yawd;
+  Eigen::Vector2d th, thd;
+};
+
+/// The coefficients of one segment of the three splines.
+struct SegmentCoeffs {
+  SegmentCoeffs(const MincoSpline& pos, const MincoSpline& yaw, const MincoSpline& joint, int i)
+      : Np(pos.numCoeffs()), Ny(yaw.numCoeffs()), Nj(joint.numCoeffs()),
+        cp(pos.coeffs().middleRows(Np * i, Np)),  // column-major: column d is contiguous
+        cy(yaw.coeffs().middleRows(Ny * i, Ny)),
+        cj(joint.coeffs().middleRows(Nj * i, Nj)) {}
+  FlatSample at(double tau) const {
+    FlatSample s;
+    for (int d = 0; d < 3; ++d) {
+      s.x(d) = horner(cp.col(d).data(), Np, tau, 0);
+      s.v(d) = horner(cp.col(d).data(), Np, tau, 1);
+      s.a(d) = horner(cp.col(d).data(), Np, tau, 2);
     }
-    return v;
-  };
-  const int Np = pos_.numCoeffs(), Ny = yaw_.numCoeffs(), Nj = joint_.numCoeffs();
-  std::vector<Eigen::Vector3d> verts(setup_.robot.body_vertices.size() + 3);
-  // Every hull vertex lies within r_hull of the CoM, whatever the attitude and joints: a face
-  // farther than r_hull + (the smallest slack so far, or the margin) from the CoM cannot lower
-  // the minimum nor be violated, so its vertex loop is skipped (and the attitude and arm
-  // kinematics too when every face is that far). The result is the same as the full loop.
-  double r_hull = setup_.robot.shoulder_offset + setup_.robot.link1_length + setup_.robot.link2_length;
-  for (const auto& bv : setup_.robot.body_vertices) r_hull = std::max(r_hull, bv.norm());
-  std::vector<double> face_dist;
-  const int checked = segments < 0 ? n_ : std::min(segments, n_);
-  for (int i = 0; i < checked; ++i) {
-    const double Ti = z(idxT(i));
+    s.yaw = horner(cy.data(), Ny, tau, 0);
+    s.yawd = horner(cy.data(), Ny, tau, 1);
+    for (int d = 0; d < 2; ++d) {
+      s.th(d) = horner(cj.col(d).data(), Nj, tau, 0);
+      s.thd(d) = horner(cj.col(d).data(), Nj, tau, 1);
+    }
+    return s;
+  }
+  const int Np, Ny, Nj;
+  const Eigen::MatrixXd cp, cy, cj;
+};
+
+/// denseCheck's pass over the segments: the running result and the reused buffers.
+class DenseChecker {
+ public:
+  DenseChecker(const NlpSetup& setup, DenseCheck* out)
+      : setup_(setup), cf_(setup.config), out_(*out), verts_(setup.robot.body_vertices.size() + 3),
+        prev_(setup.start.position) {
+    // Every hull vertex lies within r_hull of the CoM, whatever the attitude and joints: a face
+    // farther than r_hull + (the smallest slack so far, or the margin) from the CoM cannot lower
+    // the minimum nor be violated, so its vertex loop is skipped (and the attitude and arm
+    // kinematics too when every face is that far). The result is the same as the full loop.
+    r_hull_ = setup_.robot.shoulder_offset + setup_.robot.link1_length + setup_.robot.link2_length;
+    for (const auto& bv : setup_.robot.body_vertices) r_hull_ = std::max(r_hull_, bv.norm());
+  }
+
+  /// Samples segment i (duration Ti) at `steps` + 1 instants, ends included.
+  void checkSegment(int i, double Ti, int steps, const SegmentCoeffs& c) {
     const am_mapping::Polyhedron& poly = setup_.polyhedra[i];
-    const int nf = poly.numFaces();
-    const int steps = std::max(1, static_cast<int>(std::ceil(Ti / dt)));
-    Eigen::MatrixXd cp = pos_.coeffs().middleRows(Np * i, Np);  // column-major: column d is contiguous
-    Eigen::MatrixXd cy = yaw_.coeffs().middleRows(Ny * i, Ny);
-    Eigen::MatrixXd cj = joint_.coeffs().middleRows(Nj * i, Nj);
+    const bool poly_env = cf_.envelope == Envelope::kPolyhedron;
     double worst = 0.0, worst_frac = -1.0;
     for (int k = 0; k <= steps; ++k) {
       const double frac = static_cast<double>(k) / steps;
       const double tau = frac * Ti;
-      Eigen::Vector3d x, v, a;
-      for (int d = 0; d < 3; ++d) {
-        x(d) = horner(cp.col(d).data(), Np, tau, 0);
-        v(d) = horner(cp.col(d).data(), Np, tau, 1);
-        a(d) = horner(cp.col(d).data(), Np, tau, 2);
-      }
-      const double yaw = horner(cy.data(), Ny, tau, 0), yawd = horner(cy.data(), Ny, tau, 1);
-      Eigen::Vector2d th, thd;
-      for (int d = 0; d < 2; ++d) {
-        th(d) = horner(cj.col(d).data(), Nj, tau, 0);
-        thd(d) = horner(cj.col(d).data(), Nj, tau, 1);
-      }
-      double slack = 1e9;  // smallest distance of the envelope to a face (m)
-      if (poly_env) {
-        const double skip_above = r_hull + std::max(out.min_clearance, cf.safety_margin) + 1e-9;
-        face_dist.resize(static_cast<size_t>(nf));
-        bool any_near = false;
-        for (int f = 0; f < nf; ++f) {
-          face_dist[f] = poly.b(f) - (poly.A(f, 0) * x.x() + poly.A(f, 1) * x.y() + poly.A(f, 2) * x.z());
-          if (face_dist[f] < skip_above) any_near = true;
-          else slack = std::min(slack, face_dist[f] - r_hull);  // a lower bound, >= the threshold
-        }
-        if (any_near) {
-          const Eigen::Matrix3d R = attitudeFromFlatOutputs(a, yaw);
-          const ArmKinematics arm = armForwardKinematics(setup_.robot, th);
-          size_t nv = 0;
-          for (const auto& bv : setup_.robot.body_vertices) verts[nv++] = x + R * bv;
-          verts[nv++] = x + R * arm.shoulder;
-          verts[nv++] = x + R * arm.elbow;
-          verts[nv++] = x + R * arm.end_effector;
-          // Plain loops: a dynamic-size Eigen temporary here would allocate per vertex and sample.
-          for (int f = 0; f < nf; ++f) {
-            if (face_dist[f] >= skip_above) continue;
-            for (const auto& w : verts)
-              slack = std::min(slack, poly.b(f) - (poly.A(f, 0) * w.x() + poly.A(f, 1) * w.y() + poly.A(f, 2) * w.z()));
-          }
-        }
-      } else {
-        for (int f = 0; f < nf; ++f)
-          slack = std::min(slack, poly.b(f) - (poly.A(f, 0) * x.x() + poly.A(f, 1) * x.y() + poly.A(f, 2) * x.z()));
-        slack -= cf.sphere_radius;
-      }
-      out.min_clearance = std::min(out.min_clearance, slack);
-      double viol = cf.safety_margin - slack;
-      for (int d = 0; d < 3; ++d) {
-        viol = std::max(viol, std::abs(v(d)) / L.v_max(d) - 1.0);
-        viol = std::max(viol, std::abs(a(d)) / L.a_max(d) - 1.0);
-      }
-      viol = std::max(viol, std::abs(yawd) / L.yaw_rate_max - 1.0);
-      for (int d = 0; d < 2; ++d) {
-        viol = std::max(viol, std::abs(thd(d)) / L.joint_rate_max(d) - 1.0);
-        // Joint limits are hard (no 1 % tolerance): scale so 1e-6 rad counts as 5e-3.
-        viol = std::max({viol, 5e3 * (th(d) - setup_.robot.joint_max(d)), 5e3 * (setup_.robot.joint_min(d) - th(d))});
-      }
-      out.max_violation = std::max(out.max_violation, viol);
+      const FlatSample s = c.at(tau);
+      const double slack = poly_env ? polyhedronSlack(poly, s) : sphereSlack(poly, s.x);
+      out_.min_clearance = std::min(out_.min_clearance, slack);
+      const double viol = violation(s, slack);
+      out_.max_violation = std::max(out_.max_violation, viol);
       if (viol > worst) {
         worst = viol;
         worst_frac = frac;
       }
-      out.path_length += (x - prev).norm();
-      prev = x;
+      out_.path_length += (s.x - prev_).norm();
+      prev_ = s.x;
     }
-    if (worst_frac >= 0.0) out.worst.push_back({i, worst_frac});
+    if (worst_frac >= 0.0) out_.worst.push_back({i, worst_frac});
+  }
+
+ private:
+  /// Smallest distance of the hull to a face (m).
+  double polyhedronSlack(const am_mapping::Polyhedron& poly, const FlatSample& s) {
+    const Eigen::Vector3d& x = s.x;
+    const int nf = poly.numFaces();
+    double slack = 1e9;
+    const double skip_above = r_hull_ + std::max(out_.min_clearance, cf_.safety_margin) + 1e-9;
+    face_dist_.resize(static_cast<size_t>(nf));
+    bool any_near = false;
+    for (int f = 0; f < nf; ++f) {
+      face_dist_[f] = poly.b(f) - (poly.A(f, 0) * x.x() + poly.A(f, 1) * x.y() + poly.A(f, 2) * x.z());
+      if (face_dist_[f] < skip_above) any_near = true;
+      else slack = std::min(slack, face_dist_[f] - r_hull_);  // a lower bound, >= the threshold
+    }
+    if (!any_near) return slack;
+    const Eigen::Matrix3d R = attitudeFromFlatOutputs(s.a, s.yaw);
+    const ArmKinematics arm = armForwardKinematics(setup_.robot, s.th);
+    size_t nv = 0;
+    for (const auto& bv : setup_.robot.body_vertices) verts_[nv++] = x + R * bv;
+    verts_[nv++] = x + R * arm.shoulder;
+    verts_[nv++] = x + R * arm.elbow;
+    verts_[nv++] = x + R * arm.end_effector;
+    // Plain loops: a dynamic-size Eigen temporary here would allocate per vertex and sample.
+    for (int f = 0; f < nf; ++f) {
+      if (face_dist_[f] >= skip_above) continue;
+      for (const auto& w : verts_)
+        slack = std::min(slack, poly.b(f) - (poly.A(f, 0) * w.x() + poly.A(f, 1) * w.y() + poly.A(f, 2) * w.z()));
+    }
+    return slack;
+  }
+
+  /// Smallest distance of the sphere to a face (m).
+  double sphereSlack(const am_mapping::Polyhedron& poly, const Eigen::Vector3d& x) const {
+    double slack = 1e9;
+    const int nf = poly.numFaces();
+    for (int f = 0; f < nf; ++f)
+      slack = std::min(slack, poly.b(f) - (poly.A(f, 0) * x.x() + poly.A(f, 1) * x.y() + poly.A(f, 2) * x.z()));
+    slack -= cf_.sphere_radius;
+    return slack;
+  }
+
+  /// The largest normalised violation at one sample (hull m, limits fraction of limit).
+  double violation(const FlatSample& s, double slack) const {
+    const DynamicLimits& L = cf_.limits;
+    double viol = cf_.safety_margin - slack;
+    for (int d = 0; d < 3; ++d) {
+      viol = std::max(viol, std::abs(s.v(d)) / L.v_max(d) - 1.0);
+      viol = std::max(viol, std::abs(s.a(d)) / L.a_max(d) - 1.0);
+    }
+    viol = std::max(viol, std::abs(s.yawd) / L.yaw_rate_max - 1.0);
+    for (int d = 0; d < 2; ++d) {
+      viol = std::max(viol, std::abs(s.thd(d)) / L.joint_rate_max(d) - 1.0);
+      // Joint limits are hard (no 1 % tolerance): scale so 1e-6 rad counts as 5e-3.
+      viol = std::max({viol, 5e3 * (s.th(d) - setup_.robot.joint_max(d)), 5e3 * (setup_.robot.joint_min(d) - s.th(d))});
+    }
+    return viol;
+  }
+
+  const NlpSetup& setup_;
+  const PlannerConfig& cf_;
+  DenseCheck& out_;
+  double r_hull_;
+  std::vector<Eigen::Vector3d> verts_;
+  std::vector<double> face_dist_;
+  Eigen::Vector3d prev_;
+};
+
+}  // namespace
+
+DenseCheck CoupledNlp::denseCheck(const Eigen::VectorXd& z, double dt, int segments) {
+  update(z, false);
+  DenseCheck out;
+  DenseChecker checker(setup_, &out);
+  const int checked = segments < 0 ? n_ : std::min(segments, n_);
+  for (int i = 0; i < checked; ++i) {
+    const double Ti = z(idxT(i));
+    const int steps = std::max(1, static_cast<int>(std::ceil(Ti / dt)));
+    checker.checkSegment(i, Ti, steps, SegmentCoeffs(pos_, yaw_, joint_, i));
   }
   return out;
 }

@@ -123,6 +123,12 @@ class CoupledNlp {
   };
   void channel(const MincoSpline& sp, int which, int seg, double frac, int derivative, bool grad,
                ChannelEval* out) const;
+  // The steps of sampleRows (coupled_nlp.cpp), on the state of one sample.
+  struct SampleState;
+  void envelopeRowValues(bool grad, SampleState* s, Eigen::VectorXd* values) const;
+  void limitRowValues(SampleState* s, Eigen::VectorXd* values) const;
+  static void limitGradientSources(SampleState* s);
+  void rowGradients(const SampleState& s, const std::vector<int>* rows, Eigen::MatrixXd* jac);
 
   NlpSetup setup_;
   int n_, np_, nz_;
