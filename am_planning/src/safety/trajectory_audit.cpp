@@ -182,6 +182,118 @@ double hullMapSeparation(const std::vector<Eigen::Vector3d>& points, const am_ma
   return sep;
 }
 
+namespace {
+
+/// The limit ratios of one sample (velocity, acceleration, yaw rate, joint rates and limits).
+void auditLimits(const RobotConfig& robot, const DynamicLimits& L, const CoupledState& s, TrajectoryAudit* a) {
+  for (int d = 0; d < 3; ++d) {
+    a->max_velocity_ratio = std::max(a->max_velocity_ratio, std::abs(s.velocity(d)) / L.v_max(d));
+    a->max_acceleration_ratio = std::max(a->max_acceleration_ratio, std::abs(s.acceleration(d)) / L.a_max(d));
+  }
+  a->max_yaw_rate_ratio = std::max(a->max_yaw_rate_ratio, std::abs(s.yaw_rate) / L.yaw_rate_max);
+  for (int d = 0; d < 2; ++d) {
+    a->max_joint_rate_ratio = std::max(a->max_joint_rate_ratio, std::abs(s.joint_rates(d)) / L.joint_rate_max(d));
+    a->max_joint_limit_excess = std::max({a->max_joint_limit_excess, s.joints(d) - robot.joint_max(d),
+                                          robot.joint_min(d) - s.joints(d)});
+  }
+}
+
+/// The world hull of one sample, with its centroid, bounding box and bounding-sphere radius
+/// (about the centroid), for the cheap lower bounds of its separations.
+struct SampledHull {
+  SampledHull(const RobotConfig& robot, const CoupledState& s)
+      : points(robotHullWorld(robot, s)), centroid(Eigen::Vector3d::Zero()), lo(points.front()), hi(points.front()) {
+    for (const auto& p : points) {
+      centroid += p;
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    centroid /= static_cast<double>(points.size());
+    for (const auto& p : points) radius = std::max(radius, (p - centroid).norm());
+  }
+  const std::vector<Eigen::Vector3d> points;
+  Eigen::Vector3d centroid, lo, hi;
+  double radius{0.0};
+};
+
+/// The hull of the sample at t against the exact boxes.
+void auditBoxes(const std::vector<am_mapping::BoxObstacle>& boxes, const SampledHull& hull, HullAxesCache* axes,
+                double t, TrajectoryAudit* a) {
+  const double box_bound = std::max(a->min_box_separation_m, 1e-9);
+  bool hit_box = false;
+  for (const auto& b : boxes) {
+    if (b.distance(hull.centroid) - hull.radius >= box_bound || boxAxesGap(hull.points, b) >= box_bound) continue;
+    const double sep = axes->forYaw(b.yaw).separation(0.5 * (b.min + b.max), 0.5 * (b.max - b.min), box_bound);
+    if (sep < a->min_box_separation_m) {
+      a->min_box_separation_m = sep;
+      a->min_box_separation_t = t;
+    }
+    if (sep < 0.0) hit_box = true;
+  }
+  if (hit_box) {
+    if (a->box_collisions == 0) a->first_collision_t = t;
+    ++a->box_collisions;
+  }
+}
+
+/// The hull of the sample at t against the occupied voxels of the map (`grid`, or its
+/// `surface` cells while the hull centroid is free).
+void auditVoxels(const am_mapping::OccupancyMap& map, const am_mapping::VoxelGrid& grid,
+                 const am_mapping::VoxelGrid& surface, const SampledHull& hull, HullAxesCache* axes, double t,
+                 TrajectoryAudit* a) {
+  const double voxel_bound = std::max(a->min_voxel_separation_m, 1e-9);
+  if (!(grid.numCells() > 0 && map.distanceLowerBound(hull.centroid) - hull.radius < voxel_bound)) return;
+  Eigen::Vector3d where = Eigen::Vector3d::Zero();
+  const bool centroid_free = !grid.blockedAt(hull.centroid);  // out of the grid counts as blocked
+  const double sep = voxelSeparation(hull.lo, hull.hi, axes, centroid_free ? surface : grid, voxel_bound, &where);
+  if (sep < a->min_voxel_separation_m) {
+    a->min_voxel_separation_m = sep;
+    a->min_voxel_separation_t = t;
+    a->min_voxel_separation_at = where;
+  }
+  if (sep < 0.0) {
+    if (a->voxel_collisions == 0) a->first_voxel_collision_t = t;
+    ++a->voxel_collisions;
+  }
+}
+
+/// Largest deviation of the state at t = 0 from the start state.
+double startError(const CoupledState& s0, const StartState& st) {
+  return std::max({(s0.position - st.position).cwiseAbs().maxCoeff(), (s0.velocity - st.velocity).cwiseAbs().maxCoeff(),
+                   (s0.acceleration - st.acceleration).cwiseAbs().maxCoeff(), std::abs(s0.yaw - st.yaw),
+                   std::abs(s0.yaw_rate - st.yaw_rate), (s0.joints - st.joints).cwiseAbs().maxCoeff(),
+                   (s0.joint_rates - st.joint_rates).cwiseAbs().maxCoeff()});
+}
+
+/// Largest |v|, |a|, |yaw'|, |theta'| at T.
+double endRate(const CoupledTrajectory& traj, double T) {
+  // Rates at T from the last segment itself (evaluate() would return 0 past the end).
+  double tau = 0.0;
+  const int last = traj.position.locate(T, &tau);
+  auto segRate = [&](const PiecewisePolynomial& p, int deriv) {
+    const auto& c = p.segments()[last].coeffs;
+    double m = 0.0;
+    for (int d = 0; d < c.rows(); ++d) m = std::max(m, std::abs(evaluatePolynomial(c.row(d), tau, deriv)));
+    return m;
+  };
+  return std::max({segRate(traj.position, 1), segRate(traj.position, 2), segRate(traj.yaw, 1), segRate(traj.joints, 1)});
+}
+
+/// The end-effector position and direction errors at T (state sT).
+void auditGoal(const CoupledState& sT, const EeGoal& goal, TrajectoryAudit* a) {
+  a->ee_position_error = (sT.ee_position - goal.position).norm();
+  if (goal.mode == DirectionMode::kFixed) {
+    const double c = std::clamp(sT.ee_direction.normalized().dot(goal.direction.normalized()), -1.0, 1.0);
+    a->ee_direction_error_deg = std::acos(c) * 180.0 / M_PI;
+  } else if (goal.mode == DirectionMode::kRange) {
+    for (int c = 0; c < 3; ++c)
+      a->ee_direction_range_excess = std::max({a->ee_direction_range_excess, sT.ee_direction(c) - goal.direction_max(c),
+                                               goal.direction_min(c) - sT.ee_direction(c)});
+  }
+}
+
+}  // namespace
+
 TrajectoryAudit auditTrajectory(const RobotConfig& robot, const DynamicLimits& L, const PlanRequest& req,
                                 const CoupledTrajectory& traj, const AuditGeometry& geo, double dt) {
   TrajectoryAudit a;
@@ -199,93 +311,24 @@ TrajectoryAudit auditTrajectory(const RobotConfig& robot, const DynamicLimits& L
     const double t = std::min(T, k * dt);
     const CoupledState s = traj.sample(robot, t);
     ++a.samples;
-    for (int d = 0; d < 3; ++d) {
-      a.max_velocity_ratio = std::max(a.max_velocity_ratio, std::abs(s.velocity(d)) / L.v_max(d));
-      a.max_acceleration_ratio = std::max(a.max_acceleration_ratio, std::abs(s.acceleration(d)) / L.a_max(d));
-    }
-    a.max_yaw_rate_ratio = std::max(a.max_yaw_rate_ratio, std::abs(s.yaw_rate) / L.yaw_rate_max);
-    for (int d = 0; d < 2; ++d) {
-      a.max_joint_rate_ratio = std::max(a.max_joint_rate_ratio, std::abs(s.joint_rates(d)) / L.joint_rate_max(d));
-      a.max_joint_limit_excess = std::max({a.max_joint_limit_excess, s.joints(d) - robot.joint_max(d),
-                                           robot.joint_min(d) - s.joints(d)});
-    }
+    auditLimits(robot, L, s, &a);
     a.path_length += (s.position - prev).norm();
     prev = s.position;
-    const std::vector<Eigen::Vector3d> hull = robotHullWorld(robot, s);
-    Eigen::Vector3d centroid = Eigen::Vector3d::Zero(), lo = hull.front(), hi = hull.front();
-    for (const auto& p : hull) {
-      centroid += p;
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-    centroid /= static_cast<double>(hull.size());
-    double radius = 0.0;
-    for (const auto& p : hull) radius = std::max(radius, (p - centroid).norm());
-    HullAxesCache axes(hull);
+    const SampledHull hull(robot, s);
+    HullAxesCache axes(hull.points);
     // Only separations below the smallest seen so far (but at least 0, so that every sample
     // in contact is counted) matter: larger ones are cut short by cheap lower bounds first
     // (bounding sphere, box axes, the distance transform), exact axes only near the minimum.
-    const double box_bound = std::max(a.min_box_separation_m, 1e-9);
-    bool hit_box = false;
-    for (const auto& b : geo.boxes) {
-      if (b.distance(centroid) - radius >= box_bound || boxAxesGap(hull, b) >= box_bound) continue;
-      const double sep = axes.forYaw(b.yaw).separation(0.5 * (b.min + b.max), 0.5 * (b.max - b.min), box_bound);
-      if (sep < a.min_box_separation_m) {
-        a.min_box_separation_m = sep;
-        a.min_box_separation_t = t;
-      }
-      if (sep < 0.0) hit_box = true;
-    }
-    if (hit_box) {
-      if (a.box_collisions == 0) a.first_collision_t = t;
-      ++a.box_collisions;
-    }
+    auditBoxes(geo.boxes, hull, &axes, t, &a);
     if (geo.map) {
-      const Eigen::Vector3d out = (geo.map->boundsMin() - lo).cwiseMax(hi - geo.map->boundsMax());
+      const Eigen::Vector3d out = (geo.map->boundsMin() - hull.lo).cwiseMax(hull.hi - geo.map->boundsMax());
       a.max_bounds_excess = std::max(a.max_bounds_excess, out.maxCoeff());
     }
-    const double voxel_bound = std::max(a.min_voxel_separation_m, 1e-9);
-    if (grid && grid->numCells() > 0 && geo.map->distanceLowerBound(centroid) - radius < voxel_bound) {
-      Eigen::Vector3d where = Eigen::Vector3d::Zero();
-      const bool centroid_free = !grid->blockedAt(centroid);  // out of the grid counts as blocked
-      const double sep = voxelSeparation(lo, hi, &axes, centroid_free ? *surface : *grid, voxel_bound, &where);
-      if (sep < a.min_voxel_separation_m) {
-        a.min_voxel_separation_m = sep;
-        a.min_voxel_separation_t = t;
-        a.min_voxel_separation_at = where;
-      }
-      if (sep < 0.0) {
-        if (a.voxel_collisions == 0) a.first_voxel_collision_t = t;
-        ++a.voxel_collisions;
-      }
-    }
+    if (grid) auditVoxels(*geo.map, *grid, *surface, hull, &axes, t, &a);
   }
-  const CoupledState s0 = traj.sample(robot, 0.0);
-  const StartState& st = req.start;
-  a.start_error = std::max({(s0.position - st.position).cwiseAbs().maxCoeff(), (s0.velocity - st.velocity).cwiseAbs().maxCoeff(),
-                            (s0.acceleration - st.acceleration).cwiseAbs().maxCoeff(), std::abs(s0.yaw - st.yaw),
-                            std::abs(s0.yaw_rate - st.yaw_rate), (s0.joints - st.joints).cwiseAbs().maxCoeff(),
-                            (s0.joint_rates - st.joint_rates).cwiseAbs().maxCoeff()});
-  // Rates at T from the last segment itself (evaluate() would return 0 past the end).
-  double tau = 0.0;
-  const int last = traj.position.locate(T, &tau);
-  auto segRate = [&](const PiecewisePolynomial& p, int deriv) {
-    const auto& c = p.segments()[last].coeffs;
-    double m = 0.0;
-    for (int d = 0; d < c.rows(); ++d) m = std::max(m, std::abs(evaluatePolynomial(c.row(d), tau, deriv)));
-    return m;
-  };
-  a.end_rate = std::max({segRate(traj.position, 1), segRate(traj.position, 2), segRate(traj.yaw, 1), segRate(traj.joints, 1)});
-  const CoupledState sT = traj.sample(robot, T);
-  a.ee_position_error = (sT.ee_position - req.goal.position).norm();
-  if (req.goal.mode == DirectionMode::kFixed) {
-    const double c = std::clamp(sT.ee_direction.normalized().dot(req.goal.direction.normalized()), -1.0, 1.0);
-    a.ee_direction_error_deg = std::acos(c) * 180.0 / M_PI;
-  } else if (req.goal.mode == DirectionMode::kRange) {
-    for (int c = 0; c < 3; ++c)
-      a.ee_direction_range_excess = std::max({a.ee_direction_range_excess, sT.ee_direction(c) - req.goal.direction_max(c),
-                                              req.goal.direction_min(c) - sT.ee_direction(c)});
-  }
+  a.start_error = startError(traj.sample(robot, 0.0), req.start);
+  a.end_rate = endRate(traj, T);
+  auditGoal(traj.sample(robot, T), req.goal, &a);
   return a;
 }
 
