@@ -304,12 +304,8 @@ class PlanningNodelet : public nodelet::Nodelet {
 
   Reply solve(Job& job) {
     const ros::Time begin = ros::Time::now();
-    auto fail = [&](uint8_t status, const std::string& why) {
-      NODELET_WARN_STREAM(getName() << ": goal " << job.goal_id << " failed: " << why);
-      return Reply{failureResult(job.goal_id, status, why, config_.frame_id, ros::Time::now()), {}};
-    };
     std::string why;
-    if (!toPlanningFrame(&job.request, &why)) return fail(am_msgs::PlanResult::INVALID_REQUEST, why);
+    if (!toPlanningFrame(&job.request, &why)) return failure(job, am_msgs::PlanResult::INVALID_REQUEST, why);
 
     MeasuredState measured;
     BridgeReport bridge;
@@ -318,15 +314,8 @@ class PlanningNodelet : public nodelet::Nodelet {
       measured = state_;
       bridge = bridge_report_;
     }
-    if (!measured.has_odom || !measured.has_joints)
-      return fail(kStatusNoState, std::string("no ") + (measured.has_odom ? "joint state on " : "odometry on ") +
-                                      (measured.has_odom ? config_.joint_state_topic : config_.odom_topic) + " yet");
-    const double odom_age = (begin - measured.odom_stamp).toSec();
-    const double joints_age = (begin - measured.joints_stamp).toSec();
-    if (odom_age > config_.state_timeout || joints_age > config_.state_timeout)
-      return fail(kStatusNoState, "stale state: odometry " + std::to_string(odom_age) + " s, joint states " +
-                                      std::to_string(joints_age) + " s old (state_timeout " +
-                                      std::to_string(config_.state_timeout) + " s)");
+    const std::string state_problem = stateProblem(measured, begin);
+    if (!state_problem.empty()) return failure(job, kStatusNoState, state_problem);
 
     if (!measured.odom_frame.empty() && measured.odom_frame != config_.frame_id)
       NODELET_WARN_STREAM_THROTTLE(10.0, getName() << ": odometry is in frame '" << measured.odom_frame
@@ -339,23 +328,14 @@ class PlanningNodelet : public nodelet::Nodelet {
     if (!start.note.empty()) NODELET_WARN_STREAM(getName() << ": " << start.note);
     const CoupledPlanner* chosen = planners_[job.request.envelope == Envelope::kSphere ? 1 : 0].get();
     if (job.goal_from_start && !(chosen = job.goal_from_start(start, &job.request, &why)))
-      return fail(am_msgs::PlanResult::INVALID_REQUEST, why);
+      return failure(job, am_msgs::PlanResult::INVALID_REQUEST, why);
 
     PlanRequest request;
     request.start = start.start;
     request.goal = job.request.goal;
-    const CoupledPlanner& planner = *chosen;
     PlanResult result;
-    {
-      const am_mapping::SharedMap::ReadHandle map = shared_map_->read();  // shared lock, no copy
-      if (!map) return fail(kStatusNoMap, "no map in shared map '" + config_.shared_map_name + "' yet");
-      try {
-        result = planner.plan(request, *map);
-      } catch (const std::exception& e) {
-        result.status = PlanStatus::kSolverFailure;
-        result.reason = std::string("planner threw: ") + e.what();
-      }
-    }
+    if (!planOnSharedMap(*chosen, request, &result))
+      return failure(job, kStatusNoMap, "no map in shared map '" + config_.shared_map_name + "' yet");
     const ros::Time done = ros::Time::now();
     Reply reply;
     reply.result = resultToMsg(job.goal_id, result, config_.robot, config_.frame_id, done);
@@ -367,6 +347,45 @@ class PlanningNodelet : public nodelet::Nodelet {
       if (!active_.valid) markers_pub_.publish(goalOnlyMarkers(job.request.goal, config_.viz, config_.frame_id, done));
       return reply;
     }
+    return deliver(job, result, start, begin, t0, done, std::move(reply));
+  }
+
+  Reply failure(const Job& job, uint8_t status, const std::string& why) {
+    NODELET_WARN_STREAM(getName() << ": goal " << job.goal_id << " failed: " << why);
+    return Reply{failureResult(job.goal_id, status, why, config_.frame_id, ros::Time::now()), {}};
+  }
+
+  /// Empty when the measured state is complete and fresh at `now`, else what is wrong with it.
+  std::string stateProblem(const MeasuredState& measured, const ros::Time& now) const {
+    if (!measured.has_odom || !measured.has_joints)
+      return std::string("no ") + (measured.has_odom ? "joint state on " : "odometry on ") +
+             (measured.has_odom ? config_.joint_state_topic : config_.odom_topic) + " yet";
+    const double odom_age = (now - measured.odom_stamp).toSec();
+    const double joints_age = (now - measured.joints_stamp).toSec();
+    if (odom_age > config_.state_timeout || joints_age > config_.state_timeout)
+      return "stale state: odometry " + std::to_string(odom_age) + " s, joint states " + std::to_string(joints_age) +
+             " s old (state_timeout " + std::to_string(config_.state_timeout) + " s)";
+    return "";
+  }
+
+  /// Plans on the shared map under its shared lock; false when there is no map yet.
+  bool planOnSharedMap(const CoupledPlanner& planner, const PlanRequest& request, PlanResult* result) {
+    const am_mapping::SharedMap::ReadHandle map = shared_map_->read();  // shared lock, no copy
+    if (!map) return false;
+    try {
+      *result = planner.plan(request, *map);
+    } catch (const std::exception& e) {
+      result->status = PlanStatus::kSolverFailure;
+      result->reason = std::string("planner threw: ") + e.what();
+    }
+    return true;
+  }
+
+  /// A successful plan (solved from `begin` to `done`, its start state sampled at t0): stamped,
+  /// sent to the bridge when the job executes, and drawn; a replan in flight that ended too
+  /// late is refused.
+  Reply deliver(const Job& job, const PlanResult& result, const StartChoice& start, const ros::Time& begin,
+                const ros::Time& t0, const ros::Time& done, Reply reply) {
     // Continuity: a replan in flight must start exactly at t0, where its start state was
     // sampled; a plan from rest may be shifted to start a little after the solve ends.
     ros::Time stamp = t0;
