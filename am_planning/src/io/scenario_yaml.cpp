@@ -55,6 +55,54 @@ void parsePlanner(const YAML::Node& node, const std::string& where, PlannerConfi
   }
 }
 
+void parseStart(const YAML::Node& s, const std::string& where, const RobotConfig& robot, StartState* st) {
+  rejectUnknownKeys(s, {"position", "yaw", "joints", "velocity", "acceleration", "yaw_rate", "joint_rates"}, where, "start");
+  st->position = vec(s["position"], 3, where, "start.position");
+  st->yaw = number(s["yaw"], where, "start.yaw");
+  st->joints = vec(s["joints"], 2, where, "start.joints");
+  if (s["velocity"]) st->velocity = vec(s["velocity"], 3, where, "start.velocity");
+  if (s["acceleration"]) st->acceleration = vec(s["acceleration"], 3, where, "start.acceleration");
+  if (s["yaw_rate"]) st->yaw_rate = number(s["yaw_rate"], where, "start.yaw_rate");
+  if (s["joint_rates"]) st->joint_rates = vec(s["joint_rates"], 2, where, "start.joint_rates");
+  for (int d = 0; d < 2; ++d)
+    if (st->joints(d) < robot.joint_min(d) || st->joints(d) > robot.joint_max(d))
+      fail(where, "start.joints[" + std::to_string(d) + "]",
+           "value " + std::to_string(st->joints(d)) + " is outside the joint limits");
+}
+
+void parseGoal(const YAML::Node& g, const std::string& where, EeGoal* goal) {
+  rejectUnknownKeys(g, {"ee_position", "ee_direction", "ee_direction_range"}, where, "goal");
+  goal->position = vec(g["ee_position"], 3, where, "goal.ee_position");
+  if (g["ee_direction"] && g["ee_direction_range"])
+    fail(where, "goal.ee_direction_range", "cannot be given together with goal.ee_direction");
+  if (g["ee_direction"]) {
+    const Eigen::Vector3d a = vec(g["ee_direction"], 3, where, "goal.ee_direction");
+    if (!(a.norm() > 1e-9)) fail(where, "goal.ee_direction", "value " + show(g["ee_direction"]) + " has zero length");
+    if (std::abs(a.norm() - 1.0) > 1e-3)
+      fail(where, "goal.ee_direction", "value " + show(g["ee_direction"]) + " is not a unit vector");
+    goal->mode = DirectionMode::kFixed;
+    goal->direction = a.normalized();
+  } else if (g["ee_direction_range"]) {
+    const YAML::Node r = g["ee_direction_range"];
+    rejectUnknownKeys(r, {"min", "max"}, where, "goal.ee_direction_range");
+    goal->mode = DirectionMode::kRange;
+    goal->direction_min = vec(r["min"], 3, where, "goal.ee_direction_range.min");
+    goal->direction_max = vec(r["max"], 3, where, "goal.ee_direction_range.max");
+    for (int c = 0; c < 3; ++c)
+      if (goal->direction_min(c) > goal->direction_max(c))
+        fail(where, "goal.ee_direction_range.min[" + std::to_string(c) + "]",
+             "value " + std::to_string(goal->direction_min(c)) + " exceeds max " + std::to_string(goal->direction_max(c)));
+  }
+}
+
+void parseLimits(const YAML::Node& l, const std::string& where, DynamicLimits* limits) {
+  rejectUnknownKeys(l, {"v_max", "a_max", "yaw_rate_max", "joint_rate_max"}, where, "limits");
+  if (l["v_max"]) limits->v_max = vec(l["v_max"], 3, where, "limits.v_max");
+  if (l["a_max"]) limits->a_max = vec(l["a_max"], 3, where, "limits.a_max");
+  if (l["yaw_rate_max"]) limits->yaw_rate_max = number(l["yaw_rate_max"], where, "limits.yaw_rate_max");
+  if (l["joint_rate_max"]) limits->joint_rate_max = vec(l["joint_rate_max"], 2, where, "limits.joint_rate_max");
+}
+
 }  // namespace
 
 Scenario loadScenario(const std::string& file) {
@@ -77,58 +125,13 @@ Scenario loadScenario(const std::string& file) {
     const std::string rf = root["robot"].Scalar();
     sc.robot = loadRobotConfig(!rf.empty() && rf[0] == '/' ? rf : base_dir + "/" + rf);
   }
-  // start
   if (!root["start"]) fail(where, "start", "is required");
-  const YAML::Node s = root["start"];
-  rejectUnknownKeys(s, {"position", "yaw", "joints", "velocity", "acceleration", "yaw_rate", "joint_rates"}, where, "start");
-  StartState& st = sc.request.start;
-  st.position = vec(s["position"], 3, where, "start.position");
-  st.yaw = number(s["yaw"], where, "start.yaw");
-  st.joints = vec(s["joints"], 2, where, "start.joints");
-  if (s["velocity"]) st.velocity = vec(s["velocity"], 3, where, "start.velocity");
-  if (s["acceleration"]) st.acceleration = vec(s["acceleration"], 3, where, "start.acceleration");
-  if (s["yaw_rate"]) st.yaw_rate = number(s["yaw_rate"], where, "start.yaw_rate");
-  if (s["joint_rates"]) st.joint_rates = vec(s["joint_rates"], 2, where, "start.joint_rates");
-  for (int d = 0; d < 2; ++d)
-    if (st.joints(d) < sc.robot.joint_min(d) || st.joints(d) > sc.robot.joint_max(d))
-      fail(where, "start.joints[" + std::to_string(d) + "]",
-           "value " + std::to_string(st.joints(d)) + " is outside the joint limits");
-  // goal
+  parseStart(root["start"], where, sc.robot, &sc.request.start);
   if (!root["goal"]) fail(where, "goal", "is required");
-  const YAML::Node g = root["goal"];
-  rejectUnknownKeys(g, {"ee_position", "ee_direction", "ee_direction_range"}, where, "goal");
-  EeGoal& goal = sc.request.goal;
-  goal.position = vec(g["ee_position"], 3, where, "goal.ee_position");
-  if (g["ee_direction"] && g["ee_direction_range"])
-    fail(where, "goal.ee_direction_range", "cannot be given together with goal.ee_direction");
-  if (g["ee_direction"]) {
-    const Eigen::Vector3d a = vec(g["ee_direction"], 3, where, "goal.ee_direction");
-    if (!(a.norm() > 1e-9)) fail(where, "goal.ee_direction", "value " + show(g["ee_direction"]) + " has zero length");
-    if (std::abs(a.norm() - 1.0) > 1e-3)
-      fail(where, "goal.ee_direction", "value " + show(g["ee_direction"]) + " is not a unit vector");
-    goal.mode = DirectionMode::kFixed;
-    goal.direction = a.normalized();
-  } else if (g["ee_direction_range"]) {
-    const YAML::Node r = g["ee_direction_range"];
-    rejectUnknownKeys(r, {"min", "max"}, where, "goal.ee_direction_range");
-    goal.mode = DirectionMode::kRange;
-    goal.direction_min = vec(r["min"], 3, where, "goal.ee_direction_range.min");
-    goal.direction_max = vec(r["max"], 3, where, "goal.ee_direction_range.max");
-    for (int c = 0; c < 3; ++c)
-      if (goal.direction_min(c) > goal.direction_max(c))
-        fail(where, "goal.ee_direction_range.min[" + std::to_string(c) + "]",
-             "value " + std::to_string(goal.direction_min(c)) + " exceeds max " + std::to_string(goal.direction_max(c)));
-  }
+  parseGoal(root["goal"], where, &sc.request.goal);
   // limits and weights
   PlannerConfig& pc = sc.planner;
-  if (root["limits"]) {
-    const YAML::Node l = root["limits"];
-    rejectUnknownKeys(l, {"v_max", "a_max", "yaw_rate_max", "joint_rate_max"}, where, "limits");
-    if (l["v_max"]) pc.limits.v_max = vec(l["v_max"], 3, where, "limits.v_max");
-    if (l["a_max"]) pc.limits.a_max = vec(l["a_max"], 3, where, "limits.a_max");
-    if (l["yaw_rate_max"]) pc.limits.yaw_rate_max = number(l["yaw_rate_max"], where, "limits.yaw_rate_max");
-    if (l["joint_rate_max"]) pc.limits.joint_rate_max = vec(l["joint_rate_max"], 2, where, "limits.joint_rate_max");
-  }
+  if (root["limits"]) parseLimits(root["limits"], where, &pc.limits);
   if (root["weights"]) {
     const Eigen::VectorXd w = vec(root["weights"], 4, where, "weights");
     pc.weights = {w(0), w(1), w(2), w(3)};
