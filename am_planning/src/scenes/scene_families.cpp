@@ -253,99 +253,132 @@ RecessScene bayScene(double W, double H, double D, double X, double zb, bool bac
   return r;
 }
 
+const char* recessFamily(RecessKind kind) {
+  return kind == RecessKind::kShelfBay   ? "recess"
+         : kind == RecessKind::kDeepBay  ? "recess_deep"
+         : kind == RecessKind::kWallHole ? "recess_hole"
+                                         : "recess_table";
+}
+
+/// One random recess in its scene frame, with the arm the robot reaches into it with.
+struct RecessDraw {
+  Frame f;
+  RecessScene rs;
+  Eigen::Vector2d joints;
+  Eigen::Vector3d pee;  ///< the end effector in the body frame
+  // Arm straight out (theta1 + theta2 = 0: horizontal approach along the body x axis).
+  void straightArm(const RobotConfig& robot, double th1) {
+    joints = Eigen::Vector2d(th1, -th1);
+    pee = armForwardKinematics(robot, joints).end_effector;
+  }
+};
+
+void drawShelfBay(const FamilyConfig& cfg, Rng& rng, RecessDraw* d) {
+  const double W = uni(rng, 0.45, 0.9), H = uni(rng, 0.3, 0.6), D = uni(rng, 0.3, 0.6), e = uni(rng, 0.0, 0.2);
+  d->f.heading = 0.5 * M_PI * std::uniform_int_distribution<int>(0, 3)(rng);
+  const double zb = uni(rng, 0.6, 1.4);
+  d->rs = bayScene(W, H, D, D + 0.4, zb, true);
+  d->straightArm(cfg.robot, uni(rng, 0.4, 0.8));
+  const double zee = zb + 0.5 * H + 0.5 * d->pee.z();  // EE .. rotor plane centred in the bay
+  d->rs.ee = Eigen::Vector3d(e, uni(rng, -0.1, 0.1) * W, zee);
+  d->rs.label = fmt("bay %.2fx%.2fx%.2f m, EE %.2f m in", W, H, D, e);
+}
+
+/// The opening the level hull enters (local y and z extents ylim, zlim): W x H, at least
+/// w_min x h_min; the end effector e inside.
+struct Opening {
+  Eigen::Vector2d ylim, zlim;
+  double w_min, h_min, W, H, e;
+};
+
+void drawUnderTable(Rng& rng, const Opening& o, double pad, RecessDraw* d) {
+  // A table top (0.05 m thick) on four legs; the robot flies under it at 0.45-0.8 m, the
+  // EE e inside its edge, the hull top (H - h_min) + clearance + one voxel under the top.
+  const double Wt = std::max(1.2, o.W + 0.3), Dt = uni(rng, 0.8, 1.2);
+  const double zbody = uni(rng, 0.45, 0.8);
+  const double zt = zbody + o.zlim(1) + 0.5 * pad + (o.H - o.h_min);
+  const double leg = 0.05;
+  RecessScene& rs = d->rs;
+  rs.boxes = {{{0, -Wt / 2, zt}, {Dt, Wt / 2, zt + 0.05}},
+              {{0, -Wt / 2, -0.2}, {leg, -Wt / 2 + leg, zt}},
+              {{0, Wt / 2 - leg, -0.2}, {leg, Wt / 2, zt}},
+              {{Dt - leg, -Wt / 2, -0.2}, {Dt, -Wt / 2 + leg, zt}},
+              {{Dt - leg, Wt / 2 - leg, -0.2}, {Dt, Wt / 2, zt}}};
+  rs.lmax = Eigen::Vector3d(Dt + 1.0, 2.0, 2.6);
+  rs.ee = Eigen::Vector3d(o.e, uni(rng, -0.1, 0.1), zbody + d->pee.z());
+  rs.label = fmt("table %.2fx%.2f m top at %.2f m, EE %.2f m in", Wt, Dt, zt, o.e);
+}
+
+void drawDeepBayOrHole(Rng& rng, const Opening& o, bool hole, RecessDraw* d) {
+  const double W = o.W, H = o.H, e = o.e;
+  const double D = hole ? e + uni(rng, 0.2, 0.5) : e + uni(rng, 0.2, 0.35);
+  const double zb = uni(rng, 0.6, 1.2);
+  d->rs = bayScene(W, H, D, hole ? D : D + 0.4, zb, !hole);
+  if (hole) d->rs.lmax.x() = D + 1.5;  // room behind the wall
+  const double zc = zb + 0.5 * H - 0.5 * (o.zlim(0) + o.zlim(1));  // hull centred in the opening
+  d->rs.ee = Eigen::Vector3d(e, uni(rng, -0.3, 0.3) * (W - o.w_min), zc + d->pee.z());
+  d->rs.label = fmt(hole ? "hole %.2fx%.2f m in a %.2f m wall, EE %.2f m in" : "deep bay %.2fx%.2fx%.2f m, EE %.2f m in",
+                    W, H, D, e);
+}
+
+void drawOpening(const FamilyConfig& cfg, Rng& rng, RecessKind kind, double sweep, double pad, RecessDraw* d) {
+  // The hull enters the opening: sizes from generous (sweep 0) to the smallest the level
+  // hull passes with the clearance + one voxel each side (sweep 1); EE 0.2-0.45 m inside.
+  d->f.heading = 0.5 * M_PI * std::uniform_int_distribution<int>(0, 3)(rng);
+  d->straightArm(cfg.robot, uni(rng, 0.4, 0.8));
+  Opening o;
+  crossSection(cfg.robot, 0.0, d->joints, &o.ylim, &o.zlim);
+  const double sw = std::clamp(sweep + uni(rng, -0.05, 0.05), 0.0, 1.0);
+  o.w_min = o.ylim(1) - o.ylim(0) + pad;
+  o.h_min = o.zlim(1) - o.zlim(0) + pad;
+  o.W = o.w_min + (1.0 - sw) * 0.4;
+  o.H = o.h_min + (1.0 - std::clamp(sweep + uni(rng, -0.05, 0.05), 0.0, 1.0)) * 0.3;
+  o.e = uni(rng, 0.2, 0.45);
+  if (kind == RecessKind::kUnderTable) drawUnderTable(rng, o, pad, d);
+  else drawDeepBayOrHole(rng, o, kind == RecessKind::kWallHole, d);
+}
+
+/// The goal direction's range (range_direction) or fixed direction, in the label too.
+void setRecessDirection(bool range_direction, SceneInstance* s) {
+  if (range_direction) {
+    // Along the heading within [0.8, 1]; the other two components within +-0.4.
+    const Eigen::Vector3d a = s->request.goal.direction;
+    for (int c = 0; c < 3; ++c) {
+      const bool along = std::abs(a(c)) > 0.5;
+      s->request.goal.direction_min(c) = along ? (a(c) > 0 ? 0.8 : -1.0) : -0.4;
+      s->request.goal.direction_max(c) = along ? (a(c) > 0 ? 1.0 : -0.8) : 0.4;
+    }
+    s->label += ", range";
+  } else {
+    s->label += ", fixed";
+  }
+}
+
 }  // namespace
 
 SceneInstance makeRecess(const FamilyConfig& cfg, uint32_t seed, bool range_direction, RecessKind kind, double sweep) {
   Rng rng(seed);
   const double pad = 2.0 * (cfg.clearance + cfg.resolution) + 0.02;
   for (int attempt = 0; attempt < cfg.max_attempts; ++attempt) {
-    SceneInstance s = blank(kind == RecessKind::kShelfBay   ? "recess"
-                            : kind == RecessKind::kDeepBay  ? "recess_deep"
-                            : kind == RecessKind::kWallHole ? "recess_hole"
-                                                            : "recess_table",
-                            seed, cfg);
-    Frame f;
-    RecessScene rs;
-    Eigen::Vector2d joints;
-    Eigen::Vector3d pee;
-    // Arm straight out (theta1 + theta2 = 0: horizontal approach along the body x axis).
-    auto straightArm = [&](double th1) {
-      joints = Eigen::Vector2d(th1, -th1);
-      pee = armForwardKinematics(cfg.robot, joints).end_effector;
-    };
-    if (kind == RecessKind::kShelfBay) {
-      const double W = uni(rng, 0.45, 0.9), H = uni(rng, 0.3, 0.6), D = uni(rng, 0.3, 0.6), e = uni(rng, 0.0, 0.2);
-      f.heading = 0.5 * M_PI * std::uniform_int_distribution<int>(0, 3)(rng);
-      const double zb = uni(rng, 0.6, 1.4);
-      rs = bayScene(W, H, D, D + 0.4, zb, true);
-      straightArm(uni(rng, 0.4, 0.8));
-      const double zee = zb + 0.5 * H + 0.5 * pee.z();  // EE .. rotor plane centred in the bay
-      rs.ee = Eigen::Vector3d(e, uni(rng, -0.1, 0.1) * W, zee);
-      rs.label = fmt("bay %.2fx%.2fx%.2f m, EE %.2f m in", W, H, D, e);
-    } else {
-      // The hull enters the opening: sizes from generous (sweep 0) to the smallest the level
-      // hull passes with the clearance + one voxel each side (sweep 1); EE 0.2-0.45 m inside.
-      f.heading = 0.5 * M_PI * std::uniform_int_distribution<int>(0, 3)(rng);
-      straightArm(uni(rng, 0.4, 0.8));
-      Eigen::Vector2d ylim, zlim;
-      crossSection(cfg.robot, 0.0, joints, &ylim, &zlim);
-      const double sw = std::clamp(sweep + uni(rng, -0.05, 0.05), 0.0, 1.0);
-      const double w_min = ylim(1) - ylim(0) + pad, h_min = zlim(1) - zlim(0) + pad;
-      const double W = w_min + (1.0 - sw) * 0.4, H = h_min + (1.0 - std::clamp(sweep + uni(rng, -0.05, 0.05), 0.0, 1.0)) * 0.3;
-      const double e = uni(rng, 0.2, 0.45);
-      if (kind == RecessKind::kUnderTable) {
-        // A table top (0.05 m thick) on four legs; the robot flies under it at 0.45-0.8 m, the
-        // EE e inside its edge, the hull top (H - h_min) + clearance + one voxel under the top.
-        const double Wt = std::max(1.2, W + 0.3), Dt = uni(rng, 0.8, 1.2);
-        const double zbody = uni(rng, 0.45, 0.8);
-        const double zt = zbody + zlim(1) + 0.5 * pad + (H - h_min);
-        const double leg = 0.05;
-        rs.boxes = {{{0, -Wt / 2, zt}, {Dt, Wt / 2, zt + 0.05}},
-                    {{0, -Wt / 2, -0.2}, {leg, -Wt / 2 + leg, zt}},
-                    {{0, Wt / 2 - leg, -0.2}, {leg, Wt / 2, zt}},
-                    {{Dt - leg, -Wt / 2, -0.2}, {Dt, -Wt / 2 + leg, zt}},
-                    {{Dt - leg, Wt / 2 - leg, -0.2}, {Dt, Wt / 2, zt}}};
-        rs.lmax = Eigen::Vector3d(Dt + 1.0, 2.0, 2.6);
-        rs.ee = Eigen::Vector3d(e, uni(rng, -0.1, 0.1), zbody + pee.z());
-        rs.label = fmt("table %.2fx%.2f m top at %.2f m, EE %.2f m in", Wt, Dt, zt, e);
-      } else {
-        const bool hole = kind == RecessKind::kWallHole;
-        const double D = hole ? e + uni(rng, 0.2, 0.5) : e + uni(rng, 0.2, 0.35);
-        const double zb = uni(rng, 0.6, 1.2);
-        rs = bayScene(W, H, D, hole ? D : D + 0.4, zb, !hole);
-        if (hole) rs.lmax.x() = D + 1.5;  // room behind the wall
-        const double zc = zb + 0.5 * H - 0.5 * (zlim(0) + zlim(1));  // hull centred in the opening
-        rs.ee = Eigen::Vector3d(e, uni(rng, -0.3, 0.3) * (W - w_min), zc + pee.z());
-        rs.label = fmt(hole ? "hole %.2fx%.2f m in a %.2f m wall, EE %.2f m in" : "deep bay %.2fx%.2fx%.2f m, EE %.2f m in",
-                       W, H, D, e);
-      }
-    }
+    SceneInstance s = blank(recessFamily(kind), seed, cfg);
+    RecessDraw d;
+    if (kind == RecessKind::kShelfBay) drawShelfBay(cfg, rng, &d);
+    else drawOpening(cfg, rng, kind, sweep, pad, &d);
     const Eigen::Vector3d lmin(-4.0, -2.0, 0.0);
     // Local: the opening at x = 0, the robot on x < 0; world bounds from the local ones.
-    f.worldBounds(lmin, rs.lmax, &s.map);
-    for (const auto& [a, b] : rs.boxes) s.map.boxes.push_back(f.box(a, b));
-    const Eigen::Vector3d body = rs.ee - pee;
+    d.f.worldBounds(lmin, d.rs.lmax, &s.map);
+    for (const auto& [a, b] : d.rs.boxes) s.map.boxes.push_back(d.f.box(a, b));
+    const Eigen::Vector3d body = d.rs.ee - d.pee;
     // The known motion: from a random start to a pre-approach 1 m out on the approach axis,
     // then straight in along it.
-    s.witness = {f.toWorld({uni(rng, -3.4, -2.6), uni(rng, -1.2, 1.2), uni(rng, 0.7, 1.8)}),
-                 f.toWorld(body - Eigen::Vector3d(1.0, 0, 0)), f.toWorld(body)};
+    s.witness = {d.f.toWorld({uni(rng, -3.4, -2.6), uni(rng, -1.2, 1.2), uni(rng, 0.7, 1.8)}),
+                 d.f.toWorld(body - Eigen::Vector3d(1.0, 0, 0)), d.f.toWorld(body)};
     ObstacleSet obs;
     obs.boxes = s.map.boxes;
-    if (!motionClear(cfg, s.witness, f.heading, joints, obs, cfg.clearance + cfg.resolution, s.map)) continue;
-    s.label = rs.label;
-    finish(cfg, &s, f.heading, joints, range_direction ? DirectionMode::kRange : DirectionMode::kFixed);
-    if (range_direction) {
-      // Along the heading within [0.8, 1]; the other two components within +-0.4.
-      const Eigen::Vector3d a = s.request.goal.direction;
-      for (int c = 0; c < 3; ++c) {
-        const bool along = std::abs(a(c)) > 0.5;
-        s.request.goal.direction_min(c) = along ? (a(c) > 0 ? 0.8 : -1.0) : -0.4;
-        s.request.goal.direction_max(c) = along ? (a(c) > 0 ? 1.0 : -0.8) : 0.4;
-      }
-      s.label += ", range";
-    } else {
-      s.label += ", fixed";
-    }
+    if (!motionClear(cfg, s.witness, d.f.heading, d.joints, obs, cfg.clearance + cfg.resolution, s.map)) continue;
+    s.label = d.rs.label;
+    finish(cfg, &s, d.f.heading, d.joints, range_direction ? DirectionMode::kRange : DirectionMode::kFixed);
+    setRecessDirection(range_direction, &s);
     return s;
   }
   giveUp("recess", seed);
