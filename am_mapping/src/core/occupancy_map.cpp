@@ -18,6 +18,29 @@ std::atomic<uint64_t> g_revision_counter{0};
 
 constexpr int kKeyCentre = 32768;  // octomap::OcTreeKey of global cell index 0
 
+/// Sum and count of the points that fall in one leaf-sized cell.
+struct CellSum {
+  Eigen::Vector3d sum{Eigen::Vector3d::Zero()};
+  int n{0};
+};
+
+/// Voxel-grid filter of insertCloud(): one centroid (sum / n) per leaf-sized cell, so dense
+/// clouds cost per cell, not per point, in the ray casting; non-finite points are skipped.
+std::unordered_map<uint64_t, CellSum> voxelGridFilter(const std::vector<Eigen::Vector3d>& points, double leaf) {
+  std::unordered_map<uint64_t, CellSum> cells;
+  cells.reserve(points.size());
+  for (const auto& p : points) {
+    if (!p.allFinite()) continue;
+    const uint64_t kx = uint64_t(int64_t(std::floor(p.x() / leaf)) + (1 << 20)) & 0x1FFFFF;
+    const uint64_t ky = uint64_t(int64_t(std::floor(p.y() / leaf)) + (1 << 20)) & 0x1FFFFF;
+    const uint64_t kz = uint64_t(int64_t(std::floor(p.z() / leaf)) + (1 << 20)) & 0x1FFFFF;
+    CellSum& a = cells[(kx << 42) | (ky << 21) | kz];
+    a.sum += p;
+    ++a.n;
+  }
+  return cells;
+}
+
 }  // namespace
 
 OccupancyMap::OccupancyMap(const Eigen::Vector3d& bounds_min, const Eigen::Vector3d& bounds_max, double resolution)
@@ -251,23 +274,7 @@ void OccupancyMap::addBox(const BoxObstacle& box) {
 void OccupancyMap::insertCloud(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& sensor_origin,
                                const CloudInsertConfig& config) {
   const double leaf = config.downsample_voxel > 0.0 ? config.downsample_voxel : resolution();
-  // Voxel-grid filter: one centroid per leaf-sized cell, so dense clouds cost per cell,
-  // not per point, in the ray casting below.
-  struct Acc {
-    Eigen::Vector3d sum{Eigen::Vector3d::Zero()};
-    int n{0};
-  };
-  std::unordered_map<uint64_t, Acc> cells;
-  cells.reserve(points.size());
-  for (const auto& p : points) {
-    if (!p.allFinite()) continue;
-    const uint64_t kx = uint64_t(int64_t(std::floor(p.x() / leaf)) + (1 << 20)) & 0x1FFFFF;
-    const uint64_t ky = uint64_t(int64_t(std::floor(p.y() / leaf)) + (1 << 20)) & 0x1FFFFF;
-    const uint64_t kz = uint64_t(int64_t(std::floor(p.z() / leaf)) + (1 << 20)) & 0x1FFFFF;
-    Acc& a = cells[(kx << 42) | (ky << 21) | kz];
-    a.sum += p;
-    ++a.n;
-  }
+  const std::unordered_map<uint64_t, CellSum> cells = voxelGridFilter(points, leaf);
   const double res = resolution();
   const octomap::point3d origin(float(sensor_origin.x()), float(sensor_origin.y()), float(sensor_origin.z()));
   const double range = config.max_range > 0.0 ? config.max_range : 0.0;
