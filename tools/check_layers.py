@@ -20,6 +20,8 @@ import os
 import re
 import sys
 
+from check_report import report
+
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 MAPPING = {
@@ -128,21 +130,7 @@ def check_file(pkg, rel, full, layer):
 def main():
     out = sys.argv[1] if len(sys.argv) > 1 else None
     problems, files = check()
-    if out:
-        os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
-        body = ""
-        if problems:
-            text = "\n".join(problems).replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
-            body = '<failure message="includes against the layer order">%s</failure>' % text
-        with open(out, "w") as f:
-            f.write('<testsuite name="check_layers" tests="1" failures="%d"><testcase name="one_way_includes">%s'
-                    '</testcase></testsuite>\n' % (1 if problems else 0, body))
-    if problems:
-        print("check_layers: FAILED, includes against the layer order:")
-        print("\n".join(problems))
-        return 1
-    print("check_layers: ok (%d files)" % files)
-    return 0
+    return report("check_layers", "one_way_includes", problems, out, "includes against the layer order", "ok (%d files)" % files)
 
 
 if __name__ == "__main__":

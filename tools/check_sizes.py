@@ -13,6 +13,8 @@ import os
 import re
 import sys
 
+from check_report import report
+
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PACKAGES = ("am_mapping", "am_planning", "am_msgs", "am_bringup")
 MAX_FILE_LINES = 600
@@ -126,21 +128,7 @@ def check():
 def main():
     out = sys.argv[1] if len(sys.argv) > 1 else None
     problems, files = check()
-    if out:
-        os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
-        body = ""
-        if problems:
-            text = "\n".join(problems).replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
-            body = '<failure message="files or functions over their size">%s</failure>' % text
-        with open(out, "w") as f:
-            f.write('<testsuite name="check_sizes" tests="1" failures="%d"><testcase name="file_and_function_sizes">%s'
-                    '</testcase></testsuite>\n' % (1 if problems else 0, body))
-    if problems:
-        print("check_sizes: FAILED:")
-        print("\n".join(problems))
-        return 1
-    print("check_sizes: ok (%d files; files <= %d lines, functions <= %d lines)" % (files, MAX_FILE_LINES, MAX_FUNCTION_LINES))
-    return 0
+    return report("check_sizes", "file_and_function_sizes", problems, out, "files or functions over their size", "ok (%d files; files <= %d lines, functions <= %d lines)" % (files, MAX_FILE_LINES, MAX_FUNCTION_LINES))
 
 
 if __name__ == "__main__":
