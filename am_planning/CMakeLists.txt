@@ -26,7 +26,7 @@ endif()
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES am_planning_model am_planning_trajectory am_planning_safety am_planning_planner am_planning_execution
+  LIBRARIES am_planning_model am_planning_trajectory am_planning_safety am_planning_planner am_planning_online am_planning_execution
             am_planning_sim am_planning_io am_planning_ros
   CATKIN_DEPENDS ${ROS_DEPS})
 
@@ -42,7 +42,7 @@ endforeach()
 # One library per folder (concern), linked one way only; tools/check_layers.py checks the
 # includes against the same order (src/README.md):
 #   model <- trajectory <- safety <- planner <- io <- scenes (tools and tests only)
-#   safety <- execution;  model <- sim;  ROS-free layers <- ros <- nodelets/<nodelet>
+#   planner <- online;  safety <- execution;  model <- sim;  ROS-free layers <- ros <- nodelets/<nodelet>
 # ---- ROS-free: Eigen, NLopt, yaml-cpp and am_mapping's core only ----
 am_add_library(am_planning_model src/model LIBS Eigen3::Eigen)
 am_add_library(am_planning_trajectory src/trajectory LIBS am_planning_model)
@@ -52,6 +52,7 @@ am_add_library(am_planning_planner src/planner SYSTEM_INCLUDES ${am_mapping_INCL
   LIBS am_planning_safety ${AM_NLOPT} ${AM_MAPPING_CORE_LIBS})
 am_add_library(am_planning_execution src/execution LIBS am_planning_safety)
 am_add_library(am_planning_sim src/sim SYSTEM_INCLUDES ${am_mapping_INCLUDE_DIRS} LIBS am_planning_model ${AM_MAPPING_CORE_LIBS})
+am_add_library(am_planning_online src/online SYSTEM_INCLUDES ${am_mapping_INCLUDE_DIRS} LIBS am_planning_planner)
 am_add_library(am_planning_io src/io LIBS am_planning_planner ${YAML_CPP_LIBRARIES})
 # Scene generators for benchmarks and tests: never linked by a nodelet.
 am_add_library(am_planning_scenes src/scenes LIBS am_planning_io am_planning_planner)
@@ -59,7 +60,7 @@ am_add_library(am_planning_scenes src/scenes LIBS am_planning_io am_planning_pla
 # ---- ROS adapters: shared helpers, then one library per nodelet (nodelet_plugins.xml) ----
 am_add_library(am_planning_ros src/ros ROS LIBS am_planning_trajectory ${catkin_LIBRARIES})
 am_add_library(am_planning_planning_nodelet src/nodelets/planning ROS
-  LIBS am_planning_ros am_planning_planner ${catkin_LIBRARIES})
+  LIBS am_planning_ros am_planning_online am_planning_planner ${catkin_LIBRARIES})
 am_add_library(am_planning_bridge_nodelet src/nodelets/bridge ROS
   LIBS am_planning_ros am_planning_execution ${catkin_LIBRARIES})
 am_add_library(am_planning_sim_nodelet src/nodelets/sim ROS LIBS am_planning_ros am_planning_sim ${catkin_LIBRARIES})
@@ -69,9 +70,10 @@ set(AM_PLANNING_NODELETS am_planning_planning_nodelet am_planning_bridge_nodelet
     am_planning_goal_marker_nodelet am_planning_sensor_nodelet)
 
 # ---- Command-line tools and benchmarks (ROS-free): am_plan, am_bench_* ----
-am_add_tools(am_planning_scenes am_planning_io am_planning_planner am_planning_sim)
+am_add_tools(am_planning_scenes am_planning_io am_planning_online am_planning_planner am_planning_sim)
 
-install(TARGETS am_planning_model am_planning_trajectory am_planning_safety am_planning_planner am_planning_execution
+install(TARGETS am_planning_model am_planning_trajectory am_planning_safety am_planning_planner am_planning_online
+        am_planning_execution
         am_planning_sim am_planning_io am_planning_scenes am_planning_ros ${AM_PLANNING_NODELETS}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -80,7 +82,7 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  am_add_core_gtests(am_planning am_planning_scenes am_planning_io am_planning_planner am_planning_execution am_planning_sim
+  am_add_core_gtests(am_planning am_planning_scenes am_planning_io am_planning_online am_planning_planner am_planning_execution am_planning_sim
     DEFINITIONS AM_PLAN_EXE="${CATKIN_DEVEL_PREFIX}/lib/am_planning/am_plan"
                 AM_FLOWN_CONTACT_EXE="${CATKIN_DEVEL_PREFIX}/lib/am_planning/am_flown_contact")
   # ROS-side gtests without roscore (message round trips, wire MD5s): test/ros/*_msgtest.cpp
@@ -105,7 +107,7 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   # Rostests of the real nodelets: test/*.test, with gtest clients test/ros/*_rostest.cpp.
   find_package(rostest REQUIRED)
-  am_add_rostest_clients(am_planning am_planning_io am_planning_planner am_planning_sim)
+  am_add_rostest_clients(am_planning am_planning_io am_planning_online am_planning_planner am_planning_sim)
   # The URDF check (test/urdf_model.test, run by am_bringup) parses robot_description.
   if(TARGET am_planning_urdf_rostest)
     find_package(urdf REQUIRED)

@@ -20,6 +20,23 @@ late_tolerance: 0.1                # s; a replan in flight that ends later than 
 reference_tolerance: 1.0           # m; farther from the reference than this -> plan from the measured state at rest
 max_queued_goals: 8
 
+# With a sensor (issue 18; the launch files set online/enabled with sensing:=camera|lidar): every
+# plan is optimistic (unknown space free) and only its committed part flies: the plan up to a
+# commit time plus a stop to rest within the limits, the whole swept hull in observed free space.
+# Each committed trajectory is also published on ~committed with the map revision it was checked on.
+online:
+  enabled: false
+  replan_period: 0.2               # s, replans while a goal flies (>= 5 Hz), and at once when a map change meets the plan
+  lead_time: 0.3                   # s, a replan starts from the committed reference this far ahead (or 1.5 x the
+                                   # recent solve times, if larger)
+  stall_timeout: 10.0              # s at rest without committed progress -> PlanResult NO_PROGRESS
+  progress: 0.05                   # m, a commit whose stop is this much closer to the goal counts as progress
+  goal_occupied_confirmations: 2   # consecutive replans that find the goal occupied -> PlanResult GOAL_OCCUPIED
+  commit_dt: 0.02                  # s, swept-hull samples of the commitment check
+  commit_margin: 0.05              # m, every not-known-free voxel grown by this (>= v_max commit_dt / 2 = 0.015)
+  commit_step: 0.1                 # s, commit times tried back from the first contact with unknown space
+  sensor_status_topic: /mapping/sensor_status   # am_msgs/SensorStatus; TIMEOUT ends the goal (SENSOR_TIMEOUT)
+
 # Action server ~execute_ee_goal (am_msgs/ExecuteEeGoal). All required. After the arrival time
 # it waits until the robot has settled, then measures the end-effector (odometry + joint states
 # through the forward kinematics): SUCCEEDED within the tolerances, else ABORTED with the numbers.

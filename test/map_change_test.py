@@ -91,10 +91,11 @@ class MapChangeTest(unittest.TestCase):
             n_results = len(results)
         cloud.header.stamp = rospy.Time.now()
         cloud_pub.publish(cloud)
-        self.assertTrue(sg.wait_for(lambda: any(r.goal_id == 0 for r in results[n_results:]), 5.0),
+        # The event carries the flown goal's id (replans belong to their goal).
+        self.assertTrue(sg.wait_for(lambda: any("map changed" in r.reason for r in results[n_results:]), 5.0),
                         "the map change was not reported on /planning/result")
         with lock:
-            event = next(r for r in results[n_results:] if r.goal_id == 0)
+            event = next(r for r in results[n_results:] if "map changed" in r.reason)
         rospy.loginfo("map change: status %d: %s", event.status, event.reason)
         self.assertIn(event.status, (PlanResult.SUCCESS, PlanResult.STOPPED), event.reason)
         if where == "goal":

@@ -8,7 +8,7 @@ two packages. The order (lowest first) is stated once, here, and in am_planning/
 
   am_mapping:  core <- io <- ros <- nodelets;  core, io <- tools
   am_planning: model <- trajectory <- safety <- planner <- io <- scenes
-               safety <- execution;  model <- sim
+               planner <- online;  safety <- execution;  model <- sim
                every ROS-free layer (not scenes) <- ros <- nodelets/<one nodelet>
                every ROS-free layer, scenes included <- tools
 
@@ -40,6 +40,7 @@ _BELOW = {
     "execution": {"model", "trajectory", "safety"},
     "sim": {"model"},
     "io": {"model", "trajectory", "safety", "planner"},
+    "online": {"model", "trajectory", "safety", "planner"},
 }
 _BELOW["scenes"] = _BELOW["io"] | {"io"}
 _ROS_FREE = set(_BELOW) - {"scenes"}

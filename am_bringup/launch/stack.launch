@@ -75,6 +75,8 @@
       <param name="odom_topic" value="$(arg odom_topic)"/>
       <param name="joint_state_topic" value="$(arg joint_state_topic)"/>
       <param unless="$(eval planning_state_timeout == '')" name="state_timeout" type="double" value="$(arg planning_state_timeout)"/>
+      <!-- With a sensor: plans commit only to observed free space (planning.yaml online/). -->
+      <param name="online/enabled" value="$(eval sensing != 'none')"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="goal_marker" args="load am_planning/GoalMarkerNodelet $(arg manager)" output="screen">
       <param name="frame_id" value="$(arg frame_id)"/>

@@ -8,6 +8,8 @@
 # header.stamp is the wall/ROS time at which tau = 0 of segment 0 is to be flown.
 std_msgs/Header header      # frame_id of positions (e.g. map)
 uint32 plan_id              # increments per published plan
+uint32 goal_id              # the goal (PlanResult.goal_id) this trajectory flies to; replans of a goal keep
+                            # its id; 0: none (a stop, an event of the map guard without a goal)
 float64[] durations         # s, each > 0
 uint8 position_degree       # e.g. 5
 uint8 yaw_degree            # e.g. 3

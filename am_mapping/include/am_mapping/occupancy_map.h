@@ -86,6 +86,12 @@ class OccupancyMap {
   /// cell nearest to such a set is a surface cell: exact collision and clearance checks only
   /// need these.
   std::shared_ptr<const VoxelGrid> surfaceGrid() const;
+  /// The cells of occupancyGrid()'s extent that are occupied OR were never observed (no tree
+  /// node: unknown), i.e. every cell not known to be free; built once per revision, then
+  /// shared. What a sensor has not seen free is blocked here: a trajectory that may only
+  /// commit to observed free space (issue 18) is checked against it.
+  /// (src/core/occupancy_map_unknown.cpp)
+  std::shared_ptr<const VoxelGrid> blockedGrid() const;
   /// Number of occupied leaf voxels at full resolution.
   std::size_t numOccupied() const;
 
@@ -113,6 +119,8 @@ class OccupancyMap {
   mutable uint64_t grid_cache_revision_{0};
   mutable std::shared_ptr<const VoxelGrid> surface_cache_;
   mutable uint64_t surface_cache_revision_{0};
+  mutable std::shared_ptr<const VoxelGrid> blocked_cache_;
+  mutable uint64_t blocked_cache_revision_{0};
   mutable std::shared_ptr<const std::vector<float>> edt_cache_;  // squared cells, see squaredDistanceCells
   mutable uint64_t edt_cache_revision_{0};
 };

@@ -76,6 +76,7 @@ am_msgs::CoupledTrajectory toMsg(const CoupledTrajectory& traj, const Trajectory
   msg.header.frame_id = info.frame_id;
   msg.header.stamp = info.start;
   msg.plan_id = info.plan_id;
+  msg.goal_id = info.goal_id;
   msg.joint_names = info.joint_names;
   for (const auto& s : traj.position.segments()) msg.durations.push_back(s.duration);
   const int np = maxCoeffCount(traj.position), ny = maxCoeffCount(traj.yaw), nj = maxCoeffCount(traj.joints);

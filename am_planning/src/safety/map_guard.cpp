@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "am_planning/safety/trajectory_audit.h"
 
@@ -18,10 +19,11 @@ Eigen::Matrix<double, 1, 5> toRest(double x0, double r0, double d0, double T) {
 
 }  // namespace
 
-MapCollision firstMapCollision(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
-                               const am_mapping::OccupancyMap& map, double dt, double margin) {
+MapCollision firstContact(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
+                          double resolution, const std::function<bool(const Eigen::Vector3d&)>& blocked, double dt,
+                          double margin) {
   MapCollision out;
-  const double res = map.resolution();
+  const double res = resolution;
   t_from = std::max(0.0, t_from);
   t_to = std::min(t_to, traj.duration());
   for (double t = t_from;; t = std::min(t + dt, t_to)) {
@@ -38,7 +40,7 @@ MapCollision firstMapCollision(const RobotConfig& robot, const CoupledTrajectory
       for (int y = a.y(); y <= b.y(); ++y)
         for (int z = a.z(); z <= b.z(); ++z) {
           const Eigen::Vector3d c = (Eigen::Vector3d(x, y, z).array() + 0.5) * res;
-          if (!map.isOccupied(c)) continue;
+          if (!blocked(c)) continue;
           am_mapping::BoxObstacle box;
           box.min = c.array() - (0.5 * res + margin);
           box.max = c.array() + (0.5 * res + margin);
@@ -52,6 +54,12 @@ MapCollision firstMapCollision(const RobotConfig& robot, const CoupledTrajectory
     if (t >= t_to) break;
   }
   return out;
+}
+
+MapCollision firstMapCollision(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
+                               const am_mapping::OccupancyMap& map, double dt, double margin) {
+  return firstContact(robot, traj, t_from, t_to, map.resolution(),
+                      [&map](const Eigen::Vector3d& c) { return map.isOccupied(c); }, dt, margin);
 }
 
 CoupledTrajectory brakingTrajectory(const CoupledState& s, const DynamicLimits& limits) {

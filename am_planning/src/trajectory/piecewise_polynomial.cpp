@@ -66,6 +66,24 @@ PiecewisePolynomial PiecewisePolynomial::tailFrom(double t) const {
   return PiecewisePolynomial(std::move(out));
 }
 
+PiecewisePolynomial PiecewisePolynomial::headTo(double t) const {
+  if (!(t > 0.0 && t <= duration())) throw std::invalid_argument("PiecewisePolynomial::headTo: t outside (0, T]");
+  std::vector<PolynomialSegment> out;
+  for (std::size_t i = 0; i < segments_.size() && start_times_[i] < t; ++i) {
+    out.push_back(segments_[i]);
+    out.back().duration = std::min(segments_[i].duration, t - start_times_[i]);
+  }
+  return PiecewisePolynomial(std::move(out));
+}
+
+PiecewisePolynomial PiecewisePolynomial::followedBy(const PiecewisePolynomial& next) const {
+  if (!segments_.empty() && !next.segments_.empty() && dimension() != next.dimension())
+    throw std::invalid_argument("PiecewisePolynomial::followedBy: dimensions differ");
+  std::vector<PolynomialSegment> out = segments_;
+  out.insert(out.end(), next.segments_.begin(), next.segments_.end());
+  return PiecewisePolynomial(std::move(out));
+}
+
 double evaluatePolynomial(const Eigen::Ref<const Eigen::RowVectorXd>& c, double tau, int derivative) {
   // Horner on the differentiated coefficients: d^k/dtau^k tau^j = j!/(j-k)! tau^(j-k).
   double value = 0.0;

@@ -181,3 +181,26 @@ TEST(GoalQueue, ManyProducersOneWorkerEveryJobAnsweredOnce) {
   EXPECT_GT(solved.load(), 0);
   EXPECT_EQ(over_capacity.load(), 0);
 }
+
+TEST(GoalQueue, NextWithinTimesOutWhenIdleAndOtherwiseActsAsNext) {
+  Queue q(2);
+  Job got;
+  EXPECT_EQ(q.nextWithin(&got, 0.01), Queue::Next::kTimeout);
+  Job a = job(0, 5);
+  ASSERT_EQ(q.push(&a), Queue::Push::kQueued);
+  ASSERT_EQ(q.nextWithin(&got, 10.0), Queue::Next::kJob);
+  EXPECT_EQ(got.seq, 5);
+  q.mapRevision(1);
+  q.mapRevision(2);
+  EXPECT_EQ(q.nextWithin(&got, 10.0), Queue::Next::kMapChanged);
+  // A push from another thread wakes a waiting worker before its timeout.
+  std::thread producer([&q] {
+    Job b = job(1, 6);
+    q.push(&b);
+  });
+  EXPECT_EQ(q.nextWithin(&got, 30.0), Queue::Next::kJob);
+  producer.join();
+  EXPECT_EQ(got.seq, 6);
+  q.stop();
+  EXPECT_EQ(q.nextWithin(&got, 10.0), Queue::Next::kStopped);
+}

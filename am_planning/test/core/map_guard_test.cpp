@@ -7,26 +7,9 @@
 
 #include "am_planning/safety/map_guard.h"
 #include "am_planning/safety/trajectory_audit.h"
+#include "test_trajectories.h"
 
 using namespace am_planning;
-
-namespace {
-
-/// Rest-to-rest quintic along +x by D in T from p0; yaw 0, joints still (arm forward-down).
-CoupledTrajectory moveX(const Eigen::Vector3d& p0, double D, double T) {
-  PolynomialSegment pos, yaw, jnt;
-  pos.duration = yaw.duration = jnt.duration = T;
-  pos.coeffs = Eigen::MatrixXd::Zero(3, 6);
-  pos.coeffs.col(0) = p0;
-  pos.coeffs(0, 3) = 10 * D / std::pow(T, 3);
-  pos.coeffs(0, 4) = -15 * D / std::pow(T, 4);
-  pos.coeffs(0, 5) = 6 * D / std::pow(T, 5);
-  yaw.coeffs = Eigen::MatrixXd::Zero(1, 1);
-  jnt.coeffs = (Eigen::MatrixXd(2, 1) << 0.6, -0.9).finished();
-  return CoupledTrajectory{PiecewisePolynomial({pos}), PiecewisePolynomial({yaw}), PiecewisePolynomial({jnt})};
-}
-
-}  // namespace
 
 TEST(MapGuard, FindsTheFirstContactOfTheHullWithNewVoxels) {
   const RobotConfig robot;

@@ -5,6 +5,7 @@
 // job type). Tested from several threads, also under ThreadSanitizer (make sanitize).
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -20,7 +21,7 @@ template <typename Job>
 class GoalQueue {
  public:
   enum class Push { kQueued, kFull, kStopping };
-  enum class Next { kJob, kMapChanged, kStopped };
+  enum class Next { kJob, kMapChanged, kStopped, kTimeout };
 
   /// At most `capacity` (>= 1) jobs wait at a time.
   explicit GoalQueue(std::size_t capacity) : capacity_(capacity) {
@@ -61,15 +62,17 @@ class GoalQueue {
   /// cleared) before any queued job, else kJob with the oldest job moved into *job.
   Next next(Job* job) {
     std::unique_lock<std::mutex> lock(mutex_);
-    cv_.wait(lock, [this] { return stopping_ || !queue_.empty() || map_changed_; });
-    if (stopping_) return Next::kStopped;
-    if (map_changed_) {
-      map_changed_ = false;
-      return Next::kMapChanged;
-    }
-    *job = std::move(queue_.front());
-    queue_.pop_front();
-    return Next::kJob;
+    cv_.wait(lock, [this] { return ready(); });
+    return take(job);
+  }
+
+  /// As next(), but kTimeout when nothing came within `timeout_s` seconds (the receding-
+  /// horizon loop wakes to replan).
+  Next nextWithin(Job* job, double timeout_s) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (!cv_.wait_for(lock, std::chrono::duration<double>(timeout_s), [this] { return ready(); }))
+      return Next::kTimeout;
+    return take(job);
   }
 
   /// Refuses further pushes and wakes the worker (next() returns kStopped). Idempotent.
@@ -98,6 +101,18 @@ class GoalQueue {
   std::size_t capacity() const { return capacity_; }
 
  private:
+  bool ready() const { return stopping_ || !queue_.empty() || map_changed_; }
+  Next take(Job* job) {  // under mutex_, ready()
+    if (stopping_) return Next::kStopped;
+    if (map_changed_) {
+      map_changed_ = false;
+      return Next::kMapChanged;
+    }
+    *job = std::move(queue_.front());
+    queue_.pop_front();
+    return Next::kJob;
+  }
+
   const std::size_t capacity_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;

@@ -18,6 +18,7 @@ struct TrajectoryMsgInfo {
   std::string frame_id{"map"};
   ros::Time start;
   uint32_t plan_id{0};
+  uint32_t goal_id{0};                   ///< the goal it flies to (0: none)
   std::vector<std::string> joint_names;  ///< the two arm joints, as the servos know them
 };
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 
 #include "am_mapping/occupancy_map.h"
 #include "am_planning/model/plan_request.h"
@@ -23,6 +24,12 @@ struct MapCollision {
 /// margin >= v_max dt / 2). Exact hull-vs-box test per voxel (hullIntersectsBox).
 MapCollision firstMapCollision(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
                                const am_mapping::OccupancyMap& map, double dt = 0.02, double margin = 0.03);
+
+/// The same test against any voxel predicate: `blocked(centre)` for the voxel centres (m) of
+/// a grid of edge `resolution` (m) aligned with the OcTree (cells [k res, (k + 1) res)).
+MapCollision firstContact(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
+                          double resolution, const std::function<bool(const Eigen::Vector3d&)>& blocked,
+                          double dt = 0.02, double margin = 0.03);
 
 /// A trajectory from state `s` (position, velocity, acceleration, yaw, yaw rate, joints,
 /// joint rates; its t is ignored) to rest: each velocity and rate goes to zero along a cubic

@@ -41,6 +41,11 @@ struct CoupledTrajectory {
   CoupledTrajectory tailFrom(double t) const {
     return CoupledTrajectory{position.tailFrom(t), yaw.tailFrom(t), joints.tailFrom(t)};
   }
+  /// The trajectory on [0, t] (0 < t <= T) followed by `next` (its zero at t).
+  CoupledTrajectory headThen(double t, const CoupledTrajectory& next) const {
+    return CoupledTrajectory{position.headTo(t).followedBy(next.position), yaw.headTo(t).followedBy(next.yaw),
+                             joints.headTo(t).followedBy(next.joints)};
+  }
 };
 
 }  // namespace am_planning

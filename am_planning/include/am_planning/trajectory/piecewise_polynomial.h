@@ -35,6 +35,11 @@ class PiecewisePolynomial {
   /// re-expanded there, exactly up to rounding). Throws std::invalid_argument unless
   /// 0 <= t < duration().
   PiecewisePolynomial tailFrom(double t) const;
+  /// The same signal on [0, t] only: the segment holding t shortened to end there (no segment
+  /// of zero length). Throws std::invalid_argument unless 0 < t <= duration().
+  PiecewisePolynomial headTo(double t) const;
+  /// This signal followed by `next` (same dimension; next's time zero at this one's end).
+  PiecewisePolynomial followedBy(const PiecewisePolynomial& next) const;
 
  private:
   std::vector<PolynomialSegment> segments_;

@@ -134,6 +134,8 @@ ExecuteEeGoalServer::ExecuteEeGoalServer(ros::NodeHandle& pnh, const PlanningCon
         uint32_t seen = latest_plan_id_.load();
         while (t->plan_id > seen && !latest_plan_id_.compare_exchange_weak(seen, t->plan_id)) {
         }
+        std::lock_guard<std::mutex> lock(latest_mutex_);
+        if (!latest_ || t->plan_id > latest_->plan_id) latest_ = t;
       });
   server_.start();
 }
@@ -183,18 +185,39 @@ bool ExecuteEeGoalServer::measure(const Target& target, ExecuteEeGoalResult* res
   return true;
 }
 
-ExecuteEeGoalServer::Watch ExecuteEeGoalServer::watch(const am_msgs::CoupledTrajectory& trajectory,
-                                                      const Target& target, uint8_t phase) {
+namespace {
+
+ros::Time arrivalOf(const am_msgs::CoupledTrajectory& trajectory) {
   double duration = 0.0;
   for (double d : trajectory.durations) duration += d;
-  const ros::Time arrival = trajectory.header.stamp + ros::Duration(duration);
-  const ros::Time give_up = arrival + ros::Duration(config_.settle_timeout);
+  return trajectory.header.stamp + ros::Duration(duration);
+}
+
+}  // namespace
+
+ExecuteEeGoalServer::Watch ExecuteEeGoalServer::watch(const am_msgs::CoupledTrajectory& trajectory,
+                                                      const Target& target, uint8_t phase) {
+  uint32_t watched = trajectory.plan_id;
+  ros::Time arrival = arrivalOf(trajectory);
+  ros::Time give_up = arrival + ros::Duration(config_.settle_timeout);
   std::deque<std::pair<ros::Time, Eigen::Vector3d>> window;  // end-effector over the last settle_window
   while (sleepPeriod()) {
     // While stopping, the cancel that started it is still pending: only a new goal ends it.
     if (server_.isNewGoalAvailable()) return Watch::kPreemptedByGoal;
     if (phase != ExecuteEeGoalFeedback::STOPPING && server_.isPreemptRequested()) return Watch::kCancelled;
-    if (latest_plan_id_.load() > trajectory.plan_id) return Watch::kReplaced;
+    if (latest_plan_id_.load() > watched) {
+      am_msgs::CoupledTrajectory::ConstPtr latest;
+      {
+        std::lock_guard<std::mutex> lock(latest_mutex_);
+        latest = latest_;
+      }
+      // A replan of the same goal (map guard, receding horizon) belongs to it: watch that one.
+      if (!latest || trajectory.goal_id == 0 || latest->goal_id != trajectory.goal_id) return Watch::kReplaced;
+      watched = latest->plan_id;
+      arrival = arrivalOf(*latest);
+      give_up = arrival + ros::Duration(config_.settle_timeout);
+      window.clear();
+    }
     ExecuteEeGoalFeedback fb;
     Eigen::Vector3d p, d;
     if (!distance(target, &fb.ee_distance, &p, &d)) return Watch::kStaleState;

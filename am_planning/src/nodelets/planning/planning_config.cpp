@@ -94,12 +94,30 @@ void loadVisualization(ParamLoader& p, const ros::NodeHandle& nh, VisualizationC
   colour(p, nh, "visualization/corridor_color", v.corridor_color);
   colour(p, nh, "visualization/arm_color", v.arm_color);
   colour(p, nh, "visualization/robot_color", v.robot_color);
+  colour(p, nh, "visualization/optimistic_color", v.optimistic_color);
   if (v.path_samples < 2) p.reject(resolved(nh, "visualization/path_samples") + " must be >= 2");
   if (v.hull_instants < 2) p.reject(resolved(nh, "visualization/hull_instants") + " must be >= 2");
   p.positive("visualization/robot_rate", v.robot_rate);
   p.positive("visualization/line_width", v.line_width);
   if (!(v.corridor_face_alpha >= 0.0 && v.corridor_face_alpha <= 1.0))
     p.reject(resolved(nh, "visualization/corridor_face_alpha") + " must be in [0, 1]");
+}
+
+void loadOnline(ParamLoader& p, const ros::NodeHandle& nh, OnlineConfig& o) {
+  p.optional("online/enabled", o.enabled);
+  if (!o.enabled) return;
+  RecedingHorizonConfig& h = o.horizon;
+  p.required("online/replan_period", h.replan_period_s);
+  p.required("online/lead_time", h.lead_time_s);
+  p.required("online/stall_timeout", h.stall_timeout_s);
+  p.required("online/progress", h.progress_m);
+  p.required("online/goal_occupied_confirmations", h.goal_occupied_confirmations);
+  p.required("online/commit_dt", h.commit.dt_s);
+  p.required("online/commit_margin", h.commit.margin_m);
+  p.required("online/commit_step", h.commit.step_s);
+  p.required("online/sensor_status_topic", o.sensor_status_topic);
+  const std::string why = h.validate();
+  if (!why.empty()) p.reject(resolved(nh, "online") + ": " + why);
 }
 
 }  // namespace
@@ -133,6 +151,7 @@ PlanningConfig loadPlanningConfig(const ros::NodeHandle& nh, const std::string& 
   loadRobotConfig(p, c.robot);
   loadPlanner(p, nh, c.planner);
   loadVisualization(p, nh, c.viz);
+  loadOnline(p, nh, c.online);
   p.finish();
   return c;
 }

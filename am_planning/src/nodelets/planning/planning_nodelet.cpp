@@ -36,6 +36,7 @@
 #include "am_planning/nodelets/planning/planning_config.h"
 #include "am_planning/nodelets/planning/planning_corridor.h"
 #include "am_planning/nodelets/planning/planning_messages.h"
+#include "am_planning/nodelets/planning/planning_online.h"
 #include "am_planning/nodelets/planning/planning_visualization.h"
 #include "am_planning/planner/goal_queue.h"
 #include "am_planning/planner/planner.h"
@@ -108,12 +109,43 @@ class PlanningNodelet : public nodelet::Nodelet {
       return state_;
     };
     action_ = std::make_unique<ExecuteEeGoalServer>(pnh, config_, getName(), std::move(hooks));
+    if (config_.online.enabled) startOnline(pnh);
 
     // Map-change guard: a new map revision re-checks the remaining active trajectory (worker).
     map_guard_timer_ = nh.createWallTimer(ros::WallDuration(0.1), &PlanningNodelet::onMapGuardTimer, this);
     worker_ = std::thread(&PlanningNodelet::workerLoop, this);
     NODELET_INFO_STREAM(getName() << ": planning on shared map '" << config_.shared_map_name << "', state from "
                                   << config_.odom_topic << " + " << config_.joint_state_topic);
+  }
+
+  /// With a sensor: the receding-horizon flight (planning_online.h) on this worker.
+  void startOnline(ros::NodeHandle& pnh) {
+    OnlineFlight::Hooks h;
+    h.start_at = [this](const ros::Time& t0) {
+      MeasuredState measured;
+      BridgeReport bridge;
+      {
+        std::lock_guard<std::mutex> lock(state_mutex_);
+        measured = state_;
+        bridge = bridge_report_;
+      }
+      std::string note;
+      const ActivePlan flown = flownPlan(recent_, bridge, ros::Time::now(), 0.3, &note);
+      return chooseStart(measured, flown, t0, config_.robot, config_.reference_tolerance);
+    };
+    h.send = [this](const CoupledTrajectory& t, const ros::Time& stamp, uint32_t goal_id, const GoalRequest& r) {
+      return send(t, stamp, goal_id, r);
+    };
+    h.publish_result = [this](const am_msgs::PlanResult& r) { publishResult(r); };
+    h.publish_corridor = [this](const am_mapping::CorridorResult& c, const ros::Time& t) { publishCorridor(c, t); };
+    h.state_problem = [this](const ros::Time& now) {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      return stateProblem(state_, now);
+    };
+    const CoupledPlanner* planners[2] = {planners_[0].get(), planners_[1].get()};
+    online_ = std::make_unique<OnlineFlight>(pnh, config_, shared_map_, planners, std::move(h));
+    NODELET_INFO_STREAM(getName() << ": online: committing only to observed free space, replanning every "
+                                  << config_.online.horizon.replan_period_s << " s");
   }
 
   // ---- callbacks: store data, enqueue goals ----
@@ -225,12 +257,19 @@ class PlanningNodelet : public nodelet::Nodelet {
   void workerLoop() {
     for (;;) {
       Job job;
-      const GoalQueue<Job>::Next next = queue_->next(&job);
+      const GoalQueue<Job>::Next next =
+          online_ && online_->active() ? queue_->nextWithin(&job, online_->secondsToTick()) : queue_->next(&job);
       if (next == GoalQueue<Job>::Next::kStopped) break;
       if (next == GoalQueue<Job>::Next::kMapChanged) {  // before any queued goal
         guardMapChange();
+        if (online_) online_->mapChanged();
         continue;
       }
+      if (next == GoalQueue<Job>::Next::kTimeout) {
+        online_->tick();
+        continue;
+      }
+      if (online_ && startOnlineGoal(&job)) continue;
       Reply reply = solve(job);
       publishResult(reply.result);
       if (job.reply) job.reply->set_value(std::move(reply));
@@ -243,10 +282,24 @@ class PlanningNodelet : public nodelet::Nodelet {
                                  {}});
   }
 
+  /// With a sensor, an executed goal flies online (its reply waits for its end); a cancel's
+  /// stop plan or a plan-only request supersedes or bypasses it. True when taken.
+  bool startOnlineGoal(Job* job) {
+    if (job->goal_from_start || !job->execute) {
+      if (job->goal_from_start) online_->supersede("cancelled");
+      return false;
+    }
+    std::string why;
+    if (!toPlanningFrame(&job->request, &why)) return false;  // solve() refuses it with the same reason
+    online_->start(job->goal_id, job->request, job->reply);
+    return true;
+  }
+
   /// The map changed: re-check the rest of the trajectory the bridge flies (hull vs occupied
   /// voxels, map_guard.h); when it now collides, replan to its goal from the reference at
-  /// now + replan_lead_time; when that fails or is late, send a braking trajectory to rest.
-  /// Either is reported on ~result with goal_id 0 (SUCCESS: replanned, STOPPED: braking).
+  /// now + replan_lead_time (with a sensor: an online replan, committed to observed free space
+  /// only); when that fails or is late, send a braking trajectory to rest. Either is reported
+  /// on ~result with the flown goal's id (SUCCESS: replanned, STOPPED: braking).
   void guardMapChange() {
     BridgeReport bridge;
     {
@@ -272,34 +325,65 @@ class PlanningNodelet : public nodelet::Nodelet {
     why << "map changed: plan " << flown.plan_id << " would touch an occupied voxel at ["
         << hit.voxel.transpose() << "] in " << hit.t - t_now << " s";
     NODELET_WARN_STREAM(getName() << ": " << why.str() << ": replanning");
+    std::string failed;
+    if (replanAfterContact(flown, &failed)) {
+      return publishResult(failureResult(flown.goal_id, am_msgs::PlanResult::SUCCESS,
+                                         why.str() + "; replanned as plan " + std::to_string(plan_id_),
+                                         config_.frame_id, ros::Time::now()));
+    }
+    why << "; replanning failed (" << failed << ")";
+    brake(flown, why.str());
+  }
+
+  /// The guard's replan of the flown goal; false with the reason when nothing new was sent.
+  bool replanAfterContact(const ActivePlan& flown, std::string* why) {
+    const uint32_t before = plan_id_;
+    if (online_ && online_->active()) {
+      online_->mapChanged();  // the flown plan meets the map: replans at once
+      if (plan_id_ != before) return true;
+      *why = "no trajectory could be committed to observed free space";
+      return false;
+    }
     Job job;  // the same goal, from the reference a lead time ahead (solve() checks lateness)
+    job.goal_id = flown.goal_id;
     job.request = flown.request;
     Reply replan = solve(job);
-    if (replan.result.status == am_msgs::PlanResult::SUCCESS) {
-      replan.result.reason = why.str() + "; replanned as plan " + std::to_string(plan_id_);
-      return publishResult(replan.result);
-    }
-    // Brake: from the reference shortly ahead, to rest within the limits, checked on the map.
+    if (replan.result.status == am_msgs::PlanResult::SUCCESS) return true;
+    *why = replan.result.reason;
+    return false;
+  }
+
+  /// Brake: from the reference shortly ahead, to rest within the limits, checked on the map.
+  void brake(const ActivePlan& flown, const std::string& reason) {
     const ros::Time tb = ros::Time::now() + ros::Duration(0.1);
-    const CoupledTrajectory brake = brakingTrajectory(
+    const CoupledTrajectory stop = brakingTrajectory(
         flown.trajectory.sample(config_.robot, (tb - flown.start).toSec()), config_.planner.limits);
     MapCollision brake_hit;
     {
       const am_mapping::SharedMap::ReadHandle map = shared_map_->read();
-      if (map) brake_hit = firstMapCollision(config_.robot, brake, 0.0, brake.duration(), *map);
+      if (map) brake_hit = firstMapCollision(config_.robot, stop, 0.0, stop.duration(), *map);
     }
-    ros_conv::TrajectoryMsgInfo info;
-    info.frame_id = config_.frame_id;
-    info.start = tb;
-    info.joint_names = config_.joint_names;
-    info.plan_id = ++plan_id_;
-    trajectory_pub_.publish(ros_conv::toMsg(brake, info));
-    remember(brake, tb, info.plan_id, flown.request);
-    why << "; replanning failed (" << replan.result.reason << "): braking to rest in " << brake.duration()
-        << " s as plan " << info.plan_id
+    const uint32_t id = send(stop, tb, flown.goal_id, flown.request);
+    std::ostringstream why;
+    why << reason << ": braking to rest in " << stop.duration() << " s as plan " << id
         << (brake_hit.collides ? " (the braking path itself touches the map!)" : " (clear of the map)");
     NODELET_ERROR_STREAM(getName() << ": " << why.str());
-    publishResult(failureResult(0, am_msgs::PlanResult::STOPPED, why.str(), config_.frame_id, ros::Time::now()));
+    publishResult(
+        failureResult(flown.goal_id, am_msgs::PlanResult::STOPPED, why.str(), config_.frame_id, ros::Time::now()));
+  }
+
+  /// Publishes a trajectory to the bridge from `stamp` as a new plan; returns its plan id.
+  uint32_t send(const CoupledTrajectory& trajectory, const ros::Time& stamp, uint32_t goal_id,
+                const GoalRequest& request) {
+    ros_conv::TrajectoryMsgInfo info;
+    info.frame_id = config_.frame_id;
+    info.start = stamp;
+    info.joint_names = config_.joint_names;
+    info.plan_id = ++plan_id_;
+    info.goal_id = goal_id;
+    trajectory_pub_.publish(ros_conv::toMsg(trajectory, info));
+    remember(trajectory, stamp, info.plan_id, goal_id, request);
+    return info.plan_id;
   }
 
   Reply solve(Job& job) {
@@ -406,9 +490,10 @@ class PlanningNodelet : public nodelet::Nodelet {
     info.start = stamp;
     info.joint_names = config_.joint_names;
     info.plan_id = job.execute ? ++plan_id_ : plan_id_;
+    info.goal_id = job.goal_id;
     reply.trajectory = ros_conv::toMsg(result.trajectory, info);
     if (job.execute) {
-      remember(result.trajectory, stamp, info.plan_id, job.request);
+      remember(result.trajectory, stamp, info.plan_id, job.goal_id, job.request);
       trajectory_pub_.publish(reply.trajectory);
     }
     markers_pub_.publish(
@@ -421,12 +506,13 @@ class PlanningNodelet : public nodelet::Nodelet {
   }
 
   /// A trajectory sent to the bridge becomes the active plan (and one of the recent ones).
-  void remember(const CoupledTrajectory& trajectory, const ros::Time& start, uint32_t plan_id,
+  void remember(const CoupledTrajectory& trajectory, const ros::Time& start, uint32_t plan_id, uint32_t goal_id,
                 const GoalRequest& request) {
     active_.trajectory = trajectory;
     active_.start = start;
     active_.valid = true;
     active_.plan_id = plan_id;
+    active_.goal_id = goal_id;
     active_.published = ros::Time::now();
     active_.request = request;
     recent_.push_back(active_);
@@ -474,6 +560,7 @@ class PlanningNodelet : public nodelet::Nodelet {
   ros::ServiceServer service_;
   std::unique_ptr<ros::AsyncSpinner> service_spinner_;
   std::unique_ptr<ExecuteEeGoalServer> action_;
+  std::unique_ptr<OnlineFlight> online_;  ///< with a sensor only (worker thread)
 
   std::mutex state_mutex_;
   MeasuredState state_;

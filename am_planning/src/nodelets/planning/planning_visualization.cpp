@@ -206,6 +206,24 @@ MarkerArray planMarkers(const CoupledTrajectory& traj, const RobotConfig& robot,
   return out;
 }
 
+MarkerArray optimisticMarkers(const CoupledTrajectory& traj, const RobotConfig& robot, const VisualizationConfig& viz,
+                              const std::string& frame_id, const ros::Time& stamp) {
+  Marker path = base("optimistic_path", 0, Marker::LINE_STRIP, frame_id, stamp);
+  Marker ee = base("optimistic_ee", 0, Marker::LINE_STRIP, frame_id, stamp);
+  path.scale.x = ee.scale.x = 0.5 * viz.line_width;
+  path.color = ee.color = colour(viz.optimistic_color);
+  const double T = traj.duration();
+  for (int i = 0; i < viz.path_samples; ++i) {
+    const CoupledState s = traj.sample(robot, T * i / (viz.path_samples - 1));
+    path.points.push_back(pointToMsg(s.position));
+    ee.points.push_back(pointToMsg(s.ee_position));
+  }
+  MarkerArray out;
+  out.markers.push_back(path);
+  out.markers.push_back(ee);
+  return out;
+}
+
 MarkerArray goalOnlyMarkers(const EeGoal& goal, const VisualizationConfig& viz, const std::string& frame_id,
                             const ros::Time& stamp) {
   MarkerArray out;

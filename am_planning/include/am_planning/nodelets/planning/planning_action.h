@@ -135,6 +135,8 @@ class ExecuteEeGoalServer {
   Hooks hooks_;
   std::atomic<uint32_t> latest_plan_id_{0};  ///< of the last trajectory on ~trajectory
   std::mutex mutex_;
+  std::mutex latest_mutex_;
+  am_msgs::CoupledTrajectory::ConstPtr latest_;  ///< the newest on ~trajectory (under latest_mutex_)
   std::condition_variable cv_;
   bool stopping_{false};
   ros::Subscriber trajectory_sub_;

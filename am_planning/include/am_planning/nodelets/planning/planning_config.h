@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "am_planning/model/robot_model.h"
+#include "am_planning/online/receding_horizon.h"
 #include "am_planning/planner/planner.h"
 
 namespace am_planning::ros_adapter {
@@ -28,6 +29,17 @@ struct VisualizationConfig {
   double corridor_face_alpha{0.08};
   Rgba arm_color{0.9f, 0.9f, 0.9f, 1.0f};          ///< arm at start and goal
   Rgba robot_color{0.85f, 0.2f, 0.6f, 1.0f};       ///< live robot
+  Rgba optimistic_color{0.55f, 0.6f, 1.0f, 0.7f};  ///< with a sensor: the optimistic part of a plan (never flown)
+};
+
+/// With a sensor (issue 18): receding-horizon plans that commit only to observed free space
+/// (planning.yaml `online/`; every key required when enabled).
+struct OnlineConfig {
+  bool enabled{false};  ///< true with sensing: the map starts unknown and grows in flight
+  RecedingHorizonConfig horizon;  ///< replan_period_s, lead_time_s, stall_timeout_s, commit ... (s, m)
+  /// am_msgs/SensorStatus of the mapping nodelet ("" = not watched): TIMEOUT ends a goal
+  /// (SENSOR_TIMEOUT) after the committed part is flown.
+  std::string sensor_status_topic{"/mapping/sensor_status"};
 };
 
 struct PlanningConfig {
@@ -48,6 +60,7 @@ struct PlanningConfig {
   RobotConfig robot;
   PlannerConfig planner;
   VisualizationConfig viz;
+  OnlineConfig online;
 };
 
 /// Reads every parameter of the private node handle `pnh`; throws std::invalid_argument

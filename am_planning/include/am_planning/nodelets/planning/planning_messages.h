@@ -71,6 +71,7 @@ struct ActivePlan {
   ros::Time start;
   bool valid{false};
   uint32_t plan_id{0};
+  uint32_t goal_id{0};  ///< the goal it flies to (0: none)
   ros::Time published;  ///< when it was sent to the bridge
   GoalRequest request;  ///< the goal it flies to (in the planning frame), for replans
 };

@@ -36,6 +36,12 @@ visualization_msgs::MarkerArray planMarkers(const CoupledTrajectory& trajectory,
                                             const EeGoal& goal, const VisualizationConfig& viz,
                                             const std::string& frame_id, const ros::Time& stamp);
 
+/// With a sensor: the optimistic part of a plan (beyond its committed part, never flown), as
+/// body and end-effector paths in viz.optimistic_color (namespaces optimistic_path, optimistic_ee).
+visualization_msgs::MarkerArray optimisticMarkers(const CoupledTrajectory& optimistic, const RobotConfig& robot,
+                                                  const VisualizationConfig& viz, const std::string& frame_id,
+                                                  const ros::Time& stamp);
+
 /// The goal alone (after a failed plan): a DELETEALL and the goal arrow / sphere.
 visualization_msgs::MarkerArray goalOnlyMarkers(const EeGoal& goal, const VisualizationConfig& viz,
                                                 const std::string& frame_id, const ros::Time& stamp);

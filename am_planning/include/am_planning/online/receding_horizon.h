@@ -1,0 +1,99 @@
+// Receding-horizon flight into partly observed space (issue 18), ROS-free: each replan plans
+// to the goal on the map seen so far with unknown space treated as free (the optimistic plan),
+// then commits only the part whose swept hull, with a stopping tail to rest, lies in observed
+// free space (commitment.h). The robot flies committed trajectories only; a failed replan
+// leaves the last one flying, which stops at its end. The goal fails when it is occupied in
+// the map seen so far, or when the robot has been stopped too long without committed progress.
+// Time is passed in (s, any clock); nothing here reads a clock.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "am_mapping/occupancy_map.h"
+#include "am_planning/planner/planner.h"
+#include "am_planning/safety/commitment.h"
+
+namespace am_planning {
+
+struct RecedingHorizonConfig {
+  double replan_period_s{0.2};  ///< s, at most this long between replans while a goal flies (>= 5 Hz)
+  /// s, a replan starts from the committed reference this far ahead of the moment it begins;
+  /// the caller uses max(lead_time_s, leadTime()) so that a slow solve still starts in time.
+  double lead_time_s{0.25};
+  double stall_timeout_s{8.0};  ///< s, stopped this long with no committed progress: kNoProgress
+  double progress_m{0.05};      ///< m, a commit whose stop is this much closer to the goal is progress
+  int goal_occupied_confirmations{2};  ///< consecutive replans that find the goal occupied before failing
+  CommitConfig commit;
+  /// Empty when valid, else the reason naming the field.
+  std::string validate() const;
+};
+
+/// How a goal stands after a replan or a check.
+enum class OnlineOutcome {
+  kActive = 0,          ///< flying or waiting on committed parts
+  kCommittedToGoal = 1, ///< the committed trajectory is the whole plan to the goal: no more replans
+  kGoalOccupied = 2,    ///< the goal is occupied (or no hover pose reaches it) in the map seen so far
+  kNoProgress = 3,      ///< stopped for stall_timeout_s with no committed progress
+};
+const char* toString(OnlineOutcome outcome);
+
+/// One replan: the optimistic plan from `t0` and what of it may be flown.
+struct OnlineStep {
+  double t0{0.0};            ///< s, the time the plan and its committed trajectory start
+  PlanResult plan;           ///< the optimistic plan (unknown = free); trajectory valid when plan.ok()
+  Commitment commitment;     ///< of plan.trajectory against the map's blockedGrid()
+  uint64_t map_revision{0};  ///< the map revision planned and committed on
+  /// True when commitment.trajectory should be flown from t0 (replacing the committed one).
+  bool commit{false};
+  OnlineOutcome outcome{OnlineOutcome::kActive};
+  std::string reason;  ///< what happened, for logs and results
+};
+
+/// The state of one goal flown online. Not thread-safe: one caller thread.
+class RecedingHorizon {
+ public:
+  RecedingHorizon(const RobotConfig& robot, const RecedingHorizonConfig& config);
+
+  /// A new goal, from time `now`; forgets the previous goal's state (not what the robot flies).
+  void start(uint32_t goal_id, const EeGoal& goal, double now);
+  uint32_t goalId() const { return goal_id_; }
+  const EeGoal& goal() const { return goal_; }
+  bool active() const { return active_; }
+  void finish() { active_ = false; }
+
+  /// Plans from `start` (the state at t0: the committed reference there, or the measured state
+  /// at rest) with `planner` on `map` (read-only; the caller holds it unchanged) and commits.
+  /// Updates the goal-occupied count; does not change what is flown (see accept()).
+  OnlineStep replan(const CoupledPlanner& planner, const StartState& start, double t0,
+                    const am_mapping::OccupancyMap& map);
+  /// The caller flies step.commitment.trajectory from step.t0 (it was sent in time).
+  void accept(const OnlineStep& step);
+  /// Stall check at `now`: kNoProgress once the robot has rested at the end of its committed
+  /// trajectory for stall_timeout_s without a commit that made progress; else kActive.
+  OnlineOutcome check(double now, std::string* why) const;
+
+  /// The committed trajectory flown now and its start time (s); empty before the first accept().
+  const CoupledTrajectory& committed() const { return committed_; }
+  double committedStart() const { return committed_start_; }
+  /// s, the solve latency to plan for: 1.5 x the largest of the last solve times (0 at first).
+  double leadTime() const { return lead_estimate_s_; }
+  int replans() const { return replans_; }
+
+ private:
+  RobotConfig robot_;
+  RecedingHorizonConfig config_;
+  uint32_t goal_id_{0};
+  EeGoal goal_;
+  bool active_{false};
+  CoupledTrajectory committed_;
+  double committed_start_{0.0};
+  double best_stop_distance_m_{0.0};  ///< distance of the best committed stop's end-effector to the goal
+  double stall_clock_s_{0.0};         ///< s, when the last progress stops moving the robot
+  int occupied_count_{0};
+  double lead_estimate_s_{0.0};
+  double recent_solve_s_[4]{0.0, 0.0, 0.0, 0.0};
+  int replans_{0};
+};
+
+}  // namespace am_planning

@@ -1,0 +1,189 @@
+// Commitment to observed free space and the receding-horizon loop (issue 18): the committed
+// trajectory never leaves space the map has observed free, ends at rest within the limits,
+// and joins the plan continuously; the loop commits, keeps, and fails a stalled goal.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "am_planning/online/receding_horizon.h"
+#include "am_planning/safety/commitment.h"
+#include "test_trajectories.h"
+
+using namespace am_planning;
+
+namespace {
+
+/// A map of [-2, 7] x [-3, 3] x [0, 3] at 0.1 m whose space x < x_free is observed free (rays
+/// along +x from x = -1.95 that end beyond max range, so they clear free space only).
+am_mapping::OccupancyMap observedUpTo(double x_free) {
+  am_mapping::OccupancyMap map(Eigen::Vector3d(-2, -3, 0), Eigen::Vector3d(7, 3, 3), 0.1);
+  am_mapping::CloudInsertConfig insert;
+  insert.max_range = x_free + 0.1 + 1.95;  // a ray clears every cell it crosses but its last
+  for (double y = -2.95; y < 3.0; y += 0.1)
+    for (double z = 0.05; z < 3.0; z += 0.1) {
+      const Eigen::Vector3d origin(-1.95, y, z);
+      map.insertCloud({origin + Eigen::Vector3d(50.0, 0.0, 0.0)}, origin, insert);
+    }
+  return map;
+}
+
+/// The lowest x (m) of a cell not known free along the line y = 0, z = 1.5.
+double unknownEdge(const am_mapping::OccupancyMap& map) {
+  const auto blocked = map.blockedGrid();
+  for (double x = -1.95; x < 7.0; x += 0.1)
+    if (blocked->blockedAt(Eigen::Vector3d(x, 0.0, 1.5))) return std::round((x - 0.05) * 10.0) / 10.0;
+  return 7.0;
+}
+
+double hullFront(const RobotConfig& robot, const CoupledState& s) {
+  double x = -1e9;
+  for (const auto& p : robotHullWorld(robot, s)) x = std::max(x, p.x());
+  return x;
+}
+
+}  // namespace
+
+TEST(Commitment, BlockedGridHoldsEveryCellNotObservedFree) {
+  const am_mapping::OccupancyMap map = observedUpTo(2.0);
+  const auto blocked = map.blockedGrid();
+  EXPECT_FALSE(blocked->blockedAt(Eigen::Vector3d(1.0, 0.0, 1.5)));
+  EXPECT_FALSE(blocked->blockedAt(Eigen::Vector3d(1.95, 2.95, 0.05)));
+  EXPECT_TRUE(blocked->blockedAt(Eigen::Vector3d(2.15, 0.0, 1.5)));  // never observed
+  EXPECT_TRUE(blocked->blockedAt(Eigen::Vector3d(6.0, 0.0, 1.5)));
+  EXPECT_TRUE(blocked->blockedAt(Eigen::Vector3d(-5.0, 0.0, 1.5)));  // outside the bounds
+  // The planner's own view of the same map: unknown space is free.
+  EXPECT_FALSE(map.isOccupied(Eigen::Vector3d(6.0, 0.0, 1.5)));
+}
+
+TEST(Commitment, CommitsOnlyWhatEndsAtRestInObservedFreeSpace) {
+  const RobotConfig robot;
+  const DynamicLimits limits;
+  const am_mapping::OccupancyMap map = observedUpTo(2.5);
+  const CoupledTrajectory plan = moveX(Eigen::Vector3d(-1.0, 0.0, 1.5), 5.0, 7.0);  // to x = 4
+  const CommitConfig config;
+  const Commitment c = commitToKnownFree(robot, plan, *map.blockedGrid(), limits, config);
+  ASSERT_TRUE(c.ok) << c.reason;
+  const double edge = unknownEdge(map);
+  EXPECT_NEAR(edge, 2.5, 0.1 + 1e-9);
+  EXPECT_FALSE(c.whole_plan);
+  EXPECT_GT(c.t_commit, 0.5);
+  EXPECT_LT(c.t_commit, c.t_first_contact);
+  EXPECT_GE(hullFront(robot, plan.sample(robot, c.t_first_contact)), edge - config.margin_m - 1e-9);
+  // The committed trajectory: the plan up to t_commit, exactly, then a stop to rest.
+  const CoupledTrajectory& k = c.trajectory;
+  EXPECT_NEAR(k.duration(), c.t_commit + c.tail_s, 1e-9);
+  for (double t : {0.0, 0.5 * c.t_commit, c.t_commit - 1e-6}) {
+    EXPECT_LT((k.sample(robot, t).position - plan.sample(robot, t).position).norm(), 1e-9);
+  }
+  const CoupledState before = k.sample(robot, c.t_commit - 1e-7), after = k.sample(robot, c.t_commit + 1e-7);
+  EXPECT_LT((before.position - after.position).norm(), 1e-6);
+  EXPECT_LT((before.velocity - after.velocity).norm(), 1e-5);
+  EXPECT_LT((before.acceleration - after.acceleration).norm(), 1e-4);
+  const CoupledState end = k.sample(robot, k.duration());
+  EXPECT_LT(end.velocity.norm(), 1e-9);
+  EXPECT_LT(end.acceleration.norm(), 1e-9);
+  // Its whole swept hull stays in observed free space, and within the limits.
+  EXPECT_FALSE(firstBlockedContact(robot, k, 0.0, k.duration(), *map.blockedGrid(), 0.005, 0.0).collides);
+  for (double t = 0.0; t <= k.duration(); t += 0.01) {
+    const CoupledState s = k.sample(robot, t);
+    EXPECT_LE(hullFront(robot, s), edge + 1e-9);
+    EXPECT_LE(s.velocity.cwiseAbs().maxCoeff(), limits.v_max.maxCoeff() + 1e-6);
+    EXPECT_LE(s.acceleration.cwiseAbs().maxCoeff(), limits.a_max.maxCoeff() + 1e-6);
+  }
+  // The commit is the latest one that can stop in time: one step later the stop would not fit.
+  const double later = std::min(c.t_commit + config.step_s, c.t_first_contact - config.dt_s);
+  if (later > c.t_commit + 1e-9) {
+    const CoupledTrajectory tail = brakingTrajectory(plan.sample(robot, later), limits);
+    EXPECT_TRUE(firstBlockedContact(robot, tail, 0.0, tail.duration(), *map.blockedGrid(), config.dt_s,
+                                    config.margin_m)
+                    .collides);
+  }
+}
+
+TEST(Commitment, TheWholePlanWhenItIsObservedFreeAndNothingWhenEvenStoppingIsNot) {
+  const RobotConfig robot;
+  const am_mapping::OccupancyMap map = observedUpTo(6.9);
+  const CoupledTrajectory plan = moveX(Eigen::Vector3d(-1.0, 0.0, 1.5), 5.0, 7.0);
+  const Commitment whole = commitToKnownFree(robot, plan, *map.blockedGrid(), DynamicLimits(), CommitConfig());
+  ASSERT_TRUE(whole.ok);
+  EXPECT_TRUE(whole.whole_plan);
+  EXPECT_NEAR(whole.trajectory.duration(), plan.duration(), 1e-12);
+  const am_mapping::OccupancyMap unseen(Eigen::Vector3d(-2, -3, 0), Eigen::Vector3d(7, 3, 3), 0.1);
+  const Commitment none = commitToKnownFree(robot, plan, *unseen.blockedGrid(), DynamicLimits(), CommitConfig());
+  EXPECT_FALSE(none.ok);
+  EXPECT_NE(none.reason.find("even stopping at once"), std::string::npos) << none.reason;
+}
+
+TEST(Commitment, ConfigRefusesBadValues) {
+  CommitConfig c;
+  EXPECT_EQ(c.validate(), "");
+  c.dt_s = 0.0;
+  EXPECT_NE(c.validate().find("dt_s"), std::string::npos);
+  RecedingHorizonConfig r;
+  EXPECT_EQ(r.validate(), "");
+  r.replan_period_s = 0.5;  // slower than 5 Hz
+  EXPECT_NE(r.validate().find("replan_period_s"), std::string::npos);
+}
+
+TEST(RecedingHorizon, CommitsTowardsTheGoalAndFailsWhenStalled) {
+  const RobotConfig robot;
+  PlannerConfig cfg;
+  cfg.max_solve_time_s = 60.0;
+  cfg.corridor.jps_time_limit_s = 10.0;
+  const CoupledPlanner planner(robot, cfg);
+  const am_mapping::OccupancyMap map = observedUpTo(2.0);
+  RecedingHorizonConfig config;
+  config.stall_timeout_s = 3.0;
+  RecedingHorizon online(robot, config);
+  EeGoal goal;
+  goal.position = Eigen::Vector3d(5.0, 0.0, 1.2);
+  online.start(7, goal, 0.0);
+  StartState start;
+  start.position = Eigen::Vector3d(-0.5, 0.0, 1.5);
+  const OnlineStep step = online.replan(planner, start, 0.25, map);
+  ASSERT_TRUE(step.plan.ok()) << step.plan.reason;
+  ASSERT_TRUE(step.commit) << step.reason;
+  const CoupledState end = step.plan.trajectory.sample(robot, step.plan.trajectory.duration());
+  ASSERT_GT(end.ee_position.x(), 4.9) << "T " << step.plan.trajectory.duration();
+  EXPECT_EQ(step.outcome, OnlineOutcome::kActive);
+  EXPECT_EQ(step.map_revision, map.revision());
+  EXPECT_FALSE(step.commitment.whole_plan);
+  EXPECT_GT(online.leadTime(), 0.0);
+  online.accept(step);
+  EXPECT_NEAR(online.committedStart(), 0.25, 1e-12);
+  const double stop_time = 0.25 + online.committed().duration();
+  std::string why;
+  EXPECT_EQ(online.check(stop_time + 2.9, &why), OnlineOutcome::kActive);
+  // The same stop again is no progress: the goal fails stall_timeout after the robot stopped.
+  OnlineStep again = step;
+  again.t0 = stop_time;
+  online.accept(again);
+  EXPECT_EQ(online.check(stop_time + 3.1, &why), OnlineOutcome::kNoProgress);
+  EXPECT_NE(why.find("no committed progress"), std::string::npos) << why;
+}
+
+TEST(RecedingHorizon, AGoalInsideAnObstacleSeenFailsAfterTheConfirmations) {
+  const RobotConfig robot;
+  PlannerConfig cfg;
+  cfg.max_solve_time_s = 60.0;
+  const CoupledPlanner planner(robot, cfg);
+  am_mapping::OccupancyMap map = observedUpTo(2.0);
+  am_mapping::BoxObstacle box;
+  box.min = Eigen::Vector3d(3.5, -1.0, 0.0);
+  box.max = Eigen::Vector3d(4.5, 1.0, 2.5);
+  map.addBox(box);
+  RecedingHorizon online(robot, RecedingHorizonConfig());
+  EeGoal goal;
+  goal.position = Eigen::Vector3d(4.0, 0.0, 1.2);
+  online.start(3, goal, 0.0);
+  StartState start;
+  start.position = Eigen::Vector3d(-0.5, 0.0, 1.5);
+  const OnlineStep first = online.replan(planner, start, 0.25, map);
+  EXPECT_EQ(first.plan.status, PlanStatus::kGoalInCollision);
+  EXPECT_EQ(first.outcome, OnlineOutcome::kActive);  // one finding is not yet enough
+  EXPECT_FALSE(first.commit);
+  const OnlineStep second = online.replan(planner, start, 0.5, map);
+  EXPECT_EQ(second.outcome, OnlineOutcome::kGoalOccupied);
+}
