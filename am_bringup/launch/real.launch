@@ -26,6 +26,11 @@
        a split setup give the onboard bridge the same scenario / map_file as the ground station. -->
   <arg name="geofence_min" default=""/>
   <arg name="geofence_max" default=""/>
+  <!-- Flying into the unknown on the real sensor: camera | lidar (none: the given map). The
+       map starts unknown within the scenario's bounds and is built from cloud_topic; plans
+       commit only to observed free space (planning.yaml online/). No simulated sensor runs. -->
+  <arg name="sensing" default="none"/>
+  <arg name="cloud_topic" default="/camera/depth/color/points"/>
 
   <include file="$(find am_bringup)/launch/stack.launch">
     <arg name="config_dir" value="$(arg config_dir)"/>
@@ -46,6 +51,8 @@
     <arg name="joint_state_topic" value="$(arg joint_state_topic)"/>
     <arg name="geofence_min" value="$(arg geofence_min)"/>
     <arg name="geofence_max" value="$(arg geofence_max)"/>
+    <arg name="sensing" value="$(arg sensing)"/>
+    <arg name="cloud_topic" value="$(arg cloud_topic)"/>
   </include>
 
   <node if="$(eval arg('gui') and arg('run_planning'))" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_dir)/demo.rviz"/>

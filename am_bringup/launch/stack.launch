@@ -28,6 +28,9 @@
        and builds it from the sensor's clouds). -->
   <arg name="sensing" default="none"/>
   <arg name="world_file" default=""/>
+  <!-- the PointCloud2 the mapping nodelet builds the map from with sensing (real robot: the
+       camera's or lidar's driver topic; simulation: the simulated sensor's) -->
+  <arg name="cloud_topic" default="/sensor/cloud"/>
   <!-- m, the mapping nodelet's max_range: must equal sensor.yaml's <model>/max_range -->
   <arg name="sensor_max_range" default="$(eval 10.0 if sensing == 'lidar' else 5.0)"/>
   <!-- Interfaces of the lab (REFERENCE.md section 5). -->
@@ -66,7 +69,7 @@
       <param unless="$(eval sensing == 'none')" name="bounds_min" type="yaml" command="rosrun am_mapping am_map_bounds --scenario '$(arg scenario_file)' --map-file '$(arg world_file)' --mapping-config '$(arg config_dir)/mapping.yaml' min"/>
       <param unless="$(eval sensing == 'none')" name="bounds_max" type="yaml" command="rosrun am_mapping am_map_bounds --scenario '$(arg scenario_file)' --map-file '$(arg world_file)' --mapping-config '$(arg config_dir)/mapping.yaml' max"/>
       <param unless="$(eval sensing == 'none')" name="max_range" type="double" value="$(arg sensor_max_range)"/>
-      <remap unless="$(eval sensing == 'none')" from="mapping/cloud_in" to="sensor/cloud"/>
+      <remap unless="$(eval sensing == 'none')" from="mapping/cloud_in" to="$(arg cloud_topic)"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="planning" args="load am_planning/PlanningNodelet $(arg manager)" output="screen" required="$(arg planning_required)">
       <rosparam command="load" file="$(arg config_dir)/robot.yaml" ns="robot"/>
