@@ -70,6 +70,23 @@ class OccupancyMap {
   /// Ray-cast insertion of points (map frame) seen from sensor_origin (map frame).
   void insertCloud(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& sensor_origin,
                    const CloudInsertConfig& config);
+  /// Marks every voxel whose centre lies within `radius` (m) of `centre` (map frame) and that
+  /// was never observed (no node) as observed free, as one free ray update would (a later hit
+  /// still makes it occupied); voxels already observed, occupied or free, are left as they are.
+  /// For the known-free bubble around the start pose of a map built from clouds. Returns how
+  /// many voxels were marked; a new revision when any was. (src/core/occupancy_map_free.cpp)
+  std::size_t markFreeSphere(const Eigen::Vector3d& centre, double radius);
+  /// The tree as OctoMap binary (OcTree::writeBinaryConst: header + data; voxels free or
+  /// occupied at their max-likelihood state, never-observed space without a node). Take it and
+  /// revision() under one read lock to know which revision the bytes are.
+  /// (src/core/occupancy_map_snapshot.cpp)
+  std::vector<uint8_t> octreeBytes() const;
+  /// Rebuilds a map from octreeBytes() and the bounds it had: the same voxels free, occupied
+  /// and unobserved (no boxes(); a new revision). Throws std::invalid_argument with the reason
+  /// when the bytes are not a complete OcTree binary or the bounds are invalid.
+  static std::unique_ptr<OccupancyMap> fromOctreeBytes(const std::vector<uint8_t>& bytes,
+                                                       const Eigen::Vector3d& bounds_min,
+                                                       const Eigen::Vector3d& bounds_max);
   /// Removes every voxel and every box.
   void clear();
   /// Changes on every modification; lets adapters publish only when the map changed.

@@ -35,9 +35,13 @@ bool walk(const std::vector<char>& data, std::size_t* pos, int depth, std::size_
 std::string checkBtFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return "cannot open '" + path + "'";
+  return checkBtStream(in, "'" + path + "'");
+}
+
+std::string checkBtStream(std::istream& in, const std::string& what) {
   std::string line;
   if (!std::getline(in, line) || line.rfind("# Octomap OcTree binary file", 0) != 0)
-    return "'" + path + "' is not an OctoMap binary file (first line)";
+    return what + " is not an OctoMap binary file (first line)";
   std::string id;
   long long size = -1;
   double res = 0.0;
@@ -52,17 +56,17 @@ std::string checkBtFile(const std::string& path) {
     else if (key == "size") words >> size;
     else if (key == "res") words >> res;
     else if (key == "data") data = true;
-    else return "'" + path + "': unknown header keyword '" + key + "'";
+    else return what + ": unknown header keyword '" + key + "'";
   }
   if (!data || id != "OcTree" || size < 0 || !(res > 0.0))
-    return "'" + path + "': incomplete header (need id OcTree, size >= 0, res > 0, data)";
+    return what + ": incomplete header (need id OcTree, size >= 0, res > 0, data)";
   const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (size == 0) return "";
   std::size_t pos = 0, nodes = 0;
   if (!walk(bytes, &pos, 0, &nodes))
-    return "'" + path + "': the node data is truncated or deeper than 16 levels";
+    return what + ": the node data is truncated or deeper than 16 levels";
   if (static_cast<long long>(nodes) != size)
-    return "'" + path + "': " + std::to_string(nodes) + " nodes, the header says " + std::to_string(size);
+    return what + ": " + std::to_string(nodes) + " nodes, the header says " + std::to_string(size);
   return "";
 }
 
