@@ -7,6 +7,8 @@
 #include <limits>
 
 #include "am_mapping/ros/conversions.h"
+#include "am_mapping/ros/map_snapshot.h"
+#include "am_mapping/ros/reason_throttle.h"
 
 using namespace am_mapping;
 
@@ -118,7 +120,7 @@ TEST(Conversions, CloudPointsAreReadOnlyFromAValidLayout) {
   c.data.resize(c.data.size() - 1);
   refused(c, 100, "does not hold");
   c = good;
-  c.width = 1000000;  // claims a million points in 160 bytes
+  c.width = 1000001;  // claims 10^6 + 1 points in 160 bytes
   refused(c, 2000000, "does not hold");
   c = good;
   c.row_step = 4;
@@ -129,6 +131,35 @@ TEST(Conversions, CloudPointsAreReadOnlyFromAValidLayout) {
   c = good;
   c.fields[1].datatype = sensor_msgs::PointField::FLOAT64;
   refused(c, 100, "no float32 field y");
+}
+
+TEST(Conversions, ReasonKeysIgnoreNumbersOnly) {
+  using am_mapping::ros_util::reasonKey;
+  EXPECT_EQ(reasonKey("stamped 3.250 s in the past (max_cloud_age 1.000 s)"),
+            reasonKey("stamped 12.5 s in the past (max_cloud_age 1.000 s)"));
+  EXPECT_EQ(reasonKey("all 3 points invalid"), "all # points invalid");
+  EXPECT_NE(reasonKey("field z at offset 8 does not fit in point_step 8"), reasonKey("data of 12 bytes does not hold 1 rows"));
+  EXPECT_NE(reasonKey("no transform a -> map"), reasonKey("no transform b -> map"));
+  am_mapping::ros_util::PerReasonThrottle t(60.0);
+  EXPECT_TRUE(t.pass("a"));
+  EXPECT_TRUE(t.pass("b"));
+  EXPECT_FALSE(t.pass("a"));  // interleaved: still throttled per reason
+  EXPECT_FALSE(t.pass("b"));
+}
+
+TEST(Conversions, FrontierMarkersAreOneCubeList) {
+  std_msgs::ColorRGBA c;
+  c.r = 1.0f;
+  c.a = 0.5f;
+  auto a = ros_util::frontierToMarkers({{0.05, 0.05, 0.05}, {0.15, 0.05, 0.05}}, 0.1, c, "map", ros::Time(1));
+  ASSERT_EQ(a.markers.size(), 1u);
+  EXPECT_EQ(a.markers[0].type, visualization_msgs::Marker::CUBE_LIST);
+  EXPECT_EQ(a.markers[0].action, visualization_msgs::Marker::ADD);
+  EXPECT_EQ(a.markers[0].ns, "frontier");
+  EXPECT_EQ(a.markers[0].points.size(), 2u);
+  EXPECT_FLOAT_EQ(a.markers[0].color.a, 0.5f);
+  a = ros_util::frontierToMarkers({}, 0.1, c, "map", ros::Time(1));
+  EXPECT_EQ(a.markers[0].action, visualization_msgs::Marker::DELETE);
 }
 
 int main(int argc, char** argv) {
