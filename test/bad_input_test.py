@@ -55,7 +55,7 @@ def cloud(points, point_step=12, frame="map", width=None, data=None):
     """An x/y/z float32 cloud of `points`; point_step / width / data override the layout."""
     m = PointCloud2()
     m.header.frame_id = frame
-    m.header.stamp = rospy.Time(0)
+    m.header.stamp = rospy.Time.now()  # the mapping nodelet refuses clouds older than max_cloud_age
     m.height = 1
     m.width = len(points) if width is None else width
     m.fields = [PointField(n, 4 * i, PointField.FLOAT32, 1) for i, n in enumerate("xyz")]
@@ -183,14 +183,18 @@ class BadInputTest(unittest.TestCase):
                 text = next(m.msg for m in logs if part in m.msg)
             table.append((pub.name, what, text))
 
-        expect_warning(cloud_pub, cloud([(NAN, 0, 1), (1, INF, 1), (0, 0, -INF)]), "3 non-finite points",
+        expect_warning(cloud_pub, cloud([(NAN, 0, 1), (1, INF, 1), (0, 0, -INF)]), "all 3 points invalid",
                        "NaN/inf points")
-        big = 1000000
+        big = 1000001  # one more than max_cloud_points (mapping.yaml)
         expect_warning(cloud_pub, cloud([], width=big, data=bytes(12 * big)), "more than max_cloud_points",
-                       "10^6 points")
+                       "10^6 + 1 points")
         expect_warning(cloud_pub, cloud([(0.0, 0.0, 1.0)] * 4, point_step=8), "does not fit in point_step",
                        "point_step too small")
         expect_warning(cloud_pub, cloud([(0.0, 0.0, 1.0)] * 4, width=40), "does not hold", "data too short")
+        stale = cloud([(0.0, 0.0, 1.0)])
+        stale.header.stamp -= rospy.Duration(5.0)
+        expect_warning(cloud_pub, stale, "in the past", "stamped 5 s ago")
+        expect_warning(cloud_pub, cloud([(0.0, 0.0, 1.0)], frame="nowhere"), "no transform nowhere", "unknown frame")
         bad_odom = Odometry()
         bad_odom.header.frame_id = "map"
         bad_odom.pose.pose.position.x = NAN

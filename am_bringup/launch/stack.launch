@@ -30,6 +30,8 @@
   <arg name="world_file" default=""/>
   <!-- m, the mapping nodelet's max_range: must equal sensor.yaml's <model>/max_range -->
   <arg name="sensor_max_range" default="$(eval 10.0 if sensing == 'lidar' else 5.0)"/>
+  <!-- m, the mapping nodelet's free bubble at the start pose with a sensor (0 with sensing none) -->
+  <arg name="free_bubble_radius" default="1.0"/>
   <!-- Interfaces of the lab (REFERENCE.md section 5). -->
   <arg name="mavros_ns" default="/mavros"/>
   <arg name="dynamixel_ns" default="/dynamixel_workbench"/>
@@ -66,6 +68,14 @@
       <param unless="$(eval sensing == 'none')" name="bounds_min" type="yaml" command="rosrun am_mapping am_map_bounds --scenario '$(arg scenario_file)' --map-file '$(arg world_file)' --mapping-config '$(arg config_dir)/mapping.yaml' min"/>
       <param unless="$(eval sensing == 'none')" name="bounds_max" type="yaml" command="rosrun am_mapping am_map_bounds --scenario '$(arg scenario_file)' --map-file '$(arg world_file)' --mapping-config '$(arg config_dir)/mapping.yaml' max"/>
       <param unless="$(eval sensing == 'none')" name="max_range" type="double" value="$(arg sensor_max_range)"/>
+      <param name="odom_topic" value="$(arg odom_topic)"/>
+      <!-- With a sensor: the known-free bubble at the start pose (m) and ~sensor_status. 1.0 m holds
+           the robot at rest whatever its arm pose (the end effector is at most shoulder_offset +
+           link1_length + link2_length = 0.59 m from the CoM, the rotor discs 0.345 + 0.12 m) plus
+           half a voxel diagonal (0.09 m at 0.1 m), so every voxel the hull touches is free, plus
+           0.3 m for the first corridor polyhedron and the stopping tail of the first committed plan. -->
+      <param unless="$(eval sensing == 'none')" name="free_bubble_radius" type="double" value="$(arg free_bubble_radius)"/>
+      <param unless="$(eval sensing == 'none')" name="expect_clouds" type="bool" value="true"/>
       <remap unless="$(eval sensing == 'none')" from="mapping/cloud_in" to="sensor/cloud"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="planning" args="load am_planning/PlanningNodelet $(arg manager)" output="screen" required="$(arg planning_required)">

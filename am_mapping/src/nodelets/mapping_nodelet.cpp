@@ -1,27 +1,37 @@
 // Mapping nodelet: thin ROS adapter around the am_mapping core. It owns the map (shared
-// in-process through SharedMap::registry), inserts point clouds on a timer, answers
-// corridor / save / clear requests and publishes latched outputs only when they change.
+// in-process through SharedMap::registry), inserts point clouds on a timer (each checked and
+// cleared of the robot's own body by CloudIntake first), marks a known-free bubble around the
+// start pose, answers corridor / save / clear requests, publishes latched outputs only when
+// they change (occupied cells, frontier, map snapshots) and the sensor input's health.
 #include <am_msgs/ComputeCorridor.h>
+#include <am_msgs/MapSnapshot.h>
 #include <am_msgs/SaveMap.h>
+#include <am_msgs/SensorStatus.h>
+#include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_srvs/Trigger.h>
-#include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/transform_listener.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
-#include <sstream>
+#include <optional>
 
 #include "am_mapping/corridor_builder.h"
+#include "am_mapping/frontier.h"
 #include "am_mapping/io/map_spec_yaml.h"
+#include "am_mapping/nodelets/cloud_intake.h"
+#include "am_mapping/nodelets/mapping_config.h"
 #include "am_mapping/ros/conversions.h"
-#include "am_mapping/ros/param_loader.h"
+#include "am_mapping/ros/map_snapshot.h"
 #include "am_mapping/ros/reason_throttle.h"
+#include "am_mapping/sensor_watch.h"
 #include "am_mapping/shared_map.h"
 
 namespace am_mapping {
@@ -38,77 +48,13 @@ static_assert(Srv::SUCCESS == int(CorridorStatus::kSuccess) &&
                   Srv::DECOMPOSITION_FAILED == int(CorridorStatus::kDecompositionFailed) &&
                   Srv::NO_MAP == int(CorridorStatus::kDecompositionFailed) + 1,
               "am_msgs/ComputeCorridor status constants must equal am_mapping::CorridorStatus");
+using Status = am_msgs::SensorStatus;
+static_assert(Status::OK == uint8_t(SensorState::kOk) && Status::WAITING == uint8_t(SensorState::kWaiting) &&
+                  Status::TIMEOUT == uint8_t(SensorState::kTimeout) && Status::DROPPING == uint8_t(SensorState::kDropping),
+              "am_msgs/SensorStatus constants must equal am_mapping::SensorState");
 
-/// Everything the nodelet reads from its private parameters (units: m, s).
-struct MappingConfig {
-  std::string frame_id{"map"};                     ///< map frame of every output
-  Eigen::Vector3d bounds_min{-2.5, -3.5, -0.5};    ///< m, bounds of a map without file/scenario
-  Eigen::Vector3d bounds_max{2.5, 3.5, 3.0};       ///< m
-  double resolution{0.1};                          ///< m, voxel edge of a map without file/scenario
-  std::string map_file;                            ///< .bt loaded at start; its bounding box is the bounds
-  std::string scenario;                            ///< scenario .yaml whose `map:` gives bounds, resolution, boxes
-  std::string unknown_space{"free"};               ///< free | occupied: space map_file never observed
-  std::string shared_map_name{"am_map"};           ///< SharedMap::registry name the planner reads
-  double insert_period_s{0.2};                     ///< s, period of the cloud insertion timer
-  double markers_period_s{1.0};                    ///< s, least time between ~occupied_cells updates
-  double tf_timeout_s{0.2};                        ///< s, wait for the cloud's transform
-  CloudInsertConfig cloud;                         ///< max_range (m), downsample_voxel (m, 0 = resolution)
-  int max_cloud_points{200000};                    ///< larger clouds are dropped with a warning
-  CorridorConfig corridor;                         ///< inflation etc., see corridor_builder.h
-  std::string search_method{"jps"};                ///< jps | rrt_connect | informed_rrt_star
-
-  static MappingConfig load(const ros::NodeHandle& pnh, const std::string& owner) {
-    MappingConfig c;
-    ros_util::ParamLoader p(pnh, owner);
-    p.required("frame_id", c.frame_id);
-    p.vector3("bounds_min", c.bounds_min, false);
-    p.vector3("bounds_max", c.bounds_max, false);
-    p.optional("resolution", c.resolution);
-    p.optional("map_file", c.map_file);
-    p.optional("scenario", c.scenario);
-    p.optional("unknown_space", c.unknown_space);
-    p.optional("shared_map_name", c.shared_map_name);
-    p.optional("insert_period", c.insert_period_s);
-    p.optional("markers_period", c.markers_period_s);
-    p.optional("tf_timeout", c.tf_timeout_s);
-    p.optional("max_range", c.cloud.max_range);
-    p.optional("downsample_voxel", c.cloud.downsample_voxel);
-    p.optional("max_cloud_points", c.max_cloud_points);
-    p.optional("inflation_radius", c.corridor.inflation_radius);
-    p.optional("local_box_half_size", c.corridor.local_box_half_size);
-    p.optional("shrink_distance", c.corridor.shrink_distance);
-    p.optional("ompl_time_limit", c.corridor.ompl_time_limit_s);
-    p.optional("jps_time_limit", c.corridor.jps_time_limit_s);
-    p.optional("jps_coarse_factor", c.corridor.jps_coarse_factor);
-    p.optional("search_method", c.search_method);
-    p.reject(c.validate(pnh));
-    p.finish();
-    return c;
-  }
-
-  std::string validate(const ros::NodeHandle& pnh) const {
-    std::ostringstream why;
-    const std::string ns = pnh.getNamespace() + "/";
-    if (frame_id.empty()) why << ns << "frame_id must not be empty; ";
-    if ((bounds_min.array() >= bounds_max.array()).any()) why << ns << "bounds_min must be < bounds_max per axis; ";
-    if (!(resolution > 0.0)) why << ns << "resolution must be > 0 (got " << resolution << "); ";
-    if (!(insert_period_s > 0.0)) why << ns << "insert_period must be > 0 (got " << insert_period_s << "); ";
-    if (!(markers_period_s >= 0.0)) why << ns << "markers_period must be >= 0 (got " << markers_period_s << "); ";
-    if (!(tf_timeout_s >= 0.0)) why << ns << "tf_timeout must be >= 0 (got " << tf_timeout_s << "); ";
-    if (!(cloud.max_range > 0.0)) why << ns << "max_range must be > 0 (got " << cloud.max_range << "); ";
-    if (!(cloud.downsample_voxel >= 0.0)) why << ns << "downsample_voxel must be >= 0; ";
-    if (max_cloud_points < 1) why << ns << "max_cloud_points must be >= 1 (got " << max_cloud_points << "); ";
-    if (shared_map_name.empty()) why << ns << "shared_map_name must not be empty; ";
-    if (unknown_space != "free" && unknown_space != "occupied")
-      why << ns << "unknown_space must be free or occupied (got '" << unknown_space << "'); ";
-    SearchMethod m;
-    if (!searchMethodFromString(search_method, &m))
-      why << ns << "search_method must be jps, rrt_connect or informed_rrt_star (got '" << search_method << "'); ";
-    const std::string c = corridor.validate();
-    if (!c.empty()) why << ns << c;
-    return why.str();
-  }
-};
+constexpr double kStatusPeriod = 0.5;  // s, ~sensor_status at 2 Hz
+constexpr std::size_t kMaxPending = 4;  // clouds queued between insertion ticks
 
 class MappingNodelet : public nodelet::Nodelet {
  private:
@@ -123,18 +69,35 @@ class MappingNodelet : public nodelet::Nodelet {
       builder_->prepare(*map);  // the first ~compute_corridor then finds the inflated grid ready
       shared_->reset(std::move(map));
     }
-
+    intake_ = std::make_unique<CloudIntake>(cfg_, tf_buffer_);
+    watch_ = std::make_unique<SensorWatch>(cfg_.sensor_timeout_s);
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(tf_buffer_);
-    cells_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("occupied_cells", 1, true);
-    corridor_pub_ = pnh.advertise<am_msgs::Corridor>("corridor", 1, true);
-    corridor_markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("corridor_markers", 1, true);
-    path_pub_ = pnh.advertise<nav_msgs::Path>("path", 1, true);
+    advertise(pnh);
+    if (cfg_.free_bubble_radius > 0.0)
+      odom_sub_ = getNodeHandle().subscribe(cfg_.odom_topic, 5, &MappingNodelet::onOdometry, this);
     cloud_sub_ = pnh.subscribe("cloud_in", 2, &MappingNodelet::onCloud, this);
     corridor_srv_ = pnh.advertiseService("compute_corridor", &MappingNodelet::onComputeCorridor, this);
     save_srv_ = pnh.advertiseService("save_map", &MappingNodelet::onSaveMap, this);
     clear_srv_ = pnh.advertiseService("clear_map", &MappingNodelet::onClearMap, this);
     timer_ = pnh.createTimer(ros::Duration(cfg_.insert_period_s), &MappingNodelet::onTimer, this);
+    if (cfg_.expect_clouds) status_timer_ = pnh.createTimer(ros::Duration(kStatusPeriod), &MappingNodelet::onStatusTimer, this);
+    NODELET_INFO_STREAM("self-filter: " << intake_->selfFilter().bodies().size() << " bodies in "
+                                        << intake_->selfFilter().frames().size() << " frames; free bubble "
+                                        << cfg_.free_bubble_radius << " m"
+                                        << (cfg_.free_bubble_radius > 0.0 ? " at the first odometry on " + cfg_.odom_topic : "")
+                                        << (cfg_.expect_clouds ? "; clouds expected (~sensor_status)" : ""));
+    publishSnapshotIfChanged();
     publishMapIfChanged();
+  }
+
+  void advertise(ros::NodeHandle& pnh) {
+    cells_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("occupied_cells", 1, true);
+    frontier_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("frontier", 1, true);
+    corridor_pub_ = pnh.advertise<am_msgs::Corridor>("corridor", 1, true);
+    corridor_markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("corridor_markers", 1, true);
+    path_pub_ = pnh.advertise<nav_msgs::Path>("path", 1, true);
+    if (cfg_.expect_clouds) status_pub_ = pnh.advertise<am_msgs::SensorStatus>("sensor_status", 5);
+    if (cfg_.publish_snapshots) snapshot_pub_ = pnh.advertise<am_msgs::MapSnapshot>("map_snapshot", 20, true);
   }
 
   // Scenario boxes (optionally with map_file merged in), else map_file, else an empty map.
@@ -164,49 +127,139 @@ class MappingNodelet : public nodelet::Nodelet {
     }
   }
 
-  // Callbacks only queue; insertion runs on the timer.
+  // Callbacks only store; insertion, the bubble and the outputs run on the timers.
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
-    std::lock_guard<std::mutex> lock(cloud_mutex_);
-    pending_.push_back(msg);
-    while (pending_.size() > 4) pending_.pop_front();  // drop the oldest when insertion lags
+    bool lagging = false;
+    {
+      std::lock_guard<std::mutex> lock(cloud_mutex_);
+      watch_->received(ros::Time::now().toSec());
+      pending_.push_back(msg);
+      lagging = pending_.size() > kMaxPending;
+      if (lagging) pending_.pop_front();  // drop the oldest when insertion lags
+    }
+    if (lagging) dropped(CloudRefusal{"lag", "insertion lags: the oldest queued cloud was dropped"});
+  }
+
+  /// The first odometry with a finite pose in the map frame places the free bubble (once).
+  void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
+    const auto& p = msg->pose.pose.position;
+    const auto& q = msg->pose.pose.orientation;
+    const Eigen::Vector3d c(p.x, p.y, p.z);
+    std::lock_guard<std::mutex> lock(bubble_mutex_);
+    if (bubble_done_ || bubble_centre_) return;
+    if (!c.allFinite() || !std::isfinite(q.x + q.y + q.z + q.w)) {
+      if (input_throttle_.pass("odom")) NODELET_WARN("odometry with a non-finite pose: no free bubble from it");
+      return;
+    }
+    if (!msg->header.frame_id.empty() && msg->header.frame_id != cfg_.frame_id) {
+      if (input_throttle_.pass("odom frame"))
+        NODELET_WARN_STREAM("odometry in frame '" << msg->header.frame_id << "', not " << cfg_.frame_id
+                                                  << ": no free bubble from it");
+      return;
+    }
+    bubble_centre_ = c;
   }
 
   void onTimer(const ros::TimerEvent&) {
+    applyBubble();
+    insertPending();
+    // The marker arrays of a big map are large: refresh them at most every markers_period.
+    if (ros::WallTime::now() - last_markers_ >= ros::WallDuration(cfg_.markers_period_s)) publishMapIfChanged();
+  }
+
+  void applyBubble() {
+    Eigen::Vector3d c;
+    {
+      std::lock_guard<std::mutex> lock(bubble_mutex_);
+      if (bubble_done_ || !bubble_centre_) return;
+      c = *bubble_centre_;
+      bubble_done_ = true;
+    }
+    odom_sub_.shutdown();
+    std::size_t marked = 0;
+    modifyMap([&](OccupancyMap& m) { marked = m.markFreeSphere(c, cfg_.free_bubble_radius); });
+    NODELET_INFO_STREAM("free bubble: " << marked << " unobserved voxels within " << cfg_.free_bubble_radius << " m of ("
+                                        << c.transpose() << ") marked free");
+  }
+
+  /// Every queued cloud checked (outside the map lock: TF may wait), the good ones inserted
+  /// under one write lock, so one tick makes one new revision.
+  void insertPending() {
     std::deque<sensor_msgs::PointCloud2::ConstPtr> todo;
     {
       std::lock_guard<std::mutex> lock(cloud_mutex_);
       todo.swap(pending_);
     }
-    for (const auto& msg : todo) insert(*msg);
-    // The marker array of a big map is large: refresh it at most every markers_period.
-    if (ros::WallTime::now() - last_markers_ >= ros::WallDuration(cfg_.markers_period_s)) publishMapIfChanged();
+    if (todo.empty()) return;
+    std::vector<PreparedCloud> good;
+    for (const auto& msg : todo) {
+      PreparedCloud cloud;
+      CloudRefusal refusal;
+      if (intake_->prepare(*msg, ros::Time::now(), &cloud, &refusal)) good.push_back(std::move(cloud));
+      else dropped(refusal);
+    }
+    if (good.empty()) return;
+    modifyMap([&](OccupancyMap& m) {
+      for (const auto& c : good)
+        if (!c.points.empty()) m.insertCloud(c.points, c.origin, cfg_.cloud);
+    });
+    const double now = ros::Time::now().toSec();
+    std::lock_guard<std::mutex> lock(cloud_mutex_);
+    for (const auto& c : good) {
+      watch_->inserted(now, c.stamp.toSec());
+      if (c.invalid > 0 && input_throttle_.pass("some invalid"))
+        NODELET_WARN_STREAM("cloud with " << c.invalid << " non-finite points: those were skipped");
+    }
   }
 
-  void insert(const sensor_msgs::PointCloud2& msg) {
-    Eigen::Isometry3d T;
-    try {
-      T = tf2::transformToEigen(tf_buffer_.lookupTransform(cfg_.frame_id, msg.header.frame_id, msg.header.stamp,
-                                                           ros::Duration(cfg_.tf_timeout_s)));
-    } catch (const tf2::TransformException& e) {
-      warnDropped("no transform " + msg.header.frame_id + " -> " + cfg_.frame_id + ": " + e.what());
-      return;
-    }
-    std::vector<Eigen::Vector3d> pts;
-    std::size_t skipped = 0;
-    std::string why;
-    if (!ros_util::cloudPoints(msg, T, static_cast<std::size_t>(cfg_.max_cloud_points), &pts, &skipped, &why)) {
-      warnDropped(why);
-      return;
-    }
-    if (skipped > 0)
-      NODELET_WARN_STREAM_THROTTLE(5.0, "cloud with " << skipped << " non-finite points: those were skipped");
-    const Eigen::Vector3d origin = T.translation();
-    shared_->modify([&](OccupancyMap& m) { m.insertCloud(pts, origin, cfg_.cloud); });
+  /// Every refused cloud is counted and reported; the same reason (up to its numbers) again only
+  /// after 5 s.
+  void dropped(const CloudRefusal& r) {
+    if (drop_throttle_.pass(r.key + ": " + ros_util::reasonKey(r.reason))) NODELET_WARN_STREAM("dropping cloud: " << r.reason);
+    std::lock_guard<std::mutex> lock(cloud_mutex_);
+    watch_->dropped(ros::Time::now().toSec(), r.reason);
   }
 
-  /// Every dropped cloud is reported; the same reason again only after 5 s.
-  void warnDropped(const std::string& why) {
-    if (drop_throttle_.pass(why)) NODELET_WARN_STREAM("dropping cloud: " << why);
+  /// The only way the map changes: under modify_mutex_, so the snapshot published right after
+  /// is of exactly the revision this change made.
+  void modifyMap(const std::function<void(OccupancyMap&)>& update) {
+    std::lock_guard<std::mutex> lock(modify_mutex_);
+    shared_->modify(update);
+    publishSnapshotIfChangedLocked();
+  }
+
+  void publishSnapshotIfChanged() {
+    std::lock_guard<std::mutex> lock(modify_mutex_);
+    publishSnapshotIfChangedLocked();
+  }
+
+  void publishSnapshotIfChangedLocked() {
+    if (!cfg_.publish_snapshots) return;
+    const auto map = shared_->read();  // the revision and the bytes under one read lock
+    if (!map || map->revision() == snapshot_revision_) return;
+    snapshot_revision_ = map->revision();
+    snapshot_pub_.publish(ros_util::mapSnapshotToMsg(*map, cfg_.frame_id, ros::Time::now()));
+  }
+
+  void onStatusTimer(const ros::TimerEvent&) {
+    const ros::Time now = ros::Time::now();
+    am_msgs::SensorStatus msg;
+    msg.header.stamp = now;
+    msg.header.frame_id = cfg_.frame_id;
+    {
+      std::lock_guard<std::mutex> lock(cloud_mutex_);
+      const SensorReport r = watch_->report(now.toSec());
+      msg.status = uint8_t(r.state);
+      msg.reason = r.reason;
+      msg.last_cloud_age = r.last_cloud_age;
+      msg.clouds_inserted = r.inserted;
+      msg.clouds_dropped = r.dropped;
+    }
+    {
+      const auto map = shared_->read();
+      msg.map_revision = map ? map->revision() : 0;
+    }
+    status_pub_.publish(msg);
   }
 
   void publishMapIfChanged() {
@@ -215,7 +268,10 @@ class MappingNodelet : public nodelet::Nodelet {
     if (!map || (published_revision_ && map->revision() == published_revision_)) return;
     published_revision_ = map->revision();
     last_markers_ = ros::WallTime::now();
-    cells_pub_.publish(ros_util::occupiedCellsToMarkers(*map, cfg_.frame_id, ros::Time::now()));
+    const ros::Time stamp = ros::Time::now();
+    cells_pub_.publish(ros_util::occupiedCellsToMarkers(*map, cfg_.frame_id, stamp));
+    frontier_pub_.publish(
+        ros_util::frontierToMarkers(frontierCentres(*map), map->resolution(), cfg_.frontier_color, cfg_.frame_id, stamp));
   }
 
   bool onComputeCorridor(am_msgs::ComputeCorridor::Request& req, am_msgs::ComputeCorridor::Response& res) {
@@ -283,7 +339,8 @@ class MappingNodelet : public nodelet::Nodelet {
   }
 
   bool onClearMap(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
-    res.success = shared_->modify([](OccupancyMap& m) { m.clear(); });
+    res.success = true;
+    modifyMap([&](OccupancyMap& m) { m.clear(); });
     res.message = res.success ? "map cleared" : "no map";
     publishMapIfChanged();
     return true;
@@ -294,13 +351,18 @@ class MappingNodelet : public nodelet::Nodelet {
   std::shared_ptr<SharedMap> shared_;
   tf2_ros::Buffer tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
-  ros::Publisher cells_pub_, corridor_pub_, corridor_markers_pub_, path_pub_;
-  ros::Subscriber cloud_sub_;
+  std::unique_ptr<CloudIntake> intake_;
+  std::unique_ptr<SensorWatch> watch_;  ///< guarded by cloud_mutex_
+  ros::Publisher cells_pub_, frontier_pub_, corridor_pub_, corridor_markers_pub_, path_pub_, status_pub_, snapshot_pub_;
+  ros::Subscriber cloud_sub_, odom_sub_;
   ros::ServiceServer corridor_srv_, save_srv_, clear_srv_;
-  ros::Timer timer_;
-  std::mutex cloud_mutex_, pub_mutex_;
+  ros::Timer timer_, status_timer_;
+  std::mutex cloud_mutex_, pub_mutex_, modify_mutex_, bubble_mutex_;
   std::deque<sensor_msgs::PointCloud2::ConstPtr> pending_;
-  ros_util::ReasonThrottle drop_throttle_;
+  ros_util::PerReasonThrottle drop_throttle_, input_throttle_;
+  std::optional<Eigen::Vector3d> bubble_centre_;  ///< guarded by bubble_mutex_
+  bool bubble_done_{false};
+  uint64_t snapshot_revision_{0};  ///< guarded by modify_mutex_
   uint64_t published_revision_{0};
   ros::WallTime last_markers_;
   CorridorResult published_;
