@@ -107,7 +107,7 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   # Rostests of the real nodelets: test/*.test, with gtest clients test/ros/*_rostest.cpp.
   find_package(rostest REQUIRED)
-  am_add_rostest_clients(am_planning am_planning_io am_planning_online am_planning_planner am_planning_sim)
+  am_add_rostest_clients(am_planning am_planning_ros am_planning_io am_planning_online am_planning_planner am_planning_sim)
   # The URDF check (test/urdf_model.test, run by am_bringup) parses robot_description.
   if(TARGET am_planning_urdf_rostest)
     find_package(urdf REQUIRED)

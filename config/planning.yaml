@@ -30,7 +30,7 @@ online:
   lead_time: 0.3                   # s, a replan starts from the committed reference this far ahead (or 1.5 x the
                                    # recent solve times, if larger)
   stall_timeout: 10.0              # s at rest without committed progress -> PlanResult NO_PROGRESS
-  progress: 0.05                   # m, a commit whose stop is this much closer to the goal counts as progress
+  progress: 0.05                   # m, a commit whose stop point moves by more than this counts as progress
   goal_occupied_confirmations: 2   # consecutive replans that find the goal occupied -> PlanResult GOAL_OCCUPIED
   commit_dt: 0.02                  # s, swept-hull samples of the commitment check
   commit_margin: 0.05              # m, every not-known-free voxel grown by this (>= v_max commit_dt / 2 = 0.015)

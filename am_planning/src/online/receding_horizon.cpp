@@ -41,6 +41,7 @@ void RecedingHorizon::start(uint32_t goal_id, const EeGoal& goal, double now) {
   active_ = true;
   best_stop_distance_m_ = std::numeric_limits<double>::infinity();
   stall_clock_s_ = now;
+  has_stop_ = false;
   occupied_count_ = 0;
   replans_ = 0;
 }
@@ -53,6 +54,13 @@ OnlineStep RecedingHorizon::replan(const CoupledPlanner& planner, const StartSta
   ++replans_;
   PlanRequest request;
   request.start = start;
+  // A stopping tail may end a hair outside a joint limit (it brakes the rate, not the angle):
+  // the planner refuses such a start, so clamp excursions of up to 1 mrad.
+  for (int j = 0; j < 2; ++j) {
+    const double lo = robot_.joint_min(j), hi = robot_.joint_max(j), q = request.start.joints(j);
+    if (q < lo && q > lo - 1e-3) request.start.joints(j) = lo;
+    if (q > hi && q < hi + 1e-3) request.start.joints(j) = hi;
+  }
   request.goal = goal_;
   step.plan = planner.plan(request, map);
   const double solve_s = step.plan.stats.total_time_ms / 1000.0;
@@ -75,14 +83,22 @@ OnlineStep RecedingHorizon::replan(const CoupledPlanner& planner, const StartSta
   return step;
 }
 
+void RecedingHorizon::recordLatency(double seconds) {
+  recent_solve_s_[3] = std::max(recent_solve_s_[3], seconds);
+  lead_estimate_s_ = 1.5 * *std::max_element(recent_solve_s_, recent_solve_s_ + 4);
+}
+
 void RecedingHorizon::accept(const OnlineStep& step) {
   if (!step.commit) return;
   committed_ = step.commitment.trajectory;
   committed_start_ = step.t0;
   const CoupledState stop = committed_.sample(robot_, committed_.duration());
-  const double d = (stop.ee_position - goal_.position).norm();
-  if (d < best_stop_distance_m_ - config_.progress_m) {
-    best_stop_distance_m_ = d;
+  best_stop_distance_m_ = std::min(best_stop_distance_m_, (stop.ee_position - goal_.position).norm());
+  // Progress = a commit that moves the robot somewhere else: it is not stopped until the end of
+  // that commit. Detours that lead away from the goal for a while are progress too.
+  if (!has_stop_ || (stop.position - last_stop_).norm() > config_.progress_m) {
+    has_stop_ = true;
+    last_stop_ = stop.position;
     stall_clock_s_ = std::max(stall_clock_s_, step.t0 + committed_.duration());
   }
 }

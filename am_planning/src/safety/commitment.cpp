@@ -23,10 +23,11 @@ MapCollision firstBlockedContact(const RobotConfig& robot, const CoupledTrajecto
 namespace {
 
 /// The stopping tail from the plan's state at t and whether its hull is clear.
-bool clearTail(const RobotConfig& robot, const CoupledTrajectory& plan, double t, const am_mapping::VoxelGrid& blocked,
-               const DynamicLimits& limits, const CommitConfig& config, CoupledTrajectory* tail) {
+MapCollision tailContact(const RobotConfig& robot, const CoupledTrajectory& plan, double t,
+                         const am_mapping::VoxelGrid& blocked, const DynamicLimits& limits, const CommitConfig& config,
+                         CoupledTrajectory* tail) {
   *tail = brakingTrajectory(plan.sample(robot, t), limits);
-  return !firstBlockedContact(robot, *tail, 0.0, tail->duration(), blocked, config.dt_s, config.margin_m).collides;
+  return firstBlockedContact(robot, *tail, 0.0, tail->duration(), blocked, config.dt_s, config.margin_m);
 }
 
 }  // namespace
@@ -52,10 +53,12 @@ Commitment commitToKnownFree(const RobotConfig& robot, const CoupledTrajectory& 
   out.contact_cell = first.voxel;
   // The hull at first.t - dt was clear; commit times from there back to the start.
   const double latest = std::max(0.0, first.t - config.dt_s);
+  MapCollision stop_hit;
   for (double t_c = latest;; t_c = std::max(0.0, t_c - config.step_s)) {
     CoupledTrajectory tail;
     ++out.tails_tried;
-    if (clearTail(robot, plan, t_c, blocked, limits, config, &tail)) {
+    stop_hit = tailContact(robot, plan, t_c, blocked, limits, config, &tail);
+    if (!stop_hit.collides) {
       out.ok = true;
       out.t_commit = t_c;
       out.tail_s = tail.duration();
@@ -69,8 +72,9 @@ Commitment commitToKnownFree(const RobotConfig& robot, const CoupledTrajectory& 
     if (t_c <= 0.0) break;
   }
   std::ostringstream r;
-  r << "even stopping at once meets space not known free (" << out.tails_tried << " stops tried; first contact at "
-    << first.t << " s, cell [" << first.voxel.transpose() << "])";
+  r << "even stopping at once meets space not known free (" << out.tails_tried << " stops tried; the plan meets cell ["
+    << first.voxel.transpose() << "] at " << first.t << " s, the stop at once cell [" << stop_hit.voxel.transpose()
+    << "] at " << stop_hit.t << " s of it)";
   out.reason = r.str();
   return out;
 }

@@ -63,12 +63,12 @@ MapCollision firstMapCollision(const RobotConfig& robot, const CoupledTrajectory
 }
 
 CoupledTrajectory brakingTrajectory(const CoupledState& s, const DynamicLimits& limits) {
-  // Lower bound: the cubic's peak deceleration is 1.5 |v0| / T (+ |a0| at the start).
+  // Lower bound: with a0 = 0 the cubic's peak deceleration is 1.5 |v0| / T, so no T below
+  // 1.5 |v0| / a_max keeps it within a_max; the search below grows T from there until every
+  // sample is within the limits. (An a0 that already decelerates must not lengthen the stop:
+  // a longer stop runs past the end of a committed trajectory's own stopping tail.)
   double T = 0.2;
-  for (int i = 0; i < 3; ++i) {
-    const double room = std::max(0.2 * limits.a_max(i), limits.a_max(i) - std::abs(s.acceleration(i)));
-    T = std::max(T, 1.5 * std::abs(s.velocity(i)) / room);
-  }
+  for (int i = 0; i < 3; ++i) T = std::max(T, 1.5 * std::abs(s.velocity(i)) / limits.a_max(i));
   for (int iter = 0;; ++iter, T *= 1.05) {
     PolynomialSegment pos, yaw, jnt;
     pos.duration = yaw.duration = jnt.duration = T;

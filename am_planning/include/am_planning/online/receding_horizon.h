@@ -22,7 +22,7 @@ struct RecedingHorizonConfig {
   /// the caller uses max(lead_time_s, leadTime()) so that a slow solve still starts in time.
   double lead_time_s{0.25};
   double stall_timeout_s{8.0};  ///< s, stopped this long with no committed progress: kNoProgress
-  double progress_m{0.05};      ///< m, a commit whose stop is this much closer to the goal is progress
+  double progress_m{0.05};      ///< m, a commit whose stop point moves by more than this is progress
   int goal_occupied_confirmations{2};  ///< consecutive replans that find the goal occupied before failing
   CommitConfig commit;
   /// Empty when valid, else the reason naming the field.
@@ -67,10 +67,14 @@ class RecedingHorizon {
   /// Updates the goal-occupied count; does not change what is flown (see accept()).
   OnlineStep replan(const CoupledPlanner& planner, const StartState& start, double t0,
                     const am_mapping::OccupancyMap& map);
+  /// The latency (s) the caller measured for the last replan (waiting for the map included):
+  /// leadTime() plans for the larger of it and the solve time.
+  void recordLatency(double seconds);
   /// The caller flies step.commitment.trajectory from step.t0 (it was sent in time).
   void accept(const OnlineStep& step);
   /// Stall check at `now`: kNoProgress once the robot has rested at the end of its committed
-  /// trajectory for stall_timeout_s without a commit that made progress; else kActive.
+  /// trajectory for stall_timeout_s without a commit that moved its stop point by progress_m;
+  /// else kActive.
   OnlineOutcome check(double now, std::string* why) const;
 
   /// The committed trajectory flown now and its start time (s); empty before the first accept().
@@ -89,6 +93,8 @@ class RecedingHorizon {
   CoupledTrajectory committed_;
   double committed_start_{0.0};
   double best_stop_distance_m_{0.0};  ///< distance of the best committed stop's end-effector to the goal
+  bool has_stop_{false};
+  Eigen::Vector3d last_stop_{Eigen::Vector3d::Zero()};  ///< m, body stop point of the last progress
   double stall_clock_s_{0.0};         ///< s, when the last progress stops moving the robot
   int occupied_count_{0};
   double lead_estimate_s_{0.0};

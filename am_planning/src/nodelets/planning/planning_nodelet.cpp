@@ -12,6 +12,7 @@
 #include <am_msgs/EeGoal.h>
 #include <am_msgs/PlanResult.h>
 #include <am_msgs/PlanToEePose.h>
+#include <am_msgs/SensorStatus.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/callback_queue.h>
@@ -144,6 +145,12 @@ class PlanningNodelet : public nodelet::Nodelet {
     };
     const CoupledPlanner* planners[2] = {planners_[0].get(), planners_[1].get()};
     online_ = std::make_unique<OnlineFlight>(pnh, config_, shared_map_, planners, std::move(h));
+    if (!config_.online.sensor_status_topic.empty())
+      sensor_status_sub_ = getNodeHandle().subscribe<am_msgs::SensorStatus>(
+          config_.online.sensor_status_topic, 5, [this](const am_msgs::SensorStatus::ConstPtr& m) {
+            std::lock_guard<std::mutex> lock(state_mutex_);
+            sensor_status_ = *m;
+          });
     NODELET_INFO_STREAM(getName() << ": online: committing only to observed free space, replanning every "
                                   << config_.online.horizon.replan_period_s << " s");
   }
@@ -266,6 +273,12 @@ class PlanningNodelet : public nodelet::Nodelet {
         continue;
       }
       if (next == GoalQueue<Job>::Next::kTimeout) {
+        am_msgs::SensorStatus sensor;
+        {
+          std::lock_guard<std::mutex> lock(state_mutex_);
+          sensor = sensor_status_;
+        }
+        online_->sensorStatus(sensor.status, sensor.reason);
         online_->tick();
         continue;
       }
@@ -561,6 +574,8 @@ class PlanningNodelet : public nodelet::Nodelet {
   std::unique_ptr<ros::AsyncSpinner> service_spinner_;
   std::unique_ptr<ExecuteEeGoalServer> action_;
   std::unique_ptr<OnlineFlight> online_;  ///< with a sensor only (worker thread)
+  ros::Subscriber sensor_status_sub_;
+  am_msgs::SensorStatus sensor_status_;   ///< the mapping's, under state_mutex_ (OK until one arrives)
 
   std::mutex state_mutex_;
   MeasuredState state_;

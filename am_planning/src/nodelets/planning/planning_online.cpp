@@ -1,6 +1,8 @@
 // The receding-horizon flight of the planning nodelet (see planning_online.h).
 #include "am_planning/nodelets/planning/planning_online.h"
 
+#include <am_msgs/SensorStatus.h>
+
 #include <algorithm>
 #include <sstream>
 
@@ -9,10 +11,6 @@
 #include "am_planning/safety/map_guard.h"
 
 namespace am_planning::ros_adapter {
-
-namespace {
-constexpr uint8_t kSensorTimeout = 2;  // am_msgs/SensorStatus TIMEOUT
-}  // namespace
 
 OnlineFlight::OnlineFlight(ros::NodeHandle& pnh, const PlanningConfig& config,
                            std::shared_ptr<am_mapping::SharedMap> map, const CoupledPlanner* planners[2], Hooks hooks)
@@ -56,7 +54,7 @@ void OnlineFlight::supersede(const std::string& why) {
 void OnlineFlight::tick() {
   if (!horizon_.active()) return;
   const ros::Time now = ros::Time::now();
-  if (sensor_status_ == kSensorTimeout) {
+  if (sensor_status_ == am_msgs::SensorStatus::TIMEOUT) {
     // No new map: finish the committed part (the bridge flies it to rest), never beyond it.
     const double left = horizon_.committedStart() + horizon_.committed().duration() - now.toSec();
     std::ostringstream why;
@@ -102,6 +100,7 @@ void OnlineFlight::replan(const std::string& why) {
       return;
     }
   }
+  horizon_.recordLatency((ros::Time::now() - begin).toSec());
   hooks_.publish_corridor(step.plan.corridor, ros::Time::now());
   if (step.outcome == OnlineOutcome::kGoalOccupied)
     return end(am_msgs::PlanResult::GOAL_OCCUPIED, "in the map seen so far: " + step.plan.reason, &step);
