@@ -27,8 +27,8 @@ max_cloud_age: 1.0                # s; clouds stamped longer ago than this (ROS 
 max_cloud_future: 0.2             # s; clouds stamped further ahead than this are refused
 insert_period: 0.2                # s, insertion timer (callbacks only queue clouds, at most 4)
 markers_period: 1.0               # s, ~occupied_cells and ~frontier are refreshed at most this often (when changed)
-frontier_color: [1.0, 1.0, 0.6, 0.6]  # r, g, b, a (0..1) of the ~frontier cubes: pale yellow, unlike the
-                                  # saturated height colours of ~occupied_cells
+frontier_color: [1.0, 1.0, 0.6, 0.8]  # r, g, b, a (0..1) of the ~frontier cubes (half a voxel edge): pale
+                                  # yellow, unlike the saturated height colours of ~occupied_cells
 tf_timeout: 0.2                   # s, wait for a cloud's transform (and for each self-filter frame's)
 # Flying into the unknown (the launch files set these with sensing:=camera|lidar).
 # Free bubble: on the first odometry with a finite pose (odom_topic, nav_msgs/Odometry in

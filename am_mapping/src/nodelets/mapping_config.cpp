@@ -117,7 +117,7 @@ void loadSelfBodies(const ros::NodeHandle& pnh, ros_util::ParamLoader& p, std::v
 }
 
 void loadColor(ros_util::ParamLoader& p, std_msgs::ColorRGBA* c) {
-  Eigen::Vector4d v(1.0, 1.0, 0.6, 0.6);
+  Eigen::Vector4d v(1.0, 1.0, 0.6, 0.8);
   p.fixedVector<4>("frontier_color", v, false);
   if ((v.array() < 0.0).any() || (v.array() > 1.0).any() || !v.allFinite())
     p.reject(p.resolve("frontier_color") + " must be [r, g, b, a] in 0..1");

@@ -270,8 +270,9 @@ class MappingNodelet : public nodelet::Nodelet {
     last_markers_ = ros::WallTime::now();
     const ros::Time stamp = ros::Time::now();
     cells_pub_.publish(ros_util::occupiedCellsToMarkers(*map, cfg_.frame_id, stamp));
-    frontier_pub_.publish(
-        ros_util::frontierToMarkers(frontierCentres(*map), map->resolution(), cfg_.frontier_color, cfg_.frame_id, stamp));
+    // Half-size cubes: the frontier reads as a surface and the robot and the map show through.
+    frontier_pub_.publish(ros_util::frontierToMarkers(frontierCentres(*map), 0.5 * map->resolution(), cfg_.frontier_color,
+                                                      cfg_.frame_id, stamp));
   }
 
   bool onComputeCorridor(am_msgs::ComputeCorridor::Request& req, am_msgs::ComputeCorridor::Response& res) {

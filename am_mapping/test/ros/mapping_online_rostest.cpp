@@ -171,7 +171,7 @@ TEST(MappingOnline, FreeBubbleOnceAtTheFirstValidOdometry) {
     std::lock_guard<std::mutex> l(g_obs->m);
     const auto& mk = g_obs->frontier->markers[0];
     EXPECT_EQ(mk.type, visualization_msgs::Marker::CUBE_LIST);
-    EXPECT_NEAR(mk.scale.x, 0.1, 1e-9);
+    EXPECT_NEAR(mk.scale.x, 0.05, 1e-9);  // half a voxel
     for (const auto& p : mk.points) {
       const double r = (Eigen::Vector3d(p.x, p.y, p.z) - c).norm();
       EXPECT_GT(r, 0.3);
