@@ -2,38 +2,55 @@
 
 #include <octomap/OcTree.h>
 
-#include <algorithm>
-#include <cmath>
 
 namespace am_mapping {
 namespace {
 
 enum : uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
 
+constexpr int kKeyCentre = 32768;  // octomap::OcTreeKey of global cell index 0 (voxel_grid.h)
+constexpr int kTreeDepth = 16;
+
+/// The grid's key range and the states being filled.
+struct Fill {
+  const octomap::OcTree& tree;
+  const VoxelGrid& g;
+  Eigen::Vector3i lo, hi;  ///< keys of the grid's first and last cell per axis
+  std::vector<uint8_t>& state;
+};
+
+/// Depth-first over the tree: a leaf covering voxels [k, k + size) per axis (its min-corner key)
+/// sets their state; subtrees outside the grid are skipped. Much cheaper than the leaf
+/// iterators, which compute coordinates for every leaf.
+void visit(const Fill& f, const octomap::OcTreeNode* node, int depth, const Eigen::Vector3i& k) {
+  const int size = 1 << (kTreeDepth - depth);
+  if (((k.array() + size - 1) < f.lo.array()).any() || (k.array() > f.hi.array()).any()) return;
+  if (!f.tree.nodeHasChildren(node)) {
+    const uint8_t v = f.tree.isNodeOccupied(node) ? kOccupied : kFree;
+    const Eigen::Vector3i a = k.cwiseMax(f.lo) - f.lo, b = (k.array() + size - 1).matrix().cwiseMin(f.hi) - f.lo;
+    for (int z = a.z(); z <= b.z(); ++z)
+      for (int y = a.y(); y <= b.y(); ++y) {
+        const int64_t row = f.g.index({0, y, z});
+        for (int x = a.x(); x <= b.x(); ++x) f.state[size_t(row + x)] = v;
+      }
+    return;
+  }
+  const int half = size / 2;
+  for (unsigned i = 0; i < 8; ++i)
+    if (f.tree.nodeChildExists(node, i))
+      visit(f, f.tree.getNodeChild(node, i), depth + 1,
+            k + Eigen::Vector3i((i & 1) ? half : 0, (i & 2) ? half : 0, (i & 4) ? half : 0));
+}
+
 /// Per cell of `g`: kUnknown (no node), kFree or kOccupied, from the tree's leaves (a pruned
 /// leaf covers several cells).
 std::vector<uint8_t> observationStates(const OccupancyMap& map, const VoxelGrid& g) {
   std::vector<uint8_t> state(size_t(g.numCells()), kUnknown);
-  if (state.empty()) return state;
   const octomap::OcTree& tree = map.tree();
-  const double res = g.resolution;
-  const Eigen::Vector3d& bmin = map.boundsMin();
-  const Eigen::Vector3d& bmax = map.boundsMax();
-  const octomap::point3d lo(float(bmin.x()), float(bmin.y()), float(bmin.z()));
-  const octomap::point3d hi(float(bmax.x()), float(bmax.y()), float(bmax.z()));
-  for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it) {
-    const uint8_t v = tree.isNodeOccupied(*it) ? kOccupied : kFree;
-    const double s = it.getSize();
-    const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
-    Eigen::Vector3i a, b;
-    for (int k = 0; k < 3; ++k) {  // global indices of the voxels this leaf covers, clipped to the grid
-      a(k) = std::max(int(std::lround((c(k) - 0.5 * s) / res)) - g.offset(k), 0);
-      b(k) = std::min(int(std::lround((c(k) + 0.5 * s) / res)) - g.offset(k), g.size(k)) - 1;
-    }
-    for (int z = a.z(); z <= b.z(); ++z)
-      for (int y = a.y(); y <= b.y(); ++y)
-        for (int x = a.x(); x <= b.x(); ++x) state[size_t(g.index({x, y, z}))] = v;
-  }
+  if (state.empty() || tree.getRoot() == nullptr) return state;
+  const Eigen::Vector3i lo = g.offset.array() + kKeyCentre;
+  const Fill f{tree, g, lo, (lo.array() + g.size.array() - 1).matrix(), state};
+  visit(f, tree.getRoot(), 0, Eigen::Vector3i::Zero());
   return state;
 }
 
