@@ -39,7 +39,7 @@ tf_timeout: 0.2                   # s, wait for a cloud's transform (and for eac
 odom_topic: /mavros/local_position/odom
 free_bubble_radius: 0.0           # m; stack.launch sets 1.0 with sensing (see there)
 expect_clouds: false              # true: a cloud_in is expected: ~sensor_status (am_msgs/SensorStatus) at 2 Hz
-sensor_timeout: 1.0               # s; no cloud inserted for this long -> ~sensor_status TIMEOUT (none arriving) or
+sensor_timeout: 2.0               # s; no cloud inserted for this long -> ~sensor_status TIMEOUT (none arriving) or
                                   # DROPPING (clouds arrive but are refused)
 publish_snapshots: false          # true: latched ~map_snapshot (am_msgs/MapSnapshot) after every change of the map,
                                   # for audits (tests turn it on: the whole map is serialised each time)

@@ -30,8 +30,12 @@ online:
   lead_time: 0.3                   # s, a replan starts from the committed reference this far ahead (or 1.5 x the
                                    # recent solve times, if larger)
   stall_timeout: 10.0              # s at rest without committed progress -> PlanResult NO_PROGRESS
+  approach_timeout: 40.0           # s with no committed stop 5 cm nearer the goal (it wanders) -> NO_PROGRESS too
   progress: 0.05                   # m, a commit whose stop point moves by more than this counts as progress
   goal_occupied_confirmations: 2   # consecutive replans that find the goal occupied -> PlanResult GOAL_OCCUPIED
+  near_unknown_radius: 2.0         # m; the optimistic plan takes unknown space within this of its start as occupied (so
+                                   # what gets committed keeps to observed space), free beyond; retried all free on failure
+  near_keep_goal: 1.0              # m; ... except within this of the goal (0 radius: unknown free everywhere)
   commit_dt: 0.02                  # s, swept-hull samples of the commitment check
   commit_margin: 0.05              # m, every not-known-free voxel grown by this (>= v_max commit_dt / 2 = 0.015)
   commit_step: 0.1                 # s, commit times tried back from the first contact with unknown space

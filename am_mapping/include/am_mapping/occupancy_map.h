@@ -64,6 +64,12 @@ class OccupancyMap {
   /// observed: neither free nor occupied) as occupied; `observed` may be this map's own tree.
   /// Returns how many voxels were marked. (src/core/occupancy_map_unknown.cpp)
   std::size_t markUnknownOccupied(const octomap::OcTree& observed);
+  /// Marks every never-observed voxel inside the bounds whose centre is within `radius` (m) of
+  /// `centre` and farther than `keep_free` (m) from `keep_centre` as occupied; returns how many.
+  /// A receding-horizon planner plans on such a copy so that the part of its optimistic plan
+  /// near the robot, the part it will commit, stays in observed space. (occupancy_map_unknown.cpp)
+  std::size_t markUnknownOccupiedNear(const Eigen::Vector3d& centre, double radius, const Eigen::Vector3d& keep_centre,
+                                      double keep_free);
   /// The exact obstacle geometry rasterised into this map by addBox (scenario boxes), in
   /// insertion order; empty for maps from clouds or .bt files. Planners audit against it.
   const std::vector<BoxObstacle>& boxes() const { return boxes_; }

@@ -28,6 +28,28 @@ std::size_t OccupancyMap::markUnknownOccupied(const octomap::OcTree& observed) {
   return unknown.size();
 }
 
+std::size_t OccupancyMap::markUnknownOccupiedNear(const Eigen::Vector3d& centre, double radius,
+                                                  const Eigen::Vector3d& keep_centre, double keep_free) {
+  const VoxelGrid g = VoxelGrid::covering(bounds_min_, bounds_max_, resolution());
+  if (g.numCells() == 0 || !(radius > 0.0)) return 0;
+  const Eigen::Vector3i lo = g.cellAt(centre - Eigen::Vector3d::Constant(radius)).cwiseMax(0);
+  const Eigen::Vector3i hi = g.cellAt(centre + Eigen::Vector3d::Constant(radius)).cwiseMin(g.size - Eigen::Vector3i::Ones());
+  std::vector<octomap::OcTreeKey> unknown;
+  for (int z = lo.z(); z <= hi.z(); ++z)
+    for (int y = lo.y(); y <= hi.y(); ++y)
+      for (int x = lo.x(); x <= hi.x(); ++x) {
+        const Eigen::Vector3d c = g.centre(Eigen::Vector3i(x, y, z));
+        if ((c - centre).norm() > radius || (c - keep_centre).norm() <= keep_free) continue;
+        if (!tree_->search(c.x(), c.y(), c.z())) unknown.push_back(tree_->coordToKey(c.x(), c.y(), c.z()));
+      }
+  for (const auto& key : unknown) tree_->setNodeValue(key, tree_->getClampingThresMaxLog(), true);
+  if (!unknown.empty()) {
+    tree_->updateInnerOccupancy();
+    touch();
+  }
+  return unknown.size();
+}
+
 std::shared_ptr<const VoxelGrid> OccupancyMap::blockedGrid() const {
   std::lock_guard<std::mutex> lock(cache_mutex_);
   if (blocked_cache_ && blocked_cache_revision_ == revision_) return blocked_cache_;

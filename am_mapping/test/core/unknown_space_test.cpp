@@ -90,3 +90,17 @@ TEST(UnknownSpace, Geb079HasUnknownSpaceInsideItsBounds) {
   }
   EXPECT_GT(checked, 100);
 }
+
+TEST(UnknownSpace, MarkedOccupiedNearAPointOnlyWhereNeverObservedAndNotNearTheKeptPoint) {
+  const std::string path = writeHalfObservedTree();
+  auto map = OccupancyMap::loadBt(path);
+  std::remove(path.c_str());
+  const Eigen::Vector3d centre(0.45, 0.45, 0.45), keep(0.85, 0.45, 0.45);
+  const std::size_t marked = map->markUnknownOccupiedNear(centre, 0.3, keep, 0.15);
+  EXPECT_GT(marked, 0u);
+  EXPECT_FALSE(map->isOccupied(Eigen::Vector3d(0.35, 0.45, 0.45)));  // observed free stays free
+  EXPECT_TRUE(map->isOccupied(Eigen::Vector3d(0.65, 0.45, 0.45)));   // unknown, near: occupied
+  EXPECT_FALSE(map->isOccupied(Eigen::Vector3d(0.95, 0.45, 0.45)));  // unknown, far: still free
+  EXPECT_FALSE(map->isOccupied(Eigen::Vector3d(0.75, 0.45, 0.45)));  // unknown, near the kept point
+  EXPECT_EQ(map->markUnknownOccupiedNear(centre, 0.3, keep, 0.15), 0u);  // nothing unknown left there
+}

@@ -1,6 +1,7 @@
 #include "am_planning/online/receding_horizon.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <sstream>
 
@@ -13,7 +14,11 @@ std::string RecedingHorizonConfig::validate() const {
   if (!(lead_time_s > 0.0 && lead_time_s < 2.0)) why << "lead_time_s must be in (0, 2) s (got " << lead_time_s << "); ";
   if (!(stall_timeout_s > 0.0)) why << "stall_timeout_s must be > 0 s (got " << stall_timeout_s << "); ";
   if (!(progress_m > 0.0)) why << "progress_m must be > 0 m (got " << progress_m << "); ";
+  if (!(approach_timeout_s > 0.0)) why << "approach_timeout_s must be > 0 s (got " << approach_timeout_s << "); ";
   if (goal_occupied_confirmations < 1) why << "goal_occupied_confirmations must be >= 1; ";
+  if (!(near_unknown_radius_m >= 0.0 && near_unknown_radius_m <= 10.0))
+    why << "near_unknown_radius_m must be in [0, 10] m (got " << near_unknown_radius_m << "); ";
+  if (!(near_keep_goal_m >= 0.0)) why << "near_keep_goal_m must be >= 0 m (got " << near_keep_goal_m << "); ";
   why << commit.validate();
   return why.str();
 }
@@ -41,9 +46,22 @@ void RecedingHorizon::start(uint32_t goal_id, const EeGoal& goal, double now) {
   active_ = true;
   best_stop_distance_m_ = std::numeric_limits<double>::infinity();
   stall_clock_s_ = now;
+  approach_clock_s_ = now;
   has_stop_ = false;
   occupied_count_ = 0;
   replans_ = 0;
+}
+
+PlanResult RecedingHorizon::planOptimistic(const CoupledPlanner& planner, const PlanRequest& request,
+                                           const am_mapping::OccupancyMap& map) const {
+  if (config_.near_unknown_radius_m > 0.0) {
+    am_mapping::OccupancyMap near(map);
+    near.markUnknownOccupiedNear(request.start.position, config_.near_unknown_radius_m, request.goal.position,
+                                 config_.near_keep_goal_m);
+    PlanResult r = planner.plan(request, near);
+    if (r.ok()) return r;
+  }
+  return planner.plan(request, map);
 }
 
 OnlineStep RecedingHorizon::replan(const CoupledPlanner& planner, const StartState& start, double t0,
@@ -62,7 +80,7 @@ OnlineStep RecedingHorizon::replan(const CoupledPlanner& planner, const StartSta
     if (q > hi && q < hi + 1e-3) request.start.joints(j) = hi;
   }
   request.goal = goal_;
-  step.plan = planner.plan(request, map);
+  step.plan = planOptimistic(planner, request, map);
   const double solve_s = step.plan.stats.total_time_ms / 1000.0;
   std::rotate(recent_solve_s_, recent_solve_s_ + 1, recent_solve_s_ + 4);
   recent_solve_s_[3] = solve_s;
@@ -93,7 +111,11 @@ void RecedingHorizon::accept(const OnlineStep& step) {
   committed_ = step.commitment.trajectory;
   committed_start_ = step.t0;
   const CoupledState stop = committed_.sample(robot_, committed_.duration());
-  best_stop_distance_m_ = std::min(best_stop_distance_m_, (stop.ee_position - goal_.position).norm());
+  const double d = (stop.ee_position - goal_.position).norm();
+  if (d < best_stop_distance_m_ - config_.progress_m || !std::isfinite(best_stop_distance_m_)) {
+    best_stop_distance_m_ = d;
+    approach_clock_s_ = step.t0;
+  }
   // Progress = a commit that moves the robot somewhere else: it is not stopped until the end of
   // that commit. Detours that lead away from the goal for a while are progress too.
   if (!has_stop_ || (stop.position - last_stop_).norm() > config_.progress_m) {
@@ -105,12 +127,16 @@ void RecedingHorizon::accept(const OnlineStep& step) {
 
 OnlineOutcome RecedingHorizon::check(double now, std::string* why) const {
   if (!active_) return OnlineOutcome::kActive;
-  const double idle = now - stall_clock_s_;
-  if (idle <= config_.stall_timeout_s) return OnlineOutcome::kActive;
+  const double idle = now - stall_clock_s_, wandering = now - approach_clock_s_;
+  if (idle <= config_.stall_timeout_s && wandering <= config_.approach_timeout_s) return OnlineOutcome::kActive;
   if (why) {
     std::ostringstream s;
-    s << "no committed progress for " << idle << " s (stall_timeout " << config_.stall_timeout_s
-      << " s): the nearest committed stop leaves the end-effector " << best_stop_distance_m_ << " m from the goal";
+    if (idle > config_.stall_timeout_s)
+      s << "no committed progress for " << idle << " s (stall_timeout " << config_.stall_timeout_s << " s)";
+    else
+      s << "no committed stop nearer the goal for " << wandering << " s (approach_timeout "
+        << config_.approach_timeout_s << " s)";
+    s << ": the nearest committed stop leaves the end-effector " << best_stop_distance_m_ << " m from the goal";
     *why = s.str();
   }
   return OnlineOutcome::kNoProgress;

@@ -162,6 +162,16 @@ TEST(RecedingHorizon, CommitsTowardsTheGoalAndFailsWhenStalled) {
   online.accept(again);
   EXPECT_EQ(online.check(stop_time + 3.1, &why), OnlineOutcome::kNoProgress);
   EXPECT_NE(why.find("no committed progress"), std::string::npos) << why;
+  // Moving without coming nearer the goal (a wander) ends too, after approach_timeout_s.
+  RecedingHorizonConfig wander = config;
+  wander.stall_timeout_s = 1000.0;
+  wander.approach_timeout_s = 5.0;
+  RecedingHorizon other(robot, wander);
+  other.start(8, goal, 0.0);
+  other.accept(step);
+  EXPECT_EQ(other.check(5.2, &why), OnlineOutcome::kActive);
+  EXPECT_EQ(other.check(5.3, &why), OnlineOutcome::kNoProgress);
+  EXPECT_NE(why.find("nearer the goal"), std::string::npos) << why;
 }
 
 TEST(RecedingHorizon, AGoalInsideAnObstacleSeenFailsAfterTheConfirmations) {

@@ -23,7 +23,16 @@ struct RecedingHorizonConfig {
   double lead_time_s{0.25};
   double stall_timeout_s{8.0};  ///< s, stopped this long with no committed progress: kNoProgress
   double progress_m{0.05};      ///< m, a commit whose stop point moves by more than this is progress
+  /// s; no committed stop brought the end-effector progress_m closer to the goal for this long
+  /// (the robot moves, but not nearer: it wanders): kNoProgress too
+  double approach_timeout_s{40.0};
   int goal_occupied_confirmations{2};  ///< consecutive replans that find the goal occupied before failing
+  /// m; the optimistic plan treats unknown space as occupied within this distance of its start
+  /// (except within near_keep_goal_m of the goal) and as free beyond, so that the part near the
+  /// robot, the part that gets committed, keeps to observed space; a plan that fails so is
+  /// retried with unknown space free everywhere. 0: unknown space free everywhere.
+  double near_unknown_radius_m{0.0};
+  double near_keep_goal_m{1.0};  ///< m, see near_unknown_radius_m
   CommitConfig commit;
   /// Empty when valid, else the reason naming the field.
   std::string validate() const;
@@ -73,8 +82,8 @@ class RecedingHorizon {
   /// The caller flies step.commitment.trajectory from step.t0 (it was sent in time).
   void accept(const OnlineStep& step);
   /// Stall check at `now`: kNoProgress once the robot has rested at the end of its committed
-  /// trajectory for stall_timeout_s without a commit that moved its stop point by progress_m;
-  /// else kActive.
+  /// trajectory for stall_timeout_s without a commit that moved its stop point by progress_m,
+  /// or no committed stop came progress_m nearer the goal for approach_timeout_s; else kActive.
   OnlineOutcome check(double now, std::string* why) const;
 
   /// The committed trajectory flown now and its start time (s); empty before the first accept().
@@ -85,6 +94,11 @@ class RecedingHorizon {
   int replans() const { return replans_; }
 
  private:
+  /// The plan on `map` with unknown space near the start occupied (near_unknown_radius_m),
+  /// else with unknown space free.
+  PlanResult planOptimistic(const CoupledPlanner& planner, const PlanRequest& request,
+                            const am_mapping::OccupancyMap& map) const;
+
   RobotConfig robot_;
   RecedingHorizonConfig config_;
   uint32_t goal_id_{0};
@@ -96,6 +110,7 @@ class RecedingHorizon {
   bool has_stop_{false};
   Eigen::Vector3d last_stop_{Eigen::Vector3d::Zero()};  ///< m, body stop point of the last progress
   double stall_clock_s_{0.0};         ///< s, when the last progress stops moving the robot
+  double approach_clock_s_{0.0};      ///< s, when a committed stop last came progress_m nearer the goal
   int occupied_count_{0};
   double lead_estimate_s_{0.0};
   double recent_solve_s_[4]{0.0, 0.0, 0.0, 0.0};

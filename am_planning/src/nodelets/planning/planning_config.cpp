@@ -111,7 +111,10 @@ void loadOnline(ParamLoader& p, const ros::NodeHandle& nh, OnlineConfig& o) {
   p.required("online/lead_time", h.lead_time_s);
   p.required("online/stall_timeout", h.stall_timeout_s);
   p.required("online/progress", h.progress_m);
+  p.required("online/approach_timeout", h.approach_timeout_s);
   p.required("online/goal_occupied_confirmations", h.goal_occupied_confirmations);
+  p.required("online/near_unknown_radius", h.near_unknown_radius_m);
+  p.required("online/near_keep_goal", h.near_keep_goal_m);
   p.required("online/commit_dt", h.commit.dt_s);
   p.required("online/commit_margin", h.commit.margin_m);
   p.required("online/commit_step", h.commit.step_s);
