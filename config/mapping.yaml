@@ -37,7 +37,11 @@ tf_timeout: 0.2                   # s, wait for a cloud's transform (and for eac
 # a voxel occupied), so that the first plan from rest can commit. 0 disables it. The start pose
 # must really be clear by that much.
 odom_topic: /mavros/local_position/odom
-free_bubble_radius: 0.0           # m; stack.launch sets 1.0 with sensing (see there)
+free_bubble_radius: 0.0           # m; stack.launch sets 1.0 with sensing: the robot at rest with any arm pose
+                                  # (end effector <= shoulder_offset + link1_length + link2_length = 0.59 m
+                                  # from the CoM, rotor discs 0.345 + 0.12 m) + half a voxel diagonal (0.09 m at
+                                  # 0.1 m, so every voxel the hull touches is free) + 0.3 m for the first corridor
+                                  # polyhedron and the stopping tail of the first committed plan
 expect_clouds: false              # true: a cloud_in is expected: ~sensor_status (am_msgs/SensorStatus) at 2 Hz
 sensor_timeout: 1.0               # s; no cloud inserted for this long -> ~sensor_status TIMEOUT (none arriving) or
                                   # DROPPING (clouds arrive but are refused)

@@ -6,6 +6,7 @@ come from the plan's markers. The PNGs stay in the workspace (~out, default
 $ROS_HOME/../rviz_demo.png) for a person to look at."""
 import os
 import sys
+import time
 import unittest
 
 import rospkg
@@ -56,8 +57,16 @@ class RvizDemoTest(unittest.TestCase):
         self.assertEqual(res.result.status, PlanResult.SUCCESS, res.result.reason)
 
         # Also wait for the interactive goal (green once planned), so the picture shows it too.
-        shot = capture(config, out, expect=list(colours.values()) + [GOAL_PLANNED], timeout=60.0)
-        after = {k: strict_count(shot.histogram, c) for k, c in colours.items()}
+        # The harness's loose colour match can take the first frame, before RViz has drawn the
+        # latched markers (a loaded machine; background greys pass for the pale corridor colour
+        # at low shade): then the strict counts are short and a new start is captured.
+        deadline = time.monotonic() + 120.0
+        while True:
+            shot = capture(config, out, expect=list(colours.values()) + [GOAL_PLANNED], timeout=60.0)
+            after = {k: strict_count(shot.histogram, c) for k, c in colours.items()}
+            if min(after.values()) >= MIN_PIXELS or time.monotonic() > deadline:
+                break
+            rospy.logwarn("the markers are not drawn yet (%s): capturing again", after)
         rospy.loginfo("after the plan (%s, %d start(s)): %s", out, shot.attempts, after)
         rospy.loginfo("goal marker green: %d px before, %d after", count_colour(before.histogram, GOAL_PLANNED),
                       count_colour(shot.histogram, GOAL_PLANNED))
