@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "am_mapping/cloud_insert.h"
 #include "am_mapping/map_spec.h"
 #include "am_mapping/voxel_grid.h"
 
@@ -100,13 +101,9 @@ class OccupancyMap {
   // The squared distance transform of `grid` (this revision's occupancyGrid()), cached.
   std::shared_ptr<const std::vector<float>> distanceCells(const std::shared_ptr<const VoxelGrid>& grid) const;
 
-  /// insertCloud()'s marking volume around the sensor, kept all zero between calls, and the
-  /// cells a call touched (not copied with the map).
-  struct InsertScratch {
-    std::vector<uint8_t> mark;
-    std::vector<uint32_t> touched;
-  };
-  InsertScratch insert_scratch_;
+  /// insertCloud()'s marking volume and clamp shadow, kept between calls (not copied with the
+  /// map; src/core/occupancy_map_insert.cpp, cloud_insert.h).
+  CloudInsertScratch insert_scratch_;
 
   mutable std::mutex cache_mutex_;
   mutable std::shared_ptr<const VoxelGrid> grid_cache_;

@@ -8,7 +8,6 @@
 #include <atomic>
 #include <cmath>
 #include <stdexcept>
-#include <unordered_map>
 
 namespace am_mapping {
 namespace {
@@ -17,29 +16,6 @@ namespace {
 std::atomic<uint64_t> g_revision_counter{0};
 
 constexpr int kKeyCentre = 32768;  // octomap::OcTreeKey of global cell index 0
-
-/// Sum and count of the points that fall in one leaf-sized cell.
-struct CellSum {
-  Eigen::Vector3d sum{Eigen::Vector3d::Zero()};
-  int n{0};
-};
-
-/// Voxel-grid filter of insertCloud(): one centroid (sum / n) per leaf-sized cell, so dense
-/// clouds cost per cell, not per point, in the ray casting; non-finite points are skipped.
-std::unordered_map<uint64_t, CellSum> voxelGridFilter(const std::vector<Eigen::Vector3d>& points, double leaf) {
-  std::unordered_map<uint64_t, CellSum> cells;
-  cells.reserve(points.size());
-  for (const auto& p : points) {
-    if (!p.allFinite()) continue;
-    const uint64_t kx = uint64_t(int64_t(std::floor(p.x() / leaf)) + (1 << 20)) & 0x1FFFFF;
-    const uint64_t ky = uint64_t(int64_t(std::floor(p.y() / leaf)) + (1 << 20)) & 0x1FFFFF;
-    const uint64_t kz = uint64_t(int64_t(std::floor(p.z() / leaf)) + (1 << 20)) & 0x1FFFFF;
-    CellSum& a = cells[(kx << 42) | (ky << 21) | kz];
-    a.sum += p;
-    ++a.n;
-  }
-  return cells;
-}
 
 }  // namespace
 
@@ -269,74 +245,6 @@ void OccupancyMap::addBox(const BoxObstacle& box) {
       }
   if (changed) tree_->updateInnerOccupancy();
   touch();  // the box list changed even when no voxel did
-}
-
-void OccupancyMap::insertCloud(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& sensor_origin,
-                               const CloudInsertConfig& config) {
-  const double leaf = config.downsample_voxel > 0.0 ? config.downsample_voxel : resolution();
-  const std::unordered_map<uint64_t, CellSum> cells = voxelGridFilter(points, leaf);
-  const double res = resolution();
-  const octomap::point3d origin(float(sensor_origin.x()), float(sensor_origin.y()), float(sensor_origin.z()));
-  const double range = config.max_range > 0.0 ? config.max_range : 0.0;
-  // Ray casting into a dense byte volume around the sensor (1 = free, 2 = occupied;
-  // occupied wins as in OctoMap) instead of hash sets, then one tree update per voxel in
-  // scan order, which keeps the tree descents cache-friendly. About 2-3x faster than
-  // OcTree::insertPointCloud with the same result. The volume is kept between calls and only
-  // the cells a cloud touched are visited and reset, so a 10 m lidar's 8.6 M-cell volume costs
-  // nothing per cloud; and each update keeps its own path's inner nodes (non-lazy), so the cost
-  // grows with the cloud, not with the map (a whole-tree updateInnerOccupancy() + prune() after
-  // every cloud took ~0.5 s per lidar cloud on a growing map).
-  double extent = range;
-  if (extent <= 0.0)
-    for (const auto& kv : cells) extent = std::max(extent, (kv.second.sum / kv.second.n - sensor_origin).norm());
-  const int half = int(std::ceil(extent / res)) + 2;
-  const int64_t side = 2 * int64_t(half) + 1;
-  octomap::OcTreeKey okey;
-  if (!tree_->coordToKeyChecked(origin, okey)) return;
-  const bool dense = side * side * side <= (int64_t(1) << 25);
-  std::vector<uint8_t>& mark = insert_scratch_.mark;
-  std::vector<uint32_t>& touched = insert_scratch_.touched;
-  touched.clear();
-  if (dense && mark.size() != size_t(side * side * side)) mark.assign(size_t(side * side * side), 0);
-  std::unordered_map<uint64_t, uint8_t> sparse;
-  auto put = [&](const octomap::OcTreeKey& k, uint8_t v) {
-    const int dx = int(k[0]) - int(okey[0]) + half, dy = int(k[1]) - int(okey[1]) + half,
-              dz = int(k[2]) - int(okey[2]) + half;
-    if (dense && dx >= 0 && dy >= 0 && dz >= 0 && dx < side && dy < side && dz < side) {
-      const uint32_t i = uint32_t((int64_t(dz) * side + dy) * side + dx);
-      uint8_t& m = mark[i];
-      if (m == 0) touched.push_back(i);
-      m = std::max(m, v);
-    } else {
-      uint8_t& m = sparse[(uint64_t(k[0]) << 32) | (uint64_t(k[1]) << 16) | k[2]];
-      m = std::max(m, v);
-    }
-  };
-  octomap::KeyRay ray;
-  for (const auto& kv : cells) {
-    const Eigen::Vector3d c = kv.second.sum / kv.second.n;
-    octomap::point3d end(float(c.x()), float(c.y()), float(c.z()));
-    const double dist = (c - sensor_origin).norm();
-    const bool hit = range <= 0.0 || dist <= range;
-    if (!hit) end = origin + (end - origin).normalized() * float(range);  // clear up to max_range only
-    if (tree_->computeRayKeys(origin, end, ray))
-      for (const auto& k : ray) put(k, 1);
-    octomap::OcTreeKey ek;
-    if (hit && tree_->coordToKeyChecked(end, ek)) put(ek, 2);
-  }
-  auto update = [&](const octomap::OcTreeKey& k, uint8_t v) { tree_->updateNode(k, v == 2, false); };
-  std::sort(touched.begin(), touched.end());  // scan order (z, y, x)
-  for (const uint32_t i : touched) {
-    const int64_t x = i % side, y = (i / side) % side, z = i / (side * side);
-    update(octomap::OcTreeKey(uint16_t(int(okey[0]) - half + int(x)), uint16_t(int(okey[1]) - half + int(y)),
-                              uint16_t(int(okey[2]) - half + int(z))),
-           mark[i]);
-    mark[i] = 0;  // the volume stays all zero between calls
-  }
-  for (const auto& kv : sparse)
-    update(octomap::OcTreeKey(uint16_t(kv.first >> 32), uint16_t((kv.first >> 16) & 0xFFFF), uint16_t(kv.first & 0xFFFF)),
-           kv.second);
-  touch();
 }
 
 void OccupancyMap::clear() {

@@ -1,0 +1,24 @@
+// ClampShadow (am_mapping/cloud_insert.h).
+#include "am_mapping/cloud_insert.h"
+
+namespace am_mapping {
+
+void ClampShadow::reset(float clamp_min, float clamp_max) {
+  synced_ = false;
+  clamp_min_ = clamp_min;
+  clamp_max_ = clamp_max;
+  index_.clear();
+  cells_.clear();  // keeps its capacity: a map that is cleared fills it again
+}
+
+uint8_t* ClampShadow::tileForWrite(uint64_t tile_code) {
+  auto it = index_.find(tile_code);
+  if (it == index_.end()) {
+    if (index_.size() >= kMaxTiles) reset(clamp_min_, clamp_max_);
+    it = index_.emplace(tile_code, index_.size()).first;
+    cells_.resize(cells_.size() + kTileCells, kOther);
+  }
+  return &cells_[it->second * kTileCells];
+}
+
+}  // namespace am_mapping
