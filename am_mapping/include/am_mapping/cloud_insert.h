@@ -3,9 +3,10 @@
 // occupancy_map.h can hold it by value; the OctoMap side is in ray_batch.h.
 //
 // Both are made of tiles: the 8 x 8 x 8 voxels whose OcTree keys agree but in their lowest three
-// bits (one depth-13 node), 512 bytes in Morton order (x in bit 0, y in bit 1, z in bit 2 of
-// each level). A tile's code is the Morton code of key >> 3, so (tile code << 9 | index in the
-// tile) is the voxel's Morton code and sorted tiles give sorted voxels.
+// bits (one depth-13 node), in Morton order (x in bit 0, y in bit 1, z in bit 2 of each level),
+// two bits per voxel (128 bytes a tile: fewer cache lines to touch). A tile's code is the Morton
+// code of key >> 3, so (tile code << 9 | index in the tile) is the voxel's Morton code and
+// sorted tiles give sorted voxels.
 #pragma once
 
 #include <cstddef>
@@ -16,9 +17,17 @@
 namespace am_mapping {
 
 constexpr int kTileBits = 3;                         ///< tile edge 2^3 voxels
-constexpr int kTileCells = 1 << (3 * kTileBits);     ///< 512 voxels (bytes) per tile
+constexpr int kTileCells = 1 << (3 * kTileBits);     ///< 512 voxels per tile
+constexpr int kTileBytes = kTileCells / 4;           ///< 2 bits per voxel
 
-/// A record, one byte per voxel of the tiles insertCloud() has updated, of which voxels sit
+/// The 2-bit value of voxel j of a packed tile, and setting it.
+inline unsigned tileCell(const uint8_t* tile, unsigned j) { return (tile[j >> 2] >> ((j & 3u) * 2)) & 3u; }
+inline void setTileCell(uint8_t* tile, unsigned j, unsigned v) {
+  const unsigned shift = (j & 3u) * 2;
+  tile[j >> 2] = uint8_t((tile[j >> 2] & ~(3u << shift)) | (v << shift));
+}
+
+/// A record, two bits per voxel of the tiles insertCloud() has updated, of which voxels sit
 /// exactly at one of the tree's clamping thresholds. OctoMap clamps log-odds, so a miss cannot
 /// change a voxel at clamping_thres_min nor a hit one at clamping_thres_max (OcTree::updateNode
 /// returns early for them): insertCloud() drops those updates before it reaches the tree.
@@ -33,7 +42,7 @@ constexpr int kTileCells = 1 << (3 * kTileBits);     ///< 512 voxels (bytes) per
 class ClampShadow {
  public:
   enum State : uint8_t { kOther = 0, kAtMin = 1, kAtMax = 2 };
-  static constexpr std::size_t kMaxTiles = std::size_t(1) << 16;  ///< 32 MiB of voxels
+  static constexpr std::size_t kMaxTiles = std::size_t(1) << 18;  ///< 32 MiB, 134 M voxels
 
   /// True when it was synced at `revision` with a tree of `tree_nodes` nodes.
   bool validFor(uint64_t revision, std::size_t tree_nodes) const {
@@ -48,13 +57,13 @@ class ClampShadow {
     tree_nodes_ = tree_nodes;
   }
 
-  /// The tile's 512 states, or nullptr when none is recorded.
+  /// The tile's 512 states (packed: tileCell()), or nullptr when none is recorded.
   const uint8_t* tile(uint64_t tile_code) const {
     const auto it = index_.find(tile_code);
-    return it == index_.end() ? nullptr : &cells_[it->second * kTileCells];
+    return it == index_.end() ? nullptr : &cells_[it->second * kTileBytes];
   }
-  /// The tile's states for writing, added all kOther when missing (the whole shadow is forgotten
-  /// first when it holds kMaxTiles). Valid until the next call.
+  /// The tile's states for writing (setTileCell()), added all kOther when missing (the whole
+  /// shadow is forgotten first when it holds kMaxTiles). Valid until the next call.
   uint8_t* tileForWrite(uint64_t tile_code);
   State stateOf(float log_odds) const {
     return log_odds <= clamp_min_ ? kAtMin : log_odds >= clamp_max_ ? kAtMax : kOther;
@@ -82,8 +91,8 @@ struct CloudInsertScratch {
   std::vector<uint64_t> filter_keys;
   std::vector<uint32_t> filter_slots;
   std::vector<PointSum> filter_sums;
-  /// The marking volume, tiles around the sensor's voxel (1 = free, 2 = occupied; all zero
-  /// between calls), a flag per tile and the tiles a call touched.
+  /// The marking volume, packed tiles around the sensor's voxel (1 = free, 2 = occupied; all
+  /// zero between calls), a flag per tile and the tiles a call touched.
   std::vector<uint8_t> mark;
   std::vector<uint8_t> tile_touched;
   std::vector<uint32_t> touched;

@@ -68,7 +68,9 @@ class OccupancyMap {
   /// The exact obstacle geometry rasterised into this map by addBox (scenario boxes), in
   /// insertion order; empty for maps from clouds or .bt files. Planners audit against it.
   const std::vector<BoxObstacle>& boxes() const { return boxes_; }
-  /// Ray-cast insertion of points (map frame) seen from sensor_origin (map frame).
+  /// Ray-cast insertion of points (map frame) seen from sensor_origin (map frame): the tree
+  /// OcTree::insertPointCloud(centroids, origin, max_range) gives for the voxel-grid filter's
+  /// centroids, node by node (src/core/occupancy_map_insert.cpp).
   void insertCloud(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& sensor_origin,
                    const CloudInsertConfig& config);
   /// Removes every voxel and every box.
@@ -97,7 +99,8 @@ class OccupancyMap {
   Eigen::Vector3d bounds_min_, bounds_max_;
   std::vector<BoxObstacle> boxes_;
   uint64_t revision_{0};
-  void touch();  // new revision after a change
+  void touch();  // new revision after a change; every writer of tree_ must call it (the caches
+                 // and insertCloud's clamp shadow are trusted per revision)
   // The squared distance transform of `grid` (this revision's occupancyGrid()), cached.
   std::shared_ptr<const std::vector<float>> distanceCells(const std::shared_ptr<const VoxelGrid>& grid) const;
 

@@ -16,9 +16,9 @@ uint8_t* ClampShadow::tileForWrite(uint64_t tile_code) {
   if (it == index_.end()) {
     if (index_.size() >= kMaxTiles) reset(clamp_min_, clamp_max_);
     it = index_.emplace(tile_code, index_.size()).first;
-    cells_.resize(cells_.size() + kTileCells, kOther);
+    cells_.resize(cells_.size() + kTileBytes, 0);  // all kOther
   }
-  return &cells_[it->second * kTileCells];
+  return &cells_[it->second * kTileBytes];
 }
 
 }  // namespace am_mapping

@@ -84,8 +84,7 @@ class RayMarks {
       ntiles_[a] = n;
       tiles *= n;
     }
-    dense_ = tiles * kTileCells <= (int64_t(1) << 25);
-    s_.touched.clear();
+    dense_ = tiles * kTileBytes <= (int64_t(1) << 23);  // 8 MiB, 33 M voxels
     if (!dense_) return;
     // addr(key) = A0[k0 - base0] + A1[k1 - base1] + A2[k2 - base2]: tile number * 512 plus
     // the Morton index inside the tile, split per axis.
@@ -98,9 +97,10 @@ class RayMarks {
       len_[a] = uint32_t(t.size());
     }
     origin_inside_ = insideWithMargin(centre);
-    if (s_.mark.size() < size_t(tiles * kTileCells)) {
-      s_.mark.assign(size_t(tiles * kTileCells), 0);
+    if (s_.mark.size() < size_t(tiles * kTileBytes)) {
+      s_.mark.assign(size_t(tiles * kTileBytes), 0);
       s_.tile_touched.assign(size_t(tiles), 0);
+      s_.touched.resize(size_t(tiles) + 1);  // written by index: no call in the ray loop
     }
   }
 
@@ -123,8 +123,9 @@ class RayMarks {
       forEachRayKey(tree, origin, end, [this](const octomap::OcTreeKey& k) { put(k, 1); });
       return;
     }
-    // Both ends at least a voxel inside the volume: so is every voxel of the ray (it stays in
-    // the box of its end voxels, give or take one of rounding), no test per voxel.
+    // Both ends two voxels inside the volume: so is every voxel of the ray (it stays in the
+    // box of its end voxels, give or take one of rounding), no test per voxel. The volume
+    // reaches three voxels beyond max_range: every ray of a dense volume is such a ray.
     const int b0 = tile_lo_[0] << kTileBits, b1 = tile_lo_[1] << kTileBits, b2 = tile_lo_[2] << kTileBits;
     forEachRayKey(tree, origin, end, [this, b0, b1, b2](const octomap::OcTreeKey& k) {
       mark(uint32_t(int(k[0]) - b0), uint32_t(int(k[1]) - b1), uint32_t(int(k[2]) - b2), 1);
@@ -137,7 +138,8 @@ class RayMarks {
   void drain(const ClampShadow& shadow, std::vector<uint64_t>* codes) {
     std::vector<uint64_t>& order = s_.tile_order;
     order.clear();
-    for (const uint32_t t : s_.touched) {
+    for (uint32_t i = 0; i < touched_; ++i) {
+      const uint32_t t = s_.touched[i];
       const uint64_t tx = tile_lo_[0] + t % ntiles_[0], ty = tile_lo_[1] + (t / ntiles_[0]) % ntiles_[1],
                      tz = tile_lo_[2] + t / (ntiles_[0] * ntiles_[1]);
       order.push_back(((spreadBits3(tx) | spreadBits3(ty) << 1 | spreadBits3(tz) << 2) << 16) | t);
@@ -145,57 +147,59 @@ class RayMarks {
     sortLeafUpdates(&order, &s_.sort_buffer);
     for (const uint64_t o : order) {
       const uint64_t tile_code = o >> 16;
-      uint8_t* m = &s_.mark[size_t(o & 0xFFFF) * kTileCells];
+      uint8_t* m = &s_.mark[size_t(o & 0xFFFF) * kTileBytes];
       const uint8_t* rec = shadow.tile(tile_code);
       const uint64_t base = tile_code << (3 * kTileBits + 1);
-      for (int w = 0; w < kTileCells; w += 8) {
+      for (int w = 0; w < kTileBytes; w += 8) {
         uint64_t word, known = 0;
         std::memcpy(&word, m + w, 8);
         if (word == 0) continue;
         if (rec != nullptr) std::memcpy(&known, rec + w, 8);
-        // Bytes (each 0..3) that are marked and differ from the record: the high bit of b + 0x7F.
-        constexpr uint64_t kOnes7F = 0x7F7F7F7F7F7F7F7FULL, kHigh = 0x8080808080808080ULL;
-        uint64_t want = ((word + kOnes7F) & ((word ^ known) + kOnes7F)) & kHigh;
+        // The 2-bit fields that are marked and differ from the record (low bit of each field).
+        constexpr uint64_t kLow = 0x5555555555555555ULL;
+        const uint64_t diff = word ^ known;
+        uint64_t want = (word | (word >> 1)) & (diff | (diff >> 1)) & kLow;
         while (want != 0) {
-          const int j = w + (__builtin_ctzll(want) >> 3);
-          codes->push_back(base | (uint64_t(j) << 1) | (m[j] == 2 ? 1u : 0u));
+          const int bit = __builtin_ctzll(want);
+          const uint64_t j = uint64_t(w) * 4 + uint64_t(bit >> 1);
+          codes->push_back(base | (j << 1) | ((word >> (bit + 1)) & 1u));  // field 2: a hit
           want &= want - 1;
         }
       }
-      std::memset(m, 0, kTileCells);  // the volume stays all zero between calls
+      std::memset(m, 0, kTileBytes);  // the volume stays all zero between calls
       s_.tile_touched[size_t(o & 0xFFFF)] = 0;
     }
-    s_.touched.clear();
+    touched_ = 0;
     if (sparse_.empty()) return;
     for (const auto& kv : sparse_) {
       const octomap::OcTreeKey k = unpackKey(kv.first);
       const uint64_t code = leafUpdateCode(k, kv.second == 2);
       const uint8_t* rec = shadow.tile(code >> (1 + 3 * kTileBits));
-      if (rec == nullptr || rec[(code >> 1) & (kTileCells - 1)] != kv.second) codes->push_back(code);
+      if (rec == nullptr || tileCell(rec, unsigned(code >> 1) & (kTileCells - 1)) != kv.second) codes->push_back(code);
     }
     sparse_.clear();
     sortLeafUpdates(codes, &s_.sort_buffer);
   }
 
  private:
-  void mark(uint32_t d0, uint32_t d1, uint32_t d2, uint8_t v) {
-    const uint32_t addr = s_.axis_address[0][d0] + s_.axis_address[1][d1] + s_.axis_address[2][d2];
-    uint8_t& m = s_.mark[addr];
-    if (m == 0) {
-      uint8_t& t = s_.tile_touched[addr / kTileCells];
-      if (t == 0) {
-        t = 1;
-        s_.touched.push_back(addr / kTileCells);
-      }
-    }
-    m = std::max(m, v);
+  /// Without branches on the mark (whether a voxel was marked before is unpredictable).
+  void mark(uint32_t d0, uint32_t d1, uint32_t d2, unsigned v) {
+    const uint32_t cell = s_.axis_address[0][d0] + s_.axis_address[1][d1] + s_.axis_address[2][d2];
+    uint8_t& byte = s_.mark[cell >> 2];
+    const unsigned b = byte, shift = (cell & 3u) * 2, m = (b >> shift) & 3u;
+    byte = uint8_t((b & ~(3u << shift)) | (std::max(m, v) << shift));
+    const uint32_t tile = cell / kTileCells;
+    const unsigned fresh = s_.tile_touched[tile] ^ 1u;  // 1: the tile's first mark this cloud
+    s_.tile_touched[tile] = 1;
+    s_.touched[touched_] = tile;  // kept only when fresh (the list has a spare slot)
+    touched_ += fresh;
   }
 
-  /// True when k and its 26 neighbours lie in the volume.
+  /// True when the voxels within 2 of k (per axis) lie in the volume.
   bool insideWithMargin(const octomap::OcTreeKey& k) const {
     for (int a = 0; a < 3; ++a) {
       const int d = int(k[a]) - (tile_lo_[a] << kTileBits);
-      if (d < 1 || d + 1 >= int(len_[a])) return false;
+      if (d < 2 || d + 2 >= int(len_[a])) return false;
     }
     return true;
   }
@@ -204,6 +208,7 @@ class RayMarks {
   int tile_lo_[3];
   int ntiles_[3];
   uint32_t len_[3]{0, 0, 0};
+  uint32_t touched_{0};  ///< tiles in s_.touched
   bool dense_;
   bool origin_inside_{false};
   std::unordered_map<uint64_t, uint8_t> sparse_;
@@ -241,7 +246,7 @@ void OccupancyMap::insertCloud(const std::vector<Eigen::Vector3d>& points, const
   double extent = range;
   if (extent <= 0.0)
     for (const PointSum& c : cells) extent = std::max(extent, (centroid(c) - sensor_origin).norm());
-  RayMarks marks(&s, okey, int(std::min(std::ceil(extent / res) + 2.0, 65536.0)));
+  RayMarks marks(&s, okey, int(std::min(std::ceil(extent / res) + 3.0, 65536.0)));
   markRays(*tree_, cells, sensor_origin, range, &marks);
 
   // Step 3: the clamp shadow is trusted only at the revision it was synced at (see ClampShadow).
@@ -261,7 +266,7 @@ void OccupancyMap::insertCloud(const std::vector<Eigen::Vector3d>& points, const
       rec = shadow.tileForWrite(tile_code);
       last_tile = tile_code;
     }
-    rec[(s.codes[i] >> 1) & (kTileCells - 1)] = uint8_t(shadow.stateOf(s.values[i]));
+    setTileCell(rec, unsigned(s.codes[i] >> 1) & (kTileCells - 1), shadow.stateOf(s.values[i]));
   }
   touch();
   shadow.markSynced(revision_, tree_->size());

@@ -135,11 +135,17 @@ class BatchPass {
         if (tree_.nodeChildExists(node, c)) __builtin_prefetch(tree_.getNodeChild(node, c));
   }
 
+  /// OccupancyOcTreeBase::updateNodeLogOdds (add, then clamp), inline: it is virtual.
   bool applyLeaf(octomap::OcTreeNode* node, uint32_t i) {
     const bool hit = codes_[i] & 1u;
-    const bool change = changes(node->getLogOdds(), hit);
-    if (change) tree_.updateNodeLogOdds(node, hit ? hit_ : miss_);
-    values_[i] = node->getLogOdds();
+    float v = node->getLogOdds();
+    const bool change = changes(v, hit);
+    if (change) {
+      v += hit ? hit_ : miss_;
+      v = v < min_ ? min_ : v > max_ ? max_ : v;
+      node->setLogOdds(v);
+    }
+    values_[i] = v;
     return change;
   }
 

@@ -104,7 +104,8 @@ TEST(CloudInsert, RayKeysAreOctomapsOwn) {
     for (int i = 0; i < 20000; ++i) {
       // Origins anywhere, also on voxel faces; directions random, along axes, along diagonals.
       octomap::point3d o(float(5 * u(rng)), float(5 * u(rng)), float(2 * u(rng)));
-      if (i % 7 == 0) o = octomap::point3d(float(res * std::round(o.x() / res)), o.y(), float(res * std::round(o.z() / res)));
+      if (i % 7 == 0)
+        o = octomap::point3d(float(res * std::round(o.x() / res)), o.y(), float(res * std::round(o.z() / res)));
       octomap::point3d d(float(n01(rng)), float(n01(rng)), float(n01(rng)));
       if (i % 11 == 0) d = octomap::point3d(float(i % 2 ? 1 : -1), 0.0f, 0.0f);
       if (i % 13 == 0) d = octomap::point3d(1.0f, 1.0f, float(i % 3) - 1.0f);
@@ -244,7 +245,8 @@ TEST(CloudInsert, BatchUpdatesOnALazilyWrittenTreeKeepItsVoxels) {
     codes.clear();
     for (int x = 0; x < 24; ++x)
       for (int y = 0; y < 24; y += 1 + round % 2) {
-        const octomap::OcTreeKey k(octomap::key_type(32756 + x), octomap::key_type(32756 + y), octomap::key_type(32769));
+        const octomap::OcTreeKey k(octomap::key_type(32756 + x), octomap::key_type(32756 + y),
+                                   octomap::key_type(32769));
         codes.push_back(leafUpdateCode(k, (x + y + round) % 3 == 0));
         ref.updateNode(k, (x + y + round) % 3 == 0, false);
       }
@@ -344,9 +346,12 @@ TEST(CloudInsert, ClampShadowStartsAfreshWhenFull) {
   EXPECT_EQ(shadow.stateOf(-2.0f), ClampShadow::kAtMin);
   EXPECT_EQ(shadow.stateOf(3.5f), ClampShadow::kAtMax);
   EXPECT_EQ(shadow.stateOf(-1.9f), ClampShadow::kOther);
-  shadow.tileForWrite(7)[3] = ClampShadow::kAtMin;
+  setTileCell(shadow.tileForWrite(7), 3, ClampShadow::kAtMin);
+  setTileCell(shadow.tileForWrite(7), 4, ClampShadow::kAtMax);
   ASSERT_NE(shadow.tile(7), nullptr);
-  EXPECT_EQ(shadow.tile(7)[3], ClampShadow::kAtMin);
+  EXPECT_EQ(tileCell(shadow.tile(7), 3), ClampShadow::kAtMin);
+  EXPECT_EQ(tileCell(shadow.tile(7), 4), ClampShadow::kAtMax);
+  EXPECT_EQ(tileCell(shadow.tile(7), 5), ClampShadow::kOther);
   EXPECT_EQ(shadow.tile(8), nullptr);
   shadow.markSynced(42, 100);
   EXPECT_TRUE(shadow.validFor(42, 100));
@@ -356,5 +361,5 @@ TEST(CloudInsert, ClampShadowStartsAfreshWhenFull) {
   shadow.tileForWrite(1);  // one more: everything is forgotten, which claims nothing false
   EXPECT_EQ(shadow.numTiles(), 1u);
   EXPECT_EQ(shadow.tile(7), nullptr);
-  EXPECT_EQ(shadow.tile(1)[0], ClampShadow::kOther);
+  EXPECT_EQ(tileCell(shadow.tile(1), 0), ClampShadow::kOther);
 }
