@@ -8,7 +8,12 @@ void ClampShadow::reset(float clamp_min, float clamp_max) {
   clamp_min_ = clamp_min;
   clamp_max_ = clamp_max;
   index_.clear();
-  cells_.clear();  // keeps its capacity: a map that is cleared fills it again
+  cells_.clear();
+  // Room for every tile at once, so that growing never frees a large block (glibc then walks
+  // every small free chunk, which the tree's pruning leaves by the thousand): the tile storage
+  // is address space until written, the hash buckets 2 MiB.
+  cells_.reserve(kMaxTiles * kTileBytes);
+  index_.reserve(kMaxTiles);
 }
 
 uint8_t* ClampShadow::tileForWrite(uint64_t tile_code) {
