@@ -42,7 +42,7 @@ inline void setTileCell(uint8_t* tile, unsigned j, unsigned v) {
 class ClampShadow {
  public:
   enum State : uint8_t { kOther = 0, kAtMin = 1, kAtMax = 2 };
-  static constexpr std::size_t kMaxTiles = std::size_t(1) << 18;  ///< 32 MiB, 134 M voxels
+  static constexpr std::size_t kMaxTiles = std::size_t(1) << 16;  ///< 8 MiB, 33 M voxels
 
   /// True when it was synced at `revision` with a tree of `tree_nodes` nodes.
   bool validFor(uint64_t revision, std::size_t tree_nodes) const {

@@ -11,7 +11,7 @@ void ClampShadow::reset(float clamp_min, float clamp_max) {
   cells_.clear();
   // Room for every tile at once, so that growing never frees a large block (glibc then walks
   // every small free chunk, which the tree's pruning leaves by the thousand): the tile storage
-  // is address space until written, the hash buckets 2 MiB.
+  // is address space until written, the hash buckets 0.5 MiB.
   cells_.reserve(kMaxTiles * kTileBytes);
   index_.reserve(kMaxTiles);
 }

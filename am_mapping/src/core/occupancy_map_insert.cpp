@@ -70,9 +70,9 @@ octomap::OcTreeKey unpackKey(uint64_t p) {
 }
 
 /// The marking of one cloud: a dense volume of tiles (cloud_insert.h) around the sensor's voxel
-/// (when it fits in 32 MiB), laid out tile after tile (x fastest) with each tile in Morton order,
-/// so a ray's steps stay in few cache lines and a sorted list of the touched tiles yields the
-/// marks in the tree's order; a hash map holds what falls outside the volume.
+/// (when it fits in 8 MiB: a 15 m range at 0.1 m), laid out tile after tile (x fastest) with
+/// each tile in Morton order, so a ray's steps stay in few cache lines and a sorted list of the
+/// touched tiles yields the marks in the tree's order; a hash map holds what falls outside it.
 class RayMarks {
  public:
   RayMarks(CloudInsertScratch* s, const octomap::OcTreeKey& centre, int half) : s_(*s) {
