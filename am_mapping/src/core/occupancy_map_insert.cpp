@@ -70,11 +70,13 @@ octomap::OcTreeKey unpackKey(uint64_t p) {
 }
 
 /// The marking of one cloud: a dense volume of tiles (cloud_insert.h) around the sensor's voxel
-/// (when it fits in 8 MiB: a 15 m range at 0.1 m), laid out tile after tile (x fastest) with
+/// (when it fits in 32 MiB: a 25 m range at 0.1 m), laid out tile after tile (x fastest) with
 /// each tile in Morton order, so a ray's steps stay in few cache lines and a sorted list of the
 /// touched tiles yields the marks in the tree's order; a hash map holds what falls outside it.
 class RayMarks {
  public:
+  static constexpr int kTileIndexBits = 20;  ///< a tile's number in the volume, in its sort key
+
   RayMarks(CloudInsertScratch* s, const octomap::OcTreeKey& centre, int half) : s_(*s) {
     // The same number of tiles wherever the sensor is (the volume is kept between calls).
     const int n = std::min((2 * half) >> kTileBits, 1 << (16 - kTileBits)) + 2;
@@ -84,7 +86,7 @@ class RayMarks {
       ntiles_[a] = n;
       tiles *= n;
     }
-    dense_ = tiles * kTileBytes <= (int64_t(1) << 23);  // 8 MiB, 33 M voxels
+    dense_ = tiles * kTileBytes <= (int64_t(1) << 25);  // 32 MiB, 134 M voxels (< 2^20 tiles)
     if (!dense_) return;
     // addr(key) = A0[k0 - base0] + A1[k1 - base1] + A2[k2 - base2]: tile number * 512 plus
     // the Morton index inside the tile, split per axis.
@@ -142,12 +144,12 @@ class RayMarks {
       const uint32_t t = s_.touched[i];
       const uint64_t tx = tile_lo_[0] + t % ntiles_[0], ty = tile_lo_[1] + (t / ntiles_[0]) % ntiles_[1],
                      tz = tile_lo_[2] + t / (ntiles_[0] * ntiles_[1]);
-      order.push_back(((spreadBits3(tx) | spreadBits3(ty) << 1 | spreadBits3(tz) << 2) << 16) | t);
+      order.push_back(((spreadBits3(tx) | spreadBits3(ty) << 1 | spreadBits3(tz) << 2) << kTileIndexBits) | t);
     }
     sortLeafUpdates(&order, &s_.sort_buffer);
     for (const uint64_t o : order) {
-      const uint64_t tile_code = o >> 16;
-      uint8_t* m = &s_.mark[size_t(o & 0xFFFF) * kTileBytes];
+      const uint64_t tile_code = o >> kTileIndexBits, t = o & ((uint64_t(1) << kTileIndexBits) - 1);
+      uint8_t* m = &s_.mark[size_t(t) * kTileBytes];
       const uint8_t* rec = shadow.tile(tile_code);
       const uint64_t base = tile_code << (3 * kTileBits + 1);
       for (int w = 0; w < kTileBytes; w += 8) {
@@ -167,7 +169,7 @@ class RayMarks {
         }
       }
       std::memset(m, 0, kTileBytes);  // the volume stays all zero between calls
-      s_.tile_touched[size_t(o & 0xFFFF)] = 0;
+      s_.tile_touched[size_t(t)] = 0;
     }
     touched_ = 0;
     if (sparse_.empty()) return;

@@ -293,6 +293,22 @@ TEST(CloudInsert, InsertCloudEqualsInsertPointCloudOverManyClouds) {
   EXPECT_EQ(treeDifference(map.tree(), ref), "");
 }
 
+TEST(CloudInsert, FineResolutionAndLongRangeEqualInsertPointCloud) {
+  // 0.05 m voxels and an 8 m range: a marking volume of 300^3 voxels (the larger dense case).
+  std::mt19937 rng(17);
+  OccupancyMap map({-2, -2, -1}, {2, 2, 1}, 0.05);
+  octomap::OcTree ref(0.05);
+  CloudInsertConfig cfg;
+  cfg.max_range = 8.0;
+  for (int c = 0; c < 4; ++c) {
+    const Eigen::Vector3d o(0.3 * c, -0.1 * c, 0.02);
+    const auto pts = makeCloud(&rng, o, 1000, 9.0, cfg.max_range);
+    map.insertCloud(pts, o, cfg);
+    referenceInsert(&ref, pts, o, cfg.max_range);
+    ASSERT_EQ(treeDifference(map.tree(), ref), "") << "cloud " << c;
+  }
+}
+
 TEST(CloudInsert, OtherWritersInvalidateTheClampShadow) {
   // The shadow records which voxels sit at a clamping threshold. A writer other than
   // insertCloud changes voxels behind its back: the next cloud must not trust it (a miss
