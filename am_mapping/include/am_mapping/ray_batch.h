@@ -51,20 +51,21 @@ bool forEachRayKey(const octomap::OcTree& tree, const octomap::point3d& origin, 
   // diagonal ray: t += delta & mask adds exactly delta or nothing.
   int k0 = key_origin[0], k1 = key_origin[1], k2 = key_origin[2];
   const int e0 = key_end[0], e1 = key_end[1], e2 = key_end[2];
-#if defined(__SSE2__)
+#if defined(__SSE2__) && !defined(AM_RAY_NO_SSE2)  // AM_RAY_NO_SSE2: the portable loop, for its test
   __m128d t0 = _mm_set_sd(t_max[0]), t1 = _mm_set_sd(t_max[1]), t2 = _mm_set_sd(t_max[2]);
   const __m128d d0 = _mm_set_sd(t_delta[0]), d1 = _mm_set_sd(t_delta[1]), d2 = _mm_set_sd(t_delta[2]);
   const __m128d len = _mm_set_sd(double(length));
   while (true) {
-    const __m128d m01 = _mm_cmplt_sd(t0, t1);                                     // t0 < t1
-    const __m128d mc = _mm_cmplt_sd(_mm_or_pd(_mm_and_pd(m01, t0), _mm_andnot_pd(m01, t1)), t2);
-    const __m128d mx = _mm_and_pd(mc, m01), my = _mm_andnot_pd(m01, mc);          // z: !mc
+    // x when t0 < t1 and t0 < t2, y when !(t0 < t1) and t1 < t2, else z: the three comparisons
+    // at once, not one after the other.
+    const __m128d m01 = _mm_cmplt_sd(t0, t1), m02 = _mm_cmplt_sd(t0, t2), m12 = _mm_cmplt_sd(t1, t2);
+    const __m128d mx = _mm_and_pd(m01, m02), my = _mm_andnot_pd(m01, m12), mxy = _mm_or_pd(mx, my);
     t0 = _mm_add_sd(t0, _mm_and_pd(d0, mx));
     t1 = _mm_add_sd(t1, _mm_and_pd(d1, my));
-    t2 = _mm_add_sd(t2, _mm_andnot_pd(mc, d2));
+    t2 = _mm_add_sd(t2, _mm_andnot_pd(mxy, d2));
     k0 = (k0 + (step[0] & -(_mm_movemask_pd(mx) & 1))) & 0xFFFF;
     k1 = (k1 + (step[1] & -(_mm_movemask_pd(my) & 1))) & 0xFFFF;
-    k2 = (k2 + (step[2] & -((_mm_movemask_pd(mc) & 1) ^ 1))) & 0xFFFF;
+    k2 = (k2 + (step[2] & -((_mm_movemask_pd(mxy) & 1) ^ 1))) & 0xFFFF;
     if (k0 == e0 && k1 == e1 && k2 == e2) return true;
     // Past the ray's length without meeting the end voxel (rounding): stop, as OctoMap does.
     if (_mm_comigt_sd(_mm_min_sd(_mm_min_sd(t0, t1), t2), len)) return true;
@@ -75,8 +76,7 @@ bool forEachRayKey(const octomap::OcTree& tree, const octomap::point3d& origin, 
   const double d0 = t_delta[0], d1 = t_delta[1], d2 = t_delta[2], len = length;
   while (true) {
     const bool c01 = t0 < t1;
-    const bool c = (c01 ? t0 : t1) < t2;
-    const bool x = c && c01, y = c && !c01, z = !c;
+    const bool x = c01 && t0 < t2, y = !c01 && t1 < t2, z = !x && !y;
     k0 = (k0 + (x ? step[0] : 0)) & 0xFFFF;
     k1 = (k1 + (y ? step[1] : 0)) & 0xFFFF;
     k2 = (k2 + (z ? step[2] : 0)) & 0xFFFF;
