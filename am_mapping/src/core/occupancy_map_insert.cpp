@@ -111,7 +111,9 @@ class RayMarks {
     const uint32_t d1 = uint32_t(int(k[1]) - (tile_lo_[1] << kTileBits));
     const uint32_t d2 = uint32_t(int(k[2]) - (tile_lo_[2] << kTileBits));
     if (dense_ && d0 < len_[0] && d1 < len_[1] && d2 < len_[2]) {
-      mark(d0, d1, d2, v);
+      Volume vol = volume();
+      vol.mark(k, v);
+      touched_ = vol.touched;
     } else {
       uint8_t& m = sparse_[packKey(k)];
       m = std::max(m, v);
@@ -128,10 +130,11 @@ class RayMarks {
     // Both ends two voxels inside the volume: so is every voxel of the ray (it stays in the
     // box of its end voxels, give or take one of rounding), no test per voxel. The volume
     // reaches three voxels beyond max_range: every ray of a dense volume is such a ray.
-    const int b0 = tile_lo_[0] << kTileBits, b1 = tile_lo_[1] << kTileBits, b2 = tile_lo_[2] << kTileBits;
-    forEachRayKey(tree, origin, end, [this, b0, b1, b2](const octomap::OcTreeKey& k) {
-      mark(uint32_t(int(k[0]) - b0), uint32_t(int(k[1]) - b1), uint32_t(int(k[2]) - b2), 1);
-    });
+    // The arrays in locals: the byte stores could alias the vectors' members, which the
+    // compiler would then reload at every voxel.
+    Volume vol = volume();
+    forEachRayKey(tree, origin, end, [&vol](const octomap::OcTreeKey& k) { vol.mark(k, 1); });
+    touched_ = vol.touched;
   }
 
   /// Appends the leaf update code of every marked voxel the shadow does not rule out (a mark
@@ -184,17 +187,32 @@ class RayMarks {
   }
 
  private:
-  /// Without branches on the mark (whether a voxel was marked before is unpredictable).
-  void mark(uint32_t d0, uint32_t d1, uint32_t d2, unsigned v) {
-    const uint32_t cell = s_.axis_address[0][d0] + s_.axis_address[1][d1] + s_.axis_address[2][d2];
-    uint8_t& byte = s_.mark[cell >> 2];
-    const unsigned b = byte, shift = (cell & 3u) * 2, m = (b >> shift) & 3u;
-    byte = uint8_t((b & ~(3u << shift)) | (std::max(m, v) << shift));
-    const uint32_t tile = cell / kTileCells;
-    const unsigned fresh = s_.tile_touched[tile] ^ 1u;  // 1: the tile's first mark this cloud
-    s_.tile_touched[tile] = 1;
-    s_.touched[touched_] = tile;  // kept only when fresh (the list has a spare slot)
-    touched_ += fresh;
+  /// The dense volume's arrays, for marking a voxel inside it.
+  struct Volume {
+    const uint32_t *a0, *a1, *a2;  ///< the axis address tables
+    int b0, b1, b2;                ///< key of local voxel 0 per axis
+    uint8_t* cells;
+    uint8_t* tile_touched;
+    uint32_t* touched_list;
+    uint32_t touched;
+    /// Without branches on the mark (whether a voxel was marked before is unpredictable).
+    void mark(const octomap::OcTreeKey& k, unsigned v) {
+      const uint32_t cell = a0[int(k[0]) - b0] + a1[int(k[1]) - b1] + a2[int(k[2]) - b2];
+      uint8_t& byte = cells[cell >> 2];
+      const unsigned b = byte, shift = (cell & 3u) * 2, m = (b >> shift) & 3u;
+      byte = uint8_t((b & ~(3u << shift)) | (std::max(m, v) << shift));
+      const uint32_t tile = cell / kTileCells;
+      const unsigned fresh = tile_touched[tile] ^ 1u;  // 1: the tile's first mark this cloud
+      tile_touched[tile] = 1;
+      touched_list[touched] = tile;  // kept only when fresh (the list has a spare slot)
+      touched += fresh;
+    }
+  };
+  Volume volume() {
+    return Volume{s_.axis_address[0].data(), s_.axis_address[1].data(), s_.axis_address[2].data(),
+                  tile_lo_[0] << kTileBits,  tile_lo_[1] << kTileBits,  tile_lo_[2] << kTileBits,
+                  s_.mark.data(),            s_.tile_touched.data(),    s_.touched.data(),
+                  touched_};
   }
 
   /// True when the voxels within 2 of k (per axis) lie in the volume.
