@@ -121,28 +121,27 @@ std::string SetpointSampler::offerTrajectory(CoupledTrajectory trajectory, uint3
   const GuardCheck cont = guard_.checkStart(s_new, commandAt(takeover));
   if (!cont.ok()) return cont.reason;
   const double odom_offset = (s_new.position - odom_position_).norm();
-  const bool from_hold = !active_ && !(has_pending_ && takeover >= pending_start_);
+  const bool from_hold = !active_ && !(queued() && takeover >= queue_.front().start);
   if (from_hold && odom_offset > config_.guard.max_start_offset_m) {
     std::snprintf(buf, sizeof(buf), "trajectory starts %.2f m from the odometry position (tolerance %.2f m)",
                   odom_offset, config_.guard.max_start_offset_m);
     return buf;
   }
   if (start > now) {  // takes over at its start; until then the current command goes on
-    pending_ = std::move(trajectory);
-    pending_start_ = start;
-    pending_id_ = plan_id;
-    has_pending_ = true;
+    while (queued() && queue_.back().start >= start) queue_.pop_back();
+    queue_.push_back({std::move(trajectory), start, plan_id});
     committed_plan_ = plan_id;
     return "";
   }
-  has_pending_ = false;
+  queue_.clear();
   activate(std::move(trajectory), plan_id, start);
   committed_plan_ = plan_id;
   return "";
 }
 
 CoupledState SetpointSampler::commandAt(double t) const {
-  if (has_pending_ && t >= pending_start_) return pending_.sample(config_.guard.robot, t - pending_start_);
+  for (auto it = queue_.rbegin(); it != queue_.rend(); ++it)
+    if (t >= it->start) return it->trajectory.sample(config_.guard.robot, t - it->start);
   if (active_) return trajectory_.sample(config_.guard.robot, t - start_);
   CoupledState s;  // the hold: at rest
   s.position = hold_position_;
@@ -178,8 +177,8 @@ Setpoint SetpointSampler::sample(double now) {
         guard_.checkStep(stateOf(last_), stateOf(sp), now - last_time_, takeover, sp.tracking && last_.tracking);
     if (!step.ok()) {
       ++jumps_refused_;
-      if (active_ || has_pending_)
-        hold_reason_ = step.reason + ": plan " + std::to_string(active_ ? plan_id_ : pending_id_) + " abandoned";
+      if (active_ || queued())
+        hold_reason_ = step.reason + ": plan " + std::to_string(active_ ? plan_id_ : queuedId()) + " abandoned";
       else
         hold_reason_ = step.reason + ": holding the previous setpoint";
       holdLastSetpoint();
@@ -197,7 +196,7 @@ Setpoint SetpointSampler::sample(double now) {
 
 void SetpointSampler::holdLastSetpoint() {
   active_ = false;
-  has_pending_ = false;
+  queue_.clear();
   committed_plan_ = 0;
   hold_position_ = last_.position;
   hold_yaw_ = last_.yaw;
@@ -215,7 +214,7 @@ void SetpointSampler::timeJumpedBack(double now) {
   char buf[96];
   std::snprintf(buf, sizeof(buf), "time jumped back by %.2f s", last_time_ - now);
   hold_reason_ = buf;
-  if (active_ || has_pending_) hold_reason_ += ", plan " + std::to_string(active_ ? plan_id_ : pending_id_) + " abandoned";
+  if (active_ || queued()) hold_reason_ += ", plan " + std::to_string(active_ ? plan_id_ : queuedId()) + " abandoned";
   holdLastSetpoint();
   odom_stamp_ = std::min(odom_stamp_, now);
   joint_stamp_ = std::min(joint_stamp_, now);
@@ -228,25 +227,25 @@ Setpoint SetpointSampler::compute(double now) {
   const bool fresh = stateFresh(now, &why);
   const bool pilot = fcu_known_ && !fcu_offboard_;  // the FCU is not taking our setpoints
   if (pilot) {
-    if (active_ || has_pending_)
-      hold_reason_ = "FCU left OFFBOARD, plan " + std::to_string(active_ ? plan_id_ : pending_id_) + " abandoned";
-    if (active_ || has_pending_) committed_plan_ = 0;
+    if (active_ || queued())
+      hold_reason_ = "FCU left OFFBOARD, plan " + std::to_string(active_ ? plan_id_ : queuedId()) + " abandoned";
+    if (active_ || queued()) committed_plan_ = 0;
     active_ = false;
-    has_pending_ = false;
+    queue_.clear();
     if (has_odom_) {  // follow the vehicle, so engaging OFFBOARD keeps it where it is
       hold_position_ = odom_position_;
       hold_yaw_ = odom_yaw_;
       has_hold_ = true;
     }
   }
-  if (has_pending_ && !fresh) {
-    has_pending_ = false;
+  if (queued() && !fresh) {
+    hold_reason_ = why + ", queued plan " + std::to_string(queuedId()) + " dropped";
+    queue_.clear();
     committed_plan_ = 0;
-    hold_reason_ = why + ", queued plan " + std::to_string(pending_id_) + " dropped";
   }
-  if (has_pending_ && now >= pending_start_) {
-    has_pending_ = false;
-    activate(std::move(pending_), pending_id_, pending_start_);
+  while (queued() && now >= queue_.front().start) {  // the last one started wins
+    activate(std::move(queue_.front().trajectory), queue_.front().id, queue_.front().start);
+    queue_.pop_front();
   }
   if (active_ && !fresh) {
     // Freeze where the command was; the trajectory is abandoned (a replan must follow).
@@ -277,7 +276,7 @@ Setpoint SetpointSampler::compute(double now) {
     char buf[96];
     std::snprintf(buf, sizeof(buf), "tracking plan %u (T = %.2f s)", plan_id_, trajectory_.duration());
     sp.status = buf;
-    if (has_pending_) sp.status += ", plan " + std::to_string(pending_id_) + " queued";
+    if (queued()) sp.status += ", plan " + std::to_string(queuedId()) + " queued";
     return sp;
   }
   sp.valid = has_hold_;
@@ -291,8 +290,8 @@ Setpoint SetpointSampler::compute(double now) {
   else if (pilot)
     sp.status = "hold: FCU not in OFFBOARD, following the odometry" +
                 (hold_reason_.rfind("FCU left", 0) == 0 ? " (" + hold_reason_ + ")" : std::string());
-  else if (has_pending_)
-    sp.status = "hold: waiting for plan " + std::to_string(pending_id_) + " to start";
+  else if (queued())
+    sp.status = "hold: waiting for plan " + std::to_string(queue_.front().id) + " to start";
   else
     sp.status = "hold: " + hold_reason_;
   return sp;

@@ -305,6 +305,36 @@ TEST(SetpointSampler, AReplanOfAQueuedPlanContinuesIt) {
   EXPECT_EQ(s.committedPlan(), 2u);
   // A replan from rest at the odometry, taking over after plan 1 started, would jump.
   EXPECT_NE(s.offerTrajectory(makeMove({-1, 0, 0.6}, 0.2, 2.0), 3, 50.9, 50.04), "");
+  // Plan 1 still takes over at its start (the replan does not erase it), then plan 2 at its own:
+  // the command follows plan 1 throughout.
+  EXPECT_EQ(s.sample(50.2).status, "hold: waiting for plan 1 to start");
+  for (double t = 50.4; t < 51.5; t += 0.02) {
+    s.updateOdometry(plan1.sample(RobotConfig(), std::max(0.0, t - 50.4)).position, 0.1, t);
+    s.updateJoints({0.6, -0.9}, t);
+    const Setpoint sp = s.sample(t);
+    ASSERT_TRUE(sp.tracking) << t;
+    EXPECT_EQ(sp.plan_id, t < 50.9 - 1e-9 ? 1u : 2u) << t;
+    EXPECT_NEAR(sp.position.x(), plan1.sample(RobotConfig(), t - 50.4).position.x(), 1e-6) << t;
+  }
+}
+
+TEST(SetpointSampler, AReplanStartingBeforeAQueuedPlanReplacesItAndThoseAfter) {
+  SetpointSampler s{testConfig()};
+  s.updateOdometry({-1, 0, 0.6}, 0.0, 60.0);
+  s.updateJoints({0.6, -0.9}, 60.0);
+  const CoupledTrajectory plan1 = makeMove({-1, 0, 0.6}, 1.0, 2.0);
+  ASSERT_EQ(s.offerTrajectory(plan1, 1, 60.4, 60.0), "");
+  ASSERT_EQ(s.offerTrajectory(plan1.tailFrom(0.5), 2, 60.9, 60.02), "");
+  // Plan 3 from the hold, starting before both: they are dropped, it alone flies.
+  const CoupledTrajectory plan3 = makeMove({-1, 0, 0.6}, -0.5, 2.0);
+  ASSERT_EQ(s.offerTrajectory(plan3, 3, 60.3, 60.04), "");
+  for (double t = 60.3; t < 61.5; t += 0.1) {
+    s.updateOdometry({-1, 0, 0.6}, 0.1, t);
+    s.updateJoints({0.6, -0.9}, t);
+    const Setpoint sp = s.sample(t);
+    EXPECT_EQ(sp.plan_id, 3u) << t;
+    EXPECT_NEAR(sp.position.x(), plan3.sample(RobotConfig(), t - 60.3).position.x(), 1e-6) << t;
+  }
 }
 
 TEST(SetpointSampler, TimeJumpingBackHoldsAndRecoversOnANewTrajectory) {

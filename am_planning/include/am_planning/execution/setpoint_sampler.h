@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <deque>
 #include <string>
 
 #include "am_planning/safety/trajectory_guard.h"
@@ -135,10 +136,18 @@ class SetpointSampler {
   double start_{0.0};
   uint32_t plan_id_{0};
 
-  bool has_pending_{false};  ///< accepted, starts in the future
-  CoupledTrajectory pending_;
-  double pending_start_{0.0};
-  uint32_t pending_id_{0};
+  /// Accepted trajectories that start in the future, in start order. Each takes over at its
+  /// start, so a replan of a queued plan continues it (receding horizon with a lead time
+  /// longer than the replan period, issue 18); one offered to start no later than a queued one
+  /// replaces that one and every one after it.
+  struct Queued {
+    CoupledTrajectory trajectory;
+    double start{0.0};
+    uint32_t id{0};
+  };
+  std::deque<Queued> queue_;
+  bool queued() const { return !queue_.empty(); }
+  uint32_t queuedId() const { return queue_.empty() ? 0 : queue_.back().id; }
 
   bool has_hold_{false};         ///< hold pose known (first odometry or last command)
   bool has_hold_joints_{false};
