@@ -70,7 +70,7 @@ set(AM_PLANNING_NODELETS am_planning_planning_nodelet am_planning_bridge_nodelet
     am_planning_goal_marker_nodelet am_planning_sensor_nodelet)
 
 # ---- Command-line tools and benchmarks (ROS-free): am_plan, am_bench_* ----
-am_add_tools(am_planning_scenes am_planning_io am_planning_online am_planning_planner am_planning_sim)
+am_add_tools(am_planning_scenes am_planning_io am_planning_online am_planning_planner am_planning_execution am_planning_sim)
 
 install(TARGETS am_planning_model am_planning_trajectory am_planning_safety am_planning_planner am_planning_online
         am_planning_execution
@@ -84,7 +84,8 @@ install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION
 if(CATKIN_ENABLE_TESTING)
   am_add_core_gtests(am_planning am_planning_scenes am_planning_io am_planning_online am_planning_planner am_planning_execution am_planning_sim
     DEFINITIONS AM_PLAN_EXE="${CATKIN_DEVEL_PREFIX}/lib/am_planning/am_plan"
-                AM_FLOWN_CONTACT_EXE="${CATKIN_DEVEL_PREFIX}/lib/am_planning/am_flown_contact")
+                AM_FLOWN_CONTACT_EXE="${CATKIN_DEVEL_PREFIX}/lib/am_planning/am_flown_contact"
+                AM_BENCH_ONLINE_EXE="${CATKIN_DEVEL_PREFIX}/lib/am_planning/am_bench_online")
   # ROS-side gtests without roscore (message round trips, wire MD5s): test/ros/*_msgtest.cpp
   file(GLOB AM_PLANNING_MSG_TESTS CONFIGURE_DEPENDS test/ros/*_msgtest.cpp)
   foreach(test_src ${AM_PLANNING_MSG_TESTS})

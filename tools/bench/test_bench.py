@@ -160,6 +160,39 @@ class RendererTest(unittest.TestCase):
         self.assertIn("**fail**: ROS master did not come up",
                       render.section_soak({"status": "fail", "failures": ["ROS master did not come up"]}))
 
+    def test_online_section_figures_and_progress_line(self):
+        g = {"worlds": 2, "known_solved": 2, "succeeded": 1, "success_rate": 50.0, "t_ratio_median": 1.2}
+        sensor = {"worlds": 2, "success_rate": 50.0, "contacts": 0, "committed_into_unknown": 0, "t_ratio_median": 1.2,
+                  "replans_per_flight": 20.0, "replan_ms_p50": 12.0, "replan_ms_p95": 40.0, "insert_ms_p95": 25.0,
+                  "sensor_ms_p95": 5.0, "known_solved": 2, "succeeded": 1, "outcomes": {"success": 1, "NO_PROGRESS": 1},
+                  "by_heading": {"within_45deg": g, "beyond_45deg": g}, "by_family": {"random": g}}
+        online = {"worlds": 2, "random_worlds": 2, "families_each": 0, "seed": 1, "threads": 2, "bubble_radius_m": 1.0,
+                  "wall_s": 3.0, "camera": sensor, "lidar": dict(sensor, replan_ms_p95=60.0), "known_map": {"worlds": 2, "solved": 2}}
+        snap = {"world": "random_1", "sensor": "camera", "bounds_min": [-2, -3, 0], "bounds_max": [2, 3, 2.5],
+                "start": [0, 0, 1], "goal": [1, 1, 1], "boxes": [{"min": [0, 0, 0], "max": [0.5, 0.5, 1], "yaw": 0.3}],
+                "snapshots": [{"t": 0.4, "position": [0, 0, 1], "occupied": [[0.1, 0.1, 0.5]], "known_free": [[0, 0, 1]],
+                               "committed": [[0, 0, 1], [0.2, 0.2, 1]], "optimistic": [[0.2, 0.2, 1], [1, 1, 1]]}]}
+        flights = [{"sensor": "camera", "world": "random_1", "success": False, "known_success": True,
+                    "outcome": "NO_PROGRESS", "reason": "stalled", "heading_deg": 170.0, "replan_ms": [10.0, 30.0]},
+                   {"sensor": "lidar", "world": "random_1", "success": True, "known_success": True,
+                    "outcome": "success", "replan_ms": [12.0]}]
+        with tempfile.TemporaryDirectory() as tmp:
+            bench = Path(tmp) / "bench"
+            (bench / "data").mkdir(parents=True)
+            (bench / "online.json").write_text(json.dumps(online))
+            (bench / "data" / "online_snapshot.json").write_text(json.dumps(snap))
+            (bench / "data" / "online_flights.json").write_text(json.dumps(flights))
+            out = render.render(bench, Path(tmp) / "docs", 1, str(HERE.parent.parent))
+            md = (Path(tmp) / "docs" / "RESULTS.md").read_text()
+            self.assertIn("## Online", md)
+            self.assertIn("| replan ms p95 | 40 | 60 | <= 50 | met | **not met** |", md)
+            self.assertIn("| success (% of those) | 50 | 50 | >= 95 % | **not met** | **not met** |", md)
+            self.assertIn("| camera | within_45deg | 2 | 2 | 1 | 50 | 1.2 |", md)
+            self.assertIn("camera random_1 (heading 170°): NO_PROGRESS: stalled", md)
+            self.assertEqual(sorted(out["figures"]), ["online_map_growth.png", "online_replan_times.png"])
+            self.assertEqual(sorted(referenced_figures(md)), sorted(out["figures"]))
+            self.assertTrue(render.summary(bench / "online.json").startswith("camera 2 worlds, success 50 %"))
+
     def test_verdicts_and_ratio_follow_the_numbers(self):
         with tempfile.TemporaryDirectory() as tmp:
             stages = write_small_bench(tmp, with_data=False)

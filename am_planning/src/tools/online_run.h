@@ -1,0 +1,263 @@
+// The online flight of am_bench_online (see online_flight.h for the loop and what is charged
+// to simulated time): sensor -> map -> RecedingHorizon -> sampler -> simulator, ROS-free.
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "online_flight.h"
+
+namespace am_planning::tools {
+
+/// One goal flown from an empty map with one sensor. fly() once.
+class OnlineRun {
+ public:
+  OnlineRun(const FlightConfig& cfg, const SensorSetup& sensor, const World& w, bool snapshots)
+      : cfg_(cfg),
+        setup_(sensor),
+        world_(w),
+        vehicle_(cfg, w),
+        map_(w.map.bounds_min, w.map.bounds_max, cfg.map_resolution_m),
+        truth_(w.map.boxes, nullptr),
+        sensor_(sensor.config, 1),
+        planner_(cfg.robot, cfg.planner),
+        horizon_(cfg.robot, cfg.horizon),
+        snapshots_(snapshots) {
+    insert_.max_range = sensor.config.max_range;
+    rec_.heading_deg = startHeadingDeg(w.request);
+  }
+
+  FlightRecord fly() {
+    const auto wall = std::chrono::steady_clock::now();
+    markBubble();
+    horizon_.start(1, world_.request.goal, 0.0);
+    double now = 0.0;
+    while (now < cfg_.max_sim_s && !failed_ && !goal_committed_) {
+      if (has_pending_ && now >= pending_done_) deliverPending(now);
+      if (goal_committed_) break;
+      if (now >= next_scan_) scan(now);
+      if (!has_pending_ && (now >= next_replan_ || changed_in_front_)) startReplan(now);
+      std::string why;
+      if (!failed_ && horizon_.check(now, &why) == OnlineOutcome::kNoProgress) fail("NO_PROGRESS", why);
+      vehicle_.tick(now);
+      now += vehicle_.period();
+    }
+    if (goal_committed_) {
+      finishFlight(vehicle_, cfg_, world_, arrival_, &now, &rec_);
+    } else if (!failed_) {
+      fail("TIME_CAP", "simulated time cap " + std::to_string(cfg_.max_sim_s) + " s reached");
+    }
+    rec_.contact_samples = vehicle_.contactSamples();
+    rec_.min_separation_m = vehicle_.minSeparation();
+    rec_.sim_s = now;
+    if (cfg_.verbose) {
+      double sum[3] = {0, 0, 0};
+      for (double v : rec_.sensor_ms) sum[0] += v;
+      for (double v : rec_.insert_ms) sum[1] += v;
+      for (double v : rec_.replan_ms) sum[2] += v;
+      std::fprintf(stderr, "%s %s: %s, %.1f s simulated in %.1f s wall: sensor %.1f s, insert %.1f s, replans %.1f s\n",
+                   world_.name.c_str(), setup_.name.c_str(), rec_.outcome.c_str(), now, wallMs(wall) / 1000.0,
+                   sum[0] / 1000, sum[1] / 1000, sum[2] / 1000);
+    }
+    return std::move(rec_);
+  }
+
+ private:
+  void fail(const std::string& outcome, const std::string& why) {
+    failed_ = true;
+    rec_.outcome = outcome;
+    rec_.reason = why;
+  }
+
+  /// The free bubble: rays from the start CoM in every direction, cast against the true
+  /// world and inserted with max_range = the bubble radius, so space within it is cleared up to
+  /// the first surface (a surface nearer than the radius is marked occupied, as a ray would).
+  void markBubble() {
+    const double r = cfg_.bubble_radius_m;
+    const Eigen::Vector3d o = world_.request.start.position;
+    std::vector<Eigen::Vector3d> pts;
+    const int n_el = 64, n_az = 128;
+    for (int i = 0; i < n_el; ++i) {
+      const double el = -M_PI / 2 + M_PI * (i + 0.5) / n_el;
+      for (int j = 0; j < n_az; ++j) {
+        const double az = 2.0 * M_PI * j / n_az;
+        const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+        const double hit = truth_.castRay(o, d, r);
+        pts.push_back(o + d * (std::isfinite(hit) ? hit : r + 0.5));
+      }
+    }
+    am_mapping::CloudInsertConfig bubble;
+    bubble.max_range = r;
+    map_.insertCloud(pts, o, bubble);
+  }
+
+  /// One sensor frame from the simulated pose, inserted at once; then the nodelet's
+  /// map-change check: does the rest of the optimistic plan meet the map now?
+  void scan(double now) {
+    const double period = 1.0 / setup_.config.rate_hz;
+    next_scan_ = std::max(next_scan_ + period, now + 0.5 * period);
+    const Eigen::Isometry3d T_W_S = vehicle_.pose() * setup_.T_B_S;
+    auto wall = std::chrono::steady_clock::now();
+    const SensorFrame frame = sensor_.scan(T_W_S, truth_);
+    rec_.sensor_ms.push_back(wallMs(wall));
+    std::vector<Eigen::Vector3d> pts;
+    pts.reserve(frame.points.size());
+    for (const auto& p : frame.points) pts.push_back(T_W_S * p.cast<double>());
+    wall = std::chrono::steady_clock::now();
+    map_.insertCloud(pts, T_W_S.translation(), insert_);
+    rec_.insert_ms.push_back(wallMs(wall));
+    if (optimistic_.empty() || !horizon_.active()) return;
+    const double t = now - optimistic_start_;
+    if (t >= optimistic_.duration()) return;
+    if (firstMapCollision(cfg_.robot, optimistic_, std::max(0.0, t), optimistic_.duration(), map_).collides)
+      changed_in_front_ = true;
+  }
+
+  struct Start {
+    StartState start;
+    bool in_motion{false};
+  };
+
+  /// planning_messages.cpp chooseStart: the committed reference at t0 while the robot is near
+  /// it (at rest exactly once it has ended), else the measured state at rest.
+  Start startAt(double t0) const {
+    Start c;
+    const CoupledTrajectory& flown = horizon_.committed();
+    const SimState& s = vehicle_.state();
+    if (!flown.empty()) {
+      const double t = std::max(0.0, t0 - horizon_.committedStart());
+      const CoupledState ref = flown.sample(cfg_.robot, t);
+      if ((ref.position - s.position).norm() <= cfg_.reference_tolerance_m) {
+        c.in_motion = t < flown.duration();
+        c.start = startStateFrom(ref);
+        if (!c.in_motion) {
+          c.start.velocity.setZero();
+          c.start.acceleration.setZero();
+          c.start.yaw_rate = 0.0;
+          c.start.joint_rates.setZero();
+        }
+        return c;
+      }
+    }
+    c.start.position = s.position;
+    c.start.yaw = s.yaw;
+    c.start.joints = s.joints;
+    return c;
+  }
+
+  /// planning_online.cpp replan(): plans (wall clock measured), its result due at now + solve.
+  void startReplan(double now) {
+    next_replan_ = now + cfg_.horizon.replan_period_s;
+    changed_in_front_ = false;
+    const double t0 = now + std::max(cfg_.horizon.lead_time_s, horizon_.leadTime());
+    const Start start = startAt(t0);
+    const auto wall = std::chrono::steady_clock::now();
+    OnlineStep step = horizon_.replan(planner_, start.start, t0, map_);
+    const double ms = wallMs(wall);
+    ++rec_.replans;
+    rec_.replan_ms.push_back(ms);
+    if (cfg_.verbose && rec_.replans == 1)
+      std::fprintf(stderr, "%s: start (%.2f %.2f %.2f) goal (%.2f %.2f %.2f)\n", world_.name.c_str(),
+                   world_.request.start.position.x(), world_.request.start.position.y(), world_.request.start.position.z(),
+                   world_.request.goal.position.x(), world_.request.goal.position.y(), world_.request.goal.position.z());
+    if (cfg_.verbose)
+      std::fprintf(stderr, "%s %s t %.2f t0 %.2f %s ms %.1f at (%.2f %.2f %.2f) commit %d t_c %.2f/%.2f cell (%.2f %.2f %.2f): %s\n",
+                   world_.name.c_str(), setup_.name.c_str(), now, t0, start.in_motion ? "moving" : "rest", ms,
+                   vehicle_.state().position.x(), vehicle_.state().position.y(), vehicle_.state().position.z(),
+                   int(step.commit), step.commitment.t_commit,
+                   step.plan.ok() ? step.plan.trajectory.duration() : 0.0, step.commitment.contact_cell.x(),
+                   step.commitment.contact_cell.y(), step.commitment.contact_cell.z(), step.reason.c_str());
+    if (step.outcome == OnlineOutcome::kGoalOccupied) return fail("GOAL_OCCUPIED", step.reason);
+    if (!step.commit) {
+      ++rec_.no_commit;
+      return;
+    }
+    pending_grid_ = map_.blockedGrid();  // the revision it was committed on (unchanged since)
+    pending_ = std::move(step);
+    pending_done_ = now + ms / 1000.0;
+    pending_in_motion_ = start.in_motion;
+    has_pending_ = true;
+  }
+
+  /// planning_online.cpp deliver(): late results are refused while the robot moves; from rest
+  /// the start is moved to 50 ms after the result.
+  void deliverPending(double now) {
+    has_pending_ = false;
+    if (pending_in_motion_ && pending_done_ > pending_.t0) {
+      ++rec_.late;
+      if (cfg_.verbose) std::fprintf(stderr, "  late: done %.3f > t0 %.3f\n", pending_done_, pending_.t0);
+      return;
+    }
+    if (!pending_in_motion_) pending_.t0 = std::max(pending_.t0, pending_done_ + 0.05);
+    const std::string why = vehicle_.offer(pending_.commitment.trajectory, ++plan_id_, pending_.t0, now);
+    if (cfg_.verbose && !why.empty()) std::fprintf(stderr, "  refused: %s\n", why.c_str());
+    if (!why.empty()) {
+      ++rec_.refused;
+      rec_.reason = "bridge refused plan " + std::to_string(plan_id_) + ": " + why;
+      return;
+    }
+    horizon_.accept(pending_);
+    ++rec_.committed;
+    const CoupledTrajectory& c = pending_.commitment.trajectory;
+    if (firstBlockedContact(cfg_.robot, c, 0.0, c.duration(), *pending_grid_, cfg_.audit_dt_s, 0.0).collides)
+      ++rec_.committed_into_unknown;
+    optimistic_ = pending_.plan.trajectory;
+    optimistic_start_ = pending_.t0;
+    if (snapshots_) snapshot(now);
+    if (pending_.outcome == OnlineOutcome::kCommittedToGoal) {
+      goal_committed_ = true;
+      arrival_ = pending_.t0 + c.duration();
+      horizon_.finish();
+    }
+  }
+
+  /// The map and the plan now (for the map-growth figure).
+  void snapshot(double now) {
+    Snapshot s;
+    s.t = now;
+    s.position = vehicle_.state().position;
+    s.occupied = map_.occupiedVoxelCentres();
+    const am_mapping::VoxelGrid& g = *pending_grid_;
+    const Eigen::Vector3i cc = g.cellAt(s.position);
+    for (int y = 0; y < g.size.y(); ++y)
+      for (int x = 0; x < g.size.x(); ++x)
+        if (!g.blocked(Eigen::Vector3i(x, y, cc.z()))) s.known_free.push_back(g.centre(Eigen::Vector3i(x, y, cc.z())).head<2>());
+    const CoupledTrajectory& c = pending_.commitment.trajectory;
+    for (double t = 0.0; t <= c.duration(); t += 0.1) s.committed.push_back(c.sample(cfg_.robot, t).position);
+    const CoupledTrajectory& p = pending_.plan.trajectory;
+    if (!pending_.commitment.whole_plan)
+      for (double t = pending_.commitment.t_commit; t <= p.duration(); t += 0.1)
+        s.optimistic.push_back(p.sample(cfg_.robot, t).position);
+    rec_.snapshots.push_back(std::move(s));
+  }
+
+  const FlightConfig& cfg_;
+  const SensorSetup& setup_;
+  const World& world_;
+  Vehicle vehicle_;
+  am_mapping::OccupancyMap map_;
+  SimulatedWorld truth_;
+  DepthSensor sensor_;
+  CoupledPlanner planner_;
+  RecedingHorizon horizon_;
+  am_mapping::CloudInsertConfig insert_;
+  bool snapshots_;
+  FlightRecord rec_;
+
+  double next_scan_{0.0}, next_replan_{0.0};
+  bool changed_in_front_{false}, failed_{false}, goal_committed_{false};
+  double arrival_{0.0};
+  bool has_pending_{false}, pending_in_motion_{false};
+  OnlineStep pending_;
+  double pending_done_{0.0};
+  std::shared_ptr<const am_mapping::VoxelGrid> pending_grid_;
+  CoupledTrajectory optimistic_;
+  double optimistic_start_{0.0};
+  uint32_t plan_id_{0};
+};
+
+}  // namespace am_planning::tools
