@@ -71,7 +71,9 @@ class SetpointSampler {
   /// the command streamed at the takeover (TrajectoryGuard::checkStart) or, from a hold, lies
   /// further than guard.max_start_offset_m from the odometry. An accepted trajectory takes
   /// over at max(start, now), replacing the active one (or the hold) then; until a future
-  /// start the current command goes on.
+  /// start the current command goes on. Future starts queue: each queued trajectory takes over
+  /// at its own start (so a replan of a queued plan, starting later, continues it); one that
+  /// starts no later than a queued one drops that one and every one queued after it.
   std::string offerTrajectory(CoupledTrajectory trajectory, uint32_t plan_id, double start, double now);
 
   /// Latest multirotor odometry: position (m) and yaw (rad), measured at `stamp` (s).
