@@ -84,20 +84,19 @@ def _groups_table(d, key, title):
 
 
 def _failures(d, data):
+    p = Path(data) / "online_flights.json"
+    flights = json.load(open(p)) if p.exists() else []
     lines = []
     for s in SENSORS:
         r = d.get(s) or {}
         bad = {k: v for k, v in (r.get("outcomes") or {}).items() if k != "success"}
         lines.append(f"- {s}: outcomes " + (", ".join(f"{k} {v}" for k, v in sorted(bad.items())) or "all success"))
-    p = Path(data) / "online_flights.json"
-    if p.exists():
-        flights = json.load(open(p))
-        failed = [f for f in flights if f.get("known_success") and not f.get("success")]
-        for f in failed[:12]:
-            lines.append(f"  - {f['sensor']} {f['world']} (heading {_num(f.get('heading_deg'))}°): {f['outcome']}: "
+        failed = [f for f in flights if f.get("sensor") == s and f.get("known_success") and not f.get("success")]
+        for f in failed[:8]:
+            lines.append(f"  - {f['world']} (heading {_num(f.get('heading_deg'))}°): {f['outcome']}: "
                          f"{(f.get('reason') or '')[:160]}")
-        if len(failed) > 12:
-            lines.append(f"  - ... {len(failed) - 12} more in the stage data (online_flights.json)")
+        if len(failed) > 8:
+            lines.append(f"  - ... {len(failed) - 8} more in the stage data (online_flights.json)")
     return "\n".join(lines)
 
 

@@ -188,7 +188,7 @@ class RendererTest(unittest.TestCase):
             self.assertIn("| replan ms p95 | 40 | 60 | <= 50 | met | **not met** |", md)
             self.assertIn("| success (% of those) | 50 | 50 | >= 95 % | **not met** | **not met** |", md)
             self.assertIn("| camera | within_45deg | 2 | 2 | 1 | 50 | 1.2 |", md)
-            self.assertIn("camera random_1 (heading 170°): NO_PROGRESS: stalled", md)
+            self.assertIn("- camera: outcomes NO_PROGRESS 1\n  - random_1 (heading 170°): NO_PROGRESS: stalled", md)
             self.assertEqual(sorted(out["figures"]), ["online_map_growth.png", "online_replan_times.png"])
             self.assertEqual(sorted(referenced_figures(md)), sorted(out["figures"]))
             self.assertTrue(render.summary(bench / "online.json").startswith("camera 2 worlds, success 50 %"))
