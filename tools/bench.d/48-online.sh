@@ -16,7 +16,7 @@
 # data/online_snapshot.json (map growth along AM_BENCH_ONLINE_SNAPSHOT, camera) and
 # data/online_flights.json (replan times), rendered by tools/bench/online_report.py.
 # Cost: dominated by lidar cloud insertion (~0.14 s per 360 x 16 cloud at 10 Hz, i.e. more
-# than real time). Measured at d1 (2 threads, a loaded 2-core machine): 26 worlds (20 + 2 x 3)
+# than real time). Measured with 2 threads on a loaded 2-core machine: 26 worlds (20 + 2 x 3)
 # in 15 min; the default 100 + 4 x 3 worlds is about an hour: use AM_BENCH_ONLINE_WORLDS=20
 # AM_BENCH_ONLINE_FAMILIES=2 for a quick run.
 source "$(dirname "$0")/stage_lib.sh"
