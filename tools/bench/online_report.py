@@ -170,16 +170,17 @@ def fig_replan_times(plt, flights, out):
         if not ms:
             continue
         drawn = True
-        top = max(ms)
-        bins = [top * i / 60 for i in range(61)] if top > 0 else 10
+        lo, top = max(min(ms), 0.1), max(max(ms), 1.0)
+        bins = [lo * (top / lo) ** (i / 60) for i in range(61)] if top > lo else 10
         axes[0].hist(ms, bins=bins, color=col, alpha=0.5, label=f"{s} ({len(ms)} replans)")
         axes[1].plot(ms, [(i + 1) / len(ms) for i in range(len(ms))], color=col, label=s)
     if not drawn:
         return None
     for ax in axes:
+        ax.set_xscale("log")
         ax.axvline(50, color="k", ls="--", lw=0.8, label="target p95 50 ms")
         ax.grid(alpha=0.3)
-        ax.set_xlabel("replan time (ms, wall clock: plan + commitment)")
+        ax.set_xlabel("replan time (ms, log scale; wall clock: plan + commitment)")
         ax.legend()
     axes[0].set_ylabel("replans")
     axes[1].set_ylabel("fraction of replans")
