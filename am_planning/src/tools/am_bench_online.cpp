@@ -2,11 +2,12 @@
 //   am_bench_online [--config-dir DIR] [--worlds N] [--seed S] [--sensor camera|lidar|both]
 //                   [--families K] [--threads K] [--max-sim S] [--json FILE]
 //                   [--flights-json FILE] [--snapshot WORLD] [--snapshot-json FILE] [--verbose]
-//                   [--lidar-mount x,y,z,roll,pitch,yaw]
+//                   [--lidar-mount x,y,z,roll,pitch,yaw] [--bubble R]
 // Per world (N seeded random worlds of am_bench_random_worlds' kind, seeds S.., plus K each of
 // the window, recess and slalom families of am_bench_families): the known-map baseline (one
 // plan on the true map, flown whole) and, per sensor, the online flight of online_flight.h /
-// online_run.h: the map starts unknown except a free bubble at the start, the sensor at its
+// online_run.h: the map starts unknown except a free bubble at the start (--bubble, 1.0 m as
+// stack.launch sets it with sensing; OccupancyMap::markFreeSphere as the mapping nodelet), the sensor at its
 // mount (config/sensor.yaml) scans at its rate, RecedingHorizon (config/planning.yaml online/)
 // replans, the bridge's sampler streams the committed trajectories to the simulator. Prints one
 // line per sensor; --json writes {"camera": SUMMARY, "lidar": SUMMARY, "targets", ...} (keys in
@@ -42,6 +43,7 @@ struct Options {
   int worlds{100}, families{4}, threads{2};
   uint32_t seed{1};
   double max_sim{60.0};
+  double bubble{1.0};
   bool verbose{false};
 };
 
@@ -49,7 +51,7 @@ int usage(const std::string& why) {
   std::cerr << "am_bench_online: " << why
             << "\nusage: am_bench_online [--config-dir DIR] [--worlds N] [--seed S] [--sensor camera|lidar|both] "
                "[--families K] [--threads K] [--max-sim S] [--json FILE] [--flights-json FILE] [--snapshot WORLD] "
-               "[--snapshot-json FILE] [--lidar-mount x,y,z,r,p,y] [--verbose]\n";
+               "[--snapshot-json FILE] [--lidar-mount x,y,z,r,p,y] [--bubble R] [--verbose]\n";
   return 2;
 }
 
@@ -87,6 +89,7 @@ bool parse(int argc, char** argv, Options* o, std::string* why) {
     else if (a == "--families") o->families = std::atoi(v.c_str());
     else if (a == "--threads" || a == "--jobs") o->threads = std::atoi(v.c_str());
     else if (a == "--max-sim") o->max_sim = std::atof(v.c_str());
+    else if (a == "--bubble") o->bubble = std::atof(v.c_str());
     else if (a == "--json") o->json = v;
     else if (a == "--flights-json") o->flights_json = v;
     else if (a == "--snapshot") o->snapshot = v;
@@ -98,6 +101,7 @@ bool parse(int argc, char** argv, Options* o, std::string* why) {
   else if (o->worlds < 0 || o->families < 0) *why = "--worlds and --families must be >= 0";
   else if (o->threads < 1) *why = "--threads must be >= 1";
   else if (!(o->max_sim > 0.0)) *why = "--max-sim must be > 0";
+  else if (!(o->bubble >= 0.0)) *why = "--bubble must be >= 0";
   else if (!o->lidar_mount.empty() && o->lidar_mount.size() != 6) *why = "--lidar-mount needs x,y,z,roll,pitch,yaw";
   return why->empty();
 }
@@ -147,6 +151,9 @@ FlightConfig loadFlightConfig(const Options& o) {
   opt(on, "lead_time", &c.horizon.lead_time_s);
   opt(on, "stall_timeout", &c.horizon.stall_timeout_s);
   opt(on, "progress", &c.horizon.progress_m);
+  opt(on, "approach_timeout", &c.horizon.approach_timeout_s);
+  opt(on, "near_unknown_radius", &c.horizon.near_unknown_radius_m);
+  opt(on, "near_keep_goal", &c.horizon.near_keep_goal_m);
   opt(on, "goal_occupied_confirmations", &c.horizon.goal_occupied_confirmations);
   opt(on, "commit_dt", &c.horizon.commit.dt_s);
   opt(on, "commit_margin", &c.horizon.commit.margin_m);
@@ -164,7 +171,8 @@ FlightConfig loadFlightConfig(const Options& o) {
   opt(bridge, "arm_points", &c.arm_points);
   const YAML::Node mapping = YAML::LoadFile(o.config_dir + "/mapping.yaml");
   opt(mapping, "resolution", &c.map_resolution_m);
-  opt(mapping, "free_bubble_radius", &c.bubble_radius_m);
+  // free_bubble_radius: mapping.yaml's 0 is for sensing none; stack.launch sets 1.0 m with a sensor (--bubble).
+  c.bubble_radius_m = o.bubble;
   c.sim.robot = c.robot;
   return c;
 }

@@ -1,7 +1,8 @@
 // One flight of am_bench_online (issue 18 §7), ROS-free: the closed loop of the stack with a
 // sensor, in simulated time. The simulated world (the true boxes) is seen only by the sensor
 // (DepthSensor at its mount); each cloud is ray-inserted into an OccupancyMap that starts
-// unknown except a free bubble at the start; RecedingHorizon replans every replan_period and
+// unknown except a free bubble at the start (markFreeSphere, as the mapping nodelet);
+// RecedingHorizon replans every replan_period and
 // when a new cloud makes the optimistic plan meet the map, as the planning nodelet's
 // OnlineFlight does (planning_online.cpp: t0 = now + max(lead_time, leadTime()), the start is
 // the committed reference at t0 while it moves, a committed trajectory replaces the flown one

@@ -73,27 +73,9 @@ class OnlineRun {
     rec_.reason = why;
   }
 
-  /// The free bubble: rays from the start CoM in every direction, cast against the true
-  /// world and inserted with max_range = the bubble radius, so space within it is cleared up to
-  /// the first surface (a surface nearer than the radius is marked occupied, as a ray would).
-  void markBubble() {
-    const double r = cfg_.bubble_radius_m;
-    const Eigen::Vector3d o = world_.request.start.position;
-    std::vector<Eigen::Vector3d> pts;
-    const int n_el = 64, n_az = 128;
-    for (int i = 0; i < n_el; ++i) {
-      const double el = -M_PI / 2 + M_PI * (i + 0.5) / n_el;
-      for (int j = 0; j < n_az; ++j) {
-        const double az = 2.0 * M_PI * j / n_az;
-        const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-        const double hit = truth_.castRay(o, d, r);
-        pts.push_back(o + d * (std::isfinite(hit) ? hit : r + 0.5));
-      }
-    }
-    am_mapping::CloudInsertConfig bubble;
-    bubble.max_range = r;
-    map_.insertCloud(pts, o, bubble);
-  }
+  /// The free bubble, as the mapping nodelet marks it at the first odometry (free_bubble_radius,
+  /// stack.launch's 1.0 m with sensing): every unobserved voxel within the radius of the body.
+  void markBubble() { map_.markFreeSphere(world_.request.start.position, cfg_.bubble_radius_m); }
 
   /// One sensor frame from the simulated pose, inserted at once; then the nodelet's
   /// map-change check: does the rest of the optimistic plan meet the map now?
@@ -158,6 +140,7 @@ class OnlineRun {
     const auto wall = std::chrono::steady_clock::now();
     OnlineStep step = horizon_.replan(planner_, start.start, t0, map_);
     const double ms = wallMs(wall);
+    horizon_.recordLatency(ms / 1000.0);  // planning_online.cpp: the whole replan's latency
     ++rec_.replans;
     rec_.replan_ms.push_back(ms);
     if (cfg_.verbose && rec_.replans == 1)
