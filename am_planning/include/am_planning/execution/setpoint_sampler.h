@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <deque>
 #include <string>
 
 #include "am_planning/safety/trajectory_guard.h"
@@ -70,7 +71,9 @@ class SetpointSampler {
   /// the command streamed at the takeover (TrajectoryGuard::checkStart) or, from a hold, lies
   /// further than guard.max_start_offset_m from the odometry. An accepted trajectory takes
   /// over at max(start, now), replacing the active one (or the hold) then; until a future
-  /// start the current command goes on.
+  /// start the current command goes on. Future starts queue: each queued trajectory takes over
+  /// at its own start (so a replan of a queued plan, starting later, continues it); one that
+  /// starts no later than a queued one drops that one and every one queued after it.
   std::string offerTrajectory(CoupledTrajectory trajectory, uint32_t plan_id, double start, double now);
 
   /// Latest multirotor odometry: position (m) and yaw (rad), measured at `stamp` (s).
@@ -135,10 +138,18 @@ class SetpointSampler {
   double start_{0.0};
   uint32_t plan_id_{0};
 
-  bool has_pending_{false};  ///< accepted, starts in the future
-  CoupledTrajectory pending_;
-  double pending_start_{0.0};
-  uint32_t pending_id_{0};
+  /// Accepted trajectories that start in the future, in start order. Each takes over at its
+  /// start, so a replan of a queued plan continues it (receding horizon with a lead time
+  /// longer than the replan period, issue 18); one offered to start no later than a queued one
+  /// replaces that one and every one after it.
+  struct Queued {
+    CoupledTrajectory trajectory;
+    double start{0.0};
+    uint32_t id{0};
+  };
+  std::deque<Queued> queue_;
+  bool queued() const { return !queue_.empty(); }
+  uint32_t queuedId() const { return queue_.empty() ? 0 : queue_.back().id; }
 
   bool has_hold_{false};         ///< hold pose known (first odometry or last command)
   bool has_hold_joints_{false};
