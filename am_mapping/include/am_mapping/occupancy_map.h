@@ -130,6 +130,9 @@ class OccupancyMap {
   uint64_t revision_{0};
   void touch();  // new revision after a change; every writer of tree_ must call it (the caches
                  // and insertCloud's clamp shadow are trusted per revision)
+  /// Sets to `value` every cell of `g` (this map's grid extent) covered by a leaf that is occupied
+  /// (or free, with occupied false). (occupancy_map.cpp)
+  void paintLeaves(bool occupied, uint8_t value, VoxelGrid* g) const;
   // The squared distance transform of `grid` (this revision's occupancyGrid()), cached.
   std::shared_ptr<const std::vector<float>> distanceCells(const std::shared_ptr<const VoxelGrid>& grid) const;
 

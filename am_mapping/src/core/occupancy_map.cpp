@@ -253,29 +253,34 @@ void OccupancyMap::clear() {
   touch();
 }
 
+void OccupancyMap::paintLeaves(bool occupied, uint8_t value, VoxelGrid* g) const {
+  if (g->numCells() == 0) return;
+  const double res = resolution();
+  const octomap::point3d lo(float(bounds_min_.x()), float(bounds_min_.y()), float(bounds_min_.z()));
+  const octomap::point3d hi(float(bounds_max_.x()), float(bounds_max_.y()), float(bounds_max_.z()));
+  for (auto it = tree_->begin_leafs_bbx(lo, hi), end = tree_->end_leafs_bbx(); it != end; ++it) {
+    if (tree_->isNodeOccupied(*it) != occupied) continue;
+    // A leaf may be a pruned inner node: every grid cell it covers, clipped to the grid.
+    const double s = it.getSize();
+    const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
+    Eigen::Vector3i a, b;
+    for (int k = 0; k < 3; ++k) {
+      a(k) = std::max(int(std::lround((c(k) - 0.5 * s) / res)) - g->offset(k), 0);
+      b(k) = std::min(int(std::lround((c(k) + 0.5 * s) / res)) - g->offset(k), g->size(k)) - 1;
+    }
+    for (int z = a.z(); z <= b.z(); ++z)
+      for (int y = a.y(); y <= b.y(); ++y) {
+        const int64_t row = g->index({0, y, z});
+        if (a.x() <= b.x()) std::fill(g->cells.begin() + row + a.x(), g->cells.begin() + row + b.x() + 1, value);
+      }
+  }
+}
+
 std::shared_ptr<const VoxelGrid> OccupancyMap::occupancyGrid() const {
   std::lock_guard<std::mutex> lock(cache_mutex_);
   if (grid_cache_ && grid_cache_revision_ == revision_) return grid_cache_;
   auto g = std::make_shared<VoxelGrid>(VoxelGrid::covering(bounds_min_, bounds_max_, resolution()));
-  const double res = resolution();
-  if (g->numCells() > 0) {
-    const octomap::point3d lo(float(bounds_min_.x()), float(bounds_min_.y()), float(bounds_min_.z()));
-    const octomap::point3d hi(float(bounds_max_.x()), float(bounds_max_.y()), float(bounds_max_.z()));
-    for (auto it = tree_->begin_leafs_bbx(lo, hi), end = tree_->end_leafs_bbx(); it != end; ++it) {
-      if (!tree_->isNodeOccupied(*it)) continue;
-      const double s = it.getSize();
-      const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
-      Eigen::Vector3i a, b;
-      for (int k = 0; k < 3; ++k) {
-        // Global indices of the voxels this leaf covers, clipped to the grid.
-        a(k) = std::max(int(std::lround((c(k) - 0.5 * s) / res)) - g->offset(k), 0);
-        b(k) = std::min(int(std::lround((c(k) + 0.5 * s) / res)) - g->offset(k), g->size(k)) - 1;
-      }
-      for (int z = a.z(); z <= b.z(); ++z)
-        for (int y = a.y(); y <= b.y(); ++y)
-          for (int x = a.x(); x <= b.x(); ++x) g->cells[size_t(g->index({x, y, z}))] = 1;
-    }
-  }
+  paintLeaves(true, 1, g.get());
   grid_cache_ = g;
   grid_cache_revision_ = revision_;
   return grid_cache_;

@@ -55,27 +55,7 @@ std::shared_ptr<const VoxelGrid> OccupancyMap::blockedGrid() const {
   if (blocked_cache_ && blocked_cache_revision_ == revision_) return blocked_cache_;
   auto g = std::make_shared<VoxelGrid>(VoxelGrid::covering(bounds_min_, bounds_max_, resolution()));
   std::fill(g->cells.begin(), g->cells.end(), uint8_t(1));  // unknown until a free leaf says otherwise
-  const double res = resolution();
-  if (g->numCells() > 0) {
-    const octomap::point3d lo(float(bounds_min_.x()), float(bounds_min_.y()), float(bounds_min_.z()));
-    const octomap::point3d hi(float(bounds_max_.x()), float(bounds_max_.y()), float(bounds_max_.z()));
-    for (auto it = tree_->begin_leafs_bbx(lo, hi), end = tree_->end_leafs_bbx(); it != end; ++it) {
-      if (tree_->isNodeOccupied(*it)) continue;
-      // A free leaf may be a pruned inner node: clear every grid cell it covers.
-      const double s = it.getSize();
-      const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
-      Eigen::Vector3i a, b;
-      for (int k = 0; k < 3; ++k) {
-        a(k) = std::max(int(std::lround((c(k) - 0.5 * s) / res)) - g->offset(k), 0);
-        b(k) = std::min(int(std::lround((c(k) + 0.5 * s) / res)) - g->offset(k), g->size(k)) - 1;
-      }
-      for (int z = a.z(); z <= b.z(); ++z)
-        for (int y = a.y(); y <= b.y(); ++y) {
-          const int64_t row = g->index({0, y, z});
-          std::fill(g->cells.begin() + row + a.x(), g->cells.begin() + row + b.x() + 1, uint8_t(0));
-        }
-    }
-  }
+  paintLeaves(false, 0, g.get());
   blocked_cache_ = g;
   blocked_cache_revision_ = revision_;
   return blocked_cache_;

@@ -138,12 +138,7 @@ bool OnlineFlight::deliver(OnlineStep& step, const StartChoice& start, const ros
 }
 
 void OnlineFlight::publishCommitted(const OnlineStep& step, uint32_t plan_id, const ros::Time& stamp) {
-  ros_conv::TrajectoryMsgInfo info;
-  info.frame_id = config_.frame_id;
-  info.start = stamp;
-  info.joint_names = config_.joint_names;
-  info.plan_id = plan_id;
-  info.goal_id = horizon_.goalId();
+  ros_conv::TrajectoryMsgInfo info = msgInfo(plan_id, stamp);
   am_msgs::CommittedTrajectory msg;
   msg.header.frame_id = config_.frame_id;
   msg.header.stamp = stamp;
@@ -172,6 +167,16 @@ void OnlineFlight::publishCommitted(const OnlineStep& step, uint32_t plan_id, co
   markers_pub_.publish(markers);
 }
 
+ros_conv::TrajectoryMsgInfo OnlineFlight::msgInfo(uint32_t plan_id, const ros::Time& start) const {
+  ros_conv::TrajectoryMsgInfo info;
+  info.frame_id = config_.frame_id;
+  info.start = start;
+  info.joint_names = config_.joint_names;
+  info.plan_id = plan_id;
+  info.goal_id = horizon_.goalId();
+  return info;
+}
+
 void OnlineFlight::reportStopOnce() {
   if (committed_plan_id_ == 0 || stop_reported_plan_id_ == committed_plan_id_) return;
   const double end_time = horizon_.committedStart() + horizon_.committed().duration();
@@ -196,13 +201,7 @@ void OnlineFlight::end(uint8_t status, const std::string& reason, const OnlineSt
   reply.result.status = status;
   reply.result.reason = reason;
   if (status == am_msgs::PlanResult::SUCCESS && last) {
-    ros_conv::TrajectoryMsgInfo info;
-    info.frame_id = config_.frame_id;
-    info.start = optimistic_start_;
-    info.joint_names = config_.joint_names;
-    info.plan_id = committed_plan_id_;
-    info.goal_id = horizon_.goalId();
-    reply.trajectory = ros_conv::toMsg(last->commitment.trajectory, info);
+    reply.trajectory = ros_conv::toMsg(last->commitment.trajectory, msgInfo(committed_plan_id_, optimistic_start_));
   }
   if (status == am_msgs::PlanResult::SUCCESS)
     ROS_INFO_STREAM("online: goal " << horizon_.goalId() << ": " << reason);

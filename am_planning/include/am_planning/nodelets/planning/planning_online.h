@@ -22,6 +22,7 @@
 #include "am_planning/nodelets/planning/planning_config.h"
 #include "am_planning/nodelets/planning/planning_messages.h"
 #include "am_planning/online/receding_horizon.h"
+#include "am_planning/ros/trajectory_conversions.h"
 
 namespace am_planning::ros_adapter {
 
@@ -62,6 +63,8 @@ class OnlineFlight {
   void publishCommitted(const OnlineStep& step, uint32_t plan_id, const ros::Time& stamp);
   void end(uint8_t status, const std::string& reason, const OnlineStep* last);
   void reportStopOnce();
+  /// The message info of this goal's trajectory `plan_id` flown from `start`.
+  ros_conv::TrajectoryMsgInfo msgInfo(uint32_t plan_id, const ros::Time& start) const;
 
   PlanningConfig config_;
   std::shared_ptr<am_mapping::SharedMap> map_;
