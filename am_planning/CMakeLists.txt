@@ -86,6 +86,17 @@ if(CATKIN_ENABLE_TESTING)
     DEFINITIONS AM_PLAN_EXE="${CATKIN_DEVEL_PREFIX}/lib/am_planning/am_plan"
                 AM_FLOWN_CONTACT_EXE="${CATKIN_DEVEL_PREFIX}/lib/am_planning/am_flown_contact"
                 AM_BENCH_ONLINE_EXE="${CATKIN_DEVEL_PREFIX}/lib/am_planning/am_bench_online")
+  # The tests that run a tool build it first (a workspace that builds only the tests, like
+  # `make sanitize`, has the tool too).
+  foreach(test_and_tool am_plan_regression_test:am_plan flown_contact_tool_test:am_flown_contact
+                        bench_online_tool_test:am_bench_online)
+    string(REPLACE ":" ";" test_and_tool ${test_and_tool})
+    list(GET test_and_tool 0 test_name)
+    list(GET test_and_tool 1 tool)
+    if(TARGET am_planning_${test_name})
+      add_dependencies(am_planning_${test_name} ${tool})
+    endif()
+  endforeach()
   # ROS-side gtests without roscore (message round trips, wire MD5s): test/ros/*_msgtest.cpp
   file(GLOB AM_PLANNING_MSG_TESTS CONFIGURE_DEPENDS test/ros/*_msgtest.cpp)
   foreach(test_src ${AM_PLANNING_MSG_TESTS})

@@ -72,7 +72,7 @@ done
 
 # ---- 1. ASan + UBSan ----
 if [[ " $PARTS " != *" asan "* ]]; then :
-elif build "$SAN_WS" "-fsanitize=address,undefined -fno-sanitize-recover=undefined" "${gtests[@]}" am_fuzz_readers am_plan am_flown_contact; then
+elif build "$SAN_WS" "-fsanitize=address,undefined -fno-sanitize-recover=undefined" "${gtests[@]}" am_fuzz_readers; then
   for exe in "$SAN_WS"/devel/lib/am_*/am_*_test "$SAN_WS"/devel/lib/am_*/am_*_msgtest; do
     [ -x "$exe" ] || continue
     run "asan_$(basename "$exe")" "$exe"
