@@ -35,7 +35,8 @@ tf_timeout: 0.2                   # s, wait for a cloud's transform (and for eac
 # frame_id), every never-observed voxel whose centre is within free_bubble_radius of the body
 # position is marked observed free, once (occupied voxels stay occupied; a later hit still makes
 # a voxel occupied), so that the first plan from rest can commit. 0 disables it. The start pose
-# must really be clear by that much.
+# must really be clear by that much: a sensor that cannot see there (the lidar sees nothing below
+# -7 deg) never corrects a bubble that holds an obstacle (am_bench_online caps it at the clearance).
 odom_topic: /mavros/local_position/odom
 free_bubble_radius: 0.0           # m; stack.launch sets 1.0 with sensing: the robot at rest with any arm pose
                                   # (end effector <= shoulder_offset + link1_length + link2_length = 0.59 m

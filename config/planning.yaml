@@ -33,11 +33,19 @@ online:
   approach_timeout: 40.0           # s with no committed stop 5 cm nearer the goal (it wanders) -> NO_PROGRESS too
   progress: 0.05                   # m, a commit whose stop point moves by more than this counts as progress
   goal_occupied_confirmations: 2   # consecutive replans that find the goal occupied -> PlanResult GOAL_OCCUPIED
-  near_unknown_radius: 2.0         # m; the optimistic plan takes unknown space within this of its start as occupied (so
+  near_unknown_radius: 0.0         # m; the optimistic plan takes unknown space within this of its start as occupied (so
                                    # what gets committed keeps to observed space), free beyond; retried all free on failure
   near_keep_goal: 1.0              # m; ... except within this of the goal (0 radius: unknown free everywhere)
+                                   # Off (0) by default: it copies the map on every replan (replan p95 138 ms against
+                                   # 33 ms without, am_bench_online 20 camera worlds) for no measured gain in success
+  max_solve_time: 0.1              # s, wall-clock cap of each planner call of a replan (a late one is skipped: the robot
+                                   # flies its committed trajectory meanwhile)
+  look_turns: 3                    # at rest, the plan blocked by an unknown cell the sensor does not see: turn in place
+                                   # (yaw only, hull known free) to face it; at most this many turns between moves (0: off)
+  look_min_turn: 0.2               # rad, smaller turns are not made
   commit_dt: 0.02                  # s, swept-hull samples of the commitment check
-  commit_margin: 0.05              # m, every not-known-free voxel grown by this (>= v_max commit_dt / 2 = 0.015)
+  commit_margin: 0.10              # m, every not-known-free voxel grown by this: one voxel, because a cell observed
+                                   # free can still hold a surface in the part no ray crossed (>= v_max commit_dt / 2)
   commit_step: 0.1                 # s, commit times tried back from the first contact with unknown space
   sensor_status_topic: /mapping/sensor_status   # am_msgs/SensorStatus; TIMEOUT ends the goal (SENSOR_TIMEOUT)
 

@@ -18,7 +18,12 @@ std::string RecedingHorizonConfig::validate() const {
   if (goal_occupied_confirmations < 1) why << "goal_occupied_confirmations must be >= 1; ";
   if (!(near_unknown_radius_m >= 0.0 && near_unknown_radius_m <= 10.0))
     why << "near_unknown_radius_m must be in [0, 10] m (got " << near_unknown_radius_m << "); ";
+  if (!(max_solve_time_s > 0.0 && max_solve_time_s <= 60.0))
+    why << "max_solve_time_s must be in (0, 60] s (got " << max_solve_time_s << "); ";
   if (!(near_keep_goal_m >= 0.0)) why << "near_keep_goal_m must be >= 0 m (got " << near_keep_goal_m << "); ";
+  if (look_turns < 0) why << "look_turns must be >= 0 (got " << look_turns << "); ";
+  if (!(look_min_turn_rad > 0.0 && look_min_turn_rad < M_PI))
+    why << "look_min_turn_rad must be in (0, pi) rad (got " << look_min_turn_rad << "); ";
   why << commit.validate();
   return why.str();
 }
@@ -50,6 +55,8 @@ void RecedingHorizon::start(uint32_t goal_id, const EeGoal& goal, double now) {
   has_stop_ = false;
   occupied_count_ = 0;
   replans_ = 0;
+  looks_ = looks_total_ = 0;
+  look_until_s_ = -1.0;
 }
 
 PlanResult RecedingHorizon::planOptimistic(const CoupledPlanner& planner, const PlanRequest& request,
@@ -80,7 +87,7 @@ OnlineStep RecedingHorizon::replan(const CoupledPlanner& planner, const StartSta
     if (q > hi && q < hi + 1e-3) request.start.joints(j) = hi;
   }
   request.goal = goal_;
-  step.plan = planOptimistic(planner, request, map);
+  step.plan = planOptimistic(planner.withSolveTimeCap(config_.max_solve_time_s), request, map);
   const double solve_s = step.plan.stats.total_time_ms / 1000.0;
   std::rotate(recent_solve_s_, recent_solve_s_ + 1, recent_solve_s_ + 4);
   recent_solve_s_[3] = solve_s;
@@ -98,7 +105,64 @@ OnlineStep RecedingHorizon::replan(const CoupledPlanner& planner, const StartSta
   step.commit = step.commitment.ok;
   if (step.commitment.whole_plan) step.outcome = OnlineOutcome::kCommittedToGoal;
   step.reason = step.commitment.reason;
+  considerLook(start, map, planner.config().limits, &step);
   return step;
+}
+
+CoupledTrajectory lookTrajectory(const StartState& start, double yaw_to, double yaw_rate_max) {
+  const double turn = yaw_to - start.yaw;
+  // psi = psi0 + turn (10 u^3 - 15 u^4 + 6 u^5), u = tau / T: rate and acceleration 0 at both
+  // ends, peak rate 1.875 |turn| / T at u = 1/2.
+  const double T = std::max(0.2, 1.875 * std::abs(turn) / yaw_rate_max * 1.001);
+  PolynomialSegment pos, yaw, jnt;
+  pos.duration = yaw.duration = jnt.duration = T;
+  // Every signal of the same degree (the bridge refuses a constant position polynomial).
+  pos.coeffs = Eigen::MatrixXd::Zero(3, 6);
+  pos.coeffs.col(0) = start.position;
+  jnt.coeffs = Eigen::MatrixXd::Zero(2, 6);
+  jnt.coeffs.col(0) = start.joints;
+  yaw.coeffs = Eigen::RowVectorXd::Zero(6);
+  yaw.coeffs(0) = start.yaw;
+  yaw.coeffs(3) = 10.0 * turn / std::pow(T, 3);
+  yaw.coeffs(4) = -15.0 * turn / std::pow(T, 4);
+  yaw.coeffs(5) = 6.0 * turn / std::pow(T, 5);
+  return CoupledTrajectory{PiecewisePolynomial({pos}), PiecewisePolynomial({yaw}), PiecewisePolynomial({jnt})};
+}
+
+void RecedingHorizon::considerLook(const StartState& start, const am_mapping::OccupancyMap& map,
+                                   const DynamicLimits& limits, OnlineStep* step) const {
+  if (config_.look_turns == 0 || step->outcome == OnlineOutcome::kCommittedToGoal) return;
+  if (step->commit) {
+    const CoupledTrajectory& c = step->commitment.trajectory;
+    if ((c.position.evaluate(c.duration()) - start.position).norm() > config_.progress_m) return;  // it moves
+  }
+  if (step->t0 < look_until_s_) {  // a turn is flown now: keep it (it is what shows the cell)
+    step->commit = false;
+    step->reason = "turning to look; " + step->reason;
+    return;
+  }
+  const bool at_rest = start.velocity.norm() < 0.02 && std::abs(start.yaw_rate) < 1e-3;
+  if (looks_ >= config_.look_turns || !at_rest || step->commitment.t_first_contact < 0.0) return;
+  const Eigen::Vector3d cell = step->commitment.contact_cell;
+  const Eigen::Vector2d d = (cell - start.position).head<2>();
+  // A cell straight above or below is not brought into view by a turn; nor is an obstacle.
+  if (d.norm() < 0.3 || map.isOccupied(cell)) return;
+  const double turn = std::remainder(std::atan2(d.y(), d.x()) - start.yaw, 2.0 * M_PI);
+  if (std::abs(turn) < config_.look_min_turn_rad) return;
+  for (const double part : {1.0, 0.5}) {
+    const CoupledTrajectory look = lookTrajectory(start, start.yaw + part * turn, limits.yaw_rate_max);
+    Commitment c = commitToKnownFree(robot_, look, *map.blockedGrid(), limits, config_.commit);
+    if (!c.whole_plan) continue;
+    std::ostringstream why;
+    why << "turning " << part * turn << " rad in place to look at unknown cell (" << cell.transpose()
+        << ") that the plan meets; " << step->reason;
+    c.whole_plan = false;  // a look, not the plan to the goal
+    c.contact_cell = cell;  // the cell it turns to face
+    step->commitment = std::move(c);
+    step->commit = step->look = true;
+    step->reason = why.str();
+    return;
+  }
 }
 
 void RecedingHorizon::recordLatency(double seconds) {
@@ -110,6 +174,14 @@ void RecedingHorizon::accept(const OnlineStep& step) {
   if (!step.commit) return;
   committed_ = step.commitment.trajectory;
   committed_start_ = step.t0;
+  if (step.look) {  // the view changes until the turn ends: not stalled before then
+    ++looks_;
+    ++looks_total_;
+    look_until_s_ = step.t0 + committed_.duration();
+    stall_clock_s_ = std::max(stall_clock_s_, look_until_s_);
+    return;
+  }
+  look_until_s_ = -1.0;
   const CoupledState stop = committed_.sample(robot_, committed_.duration());
   const double d = (stop.ee_position - goal_.position).norm();
   if (d < best_stop_distance_m_ - config_.progress_m || !std::isfinite(best_stop_distance_m_)) {
@@ -121,6 +193,7 @@ void RecedingHorizon::accept(const OnlineStep& step) {
   if (!has_stop_ || (stop.position - last_stop_).norm() > config_.progress_m) {
     has_stop_ = true;
     last_stop_ = stop.position;
+    looks_ = 0;
     stall_clock_s_ = std::max(stall_clock_s_, step.t0 + committed_.duration());
   }
 }

@@ -18,6 +18,7 @@
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <string>
@@ -154,6 +155,7 @@ class Vehicle {
   void tick(double now) {
     feed(now);
     const Setpoint sp = sampler_->sample(now);
+    last_setpoint_ = sp.position;
     if (sp.valid) {
       MultirotorSetpoint m;
       m.use_velocity = m.use_acceleration = m.use_yaw_rate = true;  // bridge setpoint_mode raw
@@ -198,6 +200,10 @@ class Vehicle {
       min_sep_ = std::min(min_sep_, s);
       touching = touching || s <= 0.0;
     }
+    if (touching && cfg_.verbose && contacts_ == 0)
+      std::fprintf(stderr, "  CONTACT at (%.3f %.3f %.3f) yaw %.3f joints %.3f %.3f, setpoint %.3f m away\n",
+                   state().position.x(), state().position.y(), state().position.z(), state().yaw, state().joints(0),
+                   state().joints(1), (last_setpoint_ - state().position).norm());
     if (touching) ++contacts_;
   }
 
@@ -206,6 +212,7 @@ class Vehicle {
   std::unique_ptr<Simulator> sim_;
   std::unique_ptr<SetpointSampler> sampler_;
   double hull_radius_{0.0};
+  Eigen::Vector3d last_setpoint_{Eigen::Vector3d::Zero()};
   int contacts_{0};
   double min_sep_{TrajectoryAudit::kSeparationCap};
 };

@@ -43,7 +43,9 @@ class OnlineRun {
       if (!has_pending_ && (now >= next_replan_ || changed_in_front_)) startReplan(now);
       std::string why;
       if (!failed_ && horizon_.check(now, &why) == OnlineOutcome::kNoProgress) fail("NO_PROGRESS", why);
+      const int contacts_before = vehicle_.contactSamples();
       vehicle_.tick(now);
+      if (cfg_.verbose && contacts_before == 0 && vehicle_.contactSamples() > 0) explainContact(now);
       now += vehicle_.period();
     }
     if (goal_committed_) {
@@ -73,9 +75,47 @@ class OnlineRun {
     rec_.reason = why;
   }
 
+  /// --verbose: the first contact of the flown hull, against the map the robot flies on.
+  void explainContact(double now) {
+    const CoupledState ref = horizon_.committed().sample(cfg_.robot, now - horizon_.committedStart());
+    std::fprintf(stderr, "  contact at t %.2f: reference joints %.3f %.3f, measured %.3f %.3f\n", now, ref.joints(0),
+                 ref.joints(1), vehicle_.state().joints(0), vehicle_.state().joints(1));
+    const auto grid = map_.blockedGrid();
+    const Eigen::Matrix3d R = vehicle_.state().orientation.toRotationMatrix();
+    std::vector<Eigen::Vector3d> hull;
+    for (const auto& b : robotHullVerticesBody(cfg_.robot, vehicle_.state().joints))
+      hull.push_back(vehicle_.state().position + R * b);
+    for (const auto& box : world_.map.boxes) {
+      if (hullBoxSeparation(hull, box) > 0.0) continue;
+      std::fprintf(stderr, "  box (%.3f %.3f %.3f)-(%.3f %.3f %.3f) touched; hull vertices inside it:\n", box.min.x(),
+                   box.min.y(), box.min.z(), box.max.x(), box.max.y(), box.max.z());
+      const Eigen::Vector3d c = vehicle_.state().position;
+      int shown = 0;
+      for (double x = box.min.x(); x <= box.max.x() && shown < 12; x += 0.02)
+        for (double y = box.min.y(); y <= box.max.y() && shown < 12; y += 0.02)
+          for (double z = box.min.z(); z <= box.max.z() && shown < 12; z += 0.02) {
+            const Eigen::Vector3d q(x, y, z);
+            if ((q - c).norm() > 0.8) continue;
+            am_mapping::BoxObstacle tiny{q - Eigen::Vector3d::Constant(1e-3), q + Eigen::Vector3d::Constant(1e-3)};
+            if (hullBoxSeparation(hull, tiny) > 0.0) continue;
+            ++shown;
+            std::fprintf(stderr, "    box point (%.3f %.3f %.3f) in the hull: cell blocked %d occupied %d\n", x, y, z,
+                         int(grid->blockedAt(q)), int(map_.isOccupied(q)));
+          }
+    }
+  }
+
   /// The free bubble, as the mapping nodelet marks it at the first odometry (free_bubble_radius,
   /// stack.launch's 1.0 m with sensing): every unobserved voxel within the radius of the body.
-  void markBubble() { map_.markFreeSphere(world_.request.start.position, cfg_.bubble_radius_m); }
+  /// The bubble is the operator's word that the space is free, so it is never larger than the
+  /// start's clearance to the true boxes here (a box within it would be marked free: a lidar,
+  /// which sees nothing below -7 deg, never corrects that).
+  void markBubble() {
+    double radius = cfg_.bubble_radius_m;
+    for (const auto& box : world_.map.boxes)
+      radius = std::min(radius, hullBoxSeparation({world_.request.start.position}, box));
+    map_.markFreeSphere(world_.request.start.position, std::max(0.0, radius));
+  }
 
   /// One sensor frame from the simulated pose, inserted at once; then the nodelet's
   /// map-change check: does the rest of the optimistic plan meet the map now?
@@ -147,6 +187,10 @@ class OnlineRun {
       std::fprintf(stderr, "%s: start (%.2f %.2f %.2f) goal (%.2f %.2f %.2f)\n", world_.name.c_str(),
                    world_.request.start.position.x(), world_.request.start.position.y(), world_.request.start.position.z(),
                    world_.request.goal.position.x(), world_.request.goal.position.y(), world_.request.goal.position.z());
+    if (cfg_.verbose)
+      std::fprintf(stderr, "  plan %s: corridor %.1f ms (%d searches) nlp %.1f ms audit %.1f ms, %d windows\n",
+                   toString(step.plan.status), step.plan.stats.corridor_time_ms, step.plan.stats.corridor_attempts,
+                   step.plan.stats.nlp_time_ms, step.plan.stats.audit_time_ms, step.plan.stats.windows);
     if (cfg_.verbose)
       std::fprintf(stderr, "%s %s t %.2f t0 %.2f %s ms %.1f at (%.2f %.2f %.2f) commit %d t_c %.2f/%.2f cell (%.2f %.2f %.2f): %s\n",
                    world_.name.c_str(), setup_.name.c_str(), now, t0, start.in_motion ? "moving" : "rest", ms,

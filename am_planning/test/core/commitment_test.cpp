@@ -136,6 +136,7 @@ TEST(RecedingHorizon, CommitsTowardsTheGoalAndFailsWhenStalled) {
   const am_mapping::OccupancyMap map = observedUpTo(2.0);
   RecedingHorizonConfig config;
   config.stall_timeout_s = 3.0;
+  config.max_solve_time_s = 60.0;  // reproducible on a loaded machine
   RecedingHorizon online(robot, config);
   EeGoal goal;
   goal.position = Eigen::Vector3d(5.0, 0.0, 1.2);
@@ -184,7 +185,9 @@ TEST(RecedingHorizon, AGoalInsideAnObstacleSeenFailsAfterTheConfirmations) {
   box.min = Eigen::Vector3d(3.5, -1.0, 0.0);
   box.max = Eigen::Vector3d(4.5, 1.0, 2.5);
   map.addBox(box);
-  RecedingHorizon online(robot, RecedingHorizonConfig());
+  RecedingHorizonConfig config;
+  config.max_solve_time_s = 60.0;
+  RecedingHorizon online(robot, config);
   EeGoal goal;
   goal.position = Eigen::Vector3d(4.0, 0.0, 1.2);
   online.start(3, goal, 0.0);
@@ -196,4 +199,75 @@ TEST(RecedingHorizon, AGoalInsideAnObstacleSeenFailsAfterTheConfirmations) {
   EXPECT_FALSE(first.commit);
   const OnlineStep second = online.replan(planner, start, 0.5, map);
   EXPECT_EQ(second.outcome, OnlineOutcome::kGoalOccupied);
+}
+
+TEST(RecedingHorizon, LookTrajectoryTurnsInPlaceRestToRestWithinTheYawRate) {
+  const RobotConfig robot;
+  StartState start;
+  start.position = Eigen::Vector3d(1.0, 2.0, 1.5);
+  start.yaw = 0.3;
+  const CoupledTrajectory look = lookTrajectory(start, -1.2, 0.1);
+  const double T = look.duration();
+  EXPECT_NEAR(T, 1.875 * 1.5 / 0.1, 0.1);
+  double peak = 0.0;
+  for (double t = 0.0; t <= T; t += 0.01) {
+    const CoupledState s = look.sample(robot, t);
+    EXPECT_LT((s.position - start.position).norm(), 1e-12);
+    EXPECT_LT(s.velocity.norm(), 1e-12);
+    EXPECT_LT((s.joints - start.joints).norm(), 1e-12);
+    peak = std::max(peak, std::abs(s.yaw_rate));
+  }
+  EXPECT_LE(peak, 0.1 + 1e-9);
+  EXPECT_GT(peak, 0.099);
+  const CoupledState end = look.sample(robot, T);
+  EXPECT_NEAR(end.yaw, -1.2, 1e-9);
+  EXPECT_NEAR(end.yaw_rate, 0.0, 1e-9);
+  EXPECT_NEAR(look.yaw.evaluate(0.0, 2)(0), 0.0, 1e-12);
+  EXPECT_NEAR(look.yaw.evaluate(T, 2)(0), 0.0, 1e-9);
+}
+
+TEST(RecedingHorizon, AtRestBlockedByUnseenSpaceItTurnsToLookInObservedFreeSpace) {
+  // Facing +y at rest near the edge of what was observed, the goal far along +x: where the
+  // plan cannot move the robot, it turns in place to face the unknown cell the plan meets.
+  const RobotConfig robot;
+  PlannerConfig cfg;
+  cfg.max_solve_time_s = 60.0;
+  cfg.corridor.jps_time_limit_s = 10.0;
+  const CoupledPlanner planner(robot, cfg);
+  const am_mapping::OccupancyMap map = observedUpTo(2.0);
+  RecedingHorizonConfig config;
+  config.max_solve_time_s = 60.0;
+  config.stall_timeout_s = 3.0;
+  EeGoal goal;
+  goal.position = Eigen::Vector3d(5.0, 0.0, 1.2);
+  int looks = 0;
+  for (double x = 0.8; x < 1.95; x += 0.1) {
+    RecedingHorizon online(robot, config);
+    online.start(1, goal, 0.0);
+    StartState start;
+    start.position = Eigen::Vector3d(x, 0.0, 1.5);
+    start.yaw = M_PI / 2;
+    const OnlineStep step = online.replan(planner, start, 0.25, map);
+    if (!step.look) continue;
+    ++looks;
+    ASSERT_TRUE(step.commit);
+    EXPECT_FALSE(step.commitment.whole_plan);
+    EXPECT_NE(step.reason.find("turning"), std::string::npos) << step.reason;
+    const CoupledTrajectory& look = step.commitment.trajectory;
+    const CoupledState end = look.sample(robot, look.duration());
+    const Eigen::Vector3d d = step.commitment.contact_cell - start.position;
+    const double bearing = std::atan2(d.y(), d.x());
+    EXPECT_LT(std::abs(std::remainder(end.yaw - bearing, 2 * M_PI)), 0.5 * std::abs(bearing - M_PI / 2) + 1e-6);
+    EXPECT_LT((end.position - start.position).norm(), 1e-9);
+    // Its whole swept hull is observed free.
+    const MapCollision hit = firstBlockedContact(robot, look, 0.0, look.duration(), *map.blockedGrid(), 0.01, 0.0);
+    EXPECT_FALSE(hit.collides) << "x " << x;
+    online.accept(step);
+    std::string why;
+    // Turning is progress until the turn ends; a second replan meanwhile keeps the turn.
+    EXPECT_EQ(online.check(0.25 + look.duration() + 2.9, &why), OnlineOutcome::kActive) << why;
+    const OnlineStep during = online.replan(planner, start, 1.25, map);
+    EXPECT_FALSE(during.look);  // the turn flown now is kept, not restarted
+  }
+  EXPECT_GT(looks, 0);
 }

@@ -33,6 +33,18 @@ struct RecedingHorizonConfig {
   /// retried with unknown space free everywhere. 0: unknown space free everywhere.
   double near_unknown_radius_m{0.0};
   double near_keep_goal_m{1.0};  ///< m, see near_unknown_radius_m
+  /// s, wall-clock cap of each planner call of a replan (the planner's own max_solve_time_s is
+  /// for plans from rest): a replan that cannot finish in time is better skipped, the robot
+  /// flying its committed trajectory meanwhile, than waited for.
+  double max_solve_time_s{0.1};
+  /// Turning to look: at rest with no commit that moves the robot, because the plan meets
+  /// unknown space at a cell the sensor does not see from here, the robot turns in place
+  /// (yaw only, rest to rest, within yaw_rate_max, its swept hull known free) to face that cell;
+  /// a commit that moves it replaces the turn at once. At most look_turns turns between two
+  /// commits that move the robot (0: never turn to look); a turn counts as progress for the
+  /// stall clock until it ends.
+  int look_turns{3};
+  double look_min_turn_rad{0.2};  ///< rad, smaller turns are not worth a look
   CommitConfig commit;
   /// Empty when valid, else the reason naming the field.
   std::string validate() const;
@@ -55,6 +67,8 @@ struct OnlineStep {
   uint64_t map_revision{0};  ///< the map revision planned and committed on
   /// True when commitment.trajectory should be flown from t0 (replacing the committed one).
   bool commit{false};
+  /// commitment.trajectory is a turn in place to look (see look_turns) at commitment.contact_cell
+  bool look{false};
   OnlineOutcome outcome{OnlineOutcome::kActive};
   std::string reason;  ///< what happened, for logs and results
 };
@@ -92,12 +106,17 @@ class RecedingHorizon {
   /// s, the solve latency to plan for: 1.5 x the largest of the last solve times (0 at first).
   double leadTime() const { return lead_estimate_s_; }
   int replans() const { return replans_; }
+  int looks() const { return looks_total_; }  ///< turns to look committed for this goal
 
  private:
   /// The plan on `map` with unknown space near the start occupied (near_unknown_radius_m),
   /// else with unknown space free.
   PlanResult planOptimistic(const CoupledPlanner& planner, const PlanRequest& request,
                             const am_mapping::OccupancyMap& map) const;
+
+  /// Replaces a step that does not move the robot by a turn to look, or keeps the turn flown now.
+  void considerLook(const StartState& start, const am_mapping::OccupancyMap& map, const DynamicLimits& limits,
+                    OnlineStep* step) const;
 
   RobotConfig robot_;
   RecedingHorizonConfig config_;
@@ -115,6 +134,13 @@ class RecedingHorizon {
   double lead_estimate_s_{0.0};
   double recent_solve_s_[4]{0.0, 0.0, 0.0, 0.0};
   int replans_{0};
+  int looks_{0};            ///< turns to look since the last commit that moved the robot
+  int looks_total_{0};
+  double look_until_s_{-1.0};  ///< s, end of the turn to look flown now
 };
+
+/// A turn in place from `start` (at rest) to yaw `yaw_to` (rad): position and joints held,
+/// yaw a quintic rest-to-rest profile whose peak rate is yaw_rate_max (rad/s; at least 0.2 s).
+CoupledTrajectory lookTrajectory(const StartState& start, double yaw_to, double yaw_rate_max);
 
 }  // namespace am_planning

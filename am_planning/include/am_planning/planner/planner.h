@@ -219,6 +219,12 @@ class CoupledPlanner {
   PlanResult plan(const PlanRequest& request, const am_mapping::OccupancyMap& map) const;
   const RobotConfig& robot() const { return robot_; }
   const PlannerConfig& config() const { return config_; }
+  /// A copy (sharing the corridor caches) whose calls stop after `seconds` of wall clock.
+  CoupledPlanner withSolveTimeCap(double seconds) const {
+    CoupledPlanner capped(*this);
+    capped.config_.max_solve_time_s = seconds;
+    return capped;
+  }
 
  private:
   RobotConfig robot_;

@@ -115,6 +115,9 @@ void loadOnline(ParamLoader& p, const ros::NodeHandle& nh, OnlineConfig& o) {
   p.required("online/goal_occupied_confirmations", h.goal_occupied_confirmations);
   p.required("online/near_unknown_radius", h.near_unknown_radius_m);
   p.required("online/near_keep_goal", h.near_keep_goal_m);
+  p.required("online/max_solve_time", h.max_solve_time_s);
+  p.required("online/look_turns", h.look_turns);
+  p.required("online/look_min_turn", h.look_min_turn_rad);
   p.required("online/commit_dt", h.commit.dt_s);
   p.required("online/commit_margin", h.commit.margin_m);
   p.required("online/commit_step", h.commit.step_s);
