@@ -12,8 +12,8 @@ noise_seed: 1            # seed of the range noise (frames are deterministic for
 # A forward depth camera, RealSense D435-class.
 camera:
   frame: camera_link
-  mount: {xyz: [0.12, 0.0, 0.02], rpy: [0.0, 0.35, 0.0]}  # m, rad: pose in base_link (x forward), pitched 20 deg
-                         # down so that the arm's workspace below the body is in view (-49..+9 deg)
+  mount: {xyz: [0.12, 0.0, 0.02], rpy: [0.0, 0.0, 0.0]}   # m, rad: pose in base_link (x forward). Level: pitched
+                         # 20 deg down, 1 of 19 random worlds succeeded against 3 of 19 level (am_bench_online)
   h_fov_deg: 87.0        # deg, horizontal field of view (rectilinear image)
   v_fov_deg: 58.0        # deg, vertical field of view
   h_rays: 160            # image columns

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -83,8 +84,10 @@ class OccupancyMap {
   /// was never observed (no node) as observed free, as one free ray update would (a later hit
   /// still makes it occupied); voxels already observed, occupied or free, are left as they are.
   /// For the known-free bubble around the start pose of a map built from clouds. Returns how
-  /// many voxels were marked; a new revision when any was. (src/core/occupancy_map_free.cpp)
-  std::size_t markFreeSphere(const Eigen::Vector3d& centre, double radius);
+  /// many voxels were marked; a new revision when any was. Voxels whose centre `keep(centre)`
+  /// holds are left alone too (space known to hold something). (src/core/occupancy_map_free.cpp)
+  std::size_t markFreeSphere(const Eigen::Vector3d& centre, double radius,
+                             const std::function<bool(const Eigen::Vector3d&)>& keep = nullptr);
   /// The tree as OctoMap binary (OcTree::writeBinaryConst: header + data; voxels free or
   /// occupied at their max-likelihood state, never-observed space without a node). Take it and
   /// revision() under one read lock to know which revision the bytes are.

@@ -12,7 +12,8 @@ constexpr int kKeyCentre = 32768;  // octomap::OcTreeKey of global cell index 0 
 
 }  // namespace
 
-std::size_t OccupancyMap::markFreeSphere(const Eigen::Vector3d& centre, double radius) {
+std::size_t OccupancyMap::markFreeSphere(const Eigen::Vector3d& centre, double radius,
+                                         const std::function<bool(const Eigen::Vector3d&)>& keep) {
   if (!(radius > 0.0) || !std::isfinite(radius) || !centre.allFinite()) return 0;
   const double res = resolution();
   const double r2 = radius * radius;
@@ -26,7 +27,7 @@ std::size_t OccupancyMap::markFreeSphere(const Eigen::Vector3d& centre, double r
     for (int y = lo.y(); y <= hi.y(); ++y)
       for (int x = lo.x(); x <= hi.x(); ++x) {
         const Eigen::Vector3d c = ((Eigen::Vector3d(x, y, z).array() + 0.5) * res).matrix();
-        if ((c - centre).squaredNorm() > r2) continue;
+        if ((c - centre).squaredNorm() > r2 || (keep && keep(c))) continue;
         const octomap::OcTreeKey key(uint16_t(x + kKeyCentre), uint16_t(y + kKeyCentre), uint16_t(z + kKeyCentre));
         if (tree_->search(key) != nullptr) continue;  // observed already: occupied stays occupied
         tree_->updateNode(key, false, false);          // one miss, as a ray through it would

@@ -101,6 +101,19 @@ TEST(FreeBubble, MarksUnobservedVoxelsOnlyAndBumpsTheRevision) {
   EXPECT_EQ(m.markFreeSphere({std::nan(""), 0, 0}, 1.0), 0u);
 }
 
+TEST(FreeBubble, VoxelsTheCallerKeepsStayUnobserved) {
+  OccupancyMap m(Eigen::Vector3d::Constant(-1), Eigen::Vector3d::Constant(1), 0.1);
+  const Eigen::Vector3d c(0.0, 0.0, 0.0);
+  // Keep the half x > 0.2 (say a table the operator knows is there): only the rest is marked.
+  const std::size_t marked = m.markFreeSphere(c, 0.5, [](const Eigen::Vector3d& p) { return p.x() > 0.2; });
+  EXPECT_GT(marked, 0u);
+  EXPECT_EQ(state(m, {0.35, 0.0, 0.0}), kUnknown);
+  EXPECT_EQ(state(m, {0.15, 0.0, 0.0}), kFree);
+  EXPECT_EQ(state(m, {-0.35, 0.0, 0.0}), kFree);
+  EXPECT_EQ(m.markFreeSphere(c, 0.5) > 0u, true);  // without the predicate the kept part is marked now
+  EXPECT_EQ(state(m, {0.35, 0.0, 0.0}), kFree);
+}
+
 TEST(Frontier, FreeCellsBesideUnobservedOnesInsideTheBounds) {
   const auto m = halfFreeCube();
   const VoxelGrid g = frontierGrid(*m);

@@ -107,14 +107,19 @@ class OnlineRun {
 
   /// The free bubble, as the mapping nodelet marks it at the first odometry (free_bubble_radius,
   /// stack.launch's 1.0 m with sensing): every unobserved voxel within the radius of the body.
-  /// The bubble is the operator's word that the space is free, so it is never larger than the
-  /// start's clearance to the true boxes here (a box within it would be marked free: a lidar,
-  /// which sees nothing below -7 deg, never corrects that).
+  /// The bubble is the operator's word that the take-off space is free, so here it holds only
+  /// voxels that share no volume with a true box (a box within it would be marked free, and a
+  /// lidar, which sees nothing below -7 deg, would never correct that).
   void markBubble() {
-    double radius = cfg_.bubble_radius_m;
-    for (const auto& box : world_.map.boxes)
-      radius = std::min(radius, hullBoxSeparation({world_.request.start.position}, box));
-    map_.markFreeSphere(world_.request.start.position, std::max(0.0, radius));
+    const double half = 0.5 * cfg_.map_resolution_m;
+    map_.markFreeSphere(world_.request.start.position, cfg_.bubble_radius_m, [&](const Eigen::Vector3d& c) {
+      std::vector<Eigen::Vector3d> cube;
+      for (int k = 0; k < 8; ++k)
+        cube.push_back(c + half * Eigen::Vector3d(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1));
+      for (const auto& box : world_.map.boxes)
+        if (hullBoxSeparation(cube, box) <= 0.0) return true;
+      return false;
+    });
   }
 
   /// One sensor frame from the simulated pose, inserted at once; then the nodelet's
