@@ -43,6 +43,22 @@ double hullFront(const RobotConfig& robot, const CoupledState& s) {
   return x;
 }
 
+/// A planner and a receding horizon that never stop on the wall clock (reproducible on a
+/// loaded machine), the horizon stalling after 3 s.
+CoupledPlanner generousPlanner(const RobotConfig& robot) {
+  PlannerConfig cfg;
+  cfg.max_solve_time_s = 60.0;
+  cfg.corridor.jps_time_limit_s = 10.0;
+  return CoupledPlanner(robot, cfg);
+}
+
+RecedingHorizonConfig generousHorizon() {
+  RecedingHorizonConfig config;
+  config.stall_timeout_s = 3.0;
+  config.max_solve_time_s = 60.0;
+  return config;
+}
+
 }  // namespace
 
 TEST(Commitment, BlockedGridHoldsEveryCellNotObservedFree) {
@@ -129,14 +145,9 @@ TEST(Commitment, ConfigRefusesBadValues) {
 
 TEST(RecedingHorizon, CommitsTowardsTheGoalAndFailsWhenStalled) {
   const RobotConfig robot;
-  PlannerConfig cfg;
-  cfg.max_solve_time_s = 60.0;
-  cfg.corridor.jps_time_limit_s = 10.0;
-  const CoupledPlanner planner(robot, cfg);
+  const CoupledPlanner planner = generousPlanner(robot);
   const am_mapping::OccupancyMap map = observedUpTo(2.0);
-  RecedingHorizonConfig config;
-  config.stall_timeout_s = 3.0;
-  config.max_solve_time_s = 60.0;  // reproducible on a loaded machine
+  const RecedingHorizonConfig config = generousHorizon();
   RecedingHorizon online(robot, config);
   EeGoal goal;
   goal.position = Eigen::Vector3d(5.0, 0.0, 1.2);
@@ -230,14 +241,9 @@ TEST(RecedingHorizon, AtRestBlockedByUnseenSpaceItTurnsToLookInObservedFreeSpace
   // Facing +y at rest near the edge of what was observed, the goal far along +x: where the
   // plan cannot move the robot, it turns in place to face the unknown cell the plan meets.
   const RobotConfig robot;
-  PlannerConfig cfg;
-  cfg.max_solve_time_s = 60.0;
-  cfg.corridor.jps_time_limit_s = 10.0;
-  const CoupledPlanner planner(robot, cfg);
+  const CoupledPlanner planner = generousPlanner(robot);
   const am_mapping::OccupancyMap map = observedUpTo(2.0);
-  RecedingHorizonConfig config;
-  config.max_solve_time_s = 60.0;
-  config.stall_timeout_s = 3.0;
+  const RecedingHorizonConfig config = generousHorizon();
   EeGoal goal;
   goal.position = Eigen::Vector3d(5.0, 0.0, 1.2);
   int looks = 0;
