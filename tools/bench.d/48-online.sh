@@ -15,10 +15,10 @@
 # the goal direction or not), by_family, outcomes; plus targets. Figures from
 # data/online_snapshot.json (map growth along AM_BENCH_ONLINE_SNAPSHOT, camera) and
 # data/online_flights.json (replan times), rendered by tools/bench/online_report.py.
-# Cost: dominated by lidar cloud insertion (~0.14 s per 360 x 16 cloud at 10 Hz, i.e. more
-# than real time). Measured with 2 threads on a loaded 2-core machine: 26 worlds (20 + 2 x 3)
-# in 15 min; the default 100 + 4 x 3 worlds is about an hour: use AM_BENCH_ONLINE_WORLDS=20
-# AM_BENCH_ONLINE_FAMILIES=2 for a quick run.
+# Cost (2-core machine, f1dd31d): 20 random worlds take 129 s with the camera on 2 threads and
+# 258 s with the lidar on 1 thread (known-map baseline included), so the default 100 + 4 x 3
+# worlds with both sensors is about 25 min; AM_BENCH_ONLINE_WORLDS=20 AM_BENCH_ONLINE_FAMILIES=1
+# for a quick run.
 source "$(dirname "$0")/stage_lib.sh"
 "$WS/devel/lib/am_planning/am_bench_online" --config-dir "$repo/config" --seed 1 --sensor both --threads 2 \
   --worlds "${AM_BENCH_ONLINE_WORLDS:-100}" --families "${AM_BENCH_ONLINE_FAMILIES:-4}" \
