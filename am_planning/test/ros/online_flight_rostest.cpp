@@ -2,7 +2,8 @@
 // sensor (issue 18, section 6). The real nodelets; simulated time; waits on conditions only.
 //  1. The goal goes through planning/execute_ee_goal; with ~expect_success the action succeeds
 //     once, the end-effector measured within ~position_tolerance (and ~direction_tolerance_deg
-//     for a fixed direction).
+//     for a fixed direction); without it, a success is measured the same way and any other end
+//     is ABORTED with a reason.
 //  2. The flown hull (odometry attitude + measured joints) never touches the true geometry
 //     (the scenario's boxes, yawed ones included), whatever the outcome.
 //  3. Every committed trajectory (planning/committed), stopping tail included, lies in space
@@ -171,8 +172,13 @@ TEST(OnlineFlight, FliesFromAnEmptyMapCommittingOnlyToObservedFreeSpace) {
   const am_msgs::ExecuteEeGoalResultConstPtr result = client.getResult();
   ROS_INFO_STREAM("action " << state.toString() << ": " << state.getText() << "; plan status "
                             << int(result->plan.status) << ": " << result->plan.reason);
-  if (expect_success) {
-    EXPECT_EQ(state.state_, actionlib::SimpleClientGoalState::SUCCEEDED) << state.getText();
+  if (expect_success) EXPECT_EQ(state.state_, actionlib::SimpleClientGoalState::SUCCEEDED) << state.getText();
+  if (state.state_ != actionlib::SimpleClientGoalState::SUCCEEDED) {
+    // Not reached: it must say why (an online outcome with its reason), never just stop.
+    EXPECT_EQ(state.state_, actionlib::SimpleClientGoalState::ABORTED) << state.getText();
+    EXPECT_FALSE(result->plan.reason.empty());
+  }
+  if (expect_success || state.state_ == actionlib::SimpleClientGoalState::SUCCEEDED) {  // a success is measured
     EXPECT_LE(result->position_error, tolerance);
     EXPECT_GE(result->position_error, 0.0);
     if (goal.goal.direction_mode == am_msgs::EeGoal::DIRECTION_FIXED) {
