@@ -142,6 +142,13 @@ class Vehicle {
     T.translation() = state().position;
     return T;
   }
+  /// The flown hull now (simulated attitude + joints), world frame.
+  std::vector<Eigen::Vector3d> hull() const {
+    const Eigen::Matrix3d R = state().orientation.toRotationMatrix();
+    std::vector<Eigen::Vector3d> points;
+    for (const auto& b : robotHullVerticesBody(cfg_.robot, state().joints)) points.push_back(state().position + R * b);
+    return points;
+  }
   int contactSamples() const { return contacts_; }
   double minSeparation() const { return min_sep_; }
 
@@ -188,15 +195,13 @@ class Vehicle {
 
   /// The flown hull (simulated attitude + joints) against every true box, exactly.
   void checkHull() {
-    const Eigen::Matrix3d R = state().orientation.toRotationMatrix();
-    std::vector<Eigen::Vector3d> hull;
-    for (const auto& b : robotHullVerticesBody(cfg_.robot, state().joints)) hull.push_back(state().position + R * b);
+    const std::vector<Eigen::Vector3d> points = hull();
     bool touching = false;
     for (const auto& box : boxes_) {
       const Eigen::Vector3d c = 0.5 * (box.min + box.max);
       const double r = 0.5 * (box.max - box.min).norm();
       if ((c - state().position).norm() > r + hull_radius_ + 1.0) continue;  // cannot be nearer than 1 m
-      const double s = hullBoxSeparation(hull, box);
+      const double s = hullBoxSeparation(points, box);
       min_sep_ = std::min(min_sep_, s);
       touching = touching || s <= 0.0;
     }

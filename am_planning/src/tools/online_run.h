@@ -81,13 +81,11 @@ class OnlineRun {
     std::fprintf(stderr, "  contact at t %.2f: reference joints %.3f %.3f, measured %.3f %.3f\n", now, ref.joints(0),
                  ref.joints(1), vehicle_.state().joints(0), vehicle_.state().joints(1));
     const auto grid = map_.blockedGrid();
-    const Eigen::Matrix3d R = vehicle_.state().orientation.toRotationMatrix();
-    std::vector<Eigen::Vector3d> hull;
-    for (const auto& b : robotHullVerticesBody(cfg_.robot, vehicle_.state().joints))
-      hull.push_back(vehicle_.state().position + R * b);
+    const std::vector<Eigen::Vector3d> hull = vehicle_.hull();
     for (const auto& box : world_.map.boxes) {
       if (hullBoxSeparation(hull, box) > 0.0) continue;
-      std::fprintf(stderr, "  box (%.3f %.3f %.3f)-(%.3f %.3f %.3f) touched; hull vertices inside it:\n", box.min.x(),
+      std::fprintf(stderr, "  box (%.3f %.3f %.3f)-(%.3f %.3f %.3f) touched; its points (2 cm grid) in the hull:\n",
+                   box.min.x(),
                    box.min.y(), box.min.z(), box.max.x(), box.max.y(), box.max.z());
       const Eigen::Vector3d c = vehicle_.state().position;
       int shown = 0;
