@@ -40,6 +40,8 @@ online:
                                    # 33 ms without, am_bench_online 20 camera worlds) for no measured gain in success
   max_solve_time: 0.1              # s, wall-clock cap of each planner call of a replan (a late one is skipped: the robot
                                    # flies its committed trajectory meanwhile)
+  rest_max_solve_time: 1.0         # s, the cap when a replan starts at rest (nothing is lost waiting; a way out of a
+                                   # dead end needs a full solve, often over 0.1 s: with that cap the robot stalled)
   look_turns: 3                    # at rest, the plan blocked by an unknown cell the sensor does not see: turn in place
                                    # (yaw only, hull known free) to face it; at most this many turns between moves (0: off)
   look_min_turn: 0.2               # rad, smaller turns are not made

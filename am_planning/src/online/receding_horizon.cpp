@@ -20,6 +20,8 @@ std::string RecedingHorizonConfig::validate() const {
     why << "near_unknown_radius_m must be in [0, 10] m (got " << near_unknown_radius_m << "); ";
   if (!(max_solve_time_s > 0.0 && max_solve_time_s <= 60.0))
     why << "max_solve_time_s must be in (0, 60] s (got " << max_solve_time_s << "); ";
+  if (!(rest_max_solve_time_s >= max_solve_time_s && rest_max_solve_time_s <= 60.0))
+    why << "rest_max_solve_time_s must be in [max_solve_time_s, 60] s (got " << rest_max_solve_time_s << "); ";
   if (!(near_keep_goal_m >= 0.0)) why << "near_keep_goal_m must be >= 0 m (got " << near_keep_goal_m << "); ";
   if (look_turns < 0) why << "look_turns must be >= 0 (got " << look_turns << "); ";
   if (!(look_min_turn_rad > 0.0 && look_min_turn_rad < M_PI))
@@ -41,6 +43,13 @@ const char* toString(OnlineOutcome outcome) {
   }
   return "unknown";
 }
+
+namespace {
+/// The robot holds still at `s`: it can wait for a plan.
+bool atRest(const StartState& s) {
+  return s.velocity.norm() < 0.02 && std::abs(s.yaw_rate) < 1e-3 && s.joint_rates.norm() < 1e-3;
+}
+}  // namespace
 
 RecedingHorizon::RecedingHorizon(const RobotConfig& robot, const RecedingHorizonConfig& config)
     : robot_(robot), config_(config) {}
@@ -87,7 +96,8 @@ OnlineStep RecedingHorizon::replan(const CoupledPlanner& planner, const StartSta
     if (q > hi && q < hi + 1e-3) request.start.joints(j) = hi;
   }
   request.goal = goal_;
-  step.plan = planOptimistic(planner.withSolveTimeCap(config_.max_solve_time_s), request, map);
+  const double cap = atRest(start) ? config_.rest_max_solve_time_s : config_.max_solve_time_s;
+  step.plan = planOptimistic(planner.withSolveTimeCap(cap), request, map);
   const double solve_s = step.plan.stats.total_time_ms / 1000.0;
   std::rotate(recent_solve_s_, recent_solve_s_ + 1, recent_solve_s_ + 4);
   recent_solve_s_[3] = solve_s;
@@ -141,8 +151,7 @@ void RecedingHorizon::considerLook(const StartState& start, const am_mapping::Oc
     step->reason = "turning to look; " + step->reason;
     return;
   }
-  const bool at_rest = start.velocity.norm() < 0.02 && std::abs(start.yaw_rate) < 1e-3;
-  if (looks_ >= config_.look_turns || !at_rest || step->commitment.t_first_contact < 0.0) return;
+  if (looks_ >= config_.look_turns || !atRest(start) || step->commitment.t_first_contact < 0.0) return;
   const Eigen::Vector3d cell = step->commitment.contact_cell;
   const Eigen::Vector2d d = (cell - start.position).head<2>();
   // A cell straight above or below is not brought into view by a turn; nor is an obstacle.
@@ -179,6 +188,7 @@ void RecedingHorizon::accept(const OnlineStep& step) {
     ++looks_total_;
     look_until_s_ = step.t0 + committed_.duration();
     stall_clock_s_ = std::max(stall_clock_s_, look_until_s_);
+    approach_clock_s_ += committed_.duration();  // nor is it wandering: that clock stops meanwhile
     return;
   }
   look_until_s_ = -1.0;

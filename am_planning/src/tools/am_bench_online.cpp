@@ -155,6 +155,7 @@ FlightConfig loadFlightConfig(const Options& o) {
   opt(on, "near_unknown_radius", &c.horizon.near_unknown_radius_m);
   opt(on, "near_keep_goal", &c.horizon.near_keep_goal_m);
   opt(on, "max_solve_time", &c.horizon.max_solve_time_s);
+  opt(on, "rest_max_solve_time", &c.horizon.rest_max_solve_time_s);
   opt(on, "look_turns", &c.horizon.look_turns);
   opt(on, "look_min_turn", &c.horizon.look_min_turn_rad);
   opt(on, "goal_occupied_confirmations", &c.horizon.goal_occupied_confirmations);

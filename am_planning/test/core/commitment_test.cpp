@@ -55,7 +55,7 @@ CoupledPlanner generousPlanner(const RobotConfig& robot) {
 RecedingHorizonConfig generousHorizon() {
   RecedingHorizonConfig config;
   config.stall_timeout_s = 3.0;
-  config.max_solve_time_s = 60.0;
+  config.max_solve_time_s = config.rest_max_solve_time_s = 60.0;
   return config;
 }
 
@@ -141,6 +141,9 @@ TEST(Commitment, ConfigRefusesBadValues) {
   EXPECT_EQ(r.validate(), "");
   r.replan_period_s = 0.5;  // slower than 5 Hz
   EXPECT_NE(r.validate().find("replan_period_s"), std::string::npos);
+  RecedingHorizonConfig impatient_at_rest;
+  impatient_at_rest.rest_max_solve_time_s = 0.5 * impatient_at_rest.max_solve_time_s;
+  EXPECT_NE(impatient_at_rest.validate().find("rest_max_solve_time_s"), std::string::npos);
 }
 
 TEST(RecedingHorizon, CommitsTowardsTheGoalAndFailsWhenStalled) {
@@ -274,6 +277,16 @@ TEST(RecedingHorizon, AtRestBlockedByUnseenSpaceItTurnsToLookInObservedFreeSpace
     EXPECT_EQ(online.check(0.25 + look.duration() + 2.9, &why), OnlineOutcome::kActive) << why;
     const OnlineStep during = online.replan(planner, start, 1.25, map);
     EXPECT_FALSE(during.look);  // the turn flown now is kept, not restarted
+    // Nor is a turn wandering: the approach clock stops while it is flown (a half turn at the
+    // paper's 0.1 rad/s takes about 59 s, longer than approach_timeout_s).
+    RecedingHorizonConfig patient = config;
+    patient.stall_timeout_s = 1e3;
+    RecedingHorizon slow(robot, patient);
+    slow.start(1, goal, 0.0);
+    slow.accept(step);
+    const double approach_end = patient.approach_timeout_s + look.duration();
+    EXPECT_EQ(slow.check(approach_end - 0.1, &why), OnlineOutcome::kActive) << why;
+    EXPECT_EQ(slow.check(approach_end + 0.1, &why), OnlineOutcome::kNoProgress);
   }
   EXPECT_GT(looks, 0);
 }

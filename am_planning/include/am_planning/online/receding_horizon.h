@@ -37,12 +37,16 @@ struct RecedingHorizonConfig {
   /// for plans from rest): a replan that cannot finish in time is better skipped, the robot
   /// flying its committed trajectory meanwhile, than waited for.
   double max_solve_time_s{0.1};
+  /// s, the cap instead when the replan starts at rest: a robot that hovers loses nothing by
+  /// waiting, and a plan out of a dead end (a full solve, no warm start) often needs more than
+  /// max_solve_time_s; with that cap it would never be found and the robot would stall.
+  double rest_max_solve_time_s{1.0};
   /// Turning to look: at rest with no commit that moves the robot, because the plan meets
   /// unknown space at a cell the sensor does not see from here, the robot turns in place
   /// (yaw only, rest to rest, within yaw_rate_max, its swept hull known free) to face that cell;
   /// a commit that moves it replaces the turn at once. At most look_turns turns between two
   /// commits that move the robot (0: never turn to look); a turn counts as progress for the
-  /// stall clock until it ends.
+  /// stall clock until it ends, and stops the approach clock while it lasts.
   int look_turns{3};
   double look_min_turn_rad{0.2};  ///< rad, smaller turns are not worth a look
   CommitConfig commit;
