@@ -42,8 +42,15 @@ online:
                                    # flies its committed trajectory meanwhile)
   rest_max_solve_time: 1.0         # s, the cap when a replan starts at rest (nothing is lost waiting; a way out of a
                                    # dead end needs a full solve, often over 0.1 s: with that cap the robot stalled)
+  heading_weight: 0.0              # draws the optimistic plan's yaw to its direction of travel (the camera sees where it
+                                   # goes): weight of sum over waypoints of (1 - cos(yaw - bearing)); 0: off. Off: at
+                                   # yaw_rate_max 0.1 rad/s the yaw barely moves within a commit (5: the same 3 of 19
+                                   # camera worlds, replan p95 100 ms); for a robot that turns faster
   look_turns: 3                    # at rest, the plan blocked by an unknown cell the sensor does not see: turn in place
                                    # (yaw only, hull known free) to face it; at most this many turns between moves (0: off)
+  keep_route: -1.0                 # m; the previous route, still valid, is kept unless a new plan's committed stop is this
+                                   # much nearer the goal (or the old one no longer moves the robot); < 0: off. Off: 0.3
+                                   # and 0 reached the same 3 of 19 camera worlds, with replan p95 71 ms against 45
   look_min_turn: 0.2               # rad, smaller turns are not made
   commit_dt: 0.02                  # s, swept-hull samples of the commitment check
   commit_margin: 0.10              # m, every not-known-free voxel grown by this: one voxel, because a cell observed

@@ -23,6 +23,9 @@ std::string RecedingHorizonConfig::validate() const {
   if (!(rest_max_solve_time_s >= max_solve_time_s && rest_max_solve_time_s <= 60.0))
     why << "rest_max_solve_time_s must be in [max_solve_time_s, 60] s (got " << rest_max_solve_time_s << "); ";
   if (!(near_keep_goal_m >= 0.0)) why << "near_keep_goal_m must be >= 0 m (got " << near_keep_goal_m << "); ";
+  if (!(heading_weight >= 0.0 && heading_weight < 1e6))
+    why << "heading_weight must be in [0, 1e6) (got " << heading_weight << "); ";
+  if (!(keep_route_m < 100.0)) why << "keep_route_m must be < 100 m (got " << keep_route_m << "); ";
   if (look_turns < 0) why << "look_turns must be >= 0 (got " << look_turns << "); ";
   if (!(look_min_turn_rad > 0.0 && look_min_turn_rad < M_PI))
     why << "look_min_turn_rad must be in (0, pi) rad (got " << look_min_turn_rad << "); ";
@@ -64,6 +67,7 @@ void RecedingHorizon::start(uint32_t goal_id, const EeGoal& goal, double now) {
   has_stop_ = false;
   occupied_count_ = 0;
   replans_ = 0;
+  has_route_ = false;
   looks_ = looks_total_ = 0;
   look_until_s_ = -1.0;
 }
@@ -97,7 +101,7 @@ OnlineStep RecedingHorizon::replan(const CoupledPlanner& planner, const StartSta
   }
   request.goal = goal_;
   const double cap = atRest(start) ? config_.rest_max_solve_time_s : config_.max_solve_time_s;
-  step.plan = planOptimistic(planner.withSolveTimeCap(cap), request, map);
+  step.plan = planOptimistic(planner.withSolveTimeCap(cap).withHeadingWeight(config_.heading_weight), request, map);
   const double solve_s = step.plan.stats.total_time_ms / 1000.0;
   std::rotate(recent_solve_s_, recent_solve_s_ + 1, recent_solve_s_ + 4);
   recent_solve_s_[3] = solve_s;
@@ -107,6 +111,9 @@ OnlineStep RecedingHorizon::replan(const CoupledPlanner& planner, const StartSta
     occupied_count_ = occupied ? occupied_count_ + 1 : 0;
     if (occupied && occupied_count_ >= config_.goal_occupied_confirmations) step.outcome = OnlineOutcome::kGoalOccupied;
     step.reason = std::string("replan failed: ") + toString(step.plan.status) + ": " + step.plan.reason;
+    // A failed (often: late) replan need not waste the route flown now: it may commit further
+    // on the grown map.
+    if (step.outcome == OnlineOutcome::kActive) considerKeepingRoute(start, map, planner.config().limits, &step);
     return step;
   }
   occupied_count_ = 0;
@@ -115,8 +122,50 @@ OnlineStep RecedingHorizon::replan(const CoupledPlanner& planner, const StartSta
   step.commit = step.commitment.ok;
   if (step.commitment.whole_plan) step.outcome = OnlineOutcome::kCommittedToGoal;
   step.reason = step.commitment.reason;
+  considerKeepingRoute(start, map, planner.config().limits, &step);
   considerLook(start, map, planner.config().limits, &step);
   return step;
+}
+
+namespace {
+/// m, how far the stop of `step`'s commitment leaves the end-effector from `goal` (inf: none).
+double stopDistance(const RobotConfig& robot, const Commitment& c, const Eigen::Vector3d& goal) {
+  if (!c.ok) return std::numeric_limits<double>::infinity();
+  return (c.trajectory.sample(robot, c.trajectory.duration()).ee_position - goal).norm();
+}
+
+/// m, how far the stop of commitment `c` is from `start` (0: none).
+double stopMove(const Commitment& c, const StartState& start) {
+  if (!c.ok) return 0.0;
+  return (c.trajectory.position.evaluate(c.trajectory.duration()) - start.position).norm();
+}
+}  // namespace
+
+void RecedingHorizon::considerKeepingRoute(const StartState& start, const am_mapping::OccupancyMap& map,
+                                           const DynamicLimits& limits, OnlineStep* step) const {
+  if (config_.keep_route_m < 0.0 || !has_route_ || step->outcome == OnlineOutcome::kCommittedToGoal) return;
+  const double t = step->t0 - route_start_;
+  if (t <= 0.0 || t >= route_.duration() - 1e-3) return;
+  // The old route continues from here only while the reference is still on it (not yet on a
+  // stopping tail): the same state within a hair.
+  const CoupledState s = route_.sample(robot_, t);
+  if ((s.position - start.position).norm() > 1e-3 || (s.velocity - start.velocity).norm() > 1e-3 ||
+      std::abs(s.yaw - start.yaw) > 1e-3)
+    return;
+  CoupledTrajectory rest{route_.position.tailFrom(t), route_.yaw.tailFrom(t), route_.joints.tailFrom(t)};
+  if (firstBlockedContact(robot_, rest, 0.0, rest.duration(), *map.occupancyGrid(), config_.commit.dt_s, 0.0).collides)
+    return;  // an obstacle seen since: the new plan it is
+  Commitment old = commitToKnownFree(robot_, rest, *map.blockedGrid(), limits, config_.commit);
+  if (stopMove(old, start) <= config_.progress_m && stopMove(step->commitment, start) > config_.progress_m) return;
+  const double d_new = stopDistance(robot_, step->commitment, goal_.position);
+  const double d_old = stopDistance(robot_, old, goal_.position);
+  if (!old.ok || !(d_old < d_new + config_.keep_route_m)) return;
+  step->plan.trajectory = std::move(rest);
+  step->commitment = std::move(old);
+  step->commit = step->kept_route = true;
+  if (step->commitment.whole_plan) step->outcome = OnlineOutcome::kCommittedToGoal;
+  step->reason = "kept the route (its stop " + std::to_string(d_old) + " m from the goal, the new plan's " +
+                 std::to_string(d_new) + " m); " + step->commitment.reason;
 }
 
 CoupledTrajectory lookTrajectory(const StartState& start, double yaw_to, double yaw_rate_max) {
@@ -192,6 +241,9 @@ void RecedingHorizon::accept(const OnlineStep& step) {
     return;
   }
   look_until_s_ = -1.0;
+  route_ = step.plan.trajectory;
+  route_start_ = step.t0;
+  has_route_ = step.plan.ok() || step.kept_route;
   const CoupledState stop = committed_.sample(robot_, committed_.duration());
   const double d = (stop.ee_position - goal_.position).norm();
   if (d < best_stop_distance_m_ - config_.progress_m || !std::isfinite(best_stop_distance_m_)) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace am_planning {
@@ -186,9 +187,10 @@ double CoupledNlp::cost(const Eigen::VectorXd& z, Eigen::VectorXd* grad, double*
   if (c_psi) *c_psi = ey;
   if (c_theta) *c_theta = ej;
   const double Ttot = z.head(n_).sum();
-  const double J = w.jerk * ex + w.yaw_rate * ey + w.joint_rate * ej + w.time * Ttot;
+  double J = w.jerk * ex + w.yaw_rate * ey + w.joint_rate * ej + w.time * Ttot;
+  if (grad) grad->setZero(nz_);
+  if (w.heading > 0.0) J += headingCost(z, w.heading, grad);
   if (!grad) return J;
-  grad->setZero(nz_);
   auto accumulate = [&](const MincoSpline& sp, int which, double weight, const Eigen::MatrixXd& dJdC,
                         const Eigen::VectorXd& dJdT) {
     const Eigen::MatrixXd& dtail = which == 0 ? dtail_pos_ : which == 1 ? dtail_yaw_ : dtail_joint_;
@@ -208,6 +210,34 @@ double CoupledNlp::cost(const Eigen::VectorXd& z, Eigen::VectorXd* grad, double*
   accumulate(joint_, 2, w.joint_rate, dCj, dTj);
   grad->head(n_).array() += w.time;
   return J;
+}
+
+double CoupledNlp::headingCost(const Eigen::VectorXd& z, double weight, Eigen::VectorXd* grad) const {
+  double c = 0.0;
+  const int m = std::min<int>(static_cast<int>(setup_.heading_ref.size()), n_ - 1);
+  for (int j = 0; j < m; ++j) {
+    const double ref = setup_.heading_ref[j];
+    if (!std::isfinite(ref)) continue;
+    const double e = z(idxYaw(j)) - ref;
+    c += weight * (1.0 - std::cos(e));
+    if (grad) (*grad)(idxYaw(j)) += weight * std::sin(e);
+  }
+  return c;
+}
+
+std::vector<double> headingReferences(const Eigen::Vector3d& start, double start_yaw,
+                                      const std::vector<Eigen::Vector3d>& waypoints, double min_step_m) {
+  std::vector<double> refs;
+  Eigen::Vector3d from = start;
+  double previous = start_yaw;
+  for (const Eigen::Vector3d& w : waypoints) {
+    const Eigen::Vector2d step = (w - from).head<2>();
+    from = w;
+    const bool moves = step.norm() >= min_step_m;
+    if (moves) previous += std::remainder(std::atan2(step.y(), step.x()) - previous, 2.0 * M_PI);
+    refs.push_back(moves ? previous : std::numeric_limits<double>::quiet_NaN());
+  }
+  return refs;
 }
 
 int CoupledNlp::rowsPerSample(int segment) const {

@@ -36,8 +36,8 @@ std::string PlannerConfig::validate() const {
   for (int d = 0; d < 2; ++d)
     if (!(limits.joint_rate_max(d) > 0.0))
       why << "limits.joint_rate_max[" << d << "] must be > 0 (got " << limits.joint_rate_max(d) << "); ";
-  const double w[4] = {weights.jerk, weights.yaw_rate, weights.joint_rate, weights.time};
-  for (int k = 0; k < 4; ++k)
+  const double w[5] = {weights.jerk, weights.yaw_rate, weights.joint_rate, weights.time, weights.heading};
+  for (int k = 0; k < 5; ++k)
     if (!(w[k] >= 0.0) || !std::isfinite(w[k])) why << "weights[" << k << "] must be >= 0 (got " << w[k] << "); ";
   // Without a time penalty the optimum runs off to T -> infinity (paper Table III).
   if (!(weights.time > 0.0)) why << "weights[3] (time) must be > 0 (got " << weights.time << "); ";

@@ -87,6 +87,8 @@ NlpSetup PlanRun::NlpSolve::setupFor(const NlpProblem& prob, const EndChoice& en
   NlpSetup setup = run_.nlpSetup(prob.head, prob.polys);
   if (!prob.window_end) setup.final_map = end.map;
   setup.window_end = prob.window_end;
+  if (run_.cfg_.weights.heading > 0.0)
+    setup.heading_ref = headingReferences(prob.head.position, prob.head.yaw, prob.waypoints);
   return setup;
 }
 

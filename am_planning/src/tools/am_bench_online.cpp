@@ -156,7 +156,9 @@ FlightConfig loadFlightConfig(const Options& o) {
   opt(on, "near_keep_goal", &c.horizon.near_keep_goal_m);
   opt(on, "max_solve_time", &c.horizon.max_solve_time_s);
   opt(on, "rest_max_solve_time", &c.horizon.rest_max_solve_time_s);
+  opt(on, "heading_weight", &c.horizon.heading_weight);
   opt(on, "look_turns", &c.horizon.look_turns);
+  opt(on, "keep_route", &c.horizon.keep_route_m);
   opt(on, "look_min_turn", &c.horizon.look_min_turn_rad);
   opt(on, "goal_occupied_confirmations", &c.horizon.goal_occupied_confirmations);
   opt(on, "commit_dt", &c.horizon.commit.dt_s);

@@ -215,6 +215,52 @@ TEST(RecedingHorizon, AGoalInsideAnObstacleSeenFailsAfterTheConfirmations) {
   EXPECT_EQ(second.outcome, OnlineOutcome::kGoalOccupied);
 }
 
+TEST(RecedingHorizon, AFailedReplanKeepsTheRouteFlownAndCommitsFurtherOnTheGrownMap) {
+  const RobotConfig robot;
+  const CoupledPlanner planner = generousPlanner(robot);
+  PlannerConfig hopeless_cfg = planner.config();
+  hopeless_cfg.max_iterations = 1;  // every solve ends at its iteration limit
+  const CoupledPlanner hopeless(robot, hopeless_cfg);
+  const RecedingHorizonConfig config = generousHorizon();
+  EeGoal goal;
+  goal.position = Eigen::Vector3d(5.0, 0.0, 1.2);
+  StartState rest;
+  rest.position = Eigen::Vector3d(-0.5, 0.0, 1.5);
+  const am_mapping::OccupancyMap seen = observedUpTo(2.0), grown = observedUpTo(3.0);
+  am_mapping::OccupancyMap blocked_route = observedUpTo(3.0);
+  am_mapping::BoxObstacle box;  // across the route, in the newly seen part
+  box.min = Eigen::Vector3d(2.4, -3.0, 0.0);
+  box.max = Eigen::Vector3d(2.6, 3.0, 3.0);
+  blocked_route.addBox(box);
+  for (const int variant : {0, 1, 2}) {  // 0: kept; 1: the route is now blocked; 2: keeping is off
+    RecedingHorizonConfig c = config;
+    c.keep_route_m = variant == 2 ? -1.0 : 0.3;
+    RecedingHorizon online(robot, c);
+    online.start(5, goal, 0.0);
+    const OnlineStep first = online.replan(planner, rest, 0.25, seen);
+    ASSERT_TRUE(first.commit) << first.reason;
+    online.accept(first);
+    const double t = 0.5;
+    ASSERT_LT(t, first.commitment.t_commit);
+    const StartState on_route = startStateFrom(online.committed().sample(robot, t));
+    const am_mapping::OccupancyMap& map = variant == 1 ? blocked_route : grown;
+    const OnlineStep second = online.replan(hopeless, on_route, 0.25 + t, map);
+    ASSERT_FALSE(second.plan.ok());
+    EXPECT_EQ(second.kept_route, variant == 0) << second.reason;
+    EXPECT_EQ(second.commit, variant == 0) << second.reason;
+    if (variant != 0) continue;
+    EXPECT_NE(second.reason.find("kept the route"), std::string::npos) << second.reason;
+    // It continues the route from the replan's start, commits further than before on the
+    // grown map, and its swept hull is known free there.
+    const CoupledTrajectory& kept = second.commitment.trajectory;
+    EXPECT_LT((kept.position.evaluate(0.0) - on_route.position).norm(), 1e-6);
+    EXPECT_GT(second.commitment.t_commit + t, first.commitment.t_commit + 0.1);
+    EXPECT_FALSE(firstBlockedContact(robot, kept, 0.0, kept.duration(), *map.blockedGrid(), 0.01, 0.0).collides);
+    online.accept(second);
+    EXPECT_NEAR(online.committedStart(), 0.25 + t, 1e-12);
+  }
+}
+
 TEST(RecedingHorizon, LookTrajectoryTurnsInPlaceRestToRestWithinTheYawRate) {
   const RobotConfig robot;
   StartState start;

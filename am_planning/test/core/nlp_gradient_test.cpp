@@ -226,6 +226,33 @@ TEST_P(NlpGradient, CostAndRowsMatchFiniteDifferences) {
   expectGradientsMatchFiniteDifferences(nlp, 42 + n);
 }
 
+TEST(CoupledNlp, HeadingTermGradientsMatchFiniteDifferences) {
+  for (const int n : {2, 4}) {
+    NlpSetup s = makeSetup(DirectionMode::kRange, Envelope::kPolyhedron, n);
+    s.config.weights.heading = 3.0;
+    for (int j = 0; j + 1 < n; ++j) s.heading_ref.push_back(j == 1 ? std::nan("") : 1.1 - 0.7 * j);
+    CoupledNlp drawn(s);
+    expectGradientsMatchFiniteDifferences(drawn, 7 + n);
+    // The term is there: yaws away from their bearings cost more than without it.
+    CoupledNlp free_yaw(makeSetup(DirectionMode::kRange, Envelope::kPolyhedron, n));
+    std::mt19937 rng(3);
+    const Eigen::VectorXd z = randomZ(drawn, rng);
+    EXPECT_GT(drawn.cost(z, nullptr), free_yaw.cost(z, nullptr) + 1e-3);
+  }
+}
+
+TEST(CoupledNlp, HeadingReferencesFollowTheTravelAcrossTheCut) {
+  // Along +x, then -y, then -x, each bearing continued from the one before (from the start yaw
+  // first), then a step too short to face.
+  const std::vector<Eigen::Vector3d> w = {{1, 0, 1}, {1, -1, 1}, {0, -1, 1.5}, {0.02, -1, 1.5}};
+  const std::vector<double> ref = headingReferences(Eigen::Vector3d(0, 0, 1), 3.5, w);
+  ASSERT_EQ(ref.size(), w.size());
+  EXPECT_NEAR(ref[0], 2 * M_PI, 1e-12);  // nearest to the start yaw 3.5 rad
+  EXPECT_NEAR(ref[1], 2 * M_PI - M_PI / 2, 1e-12);
+  EXPECT_NEAR(ref[2], 2 * M_PI - M_PI, 1e-12);
+  EXPECT_TRUE(std::isnan(ref[3]));
+}
+
 StartState windowEnd() {
   StartState e;
   e.position = {2.5, 0.4, 1.3};

@@ -172,7 +172,9 @@ TEST(OnlineFlight, FliesFromAnEmptyMapCommittingOnlyToObservedFreeSpace) {
   const am_msgs::ExecuteEeGoalResultConstPtr result = client.getResult();
   ROS_INFO_STREAM("action " << state.toString() << ": " << state.getText() << "; plan status "
                             << int(result->plan.status) << ": " << result->plan.reason);
-  if (expect_success) EXPECT_EQ(state.state_, actionlib::SimpleClientGoalState::SUCCEEDED) << state.getText();
+  if (expect_success) {
+    EXPECT_EQ(state.state_, actionlib::SimpleClientGoalState::SUCCEEDED) << state.getText();
+  }
   if (state.state_ != actionlib::SimpleClientGoalState::SUCCEEDED) {
     // Not reached: it must say why (an online outcome with its reason), never just stop.
     EXPECT_EQ(state.state_, actionlib::SimpleClientGoalState::ABORTED) << state.getText();

@@ -41,6 +41,10 @@ struct RecedingHorizonConfig {
   /// waiting, and a plan out of a dead end (a full solve, no warm start) often needs more than
   /// max_solve_time_s; with that cap it would never be found and the robot would stall.
   double rest_max_solve_time_s{1.0};
+  /// Weight drawing the optimistic plan's yaw to its direction of travel (CostWeights::heading)
+  /// so that a forward sensor sees where the robot goes; 0: the yaw is left as the planner
+  /// chooses it. The yaw-rate limit holds either way.
+  double heading_weight{0.0};
   /// Turning to look: at rest with no commit that moves the robot, because the plan meets
   /// unknown space at a cell the sensor does not see from here, the robot turns in place
   /// (yaw only, rest to rest, within yaw_rate_max, its swept hull known free) to face that cell;
@@ -49,6 +53,14 @@ struct RecedingHorizonConfig {
   /// stall clock until it ends, and stops the approach clock while it lasts.
   int look_turns{3};
   double look_min_turn_rad{0.2};  ///< rad, smaller turns are not worth a look
+  /// m; route hysteresis: while the previous optimistic plan still continues from the replan's
+  /// start and meets no occupied cell, it is kept over a new plan unless the new one's committed
+  /// stop brings the end-effector this much nearer the goal, or the old one no longer moves the
+  /// robot. Without it, replans shuttle between two routes around unseen space (each reversal
+  /// undoing the last commit). < 0 (the default): every replan takes the new plan (kept routes
+  /// shuttle less but stall sooner at the same unseen cells: no gain in am_bench_online, and the
+  /// second commitment check raises replan p95 from about 45 to 71 ms).
+  double keep_route_m{-1.0};
   CommitConfig commit;
   /// Empty when valid, else the reason naming the field.
   std::string validate() const;
@@ -73,6 +85,9 @@ struct OnlineStep {
   bool commit{false};
   /// commitment.trajectory is a turn in place to look (see look_turns) at commitment.contact_cell
   bool look{false};
+  /// plan.trajectory is the rest of the previous route, kept (keep_route_m) over the new plan
+  /// (whose status and stats `plan` still holds) or in place of a failed one
+  bool kept_route{false};
   OnlineOutcome outcome{OnlineOutcome::kActive};
   std::string reason;  ///< what happened, for logs and results
 };
@@ -118,6 +133,10 @@ class RecedingHorizon {
   PlanResult planOptimistic(const CoupledPlanner& planner, const PlanRequest& request,
                             const am_mapping::OccupancyMap& map) const;
 
+  /// Replaces the step's plan by the rest of the previous optimistic plan when that is still
+  /// valid from `start` and not clearly worse (keep_route_m).
+  void considerKeepingRoute(const StartState& start, const am_mapping::OccupancyMap& map, const DynamicLimits& limits,
+                            OnlineStep* step) const;
   /// Replaces a step that does not move the robot by a turn to look, or keeps the turn flown now.
   void considerLook(const StartState& start, const am_mapping::OccupancyMap& map, const DynamicLimits& limits,
                     OnlineStep* step) const;
@@ -129,6 +148,9 @@ class RecedingHorizon {
   bool active_{false};
   CoupledTrajectory committed_;
   double committed_start_{0.0};
+  CoupledTrajectory route_;       ///< the optimistic plan of the last accepted commit (not a look)
+  double route_start_{0.0};       ///< s, its start time
+  bool has_route_{false};
   double best_stop_distance_m_{0.0};  ///< distance of the best committed stop's end-effector to the goal
   bool has_stop_{false};
   Eigen::Vector3d last_stop_{Eigen::Vector3d::Zero()};  ///< m, body stop point of the last progress

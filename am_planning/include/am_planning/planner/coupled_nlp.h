@@ -62,7 +62,16 @@ struct NlpSetup {
   /// m; extra inner margin of the sampled hull rows over config.safety_margin, so the
   /// continuous-time trajectory between samples keeps the required clearance.
   double sample_margin{0.01};
+  /// rad, per interior waypoint, the bearing its yaw is drawn to with weight
+  /// config.weights.heading (NaN: none there; empty: no heading term). See headingReferences().
+  std::vector<double> heading_ref;
 };
+
+/// The horizontal bearing (rad) of travel into each of `waypoints` from the one before it (from
+/// `start` for the first), continued across the +-pi cut from `start_yaw`; NaN where that step
+/// moves less than `min_step_m` horizontally (no direction worth facing).
+std::vector<double> headingReferences(const Eigen::Vector3d& start, double start_yaw,
+                                      const std::vector<Eigen::Vector3d>& waypoints, double min_step_m = 0.1);
 
 /// Result of a dense check of a trajectory z.
 struct DenseCheck {
@@ -121,6 +130,8 @@ class CoupledNlp {
     Eigen::VectorXd value;  // dim
     Eigen::MatrixXd jac;    // dim x nz
   };
+  /// The heading term of cost() (weight > 0), its gradient added to *grad when given.
+  double headingCost(const Eigen::VectorXd& z, double weight, Eigen::VectorXd* grad) const;
   void channel(const MincoSpline& sp, int which, int seg, double frac, int derivative, bool grad,
                ChannelEval* out) const;
   // The steps of sampleRows (coupled_nlp.cpp), on the state of one sample.

@@ -42,6 +42,11 @@ struct CostWeights {
   double yaw_rate{10.0};
   double joint_rate{10.0};
   double time{1.0};
+  /// Drawing the yaw to the direction of travel (flying into the unknown: the camera looks where
+  /// the robot goes): weight of sum over interior waypoints of (1 - cos(yaw - bearing)), the
+  /// bearing being the horizontal direction from the previous waypoint (NlpSetup::heading_ref).
+  /// 0 (the default): the yaw is left free.
+  double heading{0.0};
 };
 
 struct PlannerConfig {
@@ -224,6 +229,13 @@ class CoupledPlanner {
     CoupledPlanner capped(*this);
     capped.config_.max_solve_time_s = seconds;
     return capped;
+  }
+  /// A copy (sharing the corridor caches) whose yaw is drawn to the direction of travel with
+  /// `weight` (CostWeights::heading).
+  CoupledPlanner withHeadingWeight(double weight) const {
+    CoupledPlanner drawn(*this);
+    drawn.config_.weights.heading = weight;
+    return drawn;
   }
 
  private:

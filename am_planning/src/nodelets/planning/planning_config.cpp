@@ -117,7 +117,9 @@ void loadOnline(ParamLoader& p, const ros::NodeHandle& nh, OnlineConfig& o) {
   p.required("online/near_keep_goal", h.near_keep_goal_m);
   p.required("online/max_solve_time", h.max_solve_time_s);
   p.required("online/rest_max_solve_time", h.rest_max_solve_time_s);
+  p.required("online/heading_weight", h.heading_weight);
   p.required("online/look_turns", h.look_turns);
+  p.required("online/keep_route", h.keep_route_m);
   p.required("online/look_min_turn", h.look_min_turn_rad);
   p.required("online/commit_dt", h.commit.dt_s);
   p.required("online/commit_margin", h.commit.margin_m);
