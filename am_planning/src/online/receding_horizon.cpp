@@ -101,7 +101,7 @@ OnlineStep RecedingHorizon::replan(const CoupledPlanner& planner, const StartSta
   }
   request.goal = goal_;
   const double cap = atRest(start) ? config_.rest_max_solve_time_s : config_.max_solve_time_s;
-  step.plan = planOptimistic(planner.withSolveTimeCap(cap).withHeadingWeight(config_.heading_weight), request, map);
+  step.plan = planOptimistic(planner.forReplan(cap, config_.heading_weight), request, map);
   const double solve_s = step.plan.stats.total_time_ms / 1000.0;
   std::rotate(recent_solve_s_, recent_solve_s_ + 1, recent_solve_s_ + 4);
   recent_solve_s_[3] = solve_s;
@@ -128,7 +128,7 @@ OnlineStep RecedingHorizon::replan(const CoupledPlanner& planner, const StartSta
 }
 
 namespace {
-/// m, how far the stop of `step`'s commitment leaves the end-effector from `goal` (inf: none).
+/// m, how far the stop of commitment `c` leaves the end-effector from `goal` (inf: none).
 double stopDistance(const RobotConfig& robot, const Commitment& c, const Eigen::Vector3d& goal) {
   if (!c.ok) return std::numeric_limits<double>::infinity();
   return (c.trajectory.sample(robot, c.trajectory.duration()).ee_position - goal).norm();

@@ -224,18 +224,14 @@ class CoupledPlanner {
   PlanResult plan(const PlanRequest& request, const am_mapping::OccupancyMap& map) const;
   const RobotConfig& robot() const { return robot_; }
   const PlannerConfig& config() const { return config_; }
-  /// A copy (sharing the corridor caches) whose calls stop after `seconds` of wall clock.
-  CoupledPlanner withSolveTimeCap(double seconds) const {
-    CoupledPlanner capped(*this);
-    capped.config_.max_solve_time_s = seconds;
-    return capped;
-  }
-  /// A copy (sharing the corridor caches) whose yaw is drawn to the direction of travel with
-  /// `weight` (CostWeights::heading).
-  CoupledPlanner withHeadingWeight(double weight) const {
-    CoupledPlanner drawn(*this);
-    drawn.config_.weights.heading = weight;
-    return drawn;
+  /// A copy for one replan (sharing the corridor caches): its calls stop after
+  /// `max_solve_time_s` of wall clock and its yaw is drawn to the direction of travel with
+  /// `heading_weight` (CostWeights::heading).
+  CoupledPlanner forReplan(double max_solve_time_s, double heading_weight) const {
+    CoupledPlanner replanner(*this);
+    replanner.config_.max_solve_time_s = max_solve_time_s;
+    replanner.config_.weights.heading = heading_weight;
+    return replanner;
   }
 
  private:
