@@ -97,6 +97,15 @@ class CorridorBuilder {
   /// Builds the derived grids (inflated, obstacle surfaces) of the map's current revision
   /// now, so the next build() on it does not pay for them. Optional.
   void prepare(const OccupancyMap& map) const;
+
+  /// Whether build() can put `keep` (m) in a polyhedron: empty when the polyhedron that
+  /// build() grows around `point` for keep points that ride on no path segment (its last
+  /// resort, CorridorRequest::goal_keep_points around the goal) holds them, else build()'s
+  /// reason. A caller choosing among candidate goal poses (the planner's end pose) asks
+  /// this, so a pose the decomposition cannot contain is never chosen. Same grids, margins
+  /// and local box as build(); about a millisecond on a room-sized map at 0.1 m.
+  std::string holdsAround(const OccupancyMap& map, const Eigen::Vector3d& point,
+                          const std::vector<Eigen::Vector3d>& keep) const;
   const CorridorConfig& config() const { return config_; }
 
  private:

@@ -85,6 +85,9 @@ struct CorridorBuilder::Cache {
 
 namespace {
 constexpr int64_t kGuidedMinCells = 1000000;  // smaller grids: the exact search is fast anyway
+
+/// m; how far inside a grown polyhedron (before its shrink) every seed must stay.
+double keepMargin(const CorridorConfig& config) { return config.shrink_distance + 1e-4; }
 }  // namespace
 
 CorridorBuilder::CorridorBuilder(const CorridorConfig& config) : config_(config), cache_(std::make_shared<Cache>()) {
@@ -386,7 +389,7 @@ std::string Decomposition::grow(const Eigen::Vector3d& a, const Eigen::Vector3d&
                                 const std::vector<Eigen::Vector3d>& keep, const Eigen::Vector3d& shared, int shape) {
   Polyhedron poly;
   const std::string why = detail::growPolyhedron(surface_, map_.boundsMin(), map_.boundsMax(), a, b, keep,
-                                                 cfg_.local_box_half_size, cfg_.shrink_distance + 1e-4, &poly);
+                                                 cfg_.local_box_half_size, keepMargin(cfg_), &poly);
   if (!why.empty()) return why;
   if (cfg_.shrink_distance > 0.0) poly.b.array() -= cfg_.shrink_distance;
   res_->polyhedra.push_back(std::move(poly));
@@ -523,6 +526,19 @@ void CorridorBuilder::refresh(Cache& cache, const OccupancyMap& map, double infl
 void CorridorBuilder::prepare(const OccupancyMap& map) const {
   std::lock_guard<std::mutex> lock(cache_->mutex);
   refresh(*cache_, map, config_.inflation_radius, config_.jps_coarse_factor);
+}
+
+std::string CorridorBuilder::holdsAround(const OccupancyMap& map, const Eigen::Vector3d& point,
+                                         const std::vector<Eigen::Vector3d>& keep) const {
+  std::shared_ptr<const VoxelGrid> surface;
+  {
+    std::lock_guard<std::mutex> lock(cache_->mutex);
+    refresh(*cache_, map, config_.inflation_radius, config_.jps_coarse_factor);
+    surface = cache_->surface;
+  }
+  Polyhedron poly;
+  return detail::growPolyhedron(*surface, map.boundsMin(), map.boundsMax(), point, point, keep,
+                                config_.local_box_half_size, keepMargin(config_), &poly);
 }
 
 CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorRequest& req) const {

@@ -271,6 +271,34 @@ TEST(CorridorBuilder, EachFailureStatus) {
   EXPECT_THROW(CorridorBuilder{bad_factor}, std::invalid_argument);
 }
 
+TEST(CorridorBuilder, HoldsAroundAgreesWithTheDecomposition) {
+  // S1's wall spans x 0 .. 0.6. A level hull in front of it (its end effector 0.448 m ahead of
+  // the body) as goal keep points: 4.4 cm short of the wall it is held, with the end effector
+  // 0.8 cm into the wall's first voxel it is not, and build() says the same for that goal.
+  const auto map = OccupancyMap::fromSpec(s1Spec());
+  const CorridorBuilder builder{CorridorConfig()};
+  const Eigen::Vector3d start(-1.5, 0.0, 0.8);
+  for (const double body_x : {-0.49, -0.44}) {
+    const Eigen::Vector3d body(body_x, 0.0, 0.8);
+    const std::string held = builder.holdsAround(*map, body, hullAt(body));
+    CorridorRequest req;
+    req.start = start;
+    req.goal = body;
+    req.goal_keep_points = hullAt(body);
+    const CorridorResult r = builder.build(*map, req);
+    if (body_x < -0.45) {
+      EXPECT_EQ(held, "") << body_x;
+      EXPECT_TRUE(r.ok()) << r.reason;
+    } else {
+      EXPECT_NE(held.find("cannot be separated from the occupied voxel"), std::string::npos) << held;
+      EXPECT_EQ(r.status, CorridorStatus::kDecompositionFailed) << r.reason;
+    }
+  }
+  // Keep points beyond the map bounds are refused with the point.
+  EXPECT_NE(builder.holdsAround(*map, start, {Eigen::Vector3d(-3.0, 0.0, 0.8)}).find("outside the map bounds"),
+            std::string::npos);
+}
+
 TEST(CorridorBuilder, ShrinkKeepsEveryVoxelThatFarOutside) {
   const auto map = OccupancyMap::fromSpec(s1Spec());
   CorridorConfig cfg;

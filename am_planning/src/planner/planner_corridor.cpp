@@ -218,9 +218,7 @@ std::vector<am_mapping::CorridorRequest> PlanRun::corridorRequests(const EndChoi
   creq.goal = end.body_goal;
   const Eigen::Matrix3d R0 = attitudeFromFlatOutputs(st.acceleration, st.yaw);
   for (const auto& v : robotHullVerticesBody(robot_, st.joints)) creq.start_keep_points.push_back(st.position + R0 * v);
-  const Eigen::Matrix3d RT = rotZ(end.yaw);
-  for (const auto& v : robotHullVerticesBody(robot_, end.theta)) creq.goal_keep_points.push_back(end.body_goal + RT * v);
-  creq.goal_keep_points.push_back(req_.goal.position);
+  creq.goal_keep_points = goalKeepPoints(end.body_goal, end.yaw, end.theta);
   // With a direction goal, first with the pre-approach in the last polyhedron (see
   // preApproachPoints), then, if that polyhedron cannot be grown, without it. The hull
   // envelope only: the sphere baseline keeps the paper's corridor.

@@ -25,8 +25,31 @@ std::vector<Eigen::Vector3d> hullProbePoints(const RobotConfig& robot, const Eig
   return w;
 }
 
+std::vector<Eigen::Vector3d> PlanRun::goalKeepPoints(const Eigen::Vector3d& body, double yaw,
+                                                     const Eigen::Vector2d& theta) const {
+  const Eigen::Matrix3d R = rotZ(yaw);
+  std::vector<Eigen::Vector3d> keep;
+  for (const auto& v : robotHullVerticesBody(robot_, theta)) keep.push_back(body + R * v);
+  keep.push_back(req_.goal.position);
+  return keep;
+}
+
 bool PlanRun::endPoseFree(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body,
                           std::string* why) const {
+  if (!endPoseClear(yaw, th, clearance, body, why)) return false;
+  // Free is not enough: the corridor's last polyhedron must hold the end hull, and its
+  // decomposition cannot cut off a voxel that comes closer to the hull's faces than a cell
+  // (the clearance above is measured at the vertices). The same test the decomposition
+  // makes, with the builder it tries first (the surface grid is the same for every one).
+  const auto builder = builders_->get(cfg_.corridor.inflation_radius);
+  const std::string held = builder->holdsAround(map_, *body, goalKeepPoints(*body, yaw, th));
+  if (held.empty()) return true;
+  if (why) *why = "the corridor cannot hold the robot hull at " + vecStr(*body) + ": " + held;
+  return false;
+}
+
+bool PlanRun::endPoseClear(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body,
+                           std::string* why) const {
   const Eigen::Matrix3d R = rotZ(yaw);
   const Eigen::Vector3d pee = armForwardKinematics(robot_, th).end_effector;
   const Eigen::Vector3d x = req_.goal.position - R * pee;

@@ -123,9 +123,17 @@ class PlanRun {
   // Stage 2 (planner_end_config.cpp).
   EndChoice chooseEnd() const;
   class EndChooser;  ///< chooseEnd()'s state and steps
-  /// `why` (optional) gets the reason when the pose is not free.
+  /// Whether the end pose (yaw, joints th; *body gets its multirotor position) is clear
+  /// (endPoseClear) and its hull, with the end-effector goal, can be held by the corridor's
+  /// last polyhedron (CorridorBuilder::holdsAround). `why` (optional) gets the reason if not.
   bool endPoseFree(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body,
                    std::string* why = nullptr) const;
+  /// In the map bounds, no hull probe in an occupied voxel, every hull vertex `clearance` plus
+  /// the safety margin from obstacles (the sphere envelope: its radius instead).
+  bool endPoseClear(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body,
+                    std::string* why) const;
+  /// The points the last polyhedron must hold: the hull at the end pose and the EE goal.
+  std::vector<Eigen::Vector3d> goalKeepPoints(const Eigen::Vector3d& body, double yaw, const Eigen::Vector2d& theta) const;
   // Stage 3 (planner_corridor.cpp): fills result_.corridor and its stats; kSuccess, or the
   // status and in *why the reason.
   PlanStatus buildCorridor(const EndChoice& end, std::string* why);

@@ -3,8 +3,9 @@
 // (hull vs boxes and vs occupied voxels every --dt). Prints one table and, with --json,
 // writes the figures (success %, failures by status, unsafe successes, smallest separation).
 //   am_bench_random_worlds [--worlds N] [--seed S] [--envelope polyhedron|sphere|both]
-//                          [--threads K] [--max-time S] [--dt S] [--json FILE]
-// Exit 1 when any success is unsafe.
+//                          [--threads K] [--max-time S] [--dt S] [--json FILE] [--list-failures 1]
+// With --list-failures 1 every failed world is printed (seed, mode, status, reason), to rerun
+// it alone with --seed S --worlds 1. Exit 1 when any success is unsafe.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -32,6 +33,7 @@ struct Outcome {
   SafetyVerdict verdict;
   double ms{0.0};
   bool valid{false};
+  std::string reason;
 };
 
 struct Group {
@@ -54,6 +56,7 @@ struct Options {
   uint32_t seed0{1};
   double max_time{2.0}, dt{0.01};
   std::string envelope{"both"}, json_file;
+  bool list_failures{false};
 };
 
 /// Fills `o` from the command line (flag-value pairs); false (said on stderr) on bad arguments.
@@ -67,9 +70,10 @@ bool parseOptions(int argc, char** argv, Options* o) {
     else if (a == "--max-time") o->max_time = std::atof(v.c_str());
     else if (a == "--dt") o->dt = std::atof(v.c_str());
     else if (a == "--json") o->json_file = v;
+    else if (a == "--list-failures") o->list_failures = v == "1";
     else {
       std::fprintf(stderr, "usage: am_bench_random_worlds [--worlds N] [--seed S] [--envelope polyhedron|sphere|both] "
-                           "[--threads K] [--max-time S] [--dt S] [--json FILE]\n");
+                           "[--threads K] [--max-time S] [--dt S] [--json FILE] [--list-failures 1]\n");
       return false;
     }
   }
@@ -97,6 +101,7 @@ std::vector<Outcome> planWorlds(const Options& o, const RobotConfig& robot, cons
       const PlanResult r = planner.plan(w.request, *map);
       oc.status = r.status;
       oc.ms = r.stats.total_time_ms;
+      oc.reason = r.reason;
       oc.verdict = judgePlan(robot, cfg, w, *map, r, o.dt);
     }
   };
@@ -104,6 +109,17 @@ std::vector<Outcome> planWorlds(const Options& o, const RobotConfig& robot, cons
   for (int t = 0; t < o.threads; ++t) pool.emplace_back(work);
   for (auto& t : pool) t.join();
   return out;
+}
+
+/// One line per valid world whose plan did not succeed: its seed (rerun it alone with
+/// --seed S --worlds 1), direction mode, status and the planner's reason.
+void listFailures(const Options& o, const char* ename, const std::vector<Outcome>& out) {
+  for (size_t i = 0; i < out.size(); ++i) {
+    const Outcome& oc = out[i];
+    if (!oc.valid || oc.verdict.success) continue;
+    std::printf("failure %s seed %u mode %s %s: %s\n", ename, o.seed0 + static_cast<uint32_t>(i), kModes[oc.mode],
+                toString(oc.status), oc.reason.c_str());
+  }
 }
 
 /// The valid worlds' outcomes by direction mode, and -1 = all.
@@ -176,9 +192,11 @@ int main(int argc, char** argv) {
     cfg.envelope = envs[e];
     cfg.max_solve_time_s = o.max_time;
     cfg.corridor.jps_time_limit_s = o.max_time;
-    std::map<int, Group> groups = groupOutcomes(planWorlds(o, robot, cfg));
-    total_unsafe += groups[-1].unsafe;
+    const std::vector<Outcome> out = planWorlds(o, robot, cfg);
     const char* ename = tools::envelopeName(envs[e]);
+    if (o.list_failures) listFailures(o, ename, out);
+    std::map<int, Group> groups = groupOutcomes(out);
+    total_unsafe += groups[-1].unsafe;
     json += std::string(e ? ", " : "") + "\"" + ename + "\": {" + reportGroups(ename, groups) + "}";
   }
   json += "}, \"unsafe_successes\": " + std::to_string(total_unsafe) + "}";

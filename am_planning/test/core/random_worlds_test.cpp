@@ -118,6 +118,27 @@ TEST(RandomWorlds, TwoThreadSweepSmall) {
   EXPECT_GT(s.successes, 0);
 }
 
+TEST(RandomWorlds, AnEndPoseTheCorridorCannotHoldIsNeverChosen) {
+  // Issue 19: on these worlds (seeds 7000 .. 8999 of the default sweep) the end pose passed
+  // the end-pose check and the decomposition then failed ("keep points with segment ..
+  // cannot be separated from the occupied voxel"). Each now plans, or is refused as
+  // goal_in_collision with the reason, never no_corridor.
+  const RobotConfig robot;
+  const CoupledPlanner planner(robot, PlannerConfig());
+  for (const uint32_t seed : {7485u, 7582u, 8013u, 8070u, 8172u, 8284u, 8346u, 8473u, 8502u, 8603u, 8606u, 8608u}) {
+    const RandomWorld w = makeRandomWorld(seed, robot);
+    ASSERT_TRUE(w.valid) << seed;
+    const auto map = am_mapping::OccupancyMap::fromSpec(w.map);
+    const PlanResult r = planner.plan(w.request, *map);
+    EXPECT_NE(r.status, PlanStatus::kNoCorridor) << "seed " << seed << ": " << r.reason;
+    if (r.status == PlanStatus::kGoalInCollision) {
+      EXPECT_NE(r.reason.find("end poses tried"), std::string::npos) << r.reason;
+    } else {
+      EXPECT_TRUE(r.ok()) << "seed " << seed << ": " << toString(r.status) << ": " << r.reason;
+    }
+  }
+}
+
 TEST(RandomWorlds, GeneratorIsSeededAndOffGrid) {
   const RobotConfig robot;
   const RandomWorld a = makeRandomWorld(42, robot), b = makeRandomWorld(42, robot), c = makeRandomWorld(43, robot);

@@ -176,7 +176,9 @@ class CorridorBuilderSet {
 ///     map (kStartInCollision), goal outside the map / unreachable direction (kGoalOutOfWorkspace),
 ///     goal point occupied or no collision-free hover pose reaching it (kGoalInCollision);
 ///  2. end configuration [yaw_T, theta_T] from closed-form 2-link IK, candidates scored by the
-///     yaw/joint motion time and checked against the map; body goal x_ed - Rz(yaw_T) p_ee(theta_T);
+///     yaw/joint motion time and checked against the map, the cheapest accepted only when its
+///     hull is clear and the corridor's last polyhedron can hold it (CorridorBuilder::holdsAround;
+///     else the next; none left: kGoalInCollision); body goal x_ed - Rz(yaw_T) p_ee(theta_T);
 ///     a direction range is sampled with a margin inside its bounds except at a bound of -1 / 1
 ///     (so the axis of a range around it, e.g. into a recess, is a candidate);
 ///  3. corridor (CorridorBuilder) with the start and goal hulls as keep points (for the hull
