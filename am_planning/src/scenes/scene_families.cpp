@@ -220,6 +220,32 @@ SceneInstance makeWindow(const FamilyConfig& cfg, uint32_t seed, double sweep) {
   giveUp("window", seed);
 }
 
+SceneInstance makeYawedWindow(const FamilyConfig& cfg, double width, double wall_yaw) {
+  const Eigen::Vector2d& joints = kCarryJoints;
+  Eigen::Vector2d ylim, zlim;
+  crossSection(cfg.robot, 0.0, joints, &ylim, &zlim);
+  SceneInstance s = blank("window_yawed", static_cast<uint32_t>(std::lround(wall_yaw * 1000.0)), cfg);
+  Frame f;
+  f.heading = wall_yaw;
+  f.worldBounds({-3.0, -2.5, 0.0}, {3.0, 2.5, 2.4}, &s.map);
+  const double t = 0.15, h = 0.8, wz = 1.2, L = 6.0, top = 2.6;  // wall half thickness, window height and centre
+  s.map.boxes = {f.box({-t, -L, -0.2}, {t, -width / 2, top}), f.box({-t, width / 2, -0.2}, {t, L, top}),
+                 f.box({-t, -width / 2, -0.2}, {t, width / 2, wz - h / 2}),
+                 f.box({-t, -width / 2, wz + h / 2}, {t, width / 2, top})};
+  const double by = -0.5 * (ylim(0) + ylim(1)), bz = wz - 0.5 * (zlim(0) + zlim(1));
+  const double ee_x = armForwardKinematics(cfg.robot, joints).end_effector.x();
+  s.witness = {f.toWorld({-t - 1.5, by, bz}), f.toWorld({t + 1.6 - ee_x, by, bz})};
+  const double room = 0.5 * std::min(width - (ylim(1) - ylim(0)), h - (zlim(1) - zlim(0)));
+  ObstacleSet obs;
+  obs.boxes = s.map.boxes;
+  const double clearance = std::min(cfg.clearance, room - 0.005);
+  if (clearance < 0.01 || !motionClear(cfg, s.witness, wall_yaw, joints, obs, clearance, s.map, 0.3))
+    throw std::runtime_error(fmt("window_yawed: the level hull does not pass a %.2f m window", width));
+  s.label = fmt("window %.2fx%.2f m, wall yaw %.3f rad", width, h, wall_yaw);
+  finish(cfg, &s, wall_yaw, joints, DirectionMode::kNone);
+  return s;
+}
+
 const char* toString(RecessKind k) {
   switch (k) {
     case RecessKind::kShelfBay: return "bay";

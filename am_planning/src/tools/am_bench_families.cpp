@@ -1,6 +1,7 @@
 // am_bench_families: the issue-12 scene-family benchmark (Release build).
 //   am_bench_families [--config-dir DIR] [--geb079 FILE.bt] [--scale K] [--family NAME] [--json OUT]
-//                     [--max-time S] [--min-search-clearance M] [--verbose] [--write-scenarios DIR]
+//                     [--max-time S] [--min-search-clearance M] [--resolution M] [--verbose]
+//                     [--write-scenarios DIR]
 // (--min-search-clearance 0.4 searches at the configured inflation radius only: the behaviour
 // before the search-clearance ladder.)
 // Seeded generators (am_planning/scenes/scene_families.h) build instances that are feasible by
@@ -11,7 +12,8 @@
 // re-verified against the exact geometry (hull vs boxes, or vs occupied voxels for .bt maps)
 // every 10 ms (auditTrajectory). Prints one table (per family and envelope: instances, success %, failures by
 // status, median/p95 total ms, median T, the smallest clearance, unsafe successes) and writes
-// it as JSON (--json). Size: --scale 1 = 137 instances (two envelopes each), a few minutes.
+// it as JSON (--json). Size: --scale 1 = 201 instances (two envelopes each; 64 of
+// them the yawed windows of issue 19, which do not grow with the scale), a few minutes.
 #include <unistd.h>
 
 #include <algorithm>
@@ -94,6 +96,7 @@ struct Options {
   int scale{1};
   double max_time{0.0};
   double min_clearance{0.0};  // PlannerConfig::min_search_clearance (0: from the robot)
+  double resolution{0.1};     // m, FamilyConfig::resolution: the map resolution of the box families
   bool verbose{false};
   std::string scenario_dir;  // --write-scenarios DIR: each instance as DIR/<family>_<seed>.yaml, no planning
 
@@ -116,12 +119,14 @@ bool parseOptions(int argc, char** argv, Options* o) {
     else if (a == "--json" && has) o->json_out = argv[++i];
     else if (a == "--max-time" && has) o->max_time = std::atof(argv[++i]);
     else if (a == "--min-search-clearance" && has) o->min_clearance = std::atof(argv[++i]);
+    else if (a == "--resolution" && has) o->resolution = std::atof(argv[++i]);
     else if (a == "--write-scenarios" && has) o->scenario_dir = argv[++i];
     else if (a == "--verbose") o->verbose = true;
     else {
       std::fprintf(stderr,
                    "usage: am_bench_families [--config-dir DIR] [--geb079 FILE.bt] [--scale K] [--family NAME] "
-                   "[--json OUT] [--max-time S] [--min-search-clearance M] [--verbose] [--write-scenarios DIR]\n");
+                   "[--json OUT] [--max-time S] [--min-search-clearance M] [--resolution M] [--verbose] "
+                   "[--write-scenarios DIR]\n");
       return false;
     }
   }
@@ -160,6 +165,10 @@ class SceneList {
       for (int i = 0; i < 10 * scale; ++i) scenes_.push_back(fam::makePillars(fc_, seed_++, 0.1 + 0.4 * (i % 10) / 9.0));
     if (o_.want("slalom"))
       for (int i = 0; i < 15 * scale; ++i) scenes_.push_back(fam::makeSlalom(fc_, seed_++, 1 + i % 15));
+    // Issue 19: every opening at every wall yaw k pi/16 (no seeds: the grid is the family).
+    if (o_.want("window_yawed"))
+      for (const double width : {0.8, 0.9, 1.0, 1.2})
+        for (int k = 0; k < 16; ++k) scenes_.push_back(fam::makeYawedWindow(fc_, width, k * M_PI / 16.0));
   }
 
   // geb079.bt routes, anchored in the central hallway at flight height (the map also holds
@@ -227,6 +236,7 @@ class SceneList {
 bool makeScenes(const Options& o, fam::FamilyConfig* fc, std::vector<fam::SceneInstance>* scenes) {
   try {
     fc->robot = io::loadRobotConfig(o.config_dir + "/robot.yaml");
+    fc->resolution = o.resolution;
     *scenes = SceneList(o, *fc).make();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "am_bench_families: %s\n", e.what());

@@ -26,11 +26,13 @@ using am_planning::test::familyConfig;
 
 /// The generator's promise, checked independently: the level hull along the known motion is
 /// clear of the obstacles (grown by the clearance; for boxes also by one voxel), and the
-/// request starts at the motion's start and asks for the EE where its end puts it.
-void expectFeasibleByConstruction(const fam::FamilyConfig& fc, const fam::SceneInstance& s) {
+/// request starts at the motion's start and asks for the EE where its end puts it. `clearance`
+/// (m) when given replaces the families' promise (the yawed windows promise less).
+void expectFeasibleByConstruction(const fam::FamilyConfig& fc, const fam::SceneInstance& s, double clearance = -1.0) {
   ASSERT_GE(s.witness.size(), 2u);
   ASSERT_TRUE(s.occupancy);
-  const double clr = fc.clearance + (s.map.boxes.empty() ? 0.0 : s.map.resolution);
+  const double clr =
+      clearance >= 0.0 ? clearance : fc.clearance + (s.map.boxes.empty() ? 0.0 : s.map.resolution);
   const StartState& st = s.request.start;
   const Eigen::Matrix3d R = Eigen::AngleAxisd(st.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   for (size_t k = 0; k + 1 < s.witness.size(); ++k)
@@ -118,6 +120,26 @@ TEST(SceneFamilies, GeneratorsAreFeasibleByConstructionAndSeeded) {
 TEST(SceneFamilies, WindowsAreFlownThrough) {
   const fam::FamilyConfig fc = familyConfig();
   for (uint32_t seed : {11u, 12u, 13u}) expectPlannedSafely(fc, fam::makeWindow(fc, seed, (seed - 11) / 2.0));
+}
+
+TEST(SceneFamilies, YawedWindowsAreFlownThrough) {
+  // Issue 19's family: the level hull (0.69 m across the rotors) straight through the middle
+  // of the window, clear of the true wall by 5 cm (a 0.8 m window leaves 5.5 cm a side).
+  // Planned here: the 1.0 m window at wall yaws 0, 3 pi/16, 5 pi/16 and pi/2, and the 0.8 m one
+  // at yaw 0 (every cell edge on the wall). Issue 19's target, every window of 0.8 m and wider
+  // at every yaw k pi/16, is measured by am_bench_families --family window_yawed.
+  const fam::FamilyConfig fc = familyConfig();
+  for (const int k : {0, 3, 5, 8}) {
+    const fam::SceneInstance s = fam::makeYawedWindow(fc, 1.0, k * M_PI / 16.0);
+    expectFeasibleByConstruction(fc, s, 0.05);
+    EXPECT_NEAR(s.request.start.yaw, k * M_PI / 16.0, 1e-12);
+    expectPlannedSafely(fc, s);
+  }
+  const fam::SceneInstance narrow = fam::makeYawedWindow(fc, 0.8, 0.0);
+  expectFeasibleByConstruction(fc, narrow, 0.05);
+  expectPlannedSafely(fc, narrow);
+  // An opening the level hull does not pass is not made.
+  EXPECT_THROW(fam::makeYawedWindow(fc, 0.7, 0.0), std::runtime_error);
 }
 
 TEST(SceneFamilies, RecessGoalsAreReachedWithFixedAndRangeDirections) {

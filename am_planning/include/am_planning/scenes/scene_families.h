@@ -61,6 +61,15 @@ struct FamilyConfig {
 /// yaw with `clearance` + one voxel each side (likewise h); random wall position and yaw.
 /// `sweep` in [0, 1] picks the size along that range (0: 1.2 m, 1: the smallest). No direction.
 SceneInstance makeWindow(const FamilyConfig& cfg, uint32_t seed, double sweep);
+/// Issue 19's yawed window: a 0.3 m wall with a `width` x 0.8 m window (centre 1.2 m up), the
+/// wall turned by `wall_yaw` (rad) about the window's centre above the origin; the robot
+/// starts at rest 1.5 m before the wall facing it, arm carried, and the EE goal lies 1.6 m
+/// behind it. The known motion is the level hull flown straight through the middle of the
+/// window, clear of the true boxes by `clearance` (m; at most half the room the opening
+/// leaves beside the hull minus 5 mm; an opening that leaves less than 1 cm throws
+/// std::runtime_error): unlike the other families NOT by one voxel more, because the voxels
+/// a yawed wall marks are what this family measures. No direction.
+SceneInstance makeYawedWindow(const FamilyConfig& cfg, double width, double wall_yaw);
 /// Kinds of recess an EE goal lies in.
 enum class RecessKind {
   kShelfBay,    ///< a bay in a block, random 0.45-0.9 x 0.3-0.6 x 0.3-0.6 m, EE 0-0.2 m inside
