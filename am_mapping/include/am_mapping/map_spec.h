@@ -26,6 +26,12 @@ struct BoxObstacle {
   bool overlapsAlignedBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double depth = 1e-9) const;
   /// Half extents (m) of the world-axis-aligned bounding box of the (rotated) box.
   Eigen::Vector3d alignedHalfExtents() const;
+  /// The point of the (rotated) box nearest to p (p itself inside).
+  Eigen::Vector3d closestPoint(const Eigen::Vector3d& p) const;
+  /// The eight corners (m, map frame) of the (rotated) box.
+  std::vector<Eigen::Vector3d> corners() const;
+  /// The outward unit normals of its six faces (map frame).
+  std::vector<Eigen::Vector3d> faceNormals() const;
 };
 
 /// The cells k (global index, cell k spans [k res, (k + 1) res)) that overlap the interval

@@ -75,6 +75,13 @@ class OccupancyMap {
   /// The exact obstacle geometry rasterised into this map by addBox (scenario boxes), in
   /// insertion order; empty for maps from clouds or .bt files. Planners audit against it.
   const std::vector<BoxObstacle>& boxes() const { return boxes_; }
+  /// True when boxes() is the whole obstacle geometry: every occupied voxel was marked by
+  /// addBox (no .bt file, no cloud inserted, no unknown space marked). Planners then work
+  /// against the boxes themselves (issue 19: a corridor face may lie on a wall, an opening
+  /// keeps its true width) and the voxels are only their conservative picture. False as soon
+  /// as anything else wrote the tree: a mixed map (boxes plus sensed or loaded voxels) is
+  /// handled as voxels throughout, its boxes still audited exactly. An empty map is exact.
+  bool exactGeometry() const { return !voxels_beyond_boxes_; }
   /// Ray-cast insertion of points (map frame) seen from sensor_origin (map frame): the tree
   /// OcTree::insertPointCloud(centroids, origin, max_range) gives for the voxel-grid filter's
   /// centroids, node by node (src/core/occupancy_map_insert.cpp).
@@ -130,6 +137,7 @@ class OccupancyMap {
   std::unique_ptr<octomap::OcTree> tree_;
   Eigen::Vector3d bounds_min_, bounds_max_;
   std::vector<BoxObstacle> boxes_;
+  bool voxels_beyond_boxes_{false};  ///< see exactGeometry(); set by every writer but addBox
   uint64_t revision_{0};
   void touch();  // new revision after a change; every writer of tree_ must call it (the caches
                  // and insertCloud's clamp shadow are trusted per revision)

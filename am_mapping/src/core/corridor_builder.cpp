@@ -81,6 +81,9 @@ struct CorridorBuilder::Cache {
   std::shared_ptr<const FreeComponents> components;  ///< of `inflated`
   std::shared_ptr<const JpsGrid> jps;                ///< `inflated`, prepared for jpsSearch
   std::shared_ptr<const JpsGrid> coarse;  ///< coarsenFree(inflated), when the search is guided
+  /// The map's boxes when its geometry is exact (OccupancyMap::exactGeometry): the search is
+  /// inflated from them and the polyhedra are cut against them; null otherwise (voxels).
+  std::shared_ptr<const std::vector<BoxObstacle>> boxes;
 };
 
 namespace {
@@ -88,6 +91,18 @@ constexpr int64_t kGuidedMinCells = 1000000;  // smaller grids: the exact search
 
 /// m; how far inside a grown polyhedron (before its shrink) every seed must stay.
 double keepMargin(const CorridorConfig& config) { return config.shrink_distance + 1e-4; }
+
+/// One polyhedron around a-b holding `keep`: cut against the exact boxes when given, else
+/// against the surface voxels; empty reason on success.
+std::string growOne(const CorridorConfig& cfg, const OccupancyMap& map, const VoxelGrid& surface,
+                    const std::vector<BoxObstacle>* boxes, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                    const std::vector<Eigen::Vector3d>& keep, Polyhedron* poly) {
+  if (boxes)
+    return detail::growPolyhedronAgainstBoxes(*boxes, map.boundsMin(), map.boundsMax(), a, b, keep,
+                                              cfg.local_box_half_size, keepMargin(cfg), poly);
+  return detail::growPolyhedron(surface, map.boundsMin(), map.boundsMax(), a, b, keep, cfg.local_box_half_size,
+                                keepMargin(cfg), poly);
+}
 }  // namespace
 
 CorridorBuilder::CorridorBuilder(const CorridorConfig& config) : config_(config), cache_(std::make_shared<Cache>()) {
@@ -227,6 +242,7 @@ bool omplSearch(const VoxelGrid& g, const Eigen::Vector3d& s, const Eigen::Vecto
 // revision meanwhile replaces the cached ones).
 struct Grids {
   std::shared_ptr<const VoxelGrid> occ, infl, surf;
+  std::shared_ptr<const std::vector<BoxObstacle>> boxes;  ///< exact geometry, or null
   std::shared_ptr<const FreeComponents> comps;
   std::shared_ptr<const JpsGrid> jgrid, coarse;
 };
@@ -350,9 +366,10 @@ std::vector<Eigen::Vector3d> corridorPath(const VoxelGrid& infl, const std::vect
 // polyhedron holds its shape at the segment's end too.
 class Decomposition {
  public:
+  /// `boxes`: the exact geometry the polyhedra are cut against, or null (the surface voxels).
   Decomposition(const CorridorConfig& cfg, const OccupancyMap& map, const VoxelGrid& surface,
-                const CorridorRequest& req, CorridorResult* res)
-      : cfg_(cfg), map_(map), surface_(surface), req_(req), res_(res) {}
+                const std::vector<BoxObstacle>* boxes, const CorridorRequest& req, CorridorResult* res)
+      : cfg_(cfg), map_(map), surface_(surface), boxes_(boxes), req_(req), res_(res) {}
   /// Grows the polyhedra along `path` into res->polyhedra; empty on success, else why a
   /// segment got none.
   std::string alongPath(const std::vector<Eigen::Vector3d>& path);
@@ -373,6 +390,7 @@ class Decomposition {
   const CorridorConfig& cfg_;
   const OccupancyMap& map_;
   const VoxelGrid& surface_;
+  const std::vector<BoxObstacle>* boxes_;
   const CorridorRequest& req_;
   CorridorResult* res_;
   std::vector<Eigen::Vector3d> entry_;  ///< per polyhedron: the path point it shares with the previous one
@@ -388,8 +406,7 @@ void Decomposition::shapeAt(int shape, const Eigen::Vector3d& x, std::vector<Eig
 std::string Decomposition::grow(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                 const std::vector<Eigen::Vector3d>& keep, const Eigen::Vector3d& shared, int shape) {
   Polyhedron poly;
-  const std::string why = detail::growPolyhedron(surface_, map_.boundsMin(), map_.boundsMax(), a, b, keep,
-                                                 cfg_.local_box_half_size, keepMargin(cfg_), &poly);
+  const std::string why = growOne(cfg_, map_, surface_, boxes_, a, b, keep, &poly);
   if (!why.empty()) return why;
   if (cfg_.shrink_distance > 0.0) poly.b.array() -= cfg_.shrink_distance;
   res_->polyhedra.push_back(std::move(poly));
@@ -484,10 +501,10 @@ std::string Decomposition::certify() const {
 
 // Decomposes res->path into the corridor and certifies it: kSuccess, or kDecompositionFailed
 // with the reason.
-void decompose(const CorridorConfig& cfg, const OccupancyMap& map, const VoxelGrid& surface, const CorridorRequest& req,
-               CorridorResult* res) {
+void decompose(const CorridorConfig& cfg, const OccupancyMap& map, const VoxelGrid& surface,
+               const std::vector<BoxObstacle>* boxes, const CorridorRequest& req, CorridorResult* res) {
   const auto t1 = Clock::now();
-  Decomposition decomposition(cfg, map, surface, req, res);
+  Decomposition decomposition(cfg, map, surface, boxes, req, res);
   std::string why = decomposition.alongPath(res->path);
   if (!why.empty()) {
     res->decomposition_time_ms = msSince(t1);
@@ -513,7 +530,10 @@ void decompose(const CorridorConfig& cfg, const OccupancyMap& map, const VoxelGr
 void CorridorBuilder::refresh(Cache& cache, const OccupancyMap& map, double inflation_radius, int coarse_factor) {
   if (cache.occupied && cache.revision == map.revision()) return;
   cache.occupied = map.occupancyGrid();
-  cache.inflated = std::make_shared<VoxelGrid>(inflate(*cache.occupied, inflation_radius));
+  cache.boxes = map.exactGeometry() ? std::make_shared<const std::vector<BoxObstacle>>(map.boxes()) : nullptr;
+  cache.inflated = std::make_shared<VoxelGrid>(cache.boxes
+                                                   ? detail::inflateBoxes(*cache.occupied, *cache.boxes, inflation_radius)
+                                                   : inflate(*cache.occupied, inflation_radius));
   cache.surface = std::make_shared<VoxelGrid>(surfaceCells(*cache.occupied));
   cache.components = std::make_shared<FreeComponents>(*cache.inflated);
   cache.jps = std::make_shared<JpsGrid>(*cache.inflated);
@@ -531,14 +551,15 @@ void CorridorBuilder::prepare(const OccupancyMap& map) const {
 std::string CorridorBuilder::holdsAround(const OccupancyMap& map, const Eigen::Vector3d& point,
                                          const std::vector<Eigen::Vector3d>& keep) const {
   std::shared_ptr<const VoxelGrid> surface;
+  std::shared_ptr<const std::vector<BoxObstacle>> boxes;
   {
     std::lock_guard<std::mutex> lock(cache_->mutex);
     refresh(*cache_, map, config_.inflation_radius, config_.jps_coarse_factor);
     surface = cache_->surface;
+    boxes = cache_->boxes;
   }
   Polyhedron poly;
-  return detail::growPolyhedron(*surface, map.boundsMin(), map.boundsMax(), point, point, keep,
-                                config_.local_box_half_size, keepMargin(config_), &poly);
+  return growOne(config_, map, *surface, boxes.get(), point, point, keep, &poly);
 }
 
 CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorRequest& req) const {
@@ -556,6 +577,7 @@ CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorReq
     g.comps = cache_->components;
     g.jgrid = cache_->jps;
     g.coarse = cache_->coarse;
+    g.boxes = cache_->boxes;
   }
 
   SearchEnds ends;
@@ -569,7 +591,7 @@ CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorReq
   res.search_time_ms = msSince(t0);
   if (!found) return res;
 
-  decompose(config_, map, *g.surf, req, &res);
+  decompose(config_, map, *g.surf, g.boxes.get(), req, &res);
   return res;
 }
 

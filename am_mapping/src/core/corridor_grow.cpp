@@ -12,8 +12,6 @@
 
 namespace am_mapping::detail {
 
-namespace {
-
 Eigen::Vector3d closestOnSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& q) {
   const Eigen::Vector3d ab = b - a;
   const double l2 = ab.squaredNorm();
@@ -21,8 +19,6 @@ Eigen::Vector3d closestOnSegment(const Eigen::Vector3d& a, const Eigen::Vector3d
   return a + ab * std::clamp((q - a).dot(ab) / l2, 0.0, 1.0);
 }
 
-// Closest point of conv(pts) to q (Frank-Wolfe with exact line search; the result only
-// steers a plane normal, the plane itself is then checked exactly).
 Eigen::Vector3d closestOnHull(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& q) {
   Eigen::Vector3d x = pts[0];
   for (const auto& p : pts)
@@ -41,6 +37,34 @@ Eigen::Vector3d closestOnHull(const std::vector<Eigen::Vector3d>& pts, const Eig
   return x;
 }
 
+void localBox(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const std::vector<Eigen::Vector3d>& keep,
+              double box_half, const Eigen::Vector3d& bmin, const Eigen::Vector3d& bmax, Eigen::Vector3d* lo,
+              Eigen::Vector3d* hi) {
+  *lo = a.cwiseMin(b);
+  *hi = a.cwiseMax(b);
+  for (const auto& k : keep) {
+    *lo = lo->cwiseMin(k);
+    *hi = hi->cwiseMax(k);
+  }
+  *lo = (lo->array() - box_half).matrix().cwiseMax(bmin);
+  *hi = (hi->array() + box_half).matrix().cwiseMin(bmax);
+}
+
+std::string startGrowing(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const std::vector<Eigen::Vector3d>& keep,
+                         double box_half, const Eigen::Vector3d& bmin, const Eigen::Vector3d& bmax, double keep_margin,
+                         GrowStart* g) {
+  g->seeds = {a, b};
+  g->seeds.insert(g->seeds.end(), keep.begin(), keep.end());
+  localBox(a, b, keep, box_half, bmin, bmax, &g->lo, &g->hi);
+  g->poly = Polyhedron::fromBox(g->lo, g->hi);
+  for (const auto& s : g->seeds)
+    if (!g->poly.contains(s, keep_margin))
+      return "point " + fmt(s) + " lies outside the map bounds (or within the shrink distance of them)";
+  return "";
+}
+
+namespace {
+
 struct Voxel {
   double d2;  ///< squared distance of the centre to the segment
   Eigen::Vector3d c;
@@ -54,21 +78,6 @@ struct Core {
   const std::vector<Eigen::Vector3d>& seeds;
   double keep_margin;
 };
-
-// The box the polyhedron is clipped to: box_half around the segment and the keep points,
-// within the map bounds.
-void localBox(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const std::vector<Eigen::Vector3d>& keep,
-              double box_half, const Eigen::Vector3d& bmin, const Eigen::Vector3d& bmax, Eigen::Vector3d* lo,
-              Eigen::Vector3d* hi) {
-  *lo = a.cwiseMin(b);
-  *hi = a.cwiseMax(b);
-  for (const auto& k : keep) {
-    *lo = lo->cwiseMin(k);
-    *hi = hi->cwiseMax(k);
-  }
-  *lo = (lo->array() - box_half).matrix().cwiseMax(bmin);
-  *hi = (hi->array() + box_half).matrix().cwiseMin(bmax);
-}
 
 // The surface voxels (cubes of half-size h) whose cells reach into the box [lo, hi].
 std::vector<Voxel> voxelsInBox(const VoxelGrid& surface, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double h,
@@ -165,13 +174,12 @@ std::string cutOffNearestFirst(const Core& core, double h, std::vector<Voxel>* v
 std::string growPolyhedron(const VoxelGrid& surface, const Eigen::Vector3d& bmin, const Eigen::Vector3d& bmax,
                            const Eigen::Vector3d& a, const Eigen::Vector3d& b, const std::vector<Eigen::Vector3d>& keep,
                            double box_half, double keep_margin, Polyhedron* out) {
-  std::vector<Eigen::Vector3d> seeds = {a, b};
-  seeds.insert(seeds.end(), keep.begin(), keep.end());
-  Eigen::Vector3d lo, hi;
-  localBox(a, b, keep, box_half, bmin, bmax, &lo, &hi);
-  Polyhedron poly = Polyhedron::fromBox(lo, hi);
-  for (const auto& s : seeds)
-    if (!poly.contains(s, keep_margin)) return "point " + fmt(s) + " lies outside the map bounds (or within the shrink distance of them)";
+  GrowStart g;
+  const std::string outside = startGrowing(a, b, keep, box_half, bmin, bmax, keep_margin, &g);
+  if (!outside.empty()) return outside;
+  const std::vector<Eigen::Vector3d>& seeds = g.seeds;
+  const Eigen::Vector3d &lo = g.lo, &hi = g.hi;
+  Polyhedron& poly = g.poly;
 
   const double h = 0.5 * surface.resolution;
   std::vector<Voxel> voxels = voxelsInBox(surface, lo, hi, h, a, b);

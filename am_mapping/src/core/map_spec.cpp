@@ -25,6 +25,34 @@ double BoxObstacle::distance(const Eigen::Vector3d& p) const {
   return (local.cwiseAbs() - half).cwiseMax(0.0).norm();
 }
 
+Eigen::Vector3d BoxObstacle::closestPoint(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d centre = 0.5 * (min + max);
+  const Eigen::Vector3d half = 0.5 * (max - min);
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const Eigen::Vector3d d = p - centre;
+  const Eigen::Vector3d local =
+      Eigen::Vector3d(c * d.x() + s * d.y(), -s * d.x() + c * d.y(), d.z()).cwiseMax(-half).cwiseMin(half);
+  return centre + Eigen::Vector3d(c * local.x() - s * local.y(), s * local.x() + c * local.y(), local.z());
+}
+
+std::vector<Eigen::Vector3d> BoxObstacle::corners() const {
+  const Eigen::Vector3d centre = 0.5 * (min + max);
+  const Eigen::Vector3d half = 0.5 * (max - min);
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  std::vector<Eigen::Vector3d> out;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d l((k & 1) ? half.x() : -half.x(), (k & 2) ? half.y() : -half.y(), (k & 4) ? half.z() : -half.z());
+    out.push_back(centre + Eigen::Vector3d(c * l.x() - s * l.y(), s * l.x() + c * l.y(), l.z()));
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector3d> BoxObstacle::faceNormals() const {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const Eigen::Vector3d ux(c, s, 0.0), uy(-s, c, 0.0), uz = Eigen::Vector3d::UnitZ();
+  return {ux, -ux, uy, -uy, uz, -uz};
+}
+
 Eigen::Vector3d BoxObstacle::alignedHalfExtents() const {
   const Eigen::Vector3d half = 0.5 * (max - min);
   const double c = std::abs(std::cos(yaw)), s = std::abs(std::sin(yaw));

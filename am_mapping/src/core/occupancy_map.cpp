@@ -35,6 +35,7 @@ OccupancyMap::OccupancyMap(const OccupancyMap& other)
       bounds_min_(other.bounds_min_),
       bounds_max_(other.bounds_max_),
       boxes_(other.boxes_),
+      voxels_beyond_boxes_(other.voxels_beyond_boxes_),
       revision_(other.revision_) {
   std::lock_guard<std::mutex> lock(other.cache_mutex_);
   grid_cache_ = other.grid_cache_;
@@ -84,6 +85,7 @@ std::unique_ptr<OccupancyMap> OccupancyMap::fromSpec(const MapSpec& spec) {
           }
     }
     map->tree_->updateInnerOccupancy();
+    map->voxels_beyond_boxes_ = true;
     map->touch();
     if (spec.unknown_occupied) map->markUnknownOccupied(ft);
   }
@@ -102,6 +104,7 @@ std::unique_ptr<OccupancyMap> OccupancyMap::loadBt(const std::string& path) {
   auto map = std::make_unique<OccupancyMap>(Eigen::Vector3d(x0, y0, z0), Eigen::Vector3d(x1, y1, z1),
                                             tree->getResolution());
   map->tree_ = std::move(tree);
+  map->voxels_beyond_boxes_ = true;
   map->touch();
   return map;
 }
@@ -250,6 +253,7 @@ void OccupancyMap::addBox(const BoxObstacle& box) {
 void OccupancyMap::clear() {
   tree_->clear();
   boxes_.clear();
+  voxels_beyond_boxes_ = false;
   touch();
 }
 

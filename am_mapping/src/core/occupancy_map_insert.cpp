@@ -288,6 +288,7 @@ void OccupancyMap::insertCloud(const std::vector<Eigen::Vector3d>& points, const
     }
     setTileCell(rec, unsigned(s.codes[i] >> 1) & (kTileCells - 1), shadow.stateOf(s.values[i]));
   }
+  voxels_beyond_boxes_ = true;
   touch();
   shadow.markSynced(revision_, tree_->size());
 }

@@ -31,6 +31,7 @@ std::unique_ptr<OccupancyMap> OccupancyMap::fromOctreeBytes(const std::vector<ui
   if (!tree->readBinary(in)) throw std::invalid_argument("map snapshot: OctoMap cannot read the octree bytes");
   auto map = std::make_unique<OccupancyMap>(bounds_min, bounds_max, tree->getResolution());  // checks the bounds
   map->tree_ = std::move(tree);
+  map->voxels_beyond_boxes_ = true;
   map->touch();
   return map;
 }

@@ -23,6 +23,7 @@ std::size_t OccupancyMap::markUnknownOccupied(const octomap::OcTree& observed) {
   for (const auto& key : unknown) tree_->setNodeValue(key, tree_->getClampingThresMaxLog(), true);
   if (!unknown.empty()) {
     tree_->updateInnerOccupancy();
+    voxels_beyond_boxes_ = true;
     touch();
   }
   return unknown.size();
@@ -45,6 +46,7 @@ std::size_t OccupancyMap::markUnknownOccupiedNear(const Eigen::Vector3d& centre,
   for (const auto& key : unknown) tree_->setNodeValue(key, tree_->getClampingThresMaxLog(), true);
   if (!unknown.empty()) {
     tree_->updateInnerOccupancy();
+    voxels_beyond_boxes_ = true;
     touch();
   }
   return unknown.size();

@@ -36,8 +36,22 @@ std::string checkCorridor(const OccupancyMap& map, const CorridorRequest& req, c
     for (int f = 0; f < p.numFaces(); ++f)
       if (std::abs(p.A.row(f).norm() - 1.0) > 1e-9) return "normal not unit";
     if (!p.contains(p.seed)) return "seed outside";
-    // No occupied voxel: its centre and 8 points near its corners are all outside.
-    for (const auto& c : occupied) {
+    // Exact geometry (the map's boxes are all of it): no point of a 5 x 5 x 5 lattice over each
+    // box, its corners and faces included, lies strictly inside a polyhedron.
+    for (const BoxObstacle& box : map.exactGeometry() ? map.boxes() : std::vector<BoxObstacle>{}) {
+      const std::vector<Eigen::Vector3d> corners = box.corners();
+      for (int k = 0; k < 125; ++k) {
+        const double u = (k % 5) / 4.0, v = (k / 5 % 5) / 4.0, w = (k / 25) / 4.0;
+        const Eigen::Vector3d x0 = corners[0] + u * (corners[1] - corners[0]), x1 = corners[2] + u * (corners[3] - corners[2]);
+        const Eigen::Vector3d y0 = x0 + v * (x1 - x0);
+        const Eigen::Vector3d x2 = corners[4] + u * (corners[5] - corners[4]), x3 = corners[6] + u * (corners[7] - corners[6]);
+        const Eigen::Vector3d y1 = x2 + v * (x3 - x2);
+        if (p.maxViolation(y0 + w * (y1 - y0)) < -1e-9) return "polyhedron " + std::to_string(i) + " reaches into a box";
+      }
+    }
+    // No occupied voxel: its centre and 8 points near its corners are all outside (the voxels
+    // of exact geometry are only its conservative picture).
+    for (const auto& c : map.exactGeometry() ? std::vector<Eigen::Vector3d>{} : occupied) {
       if (p.maxViolation(c) > 0.5 * std::sqrt(3.0) * map.resolution() + 1e-9) continue;  // far: cheap skip
       for (int k = 0; k < 9; ++k) {
         Eigen::Vector3d q = c;
@@ -274,26 +288,37 @@ TEST(CorridorBuilder, EachFailureStatus) {
 TEST(CorridorBuilder, HoldsAroundAgreesWithTheDecomposition) {
   // S1's wall spans x 0 .. 0.6. A level hull in front of it (its end effector 0.448 m ahead of
   // the body) as goal keep points: 4.4 cm short of the wall it is held, with the end effector
-  // 0.8 cm into the wall's first voxel it is not, and build() says the same for that goal.
-  const auto map = OccupancyMap::fromSpec(s1Spec());
-  const CorridorBuilder builder{CorridorConfig()};
+  // 0.8 cm into the wall (and its first voxel) it is not, and build() says the same for that
+  // goal: against the box itself (the map is exact) and against its voxels (the same voxels
+  // in a map rebuilt from its octree, which is not exact).
+  const auto exact = OccupancyMap::fromSpec(s1Spec());
+  const auto voxels = OccupancyMap::fromOctreeBytes(exact->octreeBytes(), exact->boundsMin(), exact->boundsMax());
+  ASSERT_TRUE(exact->exactGeometry());
+  ASSERT_FALSE(voxels->exactGeometry());
   const Eigen::Vector3d start(-1.5, 0.0, 0.8);
-  for (const double body_x : {-0.49, -0.44}) {
-    const Eigen::Vector3d body(body_x, 0.0, 0.8);
-    const std::string held = builder.holdsAround(*map, body, hullAt(body));
-    CorridorRequest req;
-    req.start = start;
-    req.goal = body;
-    req.goal_keep_points = hullAt(body);
-    const CorridorResult r = builder.build(*map, req);
-    if (body_x < -0.45) {
-      EXPECT_EQ(held, "") << body_x;
-      EXPECT_TRUE(r.ok()) << r.reason;
-    } else {
-      EXPECT_NE(held.find("cannot be separated from the occupied voxel"), std::string::npos) << held;
-      EXPECT_EQ(r.status, CorridorStatus::kDecompositionFailed) << r.reason;
+  for (const OccupancyMap* map : {exact.get(), voxels.get()}) {
+    const CorridorBuilder builder{CorridorConfig()};
+    for (const double body_x : {-0.49, -0.44}) {
+      const Eigen::Vector3d body(body_x, 0.0, 0.8);
+      const std::string held = builder.holdsAround(*map, body, hullAt(body));
+      CorridorRequest req;
+      req.start = start;
+      req.goal = body;
+      req.goal_keep_points = hullAt(body);
+      const CorridorResult r = builder.build(*map, req);
+      if (body_x < -0.45) {
+        EXPECT_EQ(held, "") << body_x;
+        EXPECT_TRUE(r.ok()) << r.reason;
+      } else {
+        const char* what = map->exactGeometry() ? "cannot be separated from the obstacle box"
+                                                : "cannot be separated from the occupied voxel";
+        EXPECT_NE(held.find(what), std::string::npos) << held;
+        EXPECT_EQ(r.status, CorridorStatus::kDecompositionFailed) << r.reason;
+      }
     }
   }
+  const auto map = OccupancyMap::fromSpec(s1Spec());
+  const CorridorBuilder builder{CorridorConfig()};
   // Keep points beyond the map bounds are refused with the point.
   EXPECT_NE(builder.holdsAround(*map, start, {Eigen::Vector3d(-3.0, 0.0, 0.8)}).find("outside the map bounds"),
             std::string::npos);

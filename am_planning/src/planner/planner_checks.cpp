@@ -114,7 +114,8 @@ PlanStatus PlanRun::checkInputs(std::string* why) const {
     std::vector<Eigen::Vector3d> hull0;
     for (const auto& v : robotHullVerticesBody(robot_, st.joints)) hull0.push_back(st.position + R0 * v);
     Eigen::Vector3d hit;
-    const double sep0 = hullMapSeparation(hull0, map_, 1e-9, &hit);
+    // (Exact geometry: the boxes below are the truth, their voxels only its conservative picture.)
+    const double sep0 = map_.exactGeometry() ? 1.0 : hullMapSeparation(hull0, map_, 1e-9, &hit);
     if (sep0 < 0.0) {
       std::ostringstream w;
       w.precision(3);
@@ -125,13 +126,13 @@ PlanStatus PlanRun::checkInputs(std::string* why) const {
       if (hullBoxSeparation(hull0, b) < 0.0)
         return refuse(PlanStatus::kStartInCollision, "robot hull at the start meets the obstacle box " + vecStr(b.min) + " .. " +
                                                          vecStr(b.max));
-    if (cfg_.envelope == Envelope::kSphere && map_.distanceToObstacle(st.position, cfg_.sphere_radius + 0.5) < cfg_.sphere_radius)
+    if (cfg_.envelope == Envelope::kSphere && obstacleDistance(map_, st.position, cfg_.sphere_radius + 0.5) < cfg_.sphere_radius)
       return refuse(PlanStatus::kStartInCollision, "the sphere envelope (radius " + std::to_string(cfg_.sphere_radius) +
                                                        " m) at the start meets an obstacle");
   }
   if (!map_.inBounds(req_.goal.position))
     return refuse(PlanStatus::kGoalOutOfWorkspace, "end-effector goal " + vecStr(req_.goal.position) + " is outside the map");
-  if (map_.isOccupied(req_.goal.position))
+  if (occupiedAt(map_, req_.goal.position))
     return refuse(PlanStatus::kGoalInCollision, "end-effector goal " + vecStr(req_.goal.position) + " is inside an obstacle");
   return PlanStatus::kSuccess;
 }

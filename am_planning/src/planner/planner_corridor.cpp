@@ -4,6 +4,7 @@
 // to a plan status, and the interior waypoints inside the overlaps of consecutive polyhedra.
 #include <nlopt.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <vector>
@@ -91,12 +92,13 @@ std::vector<Eigen::Vector3d> preApproachPoints(const RobotConfig& robot, const a
   const double res = map.resolution();
   for (double len : {0.6, 0.4, 0.25}) {
     bool free = true;
-    for (double d = 0.0; d <= len + 1e-9 && free; d += 0.5 * res)
-      for (const auto& p : hullProbePoints(robot, body - d * a, R, theta, 0.5 * res))
-        if (!map.inBounds(p) || map.isOccupied(p)) {
-          free = false;
-          break;
-        }
+    for (double d = 0.0; d <= len + 1e-9 && free; d += 0.5 * res) {
+      const std::vector<Eigen::Vector3d> vertices = robotHullVerticesBody(robot, theta);
+      Eigen::Vector3d hit;
+      free = std::all_of(vertices.begin(), vertices.end(),
+                         [&](const Eigen::Vector3d& v) { return map.inBounds(body - d * a + R * v); }) &&
+             !hullMeetsObstacle(map, robot, body - d * a, R, theta, &hit);
+    }
     if (!free) continue;
     std::vector<Eigen::Vector3d> pts;
     for (const auto& v : robotHullVerticesBody(robot, theta)) pts.push_back(body - len * a + R * v);

@@ -62,7 +62,7 @@ bool PlanRun::endPoseClear(double yaw, const Eigen::Vector2d& th, double clearan
     }
   const double res = map_.resolution();
   if (cfg_.envelope == Envelope::kSphere) {
-    const double dist = map_.distanceToObstacle(x, cfg_.sphere_radius + 1.0);
+    const double dist = obstacleDistance(map_, x, cfg_.sphere_radius + 1.0);
     if (dist >= cfg_.sphere_radius + cfg_.safety_margin + res) return true;
     if (why) {
       std::ostringstream w;
@@ -74,16 +74,16 @@ bool PlanRun::endPoseClear(double yaw, const Eigen::Vector2d& th, double clearan
     return false;
   }
   // The hull must be free with room to spare: the last corridor polyhedron must hold it.
-  for (const auto& p : hullProbePoints(robot_, x, R, th, 0.5 * res))
-    if (map_.isOccupied(p)) {
-      if (why) *why = "the robot hull at " + vecStr(x) + " meets an occupied voxel near " + vecStr(p);
-      return false;
-    }
+  Eigen::Vector3d hit;
+  if (hullMeetsObstacle(map_, robot_, x, R, th, &hit)) {
+    if (why) *why = "the robot hull at " + vecStr(x) + " meets an obstacle near " + vecStr(hit);
+    return false;
+  }
   // Clearance for the corridor decomposition around the goal; the end effector itself sits
   // on the goal point (already checked free), which may be right at an obstacle surface.
   const std::vector<Eigen::Vector3d> vb = robotHullVerticesBody(robot_, th);
   for (size_t k = 0; k + 1 < vb.size(); ++k) {
-    const double dist = map_.distanceToObstacle(x + R * vb[k], 1.0);
+    const double dist = obstacleDistance(map_, x + R * vb[k], 1.0);
     if (dist < cfg_.safety_margin + clearance) {
       if (why) {
         std::ostringstream w;

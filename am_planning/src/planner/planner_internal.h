@@ -38,6 +38,18 @@ std::vector<Eigen::Vector3d> hullProbePoints(const RobotConfig& robot, const Eig
 /// "[x, y, z]" with three decimals, for the reasons (planner_checks.cpp).
 std::string vecStr(const Eigen::Vector3d& v);
 
+// Obstacle queries (planner_geometry.cpp): against the map's boxes when its geometry is exact
+// (OccupancyMap::exactGeometry), else against its occupied voxels.
+/// Whether p lies in an obstacle.
+bool occupiedAt(const am_mapping::OccupancyMap& map, const Eigen::Vector3d& p);
+/// Distance (m) from p to the nearest obstacle, capped at `cap`.
+double obstacleDistance(const am_mapping::OccupancyMap& map, const Eigen::Vector3d& p, double cap);
+/// Whether the hull at body position x, attitude R and joints theta meets an obstacle: exact
+/// geometry, the hull against each box (exact); voxels, a probe point (hullProbePoints, half a
+/// voxel apart) in an occupied voxel. *where gets a point of the contact.
+bool hullMeetsObstacle(const am_mapping::OccupancyMap& map, const RobotConfig& robot, const Eigen::Vector3d& x,
+                       const Eigen::Matrix3d& R, const Eigen::Vector2d& theta, Eigen::Vector3d* where);
+
 /// A candidate end configuration (hover at the goal).
 struct EndCandidate {
   double yaw, theta1, theta2;

@@ -1,5 +1,6 @@
 // Planner stage 5: the final audit. The exact audit of a solved trajectory against the true
-// geometry (boxes, occupied voxels; trajectory_audit.h) gates every success; a finding is
+// geometry (boxes, and occupied voxels unless the boxes are the map's whole geometry;
+// trajectory_audit.h) gates every success; a finding is
 // repaired by re-solving with a raised safety margin, at most twice.
 #include <algorithm>
 #include <string>
@@ -12,7 +13,9 @@ namespace am_planning::detail {
 std::string PlanRun::auditResult(const CoupledTrajectory& traj, TrajectoryAudit* audit) const {
   AuditGeometry geo;
   geo.boxes = map_.boxes();
-  geo.map = &map_;
+  // Exact geometry (issue 19): the boxes are the truth, their voxels only a conservative
+  // picture that a plan through an opening at an angle to the grid may cross.
+  geo.map = map_.exactGeometry() ? nullptr : &map_;
   *audit = auditTrajectory(robot_, cfg_.limits, req_, traj, geo, 0.01);
   return audit->firstViolation(cfg_.audit);
 }

@@ -19,15 +19,33 @@ Eigen::Matrix<double, 1, 5> toRest(double x0, double r0, double d0, double T) {
 
 }  // namespace
 
-MapCollision firstContact(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
-                          double resolution, const std::function<bool(const Eigen::Vector3d&)>& blocked, double dt,
-                          double margin) {
+namespace {
+
+/// The first sample of `traj` in [t_from, t_to] (every dt, and t_to) whose world hull `hits`
+/// (it returns true and sets *where).
+MapCollision firstHit(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to, double dt,
+                      const std::function<bool(const std::vector<Eigen::Vector3d>&, Eigen::Vector3d*)>& hits) {
   MapCollision out;
-  const double res = resolution;
   t_from = std::max(0.0, t_from);
   t_to = std::min(t_to, traj.duration());
   for (double t = t_from;; t = std::min(t + dt, t_to)) {
-    const std::vector<Eigen::Vector3d> hull = robotHullWorld(robot, traj.sample(robot, t));
+    if (hits(robotHullWorld(robot, traj.sample(robot, t)), &out.voxel)) {
+      out.collides = true;
+      out.t = t;
+      return out;
+    }
+    if (t >= t_to) break;
+  }
+  return out;
+}
+
+}  // namespace
+
+MapCollision firstContact(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
+                          double resolution, const std::function<bool(const Eigen::Vector3d&)>& blocked, double dt,
+                          double margin) {
+  const double res = resolution;
+  return firstHit(robot, traj, t_from, t_to, dt, [&](const std::vector<Eigen::Vector3d>& hull, Eigen::Vector3d* where) {
     Eigen::Vector3d lo = hull.front(), hi = hull.front();
     for (const auto& p : hull) {
       lo = lo.cwiseMin(p);
@@ -45,21 +63,30 @@ MapCollision firstContact(const RobotConfig& robot, const CoupledTrajectory& tra
           box.min = c.array() - (0.5 * res + margin);
           box.max = c.array() + (0.5 * res + margin);
           if (hullIntersectsBox(hull, box)) {
-            out.collides = true;
-            out.t = t;
-            out.voxel = c;
-            return out;
+            *where = c;
+            return true;
           }
         }
-    if (t >= t_to) break;
-  }
-  return out;
+    return false;
+  });
 }
 
 MapCollision firstMapCollision(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
                                const am_mapping::OccupancyMap& map, double dt, double margin) {
-  return firstContact(robot, traj, t_from, t_to, map.resolution(),
-                      [&map](const Eigen::Vector3d& c) { return map.isOccupied(c); }, dt, margin);
+  if (!map.exactGeometry())
+    return firstContact(robot, traj, t_from, t_to, map.resolution(),
+                        [&map](const Eigen::Vector3d& c) { return map.isOccupied(c); }, dt, margin);
+  // Exact geometry (issue 19): the boxes themselves, each grown by the margin.
+  return firstHit(robot, traj, t_from, t_to, dt, [&](const std::vector<Eigen::Vector3d>& hull, Eigen::Vector3d* where) {
+    for (am_mapping::BoxObstacle box : map.boxes()) {
+      box.min.array() -= margin;
+      box.max.array() += margin;
+      if (!hullIntersectsBox(hull, box)) continue;
+      *where = box.closestPoint(hull.front());
+      return true;
+    }
+    return false;
+  });
 }
 
 CoupledTrajectory brakingTrajectory(const CoupledState& s, const DynamicLimits& limits) {

@@ -81,7 +81,9 @@ SafetyVerdict judgePlan(const RobotConfig& robot, const PlannerConfig& config, c
   if (!v.success) return v;
   AuditGeometry geo;
   geo.boxes = world.map.boxes;
-  geo.map = &map;
+  // The boxes are the truth; their voxels too only where the map holds more than the boxes
+  // (the planner then works against the voxels as well, issue 19).
+  geo.map = map.exactGeometry() ? nullptr : &map;
   const TrajectoryAudit a = auditTrajectory(robot, config.limits, world.request, result.trajectory, geo, dt);
   v.min_box_separation_m = a.min_box_separation_m;
   v.min_voxel_separation_m = a.min_voxel_separation_m;

@@ -31,7 +31,14 @@ TEST(MapGuard, FindsTheFirstContactOfTheHullWithNewVoxels) {
   ASSERT_TRUE(c.collides);
   EXPECT_GE(front(c.t), -0.03 - 1e-9);
   EXPECT_LT(front(c.t - 0.02), -0.03);  // the sample before did not touch yet
-  EXPECT_NEAR(c.voxel.x(), 0.05, 1e-9);
+  EXPECT_NEAR(c.voxel.x(), -0.03, 1e-9);  // the map is exact: the wall's face, grown by the margin
+  // The same wall as voxels only (the map rebuilt from its octree is not exact): the same
+  // first contact, with the voxel it meets.
+  const auto voxels = am_mapping::OccupancyMap::fromOctreeBytes(map.octreeBytes(), map.boundsMin(), map.boundsMax());
+  const MapCollision cv = firstMapCollision(robot, traj, 0.0, 6.0, *voxels);
+  ASSERT_TRUE(cv.collides);
+  EXPECT_NEAR(cv.t, c.t, 1e-9);
+  EXPECT_NEAR(cv.voxel.x(), 0.05, 1e-9);
   // The part already flown is not checked: from after the wall, nothing.
   EXPECT_FALSE(firstMapCollision(robot, moveX(Eigen::Vector3d(0.6, 0, 1), 1.0, 3.0), 0.0, 3.0, map).collides);
   // A wall above the path is no contact.

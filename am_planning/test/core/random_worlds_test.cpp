@@ -181,7 +181,15 @@ TEST(AuditGate, RequiredClearanceIsMetOrNamed) {
   EXPECT_EQ(plain.stats.audit_repairs, 0);
   EXPECT_TRUE(plain.stats.audit.passed(cfg.audit));
   EXPECT_EQ(plain.stats.audit.boxes_checked, 1);
-  EXPECT_TRUE(plain.stats.audit.voxels_checked);
+  // The box is the map's whole geometry: the audit checks it, not its voxels (issue 19). The
+  // same voxels without the box (a map rebuilt from its octree) are audited as voxels.
+  EXPECT_FALSE(plain.stats.audit.voxels_checked);
+  const auto voxels = am_mapping::OccupancyMap::fromOctreeBytes(map->octreeBytes(), map->boundsMin(), map->boundsMax());
+  const PlanResult on_voxels = CoupledPlanner(robot, cfg).plan(req, *voxels);
+  ASSERT_TRUE(on_voxels.ok()) << on_voxels.reason;
+  EXPECT_TRUE(on_voxels.stats.audit.voxels_checked);
+  EXPECT_EQ(on_voxels.stats.audit.boxes_checked, 0);
+  EXPECT_GE(on_voxels.stats.audit.min_voxel_separation_m, 0.0);
   EXPECT_LT(plain.stats.audit.min_box_separation_m, 0.1);
   EXPECT_GE(plain.stats.audit.min_box_separation_m, 0.0);
 

@@ -53,8 +53,8 @@ TEST(WindowedSolve, LongSlalomIsOneContinuousAuditedTrajectory) {
     EXPECT_LT(largestJump(r.trajectory.yaw, 1), 1e-6);
     EXPECT_LT(largestJump(r.trajectory.joints, 1), 1e-6);
     AuditGeometry geo;
-    geo.boxes = s.map.boxes;
-    geo.map = s.occupancy.get();
+    geo.boxes = s.map.boxes;  // the truth (the map's voxels only picture them: issue 19)
+    ASSERT_TRUE(s.occupancy->exactGeometry());
     const TrajectoryAudit a = auditTrajectory(fc.robot, pc.limits, s.request, r.trajectory, geo, 0.005);
     EXPECT_TRUE(a.firstViolation(pc.audit).empty()) << a.firstViolation(pc.audit);
     EXPECT_EQ(a.box_collisions, 0);
