@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Stage families (issue 12): the scene-family benchmark, am_bench_families --scale 1: 201
+# Stage families (issue 12): the scene-family benchmark, am_bench_families --scale 1: 213
 # instances, each feasible by construction (12 windows, 64 yawed windows of issue 19 (0.8-1.2 m,
-# wall yaw k pi/16), 12 shelf-bay recesses, 8 + 8 + 8
+# wall yaw k pi/16), 12 recesses of issue 19 at their smallest with 3 cm to the true boxes, 12 shelf-bay recesses, 8 + 8 + 8
 # recesses the hull enters (deep bay, hole through a wall, under a table), 10 pillar
 # forests, 15 slaloms k=1..15, 24 geb079.bt routes with unknown space free and 24 drawn in
 # its observed free space with unknown space occupied, 8 + 8 routes on the paper's two maps),

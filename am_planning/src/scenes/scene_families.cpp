@@ -384,7 +384,8 @@ void setRecessDirection(bool range_direction, SceneInstance* s) {
 
 SceneInstance makeRecess(const FamilyConfig& cfg, uint32_t seed, bool range_direction, RecessKind kind, double sweep) {
   Rng rng(seed);
-  const double pad = 2.0 * (cfg.clearance + cfg.resolution) + 0.02;
+  const double slack = cfg.clearance + (cfg.voxel_slack ? cfg.resolution : 0.0);  // m, kept from the boxes
+  const double pad = 2.0 * slack + 0.02;
   for (int attempt = 0; attempt < cfg.max_attempts; ++attempt) {
     SceneInstance s = blank(recessFamily(kind), seed, cfg);
     RecessDraw d;
@@ -401,7 +402,7 @@ SceneInstance makeRecess(const FamilyConfig& cfg, uint32_t seed, bool range_dire
                  d.f.toWorld(body - Eigen::Vector3d(1.0, 0, 0)), d.f.toWorld(body)};
     ObstacleSet obs;
     obs.boxes = s.map.boxes;
-    if (!motionClear(cfg, s.witness, d.f.heading, d.joints, obs, cfg.clearance + cfg.resolution, s.map)) continue;
+    if (!motionClear(cfg, s.witness, d.f.heading, d.joints, obs, slack, s.map)) continue;
     s.label = d.rs.label;
     finish(cfg, &s, d.f.heading, d.joints, range_direction ? DirectionMode::kRange : DirectionMode::kFixed);
     setRecessDirection(range_direction, &s);

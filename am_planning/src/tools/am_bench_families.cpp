@@ -12,7 +12,7 @@
 // re-verified against the exact geometry (hull vs boxes, or vs occupied voxels for .bt maps)
 // every 10 ms (auditTrajectory). Prints one table (per family and envelope: instances, success %, failures by
 // status, median/p95 total ms, median T, the smallest clearance, unsafe successes) and writes
-// it as JSON (--json). Size: --scale 1 = 201 instances (two envelopes each; 64 of
+// it as JSON (--json). Size: --scale 1 = 213 instances (two envelopes each; 64 of
 // them the yawed windows of issue 19, which do not grow with the scale), a few minutes.
 #include <unistd.h>
 
@@ -161,6 +161,20 @@ class SceneList {
                                       std::make_pair(fam::RecessKind::kUnderTable, "recess_table")})
       for (int i = 0; i < 8 * scale; ++i, ++rseed)
         if (o_.want(name)) scenes_.push_back(fam::makeRecess(fc_, rseed, i % 2 == 1, kind, (i % 4) / 3.0));
+    // Issue 19: the smallest openings of those recesses with 3 cm from the true boxes, not a
+    // voxel more (the maps are exact geometry); the same seeds.
+    if (o_.want("recess_tight")) {
+      fam::FamilyConfig tight = fc_;
+      tight.clearance = 0.03;
+      tight.voxel_slack = false;
+      uint32_t tseed = 5000;
+      for (const fam::RecessKind kind : {fam::RecessKind::kDeepBay, fam::RecessKind::kWallHole, fam::RecessKind::kUnderTable})
+        for (int i = 0; i < 4 * scale; ++i, ++tseed) {
+          fam::SceneInstance s = fam::makeRecess(tight, tseed, i % 2 == 1, kind, 1.0);
+          s.family = "recess_tight";
+          scenes_.push_back(std::move(s));
+        }
+    }
     if (o_.want("pillars"))
       for (int i = 0; i < 10 * scale; ++i) scenes_.push_back(fam::makePillars(fc_, seed_++, 0.1 + 0.4 * (i % 10) / 9.0));
     if (o_.want("slalom"))

@@ -216,10 +216,11 @@ std::string resultJson(const io::Scenario& sc, const am_mapping::OccupancyMap& m
     js << ", \"ee_final\": {\"position\": " << jvec(end.ee_position) << ", \"direction\": " << jvec(end.ee_direction)
        << "}";
     // Independent audit at 1 ms: limits, start/end states, hull against the boxes themselves
-    // and against the occupied voxels.
+    // and against the occupied voxels (not where the boxes are the map's whole geometry: their
+    // voxels are only its conservative picture, issue 19).
     AuditGeometry geo;
     geo.boxes = sc.map.boxes;
-    geo.map = &map;
+    geo.map = map.exactGeometry() ? nullptr : &map;
     js << ", \"audit\": " << auditJson(auditTrajectory(sc.robot, sc.planner.limits, sc.request, res.trajectory, geo, 1e-3));
   } else {
     js << ", \"ee_final\": null";

@@ -179,6 +179,22 @@ TEST(SceneFamilies, TightRecessesWithADirectionRange) {
   }
 }
 
+TEST(SceneFamilies, TightRecessesAgainstTheTrueBoxes) {
+  // Issue 19: the smallest openings of the recesses the hull enters, with 3 cm from the true
+  // boxes and no voxel more (the map is exact geometry): a deep bay, a hole, a table.
+  fam::FamilyConfig fc = familyConfig();
+  fc.clearance = 0.03;
+  fc.voxel_slack = false;
+  uint32_t seed = 5000;
+  for (const fam::RecessKind kind : {fam::RecessKind::kDeepBay, fam::RecessKind::kWallHole, fam::RecessKind::kUnderTable}) {
+    const fam::SceneInstance s = fam::makeRecess(fc, seed, seed % 2 == 1, kind, 1.0);
+    seed += 5;
+    expectFeasibleByConstruction(fc, s, 0.03);
+    EXPECT_TRUE(s.occupancy->exactGeometry());
+    expectPlannedSafely(fc, s);
+  }
+}
+
 TEST(SceneFamilies, RecessWithNoRoomForTheHullIsAGoalInCollision) {
   // The deep bay with a block filling it up to 8 cm before the EE goal: no end pose fits (the
   // arm reaches at most ~0.14 m past the rotors), so the answer is GOAL_IN_COLLISION with the

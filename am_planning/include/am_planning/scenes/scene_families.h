@@ -55,6 +55,10 @@ struct FamilyConfig {
   double resolution{0.1};   ///< m, map resolution of the generated box scenes
   double witness_step{0.02};  ///< m, spacing of the witness hull checks along its path
   int max_attempts{200};    ///< resamples of one instance before giving up (std::runtime_error)
+  /// true: known motions keep `clearance` plus one voxel from the boxes, so that even their
+  /// conservative voxels leave the motion free; false: `clearance` from the true boxes only,
+  /// for maps planned as exact geometry (issue 19; the recesses, `recess_tight` in the bench).
+  bool voxel_slack{true};
 };
 
 /// Wall with a window of w x h (m): w from 1.2 down to the smallest the hull passes at the start
