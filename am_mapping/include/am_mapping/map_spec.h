@@ -32,6 +32,8 @@ struct BoxObstacle {
   std::vector<Eigen::Vector3d> corners() const;
   /// The outward unit normals of its six faces (map frame).
   std::vector<Eigen::Vector3d> faceNormals() const;
+  /// Empty when the box is usable (finite, min < max per axis), else why not.
+  std::string validate() const;
 };
 
 /// The cells k (global index, cell k spans [k res, (k + 1) res)) that overlap the interval

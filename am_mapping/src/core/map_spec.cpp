@@ -97,12 +97,17 @@ std::string MapSpec::validate() const {
     if ((cells > 0).all() && cells.prod() > kMaxVoxels)
       why << "map: " << cells.prod() << " voxels (bounds / resolution) exceed the limit of " << kMaxVoxels << "; ";
   }
-  for (size_t i = 0; i < boxes.size(); ++i)
-    if (!boxes[i].min.allFinite() || !boxes[i].max.allFinite() || !std::isfinite(boxes[i].yaw))
-      why << "map.boxes[" << i << "]: min, max and yaw must be finite; ";
-    else if ((boxes[i].min.array() >= boxes[i].max.array()).any())
-      why << "map.boxes[" << i << "]: min must be < max per axis; ";
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    const std::string bad = boxes[i].validate();
+    if (!bad.empty()) why << "map.boxes[" << i << "]: " << bad << "; ";
+  }
   return why.str();
+}
+
+std::string BoxObstacle::validate() const {
+  if (!min.allFinite() || !max.allFinite() || !std::isfinite(yaw)) return "min, max and yaw must be finite";
+  if ((min.array() >= max.array()).any()) return "min must be < max per axis";
+  return "";
 }
 
 }  // namespace am_mapping

@@ -3,6 +3,7 @@
 // cleared of the robot's own body by CloudIntake first), marks a known-free bubble around the
 // start pose, answers corridor / save / clear requests, publishes latched outputs only when
 // they change (occupied cells, frontier, map snapshots) and the sensor input's health.
+#include <am_msgs/AddBoxes.h>
 #include <am_msgs/ComputeCorridor.h>
 #include <am_msgs/MapSnapshot.h>
 #include <am_msgs/SaveMap.h>
@@ -79,6 +80,7 @@ class MappingNodelet : public nodelet::Nodelet {
     corridor_srv_ = pnh.advertiseService("compute_corridor", &MappingNodelet::onComputeCorridor, this);
     save_srv_ = pnh.advertiseService("save_map", &MappingNodelet::onSaveMap, this);
     clear_srv_ = pnh.advertiseService("clear_map", &MappingNodelet::onClearMap, this);
+    boxes_srv_ = pnh.advertiseService("add_boxes", &MappingNodelet::onAddBoxes, this);
     timer_ = pnh.createTimer(ros::Duration(cfg_.insert_period_s), &MappingNodelet::onTimer, this);
     if (cfg_.expect_clouds) status_timer_ = pnh.createTimer(ros::Duration(kStatusPeriod), &MappingNodelet::onStatusTimer, this);
     NODELET_INFO_STREAM("self-filter: " << intake_->selfFilter().bodies().size() << " bodies in "
@@ -339,6 +341,35 @@ class MappingNodelet : public nodelet::Nodelet {
     return true;
   }
 
+  bool onAddBoxes(am_msgs::AddBoxes::Request& req, am_msgs::AddBoxes::Response& res) {
+    std::vector<BoxObstacle> boxes;
+    res.success = false;
+    if (req.max.size() != req.min.size() || (!req.yaw.empty() && req.yaw.size() != req.min.size())) {
+      res.reason = "min, max (and yaw, when given) must have one entry per box";
+    } else {
+      for (size_t i = 0; i < req.min.size() && res.reason.empty(); ++i) {
+        BoxObstacle b;
+        b.min = Eigen::Vector3d(req.min[i].x, req.min[i].y, req.min[i].z);
+        b.max = Eigen::Vector3d(req.max[i].x, req.max[i].y, req.max[i].z);
+        b.yaw = req.yaw.empty() ? 0.0 : req.yaw[i];
+        const std::string bad = b.validate();
+        if (!bad.empty()) res.reason = "box " + std::to_string(i) + ": " + bad;
+        boxes.push_back(b);
+      }
+    }
+    if (res.reason.empty()) {
+      modifyMap([&](OccupancyMap& m) {
+        for (const auto& b : boxes) m.addBox(b);
+        res.boxes = static_cast<uint32_t>(m.boxes().size());
+      });
+      res.success = true;
+      res.reason = "added " + std::to_string(boxes.size()) + " box(es)";
+      publishMapIfChanged();
+    }
+    if (!res.success) NODELET_WARN_STREAM("add_boxes refused: " << res.reason);
+    return true;
+  }
+
   bool onClearMap(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
     res.success = true;
     modifyMap([&](OccupancyMap& m) { m.clear(); });
@@ -356,7 +387,7 @@ class MappingNodelet : public nodelet::Nodelet {
   std::unique_ptr<SensorWatch> watch_;  ///< guarded by cloud_mutex_
   ros::Publisher cells_pub_, frontier_pub_, corridor_pub_, corridor_markers_pub_, path_pub_, status_pub_, snapshot_pub_;
   ros::Subscriber cloud_sub_, odom_sub_;
-  ros::ServiceServer corridor_srv_, save_srv_, clear_srv_;
+  ros::ServiceServer corridor_srv_, save_srv_, clear_srv_, boxes_srv_;
   ros::Timer timer_, status_timer_;
   std::mutex cloud_mutex_, pub_mutex_, modify_mutex_, bubble_mutex_;
   std::deque<sensor_msgs::PointCloud2::ConstPtr> pending_;

@@ -1,11 +1,14 @@
 // rostest client: a PointCloud2 in a sensor frame is transformed with tf2 and inserted;
-// the latched ~occupied_cells follows, and ~clear_map empties the map. Condition waits only.
+// the latched ~occupied_cells follows, and ~clear_map empties the map; ~add_boxes adds exact
+// boxes or refuses a bad request with the reason. Condition waits only.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
 #include <std_srvs/Trigger.h>
 #include <visualization_msgs/MarkerArray.h>
+
+#include <am_msgs/AddBoxes.h>
 
 #include <cmath>
 #include <functional>
@@ -75,6 +78,48 @@ TEST(MappingCloud, CloudIsTransformedInsertedAndCleared) {
   ASSERT_TRUE(ros::service::call("/mapping/clear_map", clear));
   EXPECT_TRUE(clear.response.success);
   EXPECT_TRUE(waitFor([&] { std::lock_guard<std::mutex> l(m); return cells.empty(); }, 10.0));
+}
+
+TEST(MappingCloud, BoxesAreAddedOrRefusedWithAReason) {
+  ros::NodeHandle nh;
+  std::mutex m;
+  std::vector<geometry_msgs::Point> cells;
+  auto sub = nh.subscribe<visualization_msgs::MarkerArray>(
+      "/mapping/occupied_cells", 1, [&](const visualization_msgs::MarkerArray::ConstPtr& a) {
+        std::lock_guard<std::mutex> l(m);
+        cells.clear();
+        for (const auto& mk : a->markers) cells.insert(cells.end(), mk.points.begin(), mk.points.end());
+      });
+  ASSERT_TRUE(ros::service::waitForService("/mapping/add_boxes", ros::Duration(10.0)));
+  am_msgs::AddBoxes bad;
+  geometry_msgs::Point lo, hi;
+  lo.x = 1.0, lo.y = -0.3, lo.z = 0.2;
+  hi.x = 0.8, hi.y = 0.3, hi.z = 0.6;  // max.x < min.x
+  bad.request.min = {lo};
+  bad.request.max = {hi};
+  ASSERT_TRUE(ros::service::call("/mapping/add_boxes", bad));
+  EXPECT_FALSE(bad.response.success);
+  EXPECT_NE(bad.response.reason.find("box 0: min must be < max"), std::string::npos) << bad.response.reason;
+  am_msgs::AddBoxes sizes;
+  sizes.request.min = {lo};
+  ASSERT_TRUE(ros::service::call("/mapping/add_boxes", sizes));
+  EXPECT_FALSE(sizes.response.success);
+  // A 0.2 m box yawed by 0.3 rad at x 1.0 .. 1.2: its voxels appear there.
+  hi.x = 1.2;
+  am_msgs::AddBoxes good;
+  good.request.min = {lo};
+  good.request.max = {hi};
+  good.request.yaw = {0.3};
+  ASSERT_TRUE(ros::service::call("/mapping/add_boxes", good));
+  EXPECT_TRUE(good.response.success) << good.response.reason;
+  EXPECT_EQ(good.response.boxes, 1u);
+  ASSERT_TRUE(waitFor([&] { std::lock_guard<std::mutex> l(m); return !cells.empty(); }, 10.0));
+  std::lock_guard<std::mutex> l(m);
+  for (const auto& c : cells) {
+    EXPECT_NEAR(c.x, 1.1, 0.3);
+    EXPECT_NEAR(c.y, 0.0, 0.45);
+    EXPECT_NEAR(c.z, 0.4, 0.3);
+  }
 }
 
 int main(int argc, char** argv) {
