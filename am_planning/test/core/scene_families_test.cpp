@@ -195,6 +195,35 @@ TEST(SceneFamilies, TightRecessesAgainstTheTrueBoxes) {
   }
 }
 
+TEST(SceneFamilies, ShelfBayOfIssue12IsReached) {
+  // Issue 19's shelf bay: a 0.6 x 0.4 x 0.5 m bay (width x height x depth) in a block, the EE
+  // goal 0.1 m inside, the direction into the bay; once a solver_failure ("constraint
+  // refinement did not settle"). Also with the whole scene turned by 0.4 rad (off the grid).
+  const fam::FamilyConfig fc = familyConfig();
+  const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> local = {
+      {{0.0, -2.5, -0.2}, {0.8, 2.5, 1.2}}, {{0.0, -2.5, 1.6}, {0.8, 2.5, 2.8}}, {{0.0, -2.5, 1.2}, {0.8, -0.3, 1.6}},
+      {{0.0, 0.3, 1.2}, {0.8, 2.5, 1.6}},   {{0.5, -0.3, 1.2}, {0.8, 0.3, 1.6}}};
+  for (const double heading : {0.0, 0.4}) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    fam::SceneInstance s;
+    s.family = "shelf_bay";
+    s.map.bounds_min = Eigen::Vector3d(-4.0, -3.0, 0.0);
+    s.map.bounds_max = Eigen::Vector3d(1.5, 3.0, 2.6);
+    for (const auto& [lo, hi] : local) {
+      const Eigen::Vector3d c = R * (0.5 * (lo + hi)), h = 0.5 * (hi - lo);
+      s.map.boxes.push_back({c - h, c + h, heading});
+    }
+    s.request.start.position = R * Eigen::Vector3d(-2.5, 0.0, 1.6);
+    s.request.start.yaw = heading;
+    s.request.start.joints = Eigen::Vector2d(0.53, -0.53);
+    s.request.goal.position = R * Eigen::Vector3d(0.1, 0.0, 1.4);
+    s.request.goal.mode = DirectionMode::kFixed;
+    s.request.goal.direction = R * Eigen::Vector3d::UnitX();
+    s.occupancy = am_mapping::OccupancyMap::fromSpec(s.map);
+    expectPlannedSafely(fc, s);
+  }
+}
+
 TEST(SceneFamilies, RecessWithNoRoomForTheHullIsAGoalInCollision) {
   // The deep bay with a block filling it up to 8 cm before the EE goal: no end pose fits (the
   // arm reaches at most ~0.14 m past the rotors), so the answer is GOAL_IN_COLLISION with the
