@@ -9,7 +9,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 set(ROS_DEPS roscpp nodelet pluginlib std_msgs std_srvs rosgraph_msgs geometry_msgs sensor_msgs nav_msgs
-    visualization_msgs trajectory_msgs interactive_markers tf2 tf2_ros tf2_eigen actionlib actionlib_msgs am_msgs am_mapping)
+    visualization_msgs trajectory_msgs interactive_markers tf2 tf2_ros tf2_eigen actionlib actionlib_msgs dynamic_reconfigure am_msgs am_mapping)
 find_package(catkin REQUIRED COMPONENTS ${ROS_DEPS})
 find_package(Eigen3 REQUIRED)
 find_package(NLopt REQUIRED)
@@ -23,6 +23,9 @@ if(TARGET NLopt::nlopt)
 else()
   set(AM_NLOPT ${NLOPT_LIBRARIES})
 endif()
+
+# Live tuning (issue 21): am_planning/PlanningTuningConfig.h, am_planning/BridgeEnvelopeConfig.h
+generate_dynamic_reconfigure_options(cfg/PlanningTuning.cfg cfg/BridgeEnvelope.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -66,6 +69,8 @@ am_add_library(am_planning_bridge_nodelet src/nodelets/bridge ROS
 am_add_library(am_planning_sim_nodelet src/nodelets/sim ROS LIBS am_planning_ros am_planning_sim ${catkin_LIBRARIES})
 am_add_library(am_planning_goal_marker_nodelet src/nodelets/goal_marker ROS LIBS am_planning_ros ${catkin_LIBRARIES})
 am_add_library(am_planning_sensor_nodelet src/nodelets/sensor ROS LIBS am_planning_ros am_planning_sim ${catkin_LIBRARIES})
+add_dependencies(am_planning_planning_nodelet ${PROJECT_NAME}_gencfg)
+add_dependencies(am_planning_bridge_nodelet ${PROJECT_NAME}_gencfg)
 set(AM_PLANNING_NODELETS am_planning_planning_nodelet am_planning_bridge_nodelet am_planning_sim_nodelet
     am_planning_goal_marker_nodelet am_planning_sensor_nodelet)
 

@@ -25,6 +25,7 @@
   <depend>interactive_markers</depend>
   <depend>actionlib</depend>
   <depend>actionlib_msgs</depend>
+  <depend>dynamic_reconfigure</depend>
   <depend>eigen</depend>
   <!-- rosdep keys of Noetic/focal (there is no 'nlopt' key): the C library and nlopt.hpp -->
   <depend>libnlopt-dev</depend>

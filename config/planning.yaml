@@ -10,6 +10,8 @@ odom_topic: /mavros/local_position/odom
 joint_state_topic: /dynamixel_workbench/joint_states
 bridge_plan_topic: /bridge/active_plan   # std_msgs/UInt32: the plan the bridge flies; a replan starts from a
                                    # reference only while the bridge reports that plan ("" = not checked)
+bridge_envelope_topic: /bridge/envelope   # am_msgs/Envelope: plans keep to the tighter of limits/ and the
+                                         # bridge's live envelope (dynamic_reconfigure); empty: limits/ only
 joint_names: [joint1, joint2]      # the two arm joints as the servos name them (bridge.yaml, simulator.yaml)
 state_timeout: 0.5                 # s; older odometry / joint states -> PlanResult NO_STATE
 

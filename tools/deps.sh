@@ -123,6 +123,8 @@ PKGS=(
   python3-geometry-msgs python3-visualization-msgs python3-tf2-msgs python3-tf2-ros tf2-tools
   python3-nav-msgs python3-sensor-msgs python3-std-srvs python3-trajectory-msgs
   ros-robot-state-publisher liburdf-dev
+  # live tuning (dynamic_reconfigure: the .cfg generator and dynparam)
+  libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
   # numerics, maps, search
   libeigen3-dev libnlopt-dev libnlopt-cxx-dev liboctomap-dev libompl-dev libyaml-cpp-dev libgtest-dev
   python3-yaml

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "am_planning/safety/live_envelope.h"
+
 namespace am_planning {
 
 std::string SamplerConfig::validate() const {
@@ -43,7 +45,32 @@ CoupledState stateOf(const Setpoint& sp) {
 }  // namespace
 
 SetpointSampler::SetpointSampler(SamplerConfig config)
-    : config_(validated(std::move(config))), guard_(config_.guard) {}
+    : config_(validated(std::move(config))), guard_(config_.guard), offer_guard_(config_.guard) {}
+
+namespace {
+DynamicLimits limitsOf(const TrajectoryGuardConfig& g) {
+  DynamicLimits l;
+  l.v_max = g.v_max;
+  l.a_max = g.a_max;
+  l.yaw_rate_max = g.yaw_rate_max;
+  l.joint_rate_max = g.joint_rate_max;
+  return l;
+}
+}  // namespace
+
+DynamicLimits SetpointSampler::loadedLimits() const { return limitsOf(config_.guard); }
+DynamicLimits SetpointSampler::liveLimits() const { return limitsOf(offer_guard_.config()); }
+
+std::string SetpointSampler::setLiveLimits(const DynamicLimits& live) {
+  const std::string why = checkTightening(loadedLimits(), live);
+  if (!why.empty()) return why;
+  TrajectoryGuardConfig g = config_.guard;
+  g.v_max = live.v_max;
+  g.a_max = live.a_max;
+  g.yaw_rate_max = live.yaw_rate_max;
+  offer_guard_ = TrajectoryGuard(g);
+  return "";
+}
 
 void SetpointSampler::updateOdometry(const Eigen::Vector3d& position, double yaw, double stamp) {
   odom_position_ = position;
@@ -111,7 +138,7 @@ std::string SetpointSampler::offerTrajectory(CoupledTrajectory trajectory, uint3
     return buf;
   }
   // The whole trajectory, densely, against the envelope.
-  const GuardCheck whole = guard_.checkTrajectory(trajectory);
+  const GuardCheck whole = offer_guard_.checkTrajectory(trajectory);
   if (!whole.ok()) return whole.reason;
   // Continuity: where the new trajectory takes over (its start, or now if it started
   // already), it must match what is commanded then (the active trajectory or the hold),

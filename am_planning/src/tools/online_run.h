@@ -195,12 +195,13 @@ class OnlineRun {
                    toString(step.plan.status), step.plan.stats.corridor_time_ms, step.plan.stats.corridor_attempts,
                    step.plan.stats.nlp_time_ms, step.plan.stats.audit_time_ms, step.plan.stats.windows);
     if (cfg_.verbose)
-      std::fprintf(stderr, "%s %s t %.2f t0 %.2f %s ms %.1f at (%.2f %.2f %.2f) commit %d t_c %.2f/%.2f cell (%.2f %.2f %.2f): %s\n",
+      std::fprintf(stderr, "%s %s t %.2f t0 %.2f %s ms %.1f at (%.2f %.2f %.2f) commit %d t_c %.2f/%.2f cell (%.2f %.2f %.2f)%s: %s\n",
                    world_.name.c_str(), setup_.name.c_str(), now, t0, start.in_motion ? "moving" : "rest", ms,
                    vehicle_.state().position.x(), vehicle_.state().position.y(), vehicle_.state().position.z(),
                    int(step.commit), step.commitment.t_commit,
                    step.plan.ok() ? step.plan.trajectory.duration() : 0.0, step.commitment.contact_cell.x(),
-                   step.commitment.contact_cell.y(), step.commitment.contact_cell.z(), step.reason.c_str());
+                   step.commitment.contact_cell.y(), step.commitment.contact_cell.z(),
+                   map_.isOccupied(step.commitment.contact_cell) ? " occupied" : "", step.reason.c_str());
     if (step.outcome == OnlineOutcome::kGoalOccupied) return fail("GOAL_OCCUPIED", step.reason);
     if (!step.commit) {
       ++rec_.no_commit;

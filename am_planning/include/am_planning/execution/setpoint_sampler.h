@@ -9,6 +9,7 @@
 #include <deque>
 #include <string>
 
+#include "am_planning/model/plan_request.h"
 #include "am_planning/safety/trajectory_guard.h"
 #include "am_planning/trajectory/coupled_trajectory.h"
 
@@ -108,6 +109,17 @@ class SetpointSampler {
   uint64_t setpointJumpsRefused() const { return jumps_refused_; }
   const SamplerConfig& config() const { return config_; }
 
+  /// Live envelope (issue 21): trajectories offered from now on are checked whole against
+  /// `live` (v_max, a_max, yaw_rate_max) instead of the limits loaded in config.guard; the one
+  /// flown and those already queued are not re-judged, and every streamed setpoint stays checked
+  /// against the loaded limits (the loosest the envelope may be). "" when accepted, else the
+  /// reason (checkTightening: no value above the loaded one) and the envelope stays as it was.
+  std::string setLiveLimits(const DynamicLimits& live);
+  /// The limits trajectories are offered against now (config.guard's until setLiveLimits()).
+  DynamicLimits liveLimits() const;
+  /// The limits loaded at start (config.guard's).
+  DynamicLimits loadedLimits() const;
+
  private:
   Setpoint compute(double now);
   void timeJumpedBack(double now);
@@ -121,7 +133,8 @@ class SetpointSampler {
   Eigen::Vector2d clampJoints(const Eigen::Vector2d& q) const;
 
   SamplerConfig config_;
-  TrajectoryGuard guard_;
+  TrajectoryGuard guard_;        ///< the loaded envelope: takeovers and every streamed setpoint
+  TrajectoryGuard offer_guard_;  ///< the live envelope: whole trajectories when offered
 
   bool has_odom_{false};
   Eigen::Vector3d odom_position_{Eigen::Vector3d::Zero()};

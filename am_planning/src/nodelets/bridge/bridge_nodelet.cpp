@@ -22,6 +22,8 @@
 #include <trajectory_msgs/JointTrajectory.h>
 
 #include <am_msgs/CoupledTrajectory.h>
+#include <am_planning/BridgeEnvelopeConfig.h>
+#include <dynamic_reconfigure/server.h>
 
 #include <cmath>
 #include <memory>
@@ -33,6 +35,7 @@
 #include "am_planning/ros/mavros_state.h"
 #include "am_planning/ros/own_callback_thread.h"
 #include "am_planning/ros/trajectory_conversions.h"
+#include "am_planning/ros/tuning_messages.h"
 
 namespace am_planning {
 
@@ -67,6 +70,7 @@ class BridgeNodelet : public nodelet::Nodelet {
     refused_pub_ = pnh_.advertise<std_msgs::UInt32>("refused_count", 1, true);
     active_plan_pub_ = pnh_.advertise<std_msgs::UInt32>("active_plan", 1, true);
     publishRefusedCount();
+    startLiveEnvelope();
 
     traj_sub_ = pnh_.subscribe("trajectory", 5, &BridgeNodelet::onTrajectory, this);
     odom_sub_ = nh_.subscribe(config_.odom_topic, 5, &BridgeNodelet::onOdometry, this,
@@ -85,6 +89,46 @@ class BridgeNodelet : public nodelet::Nodelet {
                                           ? config_.setpoint_raw_topic
                                           : config_.setpoint_position_topic)
                                   << " and " << config_.joint_trajectory_topic);
+  }
+
+  // ---- live envelope (dynamic_reconfigure; its service runs on this nodelet's own thread) ----
+  void startLiveEnvelope() {
+    envelope_pub_ = pnh_.advertise<am_msgs::Envelope>("envelope", 1, true);
+    tuning_pub_ = pnh_.advertise<am_msgs::TuningStatus>("tuning_status", 1, true);
+    reconfigure_ = std::make_unique<dynamic_reconfigure::Server<BridgeEnvelopeConfig>>(reconfigure_mutex_, pnh_);
+    reconfigure_->updateConfig(toReconfigure(sampler_->loadedLimits()));  // from YAML, never the .cfg defaults
+    reconfigure_->setCallback([this](BridgeEnvelopeConfig& c, uint32_t) { onReconfigure(c); });
+  }
+
+  static BridgeEnvelopeConfig toReconfigure(const DynamicLimits& l) {
+    BridgeEnvelopeConfig c;
+    c.v_max_x = l.v_max.x();
+    c.v_max_y = l.v_max.y();
+    c.v_max_z = l.v_max.z();
+    c.a_max_x = l.a_max.x();
+    c.a_max_y = l.a_max.y();
+    c.a_max_z = l.a_max.z();
+    c.yaw_rate_max = l.yaw_rate_max;
+    return c;
+  }
+
+  void onReconfigure(BridgeEnvelopeConfig& c) {
+    DynamicLimits live = sampler_->liveLimits();
+    live.v_max = Eigen::Vector3d(c.v_max_x, c.v_max_y, c.v_max_z);
+    live.a_max = Eigen::Vector3d(c.a_max_x, c.a_max_y, c.a_max_z);
+    live.yaw_rate_max = c.yaw_rate_max;
+    const std::string why = sampler_->setLiveLimits(live);
+    const ros::Time now = ros::Time::now();
+    if (!why.empty()) {
+      c = toReconfigure(sampler_->liveLimits());  // the server reports (and keeps) the previous values
+      NODELET_WARN_STREAM(getName() << ": envelope change refused: " << why);
+      tuning_pub_.publish(ros_conv::tuningStatus(false, why, now));
+      return;
+    }
+    const std::string text = ros_conv::limitsText(sampler_->liveLimits());
+    NODELET_INFO_STREAM(getName() << ": envelope for trajectories offered from now on: " << text);
+    tuning_pub_.publish(ros_conv::tuningStatus(true, text, now));
+    envelope_pub_.publish(ros_conv::envelopeToMsg(sampler_->loadedLimits(), sampler_->liveLimits(), now));
   }
 
   void onTrajectory(const am_msgs::CoupledTrajectory::ConstPtr& msg) {
@@ -276,7 +320,9 @@ class BridgeNodelet : public nodelet::Nodelet {
   ros_adapter::BridgeConfig config_;
   std::unique_ptr<SetpointSampler> sampler_;
   double arm_dt_{0.02};
-  ros::Publisher setpoint_pub_, arm_pub_, status_pub_, refused_pub_, active_plan_pub_;
+  ros::Publisher setpoint_pub_, arm_pub_, status_pub_, refused_pub_, active_plan_pub_, envelope_pub_, tuning_pub_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<BridgeEnvelopeConfig>> reconfigure_;
   ros::Subscriber traj_sub_, odom_sub_, joint_sub_, state_sub_;
   ros::SteadyTimer timer_;
   ros::Timer sim_timer_;  ///< instead of timer_ on /use_sim_time

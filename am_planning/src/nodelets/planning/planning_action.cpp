@@ -121,12 +121,7 @@ ExecuteEeGoalServer::ExecuteEeGoalServer(ros::NodeHandle& pnh, const PlanningCon
       owner_(owner),
       hooks_(std::move(hooks)),
       server_(pnh, "execute_ee_goal", [this](const am_msgs::ExecuteEeGoalGoalConstPtr& g) { execute(g); }, false) {
-  PlannerConfig stop = planning_.planner;
-  stop.weights.time = config_.stop_time_weight;
-  stop.envelope = Envelope::kPolyhedron;
-  stop_planners_[0] = std::make_unique<CoupledPlanner>(planning_.robot, stop);
-  stop.envelope = Envelope::kSphere;
-  stop_planners_[1] = std::make_unique<CoupledPlanner>(planning_.robot, stop);
+  setStopLimits(planning_.planner.limits);
   // Trajectories from the other interfaces (~ee_goal, ~ee_goal_full, ~plan_to_ee_pose) replace
   // an action's trajectory on the bridge: this tells when (plan ids only grow).
   trajectory_sub_ = pnh.subscribe<am_msgs::CoupledTrajectory>(
@@ -138,6 +133,16 @@ ExecuteEeGoalServer::ExecuteEeGoalServer(ros::NodeHandle& pnh, const PlanningCon
         if (!latest_ || t->plan_id > latest_->plan_id) latest_ = t;
       });
   server_.start();
+}
+
+void ExecuteEeGoalServer::setStopLimits(const DynamicLimits& limits) {
+  PlannerConfig stop = planning_.planner;
+  stop.limits = limits;
+  stop.weights.time = config_.stop_time_weight;
+  stop.envelope = Envelope::kPolyhedron;
+  stop_planners_[0] = std::make_unique<CoupledPlanner>(planning_.robot, stop);
+  stop.envelope = Envelope::kSphere;
+  stop_planners_[1] = std::make_unique<CoupledPlanner>(planning_.robot, stop);
 }
 
 ExecuteEeGoalServer::~ExecuteEeGoalServer() {

@@ -139,6 +139,7 @@ PlanningConfig loadPlanningConfig(const ros::NodeHandle& nh, const std::string& 
   p.optional("odom_topic", c.odom_topic);
   p.optional("joint_state_topic", c.joint_state_topic);
   p.optional("bridge_plan_topic", c.bridge_plan_topic);
+  p.optional("bridge_envelope_topic", c.bridge_envelope_topic);
   p.optional("joint_names", c.joint_names);
   p.optional("state_timeout", c.state_timeout);
   p.optional("replan_lead_time", c.replan_lead_time);

@@ -240,4 +240,24 @@ am_msgs::PlanResult resultToMsg(uint32_t goal_id, const PlanResult& result, cons
   return r;
 }
 
+bool goalToFrame(const tf2_ros::Buffer& tf, const std::string& frame, GoalRequest* r, std::string* why) {
+  if (r->frame_id.empty() || r->frame_id == frame) return true;
+  geometry_msgs::TransformStamped T_F_G;
+  try {
+    T_F_G = tf.lookupTransform(frame, r->frame_id, ros::Time(0), ros::Duration(0.5));
+  } catch (const tf2::TransformException& e) {
+    *why = "cannot transform the goal from '" + r->frame_id + "' to '" + frame + "': " + e.what();
+    return false;
+  }
+  const Eigen::Isometry3d T = tf2::transformToEigen(T_F_G);
+  r->goal.position = T * r->goal.position;
+  r->goal.direction = T.linear() * r->goal.direction;
+  if (r->goal.mode == DirectionMode::kRange && !T.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-9)) {
+    *why = "a direction range must be given in '" + frame + "' (it is not invariant under rotation)";
+    return false;
+  }
+  r->frame_id = frame;
+  return true;
+}
+
 }  // namespace am_planning::ros_adapter

@@ -18,7 +18,6 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <std_msgs/UInt32.h>
-#include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
@@ -38,6 +37,7 @@
 #include "am_planning/nodelets/planning/planning_corridor.h"
 #include "am_planning/nodelets/planning/planning_messages.h"
 #include "am_planning/nodelets/planning/planning_online.h"
+#include "am_planning/nodelets/planning/planning_tuning.h"
 #include "am_planning/nodelets/planning/planning_visualization.h"
 #include "am_planning/planner/goal_queue.h"
 #include "am_planning/planner/planner.h"
@@ -111,6 +111,7 @@ class PlanningNodelet : public nodelet::Nodelet {
     };
     action_ = std::make_unique<ExecuteEeGoalServer>(pnh, config_, getName(), std::move(hooks));
     if (config_.online.enabled) startOnline(pnh);
+    tuner_ = std::make_unique<PlanningTuner>(nh, pnh, config_, config_.bridge_envelope_topic, getName());
 
     // Map-change guard: a new map revision re-checks the remaining active trajectory (worker).
     map_guard_timer_ = nh.createWallTimer(ros::WallDuration(0.1), &PlanningNodelet::onMapGuardTimer, this);
@@ -267,6 +268,7 @@ class PlanningNodelet : public nodelet::Nodelet {
       const GoalQueue<Job>::Next next =
           online_ && online_->active() ? queue_->nextWithin(&job, online_->secondsToTick()) : queue_->next(&job);
       if (next == GoalQueue<Job>::Next::kStopped) break;
+      applyTuning();
       if (next == GoalQueue<Job>::Next::kMapChanged) {  // before any queued goal
         guardMapChange();
         if (online_) online_->mapChanged();
@@ -397,6 +399,21 @@ class PlanningNodelet : public nodelet::Nodelet {
     trajectory_pub_.publish(ros_conv::toMsg(trajectory, info));
     remember(trajectory, stamp, info.plan_id, goal_id, request);
     return info.plan_id;
+  }
+
+  /// Live tuning (planning_tuning.h): the settings changed since the last plan, applied to
+  /// the same planner objects (the online flight and the action hold pointers to them).
+  void applyTuning() {
+    TunedSettings s;
+    if (!tuner_->take(&s)) return;
+    PlannerConfig poly = s.planner, sphere = s.planner;
+    poly.envelope = Envelope::kPolyhedron;
+    sphere.envelope = Envelope::kSphere;
+    *planners_[0] = CoupledPlanner(config_.robot, poly);
+    *planners_[1] = CoupledPlanner(config_.robot, sphere);
+    config_.replan_lead_time = s.replan_lead_time;
+    action_->setStopLimits(s.planner.limits);
+    if (online_) online_->setHorizonConfig(s.horizon);
   }
 
   Reply solve(Job& job) {
@@ -533,25 +550,7 @@ class PlanningNodelet : public nodelet::Nodelet {
   }
 
   /// Goals given in another frame are transformed into frame_id with TF.
-  bool toPlanningFrame(GoalRequest* r, std::string* why) {
-    if (r->frame_id.empty() || r->frame_id == config_.frame_id) return true;
-    geometry_msgs::TransformStamped tf;
-    try {
-      tf = tf_buffer_.lookupTransform(config_.frame_id, r->frame_id, ros::Time(0), ros::Duration(0.5));
-    } catch (const tf2::TransformException& e) {
-      *why = "cannot transform the goal from '" + r->frame_id + "' to '" + config_.frame_id + "': " + e.what();
-      return false;
-    }
-    const Eigen::Isometry3d T = tf2::transformToEigen(tf);
-    r->goal.position = T * r->goal.position;
-    r->goal.direction = T.linear() * r->goal.direction;
-    if (r->goal.mode == DirectionMode::kRange && !T.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-9)) {
-      *why = "a direction range must be given in '" + config_.frame_id + "' (it is not invariant under rotation)";
-      return false;
-    }
-    r->frame_id = config_.frame_id;
-    return true;
-  }
+  bool toPlanningFrame(GoalRequest* r, std::string* why) { return goalToFrame(tf_buffer_, config_.frame_id, r, why); }
 
   void publishCorridor(const am_mapping::CorridorResult& corridor, const ros::Time& stamp) {
     corridor_pub_.publish(corridorToMsg(corridor, config_.frame_id, stamp));
@@ -574,6 +573,7 @@ class PlanningNodelet : public nodelet::Nodelet {
   std::unique_ptr<ros::AsyncSpinner> service_spinner_;
   std::unique_ptr<ExecuteEeGoalServer> action_;
   std::unique_ptr<OnlineFlight> online_;  ///< with a sensor only (worker thread)
+  std::unique_ptr<PlanningTuner> tuner_;  ///< live tuning; taken by the worker before each plan
   ros::Subscriber sensor_status_sub_;
   am_msgs::SensorStatus sensor_status_;   ///< the mapping's, under state_mutex_ (OK until one arrives)
 

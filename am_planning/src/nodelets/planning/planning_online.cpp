@@ -18,7 +18,8 @@ OnlineFlight::OnlineFlight(ros::NodeHandle& pnh, const PlanningConfig& config,
       map_(std::move(map)),
       planners_{planners[0], planners[1]},
       hooks_(std::move(hooks)),
-      horizon_(config.robot, config.online.horizon) {
+      horizon_(config.robot, config.online.horizon),
+      next_horizon_(config.online.horizon) {
   committed_pub_ = pnh.advertise<am_msgs::CommittedTrajectory>("committed", 20, true);
   markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
 }
@@ -41,6 +42,8 @@ void OnlineFlight::start(uint32_t goal_id, const GoalRequest& request, std::shar
   stop_reported_plan_id_ = 0;
   sensor_timed_out_ = false;
   optimistic_ = CoupledTrajectory();
+  config_.online.horizon = next_horizon_;
+  horizon_ = RecedingHorizon(config_.robot, next_horizon_);
   horizon_.start(goal_id, request.goal, now.toSec());
   const std::string problem = hooks_.state_problem(now);
   if (!problem.empty()) return end(am_msgs::PlanResult::NO_STATE, problem, nullptr);

@@ -107,6 +107,10 @@ class ExecuteEeGoalServer {
   /// Ends a running goal (ABORTED, "shutting down") and joins the server's thread.
   ~ExecuteEeGoalServer();
 
+  /// The limits of the stop plans (a cancel's): the planner's tuned limits within the bridge's
+  /// live envelope. Worker thread only, between plans (the stop plans run there).
+  void setStopLimits(const DynamicLimits& limits);
+
   ExecuteEeGoalServer(const ExecuteEeGoalServer&) = delete;
   ExecuteEeGoalServer& operator=(const ExecuteEeGoalServer&) = delete;
 

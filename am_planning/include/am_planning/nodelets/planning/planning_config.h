@@ -50,6 +50,9 @@ struct PlanningConfig {
   /// std_msgs/UInt32 of the bridge: the plan it flies (BridgeNodelet ~active_plan); a replan
   /// starts from a reference only while the bridge reports that plan. Empty: not checked.
   std::string bridge_plan_topic{"/bridge/active_plan"};
+  /// am_msgs/Envelope, the bridge's live envelope: plans keep to the tighter of limits/ and it
+  /// (live tuning, issue 21); empty: limits/ only.
+  std::string bridge_envelope_topic{"/bridge/envelope"};
   std::vector<std::string> joint_names{"joint1", "joint2"};  ///< arm joints, as the servos name them
   double state_timeout{0.5};        ///< s; older odometry / joint states count as missing
   double replan_lead_time{0.4};     ///< s; a new trajectory starts this long after its solve begins

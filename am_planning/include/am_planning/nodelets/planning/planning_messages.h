@@ -8,6 +8,7 @@
 #include <nav_msgs/Odometry.h>
 #include <ros/time.h>
 #include <sensor_msgs/JointState.h>
+#include <tf2_ros/buffer.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -40,6 +41,10 @@ bool goalFromPose(const geometry_msgs::PoseStamped& pose, DirectionMode mode, En
 /// am_msgs/EeGoal -> goal. Checks the mode and envelope constants, finiteness, a non-zero
 /// fixed direction (normalised) and min <= max for a range.
 bool goalFromMsg(const am_msgs::EeGoal& msg, GoalRequest* out, std::string* why);
+
+/// A goal given in another frame, transformed into `frame` with TF (waits up to 0.5 s for the
+/// transform); false (and *why) when there is none, or for a direction range that would rotate.
+bool goalToFrame(const tf2_ros::Buffer& tf, const std::string& frame, GoalRequest* r, std::string* why);
 
 /// The robot's measured state from odometry + joint states, world frame.
 struct MeasuredState {

@@ -57,6 +57,9 @@ class OnlineFlight {
   /// The mapping's sensor status (am_msgs/SensorStatus: status, reason), stored for tick().
   void sensorStatus(uint8_t status, const std::string& reason);
 
+  /// Receding-horizon settings for the next goal (live tuning); the goal flown keeps its own.
+  void setHorizonConfig(const RecedingHorizonConfig& c) { next_horizon_ = c; }
+
  private:
   void replan(const std::string& why);
   bool deliver(OnlineStep& step, const StartChoice& start, const ros::Time& t0);
@@ -71,6 +74,7 @@ class OnlineFlight {
   const CoupledPlanner* planners_[2];
   Hooks hooks_;
   RecedingHorizon horizon_;
+  RecedingHorizonConfig next_horizon_;  ///< applied at the next start()
   ros::Publisher committed_pub_, markers_pub_;
   GoalRequest request_;
   std::shared_ptr<std::promise<PlanReply>> reply_;
