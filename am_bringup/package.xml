@@ -28,6 +28,9 @@
   <!-- make bench: tools/bench/render.py figures -->
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <!-- record:=true and flight_report (rosbag), rosrun dynamic_reconfigure dynparam -->
+  <exec_depend>rosbag</exec_depend>
+  <exec_depend>dynamic_reconfigure</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosgraph</test_depend>
   <test_depend>actionlib</test_depend>

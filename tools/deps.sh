@@ -125,6 +125,8 @@ PKGS=(
   ros-robot-state-publisher liburdf-dev
   # live tuning (dynamic_reconfigure: the .cfg generator and dynparam)
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
+  # recorded flights (record:=true, flight_report)
+  python3-rosbag
   # numerics, maps, search
   libeigen3-dev libnlopt-dev libnlopt-cxx-dev liboctomap-dev libompl-dev libyaml-cpp-dev libgtest-dev
   python3-yaml

@@ -45,7 +45,7 @@ ROS_PACKAGES = {
     "sensor_msgs", "nav_msgs", "visualization_msgs", "trajectory_msgs", "tf2", "tf2_ros",
     "tf2_eigen", "tf2_sensor_msgs", "interactive_markers", "octomap", "ompl", "rviz", "rosbash",
     "rosgraph", "rosgraph_msgs", "rostest", "rosunit", "message_generation", "message_runtime", "urdf",
-    "robot_state_publisher", "kdl_parser", "actionlib", "actionlib_msgs",
+    "robot_state_publisher", "kdl_parser", "actionlib", "actionlib_msgs", "dynamic_reconfigure", "rosbag",
 }
 TOOLS = ["python3-rosdep", "xvfb", "xauth", "mesa-utils", "imagemagick", "x11-utils"]
 ROSDEP_ARGS = "--rosdistro noetic --from-paths " + " ".join(PACKAGE_PATHS) + " --ignore-src"

@@ -13,6 +13,8 @@
   <arg name="gui" default="true"/>
   <!-- none | camera | lidar: the simulated onboard sensor builds the map in flight (stack.launch) -->
   <arg name="sensing" default="none"/>
+  <arg name="record" default="false"/>  <!-- true: a rosbag of the flight into record_dir (stack.launch) -->
+  <arg name="record_dir" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/am_flights')"/>
   <arg name="world_file" default=""/>
   <arg name="rviz_config" default="$(arg rviz_dir)/demo.rviz"/>
   <!-- Send the scenario's goal once everything is up and print the outcome. -->
@@ -26,6 +28,8 @@
     <arg name="mavros_ns" value="$(arg mavros_ns)"/>
     <arg name="dynamixel_ns" value="$(arg dynamixel_ns)"/>
     <arg name="sensing" value="$(arg sensing)"/>
+    <arg name="record" value="$(arg record)"/>
+    <arg name="record_dir" value="$(arg record_dir)"/>
     <arg name="world_file" value="$(arg world_file)"/>
   </include>
 

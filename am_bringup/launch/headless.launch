@@ -19,6 +19,8 @@
   <arg name="planning_state_timeout" default=""/>
   <!-- none | camera | lidar: the simulated onboard sensor builds the map in flight (stack.launch) -->
   <arg name="sensing" default="none"/>
+  <arg name="record" default="false"/>  <!-- true: a rosbag of the flight into record_dir (stack.launch) -->
+  <arg name="record_dir" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/am_flights')"/>
   <arg name="world_file" default=""/>
 
   <include file="$(find am_bringup)/launch/stack.launch">
@@ -33,6 +35,8 @@
     <arg name="time_scale" value="$(arg time_scale)"/>
     <arg name="planning_state_timeout" value="$(arg planning_state_timeout)"/>
     <arg name="sensing" value="$(arg sensing)"/>
+    <arg name="record" value="$(arg record)"/>
+    <arg name="record_dir" value="$(arg record_dir)"/>
     <arg name="world_file" value="$(arg world_file)"/>
   </include>
 </launch>

@@ -30,6 +30,8 @@
        map starts unknown within the scenario's bounds and is built from cloud_topic; plans
        commit only to observed free space (planning.yaml online/). No simulated sensor runs. -->
   <arg name="sensing" default="none"/>
+  <arg name="record" default="false"/>  <!-- true: a rosbag of the flight into record_dir (stack.launch) -->
+  <arg name="record_dir" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/am_flights')"/>
   <arg name="cloud_topic" default="/camera/depth/color/points"/>
 
   <include file="$(find am_bringup)/launch/stack.launch">
@@ -52,6 +54,8 @@
     <arg name="geofence_min" value="$(arg geofence_min)"/>
     <arg name="geofence_max" value="$(arg geofence_max)"/>
     <arg name="sensing" value="$(arg sensing)"/>
+    <arg name="record" value="$(arg record)"/>
+    <arg name="record_dir" value="$(arg record_dir)"/>
     <arg name="cloud_topic" value="$(arg cloud_topic)"/>
   </include>
 

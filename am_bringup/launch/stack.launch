@@ -28,6 +28,11 @@
        and builds it from the sensor's clouds). -->
   <arg name="sensing" default="none"/>
   <arg name="world_file" default=""/>
+  <!-- Recorded flights: record:=true records a rosbag of the flight topics (goals, results,
+       trajectories, setpoints, odometry, joint states, map updates; scripts/flight_topics.py)
+       into record_dir, one bag per launch; `rosrun am_bringup flight_report BAG` reports it. -->
+  <arg name="record" default="false"/>
+  <arg name="record_dir" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/am_flights')"/>
   <!-- the PointCloud2 the mapping nodelet builds the map from with sensing (real robot: the
        camera's or lidar's driver topic; simulation: the simulated sensor's) -->
   <arg name="cloud_topic" default="/sensor/cloud"/>
@@ -143,4 +148,7 @@
       <param name="world_file" value="$(arg world_file)"/>
     </node>
   </group>
+
+  <node if="$(arg record)" pkg="am_bringup" type="record_flight" name="flight_recorder" output="screen"
+        args="$(arg record_dir) --mavros-ns $(arg mavros_ns) --dynamixel-ns $(arg dynamixel_ns)"/>
 </launch>

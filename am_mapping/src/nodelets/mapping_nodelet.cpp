@@ -94,6 +94,7 @@ class MappingNodelet : public nodelet::Nodelet {
 
   void advertise(ros::NodeHandle& pnh) {
     cells_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("occupied_cells", 1, true);
+    boxes_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("boxes", 1, true);
     frontier_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("frontier", 1, true);
     corridor_pub_ = pnh.advertise<am_msgs::Corridor>("corridor", 1, true);
     corridor_markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("corridor_markers", 1, true);
@@ -272,6 +273,7 @@ class MappingNodelet : public nodelet::Nodelet {
     last_markers_ = ros::WallTime::now();
     const ros::Time stamp = ros::Time::now();
     cells_pub_.publish(ros_util::occupiedCellsToMarkers(*map, cfg_.frame_id, stamp));
+    boxes_pub_.publish(ros_util::boxesToMarkers(map->boxes(), cfg_.frame_id, stamp));
     // Half-size cubes: the frontier reads as a surface and the robot and the map show through.
     frontier_pub_.publish(ros_util::frontierToMarkers(frontierCentres(*map), 0.5 * map->resolution(), cfg_.frontier_color,
                                                       cfg_.frame_id, stamp));
@@ -385,7 +387,7 @@ class MappingNodelet : public nodelet::Nodelet {
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unique_ptr<CloudIntake> intake_;
   std::unique_ptr<SensorWatch> watch_;  ///< guarded by cloud_mutex_
-  ros::Publisher cells_pub_, frontier_pub_, corridor_pub_, corridor_markers_pub_, path_pub_, status_pub_, snapshot_pub_;
+  ros::Publisher cells_pub_, boxes_pub_, frontier_pub_, corridor_pub_, corridor_markers_pub_, path_pub_, status_pub_, snapshot_pub_;
   ros::Subscriber cloud_sub_, odom_sub_;
   ros::ServiceServer corridor_srv_, save_srv_, clear_srv_, boxes_srv_;
   ros::Timer timer_, status_timer_;

@@ -148,6 +148,36 @@ nav_msgs::Path pathToMsg(const std::vector<Eigen::Vector3d>& path, const std::st
   return msg;
 }
 
+visualization_msgs::MarkerArray boxesToMarkers(const std::vector<BoxObstacle>& boxes, const std::string& frame_id,
+                                               const ros::Time& stamp) {
+  visualization_msgs::MarkerArray arr;
+  visualization_msgs::Marker clear;
+  clear.header.frame_id = frame_id;
+  clear.header.stamp = stamp;
+  clear.ns = "boxes";
+  clear.action = visualization_msgs::Marker::DELETEALL;
+  arr.markers.push_back(clear);
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    visualization_msgs::Marker m;
+    m.header = clear.header;
+    m.ns = "boxes";
+    m.id = static_cast<int>(i);
+    m.type = visualization_msgs::Marker::CUBE;
+    m.action = visualization_msgs::Marker::ADD;
+    m.pose.position = pointToMsg(0.5 * (boxes[i].min + boxes[i].max));
+    m.pose.orientation.z = std::sin(0.5 * boxes[i].yaw);
+    m.pose.orientation.w = std::cos(0.5 * boxes[i].yaw);
+    const Eigen::Vector3d size = boxes[i].max - boxes[i].min;
+    m.scale.x = size.x();
+    m.scale.y = size.y();
+    m.scale.z = size.z();
+    m.color.r = m.color.g = m.color.b = 0.6f;
+    m.color.a = 0.5f;
+    arr.markers.push_back(m);
+  }
+  return arr;
+}
+
 visualization_msgs::MarkerArray occupiedCellsToMarkers(const OccupancyMap& map, const std::string& frame_id,
                                                        const ros::Time& stamp) {
   const octomap::OcTree& tree = map.tree();

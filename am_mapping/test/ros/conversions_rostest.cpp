@@ -3,6 +3,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
 
+#include <cmath>
 #include <functional>
 #include <limits>
 
@@ -160,6 +161,29 @@ TEST(Conversions, FrontierMarkersAreOneCubeList) {
   EXPECT_FLOAT_EQ(a.markers[0].color.a, 0.5f);
   a = ros_util::frontierToMarkers({}, 0.1, c, "map", ros::Time(1));
   EXPECT_EQ(a.markers[0].action, visualization_msgs::Marker::DELETE);
+}
+
+TEST(Conversions, BoxesAreOneCubeEachAfterADeleteAll) {
+  BoxObstacle a, b;
+  a.min = Eigen::Vector3d(0.0, -1.0, -0.5);
+  a.max = Eigen::Vector3d(0.6, 1.0, 1.2);
+  b.min = Eigen::Vector3d(1.0, 1.0, 0.0);
+  b.max = Eigen::Vector3d(2.0, 1.5, 0.4);
+  b.yaw = 0.3;
+  const auto arr = ros_util::boxesToMarkers({a, b}, "map", ros::Time(5.0));
+  ASSERT_EQ(arr.markers.size(), 3u);
+  EXPECT_EQ(arr.markers[0].action, visualization_msgs::Marker::DELETEALL);
+  for (int k = 1; k < 3; ++k) {
+    const auto& m = arr.markers[k];
+    const BoxObstacle& box = k == 1 ? a : b;
+    EXPECT_EQ(m.type, visualization_msgs::Marker::CUBE);
+    EXPECT_EQ(m.header.frame_id, "map");
+    EXPECT_NEAR(m.pose.position.x, 0.5 * (box.min.x() + box.max.x()), 1e-12);
+    EXPECT_NEAR(m.pose.position.z, 0.5 * (box.min.z() + box.max.z()), 1e-12);
+    EXPECT_NEAR(m.scale.y, box.max.y() - box.min.y(), 1e-12);
+    EXPECT_NEAR(2.0 * std::atan2(m.pose.orientation.z, m.pose.orientation.w), box.yaw, 1e-12);
+  }
+  EXPECT_EQ(ros_util::boxesToMarkers({}, "map", ros::Time(5.0)).markers.size(), 1u);  // clears old boxes
 }
 
 int main(int argc, char** argv) {

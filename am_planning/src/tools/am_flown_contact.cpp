@@ -2,7 +2,14 @@
 // (odometry + joint states, e.g. recorded from the simulator) and tests the robot hull at each
 // against the scenario's boxes with the exact separating-axis test of the audit
 // (am_planning/safety/trajectory_audit.h: robotHullVerticesBody + hullBoxSeparation).
-//   am_flown_contact --scenario FILE.yaml < samples
+//   am_flown_contact --scenario FILE.yaml [--robot ROBOT.yaml] [--per-sample FILE.csv] < samples
+//   am_flown_contact --boxes BOXES.txt [--robot ROBOT.yaml] [--per-sample FILE.csv] < samples
+// --boxes: the obstacles as one box per line 'min_x min_y min_z max_x max_y max_z yaw' (m, rad;
+// e.g. a recorded map: the scenario's boxes or the OctoMap's occupied voxels, as flight_report
+// writes them), with the robot of --robot (default: the repository's config/robot.yaml);
+// --robot also replaces a scenario's robot. --per-sample writes one CSV row per judged sample:
+// goal,t,separation_m,box,ee_x,ee_y,ee_z (the smallest hull separation over the boxes, which box,
+// and the end-effector by the forward kinematics; separation empty with no boxes).
 // One sample per input line, whitespace separated:
 //   goal t x y z qx qy qz qw theta1 theta2
 // (goal: any integer label, e.g. the goal index; t: s; position m; orientation R_W_B as a
@@ -12,19 +19,23 @@
 // Exit 0 when it ran (whatever it found), 2 on bad input.
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "am_planning/io/robot_config_yaml.h"
 #include "am_planning/io/scenario_yaml.h"
 #include "am_planning/model/robot_model.h"
 #include "am_planning/safety/trajectory_audit.h"
 #include "tool_json.h"
+#include "tool_paths.h"
 
 using namespace am_planning;
 using am_planning::tools::jnum;
@@ -32,25 +43,65 @@ using am_planning::tools::jnum;
 namespace {
 
 struct Options {
-  std::string scenario;
+  std::string scenario, boxes, robot, per_sample;
 };
 
-/// Parses --scenario FILE.yaml; false (said on stderr) on bad arguments.
+const char* kUsage =
+    "usage: am_flown_contact (--scenario FILE.yaml | --boxes BOXES.txt) [--robot ROBOT.yaml] "
+    "[--per-sample FILE.csv] < samples\n";
+
+/// Parses the options; false (said on stderr) on bad arguments.
 bool parseOptions(int argc, char** argv, Options* o) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--scenario" && i + 1 < argc) {
-      o->scenario = argv[++i];
-    } else {
-      std::cerr << "am_flown_contact: unknown argument '" << a << "'\nusage: am_flown_contact --scenario FILE.yaml < samples\n";
+    std::string* target = a == "--scenario" ? &o->scenario
+                          : a == "--boxes"  ? &o->boxes
+                          : a == "--robot"  ? &o->robot
+                          : a == "--per-sample" ? &o->per_sample
+                                                : nullptr;
+    if (!target || i + 1 >= argc) {
+      std::cerr << "am_flown_contact: unknown or incomplete argument '" << a << "'\n" << kUsage;
       return false;
     }
+    *target = argv[++i];
   }
-  if (o->scenario.empty()) {
-    std::cerr << "am_flown_contact: --scenario is required\n";
+  if (o->scenario.empty() == o->boxes.empty()) {
+    std::cerr << "am_flown_contact: exactly one of --scenario and --boxes is required\n" << kUsage;
     return false;
   }
   return true;
+}
+
+/// The boxes of a --boxes file ('min_x min_y min_z max_x max_y max_z yaw' per line; '#' comments).
+std::vector<am_mapping::BoxObstacle> readBoxes(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot read " + file);
+  std::vector<am_mapping::BoxObstacle> boxes;
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
+    std::istringstream fields(line);
+    am_mapping::BoxObstacle b;
+    fields >> b.min.x() >> b.min.y() >> b.min.z() >> b.max.x() >> b.max.y() >> b.max.z() >> b.yaw;
+    const std::string why = fields ? b.validate() : "expected 'min_x min_y min_z max_x max_y max_z yaw'";
+    if (!why.empty()) throw std::runtime_error(file + ":" + std::to_string(n) + ": " + why);
+    boxes.push_back(b);
+  }
+  return boxes;
+}
+
+/// The scenario (or the boxes with the robot) the samples are judged against.
+io::Scenario loadWorld(const Options& o) {
+  io::Scenario sc;
+  if (!o.scenario.empty()) {
+    sc = io::loadScenario(o.scenario);
+  } else {
+    sc.name = o.boxes;
+    sc.map.boxes = readBoxes(o.boxes);
+    sc.robot = io::loadRobotConfig(tools::defaultRepoDir() + "/config/robot.yaml");
+  }
+  if (!o.robot.empty()) sc.robot = io::loadRobotConfig(o.robot);
+  return sc;
 }
 
 /// One input line: the goal label and t x y z qx qy qz qw theta1 theta2.
@@ -86,6 +137,8 @@ struct Contact {
   int worst_box = -1;
   std::map<long, double> per_goal;
 
+  std::ofstream* rows = nullptr;  ///< --per-sample, when given
+
   /// Judges the hull at one sample against every box.
   void add(const io::Scenario& sc, const Sample& smp) {
     const double* v = smp.v;
@@ -102,9 +155,13 @@ struct Contact {
     for (const auto& b : robotHullVerticesBody(sc.robot, theta)) hull.push_back(p + R * b);
     ++samples;
     double sep = std::numeric_limits<double>::infinity();
+    int nearest = -1;
     for (std::size_t i = 0; i < sc.map.boxes.size(); ++i) {
       const double s = hullBoxSeparation(hull, sc.map.boxes[i]);
-      if (s < sep) sep = s;
+      if (s < sep) {
+        sep = s;
+        nearest = static_cast<int>(i);
+      }
       if (s < min_sep) {
         min_sep = s;
         worst_goal = smp.goal;
@@ -113,6 +170,11 @@ struct Contact {
       }
     }
     if (sep <= 0.0) ++contacts;
+    if (rows) {
+      const Eigen::Vector3d ee = p + R * armForwardKinematics(sc.robot, theta).end_effector;
+      *rows << smp.goal << "," << jnum(v[0]) << "," << (std::isfinite(sep) ? jnum(sep) : "") << "," << nearest << ","
+            << jnum(ee.x()) << "," << jnum(ee.y()) << "," << jnum(ee.z()) << "\n";
+    }
     auto it = per_goal.find(smp.goal);
     if (it == per_goal.end() || sep < it->second) per_goal[smp.goal] = sep;
   }
@@ -139,12 +201,22 @@ int main(int argc, char** argv) {
   if (!parseOptions(argc, argv, &o)) return 2;
   io::Scenario sc;
   try {
-    sc = io::loadScenario(o.scenario);
+    sc = loadWorld(o);
   } catch (const std::exception& e) {
     std::cerr << "am_flown_contact: " << e.what() << "\n";
     return 2;
   }
   Contact contact;
+  std::ofstream rows;
+  if (!o.per_sample.empty()) {
+    rows.open(o.per_sample);
+    if (!rows) {
+      std::cerr << "am_flown_contact: cannot write " << o.per_sample << "\n";
+      return 2;
+    }
+    rows << "goal,t,separation_m,box,ee_x,ee_y,ee_z\n";
+    contact.rows = &rows;
+  }
   long line_no = 0;
   std::string line;
   while (std::getline(std::cin, line)) {

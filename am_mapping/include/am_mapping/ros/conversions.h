@@ -61,6 +61,12 @@ nav_msgs::Path pathToMsg(const std::vector<Eigen::Vector3d>& path, const std::st
 visualization_msgs::MarkerArray occupiedCellsToMarkers(const OccupancyMap& map, const std::string& frame_id,
                                                        const ros::Time& stamp);
 
+/// The exact boxes of a map (OccupancyMap::boxes(): the scenario's, ~add_boxes'): a DELETEALL,
+/// then one CUBE per box (ns "boxes", id = index, centre, yaw about z, edge lengths), grey.
+/// Recorded flights are audited against these (flight_report).
+visualization_msgs::MarkerArray boxesToMarkers(const std::vector<BoxObstacle>& boxes, const std::string& frame_id,
+                                               const ros::Time& stamp);
+
 /// Points of a PointCloud2 read safely: the layout is checked before any byte is read
 /// (float32 x, y, z fields inside point_step, row_step >= width * point_step, data long
 /// enough, at most max_points points; otherwise false with the reason and nothing read).
