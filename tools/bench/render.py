@@ -30,8 +30,9 @@ sys.path.insert(0, str(HERE))
 
 import bench_figures  # noqa: E402  (matplotlib is imported there, lazily per figure)
 import online_report  # noqa: E402
+import profile_report  # noqa: E402
 
-KNOWN = ["table1", "table2", "s2b", "table3", "table4", "scaling", "closed_loop", "replan", "soak", "online"]
+KNOWN = ["table1", "table2", "s2b", "table3", "table4", "scaling", "closed_loop", "replan", "soak", "online", "profile"]
 UNITS = ("C_x = integral |x'''|^2 dt in m^2/s^5, C_psi = integral psi'^2 dt in rad^2/s, "
          "C_theta = integral |theta'|^2 dt in rad^2/s (unweighted, SI units)")
 
@@ -136,6 +137,8 @@ def summary(path):
 
     if Path(path).stem == "online" and isinstance(d, dict):
         return online_report.summary(d)
+    if Path(path).stem == "profile" and isinstance(d, dict):
+        return profile_report.summary(d)
 
     if isinstance(d, list):
         st = [status_of(x) for x in d]
@@ -541,6 +544,10 @@ named; `null` = not available (e.g. a failed plan).
   J = l1 C_x + l2 C_psi + l3 C_theta + l4 T.
 - `table3`: list of ENTRY, weights (10,10,10,1), (0,10,10,1), (10,0,10,1), (10,10,0,1), (10,10,10,0).
 - `table4`: list of ENTRY + `l4`, for l4 = 1, 1e-1, 1e-2, 1e-3, 1e-4.
+- `profile`: `{scenes: [{scene, timing: {scene, status, runs, polyhedra, iterations, refinements,
+  windows, ms_total, ms_total_p95, ms_corridor, ms_nlp, ms_audit, ms_rest}, perf_samples,
+  buckets_pct: {stage: % of the perf samples}, top_symbols: [{pct, symbol, dso}]}], perf}`
+  (`perf`: how it was recorded, or why it was unavailable; then the timings only).
 - `scaling`: list of `{gates, polyhedra, segments, status, reason, ms_median, ms_p95,
   ms_nlp_median, ms_corridor_median, T, runs}` (ms of the total planning time).
 - `closed_loop`: `{s1: CL, s2a: CL}`, CL = `{status, reason, plan_ms, T, ee_error_m,
@@ -616,6 +623,8 @@ def render(bench_out, docs, runs, repo):
         sections.append(section_table3(results["table3"], ref))
     if "table4" in results and isinstance(results["table4"], list):
         sections.append(section_table4(results["table4"], ref, figs.get("table4", [])))
+    if "profile" in results and isinstance(results["profile"], dict):
+        sections.append(profile_report.section(results["profile"]))
     if "scaling" in results and isinstance(results["scaling"], list):
         sections.append(section_scaling(results["scaling"], figs.get("scaling", [])))
     if "closed_loop" in results and isinstance(results["closed_loop"], dict):

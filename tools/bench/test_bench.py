@@ -25,6 +25,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 import bench_figures  # noqa: E402
+import perf_profile  # noqa: E402
 import render  # noqa: E402
 
 WS = None
@@ -192,6 +193,36 @@ class RendererTest(unittest.TestCase):
             self.assertEqual(sorted(out["figures"]), ["online_map_growth.png", "online_replan_times.png"])
             self.assertEqual(sorted(referenced_figures(md)), sorted(out["figures"]))
             self.assertTrue(render.summary(bench / "online.json").startswith("camera 2 worlds, success 50 %"))
+
+    def test_profile_section_and_progress_line(self):
+        timing = {"scene": "s1", "status": "success", "runs": 3, "polyhedra": 3, "iterations": 55, "refinements": 1,
+                  "windows": 0, "ms_total": 7.5, "ms_total_p95": 8.8, "ms_corridor": 0.6, "ms_nlp": 4.8,
+                  "ms_audit": 1.0, "ms_rest": 1.1}
+        buckets = {b: 0.0 for b, _ in perf_profile.BUCKETS}
+        buckets.update({"slsqp (NLopt: the QP, line search, BFGS update)": 20.0, "end configuration": 9.5})
+        prof = {"perf": "perf record -F 4999, self time per symbol",
+                "scenes": [{"scene": "s1", "timing": timing, "perf_samples": 900, "buckets_pct": buckets,
+                            "top_symbols": [{"pct": 8.1, "symbol": "am_planning::CoupledNlp::denseCheck",
+                                             "dso": "libam_planning_planner.so"}]},
+                           {"scene": "slalom14", "timing": dict(timing, scene="slalom14", ms_total=150.0)}]}
+        with tempfile.TemporaryDirectory() as tmp:
+            bench = Path(tmp) / "bench"
+            bench.mkdir()
+            (bench / "profile.json").write_text(json.dumps(prof))
+            render.render(bench, Path(tmp) / "docs", 1, str(HERE.parent.parent))
+            md = (Path(tmp) / "docs" / "RESULTS.md").read_text()
+            self.assertIn("## Profile — where a plan's time goes", md)
+            self.assertIn("| total (median) | 7.50 | 150.00 |", md)
+            self.assertIn("| slsqp (NLopt: the QP, line search, BFGS update) | 20.0 | — |", md)
+            self.assertNotIn("| octomap |", md)  # a stage no scene spends time in is left out
+            self.assertIn("- 8.1 % `am_planning::CoupledNlp::denseCheck` (libam_planning_planner.so)", md)
+            self.assertTrue(render.summary(bench / "profile.json").startswith("s1 7.5 ms (nlp 4.8); slalom14 150.0 ms"))
+        # Symbols fall into the first matching stage.
+        self.assertEqual(perf_profile.bucket_of("libnlopt.so.0", ".", "slsqp"), "slsqp (NLopt: the QP, line search, BFGS update)")
+        self.assertEqual(perf_profile.bucket_of("libam_planning_planner.so", ".", "am_planning::CoupledNlp::denseCheck"),
+                         "nlp: dense check (verification samples)")
+        self.assertEqual(perf_profile.bucket_of("libc.so.6", ".", "_int_malloc"), "memory (malloc, free, copies)")
+        self.assertEqual(perf_profile.bucket_of("x", ".", "unknown_function"), "other")
 
     def test_verdicts_and_ratio_follow_the_numbers(self):
         with tempfile.TemporaryDirectory() as tmp:

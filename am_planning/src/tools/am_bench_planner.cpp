@@ -8,6 +8,10 @@
 //   scaling [--gates 1,2,...]        [{gates, polyhedra, ms_median, ms_p95, ...}] on generated slaloms
 //   replan --lead-time S             {ms_median, ms_p95, ms_max, accepted_fraction, ...}: replans
 //                                    from states along the S2-A plan to moved goals
+//   profile --scenario s1|s2a|s2b|slalomN  {scene, runs, polyhedra, iterations, refinements, windows, ms_total,
+//                                    ms_corridor, ms_nlp, ms_audit, ms_rest (= total - the others: end
+//                                    configuration, time allocation, verification)}: the polyhedron
+//                                    envelope only, for the profile stage (issue 20; run under perf)
 // ENTRY: status, reason, T (s), path_m, ms_corridor / ms_nlp / ms_total (medians), ms_total_p95,
 // C_x (m^2/s^5), C_psi (rad^2/s), C_theta (rad^2/s) (the unweighted integrals of eq. 20a),
 // J = l1 C_x + l2 C_psi + l3 C_theta + l4 T with `weights`, segments, iterations, end-effector
@@ -189,6 +193,27 @@ io::Scenario slalom(const Options& o, int gates) {
   return sc;
 }
 
+/// The polyhedron planner on one scene (a scenario, or slalomN: the scaling suite's slalom of N
+/// walls), the median time of each pipeline stage over --runs calls.
+std::string suiteProfile(const Options& o) {
+  const bool is_slalom = o.scenario.rfind("slalom", 0) == 0;
+  io::Scenario sc = is_slalom ? slalom(o, std::stoi(o.scenario.substr(6))) : load(o, o.scenario);
+  sc.planner.envelope = Envelope::kPolyhedron;
+  const auto map = am_mapping::OccupancyMap::fromSpec(sc.map);
+  const Measured m = measure(sc, sc.request, *map, o.runs);
+  std::vector<double> rest;
+  for (size_t i = 0; i < m.total_ms.size(); ++i) rest.push_back(m.total_ms[i] - m.corridor_ms[i] - m.nlp_ms[i] - m.audit_ms[i]);
+  const PlanStats& st = m.res.stats;
+  std::ostringstream js;
+  js << "{\"scene\": " << jstr(o.scenario) << ", \"status\": " << jstr(m.res.ok() ? "success" : toString(m.res.status))
+     << ", \"runs\": " << o.runs << ", \"polyhedra\": " << m.res.corridor.polyhedra.size()
+     << ", \"iterations\": " << st.iterations << ", \"refinements\": " << st.refinements << ", \"windows\": " << st.windows
+     << ", \"ms_total\": " << jnum(median(m.total_ms)) << ", \"ms_total_p95\": " << jnum(quantile(m.total_ms, 0.95))
+     << ", \"ms_corridor\": " << jnum(median(m.corridor_ms)) << ", \"ms_nlp\": " << jnum(median(m.nlp_ms))
+     << ", \"ms_audit\": " << jnum(median(m.audit_ms)) << ", \"ms_rest\": " << jnum(median(rest)) << "}";
+  return js.str();
+}
+
 std::string suiteScaling(const Options& o) {
   std::ostringstream js;
   js << "[";
@@ -252,8 +277,8 @@ std::string suiteReplan(const Options& o) {
 
 int usage(const std::string& why) {
   std::cerr << "am_bench_planner: " << why
-            << "\nusage: am_bench_planner --suite scenario|table3|table4|scaling|replan [--config-dir DIR] [--runs N]"
-               " [--max-time S] [--scenario s1|s2a|s2b] [--l4 a,b,..] [--gates a,b,..] [--lead-time S]\n";
+            << "\nusage: am_bench_planner --suite scenario|table3|table4|scaling|replan|profile [--config-dir DIR] [--runs N]"
+               " [--max-time S] [--scenario s1|s2a|s2b|slalomN] [--l4 a,b,..] [--gates a,b,..] [--lead-time S]\n";
   return 2;
 }
 
@@ -290,11 +315,12 @@ int main(int argc, char** argv) {
     else if (o.suite == "table3") out = suiteTable3(o);
     else if (o.suite == "table4") out = suiteTable4(o);
     else if (o.suite == "scaling") out = suiteScaling(o);
+    else if (o.suite == "profile") out = suiteProfile(o);
     else if (o.suite == "replan") {
       if (!(o.lead_time > 0.0)) return usage("--suite replan needs --lead-time S > 0 (planning.yaml replan_lead_time)");
       out = suiteReplan(o);
     } else {
-      return usage("--suite is required (scenario, table3, table4, scaling, replan)");
+      return usage("--suite is required (scenario, table3, table4, scaling, replan, profile)");
     }
     std::cout << out << std::endl;
   } catch (const std::exception& e) {

@@ -65,15 +65,26 @@ void OnlineFlight::tick() {
         << std::max(0.0, left) << " s";
     return end(am_msgs::PlanResult::SENSOR_TIMEOUT, why.str(), nullptr);
   }
-  std::string why;
-  if (horizon_.check(now.toSec(), &why) == OnlineOutcome::kNoProgress)
-    return end(am_msgs::PlanResult::NO_PROGRESS, why, nullptr);
+  if (endIfStalled(now)) return;
   reportStopOnce();
   replan("periodic");
 }
 
+bool OnlineFlight::endIfStalled(const ros::Time& now) {
+  std::string why;
+  if (horizon_.check(now.toSec(), &why) != OnlineOutcome::kNoProgress) return false;
+  end(am_msgs::PlanResult::NO_PROGRESS, why, nullptr);
+  return true;
+}
+
 void OnlineFlight::mapChanged() {
-  if (!horizon_.active() || optimistic_.empty()) return;
+  if (!horizon_.active()) return;
+  // The map changes at the sensor's rate, and every change wakes the worker before its tick's
+  // timeout: run the tick (stall check, periodic replan) here when it is due, and check for a
+  // stall on every change, so that a busy map never starves them (a robot stuck while its
+  // replans keep meeting new cells would otherwise never end its goal).
+  if (secondsToTick() <= 0.0) return tick();
+  if (endIfStalled(ros::Time::now()) || optimistic_.empty()) return;
   const double t = (ros::Time::now() - optimistic_start_).toSec();
   if (t >= optimistic_.duration()) return;
   MapCollision hit;

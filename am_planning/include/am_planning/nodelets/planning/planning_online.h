@@ -50,7 +50,9 @@ class OnlineFlight {
   void supersede(const std::string& why);
   /// The periodic replan and the checks (stall, sensor, stop events); call when due.
   void tick();
-  /// The map changed: replan at once when the change meets the plan in front of the robot.
+  /// The map changed: the tick when it is due (a map changing at the sensor's rate must not
+  /// starve it), else the stall check and a replan at once when the change meets the plan in
+  /// front of the robot.
   void mapChanged();
   /// Wall seconds until tick() is due (0: now); a large value when no goal is active.
   double secondsToTick() const;
@@ -62,6 +64,8 @@ class OnlineFlight {
 
  private:
   void replan(const std::string& why);
+  /// Ends the goal NO_PROGRESS when RecedingHorizon::check() says so at `now`; true then.
+  bool endIfStalled(const ros::Time& now);
   bool deliver(OnlineStep& step, const StartChoice& start, const ros::Time& t0);
   void publishCommitted(const OnlineStep& step, uint32_t plan_id, const ros::Time& stamp);
   void end(uint8_t status, const std::string& reason, const OnlineStep* last);
