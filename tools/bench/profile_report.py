@@ -23,7 +23,7 @@ def section(d):
            f"({d.get('perf')}); each sampled symbol is assigned to a pipeline stage by tools/bench/perf_profile.py "
            "(inlined code counts in the function it was inlined into). The perf shares are of the whole process, "
            "which also builds the map once and starts up; the timers are of the plans alone.", "",
-           "Median wall-clock time per stage (ms; the planner's own timers):", "",
+           "Median wall-clock time per stage (ms; the planner's own timers, in a run without the profiler):", "",
            "| | " + " | ".join(names) + " |", "|---" * (len(names) + 1) + "|"]
     rows = [("polyhedra", "polyhedra", 0), ("SLSQP evaluations", "iterations", 0),
             ("dense-check refinements", "refinements", 0), ("windows", "windows", 0),
