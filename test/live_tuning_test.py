@@ -19,10 +19,9 @@ import rostest
 from am_msgs.msg import Envelope, PlanResult, TuningStatus
 from std_msgs.msg import UInt32
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(rospkg.RosPack().get_path("am_bringup"), "scripts"))
 import send_scenario_goal as sg  # noqa: E402
-from planning_nodelet_test import sample  # noqa: E402
+from trajectory_eval import sample  # noqa: E402
 
 
 class LiveTuningTest(unittest.TestCase):

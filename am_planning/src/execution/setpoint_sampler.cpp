@@ -42,12 +42,6 @@ CoupledState stateOf(const Setpoint& sp) {
   return s;
 }
 
-}  // namespace
-
-SetpointSampler::SetpointSampler(SamplerConfig config)
-    : config_(validated(std::move(config))), guard_(config_.guard), offer_guard_(config_.guard) {}
-
-namespace {
 DynamicLimits limitsOf(const TrajectoryGuardConfig& g) {
   DynamicLimits l;
   l.v_max = g.v_max;
@@ -56,7 +50,11 @@ DynamicLimits limitsOf(const TrajectoryGuardConfig& g) {
   l.joint_rate_max = g.joint_rate_max;
   return l;
 }
+
 }  // namespace
+
+SetpointSampler::SetpointSampler(SamplerConfig config)
+    : config_(validated(std::move(config))), guard_(config_.guard), offer_guard_(config_.guard) {}
 
 DynamicLimits SetpointSampler::loadedLimits() const { return limitsOf(config_.guard); }
 DynamicLimits SetpointSampler::liveLimits() const { return limitsOf(offer_guard_.config()); }
