@@ -53,6 +53,9 @@ online:
   keep_route: -1.0                 # m; the previous route, still valid, is kept unless a new plan's committed stop is this
                                    # much nearer the goal (or the old one no longer moves the robot); < 0: off. Off: 0.3
                                    # and 0 reached the same 3 of 19 camera worlds, with replan p95 71 ms against 45
+  plan_margin: 0.11                # m; a plan whose first contact is an occupied cell (the commitment keeps commit_margin
+                                   # from it, the planner only its safety_margin) is planned again with this margin
+                                   # to the corridor faces, taken when it commits further; 0: off
   look_min_turn: 0.2               # rad, smaller turns are not made
   commit_dt: 0.02                  # s, swept-hull samples of the commitment check
   commit_margin: 0.10              # m, every not-known-free voxel grown by this: one voxel, because a cell observed

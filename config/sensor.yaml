@@ -24,10 +24,13 @@ camera:
   range_noise_std: 0.0   # m, Gaussian noise on each range (0: none)
   no_return_range: 6.0   # m (> max_range, or 0 = off): a ray that meets nothing is returned this far along it, so the map clears it as free up to max_range
 
-# A 360-degree lidar, Livox Mid-360-class, on top of the body.
+# A 360-degree lidar, Livox Mid-360-class, on top of the body, tilted forward by 0.5 rad (29 deg):
+# its beams then reach 36 deg below the horizon ahead (the arm hangs up to 0.59 m below the CoM,
+# level the lowest beam, -7 deg, sees that deep only 5 m away) and 81 deg up behind. Level: 8 of 19
+# worlds reached, tilted 12 of 19 (am_bench_online --worlds 16 --families 1 --sensor lidar).
 lidar:
   frame: lidar_link
-  mount: {xyz: [0.0, 0.0, 0.08], rpy: [0.0, 0.0, 0.0]}
+  mount: {xyz: [0.0, 0.0, 0.08], rpy: [0.0, 0.5, 0.0]}
   h_fov_deg: 360.0       # deg, azimuth span
   v_min_deg: -7.0        # deg, lowest beam
   v_max_deg: 52.0        # deg, highest beam

@@ -25,6 +25,8 @@ std::string RecedingHorizonConfig::validate() const {
   if (!(near_keep_goal_m >= 0.0)) why << "near_keep_goal_m must be >= 0 m (got " << near_keep_goal_m << "); ";
   if (!(heading_weight >= 0.0 && heading_weight < 1e6))
     why << "heading_weight must be in [0, 1e6) (got " << heading_weight << "); ";
+  if (!(plan_margin_m >= 0.0 && plan_margin_m <= 0.5))
+    why << "plan_margin_m must be in [0, 0.5] m (got " << plan_margin_m << "); ";
   if (!(keep_route_m < 100.0)) why << "keep_route_m must be < 100 m (got " << keep_route_m << "); ";
   if (look_turns < 0) why << "look_turns must be >= 0 (got " << look_turns << "); ";
   if (!(look_min_turn_rad > 0.0 && look_min_turn_rad < M_PI))
@@ -68,6 +70,8 @@ void RecedingHorizon::start(uint32_t goal_id, const EeGoal& goal, double now) {
   occupied_count_ = 0;
   replans_ = 0;
   has_route_ = false;
+  margin_retry_at_s_ = -1.0;
+  margin_backoff_s_ = 0.0;
   looks_ = looks_total_ = 0;
   look_until_s_ = -1.0;
 }
@@ -119,12 +123,45 @@ OnlineStep RecedingHorizon::replan(const CoupledPlanner& planner, const StartSta
   occupied_count_ = 0;
   step.commitment = commitToKnownFree(robot_, step.plan.trajectory, *map.blockedGrid(), planner.config().limits,
                                       config_.commit);
+  // The second plan gets what the first left of the cap: the replan as a whole keeps to it.
+  const double left_s = std::max(0.01, cap - solve_s);
+  considerMarginPlan(planner.forReplan(left_s, config_.heading_weight, config_.plan_margin_m), request, map, &step);
   step.commit = step.commitment.ok;
   if (step.commitment.whole_plan) step.outcome = OnlineOutcome::kCommittedToGoal;
-  step.reason = step.commitment.reason;
+  if (step.reason.empty()) step.reason = step.commitment.reason;
   considerKeepingRoute(start, map, planner.config().limits, &step);
   considerLook(start, map, planner.config().limits, &step);
   return step;
+}
+
+void RecedingHorizon::considerMarginPlan(const CoupledPlanner& margin_planner, const PlanRequest& request,
+                                         const am_mapping::OccupancyMap& map, OnlineStep* step) {
+  const Commitment& c = step->commitment;
+  // Only where the plan grazes an obstacle seen: the commitment grows every occupied cell by
+  // commit.margin_m, the planner keeps only its own margin to it, so such a plan is cut short
+  // at every obstacle it passes, and from rest it would be cut at once, again and again.
+  if (config_.plan_margin_m <= 0.0 || c.whole_plan || c.t_first_contact < 0.0 || !map.isOccupied(c.contact_cell))
+    return;
+  // A margin plan that did not help is not tried again at once (the same start, the same
+  // obstacle: it would fail again, often at its time cap): back off 0.4 s, doubling to 3.2 s.
+  if (step->t0 < margin_retry_at_s_) return;
+  auto backOff = [this, step] {
+    margin_backoff_s_ = margin_backoff_s_ > 0.0 ? std::min(2.0 * margin_backoff_s_, 3.2) : 0.4;
+    margin_retry_at_s_ = step->t0 + margin_backoff_s_;
+  };
+  PlanResult wide = margin_planner.plan(request, map);
+  step->plan.stats.total_time_ms += wide.stats.total_time_ms;  // both solves are the replan's
+  if (!wide.ok()) return backOff();
+  Commitment wc = commitToKnownFree(robot_, wide.trajectory, *map.blockedGrid(), margin_planner.config().limits,
+                                    config_.commit);
+  if (!wc.ok || (c.ok && !wc.whole_plan && wc.t_commit <= c.t_commit)) return backOff();
+  margin_backoff_s_ = 0.0;
+  wide.stats.total_time_ms = step->plan.stats.total_time_ms;
+  step->plan = std::move(wide);
+  step->commitment = std::move(wc);
+  step->reason = "planned again with margin " + std::to_string(config_.plan_margin_m) + " m (the first plan grazed an "
+                 "occupied cell); " + step->commitment.reason;
+  if (step->commitment.whole_plan) step->outcome = OnlineOutcome::kCommittedToGoal;
 }
 
 namespace {

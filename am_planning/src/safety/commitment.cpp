@@ -16,8 +16,11 @@ std::string CommitConfig::validate() const {
 
 MapCollision firstBlockedContact(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
                                  const am_mapping::VoxelGrid& grid, double dt, double margin) {
-  return firstContact(robot, traj, t_from, t_to, grid.resolution,
-                      [&grid](const Eigen::Vector3d& c) { return grid.blockedAt(c); }, dt, margin);
+  // The cells beyond the grid are the map bounds (the geofence), not surfaces that a cell seen
+  // free may hide part of: the hull may come as near them as the known-map planner lets it.
+  return firstContact(
+      robot, traj, t_from, t_to, grid.resolution, [&grid](const Eigen::Vector3d& c) { return grid.blockedAt(c); }, dt,
+      margin, [&grid](const Eigen::Vector3d& c) { return !grid.inside(grid.cellAt(c)); });
 }
 
 namespace {

@@ -43,7 +43,7 @@ MapCollision firstHit(const RobotConfig& robot, const CoupledTrajectory& traj, d
 
 MapCollision firstContact(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
                           double resolution, const std::function<bool(const Eigen::Vector3d&)>& blocked, double dt,
-                          double margin) {
+                          double margin, const std::function<bool(const Eigen::Vector3d&)>& unmargined) {
   const double res = resolution;
   return firstHit(robot, traj, t_from, t_to, dt, [&](const std::vector<Eigen::Vector3d>& hull, Eigen::Vector3d* where) {
     Eigen::Vector3d lo = hull.front(), hi = hull.front();
@@ -59,9 +59,10 @@ MapCollision firstContact(const RobotConfig& robot, const CoupledTrajectory& tra
         for (int z = a.z(); z <= b.z(); ++z) {
           const Eigen::Vector3d c = (Eigen::Vector3d(x, y, z).array() + 0.5) * res;
           if (!blocked(c)) continue;
+          const double grow = unmargined && unmargined(c) ? 0.0 : margin;
           am_mapping::BoxObstacle box;
-          box.min = c.array() - (0.5 * res + margin);
-          box.max = c.array() + (0.5 * res + margin);
+          box.min = c.array() - (0.5 * res + grow);
+          box.max = c.array() + (0.5 * res + grow);
           if (hullIntersectsBox(hull, box)) {
             *where = c;
             return true;

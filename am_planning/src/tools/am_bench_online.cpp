@@ -165,6 +165,7 @@ FlightConfig loadFlightConfig(const Options& o) {
   opt(on, "commit_margin", &c.horizon.commit.margin_m);
   opt(on, "commit_step", &c.horizon.commit.step_s);
   opt(plan, "reference_tolerance", &c.reference_tolerance_m);
+  opt(on, "plan_margin", &c.horizon.plan_margin_m);
   const YAML::Node act = plan["action"];
   opt(act, "position_tolerance", &c.ee_tolerance_m);
   opt(act, "settle_window", &c.settle_window_s);

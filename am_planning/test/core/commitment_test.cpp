@@ -132,6 +132,25 @@ TEST(Commitment, TheWholePlanWhenItIsObservedFreeAndNothingWhenEvenStoppingIsNot
   EXPECT_NE(none.reason.find("even stopping at once"), std::string::npos) << none.reason;
 }
 
+TEST(Commitment, TheMapBoundsAreAGeofenceThatTheMarginDoesNotGrow) {
+  // Flown 4 cm above the floor of the bounds in space observed free: the margin grows cells
+  // not known free (they may hide a surface), not the geofence, so this commits whole; 4 cm
+  // below it does not commit at all.
+  const RobotConfig robot;
+  const am_mapping::OccupancyMap map = observedUpTo(6.9);
+  CommitConfig config;
+  config.margin_m = 0.1;
+  for (const double above : {0.04, -0.04}) {
+    CoupledTrajectory plan = moveX(Eigen::Vector3d(-1.0, 0.0, 1.5), 5.0, 7.0);
+    double lowest = 1e9;
+    for (const auto& p : robotHullWorld(robot, plan.sample(robot, 0.0))) lowest = std::min(lowest, p.z());
+    plan = moveX(Eigen::Vector3d(-1.0, 0.0, 1.5 - lowest + above), 5.0, 7.0);
+    const Commitment c = commitToKnownFree(robot, plan, *map.blockedGrid(), DynamicLimits(), config);
+    EXPECT_EQ(c.whole_plan, above > 0.0) << above << ": " << c.reason;
+    EXPECT_EQ(c.ok, above > 0.0) << above << ": " << c.reason;
+  }
+}
+
 TEST(Commitment, ConfigRefusesBadValues) {
   CommitConfig c;
   EXPECT_EQ(c.validate(), "");
@@ -335,4 +354,51 @@ TEST(RecedingHorizon, AtRestBlockedByUnseenSpaceItTurnsToLookInObservedFreeSpace
     EXPECT_EQ(slow.check(approach_end + 0.1, &why), OnlineOutcome::kNoProgress);
   }
   EXPECT_GT(looks, 0);
+}
+
+TEST(RecedingHorizon, APlanGrazingAnObstacleSeenIsPlannedAgainWithTheMargin) {
+  // Everything observed, a box seen beside the straight route: the plan keeps only the
+  // planner's margin to it, so the commitment (commit.margin_m from every occupied cell) cuts it
+  // there; with plan_margin_m the replan plans again clear of it and commits to the goal. (The
+  // start keeps clear of the plane of the box's face: a corridor face lies on it.)
+  const RobotConfig robot;
+  const CoupledPlanner planner = generousPlanner(robot);
+  am_mapping::OccupancyMap map = observedUpTo(6.9);
+  am_mapping::BoxObstacle box;
+  box.min = Eigen::Vector3d(1.8, 0.36, 0.0);
+  box.max = Eigen::Vector3d(4.8, 3.0, 3.0);
+  map.addBox(box);
+  EeGoal goal;
+  goal.position = Eigen::Vector3d(4.5, 0.0, 1.2);
+  StartState rest;
+  rest.position = Eigen::Vector3d(-0.5, -0.3, 1.5);
+  for (const double plan_margin : {0.0, 0.11}) {
+    RecedingHorizonConfig config = generousHorizon();
+    config.commit.margin_m = 0.1;
+    config.plan_margin_m = plan_margin;
+    RecedingHorizon online(robot, config);
+    online.start(7, goal, 0.0);
+    const OnlineStep step = online.replan(planner, rest, 0.25, map);
+    ASSERT_TRUE(step.plan.ok()) << step.reason;
+    if (plan_margin == 0.0) {
+      ASSERT_FALSE(step.commitment.whole_plan) << "the scene no longer grazes the box: " << step.reason;
+      EXPECT_TRUE(map.isOccupied(step.commitment.contact_cell)) << step.reason;
+      continue;
+    }
+    EXPECT_TRUE(step.commitment.whole_plan) << step.reason;
+    EXPECT_EQ(step.outcome, OnlineOutcome::kCommittedToGoal) << step.reason;
+    EXPECT_NE(step.reason.find("planned again with margin"), std::string::npos) << step.reason;
+    const CoupledTrajectory& c = step.commitment.trajectory;
+    EXPECT_FALSE(firstBlockedContact(robot, c, 0.0, c.duration(), *map.blockedGrid(), 0.01, 0.1).collides);
+  }
+}
+
+TEST(RecedingHorizon, ConfigRefusesABadPlanMargin) {
+  RecedingHorizonConfig config;
+  config.plan_margin_m = -0.1;
+  EXPECT_NE(config.validate().find("plan_margin_m"), std::string::npos);
+  config.plan_margin_m = 0.6;
+  EXPECT_NE(config.validate().find("plan_margin_m"), std::string::npos);
+  config.plan_margin_m = 0.11;
+  EXPECT_EQ(config.validate(), "");
 }

@@ -61,6 +61,13 @@ struct RecedingHorizonConfig {
   /// shuttle less but stall sooner at the same unseen cells: no gain in am_bench_online, and the
   /// second commitment check raises replan p95 from about 45 to 71 ms).
   double keep_route_m{-1.0};
+  /// m; when the optimistic plan's first contact is an occupied cell (the commitment grows every
+  /// blocked cell by commit.margin_m, the planner keeps only its own safety margin, so a plan
+  /// grazing an obstacle seen is cut short there, from rest at once), the replan plans again
+  /// keeping the hull this far from the corridor faces and takes that plan when it commits
+  /// further. 0: never. (The second plan only where the first grazes: planning every replan
+  /// with the margin fails from starts closer than it to an obstacle or the bounds.)
+  double plan_margin_m{0.0};
   CommitConfig commit;
   /// Empty when valid, else the reason naming the field.
   std::string validate() const;
@@ -133,6 +140,11 @@ class RecedingHorizon {
   PlanResult planOptimistic(const CoupledPlanner& planner, const PlanRequest& request,
                             const am_mapping::OccupancyMap& map) const;
 
+  /// Replaces the step's plan and commitment by a plan with plan_margin_m when the step's plan
+  /// grazes an occupied cell and the new one commits further (with a back-off after one that
+  /// did not).
+  void considerMarginPlan(const CoupledPlanner& margin_planner, const PlanRequest& request,
+                          const am_mapping::OccupancyMap& map, OnlineStep* step);
   /// Replaces the step's plan by the rest of the previous optimistic plan when that is still
   /// valid from `start` and not clearly worse (keep_route_m).
   void considerKeepingRoute(const StartState& start, const am_mapping::OccupancyMap& map, const DynamicLimits& limits,
@@ -163,6 +175,8 @@ class RecedingHorizon {
   int looks_{0};            ///< turns to look since the last commit that moved the robot
   int looks_total_{0};
   double look_until_s_{-1.0};  ///< s, end of the turn to look flown now
+  double margin_retry_at_s_{-1.0};  ///< s, no margin plan (plan_margin_m) before this replan start
+  double margin_backoff_s_{0.0};    ///< s, the back-off after the last margin plan that did not help
 };
 
 /// A turn in place from `start` (at rest) to yaw `yaw_to` (rad): position and joints held,

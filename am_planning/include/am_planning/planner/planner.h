@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <memory>
@@ -228,11 +229,12 @@ class CoupledPlanner {
   const PlannerConfig& config() const { return config_; }
   /// A copy for one replan (sharing the corridor caches): its calls stop after
   /// `max_solve_time_s` of wall clock and its yaw is drawn to the direction of travel with
-  /// `heading_weight` (CostWeights::heading).
-  CoupledPlanner forReplan(double max_solve_time_s, double heading_weight) const {
+  /// `heading_weight` (CostWeights::heading); its safety margin is at least `min_safety_margin` (m).
+  CoupledPlanner forReplan(double max_solve_time_s, double heading_weight, double min_safety_margin = 0.0) const {
     CoupledPlanner replanner(*this);
     replanner.config_.max_solve_time_s = max_solve_time_s;
     replanner.config_.weights.heading = heading_weight;
+    replanner.config_.safety_margin = std::max(replanner.config_.safety_margin, min_safety_margin);
     return replanner;
   }
 

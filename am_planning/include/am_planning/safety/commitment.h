@@ -38,7 +38,7 @@ struct Commitment {
 };
 
 /// The committed trajectory of `plan` against `blocked` (cells not known free; cells outside
-/// the grid count as blocked): the latest commit time t_c (the first contact, then back in
+/// the grid count as blocked, not grown by the margin): the latest commit time t_c (the first contact, then back in
 /// step_s steps to 0) such that the plan's hull on [0, t_c] and the hull of the stopping tail
 /// (brakingTrajectory from the plan's state at t_c, within `limits`) meet no blocked cell
 /// grown by margin_m (exact hull-vs-box tests every dt_s).
@@ -47,7 +47,8 @@ Commitment commitToKnownFree(const RobotConfig& robot, const CoupledTrajectory& 
                              const CommitConfig& config);
 
 /// The first contact of the swept hull of `traj` on [t_from, t_to] with a blocked cell of
-/// `grid` (outside cells blocked), grown by `margin` m; see firstContact().
+/// `grid` grown by `margin` m, or with a cell outside the grid (the map bounds: not grown);
+/// see firstContact().
 MapCollision firstBlockedContact(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
                                  const am_mapping::VoxelGrid& grid, double dt, double margin);
 

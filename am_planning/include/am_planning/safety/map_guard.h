@@ -29,9 +29,12 @@ MapCollision firstMapCollision(const RobotConfig& robot, const CoupledTrajectory
 
 /// The same test against any voxel predicate: `blocked(centre)` for the voxel centres (m) of
 /// a grid of edge `resolution` (m) aligned with the OcTree (cells [k res, (k + 1) res)).
+/// Blocked cells for which `unmargined(centre)` holds are tested as the cell itself, not grown
+/// by `margin` (e.g. the cells beyond the map bounds: a geofence, not a surface); null: none.
 MapCollision firstContact(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
                           double resolution, const std::function<bool(const Eigen::Vector3d&)>& blocked,
-                          double dt = 0.02, double margin = 0.03);
+                          double dt = 0.02, double margin = 0.03,
+                          const std::function<bool(const Eigen::Vector3d&)>& unmargined = nullptr);
 
 /// A trajectory from state `s` (position, velocity, acceleration, yaw, yaw rate, joints,
 /// joint rates; its t is ignored) to rest: each velocity and rate goes to zero along a cubic

@@ -120,6 +120,7 @@ void loadOnline(ParamLoader& p, const ros::NodeHandle& nh, OnlineConfig& o) {
   p.required("online/heading_weight", h.heading_weight);
   p.required("online/look_turns", h.look_turns);
   p.required("online/keep_route", h.keep_route_m);
+  p.required("online/plan_margin", h.plan_margin_m);
   p.required("online/look_min_turn", h.look_min_turn_rad);
   p.required("online/commit_dt", h.commit.dt_s);
   p.required("online/commit_margin", h.commit.margin_m);
