@@ -198,8 +198,11 @@ Setpoint SetpointSampler::sample(double now) {
   // outside OFFBOARD are not flown and exempt).
   if (sp.valid && has_last_ && !sp.follows_vehicle && !last_.follows_vehicle) {
     const bool takeover = sp.tracking && activations_ != last_activations_;
+    CoupledState previous = stateOf(last_);
+    // A setpoint streamed before the first joint state commanded no joints: none can jump.
+    if (!last_.has_joints) previous.joints = sp.joints;
     const GuardCheck step =
-        guard_.checkStep(stateOf(last_), stateOf(sp), now - last_time_, takeover, sp.tracking && last_.tracking);
+        guard_.checkStep(previous, stateOf(sp), now - last_time_, takeover, sp.tracking && last_.tracking);
     if (!step.ok()) {
       ++jumps_refused_;
       if (active_ || queued())

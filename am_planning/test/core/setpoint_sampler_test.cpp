@@ -57,6 +57,24 @@ TEST(SetpointSampler, NothingToHoldBeforeOdometry) {
   EXPECT_NE(s.offerTrajectory(makeMove({-1, 0, 0.6}, 1.0, 2.0), 1, 10.0, 10.0), "");
 }
 
+TEST(SetpointSampler, TheFirstJointStateAfterTheHoldStartedIsNoJump) {
+  // Odometry first, the joint states later (a loaded start-up): the hold streamed without a
+  // joint command; the arm's pose then joins it, which is not a setpoint jump.
+  SetpointSampler s{testConfig()};
+  s.updateOdometry({-1, 0, 0.6}, 0.1, 9.95);
+  Setpoint sp = s.sample(10.0);
+  ASSERT_TRUE(sp.valid);
+  EXPECT_FALSE(sp.has_joints);
+  s.updateJoints({0.6, -0.9}, 10.0);
+  s.updateOdometry({-1, 0, 0.6}, 0.1, 10.0);
+  sp = s.sample(10.02);
+  ASSERT_TRUE(sp.valid);
+  EXPECT_TRUE(sp.has_joints);
+  EXPECT_TRUE(sp.joints.isApprox(Eigen::Vector2d(0.6, -0.9)));
+  EXPECT_EQ(sp.status, "hold: no trajectory yet");
+  EXPECT_EQ(s.setpointJumpsRefused(), 0u);
+}
+
 TEST(SetpointSampler, HoldsTheFirstOdometryPoseThenTracksThenHoldsTheEnd) {
   SetpointSampler s{testConfig()};
   s.updateOdometry({-1, 0, 0.6}, 0.1, 9.95);
