@@ -150,13 +150,14 @@ void RecedingHorizon::considerMarginPlan(const CoupledPlanner& margin_planner, c
     margin_retry_at_s_ = step->t0 + margin_backoff_s_;
   };
   PlanResult wide = margin_planner.plan(request, map);
-  step->plan.stats.total_time_ms += wide.stats.total_time_ms;  // both solves are the replan's
+  // Both solves are the replan's, whichever plan it keeps.
+  const double both_ms = step->plan.stats.total_time_ms + wide.stats.total_time_ms;
+  step->plan.stats.total_time_ms = wide.stats.total_time_ms = both_ms;
   if (!wide.ok()) return backOff();
   Commitment wc = commitToKnownFree(robot_, wide.trajectory, *map.blockedGrid(), margin_planner.config().limits,
                                     config_.commit);
   if (!wc.ok || (c.ok && !wc.whole_plan && wc.t_commit <= c.t_commit)) return backOff();
   margin_backoff_s_ = 0.0;
-  wide.stats.total_time_ms = step->plan.stats.total_time_ms;
   step->plan = std::move(wide);
   step->commitment = std::move(wc);
   step->reason = "planned again with margin " + std::to_string(config_.plan_margin_m) + " m (the first plan grazed an "

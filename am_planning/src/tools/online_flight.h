@@ -246,14 +246,17 @@ inline void finishFlight(Vehicle& v, const FlightConfig& cfg, const World& w, do
   rec->arrival_s = arrival;
   rec->ee_error_m = settleAndMeasure(v, cfg, w.request.goal.position, arrival, now);
   rec->success = rec->ee_error_m <= cfg.ee_tolerance_m;
-  rec->outcome = rec->success ? "success" : "EE_ERROR";
-  if (!rec->success) rec->reason = "end-effector " + std::to_string(rec->ee_error_m) + " m from the goal after settling";
-  // Measured before the robot could arrive (the settling wait ends at the cap): the time cap,
-  // not an end-effector error.
-  if (!rec->success && arrival + cfg.settle_window_s > cfg.max_sim_s + cfg.settle_timeout_s) {
+  if (rec->success) {
+    rec->outcome = "success";
+  } else if (arrival + cfg.settle_window_s > cfg.max_sim_s + cfg.settle_timeout_s) {
+    // Measured before the robot could arrive (the settling wait ends at the cap): the time cap,
+    // not an end-effector error.
     rec->outcome = "TIME_CAP";
     rec->reason = "arrival at " + std::to_string(arrival) + " s, beyond the simulated-time cap " +
                   std::to_string(cfg.max_sim_s) + " s (+ the settle timeout)";
+  } else {
+    rec->outcome = "EE_ERROR";
+    rec->reason = "end-effector " + std::to_string(rec->ee_error_m) + " m from the goal after settling";
   }
 }
 
