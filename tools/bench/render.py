@@ -31,8 +31,9 @@ sys.path.insert(0, str(HERE))
 import bench_figures  # noqa: E402  (matplotlib is imported there, lazily per figure)
 import online_report  # noqa: E402
 import profile_report  # noqa: E402
+import speed_report  # noqa: E402
 
-KNOWN = ["table1", "table2", "s2b", "table3", "table4", "scaling", "closed_loop", "replan", "soak", "online", "profile"]
+KNOWN = ["table1", "table2", "s2b", "table3", "table4", "scaling", "closed_loop", "replan", "soak", "online", "profile", "speed"]
 UNITS = ("C_x = integral |x'''|^2 dt in m^2/s^5, C_psi = integral psi'^2 dt in rad^2/s, "
          "C_theta = integral |theta'|^2 dt in rad^2/s (unweighted, SI units)")
 
@@ -139,6 +140,8 @@ def summary(path):
         return online_report.summary(d)
     if Path(path).stem == "profile" and isinstance(d, dict):
         return profile_report.summary(d)
+    if Path(path).stem == "speed" and isinstance(d, dict):
+        return speed_report.summary(d)
 
     if isinstance(d, list):
         st = [status_of(x) for x in d]
@@ -548,6 +551,11 @@ named; `null` = not available (e.g. a failed plan).
   windows, ms_total, ms_total_p95, ms_corridor, ms_nlp, ms_audit, ms_rest}, perf_samples,
   buckets_pct: {stage: % of the perf samples}, top_symbols: [{pct, symbol, dso}]}], perf}`
   (`perf`: how it was recorded, or why it was unavailable; then the timings only).
+- `speed`: `{reference_commit, targets: [{key, what, before, value, target, unit, pass}], scenes:
+  {s1|s2a|s2b: {status, T_s, T_change_pct, J, ms_total, ms_nlp, iterations, runs}}, slalom: [as
+  scaling], t40_ms, t9_ms, replan: (as replan), geb079: {routes, exact|guided: {corridors,
+  ms_median, ms_p95, unreachable, timeouts, other_failures}}, families: [{family, before_pct,
+  now_pct, instances}]}` (issue 20; "before" from tools/bench/speed_reference.json).
 - `scaling`: list of `{gates, polyhedra, segments, status, reason, ms_median, ms_p95,
   ms_nlp_median, ms_corridor_median, T, runs}` (ms of the total planning time).
 - `closed_loop`: `{s1: CL, s2a: CL}`, CL = `{status, reason, plan_ms, T, ee_error_m,
@@ -625,6 +633,8 @@ def render(bench_out, docs, runs, repo):
         sections.append(section_table4(results["table4"], ref, figs.get("table4", [])))
     if "profile" in results and isinstance(results["profile"], dict):
         sections.append(profile_report.section(results["profile"]))
+    if "speed" in results and isinstance(results["speed"], dict):
+        sections.append(speed_report.section(results["speed"]))
     if "scaling" in results and isinstance(results["scaling"], list):
         sections.append(section_scaling(results["scaling"], figs.get("scaling", [])))
     if "closed_loop" in results and isinstance(results["closed_loop"], dict):

@@ -27,6 +27,7 @@ sys.path.insert(0, str(HERE))
 import bench_figures  # noqa: E402
 import perf_profile  # noqa: E402
 import render  # noqa: E402
+import speed_report  # noqa: E402
 
 WS = None
 
@@ -223,6 +224,47 @@ class RendererTest(unittest.TestCase):
                          "nlp: dense check (verification samples)")
         self.assertEqual(perf_profile.bucket_of("libc.so.6", ".", "_int_malloc"), "memory (malloc, free, copies)")
         self.assertEqual(perf_profile.bucket_of("x", ".", "unknown_function"), "other")
+
+    def test_speed_targets_follow_the_numbers(self):
+        ref = json.load(open(HERE / "speed_reference.json"))
+        with tempfile.TemporaryDirectory() as tmp:
+            data = Path(tmp)
+            for s, ms in (("s1", 4.0), ("s2a", 6.0), ("s2b", 5.0)):
+                T = ref["scenes"][s]["T_s"] * (1.004 if s == "s1" else 1.0)
+                (data / f"speed_{s}.json").write_text(json.dumps({"polyhedron": entry(T, ms, iterations=18)}))
+            (data / "speed_slalom.json").write_text(json.dumps(
+                [{"gates": g, "polyhedra": p, "status": "success", "ms_median": m}
+                 for g, p, m in ((3, 8, 20.0), (4, 11, 26.0), (12, 35, 90.0), (14, 41, 110.0))]))
+            (data / "speed_replan.json").write_text(json.dumps({"calls": 36, "ms_p95": 8.0}))
+            (data / "speed_geb079.txt").write_text(
+                "geb079 grid 487 x 187 x 39 cells; routes: 60 pairs >= 15 m\n"
+                "geb079 routes clearance 0.40 m, exact JPS: prepare 23.4 ms; 48 corridors: median 184.0 ms, p95 516.9 ms, "
+                "path 1477.72 m in all; failures: 0 unreachable, 0 timeouts, 12 other (median 1 ms, max 4 ms)  [target]\n"
+                "geb079 routes clearance 0.40 m, guided JPS (coarse factor 4): prepare 28.4 ms; 50 corridors: median 51.5 ms, "
+                "p95 97.3 ms, path 1480.11 m in all; failures: 1 unreachable, 0 timeouts, 9 other (median 1 ms, max 2 ms)\n"
+                "geb079 routes clearance 0.60 m, exact JPS: prepare 1 ms; 41 corridors: median 2 ms, p95 3 ms, path 1 m in all; "
+                "failures: 9 unreachable, 0 timeouts, 10 other (median 1 ms, max 2 ms)\n")
+            fams = {f: {"polyhedron": {"success_pct": v["success_pct"], "instances": 8}} for f, v in ref["families_polyhedron"].items()}
+            fams["building"]["polyhedron"]["success_pct"] = 50.0  # a regression
+            (data / "families.json").write_text(json.dumps({"families": fams, "unsafe_successes": 0}))
+            d = speed_report.build(data, data / "families.json", ref)
+        t = {x["key"]: x for x in d["targets"]}
+        self.assertTrue(t["s1_total_ms"]["pass"])
+        self.assertFalse(t["s2a_total_ms"]["pass"])          # 6 ms > 5
+        self.assertTrue(t["s1_iterations"]["pass"])          # 18 < the 61 before
+        self.assertAlmostEqual(t["slalom_ratio"]["value"], (90.0 + 20.0 * 5 / 6) / 22.0)  # t(40) between 35 and 41, t(9) between 8 and 11
+        self.assertFalse(t["slalom40_ms"]["pass"])
+        self.assertTrue(t["replan_p95_ms"]["pass"])
+        self.assertFalse(t["geb079_exact_p95_ms"]["pass"])
+        self.assertTrue(t["geb079_guided_p95_ms"]["pass"])   # only the 0.40 m rows count
+        self.assertAlmostEqual(t["T_change_pct"]["value"], 0.4, places=6)
+        self.assertTrue(t["T_change_pct"]["pass"])
+        self.assertFalse(t["families_success"]["pass"])      # building fell
+        self.assertTrue(t["families_unsafe"]["pass"])
+        with tempfile.TemporaryDirectory() as tmp:            # a missing figure is a target not met
+            d = speed_report.build(tmp, None, ref)
+        self.assertFalse(any(x["pass"] for x in d["targets"] if x["key"] != "families_unsafe"))
+        self.assertIn("| S1 polyhedron total (median) |", speed_report.section(d))
 
     def test_verdicts_and_ratio_follow_the_numbers(self):
         with tempfile.TemporaryDirectory() as tmp:

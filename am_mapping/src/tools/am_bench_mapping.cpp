@@ -1,8 +1,8 @@
 // Benchmark of the am_mapping core (Release build): prints median timings.
-//   am_bench_mapping [--repeat N] [--config-dir DIR] [--geb079 PATH]
+//   am_bench_mapping [--repeat N] [--config-dir DIR] [--geb079 PATH] [--routes N]
 // --config-dir: S1 / S2 maps from DIR/scenarios/s1.yaml and s2a.yaml (else built in, same
 // boxes); --geb079: the map file (default: the repository's am_mapping/test/data/geb079.bt);
-// --geb079 '' skips the geb079 figures.
+// --geb079 '' skips the geb079 figures; --routes: the number of geb079 routes (default 24).
 // Figures: corridor time for the S1 and S2 maps (REFERENCE.md section 3), load + corridor
 // on geb079.bt between its two far ends, corridors on geb079 routes between random free points
 // (exact and guided JPS), insertion of a 20,000-point cloud at 5 m range.
@@ -185,6 +185,7 @@ void routeCases(const std::string& geb, int routes) {
 
 struct Options {
   int repeat = 11;
+  int routes = 24;
   std::string geb = AM_BENCH_GEB079;
   std::string config_dir;
 };
@@ -196,8 +197,9 @@ bool parseArgs(int argc, char** argv, Options* opt) {
     if (!std::strcmp(argv[i], "--repeat") && has_value) opt->repeat = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--geb079") && has_value) opt->geb = argv[++i];
     else if (!std::strcmp(argv[i], "--config-dir") && has_value) opt->config_dir = argv[++i];
+    else if (!std::strcmp(argv[i], "--routes") && has_value) opt->routes = std::max(1, std::atoi(argv[++i]));
     else {
-      std::fprintf(stderr, "usage: %s [--repeat N] [--config-dir DIR] [--geb079 PATH]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--repeat N] [--config-dir DIR] [--geb079 PATH] [--routes N]\n", argv[0]);
       return false;
     }
   }
@@ -329,7 +331,7 @@ int main(int argc, char** argv) {
     // of am_bench_families draws them; corridors at the planner's two first search clearances
     // (0.40 m: polyhedron, 0.60 m: sphere) with the per-clearance grids prepared (once per map
     // revision in the planner). Unreachable pairs (mostly at 0.60 m) must be answered fast.
-    routeCases(opt.geb, 24);
+    routeCases(opt.geb, opt.routes);
   }
 
   distanceQueries();

@@ -34,6 +34,9 @@ class PlanRun::NlpSolve {
   /// Adds to the active rows those of samples[from_sample..] near enough to binding (see
   /// initSamples()); returns how many were added. Sets max_row_ when from_sample == 0.
   int screen(double hull_slack, double lim_slack, double dominance, int from_sample);
+  /// At the samples on the segment ends (the waypoints), adds for every face without a
+  /// screened row there the row of its nearest vertex; returns how many were added.
+  int guardSegmentEnds();
   bool rounds(PlanStatus* fail_status, std::string* fail_reason);
   SolveOutcome slsqp();
   /// True (and the failure set) when SLSQP's exit code ends the solve.
@@ -134,6 +137,7 @@ bool PlanRun::NlpSolve::solve(NlpSolution* sol, PlanStatus* fail_status, std::st
   // end 0.6 m outside the corridor; with windows of four segments 0.4 m halves the work of
   // 0.7 m on the slalom and building families at the same success.)
   screen(0.4, 0.6, 0.2, 0);
+  guardSegmentEnds();
   if (!rounds(fail_status, fail_reason)) return false;
   return finish(sol, fail_status, fail_reason);
 }
@@ -198,6 +202,35 @@ int PlanRun::NlpSolve::screen(double hull_slack, double lim_slack, double domina
       if (kind == RowKind::kHull && poly_env_ && dominance > 0.0 && vals(r) < face_max_[static_cast<size_t>(r % nf)] - dominance)
         continue;
       if (vals(r) > -slack && active_.insert({s, r}).second) ++added;
+    }
+  }
+  return added;
+}
+
+// The first screen leaves out every face farther than its slack from the initial guess; a
+// round that never sees a face can cross it by far (S1: 0.7 m through the ceiling of the
+// middle polyhedron at both its waypoints), and the round after it, from that point with a fresh
+// quasi-Newton model, costs as much again (55 evaluations in two rounds; 18 in one with these
+// rows). One row per face at each waypoint keeps the waypoints, which move most, on the inner
+// side of every face. Inside a segment, the dense check still adds what the solution comes near.
+int PlanRun::NlpSolve::guardSegmentEnds() {
+  if (!poly_env_) return 0;
+  int added = 0;
+  Eigen::VectorXd vals;
+  for (int s = 0; s < static_cast<int>(samples_.size()); ++s) {
+    const double frac = samples_[s].fraction;
+    if (frac > 0.0 && frac < 1.0) continue;
+    nlp_.sampleRows(z_, samples_[s], &vals, nullptr);
+    const int nf = (nlp_.rowsPerSample(samples_[s].segment) - CoupledNlp::kLimitRows) / nv_;
+    for (int f = 0; f < nf; ++f) {
+      int nearest = f;
+      bool screened = false;
+      for (int k = 0; k < nv_ && !screened; ++k) {
+        const int r = k * nf + f;
+        screened = active_.count({s, r}) > 0;
+        if (vals(r) > vals(nearest)) nearest = r;
+      }
+      if (!screened && active_.insert({s, nearest}).second) ++added;
     }
   }
   return added;

@@ -83,6 +83,11 @@ TEST(Planner, Scenario1SucceedsWithAllProperties) {
   expectValidPlan(robot, cfg, req, res, spec.boxes);
   EXPECT_LE(res.stats.arrival_time_s, 14.67);
   EXPECT_LE(res.stats.path_length_m, 3.60);
+  // The initial guess lies more than the first screen's 0.4 m from the middle polyhedron's
+  // ceiling: without a row per face at the waypoints, the first SLSQP round crossed it by 0.7 m
+  // and a second round (a dense-check refinement) had to bring the plan back.
+  EXPECT_EQ(res.stats.refinements, 0);
+  EXPECT_LE(res.stats.iterations, 30);
 }
 
 TEST(Planner, FixedDirectionIsExactAndRangeIsHonoured) {
