@@ -551,7 +551,8 @@ named; `null` = not available (e.g. a failed plan).
   windows, ms_total, ms_total_p95, ms_corridor, ms_nlp, ms_audit, ms_rest}, perf_samples,
   buckets_pct: {stage: % of the perf samples}, top_symbols: [{pct, symbol, dso}]}], perf}`
   (`perf`: how it was recorded, or why it was unavailable; then the timings only).
-- `speed`: `{reference_commit, targets: [{key, what, before, value, target, unit, pass}], scenes:
+- `speed`: `{reference_commit, targets: [{key, what, before, value, target, unit, pass}], control:
+  {s1_sphere_ms_total: {before, now, before_evals, now_evals}} (the machine's speed), scenes:
   {s1|s2a|s2b: {status, T_s, T_change_pct, J, ms_total, ms_nlp, iterations, runs}}, slalom: [as
   scaling], t40_ms, t9_ms, replan: (as replan), geb079: {routes, exact|guided: {corridors,
   ms_median, ms_p95, unreachable, timeouts, other_failures}}, families: [{family, before_pct,

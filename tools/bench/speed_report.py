@@ -4,7 +4,8 @@
 the stage wrote into DIR (speed_s1.json, speed_s2a.json, speed_s2b.json: am_bench_planner
 --suite scenario; speed_slalom.json: --suite scaling; speed_replan.json: --suite replan;
 speed_geb079.txt: am_bench_mapping --routes N) and prints speed.json:
-  {reference_commit, runs, targets: [{key, what, before, value, target, unit, pass}],
+  {reference_commit, targets: [{key, what, before, value, target, unit, pass}],
+   control: {s1_sphere_ms_total: {before, now, before_evals, now_evals}} (the machine's speed),
    scenes: {s1|s2a|s2b: {T_s, T_change_pct, J, ms_total, ms_nlp, iterations}},
    geb079: {routes, exact: {...}, guided: {...}}, families: [{family, before_pct, now_pct, instances}]}
 A target whose figure is missing is not met (pass false, value null).
@@ -110,7 +111,10 @@ def build(data, families_path, ref):
          "target": len(families), "unit": "families", "pass": fam_ok},
         target("families_unsafe", "unsafe successes in the families", unsafe, 0, "", ref["families_unsafe"]),
     ]
-    return {"reference_commit": ref["commit"], "targets": targets, "scenes": scenes, "slalom": slalom,
+    sphere = ((_load(data / "speed_s1.json") or {}).get("sphere") or {})
+    control = {"s1_sphere_ms_total": {"before": ref["s1_sphere"]["ms_total"], "now": sphere.get("ms_total"),
+                                      "before_evals": ref["s1_sphere"]["iterations"], "now_evals": sphere.get("iterations")}}
+    return {"reference_commit": ref["commit"], "targets": targets, "control": control, "scenes": scenes, "slalom": slalom,
             "t40_ms": t40, "t9_ms": t9, "replan": replan, "geb079": geb, "families": families}
 
 
@@ -137,6 +141,11 @@ def section(d):
         op = ">=" if t["key"] == "families_success" else "<="
         out.append(f"| {t['what']} | {_num(t.get('before'))} | {_num(t.get('value'))}{unit} | {op} {_num(t['target'])} | "
                    f"{'yes' if t.get('pass') else '**no**'} |")
+    c = d.get("control", {}).get("s1_sphere_ms_total")
+    if c:
+        out += ["", f"The machine's speed, for comparing the columns: the sphere envelope on S1 (whose rows issue 20 leaves "
+                f"alone) took {_num(c.get('before'))} ms ({c.get('before_evals')} SLSQP evaluations) at the reference "
+                f"commit and {_num(c.get('now'))} ms ({c.get('now_evals')} evaluations) in this run."]
     out += ["", "| scene | T (s) | T change (%) | J | total (ms) | NLP (ms) | SLSQP evaluations |", "|---|---|---|---|---|---|---|"]
     for name, s in d.get("scenes", {}).items():
         out.append(f"| {name} | {_num(s.get('T_s'), 4)} | {_num(s.get('T_change_pct'))} | {_num(s.get('J'), 4)} | "
