@@ -14,6 +14,9 @@ find_package(catkin REQUIRED COMPONENTS ${ROS_DEPS})
 find_package(Eigen3 REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(yaml-cpp REQUIRED)
+# The arm chain from a URDF (io/urdf_chain.h): urdfdom and its console_bridge, both ROS-free.
+find_package(urdfdom REQUIRED)
+find_package(console_bridge REQUIRED)
 if(NOT YAML_CPP_LIBRARIES)
   set(YAML_CPP_LIBRARIES yaml-cpp)
 endif()
@@ -56,7 +59,8 @@ am_add_library(am_planning_planner src/planner SYSTEM_INCLUDES ${am_mapping_INCL
 am_add_library(am_planning_execution src/execution LIBS am_planning_safety)
 am_add_library(am_planning_sim src/sim SYSTEM_INCLUDES ${am_mapping_INCLUDE_DIRS} LIBS am_planning_model ${AM_MAPPING_CORE_LIBS})
 am_add_library(am_planning_online src/online SYSTEM_INCLUDES ${am_mapping_INCLUDE_DIRS} LIBS am_planning_planner)
-am_add_library(am_planning_io src/io LIBS am_planning_planner ${YAML_CPP_LIBRARIES})
+am_add_library(am_planning_io src/io SYSTEM_INCLUDES ${urdfdom_INCLUDE_DIRS} ${console_bridge_INCLUDE_DIRS}
+  LIBS am_planning_planner ${YAML_CPP_LIBRARIES} ${urdfdom_LIBRARIES} ${console_bridge_LIBRARIES})
 # Scene generators for benchmarks and tests: never linked by a nodelet.
 am_add_library(am_planning_scenes src/scenes LIBS am_planning_io am_planning_planner)
 

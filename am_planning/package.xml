@@ -32,6 +32,9 @@
   <depend>libnlopt-cxx-dev</depend>
   <depend>octomap</depend>
   <depend>yaml-cpp</depend>
+  <!-- the arm chain from a URDF (ROS-free core: urdfdom, console_bridge) -->
+  <depend>liburdfdom-dev</depend>
+  <depend>libconsole-bridge-dev</depend>
   <test_depend>rostest</test_depend>
   <test_depend>urdf</test_depend>
   <test_depend>rosunit</test_depend>

@@ -122,7 +122,7 @@ PKGS=(
   libactionlib-dev libactionlib-msgs-dev python3-actionlib python3-actionlib-msgs
   python3-geometry-msgs python3-visualization-msgs python3-tf2-msgs python3-tf2-ros tf2-tools
   python3-nav-msgs python3-sensor-msgs python3-std-srvs python3-trajectory-msgs
-  ros-robot-state-publisher liburdf-dev
+  ros-robot-state-publisher liburdf-dev liburdfdom-dev libconsole-bridge-dev
   # live tuning (dynamic_reconfigure: the .cfg generator and dynparam)
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
   # recorded flights (record:=true, flight_report)

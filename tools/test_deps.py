@@ -38,6 +38,7 @@ SYSTEM_RULES = {
     "python3-rospkg": "python3-rospkg", "python3-yaml": "python3-yaml",
     "xvfb": "xvfb", "imagemagick": "imagemagick",
     "python3-matplotlib": "python3-matplotlib", "python3-numpy": "python3-numpy",
+    "liburdfdom-dev": "liburdfdom-dev", "libconsole-bridge-dev": "libconsole-bridge-dev",
 }
 # Noetic's released ROS packages among our keys -> ros-noetic-<name>.
 ROS_PACKAGES = {
