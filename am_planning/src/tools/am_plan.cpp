@@ -1,12 +1,17 @@
 // am_plan: plan one coupled trajectory for a scenario file and print one JSON object.
 //   am_plan --scenario FILE.yaml [--envelope polyhedron|sphere] [--csv OUT.csv] [--dt 0.01] [--repeat N]
 //           [--max-time S] [--geometry OUT.json] [--snapshots N] [--diagnostics]
+//           [--urdf ARM.urdf [--base-link NAME] [--tip-link NAME]]
 // --geometry writes the scene for figures (bounds, boxes, corridor polyhedra A v <= b, path,
 // limits, the world hull vertices at N = --snapshots (default 6) instants from 0 to T).
 // --max-time overrides the wall-clock caps (planner.max_solve_time_s and the corridor's JPS
 // limit) of the scenario: tests pass a generous value so their outcome never depends on load.
 // --diagnostics prints the planner's diagnostic lines (initial times, NLP rounds, violated
 // samples) on stderr, each prefixed by "[planner] "; stdout is the same JSON.
+// --urdf takes the arm from a URDF (the chain from --base-link, default base_link, to
+// --tip-link, default end_effector) instead of the scenario's robot.yaml: its geometry and joint
+// limits, and each joint's rate limit capped by the URDF velocity. Today the chain must be the
+// planner's 2-joint pitch-pitch arm (issue 22); another chain is refused with the reason (exit 2).
 // Exit 0 on success, 1 when no feasible plan exists (reason given), 2 on bad input.
 #include <algorithm>
 #include <chrono>
@@ -23,6 +28,7 @@
 
 #include "am_mapping/occupancy_map.h"
 #include "am_planning/io/scenario_yaml.h"
+#include "am_planning/io/urdf_chain.h"
 #include "am_planning/planner/planner.h"
 #include "am_planning/safety/trajectory_audit.h"
 #include "tool_json.h"
@@ -40,7 +46,7 @@ namespace {
 int usage(const std::string& why) {
   std::cerr << "am_plan: " << why << "\nusage: am_plan --scenario FILE.yaml [--envelope polyhedron|sphere] "
                "[--csv OUT.csv] [--dt 0.01] [--repeat N] [--max-time S] [--geometry OUT.json] [--snapshots N] "
-               "[--diagnostics]\n";
+               "[--diagnostics] [--urdf ARM.urdf [--base-link NAME] [--tip-link NAME]]\n";
   return 2;
 }
 
@@ -122,6 +128,7 @@ struct Options {
   int repeat{1};
   double max_time{0.0};  // 0: the scenario's caps
   bool diagnostics{false};
+  std::string urdf_file, base_link{"base_link"}, tip_link{"end_effector"};  // --urdf: the arm from a URDF
 };
 
 /// Fills `o` from the command line; returns the exit code when the program should stop here
@@ -139,6 +146,9 @@ std::optional<int> parseOptions(int argc, char** argv, Options* o) {
       else if (a == "--csv") o->csv_file = next("--csv");
       else if (a == "--geometry") o->geometry_file = next("--geometry");
       else if (a == "--diagnostics") o->diagnostics = true;
+      else if (a == "--urdf") o->urdf_file = next("--urdf");
+      else if (a == "--base-link") o->base_link = next("--base-link");
+      else if (a == "--tip-link") o->tip_link = next("--tip-link");
       else if (a == "--snapshots") {
         const std::string v = next("--snapshots");
         o->snapshots = std::stoi(v);
@@ -170,6 +180,14 @@ std::optional<int> parseOptions(int argc, char** argv, Options* o) {
   return std::nullopt;
 }
 
+/// --urdf: the arm of the scenario's robot from the URDF's chain (throws with the reason).
+void applyUrdf(const Options& o, io::Scenario* sc) {
+  const io::UrdfChainResult chain = io::armChainFromUrdfFile(o.urdf_file, o.base_link, o.tip_link);
+  if (!chain.ok()) throw std::runtime_error("--urdf " + o.urdf_file + ": " + chain.error);
+  const std::string bad = io::pitchPitchArmFromChain(chain.chain, &sc->robot, &sc->planner.limits.joint_rate_max);
+  if (!bad.empty()) throw std::runtime_error("--urdf " + o.urdf_file + ": " + bad);
+}
+
 /// The scenario with the command line's overrides, and its map; false (said on stderr and as
 /// an invalid_input JSON object on stdout) when either cannot be read.
 bool loadInputs(const Options& o, io::Scenario* sc, std::unique_ptr<am_mapping::OccupancyMap>* map) {
@@ -180,6 +198,7 @@ bool loadInputs(const Options& o, io::Scenario* sc, std::unique_ptr<am_mapping::
       sc->planner.max_solve_time_s = o.max_time;
       sc->planner.corridor.jps_time_limit_s = o.max_time;
     }
+    if (!o.urdf_file.empty()) applyUrdf(o, sc);
     *map = am_mapping::OccupancyMap::fromSpec(sc->map);
   } catch (const std::exception& e) {
     std::cerr << "am_plan: " << e.what() << "\n";

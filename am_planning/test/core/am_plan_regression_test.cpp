@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -317,4 +318,29 @@ TEST(AmPlan, InfeasibleGoalExitsOne) {
   const PlanRun r = runPlan("--scenario " + f);
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_EQ(jsonString(r.out, "status"), "goal_in_collision");
+}
+
+// The arm from the shipped robot's URDF (issue 22): am_bringup's robot_urdf.py writes it from
+// robot.yaml; through --urdf the plans are robot.yaml's to the last printed digit.
+TEST(AmPlan, TheShippedUrdfGivesTheRobotYamlPlans) {
+  const std::string urdf = ::testing::TempDir() + "/am_plan_shipped.urdf";
+  const std::string config = AM_CONFIG_DIR;
+  const std::string generate = "/usr/bin/python3 " + config + "/../am_bringup/scripts/robot_urdf.py " + config +
+                               "/robot.yaml " + config + "/planning.yaml > " + urdf;
+  ASSERT_EQ(std::system(generate.c_str()), 0) << generate;
+  for (const std::string s : {"s1", "s2a", "s2b"}) {
+    SCOPED_TRACE(s);
+    const PlanRun yaml = runPlan("--scenario " + scenarioPath(s));
+    const PlanRun from_urdf = runPlan("--scenario " + scenarioPath(s) + " --urdf " + urdf);
+    EXPECT_EQ(yaml.exit_code, 0) << yaml.out;
+    EXPECT_EQ(from_urdf.exit_code, 0) << from_urdf.out;
+    EXPECT_EQ(withoutTimings(from_urdf.out), withoutTimings(yaml.out));
+  }
+  // A chain that is not the planner's arm yet is refused, naming the link.
+  const PlanRun elbow = runPlan("--scenario " + scenarioPath("s1") + " --urdf " + urdf + " --tip-link elbow_link");
+  EXPECT_EQ(elbow.exit_code, 2);
+  EXPECT_NE(elbow.out.find("link 'elbow_link'"), std::string::npos) << elbow.out;
+  const PlanRun missing = runPlan("--scenario " + scenarioPath("s1") + " --urdf " + urdf + " --tip-link gripper");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.out.find("no link 'gripper'"), std::string::npos) << missing.out;
 }

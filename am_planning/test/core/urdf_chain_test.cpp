@@ -155,3 +155,31 @@ TEST(UrdfChain, RefusedUrdfsNameTheJointOrLink) {
   EXPECT_NE(refusal("<robot").find("does not parse"), std::string::npos);
   EXPECT_NE(io::armChainFromUrdfFile("/nonexistent/arm.urdf", "base_link", "tool").error.find("cannot read"), std::string::npos);
 }
+
+TEST(UrdfChain, TheShippedArmMapsOntoThePlannersArm) {
+  RobotConfig r;
+  r.shoulder_offset = 0.11;
+  r.link1_length = 0.25;
+  r.link2_length = 0.2;
+  const io::UrdfChainResult res = io::armChainFromUrdf(shippedArm(r), "base_link", "end_effector");
+  ASSERT_TRUE(res.ok()) << res.error;
+  RobotConfig mapped;  // the defaults: 0.09 / 0.23 / 0.27
+  Eigen::Vector2d rate(0.5, 0.1);
+  ASSERT_EQ(io::pitchPitchArmFromChain(res.chain, &mapped, &rate), "");
+  EXPECT_NEAR(mapped.shoulder_offset, 0.11, 1e-12);
+  EXPECT_NEAR(mapped.link1_length, 0.25, 1e-12);
+  EXPECT_NEAR(mapped.link2_length, 0.2, 1e-12);
+  EXPECT_EQ(mapped.joint_min, Eigen::Vector2d(0.4, -1.0));
+  EXPECT_EQ(mapped.joint_max, Eigen::Vector2d(3.14, 1.57));
+  EXPECT_EQ(rate, Eigen::Vector2d(0.2, 0.1));  // min(configured, the URDF's 0.2)
+  // Other arms are refused until the NLP takes N joints, naming what differs.
+  const io::UrdfChainResult three = io::armChainFromUrdf(threeDofArm(), "base_link", "tool");
+  ASSERT_TRUE(three.ok()) << three.error;
+  EXPECT_NE(io::pitchPitchArmFromChain(three.chain, &mapped, &rate).find("3 movable joints"), std::string::npos);
+  ArmChain rolled = res.chain;
+  rolled.joints[1].axis = Eigen::Vector3d::UnitX();
+  EXPECT_NE(io::pitchPitchArmFromChain(rolled, &mapped, &rate).find("must both turn about +y"), std::string::npos);
+  ArmChain offset = res.chain;
+  offset.T_last_tip.translation().y() = 0.02;
+  EXPECT_NE(io::pitchPitchArmFromChain(offset, &mapped, &rate).find("link 'end_effector'"), std::string::npos);
+}

@@ -5,6 +5,7 @@
 //  2. robot_state_publisher's TF base_link -> elbow_link / end_effector from published joint
 //     states equals armForwardKinematics (position, and the end-effector x axis = approach)
 //     within 1 mm at joint angles across the limits.
+//  3. The planner's URDF reader (io/urdf_chain.h) gives robot.yaml's arm from the same URDF.
 // robot.yaml is read with the planner's own reader (am_planning::io::loadRobotConfig).
 #include <geometry_msgs/TransformStamped.h>
 #include <gtest/gtest.h>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "am_planning/io/robot_config_yaml.h"
+#include "am_planning/io/urdf_chain.h"
 #include "am_planning/model/robot_model.h"
 
 namespace {
@@ -64,6 +66,25 @@ TEST(Urdf, JointsAndLimitsMatchRobotYaml) {
   }
   ASSERT_TRUE(model.getLink("end_effector"));
   EXPECT_EQ(model.getRoot()->name, "base_link");
+}
+
+// The planner's own URDF reader (issue 22) on the same robot_description gives robot.yaml's arm.
+TEST(Urdf, TheChainReaderGivesRobotYamlsArm) {
+  std::string xml;
+  ASSERT_TRUE(ros::param::get("/robot_description", xml));
+  const am_planning::io::UrdfChainResult chain = am_planning::io::armChainFromUrdf(xml, "base_link", "end_effector");
+  ASSERT_TRUE(chain.ok()) << chain.error;
+  am_planning::RobotConfig mapped;
+  mapped.shoulder_offset = mapped.link1_length = mapped.link2_length = 1.0;  // all overwritten
+  Eigen::Vector2d rate(joint_rate_max[0] + 1.0, joint_rate_max[1] + 1.0);  // capped by the URDF's
+  ASSERT_EQ(am_planning::io::pitchPitchArmFromChain(chain.chain, &mapped, &rate), "");
+  EXPECT_NEAR(mapped.shoulder_offset, robot.shoulder_offset, 1e-12);
+  EXPECT_NEAR(mapped.link1_length, robot.link1_length, 1e-12);
+  EXPECT_NEAR(mapped.link2_length, robot.link2_length, 1e-12);
+  EXPECT_EQ(mapped.joint_min, robot.joint_min);
+  EXPECT_EQ(mapped.joint_max, robot.joint_max);
+  EXPECT_DOUBLE_EQ(rate(0), joint_rate_max[0]);
+  EXPECT_DOUBLE_EQ(rate(1), joint_rate_max[1]);
 }
 
 TEST(Urdf, RotorAtEveryBodyVertex) {
