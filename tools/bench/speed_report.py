@@ -21,15 +21,6 @@ def _num(v, digits=2):
     return "—" if not isinstance(v, (int, float)) else f"{v:.{digits}f}"
 
 
-def _interp(points, x):
-    """Linear interpolation of [(polyhedra, ms)] at x; None outside the measured range."""
-    pts = sorted(points)
-    for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
-        if x0 <= x <= x1 and x1 > x0:
-            return y0 + (y1 - y0) * (x - x0) / (x1 - x0)
-    return next((y for px, y in pts if px == x), None)
-
-
 ROUTE_LINE = re.compile(r"geb079 routes clearance 0\.40 m, (exact JPS|guided JPS)[^;]*; (\d+) corridors: median ([\d.]+) ms, "
                         r"p95 ([\d.]+) ms.*failures: (\d+) unreachable, (\d+) timeouts, (\d+) other")
 ROUTE_COUNT = re.compile(r"routes: (\d+) pairs")
@@ -65,18 +56,19 @@ def build(data, families_path, ref):
                      "ms_nlp": p.get("ms_nlp"), "iterations": p.get("iterations"), "runs": p.get("runs"),
                      "T_change_pct": 100.0 * (T - T0) / T0 if isinstance(T, (int, float)) else None}
     slalom = _load(data / "speed_slalom.json") or []
-    pts = [(r["polyhedra"], r["ms_median"]) for r in slalom if r.get("status") == "success"]
-    t40, t9 = _interp(pts, 40), _interp(pts, 9)
+    import render  # the scaling stage's interpolation (imported here: render imports this module)
+    ratio, t9, t40 = render.scaling_ratio(slalom, 9, 40) if slalom else (None, None, None)
     big = max((r for r in slalom if r.get("status") == "success"), key=lambda r: r["polyhedra"], default={})
     replan = _load(data / "speed_replan.json") or {}
     geb = geb079_routes(open(data / "speed_geb079.txt").read()) if (data / "speed_geb079.txt").exists() else {}
-    fam_now = (_load(families_path) or {}).get("families", {}) if families_path else {}
+    fam_json = (_load(families_path) if families_path else None) or {}
+    fam_now = fam_json.get("families", {})
     families = []
     for f, before in ref["families_polyhedron"].items():
         now = fam_now.get(f, {}).get("polyhedron", {})
         families.append({"family": f, "before_pct": before["success_pct"], "now_pct": now.get("success_pct"),
                          "instances": now.get("instances")})
-    unsafe = (_load(families_path) or {}).get("unsafe_successes") if families_path else None
+    unsafe = fam_json.get("unsafe_successes")
 
     def target(key, what, value, limit, unit, before=None, lower_is_better=True):
         ok = isinstance(value, (int, float)) and (value <= limit if lower_is_better else value >= limit)
@@ -96,7 +88,7 @@ def build(data, families_path, ref):
         target("slalom40_ms", f"slalom of {big.get('polyhedra', '—')} polyhedra (median)", big.get("ms_median"), 60.0,
                "ms", ref["slalom_ms_median_at_41"]),
         target("slalom_ratio", "t(40) / t(9) (median, interpolated in the polyhedron count)",
-               t40 / t9 if t40 and t9 else None, 4.0, ""),
+               ratio, 4.0, ""),
         target("replan_p95_ms", f"in-flight replans p95 ({replan.get('calls', '—')} calls)", replan.get("ms_p95"), 10.0,
                "ms", ref["replan_ms_p95"]),
         target("geb079_exact_p95_ms", f"geb079 corridors p95, exact JPS ({routes} routes)",

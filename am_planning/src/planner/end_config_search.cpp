@@ -9,6 +9,8 @@
 #include <sstream>
 #include <vector>
 
+#include "planner_internal.h"
+
 namespace am_planning {
 
 std::string EndConfigSearchConfig::validate() const {
@@ -49,24 +51,31 @@ class Search {
   }
 
   /// The approach direction in the world at hover, a = Rz(yaw) a_B(q), and d a / d u (3 x n).
-  Eigen::Vector3d approach(const double* u, Eigen::Matrix3Xd* da) const {
-    const ChainPoints p = chain_.evaluate(Eigen::Map<const Eigen::VectorXd>(u + 1, n_ - 1), da != nullptr);
-    const double c = std::cos(u[0]), s = std::sin(u[0]);
-    Eigen::Matrix3d Rz, dRz;
-    Rz << c, -s, 0, s, c, 0, 0, 0, 1;
-    dRz << -s, -c, 0, c, -s, 0, 0, 0, 0;
-    if (da) {
-      da->resize(3, n_);
-      da->col(0) = dRz * p.approach;
-      if (n_ > 1) da->rightCols(n_ - 1) = Rz * p.approach_dq;
+  /// SLSQP asks for the equality and the inequality rows at the same point one after the other:
+  /// the last point's chain evaluation is kept for the second call.
+  const Eigen::Vector3d& approach(const double* u, const Eigen::Matrix3Xd** da) const {
+    const Eigen::Map<const Eigen::VectorXd> uv(u, n_);
+    if (!(cached_u_.size() == n_ && cached_u_ == uv && (cached_da_ || !da))) {
+      const ChainPoints p = chain_.evaluate(uv.tail(n_ - 1), da != nullptr);
+      const Eigen::Matrix3d Rz = detail::rotZ(u[0]);
+      a_ = Rz * p.approach;
+      if (da) {
+        da_.resize(3, n_);
+        da_.col(0) = Eigen::Vector3d::UnitZ().cross(a_);  // the yaw turns a about the world z axis
+        if (n_ > 1) da_.rightCols(n_ - 1) = Rz * p.approach_dq;
+      }
+      cached_u_ = uv;
+      cached_da_ = da != nullptr;
     }
-    return Rz * p.approach;
+    if (da) *da = &da_;
+    return a_;
   }
 
   /// Fixed: [e1 . a, e2 . a] = 0 (equalities) and 0.5 - a . a_ed <= 0; range: the six bounds.
   void rows(const double* u, double* eq, double* eq_grad, double* ineq, double* ineq_grad) const {
-    Eigen::Matrix3Xd da;
-    const Eigen::Vector3d a = approach(u, (eq_grad || ineq_grad) ? &da : nullptr);
+    const Eigen::Matrix3Xd* dap = nullptr;
+    const Eigen::Vector3d a = approach(u, (eq_grad || ineq_grad) ? &dap : nullptr);
+    const Eigen::Matrix3Xd& da = dap ? *dap : da_;
     if (goal_.mode == DirectionMode::kFixed) {
       const Eigen::Vector3d d = goal_.direction.normalized();
       if (eq) eq[0] = e1_.dot(a), eq[1] = e2_.dot(a);
@@ -107,6 +116,11 @@ class Search {
   const EndConfigSearchConfig& cfg_;
   const int n_;
   Eigen::Vector3d e1_, e2_;  // orthonormal, both orthogonal to a_ed
+  // approach()'s last point and its results.
+  mutable Eigen::VectorXd cached_u_;
+  mutable bool cached_da_{false};
+  mutable Eigen::Vector3d a_;
+  mutable Eigen::Matrix3Xd da_;
 };
 
 double objectiveCb(unsigned, const double* u, double* grad, void* data) {
@@ -187,10 +201,7 @@ EndConfigResult searchEndConfiguration(const ArmChain& chain, const EeGoal& goal
   res.joints = Eigen::Map<const Eigen::VectorXd>(best.data() + 1, n - 1);
   res.comfort_cost = best_cost;
   res.direction_error = search.error(best);
-  const double c = std::cos(res.yaw), s = std::sin(res.yaw);
-  Eigen::Matrix3d Rz;
-  Rz << c, -s, 0, s, c, 0, 0, 0, 1;
-  res.body_position = goal.position - Rz * chain.evaluate(res.joints).points.back();
+  res.body_position = goal.position - detail::rotZ(res.yaw) * chain.evaluate(res.joints).points.back();
   return res;
 }
 
