@@ -377,3 +377,39 @@ TEST(CoupledNlp, DenseCheckClearanceIsTheExactMinimumOverItsSamples) {
     EXPECT_NEAR(dc.min_clearance, brute, 1e-6) << n;
   }
 }
+
+TEST(CoupledNlp, BoundedDenseCheckEqualsVisitingEverySample) {
+  // kBounded skips the groups of samples a bound rules out: minimum clearance, largest violation,
+  // path length and the worst instants must be those of visiting every sample, on trajectories
+  // that violate (random waypoints, fast) and that do not (the same slowed down), for both
+  // envelopes, at the verification's 1 ms and the solver's 10 ms, over each prefix of segments.
+  int checks = 0, fewer = 0;
+  for (Envelope env : {Envelope::kPolyhedron, Envelope::kSphere})
+    for (int n : {1, 3}) {
+      NlpSetup s = makeSetup(DirectionMode::kNone, env, n);
+      s.config.sphere_radius = 0.3;
+      CoupledNlp nlp(s);
+      std::mt19937 rng(7 + n);
+      for (int trial = 0; trial < 40; ++trial) {
+        Eigen::VectorXd z = randomZ(nlp, rng);
+        z.head(n) *= 1.0 + 0.25 * (trial % 8);
+        for (double dt : {1e-3, 1e-2})
+          for (int segments = 1; segments <= n; ++segments) {
+          const DenseCheck all = nlp.denseCheck(z, dt, segments, DenseSampling::kEverySample);
+          const DenseCheck bounded = nlp.denseCheck(z, dt, segments, DenseSampling::kBounded);
+          ++checks;
+          fewer += bounded.samples < all.samples / 2;
+          EXPECT_EQ(bounded.min_clearance, all.min_clearance) << trial;
+          EXPECT_EQ(bounded.max_violation, all.max_violation) << trial;
+          EXPECT_EQ(bounded.path_length, all.path_length) << trial;
+          ASSERT_EQ(bounded.worst.size(), all.worst.size()) << trial;
+          for (size_t k = 0; k < all.worst.size(); ++k) {
+            EXPECT_EQ(bounded.worst[k].segment, all.worst[k].segment) << trial;
+            EXPECT_EQ(bounded.worst[k].fraction, all.worst[k].fraction) << trial;
+          }
+        }
+      }
+    }
+  // The bound must also pay: most checks visit less than half the samples.
+  EXPECT_GT(fewer, checks / 2) << fewer << " of " << checks;
+}

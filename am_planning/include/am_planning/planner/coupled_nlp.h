@@ -79,7 +79,12 @@ struct DenseCheck {
   double min_clearance{1e9};   ///< m, smallest hull/sphere slack to the segment's faces
   double path_length{0.0};     ///< m
   std::vector<SamplePoint> worst;  ///< per segment, the worst violating instant (if any)
+  int samples{0};  ///< instants whose hull and limits were evaluated (kBounded: a fraction of them)
 };
+
+/// How denseCheck visits its samples: every one, or (same result, fewer samples) in groups ruled
+/// out by a bound on how fast the checked quantities change (coupled_nlp_dense.cpp).
+enum class DenseSampling { kBounded, kEverySample };
 
 class CoupledNlp {
  public:
@@ -119,7 +124,8 @@ class CoupledNlp {
 
   /// Checks the continuous trajectory every dt (s) including t = T; with segments >= 0 only
   /// its first `segments` segments (a window's kept part).
-  DenseCheck denseCheck(const Eigen::VectorXd& z, double dt, int segments = -1);
+  DenseCheck denseCheck(const Eigen::VectorXd& z, double dt, int segments = -1,
+                        DenseSampling sampling = DenseSampling::kBounded);
 
   CoupledTrajectory trajectory(const Eigen::VectorXd& z);
   /// The body end position x(T) and end configuration for z.
