@@ -10,47 +10,14 @@
 #include <vector>
 
 #include "am_planning/planner/coupled_nlp.h"
+#include "am_planning/trajectory/motion_bound.h"
 
 namespace am_planning {
 
 namespace {
 
-constexpr int kMaxCoeffs = 8;  // the splines are at most degree 7 (quintic position today)
-
 // Lean value-only evaluation (Horner, no allocation in the loop): this runs at 1 ms.
-double horner(const double* c, int nc, double tau, int k) {
-  double v = 0.0;
-  for (int j = nc - 1; j >= k; --j) {
-    double f = 1.0;
-    for (int m = 0; m < k; ++m) f *= static_cast<double>(j - m);
-    v = v * tau + f * c[j];
-  }
-  return v;
-}
-
-/// |d^m p / dt^m| anywhere within hw (s) of tau, from the derivatives there (exact Taylor
-/// expansion of a polynomial, bounded term by term): sum_k |p^(k)(tau)| hw^(k-m) / (k-m)!.
-class DerivativeBound {
- public:
-  DerivativeBound(const double* c, int nc, double tau, double hw) : nc_(std::min(nc, kMaxCoeffs)), hw_(hw) {
-    for (int k = 0; k < nc_; ++k) abs_[k] = std::abs(horner(c, nc, tau, k));
-  }
-  double atMost(int m) const {
-    double sum = 0.0, term = 1.0;
-    for (int k = m; k < nc_; ++k) {
-      sum += abs_[k] * term;
-      term *= hw_ / static_cast<double>(k - m + 1);
-    }
-    return sum;
-  }
-  /// How far the m-th derivative can move from its value at tau.
-  double change(int m) const { return atMost(m) - (m < nc_ ? abs_[m] : 0.0); }
-
- private:
-  int nc_;
-  double hw_;
-  double abs_[kMaxCoeffs]{};
-};
+double horner(const double* c, int nc, double tau, int k) { return PolynomialView{c, nc, 1}.derivative(tau, k); }
 
 /// The flat outputs and their rates at one instant of denseCheck.
 struct FlatSample {
@@ -85,6 +52,13 @@ struct SegmentCoeffs {
     return {horner(cp.col(0).data(), Np, tau, 0), horner(cp.col(1).data(), Np, tau, 0),
             horner(cp.col(2).data(), Np, tau, 0)};
   }
+  SegmentPolynomials polynomials() const {
+    SegmentPolynomials p;
+    for (int d = 0; d < 3; ++d) p.position[d] = {cp.col(d).data(), Np, 1};
+    p.yaw = {cy.data(), Ny, 1};
+    for (int d = 0; d < 2; ++d) p.joints[d] = {cj.col(d).data(), Nj, 1};
+    return p;
+  }
   const int Np, Ny, Nj;
   const Eigen::MatrixXd cp, cy, cj;
 };
@@ -112,9 +86,8 @@ class DenseChecker {
     // farther than r_hull + (the smallest slack so far, or the margin) from the CoM cannot lower
     // the minimum nor be violated, so its vertex loop is skipped (and the attitude and arm
     // kinematics too when every face is that far). The result is the same as the full loop.
-    r_hull_ = setup_.robot.shoulder_offset + setup_.robot.link1_length + setup_.robot.link2_length;
-    for (const auto& bv : setup_.robot.body_vertices) r_hull_ = std::max(r_hull_, bv.norm());
-    arm_reach_ = setup_.robot.link1_length + setup_.robot.link2_length;
+    r_hull_ = hullRadius(setup_.robot);
+    arm_reach_ = armReach(setup_.robot);
   }
 
   /// Samples segment i (duration Ti) at `steps` + 1 instants, ends included.
@@ -187,50 +160,21 @@ class DenseChecker {
   }
 
   /// The bound of a group: every instant within hw (s) of tau, where the hull's slack is
-  /// `slack`. Each vertex-face distance changes no faster than the vertex moves, and a vertex
-  /// x + R v(theta) moves at most |x'| + |R'| r_hull + reach * sum |theta_i'|, with |R'| from the
-  /// flatness map (thrust axis z = n/|n|, n = a + g e3: |z'| <= |j| / |n|; y = w/|w|,
-  /// w = z x x_C(yaw): |y'| <= (|z'| + |yaw'|) / |w|, |w| >= n_z / |n|; x = y x z:
-  /// |x'| <= |y'| + |z'|; |R' v| <= |v| sqrt(|x'|^2 + |y'|^2 + |z'|^2)).
+  /// `slack` (each vertex-face distance changes no faster than the vertex moves).
   GroupBound groupBound(const SegmentCoeffs& c, double tau, double hw, double slack) const {
     GroupBound b;
-    Eigen::Vector3d n_mid, a_change, v_max, a_max, j_max;
-    for (int d = 0; d < 3; ++d) {
-      const DerivativeBound p(c.cp.col(d).data(), c.Np, tau, hw);
-      v_max(d) = p.atMost(1);
-      a_max(d) = p.atMost(2);
-      j_max(d) = p.atMost(3);
-      a_change(d) = p.change(2);
-      n_mid(d) = horner(c.cp.col(d).data(), c.Np, tau, 2);
-    }
-    n_mid.z() += kGravity;
-    const double n_min = n_mid.norm() - a_change.norm(), n_max = n_mid.norm() + a_change.norm();
-    const double nz_min = n_mid.z() - a_change.z();
-    if (!(n_min > 0.0 && nz_min > 0.0)) return b;  // no bound near free fall: sample in full
-    const DerivativeBound yaw(c.cy.data(), c.Ny, tau, hw);
-    const double yaw_rate_max = yaw.atMost(1);
-    const double z_rate = j_max.norm() / n_min;
-    const double y_rate = (z_rate + yaw_rate_max) * n_max / nz_min;
-    const double x_rate = y_rate + z_rate;
-    double joint_speed = 0.0, limit_violation = -std::numeric_limits<double>::infinity();
-    const DynamicLimits& L = cf_.limits;
-    for (int d = 0; d < 2; ++d) {
-      const DerivativeBound th(c.cj.col(d).data(), c.Nj, tau, hw);
-      const double th_mid = horner(c.cj.col(d).data(), c.Nj, tau, 0), th_change = th.change(0);
-      joint_speed += th.atMost(1);
-      limit_violation = std::max({limit_violation, th.atMost(1) / L.joint_rate_max(d) - 1.0,
-                                  5e3 * (th_mid + th_change - setup_.robot.joint_max(d)),
-                                  5e3 * (setup_.robot.joint_min(d) - (th_mid - th_change))});
-    }
-    for (int d = 0; d < 3; ++d)
-      limit_violation = std::max({limit_violation, v_max(d) / L.v_max(d) - 1.0, a_max(d) / L.a_max(d) - 1.0});
-    limit_violation = std::max(limit_violation, yaw_rate_max / L.yaw_rate_max - 1.0);
+    const MotionBound m = boundMotion(c.polynomials(), tau, hw, r_hull_, arm_reach_);
     const bool poly_env = cf_.envelope == Envelope::kPolyhedron;
-    const double hull_speed =
-        v_max.norm() + (poly_env ? r_hull_ * std::sqrt(x_rate * x_rate + y_rate * y_rate + z_rate * z_rate) +
-                                       arm_reach_ * joint_speed
-                                 : 0.0);
-    b.slack_lower = slack - hull_speed * hw;
+    if (poly_env && !m.bounded) return b;  // no attitude-rate bound near free fall: sample in full
+    const DynamicLimits& L = cf_.limits;
+    double limit_violation = m.yaw_rate_max / L.yaw_rate_max - 1.0;
+    for (int d = 0; d < 3; ++d)
+      limit_violation = std::max({limit_violation, m.speed_max(d) / L.v_max(d) - 1.0, m.accel_max(d) / L.a_max(d) - 1.0});
+    for (int d = 0; d < 2; ++d)
+      limit_violation = std::max({limit_violation, m.joint_rate_max(d) / L.joint_rate_max(d) - 1.0,
+                                  5e3 * (m.joint_high(d) - setup_.robot.joint_max(d)),
+                                  5e3 * (setup_.robot.joint_min(d) - m.joint_low(d))});
+    b.slack_lower = slack - (poly_env ? m.hull_speed : m.com_speed) * hw;
     b.violation_upper = std::max(cf_.safety_margin - b.slack_lower, limit_violation);
     return b;
   }

@@ -1,6 +1,7 @@
 // The exact audit: dense samples of a trajectory against limits, start, goal, and the true
 // obstacle geometry (separating-axis test of the rotated hull against boxes and voxel cubes).
 #include "am_planning/safety/trajectory_audit.h"
+#include "am_planning/trajectory/motion_bound.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -222,7 +223,11 @@ void auditBoxes(const std::vector<am_mapping::BoxObstacle>& boxes, const Sampled
   const double box_bound = std::max(a->min_box_separation_m, 1e-9);
   bool hit_box = false;
   for (const auto& b : boxes) {
-    if (b.distance(hull.centroid) - hull.radius >= box_bound || boxAxesGap(hull.points, b) >= box_bound) continue;
+    // The gap along the box's own axes is a lower bound of the separation measured below (they
+    // are among its candidate axes), so skipping on it leaves the minimum exactly the smallest
+    // separation over the instants, whatever order they are visited in. (A bounding-sphere
+    // test bounds the distance instead, which the separation can undercut.)
+    if (boxAxesGap(hull.points, b) >= box_bound) continue;
     const double sep = axes->forYaw(b.yaw).separation(0.5 * (b.min + b.max), 0.5 * (b.max - b.min), box_bound);
     if (sep < a->min_box_separation_m) {
       a->min_box_separation_m = sep;
@@ -231,7 +236,7 @@ void auditBoxes(const std::vector<am_mapping::BoxObstacle>& boxes, const Sampled
     if (sep < 0.0) hit_box = true;
   }
   if (hit_box) {
-    if (a->box_collisions == 0) a->first_collision_t = t;
+    if (a->box_collisions == 0 || t < a->first_collision_t) a->first_collision_t = t;
     ++a->box_collisions;
   }
 }
@@ -252,7 +257,7 @@ void auditVoxels(const am_mapping::OccupancyMap& map, const am_mapping::VoxelGri
     a->min_voxel_separation_at = where;
   }
   if (sep < 0.0) {
-    if (a->voxel_collisions == 0) a->first_voxel_collision_t = t;
+    if (a->voxel_collisions == 0 || t < a->first_voxel_collision_t) a->first_voxel_collision_t = t;
     ++a->voxel_collisions;
   }
 }
@@ -294,38 +299,157 @@ void auditGoal(const CoupledState& sT, const EeGoal& goal, TrajectoryAudit* a) {
 
 }  // namespace
 
-TrajectoryAudit auditTrajectory(const RobotConfig& robot, const DynamicLimits& L, const PlanRequest& req,
-                                const CoupledTrajectory& traj, const AuditGeometry& geo, double dt) {
-  TrajectoryAudit a;
-  a.dt = dt;
-  a.boxes_checked = static_cast<int>(geo.boxes.size());
-  a.voxels_checked = geo.map != nullptr;
-  const auto grid = geo.map ? geo.map->occupancyGrid() : nullptr;
-  // Surface cells suffice while the hull has a point in free space (occupancy_map.h); the
-  // hull centroid's cell decides, and the full grid is searched when it is occupied.
-  const auto surface = geo.map ? geo.map->surfaceGrid() : nullptr;
-  const double T = traj.duration();
-  const int steps = std::max(1, static_cast<int>(std::ceil(T / dt - 1e-9)));
-  Eigen::Vector3d prev = traj.sample(robot, 0.0).position;
-  for (int k = 0; k <= steps; ++k) {
-    const double t = std::min(T, k * dt);
-    const CoupledState s = traj.sample(robot, t);
-    ++a.samples;
-    auditLimits(robot, L, s, &a);
-    a.path_length += (s.position - prev).norm();
-    prev = s.position;
-    const SampledHull hull(robot, s);
+namespace {
+
+/// The samples of one audit: every instant k * dt (the last at T), visited one by one, or
+/// (boxes only) in groups of kGroup + 1 instants ruled out from their middle one by a
+/// MotionBound: no instant of a group can then lower a separation below the smallest seen
+/// nor raise a limit ratio, so the result is that of visiting every instant.
+class AuditSampler {
+ public:
+  static constexpr int kGroup = 8;
+
+  AuditSampler(const RobotConfig& robot, const DynamicLimits& L, const CoupledTrajectory& traj, const AuditGeometry& geo,
+               double dt, AuditSampling sampling, TrajectoryAudit* a)
+      : robot_(robot), L_(L), traj_(traj), geo_(geo), a_(*a), sampling_(sampling), dt_(dt), T_(traj.duration()),
+        steps_(std::max(1, static_cast<int>(std::ceil(T_ / dt - 1e-9)))),
+        grid_(geo.map ? geo.map->occupancyGrid() : nullptr),
+        // Surface cells suffice while the hull has a point in free space (occupancy_map.h); the
+        // hull centroid's cell decides, and the full grid is searched when it is occupied.
+        surface_(geo.map ? geo.map->surfaceGrid() : nullptr) {
+    for (const auto& seg : traj.position.segments()) seg_end_.push_back((seg_end_.empty() ? 0.0 : seg_end_.back()) + seg.duration);
+  }
+
+  void run() {
+    a_.samples = steps_ + 1;
+    visited_.assign(static_cast<size_t>(steps_ + 1), 0);
+    // Voxels have no cheap bound here: every instant is visited.
+    if (sampling_ == AuditSampling::kEverySample || geo_.map || steps_ < 2 * kGroup) {
+      for (int k = 0; k <= steps_; ++k) visit(k);
+    } else {
+      std::vector<GroupBound> bounds;
+      for (int k0 = 0; k0 < steps_; k0 += kGroup) bounds.push_back(groupMiddle(k0, std::min(k0 + kGroup, steps_)));
+      for (size_t g = 0; g < bounds.size(); ++g) {
+        const int k0 = static_cast<int>(g) * kGroup, k1 = std::min(k0 + kGroup, steps_);
+        if (ruledOut(bounds[g])) continue;
+        for (int k = k0; k <= k1; ++k)
+          if (!visited_[static_cast<size_t>(k)]) visit(k);
+      }
+    }
+    Eigen::Vector3d prev = traj_.position.evaluate(0.0);
+    for (int k = 0; k <= steps_; ++k) {
+      const Eigen::Vector3d x = traj_.position.evaluate(time(k));
+      a_.path_length += (x - prev).norm();
+      prev = x;
+    }
+  }
+
+ private:
+  /// What a group can at most reach: the box-axes gap less the hull's travel, the limit ratios.
+  struct GroupBound {
+    bool bounded{false};
+    double box_gap_lower{0.0};
+    double velocity{0.0}, acceleration{0.0}, yaw_rate{0.0}, joint_rate{0.0}, joint_excess{0.0};
+  };
+
+  double time(int k) const { return std::min(T_, k * dt_); }
+
+  /// Audits instant k; returns its world hull.
+  std::vector<Eigen::Vector3d> visit(int k) {
+    visited_[static_cast<size_t>(k)] = 1;
+    const double t = time(k);
+    const CoupledState s = traj_.sample(robot_, t);
+    auditLimits(robot_, L_, s, &a_);
+    const SampledHull hull(robot_, s);
     HullAxesCache axes(hull.points);
     // Only separations below the smallest seen so far (but at least 0, so that every sample
     // in contact is counted) matter: larger ones are cut short by cheap lower bounds first
     // (bounding sphere, box axes, the distance transform), exact axes only near the minimum.
-    auditBoxes(geo.boxes, hull, &axes, t, &a);
-    if (geo.map) {
-      const Eigen::Vector3d out = (geo.map->boundsMin() - hull.lo).cwiseMax(hull.hi - geo.map->boundsMax());
-      a.max_bounds_excess = std::max(a.max_bounds_excess, out.maxCoeff());
+    auditBoxes(geo_.boxes, hull, &axes, t, &a_);
+    if (geo_.map) {
+      const Eigen::Vector3d out = (geo_.map->boundsMin() - hull.lo).cwiseMax(hull.hi - geo_.map->boundsMax());
+      a_.max_bounds_excess = std::max(a_.max_bounds_excess, out.maxCoeff());
     }
-    if (grid) auditVoxels(*geo.map, *grid, *surface, hull, &axes, t, &a);
+    if (grid_) auditVoxels(*geo_.map, *grid_, *surface_, hull, &axes, t, &a_);
+    return hull.points;
   }
+
+  /// Visits the middle instant of the group k0 .. k1 and bounds the group from it.
+  GroupBound groupMiddle(int k0, int k1) {
+    const int km = (k0 + k1) / 2;
+    const std::vector<Eigen::Vector3d> hull = visit(km);
+    GroupBound g;
+    const double t0 = time(k0), t1 = time(k1), tm = time(km);
+    const int seg = static_cast<int>(std::lower_bound(seg_end_.begin(), seg_end_.end(), tm) - seg_end_.begin());
+    const double seg_start = seg == 0 ? 0.0 : seg_end_[static_cast<size_t>(seg) - 1];
+    if (seg >= static_cast<int>(seg_end_.size()) || t0 < seg_start || t1 > seg_end_[static_cast<size_t>(seg)])
+      return g;  // the group spans two polynomial pieces: visited in full
+    const MotionBound m = boundMotion(polynomials(seg), tm - seg_start, std::max(tm - t0, t1 - tm),
+                                      hullRadius(robot_), armReach(robot_));
+    if (!m.bounded) return g;
+    double gap = 1e300;
+    for (const auto& b : geo_.boxes) gap = std::min(gap, boxAxesGap(hull, b));
+    g.bounded = true;
+    g.box_gap_lower = gap - m.hull_speed * std::max(tm - t0, t1 - tm);
+    for (int d = 0; d < 3; ++d) {
+      g.velocity = std::max(g.velocity, m.speed_max(d) / L_.v_max(d));
+      g.acceleration = std::max(g.acceleration, m.accel_max(d) / L_.a_max(d));
+    }
+    g.yaw_rate = m.yaw_rate_max / L_.yaw_rate_max;
+    g.joint_excess = -1e300;
+    for (int d = 0; d < 2; ++d) {
+      g.joint_rate = std::max(g.joint_rate, m.joint_rate_max(d) / L_.joint_rate_max(d));
+      g.joint_excess = std::max({g.joint_excess, m.joint_high(d) - robot_.joint_max(d), robot_.joint_min(d) - m.joint_low(d)});
+    }
+    return g;
+  }
+
+  /// True when no instant of the group can change the result: every box's gap along its own
+  /// axes (a lower bound of the separation the audit measures) stays at or above the smallest
+  /// separation so far (and above 0), and no limit ratio can exceed its largest so far.
+  bool ruledOut(const GroupBound& g) const {
+    return g.bounded && g.box_gap_lower >= std::max(a_.min_box_separation_m, 1e-9) &&
+           g.velocity <= a_.max_velocity_ratio && g.acceleration <= a_.max_acceleration_ratio &&
+           g.yaw_rate <= a_.max_yaw_rate_ratio && g.joint_rate <= a_.max_joint_rate_ratio &&
+           g.joint_excess <= a_.max_joint_limit_excess;
+  }
+
+  SegmentPolynomials polynomials(int seg) const {
+    const auto view = [&](const PiecewisePolynomial& p, int d) {
+      const Eigen::MatrixXd& c = p.segments()[static_cast<size_t>(seg)].coeffs;  // D x (degree + 1)
+      return PolynomialView{c.data() + d, static_cast<int>(c.cols()), static_cast<int>(c.rows())};
+    };
+    SegmentPolynomials sp;
+    for (int d = 0; d < 3; ++d) sp.position[d] = view(traj_.position, d);
+    sp.yaw = view(traj_.yaw, 0);
+    for (int d = 0; d < 2; ++d) sp.joints[d] = view(traj_.joints, d);
+    return sp;
+  }
+
+  const RobotConfig& robot_;
+  const DynamicLimits& L_;
+  const CoupledTrajectory& traj_;
+  const AuditGeometry& geo_;
+  TrajectoryAudit& a_;
+  const AuditSampling sampling_;
+  const double dt_, T_;
+  const int steps_;
+  const std::shared_ptr<const am_mapping::VoxelGrid> grid_, surface_;
+  std::vector<double> seg_end_;
+  std::vector<char> visited_;
+};
+
+}  // namespace
+
+TrajectoryAudit auditTrajectory(const RobotConfig& robot, const DynamicLimits& L, const PlanRequest& req,
+                                const CoupledTrajectory& traj, const AuditGeometry& geo, double dt,
+                                AuditSampling sampling) {
+  TrajectoryAudit a;
+  a.dt = dt;
+  a.boxes_checked = static_cast<int>(geo.boxes.size());
+  a.voxels_checked = geo.map != nullptr;
+  AuditSampler(robot, L, traj, geo, dt, sampling, &a).run();
+  const double T = traj.duration();
   a.start_error = startError(traj.sample(robot, 0.0), req.start);
   a.end_rate = endRate(traj, T);
   auditGoal(traj.sample(robot, T), req.goal, &a);

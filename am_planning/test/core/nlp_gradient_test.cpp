@@ -8,6 +8,7 @@
 #include "am_planning/model/robot_model.h"
 #include "am_planning/planner/coupled_nlp.h"
 #include "am_planning/trajectory/minco_spline.h"
+#include "am_planning/trajectory/motion_bound.h"
 
 using namespace am_planning;
 
@@ -412,4 +413,70 @@ TEST(CoupledNlp, BoundedDenseCheckEqualsVisitingEverySample) {
     }
   // The bound must also pay: most checks visit less than half the samples.
   EXPECT_GT(fewer, checks / 2) << fewer << " of " << checks;
+}
+
+TEST(MotionBound, HoldsAtEveryInstantWithinItsHalfWidth) {
+  // Random quintic position, cubic yaw and joints (and, every other trial, the body only turning
+  // on the spot): every rate, joint angle and the speed of every hull vertex (central differences
+  // of x + R v(theta)) stay within the bound around tau.
+  const RobotConfig robot;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int bounded = 0;
+  double worst_ratio = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Eigen::Matrix<double, 6, 3> cp;  // column d: coefficients of axis d, contiguous
+    Eigen::Vector4d cy;
+    Eigen::Matrix<double, 4, 2> cj;
+    for (int k = 0; k < 6; ++k)
+      for (int d = 0; d < 3; ++d) cp(k, d) = u(rng) / (1 + k * k);
+    for (int k = 0; k < 4; ++k) {
+      cy(k) = 0.3 * u(rng);
+      cj(k, 0) = 0.5 * u(rng) + (k == 0 ? 1.0 : 0.0);
+      cj(k, 1) = 0.5 * u(rng);
+    }
+    if (trial % 2) {  // the body turning on the spot: the attitude-rate term alone
+      cp.bottomRows(5).setZero();
+      cj.bottomRows(3).setZero();
+      cy *= 5.0;
+    }
+    SegmentPolynomials sp;
+    for (int d = 0; d < 3; ++d) sp.position[d] = {cp.col(d).data(), 6, 1};
+    sp.yaw = {cy.data(), 4, 1};
+    for (int d = 0; d < 2; ++d) sp.joints[d] = {cj.col(d).data(), 4, 1};
+    const double tau = 1.0 + u(rng), hw = 0.05 + 0.1 * (u(rng) + 1.0);
+    const MotionBound b = boundMotion(sp, tau, hw, hullRadius(robot), armReach(robot));
+    bounded += b.bounded;
+    const auto world = [&](double t) {
+      Eigen::Vector3d x, a;
+      for (int d = 0; d < 3; ++d) x(d) = sp.position[d].derivative(t, 0), a(d) = sp.position[d].derivative(t, 2);
+      const Eigen::Vector2d th(sp.joints[0].derivative(t, 0), sp.joints[1].derivative(t, 0));
+      const Eigen::Matrix3d R = attitudeFromFlatOutputs(a, sp.yaw.derivative(t, 0));
+      std::vector<Eigen::Vector3d> w;
+      for (const auto& v : robotHullVerticesBody(robot, th)) w.push_back(x + R * v);
+      return w;
+    };
+    for (int k = 0; k <= 40; ++k) {
+      const double t = tau - hw + 2.0 * hw * k / 40.0;
+      for (int d = 0; d < 3; ++d) {
+        EXPECT_LE(std::abs(sp.position[d].derivative(t, 1)), b.speed_max(d) + 1e-12);
+        EXPECT_LE(std::abs(sp.position[d].derivative(t, 2)), b.accel_max(d) + 1e-12);
+      }
+      EXPECT_LE(std::abs(sp.yaw.derivative(t, 1)), b.yaw_rate_max + 1e-12);
+      for (int d = 0; d < 2; ++d) {
+        EXPECT_LE(std::abs(sp.joints[d].derivative(t, 1)), b.joint_rate_max(d) + 1e-12);
+        EXPECT_GE(sp.joints[d].derivative(t, 0), b.joint_low(d) - 1e-12);
+        EXPECT_LE(sp.joints[d].derivative(t, 0), b.joint_high(d) + 1e-12);
+      }
+      if (!b.bounded || k == 0 || k == 40) continue;
+      const double h = 1e-6;
+      const auto wp = world(t + h), wm = world(t - h);
+      for (size_t v = 0; v < wp.size(); ++v) {
+        EXPECT_LE((wp[v] - wm[v]).norm() / (2 * h), b.hull_speed + 1e-6) << trial;
+        worst_ratio = std::max(worst_ratio, (wp[v] - wm[v]).norm() / (2 * h) / b.hull_speed);
+      }
+    }
+  }
+  EXPECT_GT(bounded, 150);
+  std::printf("largest hull speed / bound: %.3f\n", worst_ratio);
 }

@@ -238,3 +238,57 @@ TEST(TrajectoryAudit, SeparationIsSignedAndExact) {
   EXPECT_LT(hullBoxSeparation(tet, yawed), 0.0);
   EXPECT_TRUE(hullIntersectsBox(tet, yawed));
 }
+
+namespace {
+
+void expectSameAudit(const TrajectoryAudit& a, const TrajectoryAudit& b, const std::string& where) {
+  EXPECT_EQ(a.samples, b.samples) << where;
+  EXPECT_EQ(a.max_velocity_ratio, b.max_velocity_ratio) << where;
+  EXPECT_EQ(a.max_acceleration_ratio, b.max_acceleration_ratio) << where;
+  EXPECT_EQ(a.max_yaw_rate_ratio, b.max_yaw_rate_ratio) << where;
+  EXPECT_EQ(a.max_joint_rate_ratio, b.max_joint_rate_ratio) << where;
+  EXPECT_EQ(a.max_joint_limit_excess, b.max_joint_limit_excess) << where;
+  EXPECT_EQ(a.box_collisions, b.box_collisions) << where;
+  EXPECT_EQ(a.first_collision_t, b.first_collision_t) << where;
+  EXPECT_EQ(a.min_box_separation_m, b.min_box_separation_m) << where;
+  EXPECT_EQ(a.min_box_separation_t, b.min_box_separation_t) << where;
+  EXPECT_EQ(a.path_length, b.path_length) << where;
+  EXPECT_EQ(a.firstViolation(), b.firstViolation()) << where;
+}
+
+}  // namespace
+
+TEST(TrajectoryAudit, BoundedSamplingEqualsVisitingEverySample) {
+  // The bounded audit rules out groups of instants from their middle one; every figure must be
+  // that of visiting every instant: on planned trajectories against their own boxes (clear),
+  // and against the boxes grown by 0.1 and 0.25 m (the hull then meets them for a while:
+  // collision counts, the first collision and the deepest instant), at 10 ms and 2 ms.
+  const RobotConfig robot;
+  PlannerConfig cfg;
+  const CoupledPlanner planner(robot, cfg);
+  int compared = 0;
+  for (uint32_t seed = 7000; seed < 7040; ++seed) {
+    const RandomWorld w = makeRandomWorld(seed, robot);
+    if (!w.valid) continue;
+    const auto map = am_mapping::OccupancyMap::fromSpec(w.map);
+    const PlanResult r = planner.plan(w.request, *map);
+    if (r.status != PlanStatus::kSuccess) continue;
+    for (double grow : {0.0, 0.1, 0.25}) {
+      AuditGeometry geo;
+      for (am_mapping::BoxObstacle b : w.map.boxes) {
+        b.min -= Eigen::Vector3d::Constant(grow);
+        b.max += Eigen::Vector3d::Constant(grow);
+        geo.boxes.push_back(b);
+      }
+      for (double dt : {0.01, 0.002}) {
+        const TrajectoryAudit all =
+            auditTrajectory(robot, cfg.limits, w.request, r.trajectory, geo, dt, AuditSampling::kEverySample);
+        const TrajectoryAudit bounded =
+            auditTrajectory(robot, cfg.limits, w.request, r.trajectory, geo, dt, AuditSampling::kBounded);
+        expectSameAudit(bounded, all, "seed " + std::to_string(seed) + " grow " + std::to_string(grow));
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GE(compared, 120);
+}

@@ -118,10 +118,16 @@ struct AuditGeometry {
   const am_mapping::OccupancyMap* map{nullptr};
 };
 
+/// How the audit visits its instants: every one, or (boxes only; the same result, fewer
+/// instants) in groups that a bound on the motion around their middle instant rules out
+/// (trajectory/motion_bound.h). With voxels every instant is visited either way.
+enum class AuditSampling { kBounded, kEverySample };
+
 /// Samples the trajectory every dt from 0 to T inclusive. The separations are capped at
 /// kSeparationCap (obstacles farther away are not measured exactly).
 TrajectoryAudit auditTrajectory(const RobotConfig& robot, const DynamicLimits& limits, const PlanRequest& request,
-                                const CoupledTrajectory& traj, const AuditGeometry& geometry, double dt);
+                                const CoupledTrajectory& traj, const AuditGeometry& geometry, double dt,
+                                AuditSampling sampling = AuditSampling::kBounded);
 /// The same against boxes only (no voxels).
 TrajectoryAudit auditTrajectory(const RobotConfig& robot, const DynamicLimits& limits, const PlanRequest& request,
                                 const CoupledTrajectory& traj, const std::vector<am_mapping::BoxObstacle>& boxes,
