@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "am_mapping/voxel_grid.h"
@@ -20,10 +21,22 @@ struct GridSearchResult {
 
 /// A VoxelGrid prepared for jpsSearch: a copy with a blocked border two cells wide, so that
 /// the jumps step by linear offsets without bounds checks. Build it once per grid and share
-/// it (immutable, thread-safe) when searching the same grid many times.
+/// it (immutable, thread-safe) when searching the same grid many times. Grids of at least
+/// kStraightTableMinCells cells also get, per free cell and each of the six axis directions,
+/// how far a straight jump goes (to its jump point or to the blocked cell that ends it):
+/// a straight jump, the innermost loop of every diagonal one, is then one lookup (12 bytes a
+/// cell; the search's result is the same either way).
 class JpsGrid {
  public:
-  explicit JpsGrid(const VoxelGrid& grid);
+  static constexpr int64_t kStraightTableMinCells = int64_t(1) << 18;
+  /// `straight_table_min_cells`: the size from which the tables are built (tests compare).
+  explicit JpsGrid(const VoxelGrid& grid, int64_t straight_table_min_cells = kStraightTableMinCells);
+  /// Signed steps of the straight jump from padded cell i along axis direction `axis_dir`
+  /// (0..5: +x, -x, +y, -y, +z, -z): k > 0, the jump point k steps on; k < 0, the cell -k
+  /// steps on is blocked (no jump point before it). nullptr when the grid has no tables.
+  const int16_t* straightJumps(int axis_dir) const {
+    return straight_[axis_dir].empty() ? nullptr : straight_[axis_dir].data();
+  }
   const Eigen::Vector3i& size() const { return size_; }  ///< of the source grid (cells)
   /// Padded linear index of local cell c (c inside the source grid).
   int64_t index(const Eigen::Vector3i& c) const {
@@ -41,9 +54,12 @@ class JpsGrid {
   static constexpr int kPad = 2;
 
  private:
+  void buildStraightJumps();
+
   Eigen::Vector3i size_;
   int64_t sy_{0}, sz_{0};
   std::vector<uint8_t> cells_;
+  std::vector<int16_t> straight_[6];
 };
 
 /// Optimal (shortest 26-connected) path from start to goal through free cells of `grid`.

@@ -142,12 +142,21 @@ class NodeMap {
   int shift_{64};
 };
 
+// 0..5 (+x, -x, +y, -y, +z, -z) for an axis move, -1 for any other.
+int axisDirection(const Eigen::Vector3i& d) {
+  if (d.cwiseAbs().sum() != 1) return -1;
+  const int axis = d.x() != 0 ? 0 : d.y() != 0 ? 1 : 2;
+  return 2 * axis + (d(axis) > 0 ? 0 : 1);
+}
+
 // The pruning rules as linear offsets of a JpsGrid (valid everywhere: a jump only stands on
 // free cells, which lie inside the source grid, and the rules look at most kPad cells away).
 class Jps {
  public:
   Jps(const JpsGrid& g, int64_t goal) : c_(g.cells()), t_(tables()), goal_(goal) {
     const int64_t sy = g.strideY(), sz = g.strideZ();
+    for (int di = 0; di < 27; ++di) axis_[di] = axisDirection(t_.dirs[size_t(di)]);
+    for (int a = 0; a < 6; ++a) straight_[a] = g.straightJumps(a);
     auto off = [&](const Eigen::Vector3i& v) { return v.x() + v.y() * sy + v.z() * sz; };
     for (int di = 0; di < 27; ++di) {
       step_[di] = off(t_.dirs[size_t(di)]);
@@ -178,6 +187,7 @@ class Jps {
   // Walks from c along di; returns the jump point (and its distance in steps) or -1.
   int64_t jump(int64_t c, int di, int* steps) const {
     const int64_t d = step_[di];
+    if (axis_[di] >= 0 && straight_[axis_[di]]) return straightJump(c, d, straight_[axis_[di]][c], steps);
     for (int k = 1;; ++k) {
       c += d;
       if (c_[c]) return -1;
@@ -186,6 +196,23 @@ class Jps {
         return c;
       }
     }
+  }
+
+  // A straight jump from the table: `k` as JpsGrid::straightJumps(); the goal, when it lies
+  // on the free part of the line, ends the jump there. (Padding is blocked, so a line that
+  // meets no blocked cell before the goal's offset stays in the goal's row, column or pillar.)
+  int64_t straightJump(int64_t c, int64_t d, int k, int* steps) const {
+    const int64_t to_goal = goal_ - c;
+    if (goal_ >= 0 && to_goal % d == 0) {
+      const int64_t kg = to_goal / d;
+      if (kg >= 1 && kg <= std::abs(k)) {
+        *steps = static_cast<int>(kg);
+        return goal_;
+      }
+    }
+    if (k < 0) return -1;
+    *steps = k;
+    return c + k * d;
   }
 
   // Successor directions of node n reached by di (-1: the start, every direction).
@@ -217,6 +244,8 @@ class Jps {
   const uint8_t* c_;
   const DirTables& t_;
   int64_t goal_;
+  int axis_[27];                  // 0..5 for the six straight moves, -1 otherwise
+  const int16_t* straight_[6];    // the grid's straight-jump tables (nullptr: none)
   int64_t step_[27];
   bool diagonal_[27];
   size_t rule_begin_[27], rule_end_[27];
@@ -232,7 +261,7 @@ std::vector<Eigen::Vector3i> jpsNaturalDirections(const Eigen::Vector3i& move) {
   return out;
 }
 
-JpsGrid::JpsGrid(const VoxelGrid& grid) : size_(grid.size) {
+JpsGrid::JpsGrid(const VoxelGrid& grid, int64_t straight_table_min_cells) : size_(grid.size) {
   const Eigen::Vector3i p = size_.array() + 2 * kPad;
   sy_ = p.x();
   sz_ = int64_t(p.x()) * p.y();
@@ -242,6 +271,37 @@ JpsGrid::JpsGrid(const VoxelGrid& grid) : size_(grid.size) {
       const uint8_t* src = grid.cells.data() + grid.index({0, y, z});
       std::copy(src, src + size_.x(), cells_.begin() + index({0, y, z}));
     }
+  const bool fits = (p.array() < 32000).all();  // the tables hold steps as int16
+  if (grid.numCells() >= straight_table_min_cells && fits) buildStraightJumps();
+}
+
+void JpsGrid::buildStraightJumps() {
+  const Jps rules(*this, -1);  // no goal: the tables are the grid's own
+  const DirTables& t = tables();
+  const int64_t n = static_cast<int64_t>(cells_.size());
+  const uint8_t* c = cells_.data();
+  for (int di = 0; di < 27; ++di) {
+    const int a = axisDirection(t.dirs[size_t(di)]);
+    if (a < 0) continue;
+    const Eigen::Vector3i& v = t.dirs[size_t(di)];
+    const int64_t d = v.x() + v.y() * sy_ + v.z() * sz_;
+    std::vector<int16_t>& table = straight_[a];
+    table.assign(size_t(n), 0);
+    // Against the direction of the move, so that the next cell's entry is known: the jump
+    // from i goes one step to i + d, then on as the jump from i + d does.
+    const auto fill = [&](int64_t i) {
+      if (c[i]) return;
+      const int64_t next = i + d;
+      if (c[next]) table[size_t(i)] = -1;
+      else if (rules.hasForced(next, di)) table[size_t(i)] = 1;
+      else table[size_t(i)] = static_cast<int16_t>(table[size_t(next)] + (table[size_t(next)] > 0 ? 1 : -1));
+    };
+    if (d > 0) {
+      for (int64_t i = n - 1; i >= 0; --i) fill(i);
+    } else {
+      for (int64_t i = 0; i < n; ++i) fill(i);
+    }
+  }
 }
 
 GridSearchResult jpsSearch(const VoxelGrid& grid, const Eigen::Vector3i& start, const Eigen::Vector3i& goal,

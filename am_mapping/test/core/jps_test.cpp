@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <queue>
 #include <random>
 #include <set>
@@ -256,4 +257,40 @@ TEST(Jps, GuidedSearchFindsNearShortestValidPaths) {
   }
   EXPECT_GT(found, 20);
   RecordProperty("worst_cost_ratio", std::to_string(worst));
+}
+
+TEST(Jps, StraightJumpTablesGiveTheScanningSearchsResult) {
+  // The tables (built for large grids) replace the scan of every straight jump: forced on small
+  // random grids with walls, the search must return exactly what scanning returns (path,
+  // cost, expansions), and that is optimal (Dijkstra).
+  std::mt19937 rng(99);
+  int compared = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 8 + trial % 12;
+    VoxelGrid g = VoxelGrid::covering({0, 0, 0}, {0.1 * n - 0.01, 0.1 * (n + 3) - 0.01, 0.1 * (3 + trial % 7) - 0.01}, 0.1);
+    std::bernoulli_distribution occ(0.05 + 0.3 * ((trial * 7) % 10) / 10.0);
+    for (auto& c : g.cells) c = occ(rng);
+    if (trial % 2 == 0) {
+      const int x = g.size.x() / 2;
+      for (int z = 0; z < g.size.z(); ++z)
+        for (int y = 0; y < g.size.y(); ++y) g.cells[size_t(g.index({x, y, z}))] = (y + 2 * z) % 6 != 0;
+    }
+    const JpsGrid tables(g, 0), scanning(g, std::numeric_limits<int64_t>::max());
+    ASSERT_NE(tables.straightJumps(0), nullptr);
+    ASSERT_EQ(scanning.straightJumps(0), nullptr);
+    std::uniform_int_distribution<int> ux(0, g.size.x() - 1), uy(0, g.size.y() - 1), uz(0, g.size.z() - 1);
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3i s(ux(rng), uy(rng), uz(rng)), t(ux(rng), uy(rng), uz(rng));
+      const GridSearchResult a = jpsSearch(tables, s, t), b = jpsSearch(scanning, s, t);
+      EXPECT_EQ(a.found, b.found) << trial;
+      EXPECT_EQ(a.cells, b.cells) << trial;
+      EXPECT_EQ(a.cost, b.cost) << trial;
+      EXPECT_EQ(a.expansions, b.expansions) << trial;
+      if (a.found) {
+        EXPECT_NEAR(a.cost, dijkstra(g, s, t), 1e-6) << trial;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 200);
 }
