@@ -60,6 +60,20 @@ double walk(const VoxelGrid& g, const std::vector<Eigen::Vector3i>& cells) {
   return len;
 }
 
+/// An n x (n + extra_y) x nz grid at 0.1 m with cells occupied at random (probability p) and,
+/// with `wall`, a wall across x at the middle with holes where (y + z_factor z) % hole_every == 0.
+VoxelGrid randomGrid(std::mt19937& rng, int n, int extra_y, int nz, double p, bool wall, int z_factor, int hole_every) {
+  VoxelGrid g = VoxelGrid::covering({0, 0, 0}, {0.1 * n - 0.01, 0.1 * (n + extra_y) - 0.01, 0.1 * nz - 0.01}, 0.1);
+  std::bernoulli_distribution occ(p);
+  for (auto& c : g.cells) c = occ(rng);
+  if (wall) {
+    const int x = g.size.x() / 2;
+    for (int z = 0; z < g.size.z(); ++z)
+      for (int y = 0; y < g.size.y(); ++y) g.cells[size_t(g.index({x, y, z}))] = (y + z_factor * z) % hole_every != 0;
+  }
+  return g;
+}
+
 }  // namespace
 
 TEST(Jps, NaturalNeighboursAreTheSubMoves) {
@@ -111,16 +125,9 @@ TEST(Jps, OptimalAgainstDijkstraOnRandomGrids) {
   std::mt19937 rng(1234);
   int found = 0;
   for (int trial = 0; trial < 300; ++trial) {
-    const int n = 6 + trial % 10;
-    VoxelGrid g = VoxelGrid::covering({0, 0, 0}, {0.1 * n - 0.01, 0.1 * (n + 2) - 0.01, 0.1 * (3 + trial % 6) - 0.01}, 0.1);
-    std::bernoulli_distribution occ(0.1 + 0.3 * ((trial * 7) % 10) / 10.0);
-    for (auto& c : g.cells) c = occ(rng);
     // Some walls with holes, the case where forced neighbours matter.
-    if (trial % 3 == 0) {
-      const int x = g.size.x() / 2;
-      for (int z = 0; z < g.size.z(); ++z)
-        for (int y = 0; y < g.size.y(); ++y) g.cells[size_t(g.index({x, y, z}))] = (y + z) % 5 != 0;
-    }
+    VoxelGrid g = randomGrid(rng, 6 + trial % 10, 2, 3 + trial % 6, 0.1 + 0.3 * ((trial * 7) % 10) / 10.0,
+                             trial % 3 == 0, 1, 5);
     if (expectOptimalBetweenRandomCells(g, rng, trial)) ++found;
   }
   EXPECT_GT(found, 150);
@@ -266,15 +273,8 @@ TEST(Jps, StraightJumpTablesGiveTheScanningSearchsResult) {
   std::mt19937 rng(99);
   int compared = 0;
   for (int trial = 0; trial < 200; ++trial) {
-    const int n = 8 + trial % 12;
-    VoxelGrid g = VoxelGrid::covering({0, 0, 0}, {0.1 * n - 0.01, 0.1 * (n + 3) - 0.01, 0.1 * (3 + trial % 7) - 0.01}, 0.1);
-    std::bernoulli_distribution occ(0.05 + 0.3 * ((trial * 7) % 10) / 10.0);
-    for (auto& c : g.cells) c = occ(rng);
-    if (trial % 2 == 0) {
-      const int x = g.size.x() / 2;
-      for (int z = 0; z < g.size.z(); ++z)
-        for (int y = 0; y < g.size.y(); ++y) g.cells[size_t(g.index({x, y, z}))] = (y + 2 * z) % 6 != 0;
-    }
+    const VoxelGrid g = randomGrid(rng, 8 + trial % 12, 3, 3 + trial % 7, 0.05 + 0.3 * ((trial * 7) % 10) / 10.0,
+                                   trial % 2 == 0, 2, 6);
     const JpsGrid tables(g, 0), scanning(g, std::numeric_limits<int64_t>::max());
     ASSERT_NE(tables.straightJumps(0), nullptr);
     ASSERT_EQ(scanning.straightJumps(0), nullptr);
