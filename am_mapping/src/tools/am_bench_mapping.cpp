@@ -135,14 +135,24 @@ void routeCases(const std::string& geb, int routes) {
     const Eigen::Vector3d p = pick.centre(pick.cellOf(i));
     if (std::abs(p.z() - anchor.z()) <= 0.4) cells.push_back(p);
   }
+  // A route end must hold the robot: every hull point 5 cm inside the map bounds and 10 cm
+  // from any occupied voxel (the search clearance is the multirotor's, not the arm's), else the
+  // corridor fails at the end, after the whole search, for a reason that is not the route's.
+  const auto holds = [&](const Eigen::Vector3d& p) {
+    for (const auto& k : hullAt(p))
+      if ((k - map->boundsMin()).minCoeff() < 0.05 || (map->boundsMax() - k).minCoeff() < 0.05 ||
+          map->distanceLowerBound(k) < 0.1)
+        return false;
+    return true;
+  };
   std::mt19937 rng(12);
   std::uniform_int_distribution<size_t> any(0, cells.size() - 1);
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pairs;
   while (int(pairs.size()) < routes) {
     const Eigen::Vector3d a = cells[any(rng)], b = cells[any(rng)];
-    if ((a - b).norm() >= 15.0) pairs.emplace_back(a, b);
+    if ((a - b).norm() >= 15.0 && holds(a) && holds(b)) pairs.emplace_back(a, b);
   }
-  std::printf("geb079 grid %d x %d x %d cells; routes: %zu pairs >= 15 m\n", pick.size.x(), pick.size.y(),
+  std::printf("geb079 grid %d x %d x %d cells; routes: %zu pairs >= 15 m whose ends hold the hull\n", pick.size.x(), pick.size.y(),
               pick.size.z(), pairs.size());
   for (const double clearance : {0.4, 0.6})
     for (const int factor : {1, 4}) {
