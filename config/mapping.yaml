@@ -87,3 +87,5 @@ shrink_distance: 0.0              # m, faces pulled inwards after the decomposit
 ompl_time_limit: 0.5              # s, for the OMPL planners
 jps_time_limit: 1.0               # s, JPS gives up (TIMEOUT) after this long
 jps_coarse_factor: 4              # 1 .. 16; grids of > 1e6 cells: JPS guided by a grid this many times coarser (1: exact search)
+jps_jump_tables: false            # straight-jump tables on grids of >= 2^18 cells: ~2x faster searches, 12 bytes a cell and
+                                  # ~0.13 s per map revision (geb079); for a large prior map that does not change

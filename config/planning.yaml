@@ -114,6 +114,7 @@ corridor:
   ompl_time_limit_s: 0.5           # s
   jps_time_limit_s: 1.0            # s, JPS gives up (TIMEOUT) after this long
   jps_coarse_factor: 4             # 1 .. 16; grids of > 1e6 cells: JPS guided by a grid this many times coarser (1: exact search)
+  jps_jump_tables: false           # as in mapping.yaml
 
 # RViz markers (~markers, ~corridor_markers, ~robot_markers). Colours are [r, g, b, a] in [0, 1];
 # the corridor and trajectory colours are distinctive on purpose: the off-screen RViz test

@@ -7,7 +7,7 @@ speed_geb079.txt: am_bench_mapping --routes N) and prints speed.json:
   {reference_commit, targets: [{key, what, before, value, target, unit, pass}],
    control: {s1_sphere_ms_total: {before, now, before_evals, now_evals}} (the machine's speed),
    scenes: {s1|s2a|s2b: {T_s, T_change_pct, J, ms_total, ms_nlp, iterations}},
-   geb079: {routes, exact: {...}, guided: {...}}, families: [{family, before_pct, now_pct, instances}]}
+   geb079: {routes, exact|guided|exact_tables|guided_tables: {...}}, families: [{family, before_pct, now_pct, instances}]}
 A target whose figure is missing is not met (pass false, value null).
 """
 import argparse
@@ -21,7 +21,9 @@ def _num(v, digits=2):
     return "—" if not isinstance(v, (int, float)) else f"{v:.{digits}f}"
 
 
-ROUTE_LINE = re.compile(r"geb079 routes clearance 0\.40 m, (exact JPS|guided JPS)[^;]*; (\d+) corridors: median ([\d.]+) ms, "
+ROUTE_LINE = re.compile(r"geb079 routes clearance 0\.40 m, (exact JPS|guided JPS)(?: \(coarse factor \d+\))?( \+ jump tables)?: "
+                        r"[^;]*; (\d+) corridors: "
+                        r"median ([\d.]+) ms, "
                         r"p95 ([\d.]+) ms.*failures: (\d+) unreachable, (\d+) timeouts, (\d+) other")
 ROUTE_COUNT = re.compile(r"routes: (\d+) pairs")
 
@@ -32,9 +34,9 @@ def geb079_routes(text):
     m = ROUTE_COUNT.search(text)
     out["routes"] = int(m.group(1)) if m else None
     for m in ROUTE_LINE.finditer(text):
-        key = "exact" if m.group(1).startswith("exact") else "guided"
-        out[key] = {"corridors": int(m.group(2)), "ms_median": float(m.group(3)), "ms_p95": float(m.group(4)),
-                    "unreachable": int(m.group(5)), "timeouts": int(m.group(6)), "other_failures": int(m.group(7))}
+        key = ("exact" if m.group(1).startswith("exact") else "guided") + ("_tables" if m.group(2) else "")
+        out[key] = {"corridors": int(m.group(3)), "ms_median": float(m.group(4)), "ms_p95": float(m.group(5)),
+                    "unreachable": int(m.group(6)), "timeouts": int(m.group(7)), "other_failures": int(m.group(8))}
     return out
 
 
@@ -95,6 +97,11 @@ def build(data, families_path, ref):
                geb.get("exact", {}).get("ms_p95") if routes >= 50 else None, 100.0, "ms", ref["geb079_p95_ms"]["exact"]),
         target("geb079_guided_p95_ms", f"geb079 corridors p95, guided JPS ({routes} routes)",
                geb.get("guided", {}).get("ms_p95") if routes >= 50 else None, 100.0, "ms", ref["geb079_p95_ms"]["guided"]),
+        target("geb079_exact_tables_p95_ms", f"geb079 corridors p95, exact JPS + jump tables ({routes} routes)",
+               geb.get("exact_tables", {}).get("ms_p95") if routes >= 50 else None, 100.0, "ms", ref["geb079_p95_ms"]["exact"]),
+        target("geb079_guided_tables_p95_ms", f"geb079 corridors p95, guided JPS + jump tables ({routes} routes)",
+               geb.get("guided_tables", {}).get("ms_p95") if routes >= 50 else None, 100.0, "ms",
+               ref["geb079_p95_ms"]["guided"]),
         target("T_change_pct", "largest T change on S1 / S2-A / S2-B (%)",
                max((abs(t) for t in t_changes), default=None) if all(isinstance(t, (int, float)) for t in t_changes) else None,
                0.5, "%"),
@@ -143,10 +150,11 @@ def section(d):
         out.append(f"| {name} | {_num(s.get('T_s'), 4)} | {_num(s.get('T_change_pct'))} | {_num(s.get('J'), 4)} | "
                    f"{_num(s.get('ms_total'))} | {_num(s.get('ms_nlp'))} | {s.get('iterations')} |")
     geb = d.get("geb079", {})
-    for k in ("exact", "guided"):
+    for k in ("exact", "guided", "exact_tables", "guided_tables"):
         g = geb.get(k)
         if g:
-            out += ["", f"geb079 {k} JPS: {g['corridors']} corridors of {geb.get('routes')} routes, median "
+            label = k.replace("_tables", " JPS + jump tables") if k.endswith("_tables") else f"{k} JPS"
+            out += ["", f"geb079 {label}: {g['corridors']} corridors of {geb.get('routes')} routes, median "
                     f"{_num(g['ms_median'], 1)} ms, p95 {_num(g['ms_p95'], 1)} ms; failures: {g['unreachable']} "
                     f"unreachable, {g['timeouts']} timeouts, {g['other_failures']} other."]
     fams = d.get("families", [])

@@ -242,6 +242,8 @@ class RendererTest(unittest.TestCase):
                 "path 1477.72 m in all; failures: 0 unreachable, 0 timeouts, 12 other (median 1 ms, max 4 ms)  [target]\n"
                 "geb079 routes clearance 0.40 m, guided JPS (coarse factor 4): prepare 28.4 ms; 50 corridors: median 51.5 ms, "
                 "p95 97.3 ms, path 1480.11 m in all; failures: 1 unreachable, 0 timeouts, 9 other (median 1 ms, max 2 ms)\n"
+                "geb079 routes clearance 0.40 m, exact JPS + jump tables: prepare 160 ms; 60 corridors: median 90.0 ms, "
+                "p95 99.0 ms, path 1477.72 m in all; failures: 0 unreachable, 0 timeouts, 0 other (median 0 ms, max 0 ms)\n"
                 "geb079 routes clearance 0.60 m, exact JPS: prepare 1 ms; 41 corridors: median 2 ms, p95 3 ms, path 1 m in all; "
                 "failures: 9 unreachable, 0 timeouts, 10 other (median 1 ms, max 2 ms)\n")
             fams = {f: {"polyhedron": {"success_pct": v["success_pct"], "instances": 8}} for f, v in ref["families_polyhedron"].items()}
@@ -257,6 +259,9 @@ class RendererTest(unittest.TestCase):
         self.assertTrue(t["replan_p95_ms"]["pass"])
         self.assertFalse(t["geb079_exact_p95_ms"]["pass"])
         self.assertTrue(t["geb079_guided_p95_ms"]["pass"])   # only the 0.40 m rows count
+        self.assertTrue(t["geb079_exact_tables_p95_ms"]["pass"])  # its own row, not the exact one's
+        self.assertEqual(d["geb079"]["exact"]["corridors"], 48)
+        self.assertFalse(t["geb079_guided_tables_p95_ms"]["pass"])  # no row: not met
         self.assertAlmostEqual(t["T_change_pct"]["value"], 0.4, places=6)
         self.assertTrue(t["T_change_pct"]["pass"])
         self.assertFalse(t["families_success"]["pass"])      # building fell

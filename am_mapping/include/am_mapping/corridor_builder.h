@@ -47,6 +47,12 @@ struct CorridorConfig {
   /// many times coarser (jpsSearchGuided: near-shortest paths, fewer jump points on building
   /// maps); 1 = always the exact shortest-path search. Smaller grids always search exactly.
   int jps_coarse_factor{4};
+  /// Straight-jump tables (JpsGrid::straightJumps) on grids of 2^18 cells or more: about 2x
+  /// faster searches on a large map for a one-off cost per map revision (geb079: 12 bytes a
+  /// cell, about 0.13 s). For a large prior map that does not change; off where the map is
+  /// rebuilt often (a fresh map per plan, or one that grows in flight), where the build would
+  /// cost more than it saves.
+  bool jps_jump_tables{false};
   /// Validates; empty when fine, else the reason naming the field and value.
   std::string validate() const;
 };
@@ -110,7 +116,7 @@ class CorridorBuilder {
 
  private:
   struct Cache;
-  static void refresh(Cache& cache, const OccupancyMap& map, double inflation_radius, int coarse_factor);
+  static void refresh(Cache& cache, const OccupancyMap& map, const CorridorConfig& config);
   CorridorConfig config_;
   std::shared_ptr<Cache> cache_;
 };

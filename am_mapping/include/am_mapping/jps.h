@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "am_mapping/voxel_grid.h"
@@ -22,15 +23,16 @@ struct GridSearchResult {
 /// A VoxelGrid prepared for jpsSearch: a copy with a blocked border two cells wide, so that
 /// the jumps step by linear offsets without bounds checks. Build it once per grid and share
 /// it (immutable, thread-safe) when searching the same grid many times. Grids of at least
-/// kStraightTableMinCells cells also get, per free cell and each of the six axis directions,
+/// the given size (none by default) also get, per free cell and each of the six axis directions,
 /// how far a straight jump goes (to its jump point or to the blocked cell that ends it):
 /// a straight jump, the innermost loop of every diagonal one, is then one lookup (12 bytes a
 /// cell; the search's result is the same either way).
 class JpsGrid {
  public:
   static constexpr int64_t kStraightTableMinCells = int64_t(1) << 18;
-  /// `straight_table_min_cells`: the size from which the tables are built (tests compare).
-  explicit JpsGrid(const VoxelGrid& grid, int64_t straight_table_min_cells = kStraightTableMinCells);
+  /// `straight_table_min_cells`: the size from which the tables are built (default: never;
+  /// CorridorConfig::jps_jump_tables asks for kStraightTableMinCells).
+  explicit JpsGrid(const VoxelGrid& grid, int64_t straight_table_min_cells = std::numeric_limits<int64_t>::max());
   /// Signed steps of the straight jump from padded cell i along axis direction `axis_dir`
   /// (0..5: +x, -x, +y, -y, +z, -z): k > 0, the jump point k steps on; k < 0, the cell -k
   /// steps on is blocked (no jump point before it). nullptr when the grid has no tables.

@@ -16,6 +16,7 @@
 #include <ompl/util/Console.h>
 
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -527,25 +528,26 @@ void decompose(const CorridorConfig& cfg, const OccupancyMap& map, const VoxelGr
 
 }  // namespace
 
-void CorridorBuilder::refresh(Cache& cache, const OccupancyMap& map, double inflation_radius, int coarse_factor) {
+void CorridorBuilder::refresh(Cache& cache, const OccupancyMap& map, const CorridorConfig& config) {
   if (cache.occupied && cache.revision == map.revision()) return;
   cache.occupied = map.occupancyGrid();
   cache.boxes = map.exactGeometry() ? std::make_shared<const std::vector<BoxObstacle>>(map.boxes()) : nullptr;
   cache.inflated = std::make_shared<VoxelGrid>(cache.boxes
-                                                   ? detail::inflateBoxes(*cache.occupied, *cache.boxes, inflation_radius)
-                                                   : inflate(*cache.occupied, inflation_radius));
+                                                   ? detail::inflateBoxes(*cache.occupied, *cache.boxes, config.inflation_radius)
+                                                   : inflate(*cache.occupied, config.inflation_radius));
   cache.surface = std::make_shared<VoxelGrid>(surfaceCells(*cache.occupied));
   cache.components = std::make_shared<FreeComponents>(*cache.inflated);
-  cache.jps = std::make_shared<JpsGrid>(*cache.inflated);
+  cache.jps = std::make_shared<JpsGrid>(*cache.inflated, config.jps_jump_tables ? JpsGrid::kStraightTableMinCells
+                                                                                : std::numeric_limits<int64_t>::max());
   cache.coarse.reset();
-  if (coarse_factor > 1 && cache.inflated->numCells() > kGuidedMinCells)
-    cache.coarse = std::make_shared<JpsGrid>(coarsenFree(*cache.inflated, coarse_factor));
+  if (config.jps_coarse_factor > 1 && cache.inflated->numCells() > kGuidedMinCells)
+    cache.coarse = std::make_shared<JpsGrid>(coarsenFree(*cache.inflated, config.jps_coarse_factor));
   cache.revision = map.revision();
 }
 
 void CorridorBuilder::prepare(const OccupancyMap& map) const {
   std::lock_guard<std::mutex> lock(cache_->mutex);
-  refresh(*cache_, map, config_.inflation_radius, config_.jps_coarse_factor);
+  refresh(*cache_, map, config_);
 }
 
 std::string CorridorBuilder::holdsAround(const OccupancyMap& map, const Eigen::Vector3d& point,
@@ -554,7 +556,7 @@ std::string CorridorBuilder::holdsAround(const OccupancyMap& map, const Eigen::V
   std::shared_ptr<const std::vector<BoxObstacle>> boxes;
   {
     std::lock_guard<std::mutex> lock(cache_->mutex);
-    refresh(*cache_, map, config_.inflation_radius, config_.jps_coarse_factor);
+    refresh(*cache_, map, config_);
     surface = cache_->surface;
     boxes = cache_->boxes;
   }
@@ -570,7 +572,7 @@ CorridorResult CorridorBuilder::build(const OccupancyMap& map, const CorridorReq
   Grids g;
   {
     std::lock_guard<std::mutex> lock(cache_->mutex);
-    refresh(*cache_, map, config_.inflation_radius, config_.jps_coarse_factor);
+    refresh(*cache_, map, config_);
     g.occ = cache_->occupied;
     g.infl = cache_->inflated;
     g.surf = cache_->surface;

@@ -166,6 +166,7 @@ MappingConfig MappingConfig::load(const ros::NodeHandle& pnh, const std::string&
   p.optional("ompl_time_limit", c.corridor.ompl_time_limit_s);
   p.optional("jps_time_limit", c.corridor.jps_time_limit_s);
   p.optional("jps_coarse_factor", c.corridor.jps_coarse_factor);
+  p.optional("jps_jump_tables", c.corridor.jps_jump_tables);
   p.optional("search_method", c.search_method);
   p.reject(c.validate(pnh));
   p.finish();

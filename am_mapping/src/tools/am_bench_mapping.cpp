@@ -118,6 +118,46 @@ double quantile(std::vector<double> v, double q) {
   return i + 1 < v.size() ? v[i] + (pos - double(i)) * (v[i + 1] - v[i]) : v[i];
 }
 
+/// One row of the geb079 route figures: every route's corridor with one search configuration.
+void routeRow(const OccupancyMap& map, const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& pairs,
+              double clearance, int factor, bool tables) {
+  CorridorConfig cfg;
+  cfg.inflation_radius = clearance;
+  cfg.jps_coarse_factor = factor;
+  cfg.jps_jump_tables = tables;
+  const CorridorBuilder builder{cfg};
+  auto t0 = Clock::now();
+  builder.prepare(map);
+  const double prep = ms(t0, Clock::now());
+  std::vector<double> ok_ms, fail_ms;
+  double length = 0.0;
+  int ok = 0, unreachable = 0, timeout = 0, other = 0;
+  for (const auto& [a, b] : pairs) {
+    CorridorRequest req;
+    req.start = a;
+    req.goal = b;
+    req.start_keep_points = hullAt(a);
+    req.goal_keep_points = hullAt(b);
+    const auto t1 = Clock::now();
+    const CorridorResult r = builder.build(map, req);
+    const double t = ms(t1, Clock::now());
+    if (r.ok()) {
+      ++ok;
+      ok_ms.push_back(t);
+      for (size_t k = 1; k < r.path.size(); ++k) length += (r.path[k] - r.path[k - 1]).norm();
+    } else {
+      (r.status == CorridorStatus::kUnreachable ? unreachable : r.status == CorridorStatus::kTimeout ? timeout : other) += 1;
+      fail_ms.push_back(t);
+    }
+  }
+  std::printf("geb079 routes clearance %.2f m, %s%s: prepare %.1f ms; %d corridors: median %.1f ms, p95 %.1f ms,"
+              " path %.2f m in all; failures: %d unreachable, %d timeouts, %d other (median %.1f ms, max %.1f ms)"
+              "  [target p95 <= 100 ms]\n",
+              clearance, factor > 1 ? "guided JPS (coarse factor 4)" : "exact JPS", tables ? " + jump tables" : "", prep,
+              ok, quantile(ok_ms, 0.5), quantile(ok_ms, 0.95), length, unreachable, timeout, other, quantile(fail_ms, 0.5),
+              quantile(fail_ms, 1.0));
+}
+
 void routeCases(const std::string& geb, int routes) {
   const auto map = OccupancyMap::loadBt(geb);
   const Eigen::Vector3d anchor(-5.6, 0.0, 1.1);
@@ -154,43 +194,14 @@ void routeCases(const std::string& geb, int routes) {
   }
   std::printf("geb079 grid %d x %d x %d cells; routes: %zu pairs >= 15 m whose ends hold the hull\n", pick.size.x(), pick.size.y(),
               pick.size.z(), pairs.size());
-  for (const double clearance : {0.4, 0.6})
-    for (const int factor : {1, 4}) {
-      CorridorConfig cfg;
-      cfg.inflation_radius = clearance;
-      cfg.jps_coarse_factor = factor;
-      const CorridorBuilder builder{cfg};
-      auto t0 = Clock::now();
-      builder.prepare(*map);
-      const double prep = ms(t0, Clock::now());
-      std::vector<double> ok_ms, fail_ms;
-      double length = 0.0;
-      int ok = 0, unreachable = 0, timeout = 0, other = 0;
-      for (const auto& [a, b] : pairs) {
-        CorridorRequest req;
-        req.start = a;
-        req.goal = b;
-        req.start_keep_points = hullAt(a);
-        req.goal_keep_points = hullAt(b);
-        const auto t1 = Clock::now();
-        const CorridorResult r = builder.build(*map, req);
-        const double t = ms(t1, Clock::now());
-        if (r.ok()) {
-          ++ok;
-          ok_ms.push_back(t);
-          for (size_t k = 1; k < r.path.size(); ++k) length += (r.path[k] - r.path[k - 1]).norm();
-        } else {
-          (r.status == CorridorStatus::kUnreachable ? unreachable : r.status == CorridorStatus::kTimeout ? timeout : other) += 1;
-          fail_ms.push_back(t);
-        }
-      }
-      std::printf("geb079 routes clearance %.2f m, %s: prepare %.1f ms; %d corridors: median %.1f ms, p95 %.1f ms,"
-                  " path %.2f m in all; failures: %d unreachable, %d timeouts, %d other (median %.1f ms, max %.1f ms)"
-                  "  [target p95 <= 100 ms]\n",
-                  clearance, factor > 1 ? "guided JPS (coarse factor 4)" : "exact JPS", prep, ok, quantile(ok_ms, 0.5),
-                  quantile(ok_ms, 0.95), length, unreachable, timeout, other, quantile(fail_ms, 0.5),
-                  quantile(fail_ms, 1.0));
-    }
+  // The default search (exact / guided) at both clearances, and at 0.40 m with the jump tables
+  // (CorridorConfig::jps_jump_tables) that a large prior map that does not change can afford.
+  const struct {
+    double clearance;
+    int factor;
+    bool tables;
+  } rows[] = {{0.4, 1, false}, {0.4, 4, false}, {0.4, 1, true}, {0.4, 4, true}, {0.6, 1, false}, {0.6, 4, false}};
+  for (const auto& row : rows) routeRow(*map, pairs, row.clearance, row.factor, row.tables);
 }
 
 struct Options {

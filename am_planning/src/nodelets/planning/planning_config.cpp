@@ -78,6 +78,7 @@ void loadPlanner(ParamLoader& p, const ros::NodeHandle& nh, PlannerConfig& c) {
   p.optional("corridor/ompl_time_limit_s", k.ompl_time_limit_s);
   p.optional("corridor/jps_time_limit_s", k.jps_time_limit_s);
   p.optional("corridor/jps_coarse_factor", k.jps_coarse_factor);
+  p.optional("corridor/jps_jump_tables", k.jps_jump_tables);
   const std::string why = c.validate();
   if (!why.empty()) p.reject(resolved(nh, "") + " planner parameters: " + why);
 }
