@@ -35,16 +35,6 @@ class DerivativeBound {
 
 }  // namespace
 
-double PolynomialView::derivative(double tau, int k) const {
-  double v = 0.0;
-  for (int j = num_coeffs - 1; j >= k; --j) {
-    double f = 1.0;
-    for (int m = 0; m < k; ++m) f *= static_cast<double>(j - m);
-    v = v * tau + f * c[j * stride];
-  }
-  return v;
-}
-
 double hullRadius(const RobotConfig& robot) {
   double r = robot.shoulder_offset + robot.link1_length + robot.link2_length;
   for (const auto& bv : robot.body_vertices) r = std::max(r, bv.norm());

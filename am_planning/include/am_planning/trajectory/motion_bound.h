@@ -15,8 +15,17 @@ struct PolynomialView {
   const double* c{nullptr};
   int num_coeffs{0};
   int stride{1};
-  /// The k-th derivative at tau (Horner).
-  double derivative(double tau, int k) const;
+  /// The k-th derivative at tau (Horner; inline: the dense check and the audit call it per
+  /// coefficient row and sample).
+  double derivative(double tau, int k) const {
+    double v = 0.0;
+    for (int j = num_coeffs - 1; j >= k; --j) {
+      double f = 1.0;
+      for (int m = 0; m < k; ++m) f *= static_cast<double>(j - m);
+      v = v * tau + f * c[j * stride];
+    }
+    return v;
+  }
 };
 
 /// The polynomials of one segment of the coupled trajectory (position x, y, z; yaw; joints).
