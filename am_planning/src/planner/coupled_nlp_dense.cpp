@@ -261,10 +261,13 @@ DenseCheck CoupledNlp::denseCheck(const Eigen::VectorXd& z, double dt, int segme
   constexpr int kGroup = 16;
   std::vector<std::vector<GroupBound>> bounds(static_cast<size_t>(checked));
   std::vector<DenseChecker::SegmentWorst> worst(static_cast<size_t>(checked));
+  std::vector<SegmentCoeffs> coeffs;  // each segment's coefficients, copied once for both passes
+  coeffs.reserve(static_cast<size_t>(checked));
+  for (int i = 0; i < checked; ++i) coeffs.emplace_back(pos_, yaw_, joint_, i);
   for (int i = 0; i < checked; ++i)
-    checker.checkGroupMiddles(i, z(idxT(i)), steps(i), kGroup, SegmentCoeffs(pos_, yaw_, joint_, i), &worst[i], &bounds[i]);
+    checker.checkGroupMiddles(i, z(idxT(i)), steps(i), kGroup, coeffs[size_t(i)], &worst[i], &bounds[i]);
   for (int i = 0; i < checked; ++i)
-    checker.checkUnboundedGroups(i, z(idxT(i)), steps(i), kGroup, SegmentCoeffs(pos_, yaw_, joint_, i), &worst[i], bounds[i]);
+    checker.checkUnboundedGroups(i, z(idxT(i)), steps(i), kGroup, coeffs[size_t(i)], &worst[i], bounds[i]);
   return out;
 }
 

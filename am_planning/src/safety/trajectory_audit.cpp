@@ -316,7 +316,7 @@ class AuditSampler {
         grid_(geo.map ? geo.map->occupancyGrid() : nullptr),
         // Surface cells suffice while the hull has a point in free space (occupancy_map.h); the
         // hull centroid's cell decides, and the full grid is searched when it is occupied.
-        surface_(geo.map ? geo.map->surfaceGrid() : nullptr) {
+        surface_(geo.map ? geo.map->surfaceGrid() : nullptr), hull_radius_(hullRadius(robot)), arm_reach_(armReach(robot)) {
     for (const auto& seg : traj.position.segments()) seg_end_.push_back((seg_end_.empty() ? 0.0 : seg_end_.back()) + seg.duration);
   }
 
@@ -385,7 +385,7 @@ class AuditSampler {
     if (seg >= static_cast<int>(seg_end_.size()) || t0 < seg_start || t1 > seg_end_[static_cast<size_t>(seg)])
       return g;  // the group spans two polynomial pieces: visited in full
     const MotionBound m = boundMotion(polynomials(seg), tm - seg_start, std::max(tm - t0, t1 - tm),
-                                      hullRadius(robot_), armReach(robot_));
+                                      hull_radius_, arm_reach_);
     if (!m.bounded) return g;
     double gap = 1e300;
     for (const auto& b : geo_.boxes) gap = std::min(gap, boxAxesGap(hull, b));
@@ -435,6 +435,7 @@ class AuditSampler {
   const double dt_, T_;
   const int steps_;
   const std::shared_ptr<const am_mapping::VoxelGrid> grid_, surface_;
+  const double hull_radius_, arm_reach_;  ///< m, MotionBound's (once per audit, not per group)
   std::vector<double> seg_end_;
   std::vector<char> visited_;
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace am_planning {
 
@@ -13,10 +14,13 @@ constexpr int kMaxCoeffs = 8;  // degree 7 at most (the position is quintic toda
 /// sum_k |p^(k)(tau)| hw^(k - m) / (k - m)!.
 class DerivativeBound {
  public:
-  DerivativeBound(const PolynomialView& p, double tau, double hw) : n_(std::min(p.num_coeffs, kMaxCoeffs)), hw_(hw) {
+  DerivativeBound(const PolynomialView& p, double tau, double hw)
+      : n_(std::min(p.num_coeffs, kMaxCoeffs)), hw_(hw), too_long_(p.num_coeffs > kMaxCoeffs) {
     for (int k = 0; k < n_; ++k) abs_[k] = std::abs(p.derivative(tau, k));
   }
   double atMost(int m) const {
+    // Terms left out would make it no bound: a longer polynomial bounds nothing (check in full).
+    if (too_long_) return std::numeric_limits<double>::infinity();
     double sum = 0.0, term = 1.0;
     for (int k = m; k < n_; ++k) {
       sum += abs_[k] * term;
@@ -30,6 +34,7 @@ class DerivativeBound {
  private:
   int n_;
   double hw_;
+  bool too_long_;
   double abs_[kMaxCoeffs]{};
 };
 
