@@ -12,16 +12,20 @@ RobotConfig parseRobotConfig(const YAML::Node& node, const std::string& where, c
                      "multirotor_mass", "arm_mass"},
                     where, prefix);
   RobotConfig r;
+  PitchPitchArm arm;
   auto num = [&](const char* key, double* out) {
     if (node[key]) *out = number(node[key], where, join(prefix, key));
   };
-  num("shoulder_offset", &r.shoulder_offset);
-  num("link1_length", &r.link1_length);
-  num("link2_length", &r.link2_length);
+  num("shoulder_offset", &arm.shoulder_offset);
+  num("link1_length", &arm.link1_length);
+  num("link2_length", &arm.link2_length);
   num("multirotor_mass", &r.multirotor_mass);
   num("arm_mass", &r.arm_mass);
-  if (node["joint_min"]) r.joint_min = vec(node["joint_min"], 2, where, join(prefix, "joint_min"));
-  if (node["joint_max"]) r.joint_max = vec(node["joint_max"], 2, where, join(prefix, "joint_max"));
+  if (node["joint_min"]) arm.joint_min = vec(node["joint_min"], 2, where, join(prefix, "joint_min"));
+  if (node["joint_max"]) arm.joint_max = vec(node["joint_max"], 2, where, join(prefix, "joint_max"));
+  const std::string arm_why = arm.validate();
+  if (!arm_why.empty()) throw ConfigError(where + ": " + (prefix.empty() ? "" : prefix + ": ") + arm_why);
+  r.arm = pitchPitchChain(arm);
   if (node["body_vertices"]) {
     const YAML::Node bv = node["body_vertices"];
     const std::string key = join(prefix, "body_vertices");

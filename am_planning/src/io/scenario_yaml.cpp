@@ -1,5 +1,6 @@
 #include "am_planning/io/scenario_yaml.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "am_mapping/io/map_spec_yaml.h"
@@ -59,13 +60,16 @@ void parseStart(const YAML::Node& s, const std::string& where, const RobotConfig
   rejectUnknownKeys(s, {"position", "yaw", "joints", "velocity", "acceleration", "yaw_rate", "joint_rates"}, where, "start");
   st->position = vec(s["position"], 3, where, "start.position");
   st->yaw = number(s["yaw"], where, "start.yaw");
-  st->joints = vec(s["joints"], 2, where, "start.joints");
+  const int dof = robot.dof();
+  st->joints = vec(s["joints"], dof, where, "start.joints");
+  st->joint_rates = JointVector::Zero(dof);
   if (s["velocity"]) st->velocity = vec(s["velocity"], 3, where, "start.velocity");
   if (s["acceleration"]) st->acceleration = vec(s["acceleration"], 3, where, "start.acceleration");
   if (s["yaw_rate"]) st->yaw_rate = number(s["yaw_rate"], where, "start.yaw_rate");
-  if (s["joint_rates"]) st->joint_rates = vec(s["joint_rates"], 2, where, "start.joint_rates");
-  for (int d = 0; d < 2; ++d)
-    if (st->joints(d) < robot.joint_min(d) || st->joints(d) > robot.joint_max(d))
+  if (s["joint_rates"]) st->joint_rates = vec(s["joint_rates"], dof, where, "start.joint_rates");
+  for (int d = 0; d < dof; ++d)
+    if (st->joints(d) < robot.arm.joints[static_cast<size_t>(d)].lower ||
+        st->joints(d) > robot.arm.joints[static_cast<size_t>(d)].upper)
       fail(where, "start.joints[" + std::to_string(d) + "]",
            "value " + std::to_string(st->joints(d)) + " is outside the joint limits");
 }
@@ -95,17 +99,28 @@ void parseGoal(const YAML::Node& g, const std::string& where, EeGoal* goal) {
   }
 }
 
-void parseLimits(const YAML::Node& l, const std::string& where, DynamicLimits* limits) {
+void parseLimits(const YAML::Node& l, const std::string& where, int dof, DynamicLimits* limits) {
   rejectUnknownKeys(l, {"v_max", "a_max", "yaw_rate_max", "joint_rate_max"}, where, "limits");
   if (l["v_max"]) limits->v_max = vec(l["v_max"], 3, where, "limits.v_max");
   if (l["a_max"]) limits->a_max = vec(l["a_max"], 3, where, "limits.a_max");
   if (l["yaw_rate_max"]) limits->yaw_rate_max = number(l["yaw_rate_max"], where, "limits.yaw_rate_max");
-  if (l["joint_rate_max"]) limits->joint_rate_max = vec(l["joint_rate_max"], 2, where, "limits.joint_rate_max");
+  if (l["joint_rate_max"]) limits->joint_rate_max = vec(l["joint_rate_max"], dof, where, "limits.joint_rate_max");
+}
+
+/// limits.joint_rate_max for the arm: the default holds only for the default's 2 joints; each
+/// entry is capped by the chain's velocity limit (a URDF's; often a placeholder like 10000).
+void checkJointRates(const YAML::Node& root, const std::string& where, const ArmChain& arm, DynamicLimits* limits) {
+  if (limits->joint_rate_max.size() != arm.dof())
+    fail(where, "limits.joint_rate_max",
+         (root["limits"] && root["limits"]["joint_rate_max"] ? std::string("has ") : std::string("is required: the default has ")) +
+             std::to_string(limits->joint_rate_max.size()) + " entries and the arm " + std::to_string(arm.dof()) + " joints");
+  for (int d = 0; d < arm.dof(); ++d)
+    limits->joint_rate_max(d) = std::min(limits->joint_rate_max(d), arm.joints[static_cast<size_t>(d)].velocity);
 }
 
 }  // namespace
 
-Scenario loadScenario(const std::string& file) {
+Scenario loadScenario(const std::string& file, const std::optional<ArmChain>& arm) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(file);
@@ -125,13 +140,19 @@ Scenario loadScenario(const std::string& file) {
     const std::string rf = root["robot"].Scalar();
     sc.robot = loadRobotConfig(!rf.empty() && rf[0] == '/' ? rf : base_dir + "/" + rf);
   }
+  if (arm) {
+    sc.robot.arm = *arm;
+    const std::string bad = sc.robot.validate();
+    if (!bad.empty()) throw ConfigError(where + ": the arm: " + bad);
+  }
   if (!root["start"]) fail(where, "start", "is required");
   parseStart(root["start"], where, sc.robot, &sc.request.start);
   if (!root["goal"]) fail(where, "goal", "is required");
   parseGoal(root["goal"], where, &sc.request.goal);
   // limits and weights
   PlannerConfig& pc = sc.planner;
-  if (root["limits"]) parseLimits(root["limits"], where, &pc.limits);
+  if (root["limits"]) parseLimits(root["limits"], where, sc.robot.dof(), &pc.limits);
+  checkJointRates(root, where, sc.robot.arm, &pc.limits);
   if (root["weights"]) {
     const Eigen::VectorXd w = vec(root["weights"], 4, where, "weights");
     pc.weights = {w(0), w(1), w(2), w(3)};

@@ -136,40 +136,4 @@ UrdfChainResult armChainFromUrdfFile(const std::string& path, const std::string&
   return armChainFromUrdf(text.str(), base_link, tip_link);
 }
 
-namespace {
-
-bool near(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return (a - b).norm() < 1e-9; }
-bool unrotated(const Eigen::Isometry3d& T) { return (T.linear() - Eigen::Matrix3d::Identity()).norm() < 1e-9; }
-
-}  // namespace
-
-std::string pitchPitchArmFromChain(const ArmChain& chain, RobotConfig* robot, Eigen::Vector2d* joint_rate_max) {
-  std::ostringstream why;
-  if (chain.dof() != 2) {
-    why << "the chain " << chain.base_link << " -> " << chain.tip_link << " has " << chain.dof()
-        << " movable joints: the planner plans 2-joint pitch-pitch arms today (N joints: issue 22)";
-    return why.str();
-  }
-  const ChainJoint &j1 = chain.joints[0], &j2 = chain.joints[1];
-  const Eigen::Vector3d o1 = j1.T_prev_joint.translation(), o2 = j2.T_prev_joint.translation(),
-                        tip = chain.T_last_tip.translation();
-  const Eigen::Vector3d y = Eigen::Vector3d::UnitY();
-  if (!near(j1.axis, y) || !near(j2.axis, y)) why << "joints '" << j1.name << "' and '" << j2.name << "' must both turn about +y";
-  else if (!unrotated(j1.T_prev_joint) || !(std::abs(o1.x()) < 1e-9 && std::abs(o1.y()) < 1e-9 && o1.z() <= 0.0))
-    why << "joint '" << j1.name << "' must sit straight below " << chain.base_link << ", unrotated (origin " << o1.transpose() << ")";
-  else if (!unrotated(j2.T_prev_joint) || !near(o2, Eigen::Vector3d(o2.x(), 0, 0)) || !(o2.x() > 0.0))
-    why << "joint '" << j2.name << "' must sit along link 1's +x, unrotated (origin " << o2.transpose() << ")";
-  else if (!unrotated(chain.T_last_tip) || !near(tip, Eigen::Vector3d(tip.x(), 0, 0)) || !(tip.x() > 0.0))
-    why << "link '" << chain.tip_link << "' must sit along link 2's +x, unrotated (origin " << tip.transpose() << ")";
-  if (!why.str().empty()) return why.str();
-  robot->shoulder_offset = -o1.z();
-  robot->link1_length = o2.x();
-  robot->link2_length = tip.x();
-  robot->joint_min = Eigen::Vector2d(j1.lower, j2.lower);
-  robot->joint_max = Eigen::Vector2d(j1.upper, j2.upper);
-  // urdfdom requires a velocity and many URDFs carry a placeholder: the configured rate caps it.
-  for (int i = 0; i < 2; ++i) (*joint_rate_max)(i) = std::min((*joint_rate_max)(i), chain.joints[static_cast<size_t>(i)].velocity);
-  return robot->validate();
-}
-
 }  // namespace am_planning::io

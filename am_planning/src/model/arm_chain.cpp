@@ -1,48 +1,73 @@
 #include "am_planning/model/arm_chain.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
 namespace am_planning {
 
-ChainPoints ArmChain::evaluate(const Eigen::VectorXd& q, bool with_jacobian) const {
+ChainPoints ArmChain::evaluate(const JointVector& q, bool with_jacobian) const {
+  ChainPoints out;
+  evaluate(q, with_jacobian, &out);
+  return out;
+}
+
+void ArmChain::evaluate(const JointVector& q, bool with_jacobian, ChainPoints* out) const {
   const int n = dof();
   if (q.size() != n) {
     std::ostringstream why;
     why << "ArmChain: " << q.size() << " joint positions for a chain of " << n << " joints";
     throw std::invalid_argument(why.str());
   }
-  ChainPoints out;
-  std::vector<Eigen::Vector3d> joint_axis_B(static_cast<size_t>(n));  // rotation axes in the base frame
+  out->points.resize(static_cast<size_t>(n) + 1);
+  Eigen::Vector3d joint_axis_B[kMaxJoints];  // rotation axes in the base frame
   Eigen::Isometry3d T_B_frame = Eigen::Isometry3d::Identity();
   for (int i = 0; i < n; ++i) {
     const ChainJoint& j = joints[static_cast<size_t>(i)];
     T_B_frame = T_B_frame * j.T_prev_joint;
-    out.points.push_back(T_B_frame.translation());
-    joint_axis_B[static_cast<size_t>(i)] = T_B_frame.linear() * j.axis;
+    out->points[static_cast<size_t>(i)] = T_B_frame.translation();
+    joint_axis_B[i] = T_B_frame.linear() * j.axis;
     T_B_frame = T_B_frame * Eigen::AngleAxisd(q(i), j.axis);
   }
   T_B_frame = T_B_frame * T_last_tip;
-  out.points.push_back(T_B_frame.translation());
-  out.R_tip = T_B_frame.linear();
-  out.approach = out.R_tip * approach_axis;
-  if (!with_jacobian) return out;
+  out->points.back() = T_B_frame.translation();
+  out->R_tip = T_B_frame.linear();
+  out->approach = out->R_tip * approach_axis;
+  if (!with_jacobian) return;
   // A revolute joint i moves every point after it on a circle about its axis through its origin:
   // d p / d q_i = w_i x (p - o_i); the approach direction turns with it: d a / d q_i = w_i x a.
-  out.points_dq.assign(out.points.size(), Eigen::Matrix3Xd::Zero(3, n));
-  out.approach_dq = Eigen::Matrix3Xd::Zero(3, n);
+  out->points_dq.resize(out->points.size());
+  for (PointJointJacobian& J : out->points_dq) J.setZero(3, n);
+  out->approach_dq.setZero(3, n);
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d& w = joint_axis_B[static_cast<size_t>(i)];
-    const Eigen::Vector3d& o = out.points[static_cast<size_t>(i)];
-    for (size_t k = static_cast<size_t>(i) + 1; k < out.points.size(); ++k) out.points_dq[k].col(i) = w.cross(out.points[k] - o);
-    out.approach_dq.col(i) = w.cross(out.approach);
+    const Eigen::Vector3d& w = joint_axis_B[i];
+    const Eigen::Vector3d& o = out->points[static_cast<size_t>(i)];
+    for (size_t k = static_cast<size_t>(i) + 1; k < out->points.size(); ++k)
+      out->points_dq[k].col(i) = w.cross(out->points[k] - o);
+    out->approach_dq.col(i) = w.cross(out->approach);
   }
-  return out;
+}
+
+JointVector ArmChain::lowerLimits() const {
+  JointVector v(dof());
+  for (int i = 0; i < dof(); ++i) v(i) = joints[static_cast<size_t>(i)].lower;
+  return v;
+}
+
+JointVector ArmChain::upperLimits() const {
+  JointVector v(dof());
+  for (int i = 0; i < dof(); ++i) v(i) = joints[static_cast<size_t>(i)].upper;
+  return v;
 }
 
 std::string ArmChain::validate() const {
   std::ostringstream why;
+  if (dof() > kMaxJoints) {
+    why << "the chain " << base_link << " -> " << tip_link << " has " << dof() << " movable joints, more than the "
+        << kMaxJoints << " the planner takes";
+    return why.str();
+  }
   for (const ChainJoint& j : joints) {
     if (!(std::abs(j.axis.norm() - 1.0) < 1e-9)) why << "joint '" << j.name << "': axis is not a unit vector";
     else if (!(std::isfinite(j.lower) && std::isfinite(j.upper) && j.lower < j.upper))
@@ -52,6 +77,74 @@ std::string ArmChain::validate() const {
   }
   if (!(std::abs(approach_axis.norm() - 1.0) < 1e-9)) return "the approach axis is not a unit vector";
   return "";
+}
+
+std::string PitchPitchArm::validate() const {
+  std::ostringstream why;
+  if (!(shoulder_offset >= 0.0)) why << "shoulder_offset must be >= 0 (got " << shoulder_offset << "); ";
+  if (!(link1_length > 0.0)) why << "link1_length must be > 0 (got " << link1_length << "); ";
+  if (!(link2_length > 0.0)) why << "link2_length must be > 0 (got " << link2_length << "); ";
+  for (int j = 0; j < 2; ++j)
+    if (!(joint_min(j) < joint_max(j)))
+      why << "joint_min[" << j << "] must be < joint_max[" << j << "] (got " << joint_min(j) << ", " << joint_max(j)
+          << "); ";
+  return why.str();
+}
+
+ArmChain pitchPitchChain(const PitchPitchArm& arm) {
+  ArmChain c;
+  c.base_link = "base_link";
+  c.tip_link = "end_effector";
+  const double inf = std::numeric_limits<double>::infinity();
+  ChainJoint j1{"joint1", Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, -arm.shoulder_offset)),
+                Eigen::Vector3d::UnitY(), arm.joint_min(0), arm.joint_max(0), inf};
+  ChainJoint j2{"joint2", Eigen::Isometry3d(Eigen::Translation3d(arm.link1_length, 0.0, 0.0)), Eigen::Vector3d::UnitY(),
+                arm.joint_min(1), arm.joint_max(1), inf};
+  c.joints = {j1, j2};
+  c.T_last_tip = Eigen::Isometry3d(Eigen::Translation3d(arm.link2_length, 0.0, 0.0));
+  return c;
+}
+
+namespace {
+
+bool near(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return (a - b).norm() < 1e-9; }
+bool unrotated(const Eigen::Isometry3d& T) { return (T.linear() - Eigen::Matrix3d::Identity()).norm() < 1e-9; }
+
+}  // namespace
+
+std::optional<PitchPitchArm> asPitchPitch(const ArmChain& chain, std::string* why_out) {
+  std::ostringstream why;
+  if (chain.dof() != 2) {
+    why << "the chain " << chain.base_link << " -> " << chain.tip_link << " has " << chain.dof()
+        << " movable joints, not 2";
+  } else {
+    const ChainJoint &j1 = chain.joints[0], &j2 = chain.joints[1];
+    const Eigen::Vector3d o1 = j1.T_prev_joint.translation(), o2 = j2.T_prev_joint.translation(),
+                          tip = chain.T_last_tip.translation();
+    const Eigen::Vector3d y = Eigen::Vector3d::UnitY();
+    if (!near(j1.axis, y) || !near(j2.axis, y))
+      why << "joints '" << j1.name << "' and '" << j2.name << "' must both turn about +y";
+    else if (!unrotated(j1.T_prev_joint) || !(std::abs(o1.x()) < 1e-9 && std::abs(o1.y()) < 1e-9 && o1.z() <= 0.0))
+      why << "joint '" << j1.name << "' must sit straight below " << chain.base_link << ", unrotated (origin "
+          << o1.transpose() << ")";
+    else if (!unrotated(j2.T_prev_joint) || !near(o2, Eigen::Vector3d(o2.x(), 0, 0)) || !(o2.x() > 0.0))
+      why << "joint '" << j2.name << "' must sit along link 1's +x, unrotated (origin " << o2.transpose() << ")";
+    else if (!unrotated(chain.T_last_tip) || !near(tip, Eigen::Vector3d(tip.x(), 0, 0)) || !(tip.x() > 0.0))
+      why << "link '" << chain.tip_link << "' must sit along link 2's +x, unrotated (origin " << tip.transpose() << ")";
+    else if (!near(chain.approach_axis, Eigen::Vector3d::UnitX()))
+      why << "the approach axis must be the end-effector link's +x";
+    if (why.str().empty()) {
+      PitchPitchArm arm;
+      arm.shoulder_offset = -o1.z();
+      arm.link1_length = o2.x();
+      arm.link2_length = tip.x();
+      arm.joint_min = Eigen::Vector2d(j1.lower, j2.lower);
+      arm.joint_max = Eigen::Vector2d(j1.upper, j2.upper);
+      return arm;
+    }
+  }
+  if (why_out) *why_out = why.str();
+  return std::nullopt;
 }
 
 }  // namespace am_planning

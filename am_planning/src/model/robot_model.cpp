@@ -7,28 +7,13 @@ namespace am_planning {
 
 std::string RobotConfig::validate() const {
   std::ostringstream why;
-  if (!(shoulder_offset >= 0.0)) why << "shoulder_offset must be >= 0 (got " << shoulder_offset << "); ";
-  if (!(link1_length > 0.0)) why << "link1_length must be > 0 (got " << link1_length << "); ";
-  if (!(link2_length > 0.0)) why << "link2_length must be > 0 (got " << link2_length << "); ";
   if (body_vertices.empty()) why << "body_vertices must not be empty; ";
-  for (int j = 0; j < 2; ++j)
-    if (!(joint_min(j) < joint_max(j)))
-      why << "joint_min[" << j << "] must be < joint_max[" << j << "] (got " << joint_min(j) << ", " << joint_max(j)
-          << "); ";
+  if (arm.dof() < 1) why << "the arm has no movable joint; ";
+  const std::string arm_why = arm.validate();
+  if (!arm_why.empty()) why << arm_why << "; ";
   if (!(multirotor_mass > 0.0)) why << "multirotor_mass must be > 0 (got " << multirotor_mass << "); ";
   if (!(arm_mass >= 0.0)) why << "arm_mass must be >= 0 (got " << arm_mass << "); ";
   return why.str();
-}
-
-ArmKinematics armForwardKinematics(const RobotConfig& robot, const Eigen::Vector2d& theta) {
-  ArmKinematics k;
-  const Eigen::Vector3d u1(std::cos(theta(0)), 0.0, -std::sin(theta(0)));
-  const double t12 = theta(0) + theta(1);
-  k.approach = Eigen::Vector3d(std::cos(t12), 0.0, -std::sin(t12));
-  k.shoulder = Eigen::Vector3d(0.0, 0.0, -robot.shoulder_offset);
-  k.elbow = k.shoulder + robot.link1_length * u1;
-  k.end_effector = k.elbow + robot.link2_length * k.approach;
-  return k;
 }
 
 Eigen::Matrix3d attitudeFromFlatOutputs(const Eigen::Vector3d& acc_W, double yaw) {
@@ -44,13 +29,8 @@ Eigen::Matrix3d attitudeFromFlatOutputs(const Eigen::Vector3d& acc_W, double yaw
   return R_W_B;
 }
 
-std::vector<Eigen::Vector3d> robotHullVerticesBody(const RobotConfig& robot, const Eigen::Vector2d& theta) {
-  const ArmKinematics k = armForwardKinematics(robot, theta);
-  std::vector<Eigen::Vector3d> v = robot.body_vertices;
-  v.push_back(k.shoulder);
-  v.push_back(k.elbow);
-  v.push_back(k.end_effector);
-  return v;
+std::vector<Eigen::Vector3d> robotHullVerticesBody(const RobotConfig& robot, const JointVector& theta) {
+  return robotHullVerticesBody(robot, theta, nullptr);
 }
 
 AttitudeJacobian attitudeWithJacobian(const Eigen::Vector3d& acc_W, double yaw) {
@@ -83,18 +63,19 @@ AttitudeJacobian attitudeWithJacobian(const Eigen::Vector3d& acc_W, double yaw) 
   return J;
 }
 
-std::vector<Eigen::Vector3d> robotHullVerticesBody(const RobotConfig& robot, const Eigen::Vector2d& theta,
-                                                   std::vector<Eigen::Matrix<double, 3, 2>>* d_dtheta) {
-  std::vector<Eigen::Vector3d> v = robotHullVerticesBody(robot, theta);
+std::vector<Eigen::Vector3d> robotHullVerticesBody(const RobotConfig& robot, const JointVector& theta,
+                                                   std::vector<PointJointJacobian>* d_dtheta) {
+  // thread_local: this runs at every sample of every NLP evaluation; the chain's buffers are
+  // reused instead of allocated each time.
+  thread_local ChainPoints arm;
+  robot.arm.evaluate(theta, d_dtheta != nullptr, &arm);
+  std::vector<Eigen::Vector3d> v;
+  v.reserve(robot.body_vertices.size() + arm.points.size());
+  v.insert(v.end(), robot.body_vertices.begin(), robot.body_vertices.end());
+  v.insert(v.end(), arm.points.begin(), arm.points.end());
   if (d_dtheta) {
-    d_dtheta->assign(v.size(), Eigen::Matrix<double, 3, 2>::Zero());
-    const double t12 = theta(0) + theta(1);
-    const Eigen::Vector3d du1(-std::sin(theta(0)), 0.0, -std::cos(theta(0)));
-    const Eigen::Vector3d du2(-std::sin(t12), 0.0, -std::cos(t12));
-    const size_t elbow = v.size() - 2, ee = v.size() - 1;
-    (*d_dtheta)[elbow].col(0) = robot.link1_length * du1;
-    (*d_dtheta)[ee].col(0) = robot.link1_length * du1 + robot.link2_length * du2;
-    (*d_dtheta)[ee].col(1) = robot.link2_length * du2;
+    d_dtheta->assign(robot.body_vertices.size(), PointJointJacobian::Zero(3, robot.dof()));
+    d_dtheta->insert(d_dtheta->end(), arm.points_dq.begin(), arm.points_dq.end());
   }
   return v;
 }

@@ -98,8 +98,9 @@ OnlineStep RecedingHorizon::replan(const CoupledPlanner& planner, const StartSta
   request.start = start;
   // A stopping tail may end a hair outside a joint limit (it brakes the rate, not the angle):
   // the planner refuses such a start, so clamp excursions of up to 1 mrad.
-  for (int j = 0; j < 2; ++j) {
-    const double lo = robot_.joint_min(j), hi = robot_.joint_max(j), q = request.start.joints(j);
+  for (int j = 0; j < robot_.dof(); ++j) {
+    const ChainJoint& joint = robot_.arm.joints[static_cast<size_t>(j)];
+    const double lo = joint.lower, hi = joint.upper, q = request.start.joints(j);
     if (q < lo && q > lo - 1e-3) request.start.joints(j) = lo;
     if (q > hi && q < hi + 1e-3) request.start.joints(j) = hi;
   }

@@ -29,25 +29,38 @@ Eigen::Matrix3d rotZDerivative(double yaw) {
 CoupledNlp::CoupledNlp(NlpSetup setup)
     : setup_(std::move(setup)),
       n_(static_cast<int>(setup_.polyhedra.size())),
+      nj_(setup_.robot.dof()),
       np_(setup_.final_map.numParams()),
-      nz_(n_ + 6 * (n_ - 1) + np_),
+      nz_(n_ + (4 + nj_) * (n_ - 1) + np_),
+      joint_min_(setup_.robot.jointMin()),
+      joint_max_(setup_.robot.jointMax()),
       s_pos_(orderFromDegree(setup_.config.position_degree)),
       s_yaw_(orderFromDegree(setup_.config.yaw_degree)),
       s_joint_(orderFromDegree(setup_.config.joint_degree)),
       pos_(s_pos_, 3),
       yaw_(s_yaw_, 1),
-      joint_(s_joint_, 2) {
+      joint_(s_joint_, nj_) {
   if (n_ < 1) throw std::invalid_argument("CoupledNlp: no segments");
+  if (nj_ < 1 || nj_ > kMaxJoints) throw std::invalid_argument("CoupledNlp: the arm needs 1 to kMaxJoints joints");
+  if (setup_.start.joints.size() != nj_ || setup_.start.joint_rates.size() != nj_ ||
+      setup_.config.limits.joint_rate_max.size() != nj_)
+    throw std::invalid_argument("CoupledNlp: start joints, joint rates and joint rate limits need one entry per joint");
   // The position spline must reach acceleration (s >= 3) so the start acceleration and the
   // end-at-rest acceleration are imposed; yaw and joints need their rates (s >= 2).
   if (s_pos_ < 3 || s_yaw_ < 2 || s_joint_ < 2) throw std::invalid_argument("CoupledNlp: degrees too low");
   if (setup_.window_end && np_ > 0)
     throw std::invalid_argument("CoupledNlp: a window that ends in a given state has no final-configuration parameters");
+  // An empty map: the end configuration zero with no parameters (the window case below).
+  if (setup_.final_map.offset.size() == 0) setup_.final_map.offset.setZero(1 + nj_);
+  if (setup_.final_map.J.size() == 0) setup_.final_map.J.resize(1 + nj_, 0);
   if (setup_.window_end) {
-    setup_.final_map.J.resize(3, 0);
+    setup_.final_map.offset.setZero(1 + nj_);
+    setup_.final_map.J.resize(1 + nj_, 0);
     setup_.final_map.p_lower.resize(0);
     setup_.final_map.p_upper.resize(0);
   }
+  if (setup_.final_map.offset.size() != 1 + nj_ || setup_.final_map.J.rows() != 1 + nj_)
+    throw std::invalid_argument("CoupledNlp: the final-configuration map needs 1 + joints rows");
 }
 
 Eigen::Vector3d CoupledNlp::endPosition(const Eigen::VectorXd& z, Eigen::Matrix<double, 3, Eigen::Dynamic>* dp) const {
@@ -55,17 +68,14 @@ Eigen::Vector3d CoupledNlp::endPosition(const Eigen::VectorXd& z, Eigen::Matrix<
     if (dp) dp->resize(3, 0);
     return setup_.window_end->position;
   }
-  const Eigen::VectorXd p = z.tail(np_);
-  const Eigen::Vector3d cfg = setup_.final_map.config(p);
-  const Eigen::Vector2d th(cfg(1), cfg(2));
-  std::vector<Eigen::Matrix<double, 3, 2>> dv;
-  const std::vector<Eigen::Vector3d> v = robotHullVerticesBody(setup_.robot, th, &dv);
-  const Eigen::Vector3d& pee = v.back();
+  const Eigen::VectorXd cfg = setup_.final_map.config(z.tail(np_));
+  const ChainPoints arm = setup_.robot.arm.evaluate(cfg.tail(nj_), dp != nullptr);
+  const Eigen::Vector3d& pee = arm.endEffector();
   const Eigen::Matrix3d Rz = rotZ(cfg(0));
   if (dp) {
-    Eigen::Matrix3d dcfg;
+    Eigen::Matrix<double, 3, Eigen::Dynamic> dcfg(3, 1 + nj_);
     dcfg.col(0) = -rotZDerivative(cfg(0)) * pee;
-    dcfg.rightCols<2>() = -Rz * dv.back();
+    dcfg.rightCols(nj_) = -Rz * arm.points_dq.back();
     *dp = dcfg * setup_.final_map.J;
   }
   return setup_.goal.position - Rz * pee;
@@ -78,19 +88,21 @@ void CoupledNlp::update(const Eigen::VectorXd& z, bool with_gradient) {
   const Eigen::VectorXd T = z.head(n_);
   for (int i = 0; i < n_; ++i)
     if (!(T(i) > 0.0) || !std::isfinite(T(i))) throw std::domain_error("CoupledNlp: non-positive duration");
-  Eigen::MatrixXd wp(n_ - 1, 3), wy(n_ - 1, 1), wj(n_ - 1, 2);
+  Eigen::MatrixXd wp(n_ - 1, 3), wy(n_ - 1, 1), wj(n_ - 1, nj_);
   for (int j = 0; j + 1 < n_; ++j) {
     for (int d = 0; d < 3; ++d) wp(j, d) = z(idxPos(j, d));
     wy(j, 0) = z(idxYaw(j));
-    for (int d = 0; d < 2; ++d) wj(j, d) = z(idxJoint(j, d));
+    for (int d = 0; d < nj_; ++d) wj(j, d) = z(idxJoint(j, d));
   }
   const std::optional<StartState>& we = setup_.window_end;
-  const Eigen::Vector3d cfg = we ? Eigen::Vector3d(we->yaw, we->joints(0), we->joints(1)) : setup_.final_map.config(z.tail(np_));
+  Eigen::VectorXd cfg(1 + nj_);
+  if (we) cfg << we->yaw, we->joints;
+  else cfg = setup_.final_map.config(z.tail(np_));
   Eigen::Matrix<double, 3, Eigen::Dynamic> dxT;
   const Eigen::Vector3d xT = endPosition(z, &dxT);
   dtail_pos_ = dxT;
   dtail_yaw_ = setup_.final_map.J.topRows(1);
-  dtail_joint_ = setup_.final_map.J.bottomRows(2);
+  dtail_joint_ = setup_.final_map.J.bottomRows(nj_);
 
   Eigen::MatrixXd hp = Eigen::MatrixXd::Zero(s_pos_, 3), tp = Eigen::MatrixXd::Zero(s_pos_, 3);
   hp.row(0) = st.position.transpose();
@@ -106,11 +118,10 @@ void CoupledNlp::update(const Eigen::VectorXd& z, bool with_gradient) {
   hy(1, 0) = st.yaw_rate;
   ty(0, 0) = cfg(0);
   if (we) ty(1, 0) = we->yaw_rate;
-  Eigen::MatrixXd hj = Eigen::MatrixXd::Zero(s_joint_, 2), tj = Eigen::MatrixXd::Zero(s_joint_, 2);
+  Eigen::MatrixXd hj = Eigen::MatrixXd::Zero(s_joint_, nj_), tj = Eigen::MatrixXd::Zero(s_joint_, nj_);
   hj.row(0) = st.joints.transpose();
   hj.row(1) = st.joint_rates.transpose();
-  tj(0, 0) = cfg(1);
-  tj(0, 1) = cfg(2);
+  tj.row(0) = cfg.tail(nj_).transpose();
   if (we) tj.row(1) = we->joint_rates.transpose();
   pos_.build(hp, tp, wp, T, with_gradient);
   yaw_.build(hy, ty, wy, T, with_gradient);
@@ -242,18 +253,18 @@ std::vector<double> headingReferences(const Eigen::Vector3d& start, double start
 
 int CoupledNlp::rowsPerSample(int segment) const {
   const int nf = setup_.polyhedra[segment].numFaces();
-  const int nv = static_cast<int>(setup_.robot.body_vertices.size()) + 3;
-  return (setup_.config.envelope == Envelope::kPolyhedron ? nv * nf : nf) + kLimitRows;
+  const int nv = static_cast<int>(setup_.robot.body_vertices.size()) + nj_ + 1;
+  return (setup_.config.envelope == Envelope::kPolyhedron ? nv * nf : nf) + limitRows();
 }
 
 RowKind CoupledNlp::rowKind(int segment, int r) const {
-  const int geo = rowsPerSample(segment) - kLimitRows;
+  const int geo = rowsPerSample(segment) - limitRows();
   if (r < geo) return RowKind::kHull;
   r -= geo;
   if (r < 6) return RowKind::kVelocity;
   if (r < 12) return RowKind::kAcceleration;
   if (r < 14) return RowKind::kYawRate;
-  if (r < 18) return RowKind::kJointRate;
+  if (r < 14 + 2 * nj_) return RowKind::kJointRate;
   return RowKind::kJointLimit;
 }
 
@@ -261,21 +272,21 @@ RowKind CoupledNlp::rowKind(int segment, int r) const {
 /// of the flat outputs), and the hull geometry and limit normalisation that the row values
 /// leave to the row gradients.
 struct CoupledNlp::SampleState {
-  static constexpr int kLimitPairs = kLimitRows / 2;
-  SampleState(ChannelEval* ce, const am_mapping::Polyhedron& p, bool poly, int rows)
+  static constexpr int kMaxLimitPairs = kMaxLimitRows / 2;
+  SampleState(ChannelEval* ce, const am_mapping::Polyhedron& p, bool poly, int rows, int limit_rows)
       : x(ce[0]), v(ce[1]), a(ce[2]), y(ce[3]), yd(ce[4]), th(ce[5]), thd(ce[6]), poly(p), poly_env(poly),
-        nf(p.numFaces()), geo(rows - kLimitRows) {}
+        nf(p.numFaces()), geo(rows - limit_rows), limit_pairs(limit_rows / 2) {}
   ChannelEval &x, &v, &a, &y, &yd, &th, &thd;
   const am_mapping::Polyhedron& poly;
   const bool poly_env;
-  const int nf, geo;
+  const int nf, geo, limit_pairs;
   std::vector<Eigen::Vector3d> verts;
-  std::vector<Eigen::Matrix<double, 3, 2>> dv;
+  std::vector<PointJointJacobian> dv;
   AttitudeJacobian att;
-  double lim_scale[kLimitPairs];
+  double lim_scale[kMaxLimitPairs];
   // Gradient sources of the limit rows: (channel Jacobian, row), no copies.
-  const Eigen::MatrixXd* src[kLimitPairs];
-  int srow[kLimitPairs];
+  const Eigen::MatrixXd* src[kMaxLimitPairs];
+  int srow[kMaxLimitPairs];
 };
 
 void CoupledNlp::sampleRows(const Eigen::VectorXd& z, const SamplePoint& sp, Eigen::VectorXd* values,
@@ -284,7 +295,7 @@ void CoupledNlp::sampleRows(const Eigen::VectorXd& z, const SamplePoint& sp, Eig
   update(z, g);
   const int m = rowsPerSample(sp.segment);
   // Persistent buffers (this runs for every screened sample at every SLSQP evaluation).
-  SampleState s(ce_, setup_.polyhedra[sp.segment], setup_.config.envelope == Envelope::kPolyhedron, m);
+  SampleState s(ce_, setup_.polyhedra[sp.segment], setup_.config.envelope == Envelope::kPolyhedron, m, limitRows());
   channel(pos_, 0, sp.segment, sp.fraction, 0, g, &s.x);
   channel(pos_, 0, sp.segment, sp.fraction, 1, g, &s.v);
   channel(pos_, 0, sp.segment, sp.fraction, 2, g, &s.a);
@@ -324,22 +335,22 @@ void CoupledNlp::limitRowValues(SampleState* s, Eigen::VectorXd* values) const {
   // so the continuous trajectory stays inside (none where the start itself is closer).
   const DynamicLimits& L = setup_.config.limits;
   double* lim_scale = s->lim_scale;
-  double lim_val[SampleState::kLimitPairs], lim_hi[SampleState::kLimitPairs], lim_lo[SampleState::kLimitPairs];
+  double lim_val[SampleState::kMaxLimitPairs], lim_hi[SampleState::kMaxLimitPairs], lim_lo[SampleState::kMaxLimitPairs];
   int q = 0;
   for (int d = 0; d < 3; ++d, ++q) lim_val[q] = s->v.value(d), lim_hi[q] = L.v_max(d), lim_lo[q] = -L.v_max(d), lim_scale[q] = L.v_max(d);
   for (int d = 0; d < 3; ++d, ++q) lim_val[q] = s->a.value(d), lim_hi[q] = L.a_max(d), lim_lo[q] = -L.a_max(d), lim_scale[q] = L.a_max(d);
   lim_val[q] = s->yd.value(0), lim_hi[q] = L.yaw_rate_max, lim_lo[q] = -L.yaw_rate_max, lim_scale[q] = L.yaw_rate_max, ++q;
-  for (int d = 0; d < 2; ++d, ++q)
+  for (int d = 0; d < nj_; ++d, ++q)
     lim_val[q] = s->thd.value(d), lim_hi[q] = L.joint_rate_max(d), lim_lo[q] = -L.joint_rate_max(d), lim_scale[q] = L.joint_rate_max(d);
-  for (int d = 0; d < 2; ++d, ++q) {
+  for (int d = 0; d < nj_; ++d, ++q) {
     const double q0 = setup_.start.joints(d);
     lim_val[q] = s->th.value(d);
-    lim_hi[q] = setup_.robot.joint_max(d) - std::clamp(0.5 * (setup_.robot.joint_max(d) - q0), 0.0, 2e-3);
-    lim_lo[q] = setup_.robot.joint_min(d) + std::clamp(0.5 * (q0 - setup_.robot.joint_min(d)), 0.0, 2e-3);
+    lim_hi[q] = joint_max_(d) - std::clamp(0.5 * (joint_max_(d) - q0), 0.0, 2e-3);
+    lim_lo[q] = joint_min_(d) + std::clamp(0.5 * (q0 - joint_min_(d)), 0.0, 2e-3);
     lim_scale[q] = 1.0;
   }
   const int geo = s->geo;
-  for (int k = 0; k < SampleState::kLimitPairs; ++k) {
+  for (int k = 0; k < s->limit_pairs; ++k) {
     (*values)(geo + 2 * k) = (lim_val[k] - lim_hi[k]) / lim_scale[k];
     (*values)(geo + 2 * k + 1) = (lim_lo[k] - lim_val[k]) / lim_scale[k];
   }
@@ -350,8 +361,9 @@ void CoupledNlp::limitGradientSources(SampleState* s) {
   for (int d = 0; d < 3; ++d, ++k) s->src[k] = &s->v.jac, s->srow[k] = d;
   for (int d = 0; d < 3; ++d, ++k) s->src[k] = &s->a.jac, s->srow[k] = d;
   s->src[k] = &s->yd.jac, s->srow[k] = 0, ++k;
-  for (int d = 0; d < 2; ++d, ++k) s->src[k] = &s->thd.jac, s->srow[k] = d;
-  for (int d = 0; d < 2; ++d, ++k) s->src[k] = &s->th.jac, s->srow[k] = d;
+  const int nj = static_cast<int>(s->th.value.size());
+  for (int d = 0; d < nj; ++d, ++k) s->src[k] = &s->thd.jac, s->srow[k] = d;
+  for (int d = 0; d < nj; ++d, ++k) s->src[k] = &s->th.jac, s->srow[k] = d;
 }
 
 void CoupledNlp::rowGradients(const SampleState& s, const std::vector<int>* rows, Eigen::MatrixXd* jac) {
@@ -385,7 +397,7 @@ void CoupledNlp::rowGradients(const SampleState& s, const std::vector<int>* rows
     jac->resize(static_cast<int>(rows->size()), nz_);
     for (size_t i = 0; i < rows->size(); ++i) rowGrad((*rows)[i], jac->row(static_cast<int>(i)));
   } else {
-    const int m = geo + kLimitRows;
+    const int m = geo + limitRows();
     jac->resize(m, nz_);
     for (int r = 0; r < m; ++r) rowGrad(r, jac->row(r));
   }
@@ -400,15 +412,18 @@ void CoupledNlp::terminalRows(const Eigen::VectorXd& z, Eigen::VectorXd* values,
   values->resize(m);
   if (jac) jac->setZero(m, nz_);
   if (m == 0) return;
-  const Eigen::Vector3d cfg = setup_.final_map.config(z.tail(np_));
-  const double psi = cfg(0), t12 = cfg(1) + cfg(2);
-  // At rest R(T) = Rz(psi), so a_e(T) = [cos psi cos t12, sin psi cos t12, -sin t12].
-  const Eigen::Vector3d ae(std::cos(psi) * std::cos(t12), std::sin(psi) * std::cos(t12), -std::sin(t12));
-  Eigen::Matrix3d dae_dcfg;  // columns: d/dpsi, d/dtheta1, d/dtheta2
-  dae_dcfg.col(0) << -std::sin(psi) * std::cos(t12), std::cos(psi) * std::cos(t12), 0.0;
-  dae_dcfg.col(1) << -std::cos(psi) * std::sin(t12), -std::sin(psi) * std::sin(t12), -std::cos(t12);
-  dae_dcfg.col(2) = dae_dcfg.col(1);
-  const Eigen::MatrixXd dae = dae_dcfg * setup_.final_map.J;
+  const Eigen::VectorXd cfg = setup_.final_map.config(z.tail(np_));
+  // At rest R(T) = Rz(psi): a_e(T) = Rz(psi) a(theta), a the approach axis in the body frame.
+  const ChainPoints arm = setup_.robot.arm.evaluate(cfg.tail(nj_), jac != nullptr);
+  const Eigen::Matrix3d Rz = rotZ(cfg(0));
+  const Eigen::Vector3d ae = Rz * arm.approach;
+  Eigen::MatrixXd dae;  // 3 x np
+  if (jac) {
+    Eigen::Matrix<double, 3, Eigen::Dynamic> dae_dcfg(3, 1 + nj_);  // columns: d/dpsi, d/dtheta_i
+    dae_dcfg.col(0) = rotZDerivative(cfg(0)) * arm.approach;
+    dae_dcfg.rightCols(nj_) = Rz * arm.approach_dq;
+    dae = dae_dcfg * setup_.final_map.J;
+  }
   // Aim a hair inside the range, so that rounding never leaves a_e(T) just outside it; a
   // zero-width component (enforced exactly through p, e.g. a_z = 0) gets no inner margin.
   for (int c = 0; c < 3; ++c) {

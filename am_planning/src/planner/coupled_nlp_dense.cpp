@@ -23,7 +23,7 @@ double horner(const double* c, int nc, double tau, int k) { return PolynomialVie
 struct FlatSample {
   Eigen::Vector3d x, v, a;
   double yaw, yawd;
-  Eigen::Vector2d th, thd;
+  JointVector th, thd;
 };
 
 /// The coefficients of one segment of the three splines.
@@ -42,7 +42,10 @@ struct SegmentCoeffs {
     }
     s.yaw = horner(cy.data(), Ny, tau, 0);
     s.yawd = horner(cy.data(), Ny, tau, 1);
-    for (int d = 0; d < 2; ++d) {
+    const int nj = static_cast<int>(cj.cols());
+    s.th.resize(nj);
+    s.thd.resize(nj);
+    for (int d = 0; d < nj; ++d) {
       s.th(d) = horner(cj.col(d).data(), Nj, tau, 0);
       s.thd(d) = horner(cj.col(d).data(), Nj, tau, 1);
     }
@@ -56,7 +59,8 @@ struct SegmentCoeffs {
     SegmentPolynomials p;
     for (int d = 0; d < 3; ++d) p.position[d] = {cp.col(d).data(), Np, 1};
     p.yaw = {cy.data(), Ny, 1};
-    for (int d = 0; d < 2; ++d) p.joints[d] = {cj.col(d).data(), Nj, 1};
+    p.num_joints = static_cast<int>(cj.cols());
+    for (int d = 0; d < p.num_joints; ++d) p.joints[d] = {cj.col(d).data(), Nj, 1};
     return p;
   }
   const int Np, Ny, Nj;
@@ -80,8 +84,8 @@ class DenseChecker {
   };
 
   DenseChecker(const NlpSetup& setup, DenseCheck* out)
-      : setup_(setup), cf_(setup.config), out_(*out), verts_(setup.robot.body_vertices.size() + 3),
-        prev_(setup.start.position) {
+      : setup_(setup), cf_(setup.config), out_(*out), verts_(setup.robot.body_vertices.size() + setup.robot.dof() + 1),
+        joint_min_(setup.robot.jointMin()), joint_max_(setup.robot.jointMax()), prev_(setup.start.position) {
     // Every hull vertex lies within r_hull of the CoM, whatever the attitude and joints: a face
     // farther than r_hull + (the smallest slack so far, or the margin) from the CoM cannot lower
     // the minimum nor be violated, so its vertex loop is skipped (and the attitude and arm
@@ -170,10 +174,9 @@ class DenseChecker {
     double limit_violation = m.yaw_rate_max / L.yaw_rate_max - 1.0;
     for (int d = 0; d < 3; ++d)
       limit_violation = std::max({limit_violation, m.speed_max(d) / L.v_max(d) - 1.0, m.accel_max(d) / L.a_max(d) - 1.0});
-    for (int d = 0; d < 2; ++d)
+    for (int d = 0; d < joint_min_.size(); ++d)
       limit_violation = std::max({limit_violation, m.joint_rate_max(d) / L.joint_rate_max(d) - 1.0,
-                                  5e3 * (m.joint_high(d) - setup_.robot.joint_max(d)),
-                                  5e3 * (setup_.robot.joint_min(d) - m.joint_low(d))});
+                                  5e3 * (m.joint_high(d) - joint_max_(d)), 5e3 * (joint_min_(d) - m.joint_low(d))});
     b.slack_lower = slack - (poly_env ? m.hull_speed : m.com_speed) * hw;
     b.violation_upper = std::max(cf_.safety_margin - b.slack_lower, limit_violation);
     return b;
@@ -194,12 +197,10 @@ class DenseChecker {
     }
     if (!any_near) return slack;
     const Eigen::Matrix3d R = attitudeFromFlatOutputs(s.a, s.yaw);
-    const ArmKinematics arm = armForwardKinematics(setup_.robot, s.th);
+    setup_.robot.arm.evaluate(s.th, false, &arm_);
     size_t nv = 0;
     for (const auto& bv : setup_.robot.body_vertices) verts_[nv++] = x + R * bv;
-    verts_[nv++] = x + R * arm.shoulder;
-    verts_[nv++] = x + R * arm.elbow;
-    verts_[nv++] = x + R * arm.end_effector;
+    for (const auto& p : arm_.points) verts_[nv++] = x + R * p;
     // Plain loops: a dynamic-size Eigen temporary here would allocate per vertex and sample.
     for (int f = 0; f < nf; ++f) {
       if (face_dist_[f] >= skip_above) continue;
@@ -228,10 +229,10 @@ class DenseChecker {
       viol = std::max(viol, std::abs(s.a(d)) / L.a_max(d) - 1.0);
     }
     viol = std::max(viol, std::abs(s.yawd) / L.yaw_rate_max - 1.0);
-    for (int d = 0; d < 2; ++d) {
+    for (int d = 0; d < s.th.size(); ++d) {
       viol = std::max(viol, std::abs(s.thd(d)) / L.joint_rate_max(d) - 1.0);
       // Joint limits are hard (no 1 % tolerance): scale so 1e-6 rad counts as 5e-3.
-      viol = std::max({viol, 5e3 * (s.th(d) - setup_.robot.joint_max(d)), 5e3 * (setup_.robot.joint_min(d) - s.th(d))});
+      viol = std::max({viol, 5e3 * (s.th(d) - joint_max_(d)), 5e3 * (joint_min_(d) - s.th(d))});
     }
     return viol;
   }
@@ -241,6 +242,8 @@ class DenseChecker {
   DenseCheck& out_;
   double r_hull_, arm_reach_;
   std::vector<Eigen::Vector3d> verts_;
+  const JointVector joint_min_, joint_max_;  ///< rad, the arm's position limits
+  ChainPoints arm_;                          ///< the arm's points at a sample (reused)
   std::vector<double> face_dist_;
   Eigen::Vector3d prev_;
 };

@@ -19,6 +19,7 @@ std::string EndConfigSearchConfig::validate() const {
   else if (!(direction_tol > 0.0 && direction_tol < 1e-2)) why << "direction_tol " << direction_tol << " must be in (0, 0.01)";
   else if (!(yaw_weight >= 0.0)) why << "yaw_weight " << yaw_weight << " must be >= 0";
   else if (max_evaluations < 10) why << "max_evaluations " << max_evaluations << " must be >= 10";
+  else if (!joint_reference.allFinite()) why << "joint_reference must be finite";
   return why.str();
 }
 
@@ -37,13 +38,17 @@ class Search {
   double lower(int i) const { return i == 0 ? hint_ - M_PI : chain_.joints[static_cast<size_t>(i - 1)].lower; }
   double upper(int i) const { return i == 0 ? hint_ + M_PI : chain_.joints[static_cast<size_t>(i - 1)].upper; }
 
-  /// Joints near the middle of their limits (each normalised by its half range), yaw near the hint.
+  /// The joint reference (default mid-limits) of joint i = 1..N.
+  double reference(int i) const {
+    return cfg_.joint_reference.size() == n_ - 1 ? cfg_.joint_reference(i - 1) : 0.5 * (lower(i) + upper(i));
+  }
+  /// Joints near their reference (each normalised by its half range), yaw near the hint.
   double objective(const double* u, double* grad) const {
     double f = cfg_.yaw_weight * (u[0] - hint_) * (u[0] - hint_);
     if (grad) grad[0] = 2.0 * cfg_.yaw_weight * (u[0] - hint_);
     for (int i = 1; i < n_; ++i) {
-      const double mid = 0.5 * (lower(i) + upper(i)), half = 0.5 * (upper(i) - lower(i));
-      const double e = (u[i] - mid) / half;
+      const double half = 0.5 * (upper(i) - lower(i));
+      const double e = (u[i] - reference(i)) / half;
       f += e * e;
       if (grad) grad[i] = 2.0 * e / half;
     }
@@ -181,7 +186,7 @@ EndConfigResult searchEndConfiguration(const ArmChain& chain, const EeGoal& goal
     std::vector<double> u(static_cast<size_t>(n));
     for (int i = 0; i < n; ++i) {
       const double lo = search.lower(i), hi = search.upper(i);
-      u[static_cast<size_t>(i)] = r == 0 ? (i == 0 ? yaw_hint : 0.5 * (lo + hi)) : std::uniform_real_distribution<double>(lo, hi)(rng);
+      u[static_cast<size_t>(i)] = r == 0 ? (i == 0 ? yaw_hint : search.reference(i)) : std::uniform_real_distribution<double>(lo, hi)(rng);
     }
     res.evaluations += runOnce(search, cfg, &u);
     const double err = search.error(u);

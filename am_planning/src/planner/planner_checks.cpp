@@ -33,7 +33,8 @@ std::string PlannerConfig::validate() const {
     if (!(limits.a_max(d) > 0.0)) why << "limits.a_max[" << d << "] must be > 0 (got " << limits.a_max(d) << "); ";
   }
   if (!(limits.yaw_rate_max > 0.0)) why << "limits.yaw_rate_max must be > 0 (got " << limits.yaw_rate_max << "); ";
-  for (int d = 0; d < 2; ++d)
+  if (limits.joint_rate_max.size() < 1) why << "limits.joint_rate_max must have one entry per joint; ";
+  for (int d = 0; d < limits.joint_rate_max.size(); ++d)
     if (!(limits.joint_rate_max(d) > 0.0))
       why << "limits.joint_rate_max[" << d << "] must be > 0 (got " << limits.joint_rate_max(d) << "); ";
   const double w[5] = {weights.jerk, weights.yaw_rate, weights.joint_rate, weights.time, weights.heading};
@@ -150,8 +151,16 @@ std::string PlanRun::checkRequest() const {
     for (int c = 0; c < 3; ++c)
       if (!(g.direction_min(c) <= g.direction_max(c)))
         return "goal direction range: min[" + std::to_string(c) + "] > max[" + std::to_string(c) + "]";
-  for (int d = 0; d < 2; ++d)
-    if (s.joints(d) < robot_.joint_min(d) - 1e-9 || s.joints(d) > robot_.joint_max(d) + 1e-9)
+  const int dof = robot_.dof();
+  if (s.joints.size() != dof || s.joint_rates.size() != dof)
+    return "the start state has " + std::to_string(s.joints.size()) + " joint angles and " +
+           std::to_string(s.joint_rates.size()) + " joint rates; the arm has " + std::to_string(dof) + " joints";
+  if (cfg_.limits.joint_rate_max.size() != dof)
+    return "limits.joint_rate_max has " + std::to_string(cfg_.limits.joint_rate_max.size()) + " entries; the arm has " +
+           std::to_string(dof) + " joints";
+  const JointVector jmin = robot_.jointMin(), jmax = robot_.jointMax();
+  for (int d = 0; d < dof; ++d)
+    if (s.joints(d) < jmin(d) - 1e-9 || s.joints(d) > jmax(d) + 1e-9)
       return "start joint " + std::to_string(d + 1) + " = " + std::to_string(s.joints(d)) + " rad is outside its limits";
   for (int d = 0; d < 3; ++d)
     if (std::abs(s.velocity(d)) > cfg_.limits.v_max(d) * 1.001 || std::abs(s.acceleration(d)) > cfg_.limits.a_max(d) * 1.001)

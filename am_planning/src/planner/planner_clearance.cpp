@@ -8,7 +8,7 @@
 
 namespace am_planning {
 
-std::vector<double> searchClearances(const RobotConfig& robot, const PlannerConfig& cfg, const Eigen::Vector2d& joints,
+std::vector<double> searchClearances(const RobotConfig& robot, const PlannerConfig& cfg, const JointVector& joints,
                                      double resolution) {
   const double first = cfg.corridor.inflation_radius;
   if (cfg.envelope == Envelope::kSphere) return {std::max(first, cfg.sphere_radius)};

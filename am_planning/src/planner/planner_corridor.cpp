@@ -85,10 +85,9 @@ Eigen::Vector3d overlapPoint(const am_mapping::Polyhedron& a, const am_mapping::
 /// approach (it is convex), so the arm can enter a recess along the direction. Empty when no
 /// such move is free (e.g. a goal with a wall behind the robot).
 std::vector<Eigen::Vector3d> preApproachPoints(const RobotConfig& robot, const am_mapping::OccupancyMap& map,
-                                               const Eigen::Vector3d& body, double yaw, const Eigen::Vector2d& theta) {
-  const double t12 = theta.sum();
-  const Eigen::Vector3d a(std::cos(yaw) * std::cos(t12), std::sin(yaw) * std::cos(t12), -std::sin(t12));
+                                               const Eigen::Vector3d& body, double yaw, const JointVector& theta) {
   const Eigen::Matrix3d R = rotZ(yaw);
+  const Eigen::Vector3d a = R * armForwardKinematics(robot, theta).approach;
   const double res = map.resolution();
   for (double len : {0.6, 0.4, 0.25}) {
     bool free = true;
@@ -111,7 +110,7 @@ std::vector<Eigen::Vector3d> preApproachPoints(const RobotConfig& robot, const a
 /// horizontal radius rho becomes a ring of 12 points at radius (rho + margin) / cos(15 deg)
 /// (the 12-gon then circumscribes the vertex's circle) at its height +- margin. Offsets from
 /// the multirotor position, world axes (one of CorridorRequest::path_shapes).
-std::vector<Eigen::Vector3d> yawSweptHull(const RobotConfig& robot, const Eigen::Vector2d& theta, double margin) {
+std::vector<Eigen::Vector3d> yawSweptHull(const RobotConfig& robot, const JointVector& theta, double margin) {
   constexpr int kRing = 12;
   const double scale = 1.0 / std::cos(M_PI / kRing);
   std::vector<Eigen::Vector3d> out;
@@ -131,7 +130,7 @@ std::vector<Eigen::Vector3d> yawSweptHull(const RobotConfig& robot, const Eigen:
 /// Junctions of `c` where the level hull at `theta` fits the overlap of the two polyhedra at
 /// none of 8 yaws (with `margin` to spare): overlaps too thin for the robot to cross, though
 /// the path passes.
-int thinJunctions(const RobotConfig& robot, const am_mapping::CorridorResult& c, const Eigen::Vector2d& theta, double margin) {
+int thinJunctions(const RobotConfig& robot, const am_mapping::CorridorResult& c, const JointVector& theta, double margin) {
   const std::vector<Eigen::Vector3d> hull = robotHullVerticesBody(robot, theta);
   int thin = 0;
   for (size_t j = 0; j + 1 < c.polyhedra.size(); ++j) {
@@ -172,7 +171,7 @@ am_mapping::CorridorRequest predictedStartRequest(const RobotConfig& robot, cons
   for (double tau : {0.15, 0.3, 0.45}) {
     const Eigen::Vector3d p = st.position + st.velocity * tau + 0.5 * st.acceleration * tau * tau;
     if (!map.inBounds(p)) break;
-    const Eigen::Vector2d th = (st.joints + st.joint_rates * tau).cwiseMax(robot.joint_min).cwiseMin(robot.joint_max);
+    const JointVector th = (st.joints + st.joint_rates * tau).cwiseMax(robot.jointMin()).cwiseMin(robot.jointMax());
     for (const auto& v : robotHullVerticesBody(robot, th)) q.start_keep_points.push_back(p + R0 * v);
   }
   return q;
@@ -264,7 +263,7 @@ am_mapping::CorridorRequest PlanRun::buildFirstCorridor(const am_mapping::Corrid
 
 void PlanRun::regrowThinCorridor(const am_mapping::CorridorBuilder& builder, am_mapping::CorridorRequest used,
                                  const std::vector<std::vector<Eigen::Vector3d>>& shapes, double hull_margin) {
-  const Eigen::Vector2d& joints = req_.start.joints;
+  const JointVector& joints = req_.start.joints;
   const int thin = thinJunctions(robot_, result_.corridor, joints, hull_margin);
   if (thin <= 0 || remaining() <= 0.0) return;
   used.path_shapes = shapes;

@@ -1,7 +1,8 @@
-// Planner stage 2: the end configuration. Candidate (yaw, theta1, theta2) hovering poses that put
-// the end effector on the goal with the requested direction (closed-form arm IK), scored by the
-// time the yaw and joint moves need at their rate limits, checked against the map (endPoseFree),
-// and the affine map of the free end parameters that the NLP optimises.
+// Planner stage 2: the end configuration. For the pitch-pitch arm: candidate (yaw, theta1, theta2)
+// hovering poses that put the end effector on the goal with the requested direction (closed-form
+// arm IK), scored by the time the yaw and joint moves need at their rate limits, checked against
+// the map (endPoseFree), and the affine map of the free end parameters that the NLP optimises.
+// Any other arm: planner_end_search.cpp.
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -12,7 +13,7 @@
 namespace am_planning::detail {
 
 std::vector<Eigen::Vector3d> hullProbePoints(const RobotConfig& robot, const Eigen::Vector3d& x, const Eigen::Matrix3d& R,
-                                             const Eigen::Vector2d& theta, double spacing) {
+                                             const JointVector& theta, double spacing) {
   const std::vector<Eigen::Vector3d> vb = robotHullVerticesBody(robot, theta);
   std::vector<Eigen::Vector3d> w;
   for (const auto& v : vb) w.push_back(x + R * v);
@@ -26,7 +27,7 @@ std::vector<Eigen::Vector3d> hullProbePoints(const RobotConfig& robot, const Eig
 }
 
 std::vector<Eigen::Vector3d> PlanRun::goalKeepPoints(const Eigen::Vector3d& body, double yaw,
-                                                     const Eigen::Vector2d& theta) const {
+                                                     const JointVector& theta) const {
   const Eigen::Matrix3d R = rotZ(yaw);
   std::vector<Eigen::Vector3d> keep;
   for (const auto& v : robotHullVerticesBody(robot_, theta)) keep.push_back(body + R * v);
@@ -34,7 +35,7 @@ std::vector<Eigen::Vector3d> PlanRun::goalKeepPoints(const Eigen::Vector3d& body
   return keep;
 }
 
-bool PlanRun::endPoseFree(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body,
+bool PlanRun::endPoseFree(double yaw, const JointVector& th, double clearance, Eigen::Vector3d* body,
                           std::string* why) const {
   if (!endPoseClear(yaw, th, clearance, body, why)) return false;
   // Free is not enough: the corridor's last polyhedron must hold the end hull, and its
@@ -48,10 +49,10 @@ bool PlanRun::endPoseFree(double yaw, const Eigen::Vector2d& th, double clearanc
   return false;
 }
 
-bool PlanRun::endPoseClear(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body,
+bool PlanRun::endPoseClear(double yaw, const JointVector& th, double clearance, Eigen::Vector3d* body,
                            std::string* why) const {
   const Eigen::Matrix3d R = rotZ(yaw);
-  const Eigen::Vector3d pee = armForwardKinematics(robot_, th).end_effector;
+  const Eigen::Vector3d pee = armForwardKinematics(robot_, th).endEffector();
   const Eigen::Vector3d x = req_.goal.position - R * pee;
   *body = x;
   const double reach = cfg_.envelope == Envelope::kSphere ? cfg_.sphere_radius : 0.35;
@@ -119,7 +120,7 @@ class PlanRun::EndChooser {
   bool rangeDirections();
   void candidates();
   /// The multirotor position at an end pose (yaw, joints th) with the end effector on the goal.
-  Eigen::Vector3d bodyAt(double yaw, const Eigen::Vector2d& th) const;
+  Eigen::Vector3d bodyAt(double yaw, const JointVector& th) const;
   /// Whether `x` lies strictly inside the map bounds.
   bool inMap(const Eigen::Vector3d& x) const;
   bool zeroMoveFree() const;
@@ -133,7 +134,7 @@ class PlanRun::EndChooser {
   const PlanRun& run_;
   const EeGoal& g_;
   const StartState& s_;
-  const Eigen::Vector2d jmin_, jmax_;
+  const JointVector jmin_, jmax_;
   const double t12_min_, t12_max_;
   std::vector<Dir> dirs_;
   std::vector<EndCandidate> cands_;
@@ -145,8 +146,8 @@ PlanRun::EndChooser::EndChooser(const PlanRun& run)
     : run_(run),
       g_(run.req_.goal),
       s_(run.req_.start),
-      jmin_(run.robot_.joint_min),
-      jmax_(run.robot_.joint_max),
+      jmin_(run.robot_.jointMin()),
+      jmax_(run.robot_.jointMax()),
       t12_min_(jmin_.sum()),
       t12_max_(jmax_.sum()) {}
 
@@ -157,7 +158,7 @@ EndChoice PlanRun::EndChooser::choose() {
   if (!best) return out_;
   out_.body_goal = body_;
   out_.yaw = best->yaw;
-  out_.theta = {best->theta1, best->theta2};
+  out_.theta = jointVector({best->theta1, best->theta2});
   finalMap(*best);
   return out_;
 }
@@ -245,8 +246,8 @@ bool PlanRun::EndChooser::rangeDirections() {
   return false;
 }
 
-Eigen::Vector3d PlanRun::EndChooser::bodyAt(double yaw, const Eigen::Vector2d& th) const {
-  return g_.position - rotZ(yaw) * armForwardKinematics(run_.robot_, th).end_effector;
+Eigen::Vector3d PlanRun::EndChooser::bodyAt(double yaw, const JointVector& th) const {
+  return g_.position - rotZ(yaw) * armForwardKinematics(run_.robot_, th).endEffector();
 }
 
 bool PlanRun::EndChooser::inMap(const Eigen::Vector3d& x) const {
@@ -324,11 +325,11 @@ const EndCandidate* PlanRun::EndChooser::firstFree() {
         return nullptr;
       }
       if (++tested > 20000) break;
-      const bool inb = inMap(bodyAt(c.yaw, {c.theta1, c.theta2}));
+      const bool inb = inMap(bodyAt(c.yaw, jointVector({c.theta1, c.theta2})));
       any_in_bounds = any_in_bounds || inb;
       if (!inb) continue;
       ++tested_total;
-      if (run_.endPoseFree(c.yaw, {c.theta1, c.theta2}, clearance, &body_, first_why.empty() ? &first_why : nullptr))
+      if (run_.endPoseFree(c.yaw, jointVector({c.theta1, c.theta2}), clearance, &body_, first_why.empty() ? &first_why : nullptr))
         return &c;
     }
   }
@@ -353,7 +354,7 @@ void PlanRun::EndChooser::finalMap(const EndCandidate& best) {
       break;
     }
   const bool yaw_free = g_.mode == DirectionMode::kNone || (dsel && dsel->yaw_free);
-  fm.offset.setZero();
+  fm.offset.setZero(3);
   if (yaw_free) {
     cols.push_back(Eigen::Vector3d::UnitX());
     lo.push_back(-inf);
@@ -395,6 +396,10 @@ void PlanRun::EndChooser::finalMap(const EndCandidate& best) {
   out_.p0 = Eigen::Map<Eigen::VectorXd>(p0.data(), static_cast<int>(p0.size()));
 }
 
-EndChoice PlanRun::chooseEnd() const { return EndChooser(*this).choose(); }
+EndChoice PlanRun::chooseEnd() const {
+  // The pitch-pitch arm has a closed form; any other chain is searched (planner_end_search.cpp).
+  if (asPitchPitch(robot_.arm)) return EndChooser(*this).choose();
+  return searchEnd();
+}
 
 }  // namespace am_planning::detail

@@ -21,7 +21,7 @@ double obstacleDistance(const am_mapping::OccupancyMap& map, const Eigen::Vector
 }
 
 bool hullMeetsObstacle(const am_mapping::OccupancyMap& map, const RobotConfig& robot, const Eigen::Vector3d& x,
-                       const Eigen::Matrix3d& R, const Eigen::Vector2d& theta, Eigen::Vector3d* where) {
+                       const Eigen::Matrix3d& R, const JointVector& theta, Eigen::Vector3d* where) {
   if (!map.exactGeometry()) {
     for (const auto& p : hullProbePoints(robot, x, R, theta, 0.5 * map.resolution()))
       if (map.isOccupied(p)) {

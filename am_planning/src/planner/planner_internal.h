@@ -33,7 +33,7 @@ inline bool finite(const Eigen::MatrixXd& m) { return m.allFinite(); }
 /// World hull points at one state: vertices, plus points along every vertex pair (a web that
 /// covers edges and diagonals of the hull), spaced at most `spacing`. (planner_end_config.cpp)
 std::vector<Eigen::Vector3d> hullProbePoints(const RobotConfig& robot, const Eigen::Vector3d& x, const Eigen::Matrix3d& R,
-                                             const Eigen::Vector2d& theta, double spacing);
+                                             const JointVector& theta, double spacing);
 
 /// "[x, y, z]" with three decimals, for the reasons (planner_checks.cpp).
 std::string vecStr(const Eigen::Vector3d& v);
@@ -48,9 +48,9 @@ double obstacleDistance(const am_mapping::OccupancyMap& map, const Eigen::Vector
 /// geometry, the hull against each box (exact); voxels, a probe point (hullProbePoints, half a
 /// voxel apart) in an occupied voxel. *where gets a point of the contact.
 bool hullMeetsObstacle(const am_mapping::OccupancyMap& map, const RobotConfig& robot, const Eigen::Vector3d& x,
-                       const Eigen::Matrix3d& R, const Eigen::Vector2d& theta, Eigen::Vector3d* where);
+                       const Eigen::Matrix3d& R, const JointVector& theta, Eigen::Vector3d* where);
 
-/// A candidate end configuration (hover at the goal).
+/// A candidate end configuration of the pitch-pitch arm (hover at the goal; the closed form).
 struct EndCandidate {
   double yaw, theta1, theta2;
   double score;  ///< s, time the slowest of the yaw/joint moves needs at its rate limit
@@ -64,7 +64,7 @@ struct EndChoice {
   Eigen::VectorXd p0;  ///< initial parameters
   Eigen::Vector3d body_goal;
   double yaw{0.0};
-  Eigen::Vector2d theta{Eigen::Vector2d::Zero()};
+  JointVector theta;  ///< rad
 };
 
 /// The initial guess of an NLP over the whole corridor (PlanRun::initialGuess).
@@ -72,7 +72,7 @@ struct InitialGuess {
   std::vector<double> durations;           ///< s, one per segment
   std::vector<Eigen::Vector3d> waypoints;  ///< m, the n - 1 interior waypoints
   std::vector<double> yaws;                ///< rad, at the interior waypoints
-  std::vector<Eigen::Vector2d> joints;     ///< rad, at the interior waypoints
+  std::vector<JointVector> joints;     ///< rad, at the interior waypoints
   double T_total{0.0};                     ///< s
 };
 
@@ -83,7 +83,7 @@ struct NlpProblem {
   std::vector<double> durations;           ///< s, guess, one per segment
   std::vector<Eigen::Vector3d> waypoints;  ///< m, guess, interior
   std::vector<double> yaws;                ///< rad, guess, interior
-  std::vector<Eigen::Vector2d> joints;     ///< rad, guess, interior
+  std::vector<JointVector> joints;     ///< rad, guess, interior
   StartState head;
   std::optional<StartState> window_end;
   int keep{0};  ///< with window_end: the leading segments that are kept (and verified)
@@ -134,18 +134,20 @@ class PlanRun {
   std::string checkRequest() const;
   // Stage 2 (planner_end_config.cpp).
   EndChoice chooseEnd() const;
-  class EndChooser;  ///< chooseEnd()'s state and steps
+  class EndChooser;  ///< chooseEnd()'s state and steps (the pitch-pitch arm's closed form)
+  /// The end configuration of any other arm, by numeric search (planner_end_search.cpp).
+  EndChoice searchEnd() const;
   /// Whether the end pose (yaw, joints th; *body gets its multirotor position) is clear
   /// (endPoseClear) and its hull, with the end-effector goal, can be held by the corridor's
   /// last polyhedron (CorridorBuilder::holdsAround). `why` (optional) gets the reason if not.
-  bool endPoseFree(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body,
+  bool endPoseFree(double yaw, const JointVector& th, double clearance, Eigen::Vector3d* body,
                    std::string* why = nullptr) const;
   /// In the map bounds, no hull probe in an occupied voxel, every hull vertex `clearance` plus
   /// the safety margin from obstacles (the sphere envelope: its radius instead).
-  bool endPoseClear(double yaw, const Eigen::Vector2d& th, double clearance, Eigen::Vector3d* body,
+  bool endPoseClear(double yaw, const JointVector& th, double clearance, Eigen::Vector3d* body,
                     std::string* why) const;
   /// The points the last polyhedron must hold: the hull at the end pose and the EE goal.
-  std::vector<Eigen::Vector3d> goalKeepPoints(const Eigen::Vector3d& body, double yaw, const Eigen::Vector2d& theta) const;
+  std::vector<Eigen::Vector3d> goalKeepPoints(const Eigen::Vector3d& body, double yaw, const JointVector& theta) const;
   // Stage 3 (planner_corridor.cpp): fills result_.corridor and its stats; kSuccess, or the
   // status and in *why the reason.
   PlanStatus buildCorridor(const EndChoice& end, std::string* why);

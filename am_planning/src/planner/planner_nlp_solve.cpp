@@ -81,7 +81,7 @@ PlanRun::NlpSolve::NlpSolve(PlanRun& run, const NlpProblem& prob, const EndChoic
       z_(nz_),
       lb_(nz_),
       ub_(nz_),
-      nv_(static_cast<int>(run.robot_.body_vertices.size()) + 3),
+      nv_(static_cast<int>(run.robot_.body_vertices.size()) + run.robot_.dof() + 1),
       poly_env_(run.cfg_.envelope == Envelope::kPolyhedron) {
   initVariables();
 }
@@ -102,6 +102,7 @@ void PlanRun::NlpSolve::initVariables() {
     ub_(nlp_.idxT(i)) = 1000.0;
   }
   const double yaw0 = run_.req_.start.yaw;
+  const JointVector joint_min = run_.robot_.jointMin(), joint_max = run_.robot_.jointMax();
   for (int j = 0; j + 1 < n_; ++j) {
     for (int d = 0; d < 3; ++d) {
       z_(nlp_.idxPos(j, d)) = prob_.waypoints[j](d);
@@ -111,10 +112,10 @@ void PlanRun::NlpSolve::initVariables() {
     z_(nlp_.idxYaw(j)) = prob_.yaws[j];
     lb_(nlp_.idxYaw(j)) = yaw0 - 2 * M_PI;
     ub_(nlp_.idxYaw(j)) = yaw0 + 2 * M_PI;
-    for (int d = 0; d < 2; ++d) {
+    for (int d = 0; d < nlp_.numJoints(); ++d) {
       z_(nlp_.idxJoint(j, d)) = prob_.joints[j](d);
-      lb_(nlp_.idxJoint(j, d)) = run_.robot_.joint_min(d);
-      ub_(nlp_.idxJoint(j, d)) = run_.robot_.joint_max(d);
+      lb_(nlp_.idxJoint(j, d)) = joint_min(d);
+      ub_(nlp_.idxJoint(j, d)) = joint_max(d);
     }
   }
   const FinalConfigMap& map = end_.map;
@@ -147,7 +148,7 @@ bool PlanRun::NlpSolve::startOutsideCorridor(PlanStatus* fail_status, std::strin
   // decomposition can lie closer than the obstacles), no trajectory in this corridor exists.
   Eigen::VectorXd v0;
   nlp_.sampleRows(z_, {0, 0.0}, &v0, nullptr);
-  const int geo = nlp_.rowsPerSample(0) - CoupledNlp::kLimitRows;
+  const int geo = nlp_.rowsPerSample(0) - nlp_.limitRows();
   const double out0 = geo > 0 ? v0.head(geo).maxCoeff() - nlp_.setup().sample_margin : 0.0;
   if (out0 <= 1e-9) return false;
   *fail_status = PlanStatus::kNoCorridor;
@@ -190,7 +191,7 @@ int PlanRun::NlpSolve::screen(double hull_slack, double lim_slack, double domina
   for (int s = from_sample; s < static_cast<int>(samples_.size()); ++s) {
     nlp_.sampleRows(z_, samples_[s], &vals, nullptr);
     max_row_ = std::max(max_row_, vals.maxCoeff());
-    const int geo = nlp_.rowsPerSample(samples_[s].segment) - CoupledNlp::kLimitRows;
+    const int geo = nlp_.rowsPerSample(samples_[s].segment) - nlp_.limitRows();
     const int nf = poly_env_ ? geo / nv_ : geo;
     face_max_.assign(static_cast<size_t>(nf), -1e300);
     if (poly_env_ && dominance > 0.0)
@@ -221,7 +222,7 @@ int PlanRun::NlpSolve::guardSegmentEnds() {
     const double frac = samples_[s].fraction;
     if (frac > 0.0 && frac < 1.0) continue;
     nlp_.sampleRows(z_, samples_[s], &vals, nullptr);
-    const int nf = (nlp_.rowsPerSample(samples_[s].segment) - CoupledNlp::kLimitRows) / nv_;
+    const int nf = (nlp_.rowsPerSample(samples_[s].segment) - nlp_.limitRows()) / nv_;
     for (int f = 0; f < nf; ++f) {
       int nearest = f;
       bool screened = false;

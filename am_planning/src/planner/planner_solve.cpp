@@ -111,7 +111,7 @@ InitialGuess PlanRun::initialGuess(const std::vector<Eigen::Vector3d>& wps, cons
   // A rest-to-rest cubic peaks at 1.5x its mean rate.
   const double T_yaw = 1.6 * std::abs(end.yaw - req_.start.yaw) / lim.yaw_rate_max;
   double T_joint = 0.0;
-  for (int d = 0; d < 2; ++d) T_joint = std::max(T_joint, 1.6 * std::abs(end.theta(d) - req_.start.joints(d)) / lim.joint_rate_max(d));
+  for (int d = 0; d < end.theta.size(); ++d) T_joint = std::max(T_joint, 1.6 * std::abs(end.theta(d) - req_.start.joints(d)) / lim.joint_rate_max(d));
   // The cost's own optimum for a straight rest-to-rest min-jerk move over L:
   // l1 * 720 L^2 / T^5 + l4 T is smallest at T = (3600 l1 L^2 / l4)^(1/6). With the paper's
   // weights it, not the limits, sets the arrival time, so start there.
@@ -153,7 +153,7 @@ bool PlanRun::solveOnCorridor(const std::vector<am_mapping::Polyhedron>& polys, 
   EndChoice end = end_in;
   if (restart && end.map.numParams() > 0) {
     end.map.offset = end.map.config(end.p0);
-    end.map.J.resize(3, 0);
+    end.map.J.resize(end.map.offset.size(), 0);
     end.map.p_lower.resize(0);
     end.map.p_upper.resize(0);
     end.p0.resize(0);
@@ -277,7 +277,7 @@ bool PlanRun::refitWindows(const std::vector<am_mapping::Polyhedron>& polys, con
     const SegmentEnd e = segmentEnd(assembled, j);
     for (int d = 0; d < 3; ++d) z(full.idxPos(j, d)) = e.position(d);
     z(full.idxYaw(j)) = e.yaw;
-    for (int d = 0; d < 2; ++d) z(full.idxJoint(j, d)) = e.joints(d);
+    for (int d = 0; d < full.numJoints(); ++d) z(full.idxJoint(j, d)) = e.joints(d);
   }
   for (int m = 0; m < end_params.size(); ++m) z(full.idxParam(m)) = end_params(m);
   DenseCheck dc;

@@ -77,7 +77,8 @@ SegmentEnd segmentEnd(const CoupledTrajectory& traj, int i) {
   SegmentEnd e;
   for (int d = 0; d < 3; ++d) e.position(d) = evaluatePolynomial(p.coeffs.row(d), p.duration, 0);
   e.yaw = evaluatePolynomial(y.coeffs.row(0), y.duration, 0);
-  for (int d = 0; d < 2; ++d) e.joints(d) = evaluatePolynomial(j.coeffs.row(d), j.duration, 0);
+  e.joints.resize(j.coeffs.rows());
+  for (int d = 0; d < e.joints.size(); ++d) e.joints(d) = evaluatePolynomial(j.coeffs.row(d), j.duration, 0);
   return e;
 }
 

@@ -40,7 +40,7 @@ TrajectoryCosts trajectoryCosts(const CoupledTrajectory& traj);
 struct SegmentEnd {
   Eigen::Vector3d position{Eigen::Vector3d::Zero()};  ///< m
   double yaw{0.0};                                    ///< rad
-  Eigen::Vector2d joints{Eigen::Vector2d::Zero()};    ///< rad
+  JointVector joints;                                 ///< rad
 };
 SegmentEnd segmentEnd(const CoupledTrajectory& traj, int i);
 

@@ -3,12 +3,16 @@
 namespace am_planning::ros_adapter {
 
 void loadRobotConfig(am_mapping::ros_util::ParamLoader& p, RobotConfig& r) {
-  p.required("robot/shoulder_offset", r.shoulder_offset);
-  p.required("robot/link1_length", r.link1_length);
-  p.required("robot/link2_length", r.link2_length);
+  PitchPitchArm arm;
+  p.required("robot/shoulder_offset", arm.shoulder_offset);
+  p.required("robot/link1_length", arm.link1_length);
+  p.required("robot/link2_length", arm.link2_length);
   p.pointList("robot/body_vertices", r.body_vertices);
-  p.fixedVector<2>("robot/joint_min", r.joint_min, true);
-  p.fixedVector<2>("robot/joint_max", r.joint_max, true);
+  p.fixedVector<2>("robot/joint_min", arm.joint_min, true);
+  p.fixedVector<2>("robot/joint_max", arm.joint_max, true);
+  const std::string arm_why = arm.validate();
+  if (!arm_why.empty()) p.reject(p.resolve("robot") + ": " + arm_why);
+  r.arm = pitchPitchChain(arm);
   p.required("robot/multirotor_mass", r.multirotor_mass);
   p.required("robot/arm_mass", r.arm_mass);
   const std::string why = r.validate();

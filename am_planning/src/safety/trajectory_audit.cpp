@@ -192,10 +192,11 @@ void auditLimits(const RobotConfig& robot, const DynamicLimits& L, const Coupled
     a->max_acceleration_ratio = std::max(a->max_acceleration_ratio, std::abs(s.acceleration(d)) / L.a_max(d));
   }
   a->max_yaw_rate_ratio = std::max(a->max_yaw_rate_ratio, std::abs(s.yaw_rate) / L.yaw_rate_max);
-  for (int d = 0; d < 2; ++d) {
+  for (int d = 0; d < robot.dof(); ++d) {
+    const ChainJoint& joint = robot.arm.joints[static_cast<size_t>(d)];
     a->max_joint_rate_ratio = std::max(a->max_joint_rate_ratio, std::abs(s.joint_rates(d)) / L.joint_rate_max(d));
-    a->max_joint_limit_excess = std::max({a->max_joint_limit_excess, s.joints(d) - robot.joint_max(d),
-                                          robot.joint_min(d) - s.joints(d)});
+    a->max_joint_limit_excess =
+        std::max({a->max_joint_limit_excess, s.joints(d) - joint.upper, joint.lower - s.joints(d)});
   }
 }
 
@@ -397,9 +398,10 @@ class AuditSampler {
     }
     g.yaw_rate = m.yaw_rate_max / L_.yaw_rate_max;
     g.joint_excess = -1e300;
-    for (int d = 0; d < 2; ++d) {
+    for (int d = 0; d < robot_.dof(); ++d) {
+      const ChainJoint& joint = robot_.arm.joints[static_cast<size_t>(d)];
       g.joint_rate = std::max(g.joint_rate, m.joint_rate_max(d) / L_.joint_rate_max(d));
-      g.joint_excess = std::max({g.joint_excess, m.joint_high(d) - robot_.joint_max(d), robot_.joint_min(d) - m.joint_low(d)});
+      g.joint_excess = std::max({g.joint_excess, m.joint_high(d) - joint.upper, joint.lower - m.joint_low(d)});
     }
     return g;
   }
@@ -422,7 +424,8 @@ class AuditSampler {
     SegmentPolynomials sp;
     for (int d = 0; d < 3; ++d) sp.position[d] = view(traj_.position, d);
     sp.yaw = view(traj_.yaw, 0);
-    for (int d = 0; d < 2; ++d) sp.joints[d] = view(traj_.joints, d);
+    sp.num_joints = robot_.dof();
+    for (int d = 0; d < sp.num_joints; ++d) sp.joints[d] = view(traj_.joints, d);
     return sp;
   }
 

@@ -129,9 +129,9 @@ void setRequest(const FamilyConfig& cfg, SceneInstance* s, double yaw, const Eig
   s->request.start.position = s->witness.front();
   s->request.start.yaw = yaw;
   s->request.start.joints = joints;
-  const ArmKinematics k = armForwardKinematics(cfg.robot, joints);
+  const ChainPoints k = armForwardKinematics(cfg.robot, joints);
   s->request.goal = EeGoal();
-  s->request.goal.position = s->witness.back() + rotZ(yaw) * k.end_effector;
+  s->request.goal.position = s->witness.back() + rotZ(yaw) * k.endEffector();
   s->request.goal.mode = mode;
   s->request.goal.direction = (rotZ(yaw) * k.approach).normalized();
   s->route_length_m = pathLength(s->witness);
@@ -233,7 +233,7 @@ SceneInstance makeYawedWindow(const FamilyConfig& cfg, double width, double wall
                  f.box({-t, -width / 2, -0.2}, {t, width / 2, wz - h / 2}),
                  f.box({-t, -width / 2, wz + h / 2}, {t, width / 2, top})};
   const double by = -0.5 * (ylim(0) + ylim(1)), bz = wz - 0.5 * (zlim(0) + zlim(1));
-  const double ee_x = armForwardKinematics(cfg.robot, joints).end_effector.x();
+  const double ee_x = armForwardKinematics(cfg.robot, joints).endEffector().x();
   s.witness = {f.toWorld({-t - 1.5, by, bz}), f.toWorld({t + 1.6 - ee_x, by, bz})};
   const double room = 0.5 * std::min(width - (ylim(1) - ylim(0)), h - (zlim(1) - zlim(0)));
   ObstacleSet obs;
@@ -295,7 +295,7 @@ struct RecessDraw {
   // Arm straight out (theta1 + theta2 = 0: horizontal approach along the body x axis).
   void straightArm(const RobotConfig& robot, double th1) {
     joints = Eigen::Vector2d(th1, -th1);
-    pee = armForwardKinematics(robot, joints).end_effector;
+    pee = armForwardKinematics(robot, joints).endEffector();
   }
 };
 

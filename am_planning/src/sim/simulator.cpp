@@ -56,7 +56,7 @@ std::string SimulatorConfig::validate() const {
   positive("servo_max_rate[1]", servo_max_rate(1));
   if (!initial_position.allFinite()) why << "initial_position must be finite; ";
   for (int j = 0; j < 2; ++j)
-    if (!(initial_joints(j) >= robot.joint_min(j) && initial_joints(j) <= robot.joint_max(j)))
+    if (!(initial_joints(j) >= robot.jointMin()(j) && initial_joints(j) <= robot.jointMax()(j)))
       why << "initial_joints[" << j << "] = " << initial_joints(j) << " outside the joint limits; ";
   return why.str();
 }
@@ -202,7 +202,7 @@ void Simulator::step(double dt) {
     double rate = rate_ff(j) + config_.servo_gain * (target(j) - state_.joints(j));
     rate = std::clamp(rate, -config_.servo_max_rate(j), config_.servo_max_rate(j));
     double q = state_.joints(j) + rate * dt;
-    q = std::clamp(q, config_.robot.joint_min(j), config_.robot.joint_max(j));
+    q = std::clamp(q, config_.robot.arm.joints[static_cast<size_t>(j)].lower, config_.robot.arm.joints[static_cast<size_t>(j)].upper);
     state_.joint_rates(j) = (q - state_.joints(j)) / dt;
     state_.joints(j) = q;
   }
@@ -210,7 +210,7 @@ void Simulator::step(double dt) {
 }
 
 Eigen::Vector3d Simulator::endEffectorPosition() const {
-  return state_.position + state_.orientation * armForwardKinematics(config_.robot, state_.joints).end_effector;
+  return state_.position + state_.orientation * armForwardKinematics(config_.robot, state_.joints).endEffector();
 }
 
 }  // namespace am_planning

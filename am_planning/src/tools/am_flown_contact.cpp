@@ -171,7 +171,7 @@ struct Contact {
     }
     if (sep <= 0.0) ++contacts;
     if (rows) {
-      const Eigen::Vector3d ee = p + R * armForwardKinematics(sc.robot, theta).end_effector;
+      const Eigen::Vector3d ee = p + R * armForwardKinematics(sc.robot, theta).endEffector();
       *rows << smp.goal << "," << jnum(v[0]) << "," << (std::isfinite(sep) ? jnum(sep) : "") << "," << nearest << ","
             << jnum(ee.x()) << "," << jnum(ee.y()) << "," << jnum(ee.z()) << "\n";
     }

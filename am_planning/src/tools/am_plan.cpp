@@ -10,8 +10,9 @@
 // samples) on stderr, each prefixed by "[planner] "; stdout is the same JSON.
 // --urdf takes the arm from a URDF (the chain from --base-link, default base_link, to
 // --tip-link, default end_effector) instead of the scenario's robot.yaml: its geometry and joint
-// limits, and each joint's rate limit capped by the URDF velocity. Today the chain must be the
-// planner's 2-joint pitch-pitch arm (issue 22); another chain is refused with the reason (exit 2).
+// limits, and each joint's rate limit capped by the URDF velocity. Any serial chain of revolute
+// joints (issue 22); the scenario's start.joints (and limits.joint_rate_max) then have one entry
+// per joint of it. A chain the reader refuses ends with the reason (exit 2).
 // Exit 0 on success, 1 when no feasible plan exists (reason given), 2 on bad input.
 #include <algorithm>
 #include <chrono>
@@ -36,6 +37,7 @@
 
 using namespace am_planning;
 using am_planning::tools::envelopeName;
+using am_planning::tools::jlist;
 using am_planning::tools::jnum;
 using am_planning::tools::jstr;
 using am_planning::tools::jvec;
@@ -81,10 +83,9 @@ std::string geometryJson(const io::Scenario& sc, const PlanResult& res, int snap
   for (size_t i = 0; i < res.corridor.path.size(); ++i) g << (i ? ", " : "") << jvec(res.corridor.path[i]);
   const DynamicLimits& l = sc.planner.limits;
   g << "], \"limits\": {\"v_max\": " << jvec(l.v_max) << ", \"a_max\": " << jvec(l.a_max)
-    << ", \"yaw_rate_max\": " << jnum(l.yaw_rate_max) << ", \"joint_rate_max\": [" << jnum(l.joint_rate_max(0)) << ", "
-    << jnum(l.joint_rate_max(1)) << "], \"joint_min\": [" << jnum(sc.robot.joint_min(0)) << ", "
-    << jnum(sc.robot.joint_min(1)) << "], \"joint_max\": [" << jnum(sc.robot.joint_max(0)) << ", "
-    << jnum(sc.robot.joint_max(1)) << "]}, \"goal\": " << jvec(sc.request.goal.position) << ", \"snapshots\": [";
+    << ", \"yaw_rate_max\": " << jnum(l.yaw_rate_max) << ", \"joint_rate_max\": " << jlist(l.joint_rate_max)
+    << ", \"joint_min\": " << jlist(sc.robot.jointMin()) << ", \"joint_max\": " << jlist(sc.robot.jointMax())
+    << "}, \"goal\": " << jvec(sc.request.goal.position) << ", \"snapshots\": [";
   if (res.ok()) {
     const double T = res.trajectory.duration();
     for (int k = 0; k < snapshots; ++k) {
@@ -180,25 +181,24 @@ std::optional<int> parseOptions(int argc, char** argv, Options* o) {
   return std::nullopt;
 }
 
-/// --urdf: the arm of the scenario's robot from the URDF's chain (throws with the reason).
-void applyUrdf(const Options& o, io::Scenario* sc) {
+/// --urdf: the arm from the URDF's chain (throws with the reason); none without --urdf.
+std::optional<ArmChain> urdfArm(const Options& o) {
+  if (o.urdf_file.empty()) return std::nullopt;
   const io::UrdfChainResult chain = io::armChainFromUrdfFile(o.urdf_file, o.base_link, o.tip_link);
   if (!chain.ok()) throw std::runtime_error("--urdf " + o.urdf_file + ": " + chain.error);
-  const std::string bad = io::pitchPitchArmFromChain(chain.chain, &sc->robot, &sc->planner.limits.joint_rate_max);
-  if (!bad.empty()) throw std::runtime_error("--urdf " + o.urdf_file + ": " + bad);
+  return chain.chain;
 }
 
 /// The scenario with the command line's overrides, and its map; false (said on stderr and as
 /// an invalid_input JSON object on stdout) when either cannot be read.
 bool loadInputs(const Options& o, io::Scenario* sc, std::unique_ptr<am_mapping::OccupancyMap>* map) {
   try {
-    *sc = io::loadScenario(o.scenario_file);
+    *sc = io::loadScenario(o.scenario_file, urdfArm(o));
     if (!o.envelope_arg.empty()) sc->planner.envelope = io::parseEnvelope(o.envelope_arg, "command line", "--envelope");
     if (o.max_time > 0.0) {
       sc->planner.max_solve_time_s = o.max_time;
       sc->planner.corridor.jps_time_limit_s = o.max_time;
     }
-    if (!o.urdf_file.empty()) applyUrdf(o, sc);
     *map = am_mapping::OccupancyMap::fromSpec(sc->map);
   } catch (const std::exception& e) {
     std::cerr << "am_plan: " << e.what() << "\n";
@@ -255,20 +255,32 @@ std::string resultJson(const io::Scenario& sc, const am_mapping::OccupancyMap& m
 
 /// The --csv file: the trajectory sampled every `dt` from 0 to T inclusive.
 void writeCsv(std::ofstream& f, const io::Scenario& sc, const PlanResult& res, double dt) {
-  f << "t,x,y,z,vx,vy,vz,ax,ay,az,yaw,yaw_rate,theta1,theta2,theta1_rate,theta2_rate,ee_x,ee_y,ee_z,ee_dx,ee_dy,ee_dz\n";
+  // theta_i: the i-th movable joint of the chain, exactly as the URDF defines its position.
+  const int dof = sc.robot.dof();
+  f << "t,x,y,z,vx,vy,vz,ax,ay,az,yaw,yaw_rate";
+  for (int i = 1; i <= dof; ++i) f << ",theta" << i;
+  for (int i = 1; i <= dof; ++i) f << ",theta" << i << "_rate";
+  f << ",ee_x,ee_y,ee_z,ee_dx,ee_dy,ee_dz\n";
   const double T = res.trajectory.duration();
   const int steps = std::max(1, static_cast<int>(std::ceil(T / dt - 1e-9)));
-  char buf[1024];
+  char buf[64];
+  const auto put = [&](const char* format, double v) {
+    std::snprintf(buf, sizeof buf, format, v);
+    f << buf;
+  };
   for (int k = 0; k <= steps; ++k) {
     const double t = std::min(T, k * dt);
     const CoupledState s = res.trajectory.sample(sc.robot, t);
-    std::snprintf(buf, sizeof buf,
-                  "%.6f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f\n",
-                  t, s.position.x(), s.position.y(), s.position.z(), s.velocity.x(), s.velocity.y(), s.velocity.z(),
-                  s.acceleration.x(), s.acceleration.y(), s.acceleration.z(), s.yaw, s.yaw_rate, s.joints(0),
-                  s.joints(1), s.joint_rates(0), s.joint_rates(1), s.ee_position.x(), s.ee_position.y(),
-                  s.ee_position.z(), s.ee_direction.x(), s.ee_direction.y(), s.ee_direction.z());
-    f << buf;
+    put("%.6f", t);
+    for (const Eigen::Vector3d& v : {s.position, s.velocity, s.acceleration})
+      for (int d = 0; d < 3; ++d) put(",%.9f", v(d));
+    put(",%.9f", s.yaw);
+    put(",%.9f", s.yaw_rate);
+    for (int i = 0; i < dof; ++i) put(",%.9f", s.joints(i));
+    for (int i = 0; i < dof; ++i) put(",%.9f", s.joint_rates(i));
+    for (const Eigen::Vector3d& v : {s.ee_position, s.ee_direction})
+      for (int d = 0; d < 3; ++d) put(",%.9f", v(d));
+    f << "\n";
   }
 }
 

@@ -33,6 +33,13 @@ inline std::string jvec(const Eigen::Vector3d& v) {
   return "[" + jnum(v.x()) + ", " + jnum(v.y()) + ", " + jnum(v.z()) + "]";
 }
 
+/// A JSON array of any vector's entries (e.g. one per joint).
+inline std::string jlist(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + jnum(v(i));
+  return s + "]";
+}
+
 /// Quantile q in [0, 1] by linear interpolation between order statistics; NaN when empty.
 inline double quantile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;

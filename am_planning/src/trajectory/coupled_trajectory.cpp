@@ -14,8 +14,8 @@ CoupledState CoupledTrajectory::sample(const RobotConfig& robot, double t) const
   s.joints = joints.evaluate(t, 0);
   s.joint_rates = joints.evaluate(t, 1);
   s.R_W_B = attitudeFromFlatOutputs(s.acceleration, s.yaw);
-  const ArmKinematics arm = armForwardKinematics(robot, s.joints);
-  s.ee_position = s.position + s.R_W_B * arm.end_effector;
+  const ChainPoints arm = armForwardKinematics(robot, s.joints);
+  s.ee_position = s.position + s.R_W_B * arm.endEffector();
   s.ee_direction = s.R_W_B * arm.approach;
   return s;
 }

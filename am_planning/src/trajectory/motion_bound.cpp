@@ -41,12 +41,17 @@ class DerivativeBound {
 }  // namespace
 
 double hullRadius(const RobotConfig& robot) {
-  double r = robot.shoulder_offset + robot.link1_length + robot.link2_length;
+  double r = robot.arm.joints.empty() ? robot.arm.T_last_tip.translation().norm()
+                                      : robot.arm.joints.front().T_prev_joint.translation().norm() + armReach(robot);
   for (const auto& bv : robot.body_vertices) r = std::max(r, bv.norm());
   return r;
 }
 
-double armReach(const RobotConfig& robot) { return robot.link1_length + robot.link2_length; }
+double armReach(const RobotConfig& robot) {
+  double reach = robot.arm.T_last_tip.translation().norm();
+  for (size_t i = 1; i < robot.arm.joints.size(); ++i) reach += robot.arm.joints[i].T_prev_joint.translation().norm();
+  return reach;
+}
 
 MotionBound boundMotion(const SegmentPolynomials& seg, double tau, double hw, double hull_radius, double arm_reach) {
   MotionBound b;
@@ -63,7 +68,10 @@ MotionBound boundMotion(const SegmentPolynomials& seg, double tau, double hw, do
   const DerivativeBound yaw(seg.yaw, tau, hw);
   b.yaw_rate_max = yaw.atMost(1);
   double joint_speed = 0.0;
-  for (int d = 0; d < 2; ++d) {
+  b.joint_rate_max.resize(seg.num_joints);
+  b.joint_low.resize(seg.num_joints);
+  b.joint_high.resize(seg.num_joints);
+  for (int d = 0; d < seg.num_joints; ++d) {
     const DerivativeBound th(seg.joints[d], tau, hw);
     const double at = seg.joints[d].derivative(tau, 0);
     b.joint_rate_max(d) = th.atMost(1);

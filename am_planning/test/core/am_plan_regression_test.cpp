@@ -131,14 +131,14 @@ void expectLimitsAndNoCollision(const std::vector<std::vector<double>>& rows, co
     worst = std::max(worst, std::abs(v[14]) / L.joint_rate_max(0));
     worst = std::max(worst, std::abs(v[15]) / L.joint_rate_max(1));
     for (int j = 0; j < 2; ++j) {
-      EXPECT_GE(v[12 + j], sc.robot.joint_min(j) - 1e-6);
-      EXPECT_LE(v[12 + j], sc.robot.joint_max(j) + 1e-6);
+      EXPECT_GE(v[12 + j], sc.robot.jointMin()(j) - 1e-6);
+      EXPECT_LE(v[12 + j], sc.robot.jointMax()(j) + 1e-6);
     }
     // The hull at this instant, with the full attitude from (acceleration, yaw).
     CoupledState s;
     s.position = {v[1], v[2], v[3]};
     s.R_W_B = attitudeFromFlatOutputs(Eigen::Vector3d(v[7], v[8], v[9]), v[10]);
-    s.joints = {v[12], v[13]};
+    s.joints = jointVector({v[12], v[13]});
     const auto hull = robotHullWorld(sc.robot, s);
     for (const auto& b : sc.map.boxes)
       if (hullIntersectsBox(hull, b)) {
@@ -336,10 +336,11 @@ TEST(AmPlan, TheShippedUrdfGivesTheRobotYamlPlans) {
     EXPECT_EQ(from_urdf.exit_code, 0) << from_urdf.out;
     EXPECT_EQ(withoutTimings(from_urdf.out), withoutTimings(yaml.out));
   }
-  // A chain that is not the planner's arm yet is refused, naming the link.
-  const PlanRun elbow = runPlan("--scenario " + scenarioPath("s1") + " --urdf " + urdf + " --tip-link elbow_link");
-  EXPECT_EQ(elbow.exit_code, 2);
-  EXPECT_NE(elbow.out.find("link 'elbow_link'"), std::string::npos) << elbow.out;
+  // A chain of another length than the scenario's start joints is refused, naming the key: the
+  // chain to shoulder_link has joint1 only.
+  const PlanRun one = runPlan("--scenario " + scenarioPath("s1") + " --urdf " + urdf + " --tip-link shoulder_link");
+  EXPECT_EQ(one.exit_code, 2);
+  EXPECT_NE(one.out.find("start.joints"), std::string::npos) << one.out;
   const PlanRun missing = runPlan("--scenario " + scenarioPath("s1") + " --urdf " + urdf + " --tip-link gripper");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.out.find("no link 'gripper'"), std::string::npos) << missing.out;

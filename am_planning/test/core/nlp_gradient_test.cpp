@@ -22,15 +22,15 @@ NlpSetup makeSetup(DirectionMode mode, Envelope env, int n) {
   s.start.acceleration = {0.1, 0.2, -0.1};
   s.start.yaw = 0.3;
   s.start.yaw_rate = 0.02;
-  s.start.joints = {0.6, -0.9};
-  s.start.joint_rates = {0.05, -0.03};
+  s.start.joints = jointVector({0.6, -0.9});
+  s.start.joint_rates = jointVector({0.05, -0.03});
   s.goal.position = {3.0, 1.0, 1.2};
   s.goal.mode = mode;
   s.goal.direction_min = {-0.6, -0.9, -0.1};
   s.goal.direction_max = {-0.4, -0.8, 0.1};
   FinalConfigMap& fm = s.final_map;
   if (mode == DirectionMode::kFixed) {
-    fm.offset = {0.4, 0.0, 0.2};
+    fm.offset = Eigen::Vector3d(0.4, 0.0, 0.2);
     fm.J = Eigen::MatrixXd(3, 1);
     fm.J << 0, 1, -1;
   } else {
@@ -151,7 +151,7 @@ TEST(RobotModel, AttitudeJacobianMatchesFiniteDifferences) {
 TEST(RobotModel, HullVertexJacobianMatchesFiniteDifferences) {
   const RobotConfig robot;
   const Eigen::Vector2d th(0.9, -0.4);
-  std::vector<Eigen::Matrix<double, 3, 2>> d;
+  std::vector<PointJointJacobian> d;
   const auto v = robotHullVerticesBody(robot, th, &d);
   const double h = 1e-6;
   for (int j = 0; j < 2; ++j) {
@@ -261,8 +261,8 @@ StartState windowEnd() {
   e.acceleration = {-0.2, 0.1, 0.05};
   e.yaw = 0.5;
   e.yaw_rate = -0.04;
-  e.joints = {1.0, -0.4};
-  e.joint_rates = {0.02, 0.06};
+  e.joints = jointVector({1.0, -0.4});
+  e.joint_rates = jointVector({0.02, 0.06});
   return e;
 }
 
@@ -443,6 +443,7 @@ TEST(MotionBound, HoldsAtEveryInstantWithinItsHalfWidth) {
     SegmentPolynomials sp;
     for (int d = 0; d < 3; ++d) sp.position[d] = {cp.col(d).data(), 6, 1};
     sp.yaw = {cy.data(), 4, 1};
+    sp.num_joints = 2;
     for (int d = 0; d < 2; ++d) sp.joints[d] = {cj.col(d).data(), 4, 1};
     const double tau = 1.0 + u(rng), hw = 0.05 + 0.1 * (u(rng) + 1.0);
     const MotionBound b = boundMotion(sp, tau, hw, hullRadius(robot), armReach(robot));

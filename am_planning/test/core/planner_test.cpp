@@ -37,7 +37,7 @@ MapSpec wallWorld() {
 PlanRequest s1Request() {
   PlanRequest r;
   r.start.position = {-1.0, 0.0, 0.6};
-  r.start.joints = {0.6, -0.9};
+  r.start.joints = jointVector({0.6, -0.9});
   r.goal.position = {1.6, 0.0, 1.2};
   return r;
 }
@@ -125,7 +125,7 @@ TEST(Planner, MovingStartIsContinued) {
   req.start.velocity = {0.3, 0.1, 0.1};
   req.start.acceleration = {0.2, 0.0, -0.1};
   req.start.yaw_rate = 0.02;
-  req.start.joint_rates = {0.05, -0.05};
+  req.start.joint_rates = jointVector({0.05, -0.05});
   const PlanResult res = CoupledPlanner(robot, cfg).plan(req, *map);
   expectValidPlan(robot, cfg, req, res, spec.boxes);
 }

@@ -9,18 +9,18 @@ using namespace am_planning;
 
 TEST(RobotModel, EndEffectorHandValue) {
   const RobotConfig robot;
-  const ArmKinematics k = armForwardKinematics(robot, Eigen::Vector2d(0.6, -0.9));
-  EXPECT_NEAR(k.end_effector.x(), 0.4478, 1e-4);
-  EXPECT_NEAR(k.end_effector.y(), 0.0, 1e-12);
-  EXPECT_NEAR(k.end_effector.z(), -0.1401, 1e-4);
+  const ChainPoints k = armForwardKinematics(robot, Eigen::Vector2d(0.6, -0.9));
+  EXPECT_NEAR(k.endEffector().x(), 0.4478, 1e-4);
+  EXPECT_NEAR(k.endEffector().y(), 0.0, 1e-12);
+  EXPECT_NEAR(k.endEffector().z(), -0.1401, 1e-4);
   EXPECT_NEAR(k.approach.norm(), 1.0, 1e-12);
 }
 
 TEST(RobotModel, HangingArmPointsDown) {
   const RobotConfig robot;
-  const ArmKinematics k = armForwardKinematics(robot, Eigen::Vector2d(M_PI / 2, 0.0));
-  EXPECT_NEAR(k.end_effector.x(), 0.0, 1e-12);
-  EXPECT_NEAR(k.end_effector.z(), -(0.09 + 0.23 + 0.27), 1e-12);
+  const ChainPoints k = armForwardKinematics(robot, Eigen::Vector2d(M_PI / 2, 0.0));
+  EXPECT_NEAR(k.endEffector().x(), 0.0, 1e-12);
+  EXPECT_NEAR(k.endEffector().z(), -(0.09 + 0.23 + 0.27), 1e-12);
 }
 
 TEST(RobotModel, HoverAttitudeIsYawRotation) {

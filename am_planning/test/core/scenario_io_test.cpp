@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <optional>
 
 #include "am_planning/io/robot_config_yaml.h"
 #include "am_planning/io/scenario_yaml.h"
@@ -38,12 +39,14 @@ goal:
 
 TEST(ScenarioIo, ShippedRobotMatchesReference) {
   const RobotConfig r = io::loadRobotConfig(cfg("robot.yaml"));
-  EXPECT_DOUBLE_EQ(r.shoulder_offset, 0.09);
-  EXPECT_DOUBLE_EQ(r.link1_length, 0.23);
-  EXPECT_DOUBLE_EQ(r.link2_length, 0.27);
+  const std::optional<PitchPitchArm> arm = asPitchPitch(r.arm);
+  ASSERT_TRUE(arm);
+  EXPECT_DOUBLE_EQ(arm->shoulder_offset, 0.09);
+  EXPECT_DOUBLE_EQ(arm->link1_length, 0.23);
+  EXPECT_DOUBLE_EQ(arm->link2_length, 0.27);
   EXPECT_EQ(r.body_vertices.size(), 4u);
-  EXPECT_DOUBLE_EQ(r.joint_min(0), 0.40);
-  EXPECT_DOUBLE_EQ(r.joint_max(1), 1.57);
+  EXPECT_DOUBLE_EQ(r.jointMin()(0), 0.40);
+  EXPECT_DOUBLE_EQ(r.jointMax()(1), 1.57);
   EXPECT_DOUBLE_EQ(r.multirotor_mass, 2.58);
 }
 
@@ -71,7 +74,7 @@ TEST(ScenarioIo, MinimalScenarioUsesDefaults) {
   const io::Scenario s = io::loadScenario(writeTemp("minimal.yaml", kMinimal));
   EXPECT_DOUBLE_EQ(s.planner.limits.v_max(0), 1.5);
   EXPECT_EQ(s.planner.envelope, Envelope::kPolyhedron);
-  EXPECT_DOUBLE_EQ(s.robot.link2_length, 0.27);
+  EXPECT_DOUBLE_EQ(s.robot.arm.T_last_tip.translation().x(), 0.27);  // link 2
 }
 
 TEST(ScenarioIo, ErrorsNameFileKeyAndValue) {

@@ -44,8 +44,8 @@ void expectFeasibleByConstruction(const fam::FamilyConfig& fc, const fam::SceneI
       for (const auto& p : hull) ASSERT_TRUE(s.occupancy->inBounds(p));
     }
   EXPECT_LT((st.position - s.witness.front()).norm(), 1e-12);
-  const ArmKinematics arm = armForwardKinematics(fc.robot, st.joints);
-  EXPECT_LT((s.request.goal.position - (s.witness.back() + R * arm.end_effector)).norm(), 1e-9);
+  const ChainPoints arm = armForwardKinematics(fc.robot, st.joints);
+  EXPECT_LT((s.request.goal.position - (s.witness.back() + R * arm.endEffector())).norm(), 1e-9);
   EXPECT_GT(s.route_length_m, 0.5);
 }
 

@@ -93,8 +93,8 @@ TEST(TrajectoryGuard, EveryPlanOfTheShippedScenariosPasses) {
       g.a_max = cfg.limits.a_max;
       g.yaw_rate_max = cfg.limits.yaw_rate_max;
       g.joint_rate_max = cfg.limits.joint_rate_max;
-      g.joint_min = sc.robot.joint_min;
-      g.joint_max = sc.robot.joint_max;
+      g.joint_min = sc.robot.jointMin();
+      g.joint_max = sc.robot.jointMax();
       g.robot = sc.robot;
       const GuardCheck r = TrajectoryGuard(g).checkTrajectory(res.trajectory);
       EXPECT_TRUE(r.ok()) << name << " (" << static_cast<int>(env) << "): " << r.reason;
@@ -215,7 +215,7 @@ TEST(TrajectoryGuard, StartMustMatchTheCommand) {
   CoupledState ref, s;
   ref.position = kP0;
   ref.yaw = 3.1;
-  ref.joints = {0.6, -0.9};
+  ref.joints = jointVector({0.6, -0.9});
   s = ref;
   s.yaw = -3.1;  // across +-pi: 0.083 rad apart
   EXPECT_TRUE(guard.checkStart(s, ref).ok());
@@ -237,7 +237,7 @@ TEST(TrajectoryGuard, StepsBoundedByTheLimitsOverOnePeriod) {
   const double dt = 0.02, f = 1.05;
   CoupledState a, b;
   a.position = kP0;
-  a.joints = {0.6, -0.9};
+  a.joints = jointVector({0.6, -0.9});
   b = a;
   b.position.x() += 1.5 * f * dt * 0.99;  // the fastest allowed motion
   b.velocity.x() = 1.0 * f * dt * 0.99;

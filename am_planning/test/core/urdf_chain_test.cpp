@@ -1,8 +1,10 @@
-// The arm chain from a URDF (issue 22, step 1): the shipped 2-DoF arm read from its URDF has
-// the kinematics of robot_model.h's closed form; the Jacobians are those of the points;
+// The arm chain from a URDF (issue 22, step 1): the shipped 2-DoF arm read from its URDF (and
+// robot.yaml's, built by pitchPitchChain) has the kinematics of the pitch-pitch closed form and
+// is recognised as that form; the Jacobians are those of the points;
 // chains of other lengths read; every refused URDF names the joint or link at fault.
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <random>
 #include <string>
 
@@ -29,7 +31,7 @@ std::string robot(const std::string& body) { return "<robot name=\"test\">" + bo
 /// The shipped arm as am_bringup's robot_urdf.py writes it from config/robot.yaml: a fixed mount
 /// at the shoulder offset below the body, two pitch joints about +y (positive towards body -z),
 /// the end effector fixed at link 2's end; rotor links off the chain.
-std::string shippedArm(const RobotConfig& r) {
+std::string shippedArm(const PitchPitchArm& r) {
   const std::string d0 = std::to_string(-r.shoulder_offset), d1 = std::to_string(r.link1_length),
                     d2 = std::to_string(r.link2_length);
   return robot(link("base_link") + link("rotor_0") + joint("rotor_0_joint", "fixed", "base_link", "rotor_0", "0.345 0 0") +
@@ -56,8 +58,24 @@ std::string threeDofArm() {
 
 }  // namespace
 
+/// The pitch-pitch arm's closed form (REFERENCE.md §2): the joint origins, the end effector and
+/// the approach direction u2, angles from body +x towards body -z.
+struct ClosedForm {
+  Eigen::Vector3d shoulder, elbow, end_effector, approach;
+};
+ClosedForm closedForm(const PitchPitchArm& r, const Eigen::Vector2d& q) {
+  const Eigen::Vector3d u1(std::cos(q(0)), 0.0, -std::sin(q(0)));
+  const Eigen::Vector3d u2(std::cos(q(0) + q(1)), 0.0, -std::sin(q(0) + q(1)));
+  ClosedForm k;
+  k.shoulder = Eigen::Vector3d(0.0, 0.0, -r.shoulder_offset);
+  k.elbow = k.shoulder + r.link1_length * u1;
+  k.end_effector = k.elbow + r.link2_length * u2;
+  k.approach = u2;
+  return k;
+}
+
 TEST(UrdfChain, TheShippedArmHasTheClosedFormKinematics) {
-  const RobotConfig r;
+  const PitchPitchArm r;
   const io::UrdfChainResult res = io::armChainFromUrdf(shippedArm(r), "base_link", "end_effector");
   ASSERT_TRUE(res.ok()) << res.error;
   const ArmChain& chain = res.chain;
@@ -66,17 +84,19 @@ TEST(UrdfChain, TheShippedArmHasTheClosedFormKinematics) {
   EXPECT_DOUBLE_EQ(chain.joints[0].lower, r.joint_min(0));
   EXPECT_DOUBLE_EQ(chain.joints[1].upper, r.joint_max(1));
   EXPECT_DOUBLE_EQ(chain.joints[1].velocity, 0.2);
+  const ArmChain built = pitchPitchChain(r);  // robot.yaml's arm, as the planner builds it
   std::mt19937 rng(3);
   for (int k = 0; k < 50; ++k) {
     Eigen::Vector2d q;
     for (int i = 0; i < 2; ++i) q(i) = std::uniform_real_distribution<double>(r.joint_min(i), r.joint_max(i))(rng);
-    const ArmKinematics closed = armForwardKinematics(r, q);
-    const ChainPoints p = chain.evaluate(q);
-    ASSERT_EQ(p.points.size(), 3u);
-    EXPECT_LT((p.points[0] - closed.shoulder).norm(), 1e-12);
-    EXPECT_LT((p.points[1] - closed.elbow).norm(), 1e-12);
-    EXPECT_LT((p.points[2] - closed.end_effector).norm(), 1e-12);
-    EXPECT_LT((p.approach - closed.approach).norm(), 1e-12);  // the end-effector link's +x
+    const ClosedForm closed = closedForm(r, q);
+    for (const ChainPoints& p : {chain.evaluate(q), built.evaluate(q)}) {
+      ASSERT_EQ(p.points.size(), 3u);
+      EXPECT_LT((p.points[0] - closed.shoulder).norm(), 1e-12);
+      EXPECT_LT((p.points[1] - closed.elbow).norm(), 1e-12);
+      EXPECT_LT((p.points[2] - closed.end_effector).norm(), 1e-12);
+      EXPECT_LT((p.approach - closed.approach).norm(), 1e-12);  // the end-effector link's +x
+    }
   }
 }
 
@@ -156,30 +176,33 @@ TEST(UrdfChain, RefusedUrdfsNameTheJointOrLink) {
   EXPECT_NE(io::armChainFromUrdfFile("/nonexistent/arm.urdf", "base_link", "tool").error.find("cannot read"), std::string::npos);
 }
 
-TEST(UrdfChain, TheShippedArmMapsOntoThePlannersArm) {
-  RobotConfig r;
+// The pitch-pitch form (which has the closed-form end configuration) is recognised in a URDF's
+// chain; any other chain is not, and the reason names what differs.
+TEST(UrdfChain, ThePitchPitchFormIsRecognised) {
+  PitchPitchArm r;
   r.shoulder_offset = 0.11;
   r.link1_length = 0.25;
   r.link2_length = 0.2;
   const io::UrdfChainResult res = io::armChainFromUrdf(shippedArm(r), "base_link", "end_effector");
   ASSERT_TRUE(res.ok()) << res.error;
-  RobotConfig mapped;  // the defaults: 0.09 / 0.23 / 0.27
-  Eigen::Vector2d rate(0.5, 0.1);
-  ASSERT_EQ(io::pitchPitchArmFromChain(res.chain, &mapped, &rate), "");
-  EXPECT_NEAR(mapped.shoulder_offset, 0.11, 1e-12);
-  EXPECT_NEAR(mapped.link1_length, 0.25, 1e-12);
-  EXPECT_NEAR(mapped.link2_length, 0.2, 1e-12);
-  EXPECT_EQ(mapped.joint_min, Eigen::Vector2d(0.4, -1.0));
-  EXPECT_EQ(mapped.joint_max, Eigen::Vector2d(3.14, 1.57));
-  EXPECT_EQ(rate, Eigen::Vector2d(0.2, 0.1));  // min(configured, the URDF's 0.2)
-  // Other arms are refused until the NLP takes N joints, naming what differs.
+  std::string why;
+  const std::optional<PitchPitchArm> mapped = asPitchPitch(res.chain, &why);
+  ASSERT_TRUE(mapped) << why;
+  EXPECT_NEAR(mapped->shoulder_offset, 0.11, 1e-12);
+  EXPECT_NEAR(mapped->link1_length, 0.25, 1e-12);
+  EXPECT_NEAR(mapped->link2_length, 0.2, 1e-12);
+  EXPECT_EQ(mapped->joint_min, Eigen::Vector2d(0.4, -1.0));
+  EXPECT_EQ(mapped->joint_max, Eigen::Vector2d(3.14, 1.57));
   const io::UrdfChainResult three = io::armChainFromUrdf(threeDofArm(), "base_link", "tool");
   ASSERT_TRUE(three.ok()) << three.error;
-  EXPECT_NE(io::pitchPitchArmFromChain(three.chain, &mapped, &rate).find("3 movable joints"), std::string::npos);
+  EXPECT_FALSE(asPitchPitch(three.chain, &why));
+  EXPECT_NE(why.find("3 movable joints"), std::string::npos) << why;
   ArmChain rolled = res.chain;
   rolled.joints[1].axis = Eigen::Vector3d::UnitX();
-  EXPECT_NE(io::pitchPitchArmFromChain(rolled, &mapped, &rate).find("must both turn about +y"), std::string::npos);
+  EXPECT_FALSE(asPitchPitch(rolled, &why));
+  EXPECT_NE(why.find("must both turn about +y"), std::string::npos) << why;
   ArmChain offset = res.chain;
   offset.T_last_tip.translation().y() = 0.02;
-  EXPECT_NE(io::pitchPitchArmFromChain(offset, &mapped, &rate).find("link 'end_effector'"), std::string::npos);
+  EXPECT_FALSE(asPitchPitch(offset, &why));
+  EXPECT_NE(why.find("link 'end_effector'"), std::string::npos) << why;
 }

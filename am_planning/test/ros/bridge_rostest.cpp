@@ -187,13 +187,15 @@ void expectEndEffectorOnTf() {
   ASSERT_NO_THROW(ee = tf_buffer->lookupTransform("map", "end_effector", ros::Time(0), ros::Duration(2.0)));
   std::lock_guard<std::mutex> l(rec->m);
   const Stamped3& o = rec->odom.back();
-  am_planning::RobotConfig robot;  // config/robot.yaml holds the same (REFERENCE.md) values
-  ros::param::get("/simulator/robot/shoulder_offset", robot.shoulder_offset);
-  ros::param::get("/simulator/robot/link1_length", robot.link1_length);
-  ros::param::get("/simulator/robot/link2_length", robot.link2_length);
+  am_planning::PitchPitchArm arm;  // config/robot.yaml holds the same (REFERENCE.md) values
+  ros::param::get("/simulator/robot/shoulder_offset", arm.shoulder_offset);
+  ros::param::get("/simulator/robot/link1_length", arm.link1_length);
+  ros::param::get("/simulator/robot/link2_length", arm.link2_length);
+  am_planning::RobotConfig robot;
+  robot.arm = am_planning::pitchPitchChain(arm);
   const Eigen::Vector2d theta(rec->joints.position[0], rec->joints.position[1]);
   const Eigen::Vector3d expected =
-      Eigen::Vector3d(o.x, o.y, o.z) + o.q * am_planning::armForwardKinematics(robot, theta).end_effector;
+      Eigen::Vector3d(o.x, o.y, o.z) + o.q * am_planning::armForwardKinematics(robot, theta).endEffector();
   EXPECT_NEAR(ee.transform.translation.x, expected.x(), 0.01);
   EXPECT_NEAR(ee.transform.translation.y, expected.y(), 0.01);
   EXPECT_NEAR(ee.transform.translation.z, expected.z(), 0.01);

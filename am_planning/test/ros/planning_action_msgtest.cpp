@@ -47,7 +47,7 @@ TEST(BrakingEePosition, IsTheLevelBodyAtTheBrakingPointWithTheArmAsItIs) {
   s.acceleration = Eigen::Vector3d(0.5, 0.0, 0.2);  // tilt now; at rest the body is level
   const Eigen::Vector3d a_max(1.0, 1.0, 1.0);
   const Eigen::Matrix3d level = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Vector3d arm = level * armForwardKinematics(robot, s.joints).end_effector;
+  const Eigen::Vector3d arm = level * armForwardKinematics(robot, s.joints).endEffector();
   EXPECT_TRUE(brakingEePosition(s, robot, a_max, 1.0).isApprox(s.position + arm, 1e-12));
   s.velocity = Eigen::Vector3d(0.0, 0.6, 0.0);
   EXPECT_TRUE(brakingEePosition(s, robot, a_max, 1.0).isApprox(s.position + Eigen::Vector3d(0, 0.18, 0) + arm, 1e-12));
@@ -62,7 +62,7 @@ TEST(MeasuredEndEffector, IsTheForwardKinematicsRotatedByTheMeasuredAttitude) {
   m.joints = Eigen::Vector2d(M_PI / 2, 0.0);  // arm straight down
   Eigen::Vector3d p, d;
   measuredEndEffector(m, robot, &p, &d);
-  const double down = robot.shoulder_offset + robot.link1_length + robot.link2_length;
+  const double down = 0.09 + 0.23 + 0.27;  // the default arm hanging straight down (d0 + d1 + d2)
   EXPECT_TRUE(p.isApprox(m.position - down * Eigen::Vector3d::UnitZ(), 1e-9));
   EXPECT_TRUE(d.isApprox(-Eigen::Vector3d::UnitZ(), 1e-9));
   m.joints = Eigen::Vector2d(0.0, 0.0);  // arm along body +x = world +y after the yaw

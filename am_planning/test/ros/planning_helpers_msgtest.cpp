@@ -211,8 +211,8 @@ TEST(PlanningVisualization, RobotHullContainsEveryVertex) {
     }
   }
   // The end-effector through the rotation, as armForwardKinematics says.
-  const ArmKinematics k = armForwardKinematics(robot, Eigen::Vector2d(0.6, -0.9));
-  EXPECT_NEAR((pts.back() - (Eigen::Vector3d(1, 2, 1) + R * k.end_effector)).norm(), 0.0, 1e-12);
+  const ChainPoints k = armForwardKinematics(robot, Eigen::Vector2d(0.6, -0.9));
+  EXPECT_NEAR((pts.back() - (Eigen::Vector3d(1, 2, 1) + R * k.endEffector())).norm(), 0.0, 1e-12);
 }
 
 TEST(PlanningVisualization, PlanMarkersShowPathsHullsArmsAndGoal) {

@@ -15,6 +15,8 @@
 #include <tf2_ros/transform_listener.h>
 #include <urdf/model.h>
 
+#include <optional>
+
 #include <string>
 #include <vector>
 
@@ -54,8 +56,8 @@ TEST(Urdf, JointsAndLimitsMatchRobotYaml) {
     EXPECT_NEAR(joint->axis.y, 1.0, 1e-12);
     EXPECT_NEAR(joint->axis.z, 0.0, 1e-12);
     ASSERT_TRUE(joint->limits);
-    EXPECT_DOUBLE_EQ(joint->limits->lower, robot.joint_min(j));
-    EXPECT_DOUBLE_EQ(joint->limits->upper, robot.joint_max(j));
+    EXPECT_DOUBLE_EQ(joint->limits->lower, robot.jointMin()(j));
+    EXPECT_DOUBLE_EQ(joint->limits->upper, robot.jointMax()(j));
     EXPECT_DOUBLE_EQ(joint->limits->velocity, joint_rate_max[j]);
   }
   // Every other joint is fixed: the arm has exactly two degrees of freedom.
@@ -74,17 +76,17 @@ TEST(Urdf, TheChainReaderGivesRobotYamlsArm) {
   ASSERT_TRUE(ros::param::get("/robot_description", xml));
   const am_planning::io::UrdfChainResult chain = am_planning::io::armChainFromUrdf(xml, "base_link", "end_effector");
   ASSERT_TRUE(chain.ok()) << chain.error;
-  am_planning::RobotConfig mapped;
-  mapped.shoulder_offset = mapped.link1_length = mapped.link2_length = 1.0;  // all overwritten
-  Eigen::Vector2d rate(joint_rate_max[0] + 1.0, joint_rate_max[1] + 1.0);  // capped by the URDF's
-  ASSERT_EQ(am_planning::io::pitchPitchArmFromChain(chain.chain, &mapped, &rate), "");
-  EXPECT_NEAR(mapped.shoulder_offset, robot.shoulder_offset, 1e-12);
-  EXPECT_NEAR(mapped.link1_length, robot.link1_length, 1e-12);
-  EXPECT_NEAR(mapped.link2_length, robot.link2_length, 1e-12);
-  EXPECT_EQ(mapped.joint_min, robot.joint_min);
-  EXPECT_EQ(mapped.joint_max, robot.joint_max);
-  EXPECT_DOUBLE_EQ(rate(0), joint_rate_max[0]);
-  EXPECT_DOUBLE_EQ(rate(1), joint_rate_max[1]);
+  std::string why;
+  const std::optional<am_planning::PitchPitchArm> mapped = am_planning::asPitchPitch(chain.chain, &why);
+  const std::optional<am_planning::PitchPitchArm> yaml = am_planning::asPitchPitch(robot.arm);
+  ASSERT_TRUE(mapped) << why;
+  ASSERT_TRUE(yaml);
+  EXPECT_NEAR(mapped->shoulder_offset, yaml->shoulder_offset, 1e-12);
+  EXPECT_NEAR(mapped->link1_length, yaml->link1_length, 1e-12);
+  EXPECT_NEAR(mapped->link2_length, yaml->link2_length, 1e-12);
+  EXPECT_EQ(mapped->joint_min, yaml->joint_min);
+  EXPECT_EQ(mapped->joint_max, yaml->joint_max);
+  for (int j = 0; j < 2; ++j) EXPECT_DOUBLE_EQ(chain.chain.joints[static_cast<size_t>(j)].velocity, joint_rate_max[j]);
 }
 
 TEST(Urdf, RotorAtEveryBodyVertex) {
@@ -123,22 +125,22 @@ bool armTf(ros::Publisher& pub, const Eigen::Vector2d& theta, const std::string&
 TEST(Urdf, TfEqualsPlannerForwardKinematics) {
   ros::NodeHandle nh;
   ros::Publisher pub = nh.advertise<sensor_msgs::JointState>(joint_state_topic, 10);
-  const Eigen::Vector2d lo = robot.joint_min, hi = robot.joint_max;
+  const Eigen::Vector2d lo = robot.jointMin(), hi = robot.jointMax();
   const std::vector<Eigen::Vector2d> angles = {
       {lo(0), lo(1)}, {hi(0), hi(1)}, {lo(0), hi(1)}, {hi(0), lo(1)},
       {M_PI / 2, 0.0}, {0.6, -0.9}, {1.2, 0.7}, {0.5 * (lo(0) + hi(0)), 0.3 * lo(1) + 0.7 * hi(1)}};
   for (const Eigen::Vector2d& theta : angles) {
     SCOPED_TRACE("theta = (" + std::to_string(theta(0)) + ", " + std::to_string(theta(1)) + ")");
-    const am_planning::ArmKinematics k = am_planning::armForwardKinematics(robot, theta);
+    const am_planning::ChainPoints k = am_planning::armForwardKinematics(robot, theta);
     geometry_msgs::TransformStamped ee, elbow;
     ASSERT_TRUE(armTf(pub, theta, "end_effector", &ee)) << "no TF base_link -> end_effector from robot_state_publisher";
     ASSERT_TRUE(armTf(pub, theta, "elbow_link", &elbow));
     const Eigen::Isometry3d T = tf2::transformToEigen(ee);
-    EXPECT_LT((T.translation() - k.end_effector).norm(), kTol)
-        << "TF " << T.translation().transpose() << " vs FK " << k.end_effector.transpose();
+    EXPECT_LT((T.translation() - k.endEffector()).norm(), kTol)
+        << "TF " << T.translation().transpose() << " vs FK " << k.endEffector().transpose();
     EXPECT_LT((T.linear().col(0) - k.approach).norm(), kTol)
         << "end-effector x axis " << T.linear().col(0).transpose() << " vs approach " << k.approach.transpose();
-    EXPECT_LT((tf2::transformToEigen(elbow).translation() - k.elbow).norm(), kTol);
+    EXPECT_LT((tf2::transformToEigen(elbow).translation() - k.points[1]).norm(), kTol);  // joint 2: the elbow
   }
 }
 

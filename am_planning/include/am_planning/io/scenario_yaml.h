@@ -2,9 +2,11 @@
 // Unknown keys are errors; every message names the file, the key and the value.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "am_mapping/map_spec.h"
+#include "am_planning/model/arm_chain.h"
 #include "am_planning/io/robot_config_yaml.h"
 #include "am_planning/planner/planner.h"
 
@@ -26,8 +28,11 @@ struct Scenario {
 /// inflation_radius, local_box_half_size, shrink_distance, ompl_time_limit_s}}.
 /// start: position, yaw, joints (required); velocity, acceleration, yaw_rate, joint_rates.
 /// goal: ee_position (required); at most one of ee_direction, ee_direction_range {min, max}.
-/// Throws ConfigError.
-Scenario loadScenario(const std::string& file);
+/// With `arm` (e.g. a URDF's chain), the robot's arm is that chain; start.joints,
+/// start.joint_rates and limits.joint_rate_max then have one entry per joint of it (the last
+/// is required unless the arm has 2 joints), and each joint rate limit is capped by the
+/// chain's velocity limit. Throws ConfigError.
+Scenario loadScenario(const std::string& file, const std::optional<ArmChain>& arm = std::nullopt);
 
 Envelope parseEnvelope(const std::string& text, const std::string& where, const std::string& key);
 

@@ -9,7 +9,6 @@
 #include <string>
 
 #include "am_planning/model/arm_chain.h"
-#include "am_planning/model/robot_model.h"
 
 namespace am_planning::io {
 
@@ -24,13 +23,5 @@ UrdfChainResult armChainFromUrdf(const std::string& urdf_xml, const std::string&
 
 /// From a URDF file (the tools' --urdf).
 UrdfChainResult armChainFromUrdfFile(const std::string& path, const std::string& base_link, const std::string& tip_link);
-
-/// The planner's 2-joint pitch-pitch arm from a chain (until the NLP takes N joints, issue 22):
-/// joint 1 straight below the base link at the shoulder offset, both joints about +y (positive
-/// towards body -z), joint 2 and the end effector along the previous link's +x, no rotation in
-/// the fixed frames. Sets robot's arm geometry and joint limits (the body hull and masses stay),
-/// and *joint_rate_max to min(its value, the URDF velocity) per joint; empty on success, else
-/// what in the chain differs from that arm.
-std::string pitchPitchArmFromChain(const ArmChain& chain, RobotConfig* robot, Eigen::Vector2d* joint_rate_max);
 
 }  // namespace am_planning::io

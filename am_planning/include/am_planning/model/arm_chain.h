@@ -9,8 +9,11 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "am_planning/model/joint_vector.h"
 
 namespace am_planning {
 
@@ -31,10 +34,12 @@ struct ChainPoints {
   /// The origin of every movable joint in chain order, then the end effector (dof() + 1 points).
   std::vector<Eigen::Vector3d> points;
   /// d points[k] / d q (3 x dof), when asked for; a point does not move with the joints after it.
-  std::vector<Eigen::Matrix3Xd> points_dq;
+  std::vector<PointJointJacobian> points_dq;
   Eigen::Matrix3d R_tip{Eigen::Matrix3d::Identity()};  ///< rotation base link -> end-effector link
   Eigen::Vector3d approach{Eigen::Vector3d::UnitX()};  ///< unit, the end-effector link's approach axis
-  Eigen::Matrix3Xd approach_dq;                        ///< d approach / d q (3 x dof), when asked for
+  PointJointJacobian approach_dq;                      ///< d approach / d q (3 x dof), when asked for
+
+  const Eigen::Vector3d& endEffector() const { return points.back(); }
 };
 
 struct ArmChain {
@@ -48,9 +53,35 @@ struct ArmChain {
 
   int dof() const { return static_cast<int>(joints.size()); }
   /// Forward kinematics at q (rad, dof() entries; throws std::invalid_argument otherwise).
-  ChainPoints evaluate(const Eigen::VectorXd& q, bool with_jacobian = false) const;
+  ChainPoints evaluate(const JointVector& q, bool with_jacobian = false) const;
+  /// The same into *out, reusing its storage (no allocation once it has the chain's size).
+  void evaluate(const JointVector& q, bool with_jacobian, ChainPoints* out) const;
+  JointVector lowerLimits() const;  ///< rad
+  JointVector upperLimits() const;  ///< rad
   /// Empty when every limit is ordered and every axis is a unit vector, else the reason.
   std::string validate() const;
 };
+
+/// The paper's 2-joint pitch-pitch arm: joint 1 `shoulder_offset` straight below the base link,
+/// both joints about +y (angles from body +x, positive towards body -z), joint 2 at
+/// `link1_length` along link 1, the end effector at `link2_length` along link 2, which is the
+/// approach direction. Its end configuration has a closed form (planner_end_config.cpp).
+struct PitchPitchArm {
+  double shoulder_offset{0.09};           ///< d0 (m)
+  double link1_length{0.23};              ///< d1 (m)
+  double link2_length{0.27};              ///< d2 (m)
+  Eigen::Vector2d joint_min{0.40, -1.0};  ///< rad
+  Eigen::Vector2d joint_max{3.14, 1.57};  ///< rad
+  /// Empty when valid, else the reason (names the field and value).
+  std::string validate() const;
+};
+
+/// That arm as a chain base_link -> end_effector with joints joint1, joint2 (no velocity limit:
+/// the planner's joint_rate_max holds).
+ArmChain pitchPitchChain(const PitchPitchArm& arm);
+
+/// The chain's pitch-pitch geometry when it has that form, else nullopt and (optional) *why
+/// says what differs.
+std::optional<PitchPitchArm> asPitchPitch(const ArmChain& chain, std::string* why = nullptr);
 
 }  // namespace am_planning

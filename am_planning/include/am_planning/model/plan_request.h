@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include "am_planning/model/joint_vector.h"
+
 namespace am_planning {
 
 enum class DirectionMode { kNone = 0, kFixed = 1, kRange = 2 };  ///< = am_msgs/EeGoal DIRECTION_*
@@ -15,7 +17,7 @@ struct DynamicLimits {
   Eigen::Vector3d v_max{1.5, 1.5, 1.5};       ///< m/s
   Eigen::Vector3d a_max{1.0, 1.0, 1.0};       ///< m/s^2
   double yaw_rate_max{0.1};                   ///< rad/s
-  Eigen::Vector2d joint_rate_max{0.2, 0.2};   ///< rad/s
+  JointVector joint_rate_max{jointVector({0.2, 0.2})};  ///< rad/s, one per joint
 };
 
 /// The state planning starts from: at rest for a fresh plan, or the current reference
@@ -26,8 +28,8 @@ struct StartState {
   Eigen::Vector3d acceleration{Eigen::Vector3d::Zero()};  ///< m/s^2
   double yaw{0.0};                                        ///< rad
   double yaw_rate{0.0};                                   ///< rad/s
-  Eigen::Vector2d joints{0.6, -0.9};                      ///< rad
-  Eigen::Vector2d joint_rates{Eigen::Vector2d::Zero()};   ///< rad/s
+  JointVector joints{jointVector({0.6, -0.9})};           ///< rad, one per joint
+  JointVector joint_rates{JointVector::Zero(2)};          ///< rad/s
 };
 
 struct EeGoal {

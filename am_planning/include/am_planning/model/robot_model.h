@@ -1,4 +1,4 @@
-// Aerial manipulator model: multirotor + 2-DoF pitch-pitch arm (REFERENCE.md §2).
+// Aerial manipulator model: multirotor + a serial arm of N revolute joints (REFERENCE.md §2; issue 22).
 // ROS-free; Eigen only. Frames: world `map` ENU (z up), body `base_link` FLU.
 #pragma once
 
@@ -7,34 +7,33 @@
 #include <string>
 #include <vector>
 
+#include "am_planning/model/arm_chain.h"
+#include "am_planning/model/joint_vector.h"
+
 namespace am_planning {
 
 constexpr double kGravity = 9.81;  ///< m/s^2
 
-/// Geometry and limits of the robot. Defaults: F550 hexrotor + 2-link arm of the paper.
+/// Geometry and limits of the robot. Defaults: F550 hexrotor + the paper's 2-link arm.
 struct RobotConfig {
-  double shoulder_offset{0.09};  ///< d0 (m): shoulder below the CoM along body -z
-  double link1_length{0.23};     ///< d1 (m)
-  double link2_length{0.27};     ///< d2 (m)
   /// Body-frame points (m) of the multirotor hull, e.g. the rotor tips.
   std::vector<Eigen::Vector3d> body_vertices{{0.345, 0, 0}, {-0.345, 0, 0}, {0, 0.345, 0}, {0, -0.345, 0}};
-  Eigen::Vector2d joint_min{0.40, -1.0};  ///< rad
-  Eigen::Vector2d joint_max{3.14, 1.57};  ///< rad
+  /// The arm: the chain from the body (base link) to the end-effector link, with its joint
+  /// position limits (from a URDF, io/urdf_chain.h, or robot.yaml's pitch-pitch keys).
+  ArmChain arm{pitchPitchChain(PitchPitchArm{})};
   double multirotor_mass{2.58};  ///< kg
   double arm_mass{0.35};         ///< kg
 
+  int dof() const { return arm.dof(); }
+  JointVector jointMin() const { return arm.lowerLimits(); }  ///< rad
+  JointVector jointMax() const { return arm.upperLimits(); }  ///< rad
   /// Empty when valid, else the reason (names the field and value).
   std::string validate() const;
 };
 
-/// Arm points in the body frame (m) and the approach direction (unit).
-struct ArmKinematics {
-  Eigen::Vector3d shoulder, elbow, end_effector;
-  Eigen::Vector3d approach;  ///< u2, direction of link 2
-};
-
-/// Forward kinematics in the body frame: angles from body +x, positive towards body -z.
-ArmKinematics armForwardKinematics(const RobotConfig& robot, const Eigen::Vector2d& theta);
+/// Forward kinematics of the arm in the body frame at joints q (rad, robot.dof() entries): every
+/// joint origin, then the end effector, and the approach direction (ArmChain::evaluate).
+inline ChainPoints armForwardKinematics(const RobotConfig& robot, const JointVector& q) { return robot.arm.evaluate(q); }
 
 /// Attitude R_W_B from differential flatness: thrust axis along (acc + g e3), heading yaw.
 Eigen::Matrix3d attitudeFromFlatOutputs(const Eigen::Vector3d& acc_W, double yaw);
@@ -48,11 +47,12 @@ struct AttitudeJacobian {
 };
 AttitudeJacobian attitudeWithJacobian(const Eigen::Vector3d& acc_W, double yaw);
 
-/// Body-frame vertices of the dynamic robot polyhedron: body vertices, shoulder, elbow, end-effector.
-std::vector<Eigen::Vector3d> robotHullVerticesBody(const RobotConfig& robot, const Eigen::Vector2d& theta);
+/// Body-frame vertices of the dynamic robot polyhedron: body vertices, then every joint origin
+/// of the arm and its end effector (ArmChain::evaluate's points).
+std::vector<Eigen::Vector3d> robotHullVerticesBody(const RobotConfig& robot, const JointVector& theta);
 
-/// The same vertices (same order) with d vertex / d theta (3 x 2 each; zero for body points).
-std::vector<Eigen::Vector3d> robotHullVerticesBody(const RobotConfig& robot, const Eigen::Vector2d& theta,
-                                                   std::vector<Eigen::Matrix<double, 3, 2>>* d_dtheta);
+/// The same vertices (same order) with d vertex / d theta (3 x dof each; zero for body points).
+std::vector<Eigen::Vector3d> robotHullVerticesBody(const RobotConfig& robot, const JointVector& theta,
+                                                   std::vector<PointJointJacobian>* d_dtheta);
 
 }  // namespace am_planning

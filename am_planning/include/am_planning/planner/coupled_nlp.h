@@ -1,7 +1,8 @@
 // The reduced NLP of the coupled planner (paper eq. 20 with the equalities eliminated).
 //
 // Decision vector z = [T (n) | position waypoints (n-1)x3 | yaw waypoints (n-1) |
-//                      joint waypoints (n-1)x2 | final-configuration parameters p].
+//                      joint waypoints (n-1)xN | final-configuration parameters p], N = the arm's
+//                      joints.
 // For a given z the flat outputs are MINCO splines: position minimum-jerk quintic (C^4 at the
 // waypoints), yaw and joints minimum-acceleration cubic (C^2), starting exactly at the start
 // state and ending at rest. The end configuration [yaw_T, theta_T] = offset + J p is affine in
@@ -29,13 +30,13 @@
 
 namespace am_planning {
 
-/// [yaw_T, theta1_T, theta2_T] = offset + J p, with box bounds on p.
+/// [yaw_T, theta1_T .. thetaN_T] = offset + J p, with box bounds on p.
 struct FinalConfigMap {
-  Eigen::Vector3d offset{Eigen::Vector3d::Zero()};
-  Eigen::MatrixXd J;  ///< 3 x np
+  Eigen::VectorXd offset;  ///< 1 + N (rad); empty: zero (a window that ends in a given state)
+  Eigen::MatrixXd J;       ///< (1 + N) x np
   Eigen::VectorXd p_lower, p_upper;
   int numParams() const { return static_cast<int>(J.cols()); }
-  Eigen::Vector3d config(const Eigen::VectorXd& p) const { return offset + J * p; }
+  Eigen::VectorXd config(const Eigen::VectorXd& p) const { return offset + J * p; }
 };
 
 /// Kinds of sampled rows; values are "<= 0 is feasible".
@@ -97,8 +98,9 @@ class CoupledNlp {
   int idxT(int i) const { return i; }
   int idxPos(int j, int d) const { return n_ + 3 * j + d; }
   int idxYaw(int j) const { return n_ + 3 * (n_ - 1) + j; }
-  int idxJoint(int j, int d) const { return n_ + 4 * (n_ - 1) + 2 * j + d; }
-  int idxParam(int m) const { return n_ + 6 * (n_ - 1) + m; }
+  int idxJoint(int j, int d) const { return n_ + 4 * (n_ - 1) + nj_ * j + d; }
+  int idxParam(int m) const { return n_ + (4 + nj_) * (n_ - 1) + m; }
+  int numJoints() const { return nj_; }
 
   /// Builds the splines for z (cached: repeated calls with the same z are free).
   void update(const Eigen::VectorXd& z, bool with_gradient);
@@ -108,8 +110,9 @@ class CoupledNlp {
               double* c_theta = nullptr);
 
   /// Limit rows at every sample, after the hull/sphere rows: 6 velocity, 6 acceleration,
-  /// 2 yaw rate, 4 joint rate, 4 joint limit (pairs: +value, -value).
-  static constexpr int kLimitRows = 22;
+  /// 2 yaw rate, 2N joint rate, 2N joint limit (pairs: +value, -value).
+  int limitRows() const { return 2 * (7 + 2 * nj_); }
+  static constexpr int kMaxLimitRows = 2 * (7 + 2 * kMaxJoints);
   /// Number of rows evaluated at one sample (hull or sphere rows first, then limits).
   int rowsPerSample(int segment) const;
   RowKind rowKind(int segment, int local_row) const;
@@ -148,7 +151,8 @@ class CoupledNlp {
   void rowGradients(const SampleState& s, const std::vector<int>* rows, Eigen::MatrixXd* jac);
 
   NlpSetup setup_;
-  int n_, np_, nz_;
+  int n_, nj_, np_, nz_;
+  JointVector joint_min_, joint_max_;  ///< rad, the arm's position limits
   int s_pos_, s_yaw_, s_joint_;
   MincoSpline pos_, yaw_, joint_;
   // sampleRows' work buffers (kept to avoid allocations per sample and evaluation).

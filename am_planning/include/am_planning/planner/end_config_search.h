@@ -16,7 +16,11 @@
 namespace am_planning {
 
 struct EndConfigSearchConfig {
-  int restarts{24};             ///< seeded starts (the first: mid-limits at the yaw hint)
+  int restarts{24};             ///< seeded starts (the first: the joint reference at the yaw hint)
+  /// rad, the comfortable configuration the joints are drawn to (one entry per joint, each
+  /// within its limits); empty: the middle of every joint's limits. The planner also tries the
+  /// start joints, so that a pose like the one the robot flies with is found where it fits.
+  Eigen::VectorXd joint_reference;
   unsigned seed{1};             ///< of the restarts after the first
   double direction_tol{1e-7};   ///< fixed: |a - a_ed| accepted; range: excess over a bound accepted
   double yaw_weight{0.1};       ///< 1/rad^2, of (yaw - hint)^2 against the joints' comfort term

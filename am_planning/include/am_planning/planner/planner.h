@@ -154,7 +154,7 @@ struct PlanResult {
 /// its height (hull at `joints`, level), plus the safety margin, and never below one map voxel
 /// (`resolution`); a clearance under that could only yield corridors the hull does not fit.
 /// A positive config.min_search_clearance replaces that tightest value.
-std::vector<double> searchClearances(const RobotConfig& robot, const PlannerConfig& config, const Eigen::Vector2d& joints,
+std::vector<double> searchClearances(const RobotConfig& robot, const PlannerConfig& config, const JointVector& joints,
                                      double resolution);
 
 /// Corridor builders, one per search clearance, made on first use and then kept: each caches

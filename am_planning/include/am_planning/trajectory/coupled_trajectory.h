@@ -18,14 +18,14 @@ struct CoupledState {
   Eigen::Vector3d jerk{Eigen::Vector3d::Zero()};          ///< m/s^3
   double yaw{0.0};       ///< rad
   double yaw_rate{0.0};  ///< rad/s
-  Eigen::Vector2d joints{Eigen::Vector2d::Zero()};       ///< rad
-  Eigen::Vector2d joint_rates{Eigen::Vector2d::Zero()};  ///< rad/s
+  JointVector joints;       ///< rad, one per joint of the arm
+  JointVector joint_rates;  ///< rad/s
   Eigen::Matrix3d R_W_B{Eigen::Matrix3d::Identity()};   ///< attitude from flatness
   Eigen::Vector3d ee_position{Eigen::Vector3d::Zero()};  ///< m, x_e
   Eigen::Vector3d ee_direction{Eigen::Vector3d::UnitX()};  ///< unit approach direction a_e
 };
 
-/// Position (3-D), yaw (1-D) and joint (2-D) polynomials over the same segment durations.
+/// Position (3-D), yaw (1-D) and joint (N-D) polynomials over the same segment durations.
 struct CoupledTrajectory {
   PiecewisePolynomial position;
   PiecewisePolynomial yaw;

@@ -32,7 +32,8 @@ struct PolynomialView {
 struct SegmentPolynomials {
   PolynomialView position[3];
   PolynomialView yaw;
-  PolynomialView joints[2];
+  PolynomialView joints[kMaxJoints];
+  int num_joints{0};  ///< the arm's dof(): joints[0 .. num_joints - 1] are set
 };
 
 /// Everything bounded over the instants within `half_width` (s) of one instant.
@@ -43,8 +44,8 @@ struct MotionBound {
   Eigen::Vector3d speed_max{Eigen::Vector3d::Zero()};  ///< m/s, largest |v| per axis
   Eigen::Vector3d accel_max{Eigen::Vector3d::Zero()};  ///< m/s^2, largest |a| per axis
   double yaw_rate_max{0.0};                            ///< rad/s
-  Eigen::Vector2d joint_rate_max{Eigen::Vector2d::Zero()};  ///< rad/s
-  Eigen::Vector2d joint_low{Eigen::Vector2d::Zero()}, joint_high{Eigen::Vector2d::Zero()};  ///< rad
+  JointVector joint_rate_max;         ///< rad/s
+  JointVector joint_low, joint_high;  ///< rad
   /// m/s, fastest any point of the robot hull (body vertices, joints, end effector) moves in
   /// the world: |x'| + |R'| r_hull + reach * sum |theta_i'|, with |R'| from the flatness map
   /// (thrust axis z = n / |n|, n = a + g e3: |z'| <= |jerk| / |n|; y = w / |w|,
@@ -56,7 +57,8 @@ struct MotionBound {
 };
 
 /// Largest distance (m) of a hull point from the CoM and the arm's reach (m) from its first
-/// joint, whatever the attitude and joints.
+/// joint, whatever the attitude and joints: bounds from the chain's link lengths (the sum of
+/// its origin offsets, by the triangle inequality).
 double hullRadius(const RobotConfig& robot);
 double armReach(const RobotConfig& robot);
 

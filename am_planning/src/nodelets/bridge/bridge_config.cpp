@@ -64,8 +64,8 @@ BridgeConfig loadBridgeConfig(const ros::NodeHandle& nh, const std::string& owne
   p.optional("max_segments", g.max_segments);
   p.optional("max_degree", g.max_degree);
   loadRobotConfig(p, g.robot);
-  g.joint_min = g.robot.joint_min;
-  g.joint_max = g.robot.joint_max;
+  g.joint_min = g.robot.jointMin();
+  g.joint_max = g.robot.jointMax();
   const std::string why = c.sampler.validate();
   if (!why.empty()) p.reject(nh.resolveName("") + " sampler: " + why);
   p.finish();

@@ -63,14 +63,14 @@ Eigen::Vector3d brakingEePosition(const StartState& start, const RobotConfig& ro
                                   double factor) {
   const Eigen::Vector3d body = start.position + factor * brakingOffset(start.velocity, start.acceleration, a_max);
   const Eigen::Matrix3d level = Eigen::AngleAxisd(start.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return body + level * armForwardKinematics(robot, start.joints).end_effector;
+  return body + level * armForwardKinematics(robot, start.joints).endEffector();
 }
 
 void measuredEndEffector(const MeasuredState& s, const RobotConfig& robot, Eigen::Vector3d* position,
                          Eigen::Vector3d* direction) {
-  const ArmKinematics arm = armForwardKinematics(robot, s.joints);
+  const ChainPoints arm = armForwardKinematics(robot, s.joints);
   const Eigen::Matrix3d R = s.orientation.normalized().toRotationMatrix();
-  *position = s.position + R * arm.end_effector;
+  *position = s.position + R * arm.endEffector();
   *direction = (R * arm.approach).normalized();
 }
 

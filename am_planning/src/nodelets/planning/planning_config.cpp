@@ -52,7 +52,9 @@ void loadPlanner(ParamLoader& p, const ros::NodeHandle& nh, PlannerConfig& c) {
   p.fixedVector<3>("limits/v_max", c.limits.v_max, true);
   p.fixedVector<3>("limits/a_max", c.limits.a_max, true);
   p.required("limits/yaw_rate_max", c.limits.yaw_rate_max);
-  p.fixedVector<2>("limits/joint_rate_max", c.limits.joint_rate_max, true);
+  Eigen::Vector2d joint_rate_max;  // the stack's robot is the pitch-pitch arm (robot_params.cpp)
+  p.fixedVector<2>("limits/joint_rate_max", joint_rate_max, true);
+  c.limits.joint_rate_max = joint_rate_max;
   p.required("weights/jerk", c.weights.jerk);
   p.required("weights/yaw_rate", c.weights.yaw_rate);
   p.required("weights/joint_rate", c.weights.joint_rate);

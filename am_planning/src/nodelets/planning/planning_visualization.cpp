@@ -60,16 +60,16 @@ void addHull(MarkerArray& out, const std::vector<Eigen::Vector3d>& pts, int id, 
   if (!edges.points.empty()) out.markers.push_back(edges);
 }
 
-/// Arm (CoM - shoulder - elbow - end-effector) and the body arms to the body vertices.
+/// Arm (CoM - every joint - end-effector) and the body arms to the body vertices.
 void addArm(MarkerArray& out, const std::string& ns, const RobotConfig& robot, const Eigen::Vector3d& x,
-            const Eigen::Matrix3d& R, const Eigen::Vector2d& joints, const Rgba& c, double width,
+            const Eigen::Matrix3d& R, const JointVector& joints, const Rgba& c, double width,
             const std::string& frame_id, const ros::Time& stamp) {
-  const ArmKinematics k = armForwardKinematics(robot, joints);
+  const ChainPoints k = armForwardKinematics(robot, joints);
   Marker arm = base(ns, 0, Marker::LINE_STRIP, frame_id, stamp);
   arm.scale.x = width;
   arm.color = colour(c);
-  for (const Eigen::Vector3d& p : {Eigen::Vector3d::Zero().eval(), k.shoulder, k.elbow, k.end_effector})
-    arm.points.push_back(pointToMsg(x + R * p));
+  arm.points.push_back(pointToMsg(x));
+  for (const Eigen::Vector3d& p : k.points) arm.points.push_back(pointToMsg(x + R * p));
   Marker body = base(ns, 1, Marker::LINE_LIST, frame_id, stamp);
   body.scale.x = width;
   body.color = colour(c);
@@ -80,7 +80,7 @@ void addArm(MarkerArray& out, const std::string& ns, const RobotConfig& robot, c
   Marker joints_m = base(ns, 2, Marker::SPHERE_LIST, frame_id, stamp);
   joints_m.scale.x = joints_m.scale.y = joints_m.scale.z = 2.0 * width;
   joints_m.color = colour(c);
-  for (const Eigen::Vector3d& p : {k.shoulder, k.elbow, k.end_effector}) joints_m.points.push_back(pointToMsg(x + R * p));
+  for (const Eigen::Vector3d& p : k.points) joints_m.points.push_back(pointToMsg(x + R * p));
   out.markers.push_back(arm);
   out.markers.push_back(body);
   out.markers.push_back(joints_m);
@@ -170,7 +170,7 @@ std::vector<HullFace> convexHullFaces(const std::vector<Eigen::Vector3d>& input)
 }
 
 std::vector<Eigen::Vector3d> robotHullWorld(const RobotConfig& robot, const Eigen::Vector3d& position,
-                                            const Eigen::Matrix3d& R_W_B, const Eigen::Vector2d& joints) {
+                                            const Eigen::Matrix3d& R_W_B, const JointVector& joints) {
   std::vector<Eigen::Vector3d> v = robotHullVerticesBody(robot, joints);
   for (Eigen::Vector3d& p : v) p = position + R_W_B * p;
   return v;
@@ -233,7 +233,7 @@ MarkerArray goalOnlyMarkers(const EeGoal& goal, const VisualizationConfig& viz, 
 }
 
 MarkerArray robotMarkers(const RobotConfig& robot, const Eigen::Vector3d& position, const Eigen::Matrix3d& R_W_B,
-                         const Eigen::Vector2d& joints, const VisualizationConfig& viz, const std::string& frame_id,
+                         const JointVector& joints, const VisualizationConfig& viz, const std::string& frame_id,
                          const ros::Time& stamp) {
   MarkerArray out;
   addArm(out, "robot", robot, position, R_W_B, joints, viz.robot_color, 1.5 * viz.line_width, frame_id, stamp);

@@ -29,7 +29,7 @@ std::vector<HullFace> convexHullFaces(const std::vector<Eigen::Vector3d>& points
 
 /// World-frame vertices of the robot polyhedron for a body pose and arm angles.
 std::vector<Eigen::Vector3d> robotHullWorld(const RobotConfig& robot, const Eigen::Vector3d& position,
-                                            const Eigen::Matrix3d& R_W_B, const Eigen::Vector2d& joints);
+                                            const Eigen::Matrix3d& R_W_B, const JointVector& joints);
 
 /// Everything that shows one plan. Starts with a DELETEALL so stale markers disappear.
 visualization_msgs::MarkerArray planMarkers(const CoupledTrajectory& trajectory, const RobotConfig& robot,
@@ -48,7 +48,7 @@ visualization_msgs::MarkerArray goalOnlyMarkers(const EeGoal& goal, const Visual
 
 /// The robot at its measured pose: body arms to the hull vertices, arm links, end-effector.
 visualization_msgs::MarkerArray robotMarkers(const RobotConfig& robot, const Eigen::Vector3d& position,
-                                             const Eigen::Matrix3d& R_W_B, const Eigen::Vector2d& joints,
+                                             const Eigen::Matrix3d& R_W_B, const JointVector& joints,
                                              const VisualizationConfig& viz, const std::string& frame_id,
                                              const ros::Time& stamp);
 

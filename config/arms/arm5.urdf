@@ -1,0 +1,85 @@
+<?xml version="1.0"?>
+<!-- A 5-DoF arm (yaw, pitch, pitch, roll, pitch) on the F550 hexrotor (issue 22): links
+     0.05-0.25 m.
+     Frames FLU; the arm hangs below base_link (the multirotor body). The end effector's +x is the
+     approach direction. Rotor links are off the chain (ignored by the planner's reader); the
+     velocity limits are placeholders: the planner caps them by limits.joint_rate_max. -->
+<robot name="arm5">
+  <link name="base_link"/>
+  <link name="rotor_0"/>
+  <joint name="rotor_0_joint" type="fixed">
+    <parent link="base_link"/>
+    <child link="rotor_0"/>
+    <origin xyz="0.345 0 0" rpy="0 0 0"/>
+  </joint>
+  <link name="rotor_1"/>
+  <joint name="rotor_1_joint" type="fixed">
+    <parent link="base_link"/>
+    <child link="rotor_1"/>
+    <origin xyz="-0.345 0 0" rpy="0 0 0"/>
+  </joint>
+  <link name="rotor_2"/>
+  <joint name="rotor_2_joint" type="fixed">
+    <parent link="base_link"/>
+    <child link="rotor_2"/>
+    <origin xyz="0 0.345 0" rpy="0 0 0"/>
+  </joint>
+  <link name="rotor_3"/>
+  <joint name="rotor_3_joint" type="fixed">
+    <parent link="base_link"/>
+    <child link="rotor_3"/>
+    <origin xyz="0 -0.345 0" rpy="0 0 0"/>
+  </joint>
+  <link name="arm_mount"/>
+  <joint name="arm_mount_joint" type="fixed">
+    <parent link="base_link"/>
+    <child link="arm_mount"/>
+    <origin xyz="0 0 -0.09" rpy="0 0 0"/>
+  </joint>
+  <link name="yaw_link"/>
+  <joint name="yaw" type="revolute">
+    <parent link="arm_mount"/>
+    <child link="yaw_link"/>
+    <origin xyz="0.05 0 0" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-2.5" upper="2.5" velocity="10000" effort="10"/>
+  </joint>
+  <link name="joint1_link"/>
+  <joint name="joint1" type="revolute">
+    <parent link="yaw_link"/>
+    <child link="joint1_link"/>
+    <origin xyz="0 0 -0.05" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-0.5" upper="2.5" velocity="10000" effort="10"/>
+  </joint>
+  <link name="joint2_link"/>
+  <joint name="joint2" type="revolute">
+    <parent link="joint1_link"/>
+    <child link="joint2_link"/>
+    <origin xyz="0.25 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-2.0" upper="2.0" velocity="10000" effort="10"/>
+  </joint>
+  <link name="wrist_roll_link"/>
+  <joint name="wrist_roll" type="revolute">
+    <parent link="joint2_link"/>
+    <child link="wrist_roll_link"/>
+    <origin xyz="0.18 0 0" rpy="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="-2.5" upper="2.5" velocity="10000" effort="10"/>
+  </joint>
+  <link name="wrist_pitch_link"/>
+  <joint name="wrist_pitch" type="revolute">
+    <parent link="wrist_roll_link"/>
+    <child link="wrist_pitch_link"/>
+    <origin xyz="0.05 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-1.8" upper="1.8" velocity="10000" effort="10"/>
+  </joint>
+  <link name="end_effector"/>
+  <joint name="end_effector_joint" type="fixed">
+    <parent link="wrist_pitch_link"/>
+    <child link="end_effector"/>
+    <origin xyz="0.08 0 0" rpy="0 0 0"/>
+  </joint>
+</robot>

@@ -1,0 +1,69 @@
+<?xml version="1.0"?>
+<!-- A 3-DoF planar arm (three pitch joints about body +y) on the F550 hexrotor (issue 22):
+     links 0.20, 0.15 and 0.12 m.
+     Frames FLU; the arm hangs below base_link (the multirotor body). The end effector's +x is the
+     approach direction. Rotor links are off the chain (ignored by the planner's reader); the
+     velocity limits are placeholders: the planner caps them by limits.joint_rate_max. -->
+<robot name="planar3">
+  <link name="base_link"/>
+  <link name="rotor_0"/>
+  <joint name="rotor_0_joint" type="fixed">
+    <parent link="base_link"/>
+    <child link="rotor_0"/>
+    <origin xyz="0.345 0 0" rpy="0 0 0"/>
+  </joint>
+  <link name="rotor_1"/>
+  <joint name="rotor_1_joint" type="fixed">
+    <parent link="base_link"/>
+    <child link="rotor_1"/>
+    <origin xyz="-0.345 0 0" rpy="0 0 0"/>
+  </joint>
+  <link name="rotor_2"/>
+  <joint name="rotor_2_joint" type="fixed">
+    <parent link="base_link"/>
+    <child link="rotor_2"/>
+    <origin xyz="0 0.345 0" rpy="0 0 0"/>
+  </joint>
+  <link name="rotor_3"/>
+  <joint name="rotor_3_joint" type="fixed">
+    <parent link="base_link"/>
+    <child link="rotor_3"/>
+    <origin xyz="0 -0.345 0" rpy="0 0 0"/>
+  </joint>
+  <link name="arm_mount"/>
+  <joint name="arm_mount_joint" type="fixed">
+    <parent link="base_link"/>
+    <child link="arm_mount"/>
+    <origin xyz="0 0 -0.09" rpy="0 0 0"/>
+  </joint>
+  <link name="joint1_link"/>
+  <joint name="joint1" type="revolute">
+    <parent link="arm_mount"/>
+    <child link="joint1_link"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="0.2" upper="3.0" velocity="10000" effort="10"/>
+  </joint>
+  <link name="joint2_link"/>
+  <joint name="joint2" type="revolute">
+    <parent link="joint1_link"/>
+    <child link="joint2_link"/>
+    <origin xyz="0.20 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-1.5" upper="1.5" velocity="10000" effort="10"/>
+  </joint>
+  <link name="joint3_link"/>
+  <joint name="joint3" type="revolute">
+    <parent link="joint2_link"/>
+    <child link="joint3_link"/>
+    <origin xyz="0.15 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-1.5" upper="1.5" velocity="10000" effort="10"/>
+  </joint>
+  <link name="end_effector"/>
+  <joint name="end_effector_joint" type="fixed">
+    <parent link="joint3_link"/>
+    <child link="end_effector"/>
+    <origin xyz="0.12 0 0" rpy="0 0 0"/>
+  </joint>
+</robot>

@@ -1,0 +1,19 @@
+# The s2a scene for the 5-DoF arm of config/arms/arm5.urdf (issue 22):
+#   am_plan --scenario config/scenarios/arms/s2a_arm5.yaml --urdf config/arms/arm5.urdf
+# Scenario 2-A (paper Table II): four boxes; end-effector position and fixed direction (20d).
+name: s2a_arm5
+robot: ../../robot.yaml  # body and masses; the arm from --urdf ../../arms/arm5.urdf
+map:
+  bounds: {min: [-2.5, -3.5, -0.5], max: [2.5, 3.5, 3.0]}
+  resolution: 0.1
+  boxes:
+    - {min: [1.0, 1.0, -0.6], max: [2.2, 1.6, 1.2], yaw: 0.3}
+    - {min: [0.4, -1.6, -0.6], max: [1.6, -1.0, 1.2]}
+    - {min: [-2.2, -0.8, -0.6], max: [-1.6, 0.4, 1.2]}
+    - {min: [-0.3, -0.3, -0.6], max: [0.3, 0.3, 0.6]}
+start: {position: [1.2, 2.4, 0.6], yaw: -1.57, joints: [0.0, 0.6, -0.9, 0.0, 0.0]}
+goal:
+  ee_position: [-1.6, -2.0, 1.1]
+  ee_direction: [0.0, -1.0, 0.0]
+limits: {v_max: [1.5, 1.5, 1.5], a_max: [1.0, 1.0, 1.0], yaw_rate_max: 0.1, joint_rate_max: [0.2, 0.2, 0.2, 0.2, 0.2]}
+weights: [10, 10, 10, 1]
