@@ -22,17 +22,27 @@ void ArmChain::evaluate(const JointVector& q, bool with_jacobian, ChainPoints* o
   }
   out->points.resize(static_cast<size_t>(n) + 1);
   Eigen::Vector3d joint_axis_B[kMaxJoints];  // rotation axes in the base frame
-  Eigen::Isometry3d T_B_frame = Eigen::Isometry3d::Identity();
+  // The frame as rotation and origin (3x3 and 3-vector products: this runs at every sample of
+  // every NLP evaluation, where 4x4 transforms would cost twice as much).
+  Eigen::Matrix3d R_B_frame = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_B_frame = Eigen::Vector3d::Zero();
   for (int i = 0; i < n; ++i) {
     const ChainJoint& j = joints[static_cast<size_t>(i)];
-    T_B_frame = T_B_frame * j.T_prev_joint;
-    out->points[static_cast<size_t>(i)] = T_B_frame.translation();
-    joint_axis_B[i] = T_B_frame.linear() * j.axis;
-    T_B_frame = T_B_frame * Eigen::AngleAxisd(q(i), j.axis);
+    p_B_frame += R_B_frame * j.T_prev_joint.translation();
+    R_B_frame = R_B_frame * j.T_prev_joint.linear();
+    out->points[static_cast<size_t>(i)] = p_B_frame;
+    joint_axis_B[i] = R_B_frame * j.axis;
+    // Rodrigues: R(axis, q) = c I + s [axis]x + (1 - c) axis axis^T.
+    const double c = std::cos(q(i)), s = std::sin(q(i));
+    Eigen::Matrix3d K;
+    K << 0.0, -j.axis.z(), j.axis.y(), j.axis.z(), 0.0, -j.axis.x(), -j.axis.y(), j.axis.x(), 0.0;
+    const Eigen::Matrix3d R_joint = c * Eigen::Matrix3d::Identity() + s * K + (1.0 - c) * j.axis * j.axis.transpose();
+    R_B_frame = R_B_frame * R_joint;
   }
-  T_B_frame = T_B_frame * T_last_tip;
-  out->points.back() = T_B_frame.translation();
-  out->R_tip = T_B_frame.linear();
+  p_B_frame += R_B_frame * T_last_tip.translation();
+  R_B_frame = R_B_frame * T_last_tip.linear();
+  out->points.back() = p_B_frame;
+  out->R_tip = R_B_frame;
   out->approach = out->R_tip * approach_axis;
   if (!with_jacobian) return;
   // A revolute joint i moves every point after it on a circle about its axis through its origin:

@@ -14,7 +14,8 @@ CoupledState CoupledTrajectory::sample(const RobotConfig& robot, double t) const
   s.joints = joints.evaluate(t, 0);
   s.joint_rates = joints.evaluate(t, 1);
   s.R_W_B = attitudeFromFlatOutputs(s.acceleration, s.yaw);
-  const ChainPoints arm = armForwardKinematics(robot, s.joints);
+  thread_local ChainPoints arm;  // reused: the audit samples every millisecond
+  robot.arm.evaluate(s.joints, false, &arm);
   s.ee_position = s.position + s.R_W_B * arm.endEffector();
   s.ee_direction = s.R_W_B * arm.approach;
   return s;
