@@ -101,7 +101,7 @@ class BadInputTest(unittest.TestCase):
         rospy.Subscriber("/planning/result", PlanResult, keep(results), queue_size=100)
         rospy.Subscriber("/bridge/status", String, keep(statuses), queue_size=100)
         rospy.Subscriber("/rosout", Log, keep(logs), queue_size=1000)
-        robot = sg.Robot(rospy.get_param("/planning/robot"))
+        robot = sg.ros_robot("/planning/robot")
         watcher = sg.RobotWatcher(robot, rospy.get_param("/planning/joint_names"),
                                   "/mavros/local_position/odom", "/dynamixel_workbench/joint_states")
         goal_pub = rospy.Publisher("/planning/ee_goal", PoseStamped, queue_size=20)

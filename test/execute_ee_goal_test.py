@@ -55,7 +55,7 @@ class ExecuteEeGoalTest(unittest.TestCase):
         cls.feedback = []
         rospy.Subscriber(ACTION + "/feedback", ExecuteEeGoalActionFeedback, cls._feedback, queue_size=100)
         cls.scenario = sg.load_scenario(rospy.get_param("~scenario"))
-        cls.robot = sg.Robot(rospy.get_param("/planning/robot"))
+        cls.robot = sg.ros_robot("/planning/robot")
         cls.a_max = rospy.get_param("/planning/limits/a_max")
         cls.lead = rospy.get_param("/planning/replan_lead_time")
         cls.period = 1.0 / rospy.get_param("/planning/action/feedback_rate")

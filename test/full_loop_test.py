@@ -29,7 +29,10 @@ class FullLoopTest(unittest.TestCase):
         sc = sg.load_scenario(scenario)
         boxes = sg.scenario_boxes(sc)
         self.assertTrue(boxes, f"{scenario} has no obstacle boxes: the collision check would be vacuous")
-        robot = sg.Robot(rospy.get_param("/planning/robot"))
+        robot = sg.ros_robot("/planning/robot")
+        joints = rospy.get_param("~joints", 2)  # the arm's, as robot_description has it
+        self.assertEqual(robot.dof, joints, "robot_description has another arm than the test expects")
+        self.assertEqual(len(rospy.get_param("/planning/joint_names")), joints)
         watcher = sg.RobotWatcher(robot, rospy.get_param("/planning/joint_names"),
                                   rospy.get_param("/planning/odom_topic"),
                                   rospy.get_param("/planning/joint_state_topic"), boxes)

@@ -37,7 +37,7 @@ class PlanningNodeletTest(unittest.TestCase):
         cls.pose_pub = rospy.Publisher("/planning/ee_goal", PoseStamped, queue_size=5)
         cls.feedback_pub = rospy.Publisher("/goal_marker/feedback", InteractiveMarkerFeedback, queue_size=5)
         cls.scenario = sg.load_scenario(rospy.get_param("~scenario"))
-        robot = sg.Robot(rospy.get_param("/planning/robot"))
+        robot = sg.ros_robot("/planning/robot")
         cls.watcher = sg.RobotWatcher(robot, rospy.get_param("/planning/joint_names"),
                                       rospy.get_param("/planning/odom_topic"),
                                       rospy.get_param("/planning/joint_state_topic"))

@@ -106,8 +106,9 @@ class PlanningParamsTest(unittest.TestCase):
                             ["envelope is 'cube'", "limits/v_max must be a list of 3", "corridor_color"])
 
     def test_missing_and_invalid_robot_keys_are_named(self):
-        self.expect_refused({"robot/link2_length": -0.2, "joint_names": ["joint1"]}, ("robot/link1_length",),
-                            ["robot/link1_length is required", "link2_length", "joint_names"])
+        # The arm is robot_description's chain from robot/base_link to robot/tip_link (issue 22).
+        self.expect_refused({"robot/tip_link": "gripper", "joint_names": ["joint1"]}, ("robot/multirotor_mass",),
+                            ["robot/multirotor_mass is required", "no link 'gripper'", "joint_names"])
 
     def test_invalid_planner_limits_are_named(self):
         self.expect_refused({"limits/a_max": [1.0, 0.0, 1.0], "replan_lead_time": 0.0}, ("weights/time",),

@@ -29,7 +29,7 @@ class StackClient:
         self.statuses, self.setpoints = [], []
         rospy.Subscriber("/bridge/status", String, self._on_status, queue_size=100)
         rospy.Subscriber("/mavros/setpoint_raw/local", rospy.AnyMsg, self._on_setpoint, queue_size=1000)
-        self.robot = sg.Robot(rospy.get_param("/planning/robot"))
+        self.robot = sg.ros_robot("/planning/robot")
         self.watcher = sg.RobotWatcher(self.robot, rospy.get_param("/planning/joint_names"),
                                        "/mavros/local_position/odom", "/dynamixel_workbench/joint_states", boxes)
 

@@ -4,6 +4,9 @@
          roslaunch am_bringup demo.launch [scenario:=s2a] [gui:=false] [send_goal:=true] -->
   <arg name="scenario" default="s1"/>
   <arg name="config_dir" default="$(find am_bringup)/config"/>
+  <!-- Any serial arm (issue 22): its URDF and its per-joint settings (stack.launch) -->
+  <arg name="urdf_file" default=""/>
+  <arg name="arm_config" default=""/>
   <arg name="rviz_dir" default="$(find am_bringup)/rviz"/>
   <arg name="scenario_file" default="$(arg config_dir)/scenarios/$(arg scenario).yaml"/>
   <arg name="manager" default="am_manager"/>
@@ -21,6 +24,8 @@
   <arg name="send_goal" default="false"/>
 
   <include file="$(find am_bringup)/launch/headless.launch">
+    <arg name="urdf_file" value="$(arg urdf_file)"/>
+    <arg name="arm_config" value="$(arg arm_config)"/>
     <arg name="config_dir" value="$(arg config_dir)"/>
     <arg name="scenario_file" value="$(arg scenario_file)"/>
     <arg name="manager" value="$(arg manager)"/>

@@ -7,6 +7,9 @@
        or both on one machine (default). The bridge always gets its own manager, so no solve
        and no map update can share its threads. Map: a scenario file or an OctoMap .bt. -->
   <arg name="config_dir" default="$(find am_bringup)/config"/>
+  <!-- Any serial arm (issue 22): its URDF and its per-joint settings (stack.launch) -->
+  <arg name="urdf_file" default=""/>
+  <arg name="arm_config" default=""/>
   <arg name="rviz_dir" default="$(find am_bringup)/rviz"/>
   <arg name="scenario" default="s1"/>
   <!-- scenario:=none uses no scenario file: give the site's OctoMap, map_file:=/abs/path/site.bt -->
@@ -35,6 +38,8 @@
   <arg name="cloud_topic" default="/camera/depth/color/points"/>
 
   <include file="$(find am_bringup)/launch/stack.launch">
+    <arg name="urdf_file" value="$(arg urdf_file)"/>
+    <arg name="arm_config" value="$(arg arm_config)"/>
     <arg name="config_dir" value="$(arg config_dir)"/>
     <arg name="scenario_file" value="$(arg scenario_file)"/>
     <arg name="map_file" value="$(arg map_file)"/>

@@ -8,8 +8,13 @@
   <arg name="config_dir" default="$(find am_bringup)/config"/>
   <arg name="joint_state_topic" default="/dynamixel_workbench/joint_states"/>
   <arg name="run_robot_state_publisher" default="true"/>
+  <!-- A lab's own URDF (any serial arm, issue 22): the planner, the bridge and the simulator take
+       the arm from robot_description, the chain base_link -> end_effector (robot/base_link and
+       robot/tip_link name others). Empty: the shipped robot's URDF, generated from robot.yaml. -->
+  <arg name="urdf_file" default=""/>
 
-  <param name="robot_description" command="rosrun am_bringup robot_urdf.py $(arg config_dir)/robot.yaml $(arg config_dir)/planning.yaml --sensor $(arg config_dir)/sensor.yaml"/>
+  <param if="$(eval urdf_file == '')" name="robot_description" command="rosrun am_bringup robot_urdf.py $(arg config_dir)/robot.yaml $(arg config_dir)/planning.yaml --sensor $(arg config_dir)/sensor.yaml"/>
+  <param unless="$(eval urdf_file == '')" name="robot_description" textfile="$(arg urdf_file)"/>
   <node if="$(arg run_robot_state_publisher)" pkg="robot_state_publisher" type="robot_state_publisher"
         name="robot_state_publisher" output="screen" required="true">
     <param name="publish_frequency" value="50.0"/>

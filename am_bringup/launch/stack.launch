@@ -48,11 +48,19 @@
   <!-- robot_description (URDF from robot.yaml) always; robot_state_publisher (arm TF from the
        joint states) once per robot: real.launch runs it where the bridge runs. -->
   <arg name="run_robot_state_publisher" default="true"/>
+  <!-- Any serial arm (issue 22): urdf_file:=ARM.urdf becomes robot_description, whose chain
+       base_link -> end_effector every nodelet plans, streams and simulates; arm_config:=ARM.yaml
+       gives the per-joint settings for its N joints (joint_names, limits/joint_rate_max,
+       servos/max_rate; config/arms/*.yaml), loaded over planning.yaml, bridge.yaml and
+       simulator.yaml. Empty: the shipped 2-DoF robot. -->
+  <arg name="urdf_file" default=""/>
+  <arg name="arm_config" default=""/>
 
   <include file="$(find am_bringup)/launch/robot_description.launch">
     <arg name="config_dir" value="$(arg config_dir)"/>
     <arg name="joint_state_topic" value="$(arg joint_state_topic)"/>
     <arg name="run_robot_state_publisher" value="$(arg run_robot_state_publisher)"/>
+    <arg name="urdf_file" value="$(arg urdf_file)"/>
   </include>
   <!-- The bridge's geofence, "[x, y, z]" in m (frame_id): by default the bounds of the map the
        mapping nodelet builds (the scenario's map bounds, else the .bt's bounding box, else
@@ -89,6 +97,7 @@
     <node pkg="nodelet" type="nodelet" name="planning" args="load am_planning/PlanningNodelet $(arg manager)" output="screen" required="$(arg planning_required)">
       <rosparam command="load" file="$(arg config_dir)/robot.yaml" ns="robot"/>
       <rosparam command="load" file="$(arg config_dir)/planning.yaml"/>
+      <rosparam if="$(eval arm_config != '')" command="load" file="$(arg arm_config)"/>
       <param name="frame_id" value="$(arg frame_id)"/>
       <param name="odom_topic" value="$(arg odom_topic)"/>
       <param name="joint_state_topic" value="$(arg joint_state_topic)"/>
@@ -108,6 +117,7 @@
   <node if="$(arg run_bridge)" pkg="nodelet" type="nodelet" name="bridge" args="load am_planning/BridgeNodelet $(arg bridge_manager)" output="screen" required="true">
     <rosparam command="load" file="$(arg config_dir)/robot.yaml" ns="robot"/>
     <rosparam command="load" file="$(arg config_dir)/bridge.yaml"/>
+    <rosparam if="$(eval arm_config != '')" command="load" file="$(arg arm_config)"/>
     <param name="frame_id" value="$(arg frame_id)"/>
     <param name="topics/odometry" value="$(arg odom_topic)"/>
     <param name="topics/joint_states" value="$(arg joint_state_topic)"/>
@@ -124,6 +134,7 @@
   <node if="$(arg run_simulator)" pkg="nodelet" type="nodelet" name="simulator" args="load am_planning/SimulatorNodelet $(arg simulator_manager)" output="screen" required="true">
     <rosparam command="load" file="$(arg config_dir)/robot.yaml" ns="robot"/>
     <rosparam command="load" file="$(arg config_dir)/simulator.yaml"/>
+    <rosparam if="$(eval arm_config != '')" command="load" file="$(arg arm_config)"/>
     <!-- The simulated robot starts at the scenario's start state (read from the scenario file). -->
     <param name="initial/position" type="yaml" command="rosrun am_bringup scenario_start.py $(arg scenario_file) position"/>
     <param name="initial/yaw" type="yaml" command="rosrun am_bringup scenario_start.py $(arg scenario_file) yaw"/>

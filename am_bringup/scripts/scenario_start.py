@@ -5,7 +5,7 @@
     <param name="initial/position" type="yaml" command="rosrun am_bringup scenario_start.py FILE position"/>
 
 so the simulated robot starts exactly where the scenario (and thus the planner) says.
-Output: {position: [x, y, z], yaw: psi, joints: [theta1, theta2]}, or the one field asked
+Output: {position: [x, y, z], yaw: psi, joints: [theta1 .. thetaN]}, or the one field asked
 for (position | yaw | joints). Exit 2 on a bad file or field."""
 import sys
 
@@ -22,8 +22,8 @@ def main():
         out = {"position": [float(v) for v in start["position"]],
                "yaw": float(start.get("yaw", 0.0)),
                "joints": [float(v) for v in start["joints"]]}
-        if len(out["position"]) != 3 or len(out["joints"]) != 2:
-            raise ValueError("start.position needs 3 numbers and start.joints 2")
+        if len(out["position"]) != 3 or not 1 <= len(out["joints"]) <= 8:
+            raise ValueError("start.position needs 3 numbers and start.joints one per joint of the arm (1 to 8)")
     except (OSError, KeyError, TypeError, ValueError, yaml.YAMLError) as e:
         sys.stderr.write(f"scenario_start.py: {sys.argv[1]}: bad or missing start state: {e}\n")
         return 2

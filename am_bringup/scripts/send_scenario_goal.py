@@ -61,32 +61,80 @@ def norm(a):
     return math.sqrt(dot(a, a))
 
 
+def _rpy_matrix(r, p, y):
+    """URDF's fixed-axis roll-pitch-yaw: R = Rz(y) Ry(p) Rx(r)."""
+    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    return [[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr]]
+
+
+def _axis_matrix(a, q):
+    """Rotation by q about the unit axis a (Rodrigues)."""
+    c, s, x, y, z = math.cos(q), math.sin(q), a[0], a[1], a[2]
+    return [[c + x * x * (1 - c), x * y * (1 - c) - z * s, x * z * (1 - c) + y * s],
+            [y * x * (1 - c) + z * s, c + y * y * (1 - c), y * z * (1 - c) - x * s],
+            [z * x * (1 - c) - y * s, z * y * (1 - c) + x * s, c + z * z * (1 - c)]]
+
+
+def _mat_mul(A, B):
+    return [[sum(A[i][k] * B[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+
+
 class Robot:
-    """The aerial manipulator's geometry (REFERENCE.md section 2), from robot/ parameters."""
+    """The aerial manipulator's geometry (REFERENCE.md section 2): the body vertices from the
+    robot/ parameters and the arm from the URDF (robot_description): the chain from base_link
+    (robot/base_link) to end_effector (robot/tip_link), any number of revolute joints. A test's
+    own reading of the URDF (xml.etree), independent of the planner's (urdfdom)."""
 
-    def __init__(self, params):
-        self.d0 = float(params["shoulder_offset"])
-        self.d1 = float(params["link1_length"])
-        self.d2 = float(params["link2_length"])
+    def __init__(self, params, urdf_xml):
+        import xml.etree.ElementTree as ET
         self.body_vertices = [[float(c) for c in v] for v in params["body_vertices"]]
+        base, tip = params.get("base_link", "base_link"), params.get("tip_link", "end_effector")
+        by_child = {}
+        for j in ET.fromstring(urdf_xml).findall("joint"):
+            o = j.find("origin")
+            xyz = [float(v) for v in (o.get("xyz", "0 0 0") if o is not None else "0 0 0").split()]
+            rpy = [float(v) for v in (o.get("rpy", "0 0 0") if o is not None else "0 0 0").split()]
+            ax = j.find("axis")
+            axis = [float(v) for v in (ax.get("xyz", "1 0 0") if ax is not None else "1 0 0").split()]
+            by_child[j.find("child").get("link")] = (j.get("type"), j.find("parent").get("link"), xyz, rpy, axis)
+        chain, link = [], tip
+        while link != base:
+            if link not in by_child:
+                raise ValueError(f"no chain from {base} to {tip} in the URDF (stuck at {link})")
+            chain.append(by_child[link])
+            link = by_child[link][1]
+        self.chain = list(reversed(chain))
+        self.dof = sum(1 for j in self.chain if j[0] == "revolute")
 
-    def arm_body(self, t1, t2):
-        """Shoulder, elbow, end-effector and approach direction in the body frame."""
-        u1 = [math.cos(t1), 0.0, -math.sin(t1)]
-        u2 = [math.cos(t1 + t2), 0.0, -math.sin(t1 + t2)]
-        shoulder = [0.0, 0.0, -self.d0]
-        elbow = add(shoulder, scale(u1, self.d1))
-        ee = add(elbow, scale(u2, self.d2))
-        return shoulder, elbow, ee, u2
+    def arm_body(self, joints):
+        """Every movable joint's origin, the end effector and the approach direction (the tip's
+        +x), in the body frame."""
+        R, p, points, i = [[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]], [0.0, 0.0, 0.0], [], 0
+        for kind, _, xyz, rpy, axis in self.chain:
+            p = add(p, mat_vec(R, xyz))
+            R = _mat_mul(R, _rpy_matrix(*rpy))
+            if kind == "revolute":
+                points.append(p)
+                R = _mat_mul(R, _axis_matrix(scale(axis, 1.0 / norm(axis)), joints[i]))
+                i += 1
+        return points, p, [R[0][0], R[1][0], R[2][0]]
 
     def end_effector(self, position, R, joints):
-        _, _, ee, u2 = self.arm_body(joints[0], joints[1])
-        return add(position, mat_vec(R, ee)), mat_vec(R, u2)
+        _, ee, a = self.arm_body(joints)
+        return add(position, mat_vec(R, ee)), mat_vec(R, a)
 
     def hull_world(self, position, R, joints):
-        """Vertices of the full robot polyhedron (body vertices, shoulder, elbow, end-effector), rotated by R."""
-        shoulder, elbow, ee, _ = self.arm_body(joints[0], joints[1])
-        return [add(position, mat_vec(R, v)) for v in self.body_vertices + [shoulder, elbow, ee]]
+        """Vertices of the full robot polyhedron (body vertices, every joint, end-effector), rotated by R."""
+        points, ee, _ = self.arm_body(joints)
+        return [add(position, mat_vec(R, v)) for v in self.body_vertices + points + [ee]]
+
+
+def ros_robot(robot_param="/planning/robot"):
+    """The Robot of a running stack: robot_param's body and robot_description's arm."""
+    import rospy
+    return Robot(rospy.get_param(robot_param), rospy.get_param("/robot_description"))
 
 
 class Box:
@@ -318,7 +366,7 @@ def fly(args):
     import rospy
     sc = load_scenario(args.scenario)
     rospy.init_node("send_scenario_goal", anonymous=True)
-    robot = Robot(rospy.get_param(args.robot_param))
+    robot = ros_robot(args.robot_param)
     joint_names = rospy.get_param(args.joint_names_param, ["joint1", "joint2"])
     watcher = RobotWatcher(robot, joint_names, args.odom_topic, args.joints_topic, scenario_boxes(sc))
     if not wait_for(watcher.ready, args.timeout):

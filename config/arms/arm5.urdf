@@ -2,29 +2,60 @@
 <!-- A 5-DoF arm (yaw, pitch, pitch, roll, pitch) on the F550 hexrotor (issue 22): links
      0.05-0.25 m.
      Frames FLU; the arm hangs below base_link (the multirotor body). The end effector's +x is the
-     approach direction. Rotor links are off the chain (ignored by the planner's reader); the
-     velocity limits are placeholders: the planner caps them by limits.joint_rate_max. -->
+     approach direction. Visuals only for RViz (spheres at the joints). Rotor links are off the
+     chain (ignored by the planner's reader); the velocity limits are placeholders: the planner
+     caps them by limits.joint_rate_max. -->
 <robot name="arm5">
-  <link name="base_link"/>
-  <link name="rotor_0"/>
+  <link name="base_link">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><box size="0.18 0.18 0.06"/></geometry>
+      <material name="base_link_colour"><color rgba="0.3 0.3 0.3 1"/></material>
+    </visual>
+  </link>
+  <link name="rotor_0">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.12" length="0.01"/></geometry>
+      <material name="rotor_0_colour"><color rgba="0.2 0.2 0.2 0.6"/></material>
+    </visual>
+  </link>
   <joint name="rotor_0_joint" type="fixed">
     <parent link="base_link"/>
     <child link="rotor_0"/>
     <origin xyz="0.345 0 0" rpy="0 0 0"/>
   </joint>
-  <link name="rotor_1"/>
+  <link name="rotor_1">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.12" length="0.01"/></geometry>
+      <material name="rotor_1_colour"><color rgba="0.2 0.2 0.2 0.6"/></material>
+    </visual>
+  </link>
   <joint name="rotor_1_joint" type="fixed">
     <parent link="base_link"/>
     <child link="rotor_1"/>
     <origin xyz="-0.345 0 0" rpy="0 0 0"/>
   </joint>
-  <link name="rotor_2"/>
+  <link name="rotor_2">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.12" length="0.01"/></geometry>
+      <material name="rotor_2_colour"><color rgba="0.2 0.2 0.2 0.6"/></material>
+    </visual>
+  </link>
   <joint name="rotor_2_joint" type="fixed">
     <parent link="base_link"/>
     <child link="rotor_2"/>
     <origin xyz="0 0.345 0" rpy="0 0 0"/>
   </joint>
-  <link name="rotor_3"/>
+  <link name="rotor_3">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.12" length="0.01"/></geometry>
+      <material name="rotor_3_colour"><color rgba="0.2 0.2 0.2 0.6"/></material>
+    </visual>
+  </link>
   <joint name="rotor_3_joint" type="fixed">
     <parent link="base_link"/>
     <child link="rotor_3"/>
@@ -36,7 +67,13 @@
     <child link="arm_mount"/>
     <origin xyz="0 0 -0.09" rpy="0 0 0"/>
   </joint>
-  <link name="yaw_link"/>
+  <link name="yaw_link">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.025"/></geometry>
+      <material name="yaw_link_colour"><color rgba="0.1 0.4 0.9 1"/></material>
+    </visual>
+  </link>
   <joint name="yaw" type="revolute">
     <parent link="arm_mount"/>
     <child link="yaw_link"/>
@@ -44,7 +81,13 @@
     <axis xyz="0 0 1"/>
     <limit lower="-2.5" upper="2.5" velocity="10000" effort="10"/>
   </joint>
-  <link name="joint1_link"/>
+  <link name="joint1_link">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.025"/></geometry>
+      <material name="joint1_link_colour"><color rgba="0.1 0.4 0.9 1"/></material>
+    </visual>
+  </link>
   <joint name="joint1" type="revolute">
     <parent link="yaw_link"/>
     <child link="joint1_link"/>
@@ -52,7 +95,13 @@
     <axis xyz="0 1 0"/>
     <limit lower="-0.5" upper="2.5" velocity="10000" effort="10"/>
   </joint>
-  <link name="joint2_link"/>
+  <link name="joint2_link">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.025"/></geometry>
+      <material name="joint2_link_colour"><color rgba="0.1 0.4 0.9 1"/></material>
+    </visual>
+  </link>
   <joint name="joint2" type="revolute">
     <parent link="joint1_link"/>
     <child link="joint2_link"/>
@@ -60,7 +109,13 @@
     <axis xyz="0 1 0"/>
     <limit lower="-2.0" upper="2.0" velocity="10000" effort="10"/>
   </joint>
-  <link name="wrist_roll_link"/>
+  <link name="wrist_roll_link">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.025"/></geometry>
+      <material name="wrist_roll_link_colour"><color rgba="0.1 0.4 0.9 1"/></material>
+    </visual>
+  </link>
   <joint name="wrist_roll" type="revolute">
     <parent link="joint2_link"/>
     <child link="wrist_roll_link"/>
@@ -68,7 +123,13 @@
     <axis xyz="1 0 0"/>
     <limit lower="-2.5" upper="2.5" velocity="10000" effort="10"/>
   </joint>
-  <link name="wrist_pitch_link"/>
+  <link name="wrist_pitch_link">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.025"/></geometry>
+      <material name="wrist_pitch_link_colour"><color rgba="0.1 0.4 0.9 1"/></material>
+    </visual>
+  </link>
   <joint name="wrist_pitch" type="revolute">
     <parent link="wrist_roll_link"/>
     <child link="wrist_pitch_link"/>
@@ -76,7 +137,13 @@
     <axis xyz="0 1 0"/>
     <limit lower="-1.8" upper="1.8" velocity="10000" effort="10"/>
   </joint>
-  <link name="end_effector"/>
+  <link name="end_effector">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="end_effector_colour"><color rgba="1 0.5 0 1"/></material>
+    </visual>
+  </link>
   <joint name="end_effector_joint" type="fixed">
     <parent link="wrist_pitch_link"/>
     <child link="end_effector"/>

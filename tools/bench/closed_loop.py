@@ -132,7 +132,7 @@ def fly(scenario, scenario_file, envelope, log_dir, sg):
             if time.monotonic() > deadline:
                 return {"status": "failure", "reason": "no /planning/robot parameters"}, None
             time.sleep(0.2)
-        robot = sg.Robot(rospy.get_param("/planning/robot"))
+        robot = sg.ros_robot("/planning/robot")
         joint_names = rospy.get_param("/planning/joint_names", ["joint1", "joint2"])
         watcher = sg.RobotWatcher(robot, joint_names, "/mavros/local_position/odom", "/dynamixel_workbench/joint_states",
                                   sg.scenario_boxes(sc))

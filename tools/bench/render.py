@@ -32,8 +32,9 @@ import bench_figures  # noqa: E402  (matplotlib is imported there, lazily per fi
 import online_report  # noqa: E402
 import profile_report  # noqa: E402
 import speed_report  # noqa: E402
+import ndof_report  # noqa: E402
 
-KNOWN = ["table1", "table2", "s2b", "table3", "table4", "scaling", "closed_loop", "replan", "soak", "online", "profile", "speed"]
+KNOWN = ["table1", "table2", "s2b", "table3", "table4", "scaling", "closed_loop", "replan", "soak", "online", "profile", "speed", "ndof"]
 UNITS = ("C_x = integral |x'''|^2 dt in m^2/s^5, C_psi = integral psi'^2 dt in rad^2/s, "
          "C_theta = integral |theta'|^2 dt in rad^2/s (unweighted, SI units)")
 
@@ -142,6 +143,8 @@ def summary(path):
         return profile_report.summary(d)
     if Path(path).stem == "speed" and isinstance(d, dict):
         return speed_report.summary(d)
+    if Path(path).stem == "ndof" and isinstance(d, dict):
+        return ndof_report.summary(d)
 
     if isinstance(d, list):
         st = [status_of(x) for x in d]
@@ -574,6 +577,9 @@ named; `null` = not available (e.g. a failed plan).
   contact_samples, nonfinite, min_separation_m, where, goals_touching}, rss_kb {from_goal, at_from,
   at_last, growth (fraction), limit, series}, time {wall_s, simulated_s, speedup}}`; the goals one by
   one in `$BENCH_OUT/data/soak_goals.json`.
+- `ndof`: `{scenes, rows: [{arm, dof, scene, runs, success_pct, ms_median, ms_p95, T_median,
+  failures}], arms: [{arm, dof, success_pct, time_ratio_median, success_target_met, time_target,
+  time_target_met}], families}` (issue 22; tools/bench/ndof_report.py).
 - `online`: `{worlds, random_worlds, families_each, seed, threads, max_sim_s, bubble_radius_m, wall_s,
   camera: S, lidar: S, known_map {worlds, solved}, targets}`, S = `{worlds, success_rate (% of the
   worlds the known-map planner solves), contacts (flights), committed_into_unknown, t_ratio_median,
@@ -646,6 +652,8 @@ def render(bench_out, docs, runs, repo):
         sections.append(section_soak(results["soak"]))
     if "online" in results and isinstance(results["online"], dict):
         sections.append(online_report.section(results["online"], figs.get("online", []), data))
+    if "ndof" in results and isinstance(results["ndof"], dict):
+        sections.append(ndof_report.section(results["ndof"]))
     for k, v in results.items():
         if k in KNOWN:
             continue

@@ -236,7 +236,7 @@ def run_soak(goals, seed, scenario_file, data_dir, log=print, settle_max=5.0, ch
         if time.monotonic() > deadline:
             raise RuntimeError("no /planning/robot parameters within 60 s")
         time.sleep(0.2)
-    robot = sg.Robot(rospy.get_param("/planning/robot"))
+    robot = sg.ros_robot("/planning/robot")
     rec = Recorder(robot, rospy.get_param("/planning/joint_names", ["joint1", "joint2"]))
     if not sg.wait_for(rec.ready, 60):
         raise RuntimeError("no odometry / joint states within 60 s")

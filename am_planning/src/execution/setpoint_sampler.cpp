@@ -88,7 +88,7 @@ void SetpointSampler::updateFcuMode(bool offboard) {
   fcu_offboard_ = offboard;
 }
 
-void SetpointSampler::updateJoints(const Eigen::Vector2d& joints, double stamp) {
+void SetpointSampler::updateJoints(const JointVector& joints, double stamp) {
   joint_state_ = joints;
   joint_stamp_ = stamp;
   if (!has_joint_state_ && !has_hold_joints_) {
@@ -118,7 +118,7 @@ bool SetpointSampler::stateFresh(double now, std::string* why) const {
   return true;
 }
 
-Eigen::Vector2d SetpointSampler::clampJoints(const Eigen::Vector2d& q) const {
+JointVector SetpointSampler::clampJoints(const JointVector& q) const {
   return q.cwiseMax(config_.guard.joint_min).cwiseMin(config_.guard.joint_max);
 }
 
@@ -172,6 +172,7 @@ CoupledState SetpointSampler::commandAt(double t) const {
   s.position = hold_position_;
   s.yaw = hold_yaw_;
   s.joints = hold_joints_;
+  s.joint_rates = JointVector::Zero(hold_joints_.size());
   return s;
 }
 
@@ -313,6 +314,7 @@ Setpoint SetpointSampler::compute(double now) {
   sp.yaw = hold_yaw_;
   sp.has_joints = has_hold_joints_;
   sp.joints = hold_joints_;
+  sp.joint_rates = JointVector::Zero(hold_joints_.size());
   if (!fresh)  // with what it abandoned, when the stale input just did
     sp.status = "hold: " + (hold_reason_.rfind(why, 0) == 0 ? hold_reason_ : why);
   else if (pilot)
@@ -334,7 +336,7 @@ bool SetpointSampler::jointsAt(double t, JointPoint* point) const {
   }
   if (!has_hold_joints_) return false;
   point->position = hold_joints_;
-  point->velocity.setZero();
+  point->velocity.setZero(hold_joints_.size());
   return true;
 }
 

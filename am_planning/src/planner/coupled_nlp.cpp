@@ -45,6 +45,8 @@ CoupledNlp::CoupledNlp(NlpSetup setup)
   if (setup_.start.joints.size() != nj_ || setup_.start.joint_rates.size() != nj_ ||
       setup_.config.limits.joint_rate_max.size() != nj_)
     throw std::invalid_argument("CoupledNlp: start joints, joint rates and joint rate limits need one entry per joint");
+  if (setup_.window_end && (setup_.window_end->joints.size() != nj_ || setup_.window_end->joint_rates.size() != nj_))
+    throw std::invalid_argument("CoupledNlp: the window's end joints and joint rates need one entry per joint");
   // The position spline must reach acceleration (s >= 3) so the start acceleration and the
   // end-at-rest acceleration are imposed; yaw and joints need their rates (s >= 2).
   if (s_pos_ < 3 || s_yaw_ < 2 || s_joint_ < 2) throw std::invalid_argument("CoupledNlp: degrees too low");

@@ -211,6 +211,7 @@ bool PlanRun::restPose(const am_mapping::Polyhedron& poly, const InitialGuess& g
       rest->position = p;
       rest->yaw = guess.yaws[j] + dyaw;
       rest->joints = guess.joints[j];
+      rest->joint_rates = JointVector::Zero(rest->joints.size());
       return true;
     }
   return false;

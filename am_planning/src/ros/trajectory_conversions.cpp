@@ -71,7 +71,10 @@ am_msgs::CoupledTrajectory toMsg(const CoupledTrajectory& traj, const Trajectory
   if (traj.empty()) throw std::invalid_argument("toMsg: empty trajectory");
   checkSignal(traj.position, 3, traj.position, "position");
   checkSignal(traj.yaw, 1, traj.position, "yaw");
-  checkSignal(traj.joints, 2, traj.position, "joints");
+  // One joint signal per named joint (the arm's N; any 1..kMaxJoints without names).
+  const int joints = info.joint_names.empty() ? traj.joints.dimension() : static_cast<int>(info.joint_names.size());
+  if (joints < 1 || joints > kMaxJoints) throw std::invalid_argument("toMsg: " + std::to_string(joints) + " joints");
+  checkSignal(traj.joints, joints, traj.position, "joints");
   am_msgs::CoupledTrajectory msg;
   msg.header.frame_id = info.frame_id;
   msg.header.stamp = info.start;
@@ -105,14 +108,18 @@ bool fromMsg(const am_msgs::CoupledTrajectory& msg, CoupledTrajectory* traj, std
       reason = s.str();
       return false;
     }
-  if (!msg.joint_names.empty() && msg.joint_names.size() != 2) {
-    reason = "joint_names must be empty or name exactly 2 joints";
+  // The number of joints: joint_names' when given, else what the coefficients hold.
+  const std::size_t per_joint = msg.durations.size() * (static_cast<std::size_t>(msg.joint_degree) + 1);
+  const std::size_t joints = !msg.joint_names.empty() ? msg.joint_names.size() : msg.joint_coeffs.size() / per_joint;
+  if (joints < 1 || joints > static_cast<std::size_t>(kMaxJoints)) {
+    reason = "the trajectory has " + std::to_string(joints) + " joints; 1 to " + std::to_string(kMaxJoints) + " are taken";
     return false;
   }
   CoupledTrajectory out;
   if (!readSignal(msg.durations, msg.position_coeffs, msg.position_degree, 3, "position", &out.position, &reason) ||
       !readSignal(msg.durations, msg.yaw_coeffs, msg.yaw_degree, 1, "yaw", &out.yaw, &reason) ||
-      !readSignal(msg.durations, msg.joint_coeffs, msg.joint_degree, 2, "joint", &out.joints, &reason))
+      !readSignal(msg.durations, msg.joint_coeffs, msg.joint_degree, static_cast<int>(joints), "joint", &out.joints,
+                  &reason))
     return false;
   *traj = std::move(out);
   reason.clear();

@@ -28,7 +28,8 @@ bool envelopeFromMsg(const am_msgs::Envelope& msg, const DynamicLimits& fallback
     l.a_max(i) = msg.a_max[i];
   }
   l.yaw_rate_max = msg.yaw_rate_max;
-  if (msg.joint_rate_max.size() == 2) l.joint_rate_max = Eigen::Vector2d(msg.joint_rate_max[0], msg.joint_rate_max[1]);
+  if (static_cast<int>(msg.joint_rate_max.size()) == fallback.joint_rate_max.size())
+    l.joint_rate_max = Eigen::Map<const Eigen::VectorXd>(msg.joint_rate_max.data(), fallback.joint_rate_max.size());
   const bool ok = (l.v_max.array() > 0.0).all() && (l.a_max.array() > 0.0).all() && l.v_max.allFinite() &&
                   l.a_max.allFinite() && std::isfinite(l.yaw_rate_max) && l.yaw_rate_max > 0.0 &&
                   l.joint_rate_max.allFinite() && (l.joint_rate_max.array() > 0.0).all();

@@ -103,8 +103,8 @@ CoupledTrajectory brakingTrajectory(const CoupledState& s, const DynamicLimits& 
     pos.coeffs.resize(3, 5);
     for (int i = 0; i < 3; ++i) pos.coeffs.row(i) = toRest(s.position(i), s.velocity(i), s.acceleration(i), T);
     yaw.coeffs = toRest(s.yaw, s.yaw_rate, 0.0, T);
-    jnt.coeffs.resize(2, 5);
-    for (int j = 0; j < 2; ++j) jnt.coeffs.row(j) = toRest(s.joints(j), s.joint_rates(j), 0.0, T);
+    jnt.coeffs.resize(s.joints.size(), 5);
+    for (int j = 0; j < s.joints.size(); ++j) jnt.coeffs.row(j) = toRest(s.joints(j), s.joint_rates(j), 0.0, T);
     CoupledTrajectory traj;
     traj.position = PiecewisePolynomial({pos});
     traj.yaw = PiecewisePolynomial({yaw});

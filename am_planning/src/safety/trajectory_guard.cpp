@@ -88,7 +88,13 @@ std::string TrajectoryGuardConfig::validate() const {
     positive(("a_max[" + std::to_string(i) + "]").c_str(), a_max(i));
   }
   positive("yaw_rate_max", yaw_rate_max);
-  for (int j = 0; j < 2; ++j) {
+  const int dof = robot.dof();
+  if (joint_rate_max.size() != dof || joint_min.size() != dof || joint_max.size() != dof)
+    why << "joint_rate_max, joint_min and joint_max need one entry per joint of the arm (" << dof << "; got "
+        << joint_rate_max.size() << ", " << joint_min.size() << ", " << joint_max.size() << "); ";
+  for (int j = 0; j < std::min<int>({dof, static_cast<int>(joint_rate_max.size()), static_cast<int>(joint_min.size()),
+                                     static_cast<int>(joint_max.size())});
+       ++j) {
     positive(("joint_rate_max[" + std::to_string(j) + "]").c_str(), joint_rate_max(j));
     if (!(joint_min(j) < joint_max(j)))
       why << "joint_min[" << j << "] must be < joint_max[" << j << "] (got " << joint_min(j) << ", " << joint_max(j)
@@ -122,9 +128,10 @@ GuardCheck TrajectoryGuard::checkStructure(const CoupledTrajectory& t) const {
   if (n == 0) return fail(GuardFault::kMalformed, "trajectory has no segments");
   if (n > config_.max_segments)
     return fail(GuardFault::kMalformed, fmt("trajectory has %d segments (at most %d)", n, config_.max_segments));
-  if (t.position.dimension() != 3 || t.yaw.dimension() != 1 || t.joints.dimension() != 2)
-    return fail(GuardFault::kMalformed, fmt("signal dimensions are %d/%d/%d, expected position 3, yaw 1, joints 2",
-                                            t.position.dimension(), t.yaw.dimension(), t.joints.dimension()));
+  const int dof = config_.robot.dof();
+  if (t.position.dimension() != 3 || t.yaw.dimension() != 1 || t.joints.dimension() != dof)
+    return fail(GuardFault::kMalformed, fmt("signal dimensions are %d/%d/%d, expected position 3, yaw 1, joints %d",
+                                            t.position.dimension(), t.yaw.dimension(), t.joints.dimension(), dof));
   if (t.yaw.numSegments() != n || t.joints.numSegments() != n)
     return fail(GuardFault::kMalformed, fmt("position, yaw and joints have %d/%d/%d segments", n,
                                             t.yaw.numSegments(), t.joints.numSegments()));
@@ -198,7 +205,7 @@ GuardCheck TrajectoryGuard::checkSample(const CoupledState& s) const {
   if (std::abs(s.yaw_rate) > c.yaw_rate_max * f)
     return fail(GuardFault::kDynamicLimit, fmt("yaw rate %.3f rad/s at t = %.3f s exceeds %.3f rad/s (+%.0f %%)",
                                                s.yaw_rate, s.t, c.yaw_rate_max, 100 * c.limit_tolerance));
-  for (int j = 0; j < 2; ++j) {
+  for (int j = 0; j < c.joint_rate_max.size(); ++j) {
     if (std::abs(s.joint_rates(j)) > c.joint_rate_max(j) * f)
       return fail(GuardFault::kDynamicLimit,
                   fmt("joint %d rate %.3f rad/s at t = %.3f s exceeds %.3f rad/s (+%.0f %%)", j + 1, s.joint_rates(j),
@@ -273,7 +280,7 @@ GuardCheck TrajectoryGuard::checkStep(const CoupledState& prev, const CoupledSta
   if (!(dyaw <= allowed_yaw))
     return fail(GuardFault::kSetpointJump,
                 fmt("setpoint yaw jumps %.3f rad in %.3f s (at most %.3f rad)", dyaw, dt, allowed_yaw));
-  for (int j = 0; j < 2; ++j) {
+  for (int j = 0; j < c.joint_rate_max.size(); ++j) {
     const double dq = std::abs(next.joints(j) - prev.joints(j));
     const double allowed_q = c.joint_rate_max(j) * f + (takeover ? c.max_start_joint_offset : 0.0) + kSlack;
     if (!(dq <= allowed_q))

@@ -52,10 +52,14 @@ std::string SimulatorConfig::validate() const {
   positive("offboard_min_rate_hz", offboard_min_rate_hz);
   positive("offboard_window_s", offboard_window_s);
   positive("servo_gain", servo_gain);
-  positive("servo_max_rate[0]", servo_max_rate(0));
-  positive("servo_max_rate[1]", servo_max_rate(1));
+  const int dof = robot.dof();
+  if (servo_max_rate.size() != dof || initial_joints.size() != dof)
+    why << "servo_max_rate and initial_joints need one entry per joint of the arm (" << dof << "; got "
+        << servo_max_rate.size() << ", " << initial_joints.size() << "); ";
+  for (int j = 0; j < std::min<int>(dof, static_cast<int>(servo_max_rate.size())); ++j)
+    positive(("servo_max_rate[" + std::to_string(j) + "]").c_str(), servo_max_rate(j));
   if (!initial_position.allFinite()) why << "initial_position must be finite; ";
-  for (int j = 0; j < 2; ++j)
+  for (int j = 0; j < std::min<int>(dof, static_cast<int>(initial_joints.size())); ++j)
     if (!(initial_joints(j) >= robot.jointMin()(j) && initial_joints(j) <= robot.jointMax()(j)))
       why << "initial_joints[" << j << "] = " << initial_joints(j) << " outside the joint limits; ";
   return why.str();
@@ -69,6 +73,7 @@ Simulator::Simulator(SimulatorConfig config, double now)
   state_.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(config_.initial_yaw, Eigen::Vector3d::UnitZ()));
   state_.thrust = mass_ * kGravity;  // starts hovering
   state_.joints = config_.initial_joints;
+  state_.joint_rates = JointVector::Zero(config_.initial_joints.size());
   hold_position_ = state_.position;
   hold_yaw_ = state_.yaw;
 }
@@ -82,7 +87,9 @@ Simulator::JointCommandResult Simulator::commandJoints(const JointCommand& cmd, 
       (!cmd.velocities.empty() && cmd.velocities.size() != cmd.positions.size()))
     return JointCommandResult::kMalformed;
   for (std::size_t i = 0; i < cmd.times.size(); ++i)
-    if (!(cmd.times[i] > (i == 0 ? 0.0 : cmd.times[i - 1])) || !cmd.positions[i].allFinite())
+    if (!(cmd.times[i] > (i == 0 ? 0.0 : cmd.times[i - 1])) || !cmd.positions[i].allFinite() ||
+        cmd.positions[i].size() != state_.joints.size() ||
+        (!cmd.velocities.empty() && cmd.velocities[i].size() != state_.joints.size()))
       return JointCommandResult::kMalformed;
   if (config_.servo_drop_while_moving && has_joint_cmd_ && now < joint_cmd_start_ + joint_cmd_.times.back())
     return JointCommandResult::kDroppedWhileMoving;
@@ -99,14 +106,14 @@ bool Simulator::offboardAt(double t) {
   return has_setpoint_ && rate > config_.offboard_min_rate_hz;
 }
 
-Eigen::Vector2d Simulator::jointTarget(double t, Eigen::Vector2d* rate_ff) const {
-  rate_ff->setZero();
+JointVector Simulator::jointTarget(double t, JointVector* rate_ff) const {
+  rate_ff->setZero(state_.joints.size());
   if (!has_joint_cmd_) return state_.joints;
   const JointCommand& c = joint_cmd_;
   const double tau = t - joint_cmd_start_;
   if (tau >= c.times.back()) return c.positions.back();
   double t0 = 0.0;
-  Eigen::Vector2d q0 = joint_cmd_origin_;
+  JointVector q0 = joint_cmd_origin_;
   for (std::size_t i = 0; i < c.times.size(); ++i) {
     if (tau <= c.times[i]) {
       const double r = std::clamp((tau - t0) / (c.times[i] - t0), 0.0, 1.0);
@@ -196,9 +203,9 @@ void Simulator::step(double dt) {
   state_.orientation = Eigen::Quaterniond(R).normalized();
 
   // Servos.
-  Eigen::Vector2d rate_ff;
-  const Eigen::Vector2d target = jointTarget(t, &rate_ff);
-  for (int j = 0; j < 2; ++j) {
+  JointVector rate_ff;
+  const JointVector target = jointTarget(t, &rate_ff);
+  for (int j = 0; j < state_.joints.size(); ++j) {
     double rate = rate_ff(j) + config_.servo_gain * (target(j) - state_.joints(j));
     rate = std::clamp(rate, -config_.servo_max_rate(j), config_.servo_max_rate(j));
     double q = state_.joints(j) + rate * dt;

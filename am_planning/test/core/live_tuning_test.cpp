@@ -85,7 +85,7 @@ TEST(LiveTuning, AppliesWeightsAndMarginsWithinTheEnvelope) {
 TEST(LiveEnvelope, NewOffersAreJudgedByTheLiveEnvelopeTheFlownOneStreamsOn) {
   SetpointSampler s{samplerConfig()};
   s.updateOdometry({-1, 0, 0.6}, 0.0, 9.95);
-  s.updateJoints({0.6, -0.9}, 9.95);
+  s.updateJoints(jointVector({0.6, -0.9}), 9.95);
   // Peak speed of a quintic rest-to-rest move: 1.875 D / T = 0.94 m/s.
   ASSERT_EQ(s.offerTrajectory(moveX({-1, 0, 0.6}, 1.0, 2.0), 1, 10.0, 10.0), "");
   ASSERT_TRUE(s.sample(10.0).tracking);
@@ -97,7 +97,7 @@ TEST(LiveEnvelope, NewOffersAreJudgedByTheLiveEnvelopeTheFlownOneStreamsOn) {
   // The trajectory being flown is not re-judged: it streams on to its end.
   for (double t = 10.02; t < 11.99; t += 0.02) {
     s.updateOdometry(s.sample(t).position, 0.0, t);
-    s.updateJoints({0.6, -0.9}, t);
+    s.updateJoints(jointVector({0.6, -0.9}), t);
     ASSERT_TRUE(s.sample(t).tracking) << "at t = " << t;
   }
   // A new offer as fast is refused; one within the live envelope is accepted.

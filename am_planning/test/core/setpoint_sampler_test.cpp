@@ -65,7 +65,7 @@ TEST(SetpointSampler, TheFirstJointStateAfterTheHoldStartedIsNoJump) {
   Setpoint sp = s.sample(10.0);
   ASSERT_TRUE(sp.valid);
   EXPECT_FALSE(sp.has_joints);
-  s.updateJoints({0.6, -0.9}, 10.0);
+  s.updateJoints(jointVector({0.6, -0.9}), 10.0);
   s.updateOdometry({-1, 0, 0.6}, 0.1, 10.0);
   sp = s.sample(10.02);
   ASSERT_TRUE(sp.valid);
@@ -78,9 +78,9 @@ TEST(SetpointSampler, TheFirstJointStateAfterTheHoldStartedIsNoJump) {
 TEST(SetpointSampler, HoldsTheFirstOdometryPoseThenTracksThenHoldsTheEnd) {
   SetpointSampler s{testConfig()};
   s.updateOdometry({-1, 0, 0.6}, 0.1, 9.95);
-  s.updateJoints({0.6, -0.9}, 9.95);
+  s.updateJoints(jointVector({0.6, -0.9}), 9.95);
   s.updateOdometry({-0.98, 0.01, 0.61}, 0.12, 9.99);  // later odometry does not move the hold pose
-  s.updateJoints({0.6, -0.9}, 9.99);
+  s.updateJoints(jointVector({0.6, -0.9}), 9.99);
   Setpoint sp = s.sample(10.0);
   ASSERT_TRUE(sp.valid);
   EXPECT_FALSE(sp.tracking);
@@ -99,7 +99,7 @@ TEST(SetpointSampler, HoldsTheFirstOdometryPoseThenTracksThenHoldsTheEnd) {
   EXPECT_NEAR(sp.position.x(), -1.0, 1e-12);
 
   s.updateOdometry({-0.5, 0, 0.6}, 0.1, 11.1);
-  s.updateJoints({0.6, -0.9}, 11.1);
+  s.updateJoints(jointVector({0.6, -0.9}), 11.1);
   sp = s.sample(11.1);  // mid-way (r = 0.5): half the distance, peak velocity 15/8 * dist / T
   EXPECT_TRUE(sp.tracking);
   EXPECT_EQ(sp.plan_id, 4u);
@@ -113,7 +113,7 @@ TEST(SetpointSampler, HoldsTheFirstOdometryPoseThenTracksThenHoldsTheEnd) {
   EXPECT_GT(jp.velocity(0), 0.0);
 
   s.updateOdometry({0.0, 0, 0.6}, 0.1, 12.2);
-  s.updateJoints({0.6, -0.9}, 12.2);
+  s.updateJoints(jointVector({0.6, -0.9}), 12.2);
   sp = s.sample(12.2);  // past the end: hold the final state
   EXPECT_FALSE(sp.tracking);
   EXPECT_TRUE(sp.valid);
@@ -132,7 +132,7 @@ TEST(SetpointSampler, RefusesTrajectoriesStartingTooLongAgoOrFarAway) {
   cfg.max_start_lag_s = 0.3;
   SetpointSampler s{cfg};
   s.updateOdometry({-1, 0, 0.6}, 0.0, 20.0);
-  s.updateJoints({0.6, -0.9}, 20.0);
+  s.updateJoints(jointVector({0.6, -0.9}), 20.0);
   const std::string why = s.offerTrajectory(makeMove({-1, 0, 0.6}, 1.0, 2.0), 1, 19.5, 20.0);
   EXPECT_NE(why.find("0.50 s in the past"), std::string::npos) << why;
   EXPECT_FALSE(s.sample(20.0).tracking);
@@ -146,12 +146,12 @@ TEST(SetpointSampler, RefusesTrajectoriesStartingTooLongAgoOrFarAway) {
 TEST(SetpointSampler, AReplanStartingLaterTakesOverAtItsStart) {
   SetpointSampler s{testConfig()};
   s.updateOdometry({-1, 0, 0.6}, 0.0, 30.0);
-  s.updateJoints({0.6, -0.9}, 30.0);
+  s.updateJoints(jointVector({0.6, -0.9}), 30.0);
   ASSERT_EQ(s.offerTrajectory(makeMove({-1, 0, 0.6}, 1.0, 2.0), 1, 30.0, 30.0), "");
   EXPECT_TRUE(s.sample(30.5).tracking);
   // Replan at 30.5 starting at 31.0 from plan 1's state then (x = -0.5 at 0.94 m/s).
   s.updateOdometry({-0.8, 0, 0.6}, 0.0, 30.5);
-  s.updateJoints({0.6, -0.9}, 30.5);
+  s.updateJoints(jointVector({0.6, -0.9}), 30.5);
   const CoupledTrajectory plan1 = makeMove({-1, 0, 0.6}, 1.0, 2.0);
   // Starting at rest there would jump the velocity command: refused.
   const std::string from_rest = s.offerTrajectory(makeMove({-0.5, 0, 0.6}, 1.0, 2.0), 2, 31.0, 30.5);
@@ -161,7 +161,7 @@ TEST(SetpointSampler, AReplanStartingLaterTakesOverAtItsStart) {
   EXPECT_EQ(sp.plan_id, 1u);
   EXPECT_EQ(sp.status, "tracking plan 1 (T = 2.00 s), plan 2 queued");
   s.updateOdometry({-0.5, 0, 0.6}, 0.0, 31.0);
-  s.updateJoints({0.6, -0.9}, 31.0);
+  s.updateJoints(jointVector({0.6, -0.9}), 31.0);
   sp = s.sample(31.0);
   EXPECT_EQ(sp.plan_id, 2u);
   EXPECT_NEAR(sp.position.x(), -0.5, 1e-9);
@@ -175,7 +175,7 @@ TEST(SetpointSampler, RefusesJointLimitViolations) {
   cfg.guard.joint_max(0) = 0.8;  // the move goes to 0.9
   SetpointSampler s{cfg};
   s.updateOdometry({-1, 0, 0.6}, 0.0, 5.0);
-  s.updateJoints({0.6, -0.9}, 5.0);
+  s.updateJoints(jointVector({0.6, -0.9}), 5.0);
   const std::string why = s.offerTrajectory(makeMove({-1, 0, 0.6}, 1.0, 2.0), 1, 5.0, 5.0);
   EXPECT_NE(why.find("joint 1"), std::string::npos) << why;
 }
@@ -183,7 +183,7 @@ TEST(SetpointSampler, RefusesJointLimitViolations) {
 TEST(SetpointSampler, StaleOdometryAbandonsTheTrajectoryAndHolds) {
   SetpointSampler s{testConfig()};
   s.updateOdometry({-1, 0, 0.6}, 0.0, 5.0);
-  s.updateJoints({0.6, -0.9}, 5.0);
+  s.updateJoints(jointVector({0.6, -0.9}), 5.0);
   ASSERT_EQ(s.offerTrajectory(makeMove({-1, 0, 0.6}, 1.0, 2.0), 7, 5.0, 5.0), "");
   EXPECT_TRUE(s.sample(5.4).tracking);
   Setpoint sp = s.sample(6.0);  // odometry 1.0 s old
@@ -195,7 +195,7 @@ TEST(SetpointSampler, StaleOdometryAbandonsTheTrajectoryAndHolds) {
   EXPECT_TRUE(sp.velocity.isZero());
   EXPECT_NE(s.offerTrajectory(makeMove({-0.5, 0, 0.6}, 1.0, 2.0), 8, 6.0, 6.0), "");
   s.updateOdometry({-0.5, 0, 0.6}, 0.0, 6.1);
-  s.updateJoints({0.6, -0.9}, 6.1);
+  s.updateJoints(jointVector({0.6, -0.9}), 6.1);
   sp = s.sample(6.1);  // odometry back: still holding, reason kept
   EXPECT_FALSE(sp.tracking);
   EXPECT_NE(sp.status.find("abandoned"), std::string::npos) << sp.status;
@@ -205,11 +205,11 @@ TEST(SetpointSampler, StaleOdometryAbandonsTheTrajectoryAndHolds) {
 TEST(SetpointSampler, OutsideOffboardTheHoldFollowsTheVehicle) {
   SetpointSampler s{testConfig()};
   s.updateOdometry({-1, 0, 0.6}, 0.0, 1.0);
-  s.updateJoints({0.6, -0.9}, 1.0);
+  s.updateJoints(jointVector({0.6, -0.9}), 1.0);
   EXPECT_NEAR(s.sample(1.0).position.z(), 0.6, 1e-12);  // no mode known: first odometry
   s.updateFcuMode(false);
   s.updateOdometry({-1, 0, 1.4}, 0.2, 2.0);  // the pilot climbs in POSCTL
-  s.updateJoints({0.6, -0.9}, 2.0);
+  s.updateJoints(jointVector({0.6, -0.9}), 2.0);
   Setpoint sp = s.sample(2.0);
   EXPECT_EQ(sp.status, "hold: FCU not in OFFBOARD, following the odometry");
   EXPECT_NEAR(sp.position.z(), 1.4, 1e-12);
@@ -217,14 +217,14 @@ TEST(SetpointSampler, OutsideOffboardTheHoldFollowsTheVehicle) {
   EXPECT_EQ(s.offerTrajectory(makeMove({-1, 0, 1.4}, 1.0, 2.0), 1, 2.0, 2.0), "FCU not in OFFBOARD");
   s.updateFcuMode(true);  // OFFBOARD engaged: hold where it is
   s.updateOdometry({-1, 0, 1.45}, 0.2, 2.1);
-  s.updateJoints({0.6, -0.9}, 2.1);
+  s.updateJoints(jointVector({0.6, -0.9}), 2.1);
   sp = s.sample(2.1);
   EXPECT_NEAR(sp.position.z(), 1.4, 1e-12);
   ASSERT_EQ(s.offerTrajectory(makeMove({-1, 0, 1.4}, 1.0, 2.0), 2, 2.1, 2.1), "");
   EXPECT_TRUE(s.sample(2.5).tracking);
   s.updateFcuMode(false);  // pilot takes over mid-flight
   s.updateOdometry({-0.9, 0, 1.4}, 0.2, 2.6);
-  s.updateJoints({0.6, -0.9}, 2.6);
+  s.updateJoints(jointVector({0.6, -0.9}), 2.6);
   sp = s.sample(2.6);
   EXPECT_FALSE(sp.tracking);
   EXPECT_NE(sp.status.find("plan 2 abandoned"), std::string::npos) << sp.status;
@@ -271,7 +271,7 @@ TEST(SetpointSampler, NeverStreamsASetpointThatJumps) {
 
   SetpointSampler s{testConfig()};
   s.updateOdometry(p0, 0.0, 40.0);
-  s.updateJoints({0.6, -0.9}, 40.0);
+  s.updateJoints(jointVector({0.6, -0.9}), 40.0);
   ASSERT_EQ(s.offerTrajectory(t, 9, 40.0, 40.0), "");  // the dense check passes it
   EXPECT_TRUE(s.sample(40.09).tracking);
   const Setpoint sp = s.sample(40.105);  // the middle of the bump: x would be -0.6
@@ -287,10 +287,10 @@ TEST(SetpointSampler, NeverStreamsASetpointThatJumps) {
 TEST(SetpointSampler, StaleJointStatesHoldBodyAndArm) {
   SetpointSampler s{testConfig()};
   s.updateOdometry({-1, 0, 0.6}, 0.0, 5.0);
-  s.updateJoints({0.6, -0.9}, 5.0);
+  s.updateJoints(jointVector({0.6, -0.9}), 5.0);
   ASSERT_EQ(s.offerTrajectory(makeMove({-1, 0, 0.6}, 1.0, 2.0), 3, 5.0, 5.0), "");
   s.updateOdometry({-0.9, 0, 0.6}, 0.0, 5.4);
-  s.updateJoints({0.62, -0.9}, 5.4);
+  s.updateJoints(jointVector({0.62, -0.9}), 5.4);
   EXPECT_TRUE(s.sample(5.4).tracking);
   s.updateOdometry({-0.5, 0, 0.6}, 0.0, 6.0);  // odometry goes on, the joint states stopped at 5.4
   Setpoint sp = s.sample(6.0);
@@ -306,7 +306,7 @@ TEST(SetpointSampler, StaleJointStatesHoldBodyAndArm) {
   s.updateOdometry({-0.5, 0, 0.6}, 0.0, 6.1);
   EXPECT_NE(s.offerTrajectory(makeMove({-0.5, 0, 0.6}, 0.5, 2.0), 4, 6.1, 6.1).find("joint states stale"),
             std::string::npos);
-  s.updateJoints({0.75, -0.9}, 6.2);  // feedback back: still holding until a new trajectory
+  s.updateJoints(jointVector({0.75, -0.9}), 6.2);  // feedback back: still holding until a new trajectory
   s.updateOdometry({-0.5, 0, 0.6}, 0.0, 6.2);
   EXPECT_FALSE(s.sample(6.2).tracking);
 }
@@ -316,7 +316,7 @@ TEST(SetpointSampler, AReplanOfAQueuedPlanContinuesIt) {
   // 50.9 from plan 1's state then (moving, away from the odometry): it continues plan 1.
   SetpointSampler s{testConfig()};
   s.updateOdometry({-1, 0, 0.6}, 0.0, 50.0);
-  s.updateJoints({0.6, -0.9}, 50.0);
+  s.updateJoints(jointVector({0.6, -0.9}), 50.0);
   const CoupledTrajectory plan1 = makeMove({-1, 0, 0.6}, 1.0, 2.0);
   ASSERT_EQ(s.offerTrajectory(plan1, 1, 50.4, 50.0), "");
   ASSERT_EQ(s.offerTrajectory(plan1.tailFrom(0.5), 2, 50.9, 50.02), "");
@@ -328,7 +328,7 @@ TEST(SetpointSampler, AReplanOfAQueuedPlanContinuesIt) {
   EXPECT_EQ(s.sample(50.2).status, "hold: waiting for plan 1 to start");
   for (double t = 50.4; t < 51.5; t += 0.02) {
     s.updateOdometry(plan1.sample(RobotConfig(), std::max(0.0, t - 50.4)).position, 0.1, t);
-    s.updateJoints({0.6, -0.9}, t);
+    s.updateJoints(jointVector({0.6, -0.9}), t);
     const Setpoint sp = s.sample(t);
     ASSERT_TRUE(sp.tracking) << t;
     EXPECT_EQ(sp.plan_id, t < 50.9 - 1e-9 ? 1u : 2u) << t;
@@ -339,7 +339,7 @@ TEST(SetpointSampler, AReplanOfAQueuedPlanContinuesIt) {
 TEST(SetpointSampler, AReplanStartingBeforeAQueuedPlanReplacesItAndThoseAfter) {
   SetpointSampler s{testConfig()};
   s.updateOdometry({-1, 0, 0.6}, 0.0, 60.0);
-  s.updateJoints({0.6, -0.9}, 60.0);
+  s.updateJoints(jointVector({0.6, -0.9}), 60.0);
   const CoupledTrajectory plan1 = makeMove({-1, 0, 0.6}, 1.0, 2.0);
   ASSERT_EQ(s.offerTrajectory(plan1, 1, 60.4, 60.0), "");
   ASSERT_EQ(s.offerTrajectory(plan1.tailFrom(0.5), 2, 60.9, 60.02), "");
@@ -348,7 +348,7 @@ TEST(SetpointSampler, AReplanStartingBeforeAQueuedPlanReplacesItAndThoseAfter) {
   ASSERT_EQ(s.offerTrajectory(plan3, 3, 60.3, 60.04), "");
   for (double t = 60.3; t < 61.5; t += 0.1) {
     s.updateOdometry({-1, 0, 0.6}, 0.1, t);
-    s.updateJoints({0.6, -0.9}, t);
+    s.updateJoints(jointVector({0.6, -0.9}), t);
     const Setpoint sp = s.sample(t);
     EXPECT_EQ(sp.plan_id, 3u) << t;
     EXPECT_NEAR(sp.position.x(), plan3.sample(RobotConfig(), t - 60.3).position.x(), 1e-6) << t;
@@ -358,10 +358,10 @@ TEST(SetpointSampler, AReplanStartingBeforeAQueuedPlanReplacesItAndThoseAfter) {
 TEST(SetpointSampler, TimeJumpingBackHoldsAndRecoversOnANewTrajectory) {
   SetpointSampler s{testConfig()};
   s.updateOdometry({-1, 0, 0.6}, 0.0, 100.0);
-  s.updateJoints({0.6, -0.9}, 100.0);
+  s.updateJoints(jointVector({0.6, -0.9}), 100.0);
   ASSERT_EQ(s.offerTrajectory(makeMove({-1, 0, 0.6}, 1.0, 2.0), 5, 100.0, 100.0), "");
   s.updateOdometry({-0.5, 0, 0.6}, 0.0, 101.0);
-  s.updateJoints({0.75, -0.9}, 101.0);
+  s.updateJoints(jointVector({0.75, -0.9}), 101.0);
   const Setpoint before = s.sample(101.0);
   ASSERT_TRUE(before.tracking);
   // The clock restarts at 10 s: no jump back to the trajectory's start, a hold at the last setpoint.
@@ -374,7 +374,7 @@ TEST(SetpointSampler, TimeJumpingBackHoldsAndRecoversOnANewTrajectory) {
   EXPECT_EQ(s.sample(10.6).status.rfind("hold: odometry stale", 0), 0u);
   // Fresh inputs on the new clock and a new trajectory: flown.
   s.updateOdometry({-0.5, 0, 0.6}, 0.0, 10.7);
-  s.updateJoints({0.75, -0.9}, 10.7);
+  s.updateJoints(jointVector({0.75, -0.9}), 10.7);
   CoupledTrajectory back = makeMove(before.position, -0.5, 2.0);
   back.joints = PiecewisePolynomial({PolynomialSegment{2.0, Eigen::Matrix<double, 2, 1>(before.joints)}});
   back.yaw = PiecewisePolynomial({PolynomialSegment{2.0, Eigen::Matrix<double, 1, 1>(before.yaw)}});

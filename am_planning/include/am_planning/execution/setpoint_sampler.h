@@ -50,14 +50,14 @@ struct Setpoint {
   /// exempt from the setpoint step check)
   bool follows_vehicle{false};
   bool has_joints{false};  ///< false until a joint state or a trajectory gave the arm a pose
-  Eigen::Vector2d joints{Eigen::Vector2d::Zero()};       ///< rad
-  Eigen::Vector2d joint_rates{Eigen::Vector2d::Zero()};  ///< rad/s
+  JointVector joints;       ///< rad, one per joint (with has_joints)
+  JointVector joint_rates;  ///< rad/s
 };
 
 /// Arm command at one instant (for the streamed short joint trajectories).
 struct JointPoint {
-  Eigen::Vector2d position{Eigen::Vector2d::Zero()};  ///< rad
-  Eigen::Vector2d velocity{Eigen::Vector2d::Zero()};  ///< rad/s
+  JointVector position;  ///< rad, one per joint
+  JointVector velocity;  ///< rad/s
 };
 
 class SetpointSampler {
@@ -85,7 +85,7 @@ class SetpointSampler {
   /// refused. Never called: no such gating (setups without a mode report).
   void updateFcuMode(bool offboard);
   /// Latest arm joint angles (rad) measured (or received) at `stamp` (s).
-  void updateJoints(const Eigen::Vector2d& joints, double stamp);
+  void updateJoints(const JointVector& joints, double stamp);
 
   /// The setpoint for time `now`; ends the active trajectory when now is past its end and
   /// drops it when the odometry has gone stale. Time going backwards (a /clock reset) abandons
@@ -130,7 +130,7 @@ class SetpointSampler {
   void activate(CoupledTrajectory trajectory, uint32_t plan_id, double start);
   /// Odometry and (once seen) joint states fresh; else false with the reason.
   bool stateFresh(double now, std::string* why) const;
-  Eigen::Vector2d clampJoints(const Eigen::Vector2d& q) const;
+  JointVector clampJoints(const JointVector& q) const;
 
   SamplerConfig config_;
   TrajectoryGuard guard_;        ///< the loaded envelope: takeovers and every streamed setpoint
@@ -143,7 +143,7 @@ class SetpointSampler {
   bool fcu_known_{false};
   bool fcu_offboard_{false};
   bool has_joint_state_{false};
-  Eigen::Vector2d joint_state_{Eigen::Vector2d::Zero()};
+  JointVector joint_state_;  ///< rad (with has_joint_state_)
   double joint_stamp_{0.0};
 
   bool active_{false};
@@ -168,7 +168,7 @@ class SetpointSampler {
   bool has_hold_joints_{false};
   Eigen::Vector3d hold_position_{Eigen::Vector3d::Zero()};
   double hold_yaw_{0.0};
-  Eigen::Vector2d hold_joints_{Eigen::Vector2d::Zero()};
+  JointVector hold_joints_;  ///< rad (with has_hold_joints_)
   std::string hold_reason_{"no trajectory yet"};
 
   // The last setpoint returned by sample(), for the step check.

@@ -21,12 +21,12 @@ struct TrajectoryGuardConfig {
   Eigen::Vector3d v_max{1.5, 1.5, 1.5};      ///< m/s per world axis
   Eigen::Vector3d a_max{1.0, 1.0, 1.0};      ///< m/s^2 per world axis
   double yaw_rate_max{0.1};                  ///< rad/s
-  Eigen::Vector2d joint_rate_max{0.2, 0.2};  ///< rad/s per joint
+  JointVector joint_rate_max{jointVector({0.2, 0.2})};  ///< rad/s, one per joint of robot's arm
   /// Fraction by which |v|, |a|, |yaw rate|, |joint rate| may exceed the limits above
   /// (0.05 = 5 %; the planner enforces the limits at its constraint samples only).
   double limit_tolerance{0.05};
-  Eigen::Vector2d joint_min{0.40, -1.0};  ///< rad (robot/joint_min)
-  Eigen::Vector2d joint_max{3.14, 1.57};  ///< rad (robot/joint_max)
+  JointVector joint_min{jointVector({0.40, -1.0})};  ///< rad, one per joint (the arm's limits)
+  JointVector joint_max{jointVector({3.14, 1.57})};  ///< rad
   double joint_limit_tolerance{1e-3};     ///< rad
   /// Where a trajectory takes over, it must match the command streamed then (the active
   /// trajectory or the hold) within these offsets.
@@ -41,7 +41,7 @@ struct TrajectoryGuardConfig {
   double max_duration_s{300.0};  ///< s, longer trajectories are refused (bounds the check's cost)
   int max_segments{200};         ///< more segments are refused
   int max_degree{15};            ///< higher polynomial degrees are refused
-  RobotConfig robot;             ///< end-effector position (link lengths, shoulder offset)
+  RobotConfig robot;             ///< end-effector position (the arm's chain)
 
   /// Empty when valid, else the reason naming every bad field and its value.
   std::string validate() const;

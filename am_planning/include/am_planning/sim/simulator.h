@@ -28,7 +28,7 @@ struct SimulatorConfig {
   RobotConfig robot;  ///< mass = multirotor_mass + arm_mass; joint limits; arm geometry
   Eigen::Vector3d initial_position{-1.0, 0.0, 0.6};  ///< m
   double initial_yaw{0.0};                           ///< rad
-  Eigen::Vector2d initial_joints{0.6, -0.9};         ///< rad
+  JointVector initial_joints{jointVector({0.6, -0.9})};  ///< rad, one per joint
 
   double physics_dt{0.005};       ///< s, fixed integration step
   double command_latency_s{0.08}; ///< s, setpoint transport + processing delay (mavlink, PX4 loop)
@@ -52,7 +52,7 @@ struct SimulatorConfig {
   double offboard_window_s{1.0};        ///< s, window over which the rate is counted
   // Servos.
   double servo_gain{25.0};              ///< 1/s
-  Eigen::Vector2d servo_max_rate{3.0, 3.0};  ///< rad/s (XM540 / XM430 at 12 V: ~3-4.8 rad/s)
+  JointVector servo_max_rate{jointVector({3.0, 3.0})};  ///< rad/s per joint (XM540 / XM430 at 12 V: ~3-4.8 rad/s)
   bool servo_drop_while_moving{true};   ///< drop joint trajectories arriving while one runs
 
   std::string validate() const;
@@ -72,8 +72,8 @@ struct MultirotorSetpoint {
 /// arrival (the workbench ignores header.stamp and starts from the present position).
 struct JointCommand {
   std::vector<double> times;             ///< s from arrival, increasing, > 0
-  std::vector<Eigen::Vector2d> positions;   ///< rad
-  std::vector<Eigen::Vector2d> velocities;  ///< rad/s (may be empty: none)
+  std::vector<JointVector> positions;   ///< rad, one entry per joint
+  std::vector<JointVector> velocities;  ///< rad/s (may be empty: none)
 };
 
 struct SimState {
@@ -85,8 +85,8 @@ struct SimState {
   Eigen::Vector3d angular_velocity_body{Eigen::Vector3d::Zero()};  ///< rad/s, base_link
   double yaw{0.0};        ///< rad
   double thrust{0.0};     ///< N
-  Eigen::Vector2d joints{Eigen::Vector2d::Zero()};       ///< rad
-  Eigen::Vector2d joint_rates{Eigen::Vector2d::Zero()};  ///< rad/s
+  JointVector joints;       ///< rad
+  JointVector joint_rates;  ///< rad/s
   bool offboard{false};
 };
 
@@ -118,7 +118,7 @@ class Simulator {
  private:
   void step(double dt);
   bool offboardAt(double t);
-  Eigen::Vector2d jointTarget(double t, Eigen::Vector2d* rate_ff) const;
+  JointVector jointTarget(double t, JointVector* rate_ff) const;
 
   SimulatorConfig config_;
   double mass_;
@@ -138,7 +138,7 @@ class Simulator {
   JointCommand joint_cmd_;
   double joint_cmd_start_{0.0};  ///< s, arrival of joint_cmd_
   bool has_joint_cmd_{false};
-  Eigen::Vector2d joint_cmd_origin_;  ///< joints when the command arrived (its time 0)
+  JointVector joint_cmd_origin_;  ///< joints when the command arrived (its time 0)
 };
 
 }  // namespace am_planning

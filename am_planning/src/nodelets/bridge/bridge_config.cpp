@@ -34,7 +34,6 @@ BridgeConfig loadBridgeConfig(const ros::NodeHandle& nh, const std::string& owne
   p.optional("topics/setpoint_raw", c.setpoint_raw_topic);
   p.optional("topics/setpoint_position", c.setpoint_position_topic);
   p.optional("topics/joint_trajectory", c.joint_trajectory_topic);
-  loadJointNames(p, nh, c.joint_names);
   p.optional("arm_points", c.arm_points);
   if (c.arm_points < 1 || c.arm_points > 10) p.reject(nh.resolveName("arm_points") + " must be in [1, 10]");
   p.optional("arm_point_dt", c.arm_point_dt);
@@ -51,7 +50,6 @@ BridgeConfig loadBridgeConfig(const ros::NodeHandle& nh, const std::string& owne
   p.fixedVector<3>("limits/v_max", g.v_max, true);
   p.fixedVector<3>("limits/a_max", g.a_max, true);
   p.required("limits/yaw_rate_max", g.yaw_rate_max);
-  p.fixedVector<2>("limits/joint_rate_max", g.joint_rate_max, true);
   p.required("limits/tolerance", g.limit_tolerance);
   p.required("max_start_offset_m", g.max_start_offset_m);
   p.required("max_start_velocity_offset", g.max_start_velocity_offset);
@@ -64,6 +62,8 @@ BridgeConfig loadBridgeConfig(const ros::NodeHandle& nh, const std::string& owne
   p.optional("max_segments", g.max_segments);
   p.optional("max_degree", g.max_degree);
   loadRobotConfig(p, g.robot);
+  loadJointNames(p, nh, g.robot.dof(), c.joint_names);
+  loadJointVector(p, nh, "limits/joint_rate_max", g.robot.dof(), g.joint_rate_max, true);
   g.joint_min = g.robot.jointMin();
   g.joint_max = g.robot.jointMax();
   const std::string why = c.sampler.validate();

@@ -34,6 +34,7 @@
 #include "am_planning/ros/mavros_position_target.h"
 #include "am_planning/ros/mavros_state.h"
 #include "am_planning/ros/own_callback_thread.h"
+#include "am_planning/ros/robot_params.h"
 #include "am_planning/ros/trajectory_conversions.h"
 #include "am_planning/ros/tuning_messages.h"
 
@@ -159,17 +160,19 @@ class BridgeNodelet : public nodelet::Nodelet {
   }
 
   void onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
-    Eigen::Vector2d q;
-    bool found[2] = {false, false};
-    for (std::size_t i = 0; i < msg->name.size() && i < msg->position.size(); ++i)
-      for (int j = 0; j < 2; ++j)
-        if (msg->name[i] == config_.joint_names[j]) {
+    const int n = static_cast<int>(config_.joint_names.size());
+    JointVector q(n);
+    int found = 0;
+    for (int j = 0; j < n; ++j)
+      for (std::size_t i = 0; i < msg->name.size() && i < msg->position.size(); ++i)
+        if (msg->name[i] == config_.joint_names[static_cast<size_t>(j)]) {
           q(j) = msg->position[i];
-          found[j] = true;
+          ++found;
+          break;
         }
-    if (!found[0] || !found[1]) {
-      NODELET_WARN_THROTTLE(5.0, "joint state without positions of joints %s and %s: ignored",
-                            config_.joint_names[0].c_str(), config_.joint_names[1].c_str());
+    if (found != n) {
+      NODELET_WARN_THROTTLE(5.0, "joint state without positions of joints %s: ignored",
+                            ros_adapter::joinNames(config_.joint_names).c_str());
     } else if (!q.allFinite()) {
       NODELET_WARN_THROTTLE(5.0, "joint state with non-finite positions: ignored");
     } else {
@@ -226,9 +229,8 @@ class BridgeNodelet : public nodelet::Nodelet {
       std::string why;
       if (m.header.frame_id != config_.frame_id) {
         why = "frame '" + m.header.frame_id + "' is not '" + config_.frame_id + "'";
-      } else if (!m.joint_names.empty() && (m.joint_names.size() != 2 || m.joint_names[0] != config_.joint_names[0] ||
-                                            m.joint_names[1] != config_.joint_names[1])) {
-        why = "joint names do not match the configured " + config_.joint_names[0] + ", " + config_.joint_names[1];
+      } else if (!m.joint_names.empty() && m.joint_names != config_.joint_names) {
+        why = "joint names do not match the configured " + ros_adapter::joinNames(config_.joint_names);
       } else if (m.durations.size() > static_cast<std::size_t>(config_.sampler.guard.max_segments)) {
         why = std::to_string(m.durations.size()) + " segments, more than max_segments " +
               std::to_string(config_.sampler.guard.max_segments);  // before allocating them
@@ -296,8 +298,8 @@ class BridgeNodelet : public nodelet::Nodelet {
       JointPoint jp;
       if (!sampler_->jointsAt(now + k * arm_dt_, &jp)) return;  // no arm pose known yet
       trajectory_msgs::JointTrajectoryPoint pt;
-      pt.positions = {jp.position(0), jp.position(1)};
-      pt.velocities = {jp.velocity(0), jp.velocity(1)};
+      pt.positions.assign(jp.position.data(), jp.position.data() + jp.position.size());
+      pt.velocities.assign(jp.velocity.data(), jp.velocity.data() + jp.velocity.size());
       pt.time_from_start = ros::Duration(k * arm_dt_);
       m.points.push_back(pt);
     }
@@ -330,7 +332,7 @@ class BridgeNodelet : public nodelet::Nodelet {
   static constexpr std::size_t kMaxPendingTrajectories = 5;  ///< per period; more are refused
   std::vector<am_msgs::CoupledTrajectory::ConstPtr> pending_trajs_;
   nav_msgs::Odometry::ConstPtr odom_;
-  Eigen::Vector2d joints_q_{Eigen::Vector2d::Zero()};  ///< latest valid joint angles (rad)
+  JointVector joints_q_;  ///< latest valid joint angles (rad, in joint_names' order)
   bool has_joints_{false};
   mavros_wire::State::ConstPtr state_;
   std::string last_status_, refusal_;

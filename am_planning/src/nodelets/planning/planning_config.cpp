@@ -48,13 +48,14 @@ int choice(ParamLoader& p, const ros::NodeHandle& nh, const std::string& name, c
   return current;
 }
 
-void loadPlanner(ParamLoader& p, const ros::NodeHandle& nh, PlannerConfig& c) {
+void loadPlanner(ParamLoader& p, const ros::NodeHandle& nh, const RobotConfig& robot, PlannerConfig& c) {
   p.fixedVector<3>("limits/v_max", c.limits.v_max, true);
   p.fixedVector<3>("limits/a_max", c.limits.a_max, true);
   p.required("limits/yaw_rate_max", c.limits.yaw_rate_max);
-  Eigen::Vector2d joint_rate_max;  // the stack's robot is the pitch-pitch arm (robot_params.cpp)
-  p.fixedVector<2>("limits/joint_rate_max", joint_rate_max, true);
-  c.limits.joint_rate_max = joint_rate_max;
+  loadJointVector(p, nh, "limits/joint_rate_max", robot.dof(), c.limits.joint_rate_max, true);
+  // A URDF must give a velocity limit, and many carry a placeholder: the configured rate caps it.
+  for (int j = 0; j < c.limits.joint_rate_max.size(); ++j)
+    c.limits.joint_rate_max(j) = std::min(c.limits.joint_rate_max(j), robot.arm.joints[static_cast<size_t>(j)].velocity);
   p.required("weights/jerk", c.weights.jerk);
   p.required("weights/yaw_rate", c.weights.yaw_rate);
   p.required("weights/joint_rate", c.weights.joint_rate);
@@ -144,7 +145,6 @@ PlanningConfig loadPlanningConfig(const ros::NodeHandle& nh, const std::string& 
   p.optional("joint_state_topic", c.joint_state_topic);
   p.optional("bridge_plan_topic", c.bridge_plan_topic);
   p.optional("bridge_envelope_topic", c.bridge_envelope_topic);
-  p.optional("joint_names", c.joint_names);
   p.optional("state_timeout", c.state_timeout);
   p.optional("replan_lead_time", c.replan_lead_time);
   p.optional("late_tolerance", c.late_tolerance);
@@ -154,16 +154,14 @@ PlanningConfig loadPlanningConfig(const ros::NodeHandle& nh, const std::string& 
                                                                                             : DirectionMode::kFixed;
   if (c.frame_id.empty()) p.reject(resolved(nh, "frame_id") + " must not be empty");
   if (c.shared_map_name.empty()) p.reject(resolved(nh, "shared_map_name") + " must not be empty");
-  if (c.joint_names.size() != 2 || c.joint_names[0].empty() || c.joint_names[1].empty() ||
-      c.joint_names[0] == c.joint_names[1])
-    p.reject(resolved(nh, "joint_names") + " must be two distinct, non-empty joint names");
   p.positive("state_timeout", c.state_timeout);
   p.positive("replan_lead_time", c.replan_lead_time);
   p.positive("late_tolerance", c.late_tolerance, true);
   p.positive("reference_tolerance", c.reference_tolerance);
   if (c.max_queued_goals < 1) p.reject(resolved(nh, "max_queued_goals") + " must be >= 1");
   loadRobotConfig(p, c.robot);
-  loadPlanner(p, nh, c.planner);
+  loadJointNames(p, nh, c.robot.dof(), c.joint_names);
+  loadPlanner(p, nh, c.robot, c.planner);
   loadVisualization(p, nh, c.viz);
   loadOnline(p, nh, c.online);
   p.finish();

@@ -117,8 +117,13 @@ bool storeOdometry(const nav_msgs::Odometry& odom, const ros::Time& received, Me
 
 bool storeJointState(const sensor_msgs::JointState& js, const std::vector<std::string>& names,
                      const ros::Time& received, MeasuredState* state, std::string* why) {
-  Eigen::Vector2d q, rate = Eigen::Vector2d::Zero();
-  for (int j = 0; j < 2; ++j) {
+  const int n = static_cast<int>(names.size());
+  if (n < 1 || n > kMaxJoints) {
+    set(why, "joint_names must name 1 to " + std::to_string(kMaxJoints) + " joints");
+    return false;
+  }
+  JointVector q(n), rate = JointVector::Zero(n);
+  for (int j = 0; j < n; ++j) {
     size_t k = 0;
     while (k < js.name.size() && js.name[k] != names[j]) ++k;
     if (k == js.name.size() || k >= js.position.size()) {
@@ -171,6 +176,7 @@ StartChoice chooseStart(const MeasuredState& measured, const ActivePlan& active,
   c.start.position = measured.position;
   c.start.yaw = yawOf(measured.orientation);
   c.start.joints = measured.joints;
+  c.start.joint_rates = JointVector::Zero(measured.joints.size());  // at rest, whatever the arm's joints
   return c;
 }
 

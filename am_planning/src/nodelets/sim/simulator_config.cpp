@@ -22,7 +22,6 @@ SimulatorNodeConfig loadSimulatorConfig(const ros::NodeHandle& nh, const std::st
   p.optional("topics/pose", c.pose_topic);
   p.optional("topics/state", c.state_topic);
   p.optional("topics/joint_states", c.joint_state_topic);
-  loadJointNames(p, nh, c.joint_names);
   p.optional("physics_rate_hz", c.physics_rate_hz);
   p.optional("output_rate_hz", c.output_rate_hz);
   p.optional("state_rate_hz", c.state_rate_hz);
@@ -40,9 +39,10 @@ SimulatorNodeConfig loadSimulatorConfig(const ros::NodeHandle& nh, const std::st
     p.reject(nh.resolveName("clock/time_scale") + " > 0 drives /clock: it needs /use_sim_time true");
   SimulatorConfig& s = c.sim;
   loadRobotConfig(p, s.robot);
+  loadJointNames(p, nh, s.robot.dof(), c.joint_names);
   p.fixedVector<3>("initial/position", s.initial_position, false);
   p.optional("initial/yaw", s.initial_yaw);
-  p.fixedVector<2>("initial/joints", s.initial_joints, false);
+  loadJointVector(p, nh, "initial/joints", s.robot.dof(), s.initial_joints, false);
   p.optional("dynamics/integration_step_s", s.physics_dt);
   p.optional("dynamics/command_latency_s", s.command_latency_s);
   p.optional("dynamics/drag", s.drag);
@@ -60,7 +60,7 @@ SimulatorNodeConfig loadSimulatorConfig(const ros::NodeHandle& nh, const std::st
   p.optional("offboard/min_rate_hz", s.offboard_min_rate_hz);
   p.optional("offboard/window_s", s.offboard_window_s);
   p.optional("servos/gain", s.servo_gain);
-  p.fixedVector<2>("servos/max_rate", s.servo_max_rate, false);
+  loadJointVector(p, nh, "servos/max_rate", s.robot.dof(), s.servo_max_rate, false);
   p.optional("servos/drop_while_moving", s.servo_drop_while_moving);
   const std::string why = s.validate();
   if (!why.empty()) p.reject(nh.resolveName("") + ": " + why);

@@ -121,23 +121,29 @@ class SimulatorNodelet : public nodelet::Nodelet {
   }
 
   void onJoints(const trajectory_msgs::JointTrajectory::ConstPtr& m) {
-    int idx[2] = {-1, -1};
+    const int n = static_cast<int>(config_.joint_names.size());
+    std::vector<int> idx(static_cast<size_t>(n), -1);
     for (std::size_t i = 0; i < m->joint_names.size(); ++i)
-      for (int j = 0; j < 2; ++j)
-        if (m->joint_names[i] == config_.joint_names[j]) idx[j] = static_cast<int>(i);
-    if (idx[0] < 0 || idx[1] < 0) {
-      NODELET_WARN_THROTTLE(2.0, "joint_trajectory without joints %s and %s: ignored", config_.joint_names[0].c_str(),
-                            config_.joint_names[1].c_str());
-      return;
-    }
+      for (int j = 0; j < n; ++j)
+        if (m->joint_names[i] == config_.joint_names[static_cast<size_t>(j)]) idx[static_cast<size_t>(j)] = static_cast<int>(i);
+    for (int j = 0; j < n; ++j)
+      if (idx[static_cast<size_t>(j)] < 0) {
+        NODELET_WARN_THROTTLE(2.0, "joint_trajectory without joint %s: ignored", config_.joint_names[static_cast<size_t>(j)].c_str());
+        return;
+      }
     JointCommand cmd;  // like dynamixel_workbench: timed from arrival, header.stamp ignored
     bool with_vel = true;
+    const auto pick = [&](const std::vector<double>& values) {
+      JointVector q(n);
+      for (int j = 0; j < n; ++j) q(j) = values[static_cast<size_t>(idx[static_cast<size_t>(j)])];
+      return q;
+    };
     for (const auto& pt : m->points) {
       if (pt.positions.size() != m->joint_names.size()) return;
       cmd.times.push_back(pt.time_from_start.toSec());
-      cmd.positions.emplace_back(pt.positions[idx[0]], pt.positions[idx[1]]);
+      cmd.positions.push_back(pick(pt.positions));
       with_vel = with_vel && pt.velocities.size() == m->joint_names.size();
-      if (with_vel) cmd.velocities.emplace_back(pt.velocities[idx[0]], pt.velocities[idx[1]]);
+      if (with_vel) cmd.velocities.push_back(pick(pt.velocities));
     }
     if (!with_vel) cmd.velocities.clear();
     const auto result = sim_->commandJoints(cmd, now());
@@ -196,8 +202,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
       sensor_msgs::JointState js;
       js.header.stamp = stamp;
       js.name = config_.joint_names;
-      js.position = {s.joints(0), s.joints(1)};
-      js.velocity = {s.joint_rates(0), s.joint_rates(1)};
+      js.position.assign(s.joints.data(), s.joints.data() + s.joints.size());
+      js.velocity.assign(s.joint_rates.data(), s.joint_rates.data() + s.joint_rates.size());
       joint_pub_.publish(js);
     }
     if (mute_odometry_) return;

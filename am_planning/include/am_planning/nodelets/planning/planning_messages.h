@@ -55,15 +55,16 @@ struct MeasuredState {
   Eigen::Vector3d position{Eigen::Vector3d::Zero()};
   Eigen::Vector3d velocity{Eigen::Vector3d::Zero()};  ///< world frame (odometry twist is body frame)
   Eigen::Quaterniond orientation{Eigen::Quaterniond::Identity()};
-  Eigen::Vector2d joints{Eigen::Vector2d::Zero()};
-  Eigen::Vector2d joint_rates{Eigen::Vector2d::Zero()};
+  JointVector joints;       ///< rad, one per arm joint (in joint_names' order)
+  JointVector joint_rates;  ///< rad/s
 };
 
 /// Stores odometry into `state`: the twist is in the body (child) frame, so it is rotated into
 /// the world frame with the pose's orientation (mavros' convention). False when not finite.
 bool storeOdometry(const nav_msgs::Odometry& odom, const ros::Time& received, MeasuredState* state, std::string* why);
 
-/// Stores the two arm joints found by name; false (state untouched) when a name is missing.
+/// Stores the arm joints found by name (one per name, in that order); false (state untouched)
+/// when a name is missing.
 bool storeJointState(const sensor_msgs::JointState& js, const std::vector<std::string>& names,
                      const ros::Time& received, MeasuredState* state, std::string* why);
 
