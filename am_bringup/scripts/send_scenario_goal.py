@@ -366,6 +366,9 @@ def fly(args):
     import rospy
     sc = load_scenario(args.scenario)
     rospy.init_node("send_scenario_goal", anonymous=True)
+    if not wait_for(lambda: rospy.has_param(args.robot_param) and rospy.has_param("/robot_description"), args.timeout):
+        print(f"no {args.robot_param} / robot_description within {args.timeout} s: is the stack up?")
+        return 1
     robot = ros_robot(args.robot_param)
     joint_names = rospy.get_param(args.joint_names_param, ["joint1", "joint2"])
     watcher = RobotWatcher(robot, joint_names, args.odom_topic, args.joints_topic, scenario_boxes(sc))

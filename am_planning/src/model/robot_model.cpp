@@ -1,5 +1,6 @@
 #include "am_planning/model/robot_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -65,19 +66,24 @@ AttitudeJacobian attitudeWithJacobian(const Eigen::Vector3d& acc_W, double yaw) 
 
 std::vector<Eigen::Vector3d> robotHullVerticesBody(const RobotConfig& robot, const JointVector& theta,
                                                    std::vector<PointJointJacobian>* d_dtheta) {
-  // thread_local: this runs at every sample of every NLP evaluation; the chain's buffers are
-  // reused instead of allocated each time.
+  std::vector<Eigen::Vector3d> v;
+  robotHullVerticesBody(robot, theta, &v, d_dtheta);
+  return v;
+}
+
+void robotHullVerticesBody(const RobotConfig& robot, const JointVector& theta, std::vector<Eigen::Vector3d>* vertices,
+                           std::vector<PointJointJacobian>* d_dtheta) {
+  // thread_local: the chain's buffers are reused instead of allocated at every sample.
   thread_local ChainPoints arm;
   robot.arm.evaluate(theta, d_dtheta != nullptr, &arm);
-  std::vector<Eigen::Vector3d> v;
-  v.reserve(robot.body_vertices.size() + arm.points.size());
-  v.insert(v.end(), robot.body_vertices.begin(), robot.body_vertices.end());
-  v.insert(v.end(), arm.points.begin(), arm.points.end());
-  if (d_dtheta) {
-    d_dtheta->assign(robot.body_vertices.size(), PointJointJacobian::Zero(3, robot.dof()));
-    d_dtheta->insert(d_dtheta->end(), arm.points_dq.begin(), arm.points_dq.end());
-  }
-  return v;
+  const size_t nb = robot.body_vertices.size(), n = nb + arm.points.size();
+  vertices->resize(n);
+  std::copy(robot.body_vertices.begin(), robot.body_vertices.end(), vertices->begin());
+  std::copy(arm.points.begin(), arm.points.end(), vertices->begin() + static_cast<std::ptrdiff_t>(nb));
+  if (!d_dtheta) return;
+  d_dtheta->resize(n);
+  for (size_t k = 0; k < nb; ++k) (*d_dtheta)[k].setZero(3, robot.dof());
+  std::copy(arm.points_dq.begin(), arm.points_dq.end(), d_dtheta->begin() + static_cast<std::ptrdiff_t>(nb));
 }
 
 }  // namespace am_planning

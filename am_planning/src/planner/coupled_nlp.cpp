@@ -275,15 +275,16 @@ RowKind CoupledNlp::rowKind(int segment, int r) const {
 /// leave to the row gradients.
 struct CoupledNlp::SampleState {
   static constexpr int kMaxLimitPairs = kMaxLimitRows / 2;
-  SampleState(ChannelEval* ce, const am_mapping::Polyhedron& p, bool poly, int rows, int limit_rows)
-      : x(ce[0]), v(ce[1]), a(ce[2]), y(ce[3]), yd(ce[4]), th(ce[5]), thd(ce[6]), poly(p), poly_env(poly),
-        nf(p.numFaces()), geo(rows - limit_rows), limit_pairs(limit_rows / 2) {}
+  SampleState(ChannelEval* ce, std::vector<Eigen::Vector3d>* vertices, std::vector<PointJointJacobian>* d_dtheta,
+              const am_mapping::Polyhedron& p, bool poly, int rows, int limit_rows)
+      : x(ce[0]), v(ce[1]), a(ce[2]), y(ce[3]), yd(ce[4]), th(ce[5]), thd(ce[6]), verts(*vertices), dv(*d_dtheta),
+        poly(p), poly_env(poly), nf(p.numFaces()), geo(rows - limit_rows), limit_pairs(limit_rows / 2) {}
   ChannelEval &x, &v, &a, &y, &yd, &th, &thd;
+  std::vector<Eigen::Vector3d>& verts;  ///< body-frame hull vertices (the persistent buffer)
+  std::vector<PointJointJacobian>& dv;  ///< their d / d theta
   const am_mapping::Polyhedron& poly;
   const bool poly_env;
   const int nf, geo, limit_pairs;
-  std::vector<Eigen::Vector3d> verts;
-  std::vector<PointJointJacobian> dv;
   AttitudeJacobian att;
   double lim_scale[kMaxLimitPairs];
   // Gradient sources of the limit rows: (channel Jacobian, row), no copies.
@@ -297,7 +298,8 @@ void CoupledNlp::sampleRows(const Eigen::VectorXd& z, const SamplePoint& sp, Eig
   update(z, g);
   const int m = rowsPerSample(sp.segment);
   // Persistent buffers (this runs for every screened sample at every SLSQP evaluation).
-  SampleState s(ce_, setup_.polyhedra[sp.segment], setup_.config.envelope == Envelope::kPolyhedron, m, limitRows());
+  SampleState s(ce_, &verts_, &dverts_, setup_.polyhedra[sp.segment], setup_.config.envelope == Envelope::kPolyhedron, m,
+                limitRows());
   channel(pos_, 0, sp.segment, sp.fraction, 0, g, &s.x);
   channel(pos_, 0, sp.segment, sp.fraction, 1, g, &s.v);
   channel(pos_, 0, sp.segment, sp.fraction, 2, g, &s.a);
@@ -320,7 +322,7 @@ void CoupledNlp::envelopeRowValues(bool grad, SampleState* s, Eigen::VectorXd* v
   const double margin = cf.safety_margin + setup_.sample_margin;
   const int nf = s->nf;
   if (s->poly_env) {
-    s->verts = robotHullVerticesBody(setup_.robot, s->th.value, grad ? &s->dv : nullptr);
+    robotHullVerticesBody(setup_.robot, s->th.value, &s->verts, grad ? &s->dv : nullptr);
     s->att = attitudeWithJacobian(s->a.value, s->y.value(0));
     for (size_t k = 0; k < s->verts.size(); ++k) {
       const Eigen::Vector3d w = s->x.value + s->att.R * s->verts[k];

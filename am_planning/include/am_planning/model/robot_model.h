@@ -55,4 +55,9 @@ std::vector<Eigen::Vector3d> robotHullVerticesBody(const RobotConfig& robot, con
 std::vector<Eigen::Vector3d> robotHullVerticesBody(const RobotConfig& robot, const JointVector& theta,
                                                    std::vector<PointJointJacobian>* d_dtheta);
 
+/// The same into *vertices (and *d_dtheta when not null), reusing their storage: no allocation
+/// once they have the hull's size (the NLP evaluates this at every sample).
+void robotHullVerticesBody(const RobotConfig& robot, const JointVector& theta, std::vector<Eigen::Vector3d>* vertices,
+                           std::vector<PointJointJacobian>* d_dtheta);
+
 }  // namespace am_planning

@@ -157,6 +157,8 @@ class CoupledNlp {
   MincoSpline pos_, yaw_, joint_;
   // sampleRows' work buffers (kept to avoid allocations per sample and evaluation).
   ChannelEval ce_[7];
+  std::vector<Eigen::Vector3d> verts_;
+  std::vector<PointJointJacobian> dverts_;
   std::vector<Eigen::MatrixXd> jw_;
   std::vector<char> jw_ok_;
   Eigen::VectorXd cached_z_;
