@@ -51,7 +51,10 @@ EndChoice PlanRun::searchEnd() const {
   std::vector<std::optional<EndConfigResult>> found;
   std::string search_why, free_why;
   bool any_in_map = false;
+  // 8 seeded starts per search (the property test's 24 find 100 %; here the first start, at the
+  // reference, usually converges, and the other hints and references cover the rest).
   EndConfigSearchConfig from_start, from_middle;
+  from_start.restarts = from_middle.restarts = 8;
   from_start.joint_reference = req_.start.joints;  // in limits: checkInputs refused it otherwise
   for (double clearance : {0.1, 0.02}) {
     for (size_t h = 0; h < 2 * kYaws; ++h) {
