@@ -1,5 +1,5 @@
 # Bridge nodelet (am_planning/BridgeNodelet): trajectory -> mavros + Dynamixel setpoints.
-# Also needs robot/ (config/robot.yaml, loaded with ns="robot"): joint_min / joint_max.
+# Also needs robot/ (config/robot.yaml, loaded with ns="robot") and robot_description: the arm's joint limits.
 # Units: metres, radians, seconds, Hz. Input ~trajectory (am_msgs/CoupledTrajectory; its
 # header.stamp is when tau = 0 is flown); output ~status (std_msgs/String, latched):
 # "tracking plan <id> (...)" or "hold: <reason>".

@@ -5,16 +5,22 @@ shoulder, upper arm, forearm, end effector; each a little off the part's axis, i
 margin) never enter the map; points in free space do. The arm pose comes from joint states
 through robot_state_publisher, the body pose from a static TF; the cloud is in camera_link."""
 import math
+import os
 import struct
+import sys
 import threading
 import unittest
 
+import rospkg
 import rospy
 import rostest
 import yaml
 from rosgraph_msgs.msg import Log
 from sensor_msgs.msg import JointState, PointCloud2, PointField
 from visualization_msgs.msg import MarkerArray
+
+sys.path.insert(0, os.path.join(rospkg.RosPack().get_path("am_bringup"), "scripts"))
+import send_scenario_goal as sg  # noqa: E402  (the robot model from the URDF)
 
 BODY = {"t": (0.4, -0.3, 1.2), "ypr": (0.5, 0.1, -0.05)}  # self_filter.test's map -> base_link
 JOINTS = (0.9, -0.5)
@@ -37,21 +43,18 @@ def add(a, b, s=1.0):
     return tuple(x + s * y for x, y in zip(a, b))
 
 
-def robot_points(robot):
-    """Points on the robot in base_link (FLU): each part's centre line, pushed 0.03 m sideways."""
-    d0, d1, d2 = robot["shoulder_offset"], robot["link1_length"], robot["link2_length"]
-    q1, q2 = JOINTS
-    shoulder = (0.0, 0.0, -d0)
-    u1 = (math.cos(q1), 0.0, -math.sin(q1))  # from body +x towards body -z
-    elbow = add(shoulder, u1, d1)
-    u2 = (math.cos(q1 + q2), 0.0, -math.sin(q1 + q2))
-    ee = add(elbow, u2, d2)
+def robot_points(robot, body_vertices):
+    """Points on the robot in base_link (FLU): each part's centre line, pushed 0.03 m sideways.
+    `robot`: the URDF's arm (send_scenario_goal.Robot), shoulder and elbow its joint origins."""
+    (shoulder, elbow), ee, _ = robot.arm_body(JOINTS)
+    shoulder, elbow, ee = tuple(shoulder), tuple(elbow), tuple(ee)
+    u1, u2 = add(elbow, shoulder, -1.0), add(ee, elbow, -1.0)  # link 1 and link 2 (full length)
     side = (0.0, 0.03, 0.0)
     pts = [(0.0, 0.0, 0.0), (0.08, -0.08, 0.05), shoulder, add(shoulder, (0.0, 0.0, 0.05))]
-    for v in robot["body_vertices"]:
+    for v in body_vertices:
         pts += [add(tuple(0.5 * c for c in v), side), tuple(v), add(tuple(v), (0.1, 0.1, 0.03))]  # arm, hub, prop tip
     for f in (0.25, 0.5, 0.75):
-        pts += [add(add(shoulder, u1, f * d1), side), add(add(elbow, u2, f * d2), side)]
+        pts += [add(add(shoulder, u1, f), side), add(add(elbow, u2, f), side)]
     pts += [ee, add(ee, (0.0, 0.0, -0.05))]
     return pts
 
@@ -85,7 +88,8 @@ def wait_for(cond, timeout):
 class SelfFilterTest(unittest.TestCase):
     def test_only_free_space_points_are_inserted(self):
         rospy.init_node("self_filter_test")
-        robot = yaml.safe_load(open(rospy.get_param("~robot_yaml")))
+        robot_yaml = yaml.safe_load(open(rospy.get_param("~robot_yaml")))
+        robot = sg.Robot(robot_yaml, rospy.get_param("/robot_description"))
         camera = yaml.safe_load(open(rospy.get_param("~sensor_yaml")))["camera"]
         self.assertEqual(camera["mount"]["rpy"], [0.0, 0.0, 0.0])
         mount = tuple(camera["mount"]["xyz"])
@@ -104,7 +108,7 @@ class SelfFilterTest(unittest.TestCase):
         rospy.Subscriber("/rosout", Log, on_log, queue_size=200)
         pub = rospy.Publisher("/mapping/cloud_in", PointCloud2, queue_size=5)
         self.assertTrue(wait_for(lambda: pub.get_num_connections() > 0, 30.0))
-        on, free = robot_points(robot), free_points()
+        on, free = robot_points(robot, robot_yaml["body_vertices"]), free_points()
 
         # No joint state yet: the arm's frames are not on TF at the cloud's stamp.
         pub.publish(cloud(on + free, mount))

@@ -1,7 +1,8 @@
 <launch>
   <!-- The robot model on the parameter server and the arm on TF: robot_description is the URDF
-       generated from config/robot.yaml (+ planning.yaml's joint rate limits) by
-       scripts/robot_urdf.py (+ sensor.yaml's camera and lidar mounts), so it always matches the planner's model; robot_state_publisher
+       (config/robot.urdf, or urdf_file) with sensor.yaml's camera and lidar mounts added by
+       scripts/robot_urdf.py; the planner, the bridge and the simulator read their arm from it, so
+       it is the model RViz shows and robot_state_publisher
        turns the joint states into TF base_link -> ... -> end_effector (the rotor and
        shoulder frames are static). map -> base_link comes from the simulator or, on the
        real robot, from mavros. Included by stack.launch (so by demo, headless and real). -->
@@ -10,11 +11,11 @@
   <arg name="run_robot_state_publisher" default="true"/>
   <!-- A lab's own URDF (any serial arm, issue 22): the planner, the bridge and the simulator take
        the arm from robot_description, the chain base_link -> end_effector (robot/base_link and
-       robot/tip_link name others). Empty: the shipped robot's URDF, generated from robot.yaml. -->
+       robot/tip_link name others). Empty: the shipped robot, config/robot.urdf. -->
   <arg name="urdf_file" default=""/>
+  <arg name="urdf" value="$(eval arg('urdf_file') if arg('urdf_file') else arg('config_dir') + '/robot.urdf')"/>
 
-  <param if="$(eval urdf_file == '')" name="robot_description" command="rosrun am_bringup robot_urdf.py $(arg config_dir)/robot.yaml $(arg config_dir)/planning.yaml --sensor $(arg config_dir)/sensor.yaml"/>
-  <param unless="$(eval urdf_file == '')" name="robot_description" textfile="$(arg urdf_file)"/>
+  <param name="robot_description" command="rosrun am_bringup robot_urdf.py $(arg urdf) --sensor $(arg config_dir)/sensor.yaml"/>
   <node if="$(arg run_robot_state_publisher)" pkg="robot_state_publisher" type="robot_state_publisher"
         name="robot_state_publisher" output="screen" required="true">
     <param name="publish_frequency" value="50.0"/>

@@ -185,6 +185,7 @@ bool makeSeeds(const Options& o, Seeds* seeds) {
   }
   // The robot file next to the mutated scenarios (a scenario's `robot:` path is relative).
   writeFile(o.work_dir + "/robot.yaml", seeds->robot);
+  writeFile(o.work_dir + "/robot.urdf", readFile(o.config_dir + "/robot.urdf"));  // robot.yaml's `urdf`
   am_mapping::MapSpec spec;
   spec.bounds_min = {-1, -1, 0};
   spec.bounds_max = {1, 1, 1};

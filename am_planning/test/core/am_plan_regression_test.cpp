@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <string>
@@ -320,21 +321,36 @@ TEST(AmPlan, InfeasibleGoalExitsOne) {
   EXPECT_EQ(jsonString(r.out, "status"), "goal_in_collision");
 }
 
-// The arm from the shipped robot's URDF (issue 22): am_bringup's robot_urdf.py writes it from
-// robot.yaml; through --urdf the plans are robot.yaml's to the last printed digit.
+// The arm from the shipped robot's URDF (issue 22): config/robot.urdf, through robot.yaml's
+// `urdf` or --urdf, gives the plans of the closed-form pitch-pitch description to the last
+// printed digit.
 TEST(AmPlan, TheShippedUrdfGivesTheRobotYamlPlans) {
-  const std::string urdf = ::testing::TempDir() + "/am_plan_shipped.urdf";
-  const std::string config = AM_CONFIG_DIR;
-  const std::string generate = "/usr/bin/python3 " + config + "/../am_bringup/scripts/robot_urdf.py " + config +
-                               "/robot.yaml " + config + "/planning.yaml > " + urdf;
-  ASSERT_EQ(std::system(generate.c_str()), 0) << generate;
+  // robot.yaml takes its arm from config/robot.urdf; the same arm described by the pitch-pitch
+  // keys of the paper's closed form (an older robot file) must give the same plans.
+  const std::string config = AM_CONFIG_DIR, urdf = config + "/robot.urdf";
+  const std::string legacy = ::testing::TempDir() + "/am_plan_pitch_pitch_robot.yaml";
+  {
+    std::ofstream out(legacy);
+    out << "shoulder_offset: 0.09\nlink1_length: 0.23\nlink2_length: 0.27\njoint_min: [0.40, -1.0]\n"
+           "joint_max: [3.14, 1.57]\nbody_vertices: [[0.345, 0, 0], [-0.345, 0, 0], [0, 0.345, 0], [0, -0.345, 0]]\n"
+           "multirotor_mass: 2.58\narm_mass: 0.35\n";
+  }
   for (const std::string s : {"s1", "s2a", "s2b"}) {
     SCOPED_TRACE(s);
+    std::ifstream in(scenarioPath(s));
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string key = "robot: ../robot.yaml";
+    ASSERT_NE(text.find(key), std::string::npos);
+    text.replace(text.find(key), key.size(), "robot: " + legacy);
+    const std::string closed_form = ::testing::TempDir() + "/am_plan_pitch_pitch_" + s + ".yaml";
+    std::ofstream(closed_form) << text;
     const PlanRun yaml = runPlan("--scenario " + scenarioPath(s));
     const PlanRun from_urdf = runPlan("--scenario " + scenarioPath(s) + " --urdf " + urdf);
+    const PlanRun from_keys = runPlan("--scenario " + closed_form);
     EXPECT_EQ(yaml.exit_code, 0) << yaml.out;
     EXPECT_EQ(from_urdf.exit_code, 0) << from_urdf.out;
     EXPECT_EQ(withoutTimings(from_urdf.out), withoutTimings(yaml.out));
+    EXPECT_EQ(withoutTimings(from_keys.out), withoutTimings(yaml.out));
   }
   // A chain of another length than the scenario's start joints is refused, naming the key: the
   // chain to shoulder_link has joint1 only.

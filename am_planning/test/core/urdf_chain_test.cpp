@@ -28,7 +28,7 @@ std::string joint(const std::string& name, const std::string& type, const std::s
 
 std::string robot(const std::string& body) { return "<robot name=\"test\">" + body + "</robot>"; }
 
-/// The shipped arm as am_bringup's robot_urdf.py writes it from config/robot.yaml: a fixed mount
+/// The shipped arm as config/robot.urdf has it: a fixed mount
 /// at the shoulder offset below the body, two pitch joints about +y (positive towards body -z),
 /// the end effector fixed at link 2's end; rotor links off the chain.
 std::string shippedArm(const PitchPitchArm& r) {
@@ -174,6 +174,22 @@ TEST(UrdfChain, RefusedUrdfsNameTheJointOrLink) {
   }
   EXPECT_NE(refusal("<robot").find("does not parse"), std::string::npos);
   EXPECT_NE(io::armChainFromUrdfFile("/nonexistent/arm.urdf", "base_link", "tool").error.find("cannot read"), std::string::npos);
+}
+
+// The shipped robot's URDF (config/robot.urdf, the arm every part of the stack uses) is the
+// paper's arm (REFERENCE.md section 2): the pitch-pitch form with d0 0.09, d1 0.23, d2 0.27 m.
+TEST(UrdfChain, TheShippedUrdfIsThePapersArm) {
+  const io::UrdfChainResult res =
+      io::armChainFromUrdfFile(std::string(AM_CONFIG_DIR) + "/robot.urdf", "base_link", "end_effector");
+  ASSERT_TRUE(res.ok()) << res.error;
+  std::string why;
+  const std::optional<PitchPitchArm> arm = asPitchPitch(res.chain, &why);
+  ASSERT_TRUE(arm) << why;
+  EXPECT_NEAR(arm->shoulder_offset, 0.09, 1e-12);
+  EXPECT_NEAR(arm->link1_length, 0.23, 1e-12);
+  EXPECT_NEAR(arm->link2_length, 0.27, 1e-12);
+  EXPECT_EQ(arm->joint_min, Eigen::Vector2d(0.40, -1.0));
+  EXPECT_EQ(arm->joint_max, Eigen::Vector2d(3.14, 1.57));
 }
 
 // The pitch-pitch form (which has the closed-form end configuration) is recognised in a URDF's

@@ -1,11 +1,12 @@
 // rostest client of test/urdf_model.test: the URDF on the parameter server (robot_description,
-// made by am_bringup/scripts/robot_urdf.py) against the planner's robot model.
-//  1. The joints: joint1 and joint2 revolute about body +y with robot.yaml's joint_min/max
+// config/robot.urdf with the sensor mounts of am_bringup/scripts/robot_urdf.py) against the
+// planner's robot model.
+//  1. The joints: joint1 and joint2 revolute about body +y with the limits robot.yaml's arm has
 //     and planning.yaml's joint_rate_max; a rotor at every robot.yaml body vertex.
 //  2. robot_state_publisher's TF base_link -> elbow_link / end_effector from published joint
 //     states equals armForwardKinematics (position, and the end-effector x axis = approach)
 //     within 1 mm at joint angles across the limits.
-//  3. The planner's URDF reader (io/urdf_chain.h) gives robot.yaml's arm from the same URDF.
+//  3. The planner's URDF reader (io/urdf_chain.h) gives robot.yaml's arm (the pitch-pitch form).
 // robot.yaml is read with the planner's own reader (am_planning::io::loadRobotConfig).
 #include <geometry_msgs/TransformStamped.h>
 #include <gtest/gtest.h>
