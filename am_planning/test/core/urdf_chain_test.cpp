@@ -176,20 +176,25 @@ TEST(UrdfChain, RefusedUrdfsNameTheJointOrLink) {
   EXPECT_NE(io::armChainFromUrdfFile("/nonexistent/arm.urdf", "base_link", "tool").error.find("cannot read"), std::string::npos);
 }
 
+/// The chain has the pitch-pitch form with `want`'s geometry and limits.
+void expectPitchPitch(const ArmChain& chain, const PitchPitchArm& want) {
+  std::string why;
+  const std::optional<PitchPitchArm> arm = asPitchPitch(chain, &why);
+  ASSERT_TRUE(arm) << why;
+  EXPECT_NEAR(arm->shoulder_offset, want.shoulder_offset, 1e-12);
+  EXPECT_NEAR(arm->link1_length, want.link1_length, 1e-12);
+  EXPECT_NEAR(arm->link2_length, want.link2_length, 1e-12);
+  EXPECT_EQ(arm->joint_min, want.joint_min);
+  EXPECT_EQ(arm->joint_max, want.joint_max);
+}
+
 // The shipped robot's URDF (config/robot.urdf, the arm every part of the stack uses) is the
 // paper's arm (REFERENCE.md section 2): the pitch-pitch form with d0 0.09, d1 0.23, d2 0.27 m.
 TEST(UrdfChain, TheShippedUrdfIsThePapersArm) {
   const io::UrdfChainResult res =
       io::armChainFromUrdfFile(std::string(AM_CONFIG_DIR) + "/robot.urdf", "base_link", "end_effector");
   ASSERT_TRUE(res.ok()) << res.error;
-  std::string why;
-  const std::optional<PitchPitchArm> arm = asPitchPitch(res.chain, &why);
-  ASSERT_TRUE(arm) << why;
-  EXPECT_NEAR(arm->shoulder_offset, 0.09, 1e-12);
-  EXPECT_NEAR(arm->link1_length, 0.23, 1e-12);
-  EXPECT_NEAR(arm->link2_length, 0.27, 1e-12);
-  EXPECT_EQ(arm->joint_min, Eigen::Vector2d(0.40, -1.0));
-  EXPECT_EQ(arm->joint_max, Eigen::Vector2d(3.14, 1.57));
+  expectPitchPitch(res.chain, PitchPitchArm{});  // the defaults are the paper's numbers
 }
 
 // The pitch-pitch form (which has the closed-form end configuration) is recognised in a URDF's
@@ -201,14 +206,8 @@ TEST(UrdfChain, ThePitchPitchFormIsRecognised) {
   r.link2_length = 0.2;
   const io::UrdfChainResult res = io::armChainFromUrdf(shippedArm(r), "base_link", "end_effector");
   ASSERT_TRUE(res.ok()) << res.error;
+  expectPitchPitch(res.chain, r);
   std::string why;
-  const std::optional<PitchPitchArm> mapped = asPitchPitch(res.chain, &why);
-  ASSERT_TRUE(mapped) << why;
-  EXPECT_NEAR(mapped->shoulder_offset, 0.11, 1e-12);
-  EXPECT_NEAR(mapped->link1_length, 0.25, 1e-12);
-  EXPECT_NEAR(mapped->link2_length, 0.2, 1e-12);
-  EXPECT_EQ(mapped->joint_min, Eigen::Vector2d(0.4, -1.0));
-  EXPECT_EQ(mapped->joint_max, Eigen::Vector2d(3.14, 1.57));
   const io::UrdfChainResult three = io::armChainFromUrdf(threeDofArm(), "base_link", "tool");
   ASSERT_TRUE(three.ok()) << three.error;
   EXPECT_FALSE(asPitchPitch(three.chain, &why));
