@@ -7,3 +7,6 @@ limits:
   joint_rate_max: [0.2, 0.2, 0.2]  # rad/s per joint (planning and the bridge's envelope; capped by the URDF's velocity)
 servos:
   max_rate: [3.0, 3.0, 3.0]  # rad/s per joint (the simulator's servos)
+families:  # am_bench_families --arm wrist3: the poses of the families' known motions
+  carry_joints: [0.6, -0.9, 0.0]  # rad, the arm folded forward (the scenes' start joints)
+  straight_arm: [1.0, -1.0, 0.0]  # th * this (th in [0.4, 0.8] rad): straight out along body +x (recesses)

@@ -1,13 +1,17 @@
 #!/usr/bin/python3
-"""Stage `ndof` (issue 22): the planner with arms of 2, 3 and 5 joints on S1, S2-A and the recess.
+"""Stage `ndof` (issue 22): the planner with arms of 2, 3 and 5 joints on S1, S2-A, the recess
+scene and the window and recess families.
 
-    ndof_report.py --run --am-plan AM_PLAN --repo REPO --runs N > ndof.json   (the stage)
+    ndof_report.py --run --am-plan AM_PLAN --families AM_BENCH_FAMILIES --repo REPO --runs N > ndof.json
     (render.py calls summary() and section() on that JSON)
 
 Each arm plans each scene `runs` times (am_plan, one plan per call; a call's JSON gives its
 status, T and the planner's own timers). The 2-DoF arm is the shipped robot (robot.yaml, its
 closed-form end configuration); the others come from config/arms/*.urdf with the scenes of
-config/scenarios/arms/ (the same maps and goals, a start with one joint angle per joint).
+config/scenarios/arms/ (the same maps and goals, a start with one joint angle per joint). The
+families (am_bench_families --family window|recess [--arm NAME], 12 instances each, the
+polyhedron envelope) are made per arm: their feasible-by-construction motions carry that arm's
+hull (config/arms/NAME.yaml families.carry_joints / straight_arm).
 Targets (issue 22): success within 5 points of the 2-DoF arm; median time <= 2x the 2-DoF
 arm's for 3 joints and <= 3x for 5."""
 import argparse
@@ -26,7 +30,28 @@ def _p95(v):
     return s[min(len(s) - 1, int(round(0.95 * (len(s) - 1))))] if s else None
 
 
-def run(am_plan, repo, runs):
+def family_rows(bench_families, arm, dof, urdf, tmp):
+    rows = []
+    for family in ("window", "recess"):
+        out = f"{tmp}/ndof_{arm}_{family}.json"
+        cmd = [bench_families, "--family", family, "--json", out] + ([] if urdf is None else ["--arm", urdf])
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        try:
+            d = json.load(open(out))
+            r = d["families"][family]["polyhedron"]
+        except (OSError, ValueError, KeyError):
+            rows.append({"arm": arm, "dof": dof, "scene": f"{family} family", "runs": 0, "success_pct": 0.0,
+                         "ms_median": None, "ms_p95": None, "T_median": None, "unsafe": None,
+                         "failures": [f"am_bench_families exit {p.returncode}: {p.stderr.strip()[-200:]}"]})
+            continue
+        rows.append({"arm": arm, "dof": dof, "scene": f"{family} family", "runs": r["instances"],
+                     "success_pct": float(r["success_pct"]), "ms_median": r["median_total_ms"],
+                     "ms_p95": r["p95_total_ms"], "T_median": r["median_T_s"], "unsafe": r["unsafe"],
+                     "failures": sorted(r["failures"].keys())})
+    return rows
+
+
+def run(am_plan, bench_families, repo, runs, tmp):
     rows = []
     for arm, dof, urdf in ARMS:
         for scene in SCENES:
@@ -49,6 +74,7 @@ def run(am_plan, repo, runs):
             rows.append({"arm": arm, "dof": dof, "scene": scene, "runs": runs, "success_pct": 100.0 * ok / runs,
                          "ms_median": statistics.median(ms) if ms else None, "ms_p95": _p95(ms),
                          "T_median": statistics.median(T) if T else None, "failures": sorted(reasons)})
+        rows += family_rows(bench_families, arm, dof, urdf, tmp)
     # Per arm over the scenes, against the 2-DoF arm.
     base = {r["scene"]: r for r in rows if r["dof"] == 2}
     arms = []
@@ -65,8 +91,8 @@ def run(am_plan, repo, runs):
             entry["time_target"] = TIME_FACTOR.get(dof)
             entry["time_target_met"] = ratio is not None and dof in TIME_FACTOR and ratio <= TIME_FACTOR[dof]
         arms.append(entry)
-    return {"scenes": SCENES, "rows": rows, "arms": arms,
-            "families": "not run: the window/recess families generate 2-joint motions (scene_families.cpp)"}
+    return {"scenes": SCENES + ["window family", "recess family"], "rows": rows, "arms": arms,
+            "unsafe_successes": sum(r.get("unsafe") or 0 for r in rows)}
 
 
 def _n(v, d=2):
@@ -83,7 +109,9 @@ def section(d):
            "Stage `ndof` (tools/bench.d/25-ndof.sh, tools/bench/ndof_report.py): `am_plan` on S1, S2-A and the recess "
            "scene with the shipped 2-DoF arm (robot.yaml) and the arms of config/arms/ (`--urdf`; scenes in "
            "config/scenarios/arms/: the same maps and goals, a start with one angle per joint), "
-           f"{d['rows'][0]['runs'] if d.get('rows') else '?'} plans each; times are the planner's own (median, p95).", "",
+           f"{d['rows'][0]['runs'] if d.get('rows') else '?'} plans each, and the window and recess families made for "
+           "each arm's hull (`am_bench_families --family window|recess --arm NAME`, 12 instances each, polyhedron "
+           "envelope; the runs column counts instances); times are the planner's own (median, p95).", "",
            "| arm | DoF | scene | success | median ms | p95 ms | median T (s) |", "|---|---|---|---|---|---|---|"]
     for r in d.get("rows", []):
         out.append(f"| {r['arm']} | {r['dof']} | {r['scene']} | {_n(r['success_pct'], 0)} % | {_n(r['ms_median'])} | "
@@ -94,7 +122,7 @@ def section(d):
     for a in d.get("arms", []):
         met = "—" if a["dof"] == 2 else ("yes" if a.get("success_target_met") and a.get("time_target_met") else "no")
         out.append(f"| {a['arm']} | {a['dof']} | {_n(a['success_pct'], 0)} % | {_n(a['time_ratio_median'])} | {met} |")
-    out += ["", f"Families: {d.get('families')}."]
+    out += ["", f"Unsafe successes in the families (the exact audit against the boxes): {d.get('unsafe_successes')}."]
     return "\n".join(out)
 
 
@@ -102,10 +130,12 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--run", action="store_true")
     ap.add_argument("--am-plan", required=True)
+    ap.add_argument("--families", required=True, help="am_bench_families")
+    ap.add_argument("--tmp", default="/tmp")
     ap.add_argument("--repo", required=True)
     ap.add_argument("--runs", type=int, default=21)
     a = ap.parse_args()
-    json.dump(run(a.am_plan, a.repo, a.runs), sys.stdout, indent=1)
+    json.dump(run(a.am_plan, a.families, a.repo, a.runs, a.tmp), sys.stdout, indent=1)
     print()
     return 0
 

@@ -58,7 +58,7 @@ double uni(Rng& r, double a, double b) { return std::uniform_real_distribution<d
 Eigen::Matrix3d rotZ(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
 
 std::vector<Eigen::Vector3d> levelHull(const RobotConfig& robot, const Eigen::Vector3d& x, double yaw,
-                                       const Eigen::Vector2d& joints) {
+                                       const JointVector& joints) {
   std::vector<Eigen::Vector3d> w;
   const Eigen::Matrix3d R = rotZ(yaw);
   for (const auto& v : robotHullVerticesBody(robot, joints)) w.push_back(x + R * v);
@@ -100,7 +100,7 @@ struct Frame {
 /// Checks the known motion: the level hull at the given yaw and joints every `step` along the
 /// polyline keeps `clearance` from the obstacles and stays `bound_margin` inside the bounds.
 bool motionClear(const FamilyConfig& cfg, const std::vector<Eigen::Vector3d>& path, double yaw,
-                 const Eigen::Vector2d& joints, const ObstacleSet& obs, double clearance,
+                 const JointVector& joints, const ObstacleSet& obs, double clearance,
                  const am_mapping::MapSpec& spec, double bound_margin = 0.4) {
   for (size_t k = 0; k + 1 < path.size(); ++k) {
     const double len = (path[k + 1] - path[k]).norm();
@@ -124,11 +124,12 @@ double pathLength(const std::vector<Eigen::Vector3d>& p) {
 
 /// Fills the request from the known motion: start at rest at its first point, EE goal where
 /// the arm is at its last point (direction as given by `mode`).
-void setRequest(const FamilyConfig& cfg, SceneInstance* s, double yaw, const Eigen::Vector2d& joints, DirectionMode mode) {
+void setRequest(const FamilyConfig& cfg, SceneInstance* s, double yaw, const JointVector& joints, DirectionMode mode) {
   s->request.start = StartState();
   s->request.start.position = s->witness.front();
   s->request.start.yaw = yaw;
   s->request.start.joints = joints;
+  s->request.start.joint_rates = JointVector::Zero(joints.size());
   const ChainPoints k = armForwardKinematics(cfg.robot, joints);
   s->request.goal = EeGoal();
   s->request.goal.position = s->witness.back() + rotZ(yaw) * k.endEffector();
@@ -138,7 +139,7 @@ void setRequest(const FamilyConfig& cfg, SceneInstance* s, double yaw, const Eig
 }
 
 /// The request, and the map rasterized from the scene's boxes.
-void finish(const FamilyConfig& cfg, SceneInstance* s, double yaw, const Eigen::Vector2d& joints, DirectionMode mode) {
+void finish(const FamilyConfig& cfg, SceneInstance* s, double yaw, const JointVector& joints, DirectionMode mode) {
   setRequest(cfg, s, yaw, joints, mode);
   s->occupancy = am_mapping::OccupancyMap::fromSpec(s->map);
 }
@@ -149,8 +150,6 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 
   return buf;
 }
 
-/// The arm of the box families (the shipped scenarios' start joints): folded forward.
-const Eigen::Vector2d kCarryJoints(0.6, -0.9);
 
 SceneInstance blank(const char* family, uint32_t seed, const FamilyConfig& cfg) {
   SceneInstance s;
@@ -165,7 +164,7 @@ SceneInstance blank(const char* family, uint32_t seed, const FamilyConfig& cfg) 
 }
 
 /// Local y and z extent of the level hull at yaw `rel` relative to the route heading.
-void crossSection(const RobotConfig& robot, double rel, const Eigen::Vector2d& joints, Eigen::Vector2d* ylim,
+void crossSection(const RobotConfig& robot, double rel, const JointVector& joints, Eigen::Vector2d* ylim,
                   Eigen::Vector2d* zlim) {
   *ylim = Eigen::Vector2d(1e9, -1e9);
   *zlim = Eigen::Vector2d(1e9, -1e9);
@@ -179,7 +178,7 @@ void crossSection(const RobotConfig& robot, double rel, const Eigen::Vector2d& j
 
 SceneInstance makeWindow(const FamilyConfig& cfg, uint32_t seed, double sweep) {
   Rng rng(seed);
-  const Eigen::Vector2d& joints = kCarryJoints;
+  const JointVector& joints = cfg.carry_joints;
   // The yaw (relative to the route) with the narrowest cross-section.
   double rel = 0.0, best_w = 1e9;
   Eigen::Vector2d ylim, zlim;
@@ -221,7 +220,7 @@ SceneInstance makeWindow(const FamilyConfig& cfg, uint32_t seed, double sweep) {
 }
 
 SceneInstance makeYawedWindow(const FamilyConfig& cfg, double width, double wall_yaw) {
-  const Eigen::Vector2d& joints = kCarryJoints;
+  const JointVector& joints = cfg.carry_joints;
   Eigen::Vector2d ylim, zlim;
   crossSection(cfg.robot, 0.0, joints, &ylim, &zlim);
   SceneInstance s = blank("window_yawed", static_cast<uint32_t>(std::lround(wall_yaw * 1000.0)), cfg);
@@ -290,11 +289,12 @@ const char* recessFamily(RecessKind kind) {
 struct RecessDraw {
   Frame f;
   RecessScene rs;
-  Eigen::Vector2d joints;
+  JointVector joints;
   Eigen::Vector3d pee;  ///< the end effector in the body frame
-  // Arm straight out (theta1 + theta2 = 0: horizontal approach along the body x axis).
-  void straightArm(const RobotConfig& robot, double th1) {
-    joints = Eigen::Vector2d(th1, -th1);
+  // Arm straight out (FamilyConfig::straight_arm: a horizontal approach along the body x axis).
+  void straightArm(const FamilyConfig& cfg, double th1) {
+    const RobotConfig& robot = cfg.robot;
+    joints = th1 * cfg.straight_arm;
     pee = armForwardKinematics(robot, joints).endEffector();
   }
 };
@@ -304,7 +304,7 @@ void drawShelfBay(const FamilyConfig& cfg, Rng& rng, RecessDraw* d) {
   d->f.heading = 0.5 * M_PI * std::uniform_int_distribution<int>(0, 3)(rng);
   const double zb = uni(rng, 0.6, 1.4);
   d->rs = bayScene(W, H, D, D + 0.4, zb, true);
-  d->straightArm(cfg.robot, uni(rng, 0.4, 0.8));
+  d->straightArm(cfg, uni(rng, 0.4, 0.8));
   const double zee = zb + 0.5 * H + 0.5 * d->pee.z();  // EE .. rotor plane centred in the bay
   d->rs.ee = Eigen::Vector3d(e, uni(rng, -0.1, 0.1) * W, zee);
   d->rs.label = fmt("bay %.2fx%.2fx%.2f m, EE %.2f m in", W, H, D, e);
@@ -351,7 +351,7 @@ void drawOpening(const FamilyConfig& cfg, Rng& rng, RecessKind kind, double swee
   // The hull enters the opening: sizes from generous (sweep 0) to the smallest the level
   // hull passes with the clearance + one voxel each side (sweep 1); EE 0.2-0.45 m inside.
   d->f.heading = 0.5 * M_PI * std::uniform_int_distribution<int>(0, 3)(rng);
-  d->straightArm(cfg.robot, uni(rng, 0.4, 0.8));
+  d->straightArm(cfg, uni(rng, 0.4, 0.8));
   Opening o;
   crossSection(cfg.robot, 0.0, d->joints, &o.ylim, &o.zlim);
   const double sw = std::clamp(sweep + uni(rng, -0.05, 0.05), 0.0, 1.0);
@@ -413,7 +413,7 @@ SceneInstance makeRecess(const FamilyConfig& cfg, uint32_t seed, bool range_dire
 
 SceneInstance makePillars(const FamilyConfig& cfg, uint32_t seed, double density) {
   Rng rng(seed);
-  const Eigen::Vector2d& joints = kCarryJoints;
+  const JointVector& joints = cfg.carry_joints;
   for (int attempt = 0; attempt < cfg.max_attempts; ++attempt) {
     SceneInstance s = blank("pillars", seed, cfg);
     s.map.bounds_min = Eigen::Vector3d(0, 0, 0);
@@ -460,7 +460,7 @@ SceneInstance makePillars(const FamilyConfig& cfg, uint32_t seed, double density
 }
 
 SceneInstance makeSlalom(const FamilyConfig& cfg, uint32_t seed, int walls) {
-  const Eigen::Vector2d& joints = kCarryJoints;
+  const JointVector& joints = cfg.carry_joints;
   Rng rng(seed);
   for (int attempt = 0; attempt < cfg.max_attempts; ++attempt) {
     SceneInstance s = blank("slalom", seed, cfg);

@@ -1,7 +1,11 @@
 // am_bench_families: the issue-12 scene-family benchmark (Release build).
 //   am_bench_families [--config-dir DIR] [--geb079 FILE.bt] [--scale K] [--family NAME] [--json OUT]
 //                     [--max-time S] [--min-search-clearance M] [--resolution M] [--verbose]
-//                     [--write-scenarios DIR]
+//                     [--write-scenarios DIR] [--arm NAME]
+// --arm NAME plans with the arm of config/arms/NAME.urdf (issue 22): its per-joint settings
+// (limits.joint_rate_max) and the poses the families move it in (families.carry_joints,
+// families.straight_arm) from config/arms/NAME.yaml; the window and recess families are made
+// for that arm's hull (the route families keep the shipped 2-joint arm's pose).
 // (--min-search-clearance 0.4 searches at the configured inflation radius only: the behaviour
 // before the search-clearance ladder.)
 // Seeded generators (am_planning/scenes/scene_families.h) build instances that are feasible by
@@ -26,8 +30,11 @@
 #include <string>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
 #include "am_mapping/occupancy_map.h"
 #include "am_planning/io/robot_config_yaml.h"
+#include "am_planning/io/urdf_chain.h"
 #include "am_planning/io/scenario_yaml.h"
 #include "am_planning/planner/planner.h"
 #include "am_planning/safety/trajectory_audit.h"
@@ -99,6 +106,8 @@ struct Options {
   double resolution{0.1};     // m, FamilyConfig::resolution: the map resolution of the box families
   bool verbose{false};
   std::string scenario_dir;  // --write-scenarios DIR: each instance as DIR/<family>_<seed>.yaml, no planning
+  std::string arm;           // --arm NAME: config/arms/NAME.urdf and NAME.yaml (empty: the shipped robot)
+  JointVector joint_rate_max;  // rad/s, from the arm's YAML (empty: PlannerConfig's default)
 
   bool want(const std::string& family) const { return only.empty() || only == family; }
 };
@@ -122,11 +131,12 @@ bool parseOptions(int argc, char** argv, Options* o) {
     else if (a == "--resolution" && has) o->resolution = std::atof(argv[++i]);
     else if (a == "--write-scenarios" && has) o->scenario_dir = argv[++i];
     else if (a == "--verbose") o->verbose = true;
+    else if (a == "--arm" && has) o->arm = argv[++i];
     else {
       std::fprintf(stderr,
                    "usage: am_bench_families [--config-dir DIR] [--geb079 FILE.bt] [--scale K] [--family NAME] "
                    "[--json OUT] [--max-time S] [--min-search-clearance M] [--resolution M] [--verbose] "
-                   "[--write-scenarios DIR]\n");
+                   "[--write-scenarios DIR] [--arm NAME]\n");
       return false;
     }
   }
@@ -246,11 +256,35 @@ class SceneList {
   uint32_t seed_{1000};
 };
 
+/// A per-joint list of the arm's YAML (`key` under `section`), one entry per joint; throws.
+JointVector armList(const YAML::Node& root, const char* section, const char* key, int dof, const std::string& where) {
+  const YAML::Node n = root[section] ? root[section][key] : YAML::Node();
+  if (!n || !n.IsSequence() || static_cast<int>(n.size()) != dof)
+    throw std::runtime_error(where + ": " + section + "." + key + " must list " + std::to_string(dof) + " numbers");
+  JointVector v(dof);
+  for (int j = 0; j < dof; ++j) v(j) = n[static_cast<size_t>(j)].as<double>();
+  return v;
+}
+
+/// --arm: the arm's chain, its joint rate limits and the poses of the families' known motions.
+void applyArm(Options& o, fam::FamilyConfig* fc) {
+  const std::string base = o.config_dir + "/arms/" + o.arm;
+  const io::UrdfChainResult chain = io::armChainFromUrdfFile(base + ".urdf", "base_link", "end_effector");
+  if (!chain.ok()) throw std::runtime_error(base + ".urdf: " + chain.error);
+  fc->robot.arm = chain.chain;
+  const YAML::Node root = YAML::LoadFile(base + ".yaml");
+  const int dof = fc->robot.dof();
+  o.joint_rate_max = armList(root, "limits", "joint_rate_max", dof, base + ".yaml");
+  fc->carry_joints = armList(root, "families", "carry_joints", dof, base + ".yaml");
+  fc->straight_arm = armList(root, "families", "straight_arm", dof, base + ".yaml");
+}
+
 /// The robot and the instances; false (said on stderr) when a file cannot be read.
-bool makeScenes(const Options& o, fam::FamilyConfig* fc, std::vector<fam::SceneInstance>* scenes) {
+bool makeScenes(Options& o, fam::FamilyConfig* fc, std::vector<fam::SceneInstance>* scenes) {
   try {
     fc->robot = io::loadRobotConfig(o.config_dir + "/robot.yaml");
     fc->resolution = o.resolution;
+    if (!o.arm.empty()) applyArm(o, fc);
     *scenes = SceneList(o, *fc).make();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "am_bench_families: %s\n", e.what());
@@ -306,6 +340,7 @@ void auditSuccess(const fam::FamilyConfig& fc, const PlannerConfig& pc, const fa
 Run planInstance(const Options& o, const fam::FamilyConfig& fc, const fam::SceneInstance& s, Envelope env) {
   PlannerConfig pc;
   pc.envelope = env;
+  if (o.joint_rate_max.size() > 0) pc.limits.joint_rate_max = o.joint_rate_max;
   if (o.max_time > 0.0) pc.max_solve_time_s = o.max_time;
   pc.min_search_clearance = o.min_clearance;
   const CoupledPlanner planner(fc.robot, pc);

@@ -13,6 +13,7 @@
 #include "am_planning/io/urdf_chain.h"
 #include "am_planning/planner/planner.h"
 #include "am_planning/safety/trajectory_audit.h"
+#include "am_planning/scenes/scene_families.h"
 
 using namespace am_planning;
 
@@ -92,6 +93,32 @@ INSTANTIATE_TEST_SUITE_P(Arms, NdofArm,
                          [](const ::testing::TestParamInfo<ArmScene>& info) {
                            return info.param.arm + "_" + info.param.scene;
                          });
+
+// The window and recess families made for the 5-DoF arm's hull (its carry pose and straight-out
+// pose): each instance's known motion is free for that hull, and the planner solves it, the exact
+// audit against the boxes passing.
+TEST(NdofArm, FamiliesAreMadeForTheArmAndSolved) {
+  const io::UrdfChainResult five = io::armChainFromUrdfFile(armFile("arm5"), "base_link", "end_effector");
+  ASSERT_TRUE(five.ok()) << five.error;
+  families::FamilyConfig fc;
+  fc.robot.arm = five.chain;
+  fc.carry_joints = jointVector({0.0, 0.6, -0.9, 0.0, 0.0});
+  fc.straight_arm = jointVector({0.0, 1.0, -1.0, 0.0, 0.0});
+  PlannerConfig pc;
+  pc.limits.joint_rate_max = JointVector::Constant(5, 0.2);
+  pc.max_solve_time_s = 60.0;
+  pc.corridor.jps_time_limit_s = 60.0;
+  for (const families::SceneInstance& s : {families::makeWindow(fc, 3, 0.5), families::makeRecess(fc, 5, false)}) {
+    SCOPED_TRACE(s.family + " " + s.label);
+    ASSERT_EQ(s.request.start.joints.size(), 5);
+    const PlanResult res = CoupledPlanner(fc.robot, pc).plan(s.request, *s.occupancy);
+    ASSERT_TRUE(res.ok()) << res.reason;
+    const TrajectoryAudit a = auditTrajectory(fc.robot, pc.limits, s.request, res.trajectory, s.map.boxes, 1e-3);
+    EXPECT_EQ(a.firstViolation(), "");
+    EXPECT_EQ(a.box_collisions, 0);
+    EXPECT_LT(a.ee_position_error, 1e-3);
+  }
+}
 
 // A scenario whose start.joints or limits.joint_rate_max do not have one entry per joint of the
 // arm is refused, naming the key.

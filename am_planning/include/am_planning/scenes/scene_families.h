@@ -59,6 +59,12 @@ struct FamilyConfig {
   /// conservative voxels leave the motion free; false: `clearance` from the true boxes only,
   /// for maps planned as exact geometry (issue 19; the recesses, `recess_tight` in the bench).
   bool voxel_slack{true};
+  /// rad, the arm carried folded forward through the box families' known motions (windows,
+  /// pillars, slaloms; the shipped scenarios' start joints). One entry per joint of robot's arm.
+  JointVector carry_joints{jointVector({0.6, -0.9})};
+  /// The arm held straight out along body +x in the recesses: th * straight_arm for a random th
+  /// in [0.4, 0.8] rad (the pitch-pitch arm: (th, -th)). One entry per joint of robot's arm.
+  JointVector straight_arm{jointVector({1.0, -1.0})};
 };
 
 /// Wall with a window of w x h (m): w from 1.2 down to the smallest the hull passes at the start
