@@ -51,8 +51,9 @@
   <!-- Any serial arm (issue 22): urdf_file:=ARM.urdf becomes robot_description, whose chain
        base_link -> end_effector every nodelet plans, streams and simulates; arm_config:=ARM.yaml
        gives the per-joint settings for its N joints (joint_names, limits/joint_rate_max,
-       servos/max_rate; config/arms/*.yaml), loaded over planning.yaml, bridge.yaml and
-       simulator.yaml. Empty: the shipped 2-DoF robot. -->
+       servos/max_rate) and the self-filter bodies on its frames (config/arms/*.yaml), loaded
+       over mapping.yaml, planning.yaml, bridge.yaml and simulator.yaml. Empty: the shipped
+       2-DoF robot. -->
   <arg name="urdf_file" default=""/>
   <arg name="arm_config" default=""/>
 
@@ -77,6 +78,7 @@
   <group if="$(arg run_planning)">
     <node pkg="nodelet" type="nodelet" name="mapping" args="load am_mapping/MappingNodelet $(arg manager)" output="screen" required="$(arg planning_required)">
       <rosparam command="load" file="$(arg config_dir)/mapping.yaml"/>
+      <rosparam if="$(eval arm_config != '')" command="load" file="$(arg arm_config)"/>  <!-- self_filter/bodies -->
       <param name="frame_id" value="$(arg frame_id)"/>
       <param if="$(eval sensing == 'none')" name="scenario" value="$(arg scenario_file)"/>
       <param if="$(eval sensing == 'none')" name="map_file" value="$(arg map_file)"/>
