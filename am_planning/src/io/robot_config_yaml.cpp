@@ -1,5 +1,7 @@
 #include "am_planning/io/robot_config_yaml.h"
 
+#include <cmath>
+
 #include "am_planning/io/urdf_chain.h"
 #include "yaml_helpers.h"
 
@@ -21,11 +23,16 @@ ArmChain parseArm(const YAML::Node& node, const std::string& where, const std::s
     const std::string path = !file.empty() && file[0] == '/' ? file : base_dir + "/" + file;
     const std::string base = node["base_link"] ? node["base_link"].Scalar() : "base_link";
     const std::string tip = node["tip_link"] ? node["tip_link"].Scalar() : "end_effector";
-    const UrdfChainResult chain = armChainFromUrdfFile(path, base, tip);
+    UrdfChainResult chain = armChainFromUrdfFile(path, base, tip);
     if (!chain.ok()) fail(where, join(prefix, "urdf"), "'" + path + "': " + chain.error);
+    if (node["approach_axis"]) {
+      const Eigen::Vector3d a = vec(node["approach_axis"], 3, where, join(prefix, "approach_axis"));
+      if (!(std::abs(a.norm() - 1.0) < 1e-6)) fail(where, join(prefix, "approach_axis"), "must be a unit vector");
+      chain.chain.approach_axis = a;
+    }
     return chain.chain;
   }
-  if (node["base_link"] || node["tip_link"]) fail(where, join(prefix, "base_link"), "needs `urdf`");
+  if (node["base_link"] || node["tip_link"] || node["approach_axis"]) fail(where, join(prefix, "base_link"), "needs `urdf`");
   PitchPitchArm arm;
   auto num = [&](const char* key, double* out) {
     if (node[key]) *out = number(node[key], where, join(prefix, key));
@@ -45,7 +52,7 @@ ArmChain parseArm(const YAML::Node& node, const std::string& where, const std::s
 RobotConfig parseRobotConfig(const YAML::Node& node, const std::string& where, const std::string& prefix,
                              const std::string& base_dir) {
   rejectUnknownKeys(node,
-                    {"urdf", "base_link", "tip_link", "shoulder_offset", "link1_length", "link2_length", "body_vertices",
+                    {"urdf", "base_link", "tip_link", "approach_axis", "shoulder_offset", "link1_length", "link2_length", "body_vertices",
                      "joint_min", "joint_max", "multirotor_mass", "arm_mass"},
                     where, prefix);
   RobotConfig r;

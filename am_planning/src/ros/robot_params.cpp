@@ -29,6 +29,8 @@ void loadRobotConfig(am_mapping::ros_util::ParamLoader& p, RobotConfig& r) {
     return;
   }
   r.arm = chain.chain;
+  // The approach direction: the end-effector link's +x unless robot/approach_axis names another.
+  p.vector3("robot/approach_axis", r.arm.approach_axis, false);
   const std::string why = r.validate();
   if (!why.empty()) p.reject(p.resolve("robot") + ": " + why);
 }

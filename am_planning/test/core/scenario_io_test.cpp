@@ -112,6 +112,26 @@ TEST(ScenarioIo, ErrorsNameFileKeyAndValue) {
   EXPECT_NE(errorOf("/nonexistent/s.yaml").find("/nonexistent/s.yaml"), std::string::npos);
 }
 
+// The arm from a URDF named in the robot file (relative to it, or absolute), with another
+// approach axis when asked; a refused URDF, a non-unit axis or both arm descriptions are errors.
+TEST(ScenarioIo, RobotArmFromItsUrdf) {
+  const std::string urdf = cfg("robot.urdf");
+  const RobotConfig r = io::loadRobotConfig(writeTemp("robot_urdf.yaml", "urdf: " + urdf + "\napproach_axis: [0, 0, -1]\n"));
+  EXPECT_EQ(r.dof(), 2);
+  EXPECT_EQ(r.arm.approach_axis, Eigen::Vector3d(0, 0, -1));
+  const auto errorOfRobot = [](const std::string& text) {
+    try {
+      io::loadRobotConfig(writeTemp("robot_urdf_bad.yaml", text));
+    } catch (const io::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(errorOfRobot("urdf: " + urdf + "\napproach_axis: [0, 0, 2]\n").find("approach_axis"), std::string::npos);
+  EXPECT_NE(errorOfRobot("urdf: " + urdf + "\ntip_link: gripper\n").find("no link 'gripper'"), std::string::npos);
+  EXPECT_NE(errorOfRobot("urdf: " + urdf + "\nlink1_length: 0.2\n").find("pitch-pitch"), std::string::npos);
+}
+
 TEST(ScenarioIo, RobotErrorsNameKey) {
   const std::string path = writeTemp("robot_bad.yaml", "link1_length: -0.2\n");
   try {

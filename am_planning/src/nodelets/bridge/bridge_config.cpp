@@ -3,6 +3,8 @@
 
 #include <ros/param.h>
 
+#include <algorithm>
+
 #include "am_mapping/ros/param_loader.h"
 #include "am_planning/ros/robot_params.h"
 
@@ -64,6 +66,9 @@ BridgeConfig loadBridgeConfig(const ros::NodeHandle& nh, const std::string& owne
   loadRobotConfig(p, g.robot);
   loadJointNames(p, nh, g.robot.dof(), c.joint_names);
   loadJointVector(p, nh, "limits/joint_rate_max", g.robot.dof(), g.joint_rate_max, true);
+  // The URDF's velocity limit caps the envelope too (the servos' rating, when the URDF has it).
+  for (int j = 0; j < g.joint_rate_max.size(); ++j)
+    g.joint_rate_max(j) = std::min(g.joint_rate_max(j), g.robot.arm.joints[static_cast<size_t>(j)].velocity);
   g.joint_min = g.robot.jointMin();
   g.joint_max = g.robot.jointMax();
   const std::string why = c.sampler.validate();
