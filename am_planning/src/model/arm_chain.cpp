@@ -13,12 +13,61 @@ ChainPoints ArmChain::evaluate(const JointVector& q, bool with_jacobian) const {
   return out;
 }
 
+namespace {
+
+bool isIdentity(const Eigen::Matrix3d& R) { return R == Eigen::Matrix3d::Identity(); }
+
+/// The chain is exactly the pitch-pitch arm (both axes +y, no rotation in the fixed frames, joint
+/// 1 straight below the base, joint 2 and the tip along +x, approach +x): its closed form is
+/// then evaluated, cheaper and with the rounding of the paper's formulas.
+bool exactPitchPitch(const ArmChain& c) {
+  if (c.joints.size() != 2) return false;
+  const ChainJoint &j1 = c.joints[0], &j2 = c.joints[1];
+  const Eigen::Vector3d o1 = j1.T_prev_joint.translation(), o2 = j2.T_prev_joint.translation(),
+                        tip = c.T_last_tip.translation();
+  return j1.axis == Eigen::Vector3d::UnitY() && j2.axis == Eigen::Vector3d::UnitY() &&
+         isIdentity(j1.T_prev_joint.linear()) && isIdentity(j2.T_prev_joint.linear()) &&
+         isIdentity(c.T_last_tip.linear()) && c.approach_axis == Eigen::Vector3d::UnitX() && o1.x() == 0.0 &&
+         o1.y() == 0.0 && o2.y() == 0.0 && o2.z() == 0.0 && tip.y() == 0.0 && tip.z() == 0.0;
+}
+
+/// The pitch-pitch closed form (REFERENCE.md section 2): angles from body +x towards body -z.
+void pitchPitchClosedForm(const ArmChain& c, const JointVector& q, bool with_jacobian, ChainPoints* out) {
+  const Eigen::Vector3d shoulder = c.joints[0].T_prev_joint.translation();
+  const double d1 = c.joints[1].T_prev_joint.translation().x(), d2 = c.T_last_tip.translation().x();
+  const Eigen::Vector3d u1(std::cos(q(0)), 0.0, -std::sin(q(0)));
+  const double t12 = q(0) + q(1);
+  const Eigen::Vector3d u2(std::cos(t12), 0.0, -std::sin(t12));
+  out->points.resize(3);
+  out->points[0] = shoulder;
+  out->points[1] = shoulder + d1 * u1;
+  out->points[2] = out->points[1] + d2 * u2;
+  out->approach = u2;
+  out->R_tip << u2.x(), 0.0, -u2.z(), 0.0, 1.0, 0.0, u2.z(), 0.0, u2.x();  // about +y by t12
+  if (!with_jacobian) return;
+  const Eigen::Vector3d du1(-std::sin(q(0)), 0.0, -std::cos(q(0))), du2(-std::sin(t12), 0.0, -std::cos(t12));
+  out->points_dq.resize(3);
+  for (PointJointJacobian& J : out->points_dq) J.setZero(3, 2);
+  out->points_dq[1].col(0) = d1 * du1;
+  out->points_dq[2].col(0) = d1 * du1 + d2 * du2;
+  out->points_dq[2].col(1) = d2 * du2;
+  out->approach_dq.resize(3, 2);
+  out->approach_dq.col(0) = du2;
+  out->approach_dq.col(1) = du2;
+}
+
+}  // namespace
+
 void ArmChain::evaluate(const JointVector& q, bool with_jacobian, ChainPoints* out) const {
   const int n = dof();
   if (q.size() != n) {
     std::ostringstream why;
     why << "ArmChain: " << q.size() << " joint positions for a chain of " << n << " joints";
     throw std::invalid_argument(why.str());
+  }
+  if (exactPitchPitch(*this)) {
+    pitchPitchClosedForm(*this, q, with_jacobian, out);
+    return;
   }
   out->points.resize(static_cast<size_t>(n) + 1);
   Eigen::Vector3d joint_axis_B[kMaxJoints];  // rotation axes in the base frame

@@ -388,10 +388,9 @@ void CoupledNlp::rowGradients(const SampleState& s, const std::vector<int>* rows
         Jw[k] = s.x.jac;
         for (int c = 0; c < 3; ++c) Jw[k] += (s.att.dR_dacc[c] * s.verts[k]) * s.a.jac.row(c);
         Jw[k] += (s.att.dR_dyaw * s.verts[k]) * s.y.jac;
-        // One outer product per joint: a product with the run-time joint count as its inner
-        // size would go through Eigen's general matrix kernel, slow at these sizes.
-        const PointJointJacobian dw_dth = s.att.R * s.dv[k];
-        for (int j = 0; j < dw_dth.cols(); ++j) Jw[k] += dw_dth.col(j) * s.th.jac.row(j);
+        // A coefficient-wise product: with the run-time joint count as its inner size, a plain
+        // product would go through Eigen's general matrix kernel, slow at these sizes.
+        Jw[k].noalias() += (s.att.R * s.dv[k]).lazyProduct(s.th.jac);
       }
       out = s.poly.A.row(f) * Jw[k];
       return;
