@@ -114,8 +114,7 @@ void checkJointRates(const YAML::Node& root, const std::string& where, const Arm
     fail(where, "limits.joint_rate_max",
          (root["limits"] && root["limits"]["joint_rate_max"] ? std::string("has ") : std::string("is required: the default has ")) +
              std::to_string(limits->joint_rate_max.size()) + " entries and the arm " + std::to_string(arm.dof()) + " joints");
-  for (int d = 0; d < arm.dof(); ++d)
-    limits->joint_rate_max(d) = std::min(limits->joint_rate_max(d), arm.joints[static_cast<size_t>(d)].velocity);
+  arm.capRates(&limits->joint_rate_max);
 }
 
 }  // namespace

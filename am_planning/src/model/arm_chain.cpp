@@ -1,5 +1,6 @@
 #include "am_planning/model/arm_chain.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -118,6 +119,11 @@ JointVector ArmChain::upperLimits() const {
   JointVector v(dof());
   for (int i = 0; i < dof(); ++i) v(i) = joints[static_cast<size_t>(i)].upper;
   return v;
+}
+
+void ArmChain::capRates(JointVector* rates) const {
+  for (int j = 0; j < std::min<int>(dof(), static_cast<int>(rates->size())); ++j)
+    (*rates)(j) = std::min((*rates)(j), joints[static_cast<size_t>(j)].velocity);
 }
 
 std::string ArmChain::validate() const {

@@ -58,6 +58,9 @@ struct ArmChain {
   void evaluate(const JointVector& q, bool with_jacobian, ChainPoints* out) const;
   JointVector lowerLimits() const;  ///< rad
   JointVector upperLimits() const;  ///< rad
+  /// Caps each of `rates` (rad/s, one per joint) by the joint's velocity limit: a URDF must give
+  /// one, and many carry a placeholder, so the configured rate is usually the smaller.
+  void capRates(JointVector* rates) const;
   /// Empty when every limit is ordered and every axis is a unit vector, else the reason.
   std::string validate() const;
 };

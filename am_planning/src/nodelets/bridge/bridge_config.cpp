@@ -67,8 +67,7 @@ BridgeConfig loadBridgeConfig(const ros::NodeHandle& nh, const std::string& owne
   loadJointNames(p, nh, g.robot.dof(), c.joint_names);
   loadJointVector(p, nh, "limits/joint_rate_max", g.robot.dof(), g.joint_rate_max, true);
   // The URDF's velocity limit caps the envelope too (the servos' rating, when the URDF has it).
-  for (int j = 0; j < g.joint_rate_max.size(); ++j)
-    g.joint_rate_max(j) = std::min(g.joint_rate_max(j), g.robot.arm.joints[static_cast<size_t>(j)].velocity);
+  g.robot.arm.capRates(&g.joint_rate_max);
   g.joint_min = g.robot.jointMin();
   g.joint_max = g.robot.jointMax();
   const std::string why = c.sampler.validate();

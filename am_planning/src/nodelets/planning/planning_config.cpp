@@ -53,9 +53,7 @@ void loadPlanner(ParamLoader& p, const ros::NodeHandle& nh, const RobotConfig& r
   p.fixedVector<3>("limits/a_max", c.limits.a_max, true);
   p.required("limits/yaw_rate_max", c.limits.yaw_rate_max);
   loadJointVector(p, nh, "limits/joint_rate_max", robot.dof(), c.limits.joint_rate_max, true);
-  // A URDF must give a velocity limit, and many carry a placeholder: the configured rate caps it.
-  for (int j = 0; j < c.limits.joint_rate_max.size(); ++j)
-    c.limits.joint_rate_max(j) = std::min(c.limits.joint_rate_max(j), robot.arm.joints[static_cast<size_t>(j)].velocity);
+  robot.arm.capRates(&c.limits.joint_rate_max);
   p.required("weights/jerk", c.weights.jerk);
   p.required("weights/yaw_rate", c.weights.yaw_rate);
   p.required("weights/joint_rate", c.weights.joint_rate);
