@@ -57,6 +57,14 @@ online:
                                    # from it, the planner only its safety_margin) is planned again with this margin
                                    # to the corridor faces, taken when it commits further; 0: off
   look_min_turn: 0.2               # rad, smaller turns are not made
+  sensor_h_fov_deg: 360.0          # deg, the sensor's horizontal view (the launch files set it from `sensing`: camera 87).
+                                   # Narrower than 360: at rest, a plan that first meets unknown space outside the view
+                                   # turns to face it first (a look) instead of moving there unseen (am_bench_online,
+                                   # 40 worlds: camera 5 -> 12 reached)
+  look_view_margin: 0.17           # rad; outside the view = more than half of it less this off the heading
+  arrive_tolerance: 0.02           # m; a commit whose stop leaves the end-effector this near the goal (and within
+  arrive_direction_tolerance: 0.035  # rad of a fixed direction, or inside a range) ends the replans: it reaches the goal
+                                   # within the action's tolerances though the plan's last cm lie beyond observed space
   commit_dt: 0.02                  # s, swept-hull samples of the commitment check
   commit_margin: 0.10              # m, every not-known-free voxel grown by this: one voxel, because a cell observed
                                    # free can still hold a surface in the part no ray crossed (>= v_max commit_dt / 2)

@@ -31,6 +31,14 @@ std::string RecedingHorizonConfig::validate() const {
   if (look_turns < 0) why << "look_turns must be >= 0 (got " << look_turns << "); ";
   if (!(look_min_turn_rad > 0.0 && look_min_turn_rad < M_PI))
     why << "look_min_turn_rad must be in (0, pi) rad (got " << look_min_turn_rad << "); ";
+  if (!(sensor_h_fov_rad > 0.0 && sensor_h_fov_rad <= 2.0 * M_PI + 1e-9))
+    why << "sensor_h_fov_rad must be in (0, 2 pi] rad (got " << sensor_h_fov_rad << "); ";
+  if (!(look_view_margin_rad >= 0.0 && look_view_margin_rad < 0.5 * sensor_h_fov_rad))
+    why << "look_view_margin_rad must be in [0, sensor_h_fov_rad / 2) rad (got " << look_view_margin_rad << "); ";
+  if (!(arrive_tolerance_m >= 0.0 && arrive_tolerance_m <= 0.1))
+    why << "arrive_tolerance_m must be in [0, 0.1] m (got " << arrive_tolerance_m << "); ";
+  if (!(arrive_direction_tol_rad >= 0.0 && arrive_direction_tol_rad <= 0.2))
+    why << "arrive_direction_tol_rad must be in [0, 0.2] rad (got " << arrive_direction_tol_rad << "); ";
   why << commit.validate();
   return why.str();
 }
@@ -132,6 +140,7 @@ OnlineStep RecedingHorizon::replan(const CoupledPlanner& planner, const StartSta
   if (step.reason.empty()) step.reason = step.commitment.reason;
   considerKeepingRoute(start, map, planner.config().limits, &step);
   considerLook(start, map, planner.config().limits, &step);
+  considerArrival(&step);
   return step;
 }
 
@@ -208,32 +217,79 @@ void RecedingHorizon::considerKeepingRoute(const StartState& start, const am_map
 }
 
 CoupledTrajectory lookTrajectory(const StartState& start, double yaw_to, double yaw_rate_max) {
-  const double turn = yaw_to - start.yaw;
-  // psi = psi0 + turn (10 u^3 - 15 u^4 + 6 u^5), u = tau / T: rate and acceleration 0 at both
-  // ends, peak rate 1.875 |turn| / T at u = 1/2.
-  const double T = std::max(0.2, 1.875 * std::abs(turn) / yaw_rate_max * 1.001);
-  PolynomialSegment pos, yaw, jnt;
-  pos.duration = yaw.duration = jnt.duration = T;
-  // Every signal of the same degree (the bridge refuses a constant position polynomial).
-  pos.coeffs = Eigen::MatrixXd::Zero(3, 6);
-  pos.coeffs.col(0) = start.position;
-  jnt.coeffs = Eigen::MatrixXd::Zero(2, 6);
-  jnt.coeffs.col(0) = start.joints;
-  yaw.coeffs = Eigen::RowVectorXd::Zero(6);
-  yaw.coeffs(0) = start.yaw;
-  yaw.coeffs(3) = 10.0 * turn / std::pow(T, 3);
-  yaw.coeffs(4) = -15.0 * turn / std::pow(T, 4);
-  yaw.coeffs(5) = 6.0 * turn / std::pow(T, 5);
-  return CoupledTrajectory{PiecewisePolynomial({pos}), PiecewisePolynomial({yaw}), PiecewisePolynomial({jnt})};
+  const double turn = yaw_to - start.yaw, sign = turn < 0.0 ? -1.0 : 1.0;
+  const double w = yaw_rate_max / 1.001;  // the rate held: a hair inside the limit
+  std::vector<PolynomialSegment> pos, yaw, jnt;
+  // One segment of every signal (all of degree 5: the bridge refuses a constant position
+  // polynomial), position and joints held; yaw(tau) = y0 + c1 tau + c3 tau^3 + c4 tau^4 + c5 tau^5.
+  auto add = [&](double T, double y0, double c1, double c3, double c4, double c5) {
+    PolynomialSegment p, y, j;
+    p.duration = y.duration = j.duration = T;
+    p.coeffs = Eigen::MatrixXd::Zero(3, 6);
+    p.coeffs.col(0) = start.position;
+    j.coeffs = Eigen::MatrixXd::Zero(start.joints.size(), 6);
+    j.coeffs.col(0) = start.joints;
+    y.coeffs = Eigen::RowVectorXd::Zero(6);
+    y.coeffs << y0, c1, 0.0, c3, c4, c5;
+    pos.push_back(p);
+    yaw.push_back(y);
+    jnt.push_back(j);
+  };
+  const double Tr = kLookRampS;
+  if (std::abs(turn) <= 1.15 * w * Tr) {
+    // psi = psi0 + turn (10 u^3 - 15 u^4 + 6 u^5), u = tau / T: rate and acceleration 0 at both
+    // ends, peak rate 1.875 |turn| / T at u = 1/2 (shorter than the ramps for a turn this small).
+    const double T = std::max(0.2, 1.875 * std::abs(turn) / w);
+    add(T, start.yaw, 0.0, 10.0 * turn / std::pow(T, 3), -15.0 * turn / std::pow(T, 4), 6.0 * turn / std::pow(T, 5));
+  } else {
+    // Rate s w (3u^2 - 2u^3) up over Tr (u = tau / Tr; the yaw turns s w Tr / 2), s w held for
+    // Tc, then s w (1 - 3u^2 + 2u^3) down over Tr: acceleration 0 at both ends and at the joins.
+    const double sw = sign * w, Tc = std::abs(turn) / w - Tr;
+    const double y1 = start.yaw + 0.5 * sw * Tr, y2 = y1 + sw * Tc;
+    add(Tr, start.yaw, 0.0, sw / (Tr * Tr), -0.5 * sw / (Tr * Tr * Tr), 0.0);
+    add(Tc, y1, sw, 0.0, 0.0, 0.0);
+    add(Tr, y2, sw, -sw / (Tr * Tr), 0.5 * sw / (Tr * Tr * Tr), 0.0);
+  }
+  return CoupledTrajectory{PiecewisePolynomial(pos), PiecewisePolynomial(yaw), PiecewisePolynomial(jnt)};
+}
+
+bool RecedingHorizon::contactOutOfView(const StartState& start, const Commitment& c) const {
+  if (config_.sensor_h_fov_rad >= 2.0 * M_PI - 1e-9 || c.t_first_contact < 0.0) return false;
+  const Eigen::Vector2d d = (c.contact_cell - start.position).head<2>();
+  const double off = std::abs(std::remainder(std::atan2(d.y(), d.x()) - start.yaw, 2.0 * M_PI));
+  return off > 0.5 * config_.sensor_h_fov_rad - config_.look_view_margin_rad;
+}
+
+void RecedingHorizon::considerArrival(OnlineStep* step) const {
+  if (config_.arrive_tolerance_m <= 0.0 || !step->commit || step->look || step->outcome != OnlineOutcome::kActive)
+    return;
+  const CoupledTrajectory& c = step->commitment.trajectory;
+  const CoupledState stop = c.sample(robot_, c.duration());
+  const double miss = (stop.ee_position - goal_.position).norm();
+  if (miss > config_.arrive_tolerance_m) return;
+  const Eigen::Vector3d& a = stop.ee_direction;
+  if (goal_.mode == DirectionMode::kFixed &&
+      std::acos(std::clamp(a.dot(goal_.direction.normalized()), -1.0, 1.0)) > config_.arrive_direction_tol_rad)
+    return;
+  if (goal_.mode == DirectionMode::kRange &&
+      ((a - goal_.direction_min).minCoeff() < -1e-3 || (goal_.direction_max - a).minCoeff() < -1e-3))
+    return;
+  step->outcome = OnlineOutcome::kCommittedToGoal;
+  std::ostringstream why;
+  why << "its stop leaves the end-effector " << miss << " m from the goal (arrive_tolerance " << config_.arrive_tolerance_m
+      << " m): committed to the goal; " << step->reason;
+  step->reason = why.str();
 }
 
 void RecedingHorizon::considerLook(const StartState& start, const am_mapping::OccupancyMap& map,
                                    const DynamicLimits& limits, OnlineStep* step) const {
   if (config_.look_turns == 0 || step->outcome == OnlineOutcome::kCommittedToGoal) return;
-  if (step->commit) {
-    const CoupledTrajectory& c = step->commitment.trajectory;
-    if ((c.position.evaluate(c.duration()) - start.position).norm() > config_.progress_m) return;  // it moves
-  }
+  // A move is taken over a look (and replaces a turn flown now), unless it heads for a cell the
+  // sensor cannot see from here: it would stop there, unseen, and the turn is what shows it.
+  const CoupledTrajectory& c = step->commitment.trajectory;
+  const bool moves = step->commit && (c.position.evaluate(c.duration()) - start.position).norm() > config_.progress_m;
+  const bool blind = contactOutOfView(start, step->commitment) && (atRest(start) || step->t0 < look_until_s_);
+  if (moves && !blind) return;
   if (step->t0 < look_until_s_) {  // a turn is flown now: keep it (it is what shows the cell)
     step->commit = false;
     step->reason = "turning to look; " + step->reason;
@@ -246,16 +302,17 @@ void RecedingHorizon::considerLook(const StartState& start, const am_mapping::Oc
   if (d.norm() < 0.3 || map.isOccupied(cell)) return;
   const double turn = std::remainder(std::atan2(d.y(), d.x()) - start.yaw, 2.0 * M_PI);
   if (std::abs(turn) < config_.look_min_turn_rad) return;
-  for (const double part : {1.0, 0.5}) {
+  for (const double part : {1.0, 0.5, 0.25}) {
+    if (std::abs(part * turn) < config_.look_min_turn_rad) break;
     const CoupledTrajectory look = lookTrajectory(start, start.yaw + part * turn, limits.yaw_rate_max);
-    Commitment c = commitToKnownFree(robot_, look, *map.blockedGrid(), limits, config_.commit);
-    if (!c.whole_plan) continue;
+    Commitment turned = commitToKnownFree(robot_, look, *map.blockedGrid(), limits, config_.commit);
+    if (!turned.whole_plan) continue;
     std::ostringstream why;
     why << "turning " << part * turn << " rad in place to look at unknown cell (" << cell.transpose()
         << ") that the plan meets; " << step->reason;
-    c.whole_plan = false;  // a look, not the plan to the goal
-    c.contact_cell = cell;  // the cell it turns to face
-    step->commitment = std::move(c);
+    turned.whole_plan = false;  // a look, not the plan to the goal
+    turned.contact_cell = cell;  // the cell it turns to face
+    step->commitment = std::move(turned);
     step->commit = step->look = true;
     step->reason = why.str();
     return;

@@ -25,10 +25,17 @@ class OnlineRun {
         truth_(w.map.boxes, nullptr),
         sensor_(sensor.config, 1),
         planner_(cfg.robot, cfg.planner),
-        horizon_(cfg.robot, cfg.horizon),
+        horizon_(cfg.robot, horizonFor(cfg.horizon, sensor)),
         snapshots_(snapshots) {
     insert_.max_range = sensor.config.max_range;
     rec_.heading_deg = startHeadingDeg(w.request);
+  }
+
+  /// The receding horizon of the planning nodelet with this sensor: its view (online/sensor_h_fov,
+  /// which the launch files set per sensing).
+  static RecedingHorizonConfig horizonFor(RecedingHorizonConfig h, const SensorSetup& sensor) {
+    h.sensor_h_fov_rad = std::min(sensor.config.h_fov_rad, 2.0 * M_PI);
+    return h;
   }
 
   FlightRecord fly() {

@@ -285,24 +285,140 @@ TEST(RecedingHorizon, LookTrajectoryTurnsInPlaceRestToRestWithinTheYawRate) {
   StartState start;
   start.position = Eigen::Vector3d(1.0, 2.0, 1.5);
   start.yaw = 0.3;
-  const CoupledTrajectory look = lookTrajectory(start, -1.2, 0.1);
-  const double T = look.duration();
-  EXPECT_NEAR(T, 1.875 * 1.5 / 0.1, 0.1);
-  double peak = 0.0;
-  for (double t = 0.0; t <= T; t += 0.01) {
-    const CoupledState s = look.sample(robot, t);
-    EXPECT_LT((s.position - start.position).norm(), 1e-12);
-    EXPECT_LT(s.velocity.norm(), 1e-12);
-    EXPECT_LT((s.joints - start.joints).norm(), 1e-12);
-    peak = std::max(peak, std::abs(s.yaw_rate));
+  // A long turn holds the rate between two ramps: |turn| / rate + the ramp time (a quintic
+  // would take 1.875 |turn| / rate); a small one is a quintic of at least 0.2 s.
+  for (const double to : {-1.2, 2.9, 0.35, 0.38}) {
+    const CoupledTrajectory look = lookTrajectory(start, to, 0.1);
+    const double T = look.duration(), turn = std::abs(to - start.yaw);
+    if (turn > 0.2)
+      EXPECT_NEAR(T, turn / 0.1 + kLookRampS, 0.01 * turn) << "to " << to;
+    else
+      EXPECT_NEAR(T, std::max(0.2, 1.875 * turn / 0.1), 0.01) << "to " << to;
+    double peak = 0.0, jump = 0.0, last_yaw = start.yaw, last_rate = 0.0;
+    for (double t = 0.0; t <= T; t += 0.005) {
+      const CoupledState s = look.sample(robot, t);
+      EXPECT_LT((s.position - start.position).norm(), 1e-12);
+      EXPECT_LT(s.velocity.norm(), 1e-12);
+      EXPECT_LT((s.joints - start.joints).norm(), 1e-12);
+      peak = std::max(peak, std::abs(s.yaw_rate));
+      // Continuous yaw and rate (no step at the joins of the ramps).
+      jump = std::max({jump, std::abs(s.yaw - last_yaw) - 0.1 * 0.005, std::abs(s.yaw_rate - last_rate) - 0.4 * 0.005});
+      last_yaw = s.yaw;
+      last_rate = s.yaw_rate;
+      // rad/s^2: 1.5 rate / ramp for a long turn; 5.8 turn / T^2 for a small quintic
+      EXPECT_LE(std::abs(look.yaw.evaluate(t, 2)(0)), turn > 0.2 ? 1.5 * 0.1 / kLookRampS + 1e-3 : 5.78 * turn / (T * T))
+          << "t " << t;
+    }
+    EXPECT_LE(peak, 0.1 + 1e-9) << "to " << to;
+    if (turn > 0.2) {
+      EXPECT_GT(peak, 0.099) << "to " << to;
+    }
+    EXPECT_LE(jump, 1e-9) << "to " << to;
+    const CoupledState end = look.sample(robot, T);
+    EXPECT_NEAR(end.yaw, to, 1e-9);
+    EXPECT_NEAR(end.yaw_rate, 0.0, 1e-9);
+    EXPECT_NEAR(look.yaw.evaluate(0.0, 2)(0), 0.0, 1e-12);
+    EXPECT_NEAR(look.yaw.evaluate(T, 2)(0), 0.0, 1e-9);
   }
-  EXPECT_LE(peak, 0.1 + 1e-9);
-  EXPECT_GT(peak, 0.099);
-  const CoupledState end = look.sample(robot, T);
-  EXPECT_NEAR(end.yaw, -1.2, 1e-9);
-  EXPECT_NEAR(end.yaw_rate, 0.0, 1e-9);
-  EXPECT_NEAR(look.yaw.evaluate(0.0, 2)(0), 0.0, 1e-12);
-  EXPECT_NEAR(look.yaw.evaluate(T, 2)(0), 0.0, 1e-9);
+  // Any number of joints is held.
+  start.joints = jointVector({0.1, 0.2, 0.3});
+  const CoupledTrajectory look3 = lookTrajectory(start, 1.3, 0.1);
+  EXPECT_EQ(look3.joints.dimension(), 3);
+  EXPECT_LT((look3.joints.evaluate(0.5 * look3.duration()) - Eigen::Vector3d(0.1, 0.2, 0.3)).norm(), 1e-12);
+}
+
+TEST(RecedingHorizon, WithAForwardSensorAtRestItTurnsToFaceUnseenSpaceItsPlanHeadsFor) {
+  // Observed up to x = 2, the robot at rest facing +y and the goal far along +x: the plan can
+  // move the robot towards x = 2, where it would stop with that edge beside it, unseen by a
+  // forward camera. With the camera's view it turns to face the edge first; with a sensor that
+  // sees all round (the default) it moves.
+  const RobotConfig robot;
+  const CoupledPlanner planner = generousPlanner(robot);
+  const am_mapping::OccupancyMap map = observedUpTo(2.0);
+  EeGoal goal;
+  goal.position = Eigen::Vector3d(5.0, 0.0, 1.2);
+  StartState start;
+  start.position = Eigen::Vector3d(0.0, 0.0, 1.5);
+  start.yaw = M_PI / 2;
+  RecedingHorizonConfig all_round = generousHorizon();
+  RecedingHorizon lidar(robot, all_round);
+  lidar.start(1, goal, 0.0);
+  const OnlineStep moves = lidar.replan(planner, start, 0.25, map);
+  ASSERT_TRUE(moves.commit) << moves.reason;
+  EXPECT_FALSE(moves.look) << moves.reason;
+  const CoupledTrajectory& m = moves.commitment.trajectory;
+  EXPECT_GT((m.position.evaluate(m.duration()) - start.position).norm(), 0.3);
+  RecedingHorizonConfig camera = all_round;
+  camera.sensor_h_fov_rad = 87.0 * M_PI / 180.0;
+  RecedingHorizon online(robot, camera);
+  online.start(1, goal, 0.0);
+  const OnlineStep turns = online.replan(planner, start, 0.25, map);
+  ASSERT_TRUE(turns.commit) << turns.reason;
+  ASSERT_TRUE(turns.look) << turns.reason;
+  const CoupledTrajectory& look = turns.commitment.trajectory;
+  EXPECT_LT(look.sample(robot, look.duration()).yaw, M_PI / 2 - 0.5);  // towards +x
+  EXPECT_LT((look.position.evaluate(look.duration()) - start.position).norm(), 1e-9);
+  EXPECT_FALSE(firstBlockedContact(robot, look, 0.0, look.duration(), *map.blockedGrid(), 0.01, 0.0).collides);
+  // Facing the edge, the same camera moves.
+  StartState facing = start;
+  facing.yaw = 0.0;
+  RecedingHorizon ahead(robot, camera);
+  ahead.start(1, goal, 0.0);
+  const OnlineStep forward = ahead.replan(planner, facing, 0.25, map);
+  ASSERT_TRUE(forward.commit) << forward.reason;
+  EXPECT_FALSE(forward.look) << forward.reason;
+}
+
+TEST(RecedingHorizon, ACommitWhoseStopIsAtTheGoalWithinTheToleranceEndsTheReplans) {
+  // Observed up to x = 2, the end-effector goal just at that edge: the last centimetres of the
+  // plan meet unknown space, so only a stop short of the goal commits; a stop within
+  // arrive_tolerance_m of it is committed to the goal, one farther is not.
+  const RobotConfig robot;
+  const CoupledPlanner planner = generousPlanner(robot);
+  const am_mapping::OccupancyMap map = observedUpTo(2.0);
+  int arrived = 0, short_of = 0;
+  for (double gx = 2.0; gx < 2.2; gx += 0.01) {
+    EeGoal goal;
+    goal.position = Eigen::Vector3d(gx, 0.0, 1.2);
+    for (const double tolerance : {0.0, 0.05}) {
+      RecedingHorizonConfig config = generousHorizon();
+      config.arrive_tolerance_m = tolerance;
+      RecedingHorizon online(robot, config);
+      online.start(1, goal, 0.0);
+      StartState start;
+      start.position = Eigen::Vector3d(0.0, 0.0, 1.5);
+      const OnlineStep step = online.replan(planner, start, 0.25, map);
+      if (!step.commit || step.commitment.whole_plan) continue;
+      const CoupledTrajectory& c = step.commitment.trajectory;
+      const double miss = (c.sample(robot, c.duration()).ee_position - goal.position).norm();
+      if (tolerance > 0.0 && miss <= tolerance) {
+        ++arrived;
+        EXPECT_EQ(step.outcome, OnlineOutcome::kCommittedToGoal) << step.reason;
+        EXPECT_NE(step.reason.find("arrive_tolerance"), std::string::npos) << step.reason;
+      } else {
+        ++short_of;
+        EXPECT_EQ(step.outcome, OnlineOutcome::kActive) << "goal x " << gx << " miss " << miss;
+      }
+    }
+  }
+  EXPECT_GT(arrived, 0);
+  EXPECT_GT(short_of, 0);
+}
+
+TEST(RecedingHorizon, ConfigRefusesABadViewOrArrivalTolerance) {
+  RecedingHorizonConfig c;
+  EXPECT_EQ(c.validate(), "");
+  c.sensor_h_fov_rad = 0.0;
+  EXPECT_NE(c.validate().find("sensor_h_fov_rad"), std::string::npos);
+  c = RecedingHorizonConfig();
+  c.sensor_h_fov_rad = 0.2;  // the margin (0.17) must be less than half the view
+  EXPECT_NE(c.validate().find("look_view_margin_rad"), std::string::npos);
+  c = RecedingHorizonConfig();
+  c.arrive_tolerance_m = std::nan("");
+  EXPECT_NE(c.validate().find("arrive_tolerance_m"), std::string::npos);
+  c = RecedingHorizonConfig();
+  c.arrive_direction_tol_rad = -0.1;
+  EXPECT_NE(c.validate().find("arrive_direction_tol_rad"), std::string::npos);
 }
 
 TEST(RecedingHorizon, AtRestBlockedByUnseenSpaceItTurnsToLookInObservedFreeSpace) {

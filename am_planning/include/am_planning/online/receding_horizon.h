@@ -53,6 +53,19 @@ struct RecedingHorizonConfig {
   /// stall clock until it ends, and stops the approach clock while it lasts.
   int look_turns{3};
   double look_min_turn_rad{0.2};  ///< rad, smaller turns are not worth a look
+  /// rad, horizontal field of view of the sensor the map is built from (2 pi: all round, a
+  /// 360-degree lidar). With less (a forward camera), a replan from rest whose plan first meets
+  /// unknown space outside the view (its bearing more than half the view less
+  /// look_view_margin_rad off the heading) turns to face it first (a turn to look, as above)
+  /// instead of moving where the sensor cannot see: the move would end at that cell unseen.
+  double sensor_h_fov_rad{2.0 * M_PI};
+  double look_view_margin_rad{0.17};  ///< rad, see sensor_h_fov_rad
+  /// m; a commit whose stop leaves the end-effector this near the goal (and its approach
+  /// direction within arrive_direction_tol_rad of a fixed direction, or inside a range) ends
+  /// the replans as committed to the goal: flying it reaches the goal within the action's
+  /// tolerances, though the plan's last centimetres lie beyond observed free space.
+  double arrive_tolerance_m{0.02};
+  double arrive_direction_tol_rad{0.035};  ///< rad, see arrive_tolerance_m
   /// m; route hysteresis: while the previous optimistic plan still continues from the replan's
   /// start and meets no occupied cell, it is kept over a new plan unless the new one's committed
   /// stop brings the end-effector this much nearer the goal, or the old one no longer moves the
@@ -152,6 +165,11 @@ class RecedingHorizon {
   /// Replaces a step that does not move the robot by a turn to look, or keeps the turn flown now.
   void considerLook(const StartState& start, const am_mapping::OccupancyMap& map, const DynamicLimits& limits,
                     OnlineStep* step) const;
+  /// True when the plan first meets unknown space at a cell the sensor's view (sensor_h_fov_rad)
+  /// does not hold from `start`.
+  bool contactOutOfView(const StartState& start, const Commitment& c) const;
+  /// Marks a committed step whose stop is at the goal within arrive_tolerance_m as committed to it.
+  void considerArrival(OnlineStep* step) const;
 
   RobotConfig robot_;
   RecedingHorizonConfig config_;
@@ -179,8 +197,12 @@ class RecedingHorizon {
   double margin_backoff_s_{0.0};    ///< s, the back-off after the last margin plan that did not help
 };
 
-/// A turn in place from `start` (at rest) to yaw `yaw_to` (rad): position and joints held,
-/// yaw a quintic rest-to-rest profile whose peak rate is yaw_rate_max (rad/s; at least 0.2 s).
+/// A turn in place from `start` (at rest) to yaw `yaw_to` (rad): position and joints held, the
+/// yaw rest to rest within yaw_rate_max (rad/s): a quintic (at least 0.2 s) for a small turn,
+/// else a cubic ramp of the rate over kLookRampS, the rate held, and the mirrored ramp down, so
+/// that a long turn takes |turn| / yaw_rate_max + kLookRampS (a quintic would take 1.875 x
+/// as long: its rate peaks at mid-turn only).
 CoupledTrajectory lookTrajectory(const StartState& start, double yaw_to, double yaw_rate_max);
+constexpr double kLookRampS = 1.0;  ///< s, ramp of the yaw rate at each end of a long turn to look
 
 }  // namespace am_planning

@@ -3,6 +3,7 @@
 // collected and reported at once.
 #include "am_planning/nodelets/planning/planning_config.h"
 
+#include <cmath>
 #include <sstream>
 
 #include "am_mapping/ros/param_loader.h"
@@ -124,6 +125,12 @@ void loadOnline(ParamLoader& p, const ros::NodeHandle& nh, OnlineConfig& o) {
   p.required("online/keep_route", h.keep_route_m);
   p.required("online/plan_margin", h.plan_margin_m);
   p.required("online/look_min_turn", h.look_min_turn_rad);
+  double fov_deg = 0.0;
+  p.required("online/sensor_h_fov_deg", fov_deg);
+  h.sensor_h_fov_rad = fov_deg * M_PI / 180.0;
+  p.required("online/look_view_margin", h.look_view_margin_rad);
+  p.required("online/arrive_tolerance", h.arrive_tolerance_m);
+  p.required("online/arrive_direction_tolerance", h.arrive_direction_tol_rad);
   p.required("online/commit_dt", h.commit.dt_s);
   p.required("online/commit_margin", h.commit.margin_m);
   p.required("online/commit_step", h.commit.step_s);
