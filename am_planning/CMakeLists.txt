@@ -65,7 +65,7 @@ am_add_library(am_planning_io src/io SYSTEM_INCLUDES ${urdfdom_INCLUDE_DIRS} ${c
 am_add_library(am_planning_scenes src/scenes LIBS am_planning_io am_planning_planner)
 
 # ---- ROS adapters: shared helpers, then one library per nodelet (nodelet_plugins.xml) ----
-am_add_library(am_planning_ros src/ros ROS LIBS am_planning_io am_planning_trajectory ${catkin_LIBRARIES})
+am_add_library(am_planning_ros src/ros ROS LIBS am_planning_io am_planning_trajectory am_planning_sim ${catkin_LIBRARIES})
 am_add_library(am_planning_planning_nodelet src/nodelets/planning ROS
   LIBS am_planning_ros am_planning_online am_planning_planner ${catkin_LIBRARIES})
 am_add_library(am_planning_bridge_nodelet src/nodelets/bridge ROS

@@ -57,11 +57,11 @@ online:
                                    # from it, the planner only its safety_margin) is planned again with this margin
                                    # to the corridor faces, taken when it commits further; 0: off
   look_min_turn: 0.2               # rad, smaller turns are not made
-  sensor_h_fov_deg: 360.0          # deg, the sensor's horizontal view (the launch files set it from `sensing`: camera 87).
-                                   # Narrower than 360: at rest, a plan that first meets unknown space outside the view
-                                   # turns to face it first (a look) instead of moving there unseen (am_bench_online,
-                                   # 40 worlds: camera 5 -> 12 reached)
-  look_view_margin: 0.17           # rad; outside the view = more than half of it less this off the heading
+  # online/sensor/: the sensor's mount and view, sensor.yaml's `sensing` model (the launch files load it, also
+  # for a real sensor). At rest, a plan that first meets unknown space at a cell out of view turns first to the
+  # nearest yaw that shows it (a look) instead of moving there unseen (am_bench_online --worlds 40 --families 0:
+  # camera 5 -> 11 of 37 reached, lidar 19 -> 26)
+  look_view_margin: 0.17           # rad; a cell less than this inside the view's edge counts as out of view
   arrive_tolerance: 0.02           # m; a commit whose stop leaves the end-effector this near the goal (and within
   arrive_direction_tolerance: 0.035  # rad of a fixed direction, or inside a range) ends the replans: it reaches the goal
                                    # within the action's tolerances though the plan's last cm lie beyond observed space

@@ -36,8 +36,6 @@
   <arg name="record" default="false"/>  <!-- true: a rosbag of the flight into record_dir (stack.launch) -->
   <arg name="record_dir" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/am_flights')"/>
   <arg name="cloud_topic" default="/camera/depth/color/points"/>
-  <!-- deg, the real sensor's horizontal field of view (a D435's 87; 360 for a lidar) -->
-  <arg name="sensor_h_fov_deg" default="$(eval 87.0 if sensing == 'camera' else 360.0)"/>
 
   <include file="$(find am_bringup)/launch/stack.launch">
     <arg name="urdf_file" value="$(arg urdf_file)"/>
@@ -64,7 +62,6 @@
     <arg name="record" value="$(arg record)"/>
     <arg name="record_dir" value="$(arg record_dir)"/>
     <arg name="cloud_topic" value="$(arg cloud_topic)"/>
-    <arg name="sensor_h_fov_deg" value="$(arg sensor_h_fov_deg)"/>
   </include>
 
   <node if="$(eval arg('gui') and arg('run_planning'))" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_dir)/demo.rviz"/>

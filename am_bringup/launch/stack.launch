@@ -38,9 +38,6 @@
   <arg name="cloud_topic" default="/sensor/cloud"/>
   <!-- m, the mapping nodelet's max_range: must equal sensor.yaml's <model>/max_range -->
   <arg name="sensor_max_range" default="$(eval 10.0 if sensing == 'lidar' else 5.0)"/>
-  <!-- deg, the sensor's horizontal field of view (planning online/sensor_h_fov_deg: a forward
-       camera turns to face unseen space its plan heads for; 360: a lidar sees all round) -->
-  <arg name="sensor_h_fov_deg" default="$(eval 87.0 if sensing == 'camera' else 360.0)"/>
   <!-- m, the mapping nodelet's free bubble at the start pose with a sensor (0 with sensing none) -->
   <arg name="free_bubble_radius" default="1.0"/>
   <!-- Interfaces of the lab (REFERENCE.md section 5). -->
@@ -109,7 +106,9 @@
       <param unless="$(eval planning_state_timeout == '')" name="state_timeout" type="double" value="$(arg planning_state_timeout)"/>
       <!-- With a sensor: plans commit only to observed free space (planning.yaml online/). -->
       <param name="online/enabled" value="$(eval sensing != 'none')"/>
-      <param name="online/sensor_h_fov_deg" type="double" value="$(arg sensor_h_fov_deg)"/>
+      <!-- The sensor's mount and view (sensor.yaml, also on a real robot): turns to look. -->
+      <rosparam unless="$(eval sensing == 'none')" command="load" file="$(arg config_dir)/sensor.yaml" ns="online/sensor"/>
+      <param unless="$(eval sensing == 'none')" name="online/sensor/model" value="$(arg sensing)"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="goal_marker" args="load am_planning/GoalMarkerNodelet $(arg manager)" output="screen">
       <param name="frame_id" value="$(arg frame_id)"/>

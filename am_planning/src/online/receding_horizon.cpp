@@ -31,10 +31,10 @@ std::string RecedingHorizonConfig::validate() const {
   if (look_turns < 0) why << "look_turns must be >= 0 (got " << look_turns << "); ";
   if (!(look_min_turn_rad > 0.0 && look_min_turn_rad < M_PI))
     why << "look_min_turn_rad must be in (0, pi) rad (got " << look_min_turn_rad << "); ";
-  if (!(sensor_h_fov_rad > 0.0 && sensor_h_fov_rad <= 2.0 * M_PI + 1e-9))
-    why << "sensor_h_fov_rad must be in (0, 2 pi] rad (got " << sensor_h_fov_rad << "); ";
-  if (!(look_view_margin_rad >= 0.0 && look_view_margin_rad < 0.5 * sensor_h_fov_rad))
-    why << "look_view_margin_rad must be in [0, sensor_h_fov_rad / 2) rad (got " << look_view_margin_rad << "); ";
+  why << view.validate();
+  if (!(look_view_margin_rad >= 0.0 && look_view_margin_rad < 0.25 * view.h_fov_rad &&
+        look_view_margin_rad < 0.25 * (view.v_max_rad - view.v_min_rad)))
+    why << "look_view_margin_rad must be in [0, a quarter of the view's span) rad (got " << look_view_margin_rad << "); ";
   if (!(arrive_tolerance_m >= 0.0 && arrive_tolerance_m <= 0.1))
     why << "arrive_tolerance_m must be in [0, 0.1] m (got " << arrive_tolerance_m << "); ";
   if (!(arrive_direction_tol_rad >= 0.0 && arrive_direction_tol_rad <= 0.2))
@@ -253,11 +253,39 @@ CoupledTrajectory lookTrajectory(const StartState& start, double yaw_to, double 
   return CoupledTrajectory{PiecewisePolynomial(pos), PiecewisePolynomial(yaw), PiecewisePolynomial(jnt)};
 }
 
+namespace {
+/// The view less `margin` (rad) at each edge that is an edge (not all round, not a pole).
+SensorView narrowed(SensorView v, double margin) {
+  if (v.h_fov_rad < 2.0 * M_PI - 1e-9) v.h_fov_rad -= 2.0 * margin;
+  if (v.v_min_rad > -0.5 * M_PI + 1e-9) v.v_min_rad += margin;
+  if (v.v_max_rad < 0.5 * M_PI - 1e-9) v.v_max_rad -= margin;
+  return v;
+}
+}  // namespace
+
 bool RecedingHorizon::contactOutOfView(const StartState& start, const Commitment& c) const {
-  if (config_.sensor_h_fov_rad >= 2.0 * M_PI - 1e-9 || c.t_first_contact < 0.0) return false;
-  const Eigen::Vector2d d = (c.contact_cell - start.position).head<2>();
-  const double off = std::abs(std::remainder(std::atan2(d.y(), d.x()) - start.yaw, 2.0 * M_PI));
-  return off > 0.5 * config_.sensor_h_fov_rad - config_.look_view_margin_rad;
+  if (config_.view.allRound() || c.t_first_contact < 0.0) return false;
+  return !narrowed(config_.view, config_.look_view_margin_rad).sees(c.contact_cell, start.position, start.yaw);
+}
+
+bool RecedingHorizon::lookTurn(const StartState& start, const Eigen::Vector3d& cell, double* turn) const {
+  const Eigen::Vector2d d = (cell - start.position).head<2>();
+  if (config_.view.allRound()) {  // face it
+    *turn = std::remainder(std::atan2(d.y(), d.x()) - start.yaw, 2.0 * M_PI);
+    return true;
+  }
+  // The smallest turn (5 deg steps) that brings the cell well into view, else just into view.
+  const double step = 5.0 * M_PI / 180.0;
+  for (const double margin : {config_.look_view_margin_rad, 0.0}) {
+    const SensorView view = narrowed(config_.view, margin);
+    for (int k = 1; k <= 36; ++k)
+      for (const double sign : {1.0, -1.0}) {
+        if (!view.sees(cell, start.position, start.yaw + sign * k * step)) continue;
+        *turn = sign * k * step;
+        return true;
+      }
+  }
+  return false;  // no yaw shows it (below a camera's view, say): a turn would not help
 }
 
 void RecedingHorizon::considerArrival(OnlineStep* step) const {
@@ -300,8 +328,8 @@ void RecedingHorizon::considerLook(const StartState& start, const am_mapping::Oc
   const Eigen::Vector2d d = (cell - start.position).head<2>();
   // A cell straight above or below is not brought into view by a turn; nor is an obstacle.
   if (d.norm() < 0.3 || map.isOccupied(cell)) return;
-  const double turn = std::remainder(std::atan2(d.y(), d.x()) - start.yaw, 2.0 * M_PI);
-  if (std::abs(turn) < config_.look_min_turn_rad) return;
+  double turn = 0.0;
+  if (!lookTurn(start, cell, &turn) || std::abs(turn) < config_.look_min_turn_rad) return;
   for (const double part : {1.0, 0.5, 0.25}) {
     if (std::abs(part * turn) < config_.look_min_turn_rad) break;
     const CoupledTrajectory look = lookTrajectory(start, start.yaw + part * turn, limits.yaw_rate_max);

@@ -75,6 +75,18 @@ bool clipToAabb(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen:
 
 DepthSensorConfig DepthSensorConfig::camera() { return DepthSensorConfig(); }
 
+SensorView DepthSensorConfig::view(const Eigen::Isometry3d& T_B_S) const {
+  SensorView v;
+  v.T_B_S = T_B_S;
+  v.rectilinear = kind == SensorKind::kCamera;
+  v.h_fov_rad = std::min(h_fov_rad, 2.0 * M_PI);
+  v.v_min_rad = v.rectilinear ? -0.5 * v_fov_rad : v_min_rad;
+  v.v_max_rad = v.rectilinear ? 0.5 * v_fov_rad : v_max_rad;
+  v.min_range_m = min_range;
+  v.max_range_m = max_range;
+  return v;
+}
+
 DepthSensorConfig DepthSensorConfig::lidar() {
   DepthSensorConfig c;
   c.kind = SensorKind::kLidar;

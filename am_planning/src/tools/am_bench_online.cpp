@@ -162,7 +162,7 @@ FlightConfig loadFlightConfig(const Options& o) {
   opt(on, "look_min_turn", &c.horizon.look_min_turn_rad);
   opt(on, "look_view_margin", &c.horizon.look_view_margin_rad);
   opt(on, "arrive_tolerance", &c.horizon.arrive_tolerance_m);
-  opt(on, "arrive_direction_tolerance", &c.horizon.arrive_direction_tol_rad);  // sensor_h_fov: per sensor (online_run.h)
+  opt(on, "arrive_direction_tolerance", &c.horizon.arrive_direction_tol_rad);  // the view: per sensor (online_run.h)
   opt(on, "goal_occupied_confirmations", &c.horizon.goal_occupied_confirmations);
   opt(on, "commit_dt", &c.horizon.commit.dt_s);
   opt(on, "commit_margin", &c.horizon.commit.margin_m);

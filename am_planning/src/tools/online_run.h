@@ -31,10 +31,10 @@ class OnlineRun {
     rec_.heading_deg = startHeadingDeg(w.request);
   }
 
-  /// The receding horizon of the planning nodelet with this sensor: its view (online/sensor_h_fov,
-  /// which the launch files set per sensing).
+  /// The receding horizon of the planning nodelet with this sensor: its view (online/sensor/,
+  /// sensor.yaml's model as the launch files load it).
   static RecedingHorizonConfig horizonFor(RecedingHorizonConfig h, const SensorSetup& sensor) {
-    h.sensor_h_fov_rad = std::min(sensor.config.h_fov_rad, 2.0 * M_PI);
+    h.view = sensor.config.view(sensor.T_B_S);
     return h;
   }
 

@@ -52,6 +52,19 @@ CoupledPlanner generousPlanner(const RobotConfig& robot) {
   return CoupledPlanner(robot, cfg);
 }
 
+/// A D435-class camera at the front of the body, level (config/sensor.yaml's camera).
+SensorView forwardCamera() {
+  SensorView v;
+  v.T_B_S.translation() = Eigen::Vector3d(0.12, 0.0, 0.02);
+  v.rectilinear = true;
+  v.h_fov_rad = 87.0 * M_PI / 180.0;
+  v.v_min_rad = -29.0 * M_PI / 180.0;
+  v.v_max_rad = 29.0 * M_PI / 180.0;
+  v.min_range_m = 0.3;
+  v.max_range_m = 5.0;
+  return v;
+}
+
 RecedingHorizonConfig generousHorizon() {
   RecedingHorizonConfig config;
   config.stall_timeout_s = 3.0;
@@ -349,7 +362,7 @@ TEST(RecedingHorizon, WithAForwardSensorAtRestItTurnsToFaceUnseenSpaceItsPlanHea
   const CoupledTrajectory& m = moves.commitment.trajectory;
   EXPECT_GT((m.position.evaluate(m.duration()) - start.position).norm(), 0.3);
   RecedingHorizonConfig camera = all_round;
-  camera.sensor_h_fov_rad = 87.0 * M_PI / 180.0;
+  camera.view = forwardCamera();
   RecedingHorizon online(robot, camera);
   online.start(1, goal, 0.0);
   const OnlineStep turns = online.replan(planner, start, 0.25, map);
@@ -405,13 +418,43 @@ TEST(RecedingHorizon, ACommitWhoseStopIsAtTheGoalWithinTheToleranceEndsTheReplan
   EXPECT_GT(short_of, 0);
 }
 
+TEST(SensorView, ACameraSeesAheadWithinItsFieldAndALidarAllRoundWithinItsBeams) {
+  const SensorView camera = forwardCamera();
+  const Eigen::Vector3d at(1.0, 2.0, 1.5);
+  EXPECT_TRUE(SensorView().allRound());
+  EXPECT_FALSE(camera.allRound());
+  EXPECT_TRUE(camera.sees(at + Eigen::Vector3d(2.0, 0.0, 0.0), at, 0.0));
+  EXPECT_TRUE(camera.sees(at + Eigen::Vector3d(2.0, 1.7, 0.0), at, 0.0));    // 40 deg left
+  EXPECT_FALSE(camera.sees(at + Eigen::Vector3d(2.0, 2.2, 0.0), at, 0.0));   // 48 deg left
+  EXPECT_FALSE(camera.sees(at + Eigen::Vector3d(1.0, 0.0, -0.7), at, 0.0));  // 35 deg below
+  EXPECT_FALSE(camera.sees(at + Eigen::Vector3d(-2.0, 0.0, 0.0), at, 0.0));  // behind
+  EXPECT_FALSE(camera.sees(at + Eigen::Vector3d(0.3, 0.0, 0.0), at, 0.0));   // nearer than 0.3 m
+  EXPECT_FALSE(camera.sees(at + Eigen::Vector3d(5.5, 0.0, 0.0), at, 0.0));   // beyond 5 m
+  EXPECT_TRUE(camera.sees(at + Eigen::Vector3d(0.0, 2.0, 0.0), at, M_PI / 2));  // yawed to face +y
+  // A lidar tilted 0.5 rad forward (sensor.yaml): beams -7..52 deg in its frame, so ahead it sees
+  // 30 deg below the horizon, behind it nothing below 20 deg above it.
+  SensorView lidar;
+  lidar.T_B_S.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  lidar.v_min_rad = -7.0 * M_PI / 180.0;
+  lidar.v_max_rad = 52.0 * M_PI / 180.0;
+  lidar.max_range_m = 10.0;
+  const Eigen::Vector3d below(std::cos(0.52), 0.0, -std::sin(0.52));
+  EXPECT_TRUE(lidar.sees(at + 2.0 * below, at, 0.0));
+  EXPECT_FALSE(lidar.sees(at + 2.0 * Eigen::Vector3d(-below.x(), 0.0, below.z()), at, 0.0));
+  EXPECT_TRUE(lidar.sees(at + 2.0 * Eigen::Vector3d(-below.x(), 0.0, below.z()), at, M_PI));  // turned round
+  EXPECT_TRUE(lidar.sees(at + Eigen::Vector3d(0.0, 3.0, 0.5), at, 0.0));  // beside, above the horizon
+}
+
 TEST(RecedingHorizon, ConfigRefusesABadViewOrArrivalTolerance) {
   RecedingHorizonConfig c;
   EXPECT_EQ(c.validate(), "");
-  c.sensor_h_fov_rad = 0.0;
-  EXPECT_NE(c.validate().find("sensor_h_fov_rad"), std::string::npos);
+  c.view.h_fov_rad = 0.0;
+  EXPECT_NE(c.validate().find("view h_fov_rad"), std::string::npos);
   c = RecedingHorizonConfig();
-  c.sensor_h_fov_rad = 0.2;  // the margin (0.17) must be less than half the view
+  c.view.v_min_rad = 2.0;  // above v_max_rad (and the pole)
+  EXPECT_NE(c.validate().find("v_min_rad"), std::string::npos);
+  c = RecedingHorizonConfig();
+  c.view.h_fov_rad = 0.5;  // the margin (0.17) must be less than a quarter of the view
   EXPECT_NE(c.validate().find("look_view_margin_rad"), std::string::npos);
   c = RecedingHorizonConfig();
   c.arrive_tolerance_m = std::nan("");

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "am_mapping/occupancy_map.h"
+#include "am_planning/model/sensor_view.h"
 #include "am_planning/planner/planner.h"
 #include "am_planning/safety/commitment.h"
 
@@ -53,13 +54,13 @@ struct RecedingHorizonConfig {
   /// stall clock until it ends, and stops the approach clock while it lasts.
   int look_turns{3};
   double look_min_turn_rad{0.2};  ///< rad, smaller turns are not worth a look
-  /// rad, horizontal field of view of the sensor the map is built from (2 pi: all round, a
-  /// 360-degree lidar). With less (a forward camera), a replan from rest whose plan first meets
-  /// unknown space outside the view (its bearing more than half the view less
-  /// look_view_margin_rad off the heading) turns to face it first (a turn to look, as above)
-  /// instead of moving where the sensor cannot see: the move would end at that cell unseen.
-  double sensor_h_fov_rad{2.0 * M_PI};
-  double look_view_margin_rad{0.17};  ///< rad, see sensor_h_fov_rad
+  /// The sensor's view. Unless it sees all round, a replan from rest whose plan first meets
+  /// unknown space at a cell out of view (with look_view_margin_rad to spare) turns first to the
+  /// nearest yaw that shows the cell (a turn to look, as above) instead of moving where the
+  /// sensor cannot see (the move would stop at that cell, unseen); a cell no yaw shows (below a
+  /// camera's view) gets no turn.
+  SensorView view;
+  double look_view_margin_rad{0.17};  ///< rad, see view
   /// m; a commit whose stop leaves the end-effector this near the goal (and its approach
   /// direction within arrive_direction_tol_rad of a fixed direction, or inside a range) ends
   /// the replans as committed to the goal: flying it reaches the goal within the action's
@@ -165,9 +166,12 @@ class RecedingHorizon {
   /// Replaces a step that does not move the robot by a turn to look, or keeps the turn flown now.
   void considerLook(const StartState& start, const am_mapping::OccupancyMap& map, const DynamicLimits& limits,
                     OnlineStep* step) const;
-  /// True when the plan first meets unknown space at a cell the sensor's view (sensor_h_fov_rad)
-  /// does not hold from `start`.
+  /// True when the plan first meets unknown space at a cell the sensor's view (less
+  /// look_view_margin_rad) does not hold from `start`.
   bool contactOutOfView(const StartState& start, const Commitment& c) const;
+  /// The turn (rad) from start.yaw that shows `cell` (the view's; facing it when all round);
+  /// false when no yaw does.
+  bool lookTurn(const StartState& start, const Eigen::Vector3d& cell, double* turn) const;
   /// Marks a committed step whose stop is at the goal within arrive_tolerance_m as committed to it.
   void considerArrival(OnlineStep* step) const;
 

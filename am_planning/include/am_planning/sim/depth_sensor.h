@@ -15,6 +15,7 @@
 
 #include "am_mapping/map_spec.h"
 #include "am_mapping/voxel_grid.h"
+#include "am_planning/model/sensor_view.h"
 
 namespace am_planning {
 
@@ -42,6 +43,8 @@ struct DepthSensorConfig {
   /// rays return nothing (as a depth camera's invalid pixels), and the space stays unknown.
   double no_return_range{6.0};
 
+  /// The field of view of this model at mount T_B_S (sensor pose in base_link), for planners.
+  SensorView view(const Eigen::Isometry3d& T_B_S) const;
   static DepthSensorConfig camera();  ///< 87 x 58 deg, 160 x 120 rays, 0.3-5 m, 15 Hz
   static DepthSensorConfig lidar();   ///< 360 x (-7..52) deg, 360 x 16 rays, 0.1-10 m, 10 Hz
   /// Empty when valid, else the reason naming the field and its value.

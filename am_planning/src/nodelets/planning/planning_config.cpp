@@ -8,6 +8,7 @@
 
 #include "am_mapping/ros/param_loader.h"
 #include "am_planning/ros/robot_params.h"
+#include "am_planning/ros/sensor_params.h"
 
 namespace am_planning::ros_adapter {
 namespace {
@@ -106,6 +107,23 @@ void loadVisualization(ParamLoader& p, const ros::NodeHandle& nh, VisualizationC
     p.reject(resolved(nh, "visualization/corridor_face_alpha") + " must be in [0, 1]");
 }
 
+/// online/sensor/: config/sensor.yaml as the launch files load it, online/sensor/model (their
+/// `sensing`) naming the section: the view the receding horizon turns to look with.
+void loadSensorView(ParamLoader& p, const ros::NodeHandle& nh, SensorView& view) {
+  std::string model;
+  p.required("online/sensor/model", model);
+  DepthSensorConfig sensor;
+  if (!sensorKindFromName(model, &sensor.kind)) {
+    p.reject(resolved(nh, "online/sensor/model") + " must be camera or lidar (got '" + model + "')");
+    return;
+  }
+  sensor = sensor.kind == SensorKind::kCamera ? DepthSensorConfig::camera() : DepthSensorConfig::lidar();
+  const std::string ns = "online/sensor/" + model;
+  const Eigen::Isometry3d T_B_S = loadSensorMount(p, ns);
+  loadSensorModel(p, ns, sensor);
+  view = sensor.view(T_B_S);
+}
+
 void loadOnline(ParamLoader& p, const ros::NodeHandle& nh, OnlineConfig& o) {
   p.optional("online/enabled", o.enabled);
   if (!o.enabled) return;
@@ -125,9 +143,7 @@ void loadOnline(ParamLoader& p, const ros::NodeHandle& nh, OnlineConfig& o) {
   p.required("online/keep_route", h.keep_route_m);
   p.required("online/plan_margin", h.plan_margin_m);
   p.required("online/look_min_turn", h.look_min_turn_rad);
-  double fov_deg = 0.0;
-  p.required("online/sensor_h_fov_deg", fov_deg);
-  h.sensor_h_fov_rad = fov_deg * M_PI / 180.0;
+  loadSensorView(p, nh, h.view);
   p.required("online/look_view_margin", h.look_view_margin_rad);
   p.required("online/arrive_tolerance", h.arrive_tolerance_m);
   p.required("online/arrive_direction_tolerance", h.arrive_direction_tol_rad);
