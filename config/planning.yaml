@@ -35,11 +35,12 @@ online:
   approach_timeout: 40.0           # s with no committed stop 5 cm nearer the goal (it wanders) -> NO_PROGRESS too
   progress: 0.05                   # m, a commit whose stop point moves by more than this counts as progress
   goal_occupied_confirmations: 2   # consecutive replans that find the goal occupied -> PlanResult GOAL_OCCUPIED
-  near_unknown_radius: 0.0         # m; the optimistic plan takes unknown space within this of its start as occupied (so
+  near_unknown_radius: 1.0         # m; the optimistic plan takes unknown space within this of its start as occupied (so
                                    # what gets committed keeps to observed space), free beyond; retried all free on failure
   near_keep_goal: 1.0              # m; ... except within this of the goal (0 radius: unknown free everywhere)
-                                   # Off (0) by default: it copies the map on every replan (replan p95 138 ms against
-                                   # 33 ms without, am_bench_online 20 camera worlds) for no measured gain in success
+                                   # On a view of the map that shares its tree (the copy it once took cost replan p95
+                                   # 138 ms); am_bench_online --worlds 40 --families 0: camera 11 -> 16 of 37 reached,
+                                   # lidar 26 -> 28; lidar, 20 worlds, idle: replan p95 32 ms (35.6 ms at 0)
   max_solve_time: 0.1              # s, wall-clock cap of each planner call of a replan (a late one is skipped: the robot
                                    # flies its committed trajectory meanwhile)
   rest_max_solve_time: 1.0         # s, the cap when a replan starts at rest (nothing is lost waiting; a way out of a

@@ -72,6 +72,13 @@ class OccupancyMap {
   /// near the robot, the part it will commit, stays in observed space. (occupancy_map_unknown.cpp)
   std::size_t markUnknownOccupiedNear(const Eigen::Vector3d& centre, double radius, const Eigen::Vector3d& keep_centre,
                                       double keep_free);
+  /// The same as a copy of this map after markUnknownOccupiedNear(...), without copying the
+  /// tree: a read-only view that shares this map's tree (this map must outlive it and stay
+  /// unchanged meanwhile) and holds the marked cells in an overlay that isOccupied(),
+  /// occupancyGrid() and everything built on it (distances, surfaces) include; its
+  /// occupiedVoxelCentres() and numOccupied() count the tree only. (occupancy_map_unknown.cpp)
+  std::unique_ptr<const OccupancyMap> withUnknownOccupiedNear(const Eigen::Vector3d& centre, double radius,
+                                                             const Eigen::Vector3d& keep_centre, double keep_free) const;
   /// The exact obstacle geometry rasterised into this map by addBox (scenario boxes), in
   /// insertion order; empty for maps from clouds or .bt files. Planners audit against it.
   const std::vector<BoxObstacle>& boxes() const { return boxes_; }
@@ -134,7 +141,11 @@ class OccupancyMap {
   const octomap::OcTree& tree() const { return *tree_; }
 
  private:
-  std::unique_ptr<octomap::OcTree> tree_;
+  /// Shared only with views (withUnknownOccupiedNear); every writer calls ownTree() first.
+  std::shared_ptr<octomap::OcTree> tree_;
+  /// Cells of occupancyGrid()'s extent that count as occupied beyond the tree's (views only).
+  std::shared_ptr<const VoxelGrid> overlay_;
+  void ownTree();  ///< a private copy of the tree when a view shares it (before any write)
   Eigen::Vector3d bounds_min_, bounds_max_;
   std::vector<BoxObstacle> boxes_;
   bool voxels_beyond_boxes_{false};  ///< see exactGeometry(); set by every writer but addBox

@@ -20,7 +20,7 @@ constexpr int kKeyCentre = 32768;  // octomap::OcTreeKey of global cell index 0
 }  // namespace
 
 OccupancyMap::OccupancyMap(const Eigen::Vector3d& bounds_min, const Eigen::Vector3d& bounds_max, double resolution)
-    : tree_(std::make_unique<octomap::OcTree>(resolution)), bounds_min_(bounds_min), bounds_max_(bounds_max) {
+    : tree_(std::make_shared<octomap::OcTree>(resolution)), bounds_min_(bounds_min), bounds_max_(bounds_max) {
   if (!(resolution > 0.0) || !std::isfinite(resolution)) throw std::invalid_argument("OccupancyMap: resolution must be > 0");
   if (!bounds_min.allFinite() || !bounds_max.allFinite()) throw std::invalid_argument("OccupancyMap: bounds must be finite");
   if ((bounds_min.array() >= bounds_max.array()).any())
@@ -31,7 +31,8 @@ OccupancyMap::OccupancyMap(const Eigen::Vector3d& bounds_min, const Eigen::Vecto
 OccupancyMap::~OccupancyMap() = default;
 
 OccupancyMap::OccupancyMap(const OccupancyMap& other)
-    : tree_(std::make_unique<octomap::OcTree>(*other.tree_)),
+    : tree_(std::make_shared<octomap::OcTree>(*other.tree_)),
+      overlay_(other.overlay_),
       bounds_min_(other.bounds_min_),
       bounds_max_(other.bounds_max_),
       boxes_(other.boxes_),
@@ -47,6 +48,10 @@ OccupancyMap::OccupancyMap(const OccupancyMap& other)
 }
 
 void OccupancyMap::touch() { revision_ = ++g_revision_counter; }
+
+void OccupancyMap::ownTree() {
+  if (tree_.use_count() > 1) tree_ = std::make_shared<octomap::OcTree>(*tree_);
+}
 
 double OccupancyMap::resolution() const { return tree_->getResolution(); }
 
@@ -112,6 +117,10 @@ std::unique_ptr<OccupancyMap> OccupancyMap::loadBt(const std::string& path) {
 bool OccupancyMap::saveBt(const std::string& path) const { return tree_->writeBinaryConst(path); }
 
 bool OccupancyMap::isOccupied(const Eigen::Vector3d& p) const {
+  if (overlay_) {
+    const Eigen::Vector3i c = overlay_->cellAt(p);
+    if (overlay_->inside(c) && overlay_->cells[std::size_t(overlay_->index(c))]) return true;
+  }
   octomap::OcTreeKey key;
   if (!tree_->coordToKeyChecked(octomap::point3d(float(p.x()), float(p.y()), float(p.z())), key)) return false;
   const octomap::OcTreeNode* node = tree_->search(key);
@@ -222,6 +231,7 @@ std::size_t OccupancyMap::numOccupied() const {
 }
 
 void OccupancyMap::addBox(const BoxObstacle& box) {
+  ownTree();
   boxes_.push_back(box);
   // Conservative: every voxel (centre inside the bounds) that shares a volume with the box,
   // so the voxels cover the box completely and a hull kept out of occupied voxels is kept out
@@ -251,7 +261,9 @@ void OccupancyMap::addBox(const BoxObstacle& box) {
 }
 
 void OccupancyMap::clear() {
+  ownTree();
   tree_->clear();
+  overlay_.reset();
   boxes_.clear();
   voxels_beyond_boxes_ = false;
   touch();
@@ -285,6 +297,8 @@ std::shared_ptr<const VoxelGrid> OccupancyMap::occupancyGrid() const {
   if (grid_cache_ && grid_cache_revision_ == revision_) return grid_cache_;
   auto g = std::make_shared<VoxelGrid>(VoxelGrid::covering(bounds_min_, bounds_max_, resolution()));
   paintLeaves(true, 1, g.get());
+  if (overlay_)
+    for (std::size_t i = 0; i < g->cells.size(); ++i) g->cells[i] |= overlay_->cells[i];
   grid_cache_ = g;
   grid_cache_revision_ = revision_;
   return grid_cache_;

@@ -23,6 +23,7 @@ std::size_t OccupancyMap::markFreeSphere(const Eigen::Vector3d& centre, double r
     hi(a) = std::min(int(std::floor((centre(a) + radius) / res)), kKeyCentre - 1);
   }
   std::size_t marked = 0;
+  ownTree();
   for (int z = lo.z(); z <= hi.z(); ++z)
     for (int y = lo.y(); y <= hi.y(); ++y)
       for (int x = lo.x(); x <= hi.x(); ++x) {

@@ -263,6 +263,7 @@ void OccupancyMap::insertCloud(const std::vector<Eigen::Vector3d>& points, const
   const octomap::point3d origin(float(sensor_origin.x()), float(sensor_origin.y()), float(sensor_origin.z()));
   octomap::OcTreeKey okey;
   if (!tree_->coordToKeyChecked(origin, okey)) return;
+  ownTree();
   double extent = range;
   if (extent <= 0.0)
     for (const PointSum& c : cells) extent = std::max(extent, (centroid(c) - sensor_origin).norm());

@@ -20,6 +20,7 @@ std::size_t OccupancyMap::markUnknownOccupied(const octomap::OcTree& observed) {
         if (!observed.search(c.x(), c.y(), c.z())) unknown.push_back(tree_->coordToKey(c.x(), c.y(), c.z()));
       }
   // Collected first: `observed` may be this map's own tree.
+  if (!unknown.empty()) ownTree();
   for (const auto& key : unknown) tree_->setNodeValue(key, tree_->getClampingThresMaxLog(), true);
   if (!unknown.empty()) {
     tree_->updateInnerOccupancy();
@@ -43,6 +44,7 @@ std::size_t OccupancyMap::markUnknownOccupiedNear(const Eigen::Vector3d& centre,
         if ((c - centre).norm() > radius || (c - keep_centre).norm() <= keep_free) continue;
         if (!tree_->search(c.x(), c.y(), c.z())) unknown.push_back(tree_->coordToKey(c.x(), c.y(), c.z()));
       }
+  if (!unknown.empty()) ownTree();
   for (const auto& key : unknown) tree_->setNodeValue(key, tree_->getClampingThresMaxLog(), true);
   if (!unknown.empty()) {
     tree_->updateInnerOccupancy();
@@ -50,6 +52,43 @@ std::size_t OccupancyMap::markUnknownOccupiedNear(const Eigen::Vector3d& centre,
     touch();
   }
   return unknown.size();
+}
+
+std::unique_ptr<const OccupancyMap> OccupancyMap::withUnknownOccupiedNear(const Eigen::Vector3d& centre, double radius,
+                                                                          const Eigen::Vector3d& keep_centre,
+                                                                          double keep_free) const {
+  auto view = std::make_unique<OccupancyMap>(bounds_min_, bounds_max_, resolution());
+  view->tree_ = tree_;  // shared, read through the const view only
+  view->boxes_ = boxes_;
+  view->voxels_beyond_boxes_ = voxels_beyond_boxes_;
+  auto overlay = std::make_shared<VoxelGrid>(VoxelGrid::covering(bounds_min_, bounds_max_, resolution()));
+  if (overlay_) overlay->cells = overlay_->cells;
+  const VoxelGrid& g = *overlay;
+  bool marked = false;
+  if (g.numCells() > 0 && radius > 0.0) {
+    const Eigen::Vector3i lo = g.cellAt(centre - Eigen::Vector3d::Constant(radius)).cwiseMax(0);
+    const Eigen::Vector3i hi =
+        g.cellAt(centre + Eigen::Vector3d::Constant(radius)).cwiseMin(g.size - Eigen::Vector3i::Ones());
+    for (int z = lo.z(); z <= hi.z(); ++z)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int x = lo.x(); x <= hi.x(); ++x) {
+          const Eigen::Vector3d c = g.centre(Eigen::Vector3i(x, y, z));
+          if ((c - centre).norm() > radius || (c - keep_centre).norm() <= keep_free) continue;
+          if (tree_->search(c.x(), c.y(), c.z())) continue;  // observed
+          overlay->cells[std::size_t(g.index(Eigen::Vector3i(x, y, z)))] = 1;
+          marked = true;
+        }
+  }
+  // As markUnknownOccupiedNear: marked voxels make the map voxels throughout; otherwise the
+  // view is this map (its revision too, so that caches keyed by revision are shared).
+  if (!marked && !overlay_) {
+    view->revision_ = revision_;
+    return view;
+  }
+  view->overlay_ = std::move(overlay);
+  view->voxels_beyond_boxes_ = true;
+  view->touch();
+  return view;
 }
 
 std::shared_ptr<const VoxelGrid> OccupancyMap::blockedGrid() const {

@@ -104,3 +104,40 @@ TEST(UnknownSpace, MarkedOccupiedNearAPointOnlyWhereNeverObservedAndNotNearTheKe
   EXPECT_FALSE(map->isOccupied(Eigen::Vector3d(0.75, 0.45, 0.45)));  // unknown, near the kept point
   EXPECT_EQ(map->markUnknownOccupiedNear(centre, 0.3, keep, 0.15), 0u);  // nothing unknown left there
 }
+
+TEST(UnknownSpace, TheViewWithUnknownOccupiedNearAPointIsTheMarkedCopyWithoutCopyingTheTree) {
+  const std::string path = writeHalfObservedTree();
+  auto map = OccupancyMap::loadBt(path);
+  std::remove(path.c_str());
+  const Eigen::Vector3d centre(0.45, 0.45, 0.45), keep(0.85, 0.45, 0.45);
+  const uint64_t before = map->revision();
+  const std::size_t occupied_before = map->numOccupied();
+  OccupancyMap marked(*map);
+  ASSERT_GT(marked.markUnknownOccupiedNear(centre, 0.3, keep, 0.15), 0u);
+  const auto view = map->withUnknownOccupiedNear(centre, 0.3, keep, 0.15);
+  // Every answer the planner asks for is the marked copy's.
+  const auto a = marked.occupancyGrid(), b = view->occupancyGrid();
+  ASSERT_EQ(a->size, b->size);
+  EXPECT_EQ(a->cells, b->cells);
+  EXPECT_EQ(marked.surfaceGrid()->cells, view->surfaceGrid()->cells);
+  for (int64_t i = 0; i < a->numCells(); ++i) {
+    const Eigen::Vector3d c = a->centre(a->cellOf(i));
+    ASSERT_EQ(view->isOccupied(c), marked.isOccupied(c)) << c.transpose();
+    ASSERT_NEAR(view->distanceToObstacle(c, 1.0), marked.distanceToObstacle(c, 1.0), 1e-12) << c.transpose();
+  }
+  EXPECT_EQ(view->blockedGrid()->cells, map->blockedGrid()->cells);  // unknown is blocked either way
+  EXPECT_FALSE(view->exactGeometry());
+  EXPECT_NE(view->revision(), before);
+  // The map itself is unchanged, and a copy of the view written to leaves the map alone.
+  EXPECT_EQ(map->revision(), before);
+  EXPECT_EQ(map->numOccupied(), occupied_before);
+  EXPECT_FALSE(map->isOccupied(Eigen::Vector3d(0.65, 0.45, 0.45)));
+  OccupancyMap written(*view);
+  written.markFreeSphere(Eigen::Vector3d(1.5, 1.5, 1.5), 0.3);
+  EXPECT_TRUE(written.isOccupied(Eigen::Vector3d(0.65, 0.45, 0.45)));
+  EXPECT_EQ(map->numOccupied(), occupied_before);
+  // Nothing unknown near the point: the view is the map, revision included.
+  const auto same = map->withUnknownOccupiedNear(Eigen::Vector3d(0.35, 0.45, 0.45), 0.05, keep, 0.0);
+  EXPECT_EQ(same->revision(), before);
+  EXPECT_EQ(same->occupancyGrid()->cells, map->occupancyGrid()->cells);
+}

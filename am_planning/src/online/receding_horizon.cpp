@@ -87,10 +87,10 @@ void RecedingHorizon::start(uint32_t goal_id, const EeGoal& goal, double now) {
 PlanResult RecedingHorizon::planOptimistic(const CoupledPlanner& planner, const PlanRequest& request,
                                            const am_mapping::OccupancyMap& map) const {
   if (config_.near_unknown_radius_m > 0.0) {
-    am_mapping::OccupancyMap near(map);
-    near.markUnknownOccupiedNear(request.start.position, config_.near_unknown_radius_m, request.goal.position,
-                                 config_.near_keep_goal_m);
-    PlanResult r = planner.plan(request, near);
+    // A view, not a copy: copying the tree was most of a replan's time with a lidar's map.
+    const auto near = map.withUnknownOccupiedNear(request.start.position, config_.near_unknown_radius_m,
+                                                  request.goal.position, config_.near_keep_goal_m);
+    PlanResult r = planner.plan(request, *near);
     if (r.ok()) return r;
   }
   return planner.plan(request, map);
