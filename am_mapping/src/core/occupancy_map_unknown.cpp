@@ -30,20 +30,34 @@ std::size_t OccupancyMap::markUnknownOccupied(const octomap::OcTree& observed) {
   return unknown.size();
 }
 
-std::size_t OccupancyMap::markUnknownOccupiedNear(const Eigen::Vector3d& centre, double radius,
-                                                  const Eigen::Vector3d& keep_centre, double keep_free) {
-  const VoxelGrid g = VoxelGrid::covering(bounds_min_, bounds_max_, resolution());
-  if (g.numCells() == 0 || !(radius > 0.0)) return 0;
+namespace {
+/// Calls visit(cell) for every cell of `g` whose centre lies within `radius` of `centre`,
+/// farther than `keep_free` from `keep_centre`, and that `tree` never observed (no node).
+template <typename Visit>
+void forUnknownCellsNear(const VoxelGrid& g, const octomap::OcTree& tree, const Eigen::Vector3d& centre, double radius,
+                         const Eigen::Vector3d& keep_centre, double keep_free, Visit visit) {
+  if (g.numCells() == 0 || !(radius > 0.0)) return;
   const Eigen::Vector3i lo = g.cellAt(centre - Eigen::Vector3d::Constant(radius)).cwiseMax(0);
   const Eigen::Vector3i hi = g.cellAt(centre + Eigen::Vector3d::Constant(radius)).cwiseMin(g.size - Eigen::Vector3i::Ones());
-  std::vector<octomap::OcTreeKey> unknown;
   for (int z = lo.z(); z <= hi.z(); ++z)
     for (int y = lo.y(); y <= hi.y(); ++y)
       for (int x = lo.x(); x <= hi.x(); ++x) {
-        const Eigen::Vector3d c = g.centre(Eigen::Vector3i(x, y, z));
+        const Eigen::Vector3i cell(x, y, z);
+        const Eigen::Vector3d c = g.centre(cell);
         if ((c - centre).norm() > radius || (c - keep_centre).norm() <= keep_free) continue;
-        if (!tree_->search(c.x(), c.y(), c.z())) unknown.push_back(tree_->coordToKey(c.x(), c.y(), c.z()));
+        if (!tree.search(c.x(), c.y(), c.z())) visit(cell);
       }
+}
+}  // namespace
+
+std::size_t OccupancyMap::markUnknownOccupiedNear(const Eigen::Vector3d& centre, double radius,
+                                                  const Eigen::Vector3d& keep_centre, double keep_free) {
+  const VoxelGrid g = VoxelGrid::covering(bounds_min_, bounds_max_, resolution());
+  std::vector<octomap::OcTreeKey> unknown;
+  forUnknownCellsNear(g, *tree_, centre, radius, keep_centre, keep_free, [&](const Eigen::Vector3i& cell) {
+    const Eigen::Vector3d c = g.centre(cell);
+    unknown.push_back(tree_->coordToKey(c.x(), c.y(), c.z()));
+  });
   if (!unknown.empty()) ownTree();
   for (const auto& key : unknown) tree_->setNodeValue(key, tree_->getClampingThresMaxLog(), true);
   if (!unknown.empty()) {
@@ -63,22 +77,11 @@ std::unique_ptr<const OccupancyMap> OccupancyMap::withUnknownOccupiedNear(const 
   view->voxels_beyond_boxes_ = voxels_beyond_boxes_;
   auto overlay = std::make_shared<VoxelGrid>(VoxelGrid::covering(bounds_min_, bounds_max_, resolution()));
   if (overlay_) overlay->cells = overlay_->cells;
-  const VoxelGrid& g = *overlay;
   bool marked = false;
-  if (g.numCells() > 0 && radius > 0.0) {
-    const Eigen::Vector3i lo = g.cellAt(centre - Eigen::Vector3d::Constant(radius)).cwiseMax(0);
-    const Eigen::Vector3i hi =
-        g.cellAt(centre + Eigen::Vector3d::Constant(radius)).cwiseMin(g.size - Eigen::Vector3i::Ones());
-    for (int z = lo.z(); z <= hi.z(); ++z)
-      for (int y = lo.y(); y <= hi.y(); ++y)
-        for (int x = lo.x(); x <= hi.x(); ++x) {
-          const Eigen::Vector3d c = g.centre(Eigen::Vector3i(x, y, z));
-          if ((c - centre).norm() > radius || (c - keep_centre).norm() <= keep_free) continue;
-          if (tree_->search(c.x(), c.y(), c.z())) continue;  // observed
-          overlay->cells[std::size_t(g.index(Eigen::Vector3i(x, y, z)))] = 1;
-          marked = true;
-        }
-  }
+  forUnknownCellsNear(*overlay, *tree_, centre, radius, keep_centre, keep_free, [&](const Eigen::Vector3i& cell) {
+    overlay->cells[std::size_t(overlay->index(cell))] = 1;
+    marked = true;
+  });
   // As markUnknownOccupiedNear: marked voxels make the map voxels throughout; otherwise the
   // view is this map (its revision too, so that caches keyed by revision are shared).
   if (!marked && !overlay_) {

@@ -65,6 +65,14 @@ SensorView forwardCamera() {
   return v;
 }
 
+/// The first replan of goal `goal` from `start` with `config`.
+OnlineStep firstReplan(const RobotConfig& robot, const RecedingHorizonConfig& config, const CoupledPlanner& planner,
+                       const EeGoal& goal, const StartState& start, const am_mapping::OccupancyMap& map) {
+  RecedingHorizon online(robot, config);
+  online.start(1, goal, 0.0);
+  return online.replan(planner, start, 0.25, map);
+}
+
 RecedingHorizonConfig generousHorizon() {
   RecedingHorizonConfig config;
   config.stall_timeout_s = 3.0;
@@ -354,18 +362,14 @@ TEST(RecedingHorizon, WithAForwardSensorAtRestItTurnsToFaceUnseenSpaceItsPlanHea
   start.position = Eigen::Vector3d(0.0, 0.0, 1.5);
   start.yaw = M_PI / 2;
   RecedingHorizonConfig all_round = generousHorizon();
-  RecedingHorizon lidar(robot, all_round);
-  lidar.start(1, goal, 0.0);
-  const OnlineStep moves = lidar.replan(planner, start, 0.25, map);
+  const OnlineStep moves = firstReplan(robot, all_round, planner, goal, start, map);
   ASSERT_TRUE(moves.commit) << moves.reason;
   EXPECT_FALSE(moves.look) << moves.reason;
   const CoupledTrajectory& m = moves.commitment.trajectory;
   EXPECT_GT((m.position.evaluate(m.duration()) - start.position).norm(), 0.3);
   RecedingHorizonConfig camera = all_round;
   camera.view = forwardCamera();
-  RecedingHorizon online(robot, camera);
-  online.start(1, goal, 0.0);
-  const OnlineStep turns = online.replan(planner, start, 0.25, map);
+  const OnlineStep turns = firstReplan(robot, camera, planner, goal, start, map);
   ASSERT_TRUE(turns.commit) << turns.reason;
   ASSERT_TRUE(turns.look) << turns.reason;
   const CoupledTrajectory& look = turns.commitment.trajectory;
@@ -375,9 +379,7 @@ TEST(RecedingHorizon, WithAForwardSensorAtRestItTurnsToFaceUnseenSpaceItsPlanHea
   // Facing the edge, the same camera moves.
   StartState facing = start;
   facing.yaw = 0.0;
-  RecedingHorizon ahead(robot, camera);
-  ahead.start(1, goal, 0.0);
-  const OnlineStep forward = ahead.replan(planner, facing, 0.25, map);
+  const OnlineStep forward = firstReplan(robot, camera, planner, goal, facing, map);
   ASSERT_TRUE(forward.commit) << forward.reason;
   EXPECT_FALSE(forward.look) << forward.reason;
 }
