@@ -63,6 +63,10 @@ online:
   # nearest yaw that shows it (a look) instead of moving there unseen (am_bench_online --worlds 40 --families 0:
   # camera 5 -> 11 of 37 reached, lidar 19 -> 26)
   look_view_margin: 0.17           # rad; a cell less than this inside the view's edge counts as out of view
+  plan_keeps_commit_margin: true   # plan first on the map with occupied cells grown by commit_margin (not near the goal)
+  look_back_max: 1.2               # m; at rest, a cell that no turn shows (below the camera's view: the arm hangs
+                                   # 0.59 m below the body) is looked at from a pose up to this far (a straight move,
+                                   # its hull known free; once per cell; counts as a look_turns turn); 0: off
   arrive_tolerance: 0.02           # m; a commit whose stop leaves the end-effector this near the goal (and within
   arrive_direction_tolerance: 0.035  # rad of a fixed direction, or inside a range) ends the replans: it reaches the goal
                                    # within the action's tolerances though the plan's last cm lie beyond observed space

@@ -22,6 +22,7 @@ ROWS = [
     ("replans_per_flight", "replans per flight (mean)", "", None),
     ("replan_ms_p50", "replan ms p50", "", None),
     ("replan_ms_p95", "replan ms p95", "<= 50", lambda v, s, r: v <= 50.0),
+    ("replan_in_flight_ms_p95", "replan ms p95 in flight (from a moving reference; from rest the cap is 1 s)", "", None),
     ("insert_ms_p95", "cloud insertion ms p95", "<= 20 camera / <= 40 lidar",
      lambda v, s, r: v <= (20.0 if s == "camera" else 40.0)),
     ("sensor_ms_p95", "sensor frame ms p95", "<= 10", lambda v, s, r: v <= 10.0),

@@ -583,7 +583,8 @@ named; `null` = not available (e.g. a failed plan).
 - `online`: `{worlds, random_worlds, families_each, seed, threads, max_sim_s, bubble_radius_m, wall_s,
   camera: S, lidar: S, known_map {worlds, solved}, targets}`, S = `{worlds, success_rate (% of the
   worlds the known-map planner solves), contacts (flights), committed_into_unknown, t_ratio_median,
-  replans_per_flight, replan_ms_p50, replan_ms_p95, insert_ms_p95, sensor_ms_p95, known_solved,
+  replans_per_flight, replan_ms_p50, replan_ms_p95, replan_in_flight_ms_p95, replans_in_flight,
+  insert_ms_p95, sensor_ms_p95, known_solved,
   succeeded, contact_samples, known_map_contacts, min_separation_m, committed, replans, replans_late,
   replans_refused, replans_without_commit, replan_ms_max, insert_ms_p50, insert_ms_max, sensor_ms_p50,
   sensor_ms_max, t_ratio_p95, outcomes, by_heading {within_45deg|beyond_45deg: G}, by_family {random|

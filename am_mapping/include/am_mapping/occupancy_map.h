@@ -79,6 +79,15 @@ class OccupancyMap {
   /// occupiedVoxelCentres() and numOccupied() count the tree only. (occupancy_map_unknown.cpp)
   std::unique_ptr<const OccupancyMap> withUnknownOccupiedNear(const Eigen::Vector3d& centre, double radius,
                                                              const Eigen::Vector3d& keep_centre, double keep_free) const;
+  /// A read-only view like withUnknownOccupiedNear's (this map's tree shared, this map must
+  /// outlive it unchanged) in which every cell within `cells` cells (per axis: the cube of
+  /// 2 cells + 1 around it) of an occupied cell (overlay included) is occupied too, except
+  /// those whose centres lie within `keep_free` (m) of `keep_centre`. A receding-horizon
+  /// planner plans on it so that its plan keeps the margin its commitment check demands
+  /// from obstacles seen (a plan grazing them is committed only up to there).
+  /// (occupancy_map_unknown.cpp)
+  std::unique_ptr<const OccupancyMap> withOccupiedGrown(int cells, const Eigen::Vector3d& keep_centre,
+                                                        double keep_free) const;
   /// The exact obstacle geometry rasterised into this map by addBox (scenario boxes), in
   /// insertion order; empty for maps from clouds or .bt files. Planners audit against it.
   const std::vector<BoxObstacle>& boxes() const { return boxes_; }

@@ -94,6 +94,33 @@ std::unique_ptr<const OccupancyMap> OccupancyMap::withUnknownOccupiedNear(const 
   return view;
 }
 
+std::unique_ptr<const OccupancyMap> OccupancyMap::withOccupiedGrown(int cells, const Eigen::Vector3d& keep_centre,
+                                                                    double keep_free) const {
+  auto view = std::make_unique<OccupancyMap>(bounds_min_, bounds_max_, resolution());
+  view->tree_ = tree_;  // shared, read through the const view only
+  view->boxes_ = boxes_;
+  view->voxels_beyond_boxes_ = true;
+  const std::shared_ptr<const VoxelGrid> occupied = occupancyGrid();
+  // The ball of radius sqrt(3) k cells holds the cube of k cells (exactly that cube for k = 1).
+  auto overlay = std::make_shared<VoxelGrid>(
+      inflate(*occupied, std::sqrt(3.0) * std::max(cells, 0) * resolution() * (1.0 + 1e-6)));
+  if (keep_free > 0.0) {
+    const Eigen::Vector3i lo = overlay->cellAt(keep_centre - Eigen::Vector3d::Constant(keep_free)).cwiseMax(0);
+    const Eigen::Vector3i hi =
+        overlay->cellAt(keep_centre + Eigen::Vector3d::Constant(keep_free)).cwiseMin(overlay->size - Eigen::Vector3i::Ones());
+    for (int z = lo.z(); z <= hi.z(); ++z)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int x = lo.x(); x <= hi.x(); ++x) {
+          const Eigen::Vector3i c(x, y, z);
+          const auto i = std::size_t(overlay->index(c));
+          if ((overlay->centre(c) - keep_centre).norm() <= keep_free) overlay->cells[i] = occupied->cells[i];
+        }
+  }
+  view->overlay_ = std::move(overlay);
+  view->touch();
+  return view;
+}
+
 std::shared_ptr<const VoxelGrid> OccupancyMap::blockedGrid() const {
   std::lock_guard<std::mutex> lock(cache_mutex_);
   if (blocked_cache_ && blocked_cache_revision_ == revision_) return blocked_cache_;

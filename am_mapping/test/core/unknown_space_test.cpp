@@ -141,3 +141,40 @@ TEST(UnknownSpace, TheViewWithUnknownOccupiedNearAPointIsTheMarkedCopyWithoutCop
   EXPECT_EQ(same->revision(), before);
   EXPECT_EQ(same->occupancyGrid()->cells, map->occupancyGrid()->cells);
 }
+
+TEST(UnknownSpace, TheViewWithOccupiedGrownBlocksTheCubeAroundEveryOccupiedCellExceptNearTheKeptPoint) {
+  // Occupied cells of a fresh 2 m map: one alone, one near the kept point.
+  OccupancyMap map(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(2.0), 0.1);
+  BoxObstacle a, b;
+  a.min = Eigen::Vector3d(0.5, 0.5, 0.5);
+  a.max = Eigen::Vector3d(0.6, 0.6, 0.6);
+  b.min = Eigen::Vector3d(1.5, 1.5, 1.5);
+  b.max = Eigen::Vector3d(1.6, 1.6, 1.6);
+  map.addBox(a);
+  map.addBox(b);
+  const uint64_t before = map.revision();
+  const Eigen::Vector3d keep(1.55, 1.55, 1.55);
+  const auto view = map.withOccupiedGrown(1, keep, 0.3);
+  const auto grid = view->occupancyGrid();
+  int grown = 0;
+  for (int64_t i = 0; i < grid->numCells(); ++i) {
+    const Eigen::Vector3i c = grid->cellOf(i);
+    const Eigen::Vector3d p = grid->centre(c);
+    // Within one cell per axis of the lone cell (the 3 x 3 x 3 cube): occupied; else as the map.
+    const bool in_cube = ((p - Eigen::Vector3d::Constant(0.55)).cwiseAbs().array() < 0.15).all();
+    const bool expected = in_cube || map.isOccupied(p);
+    ASSERT_EQ(bool(grid->cells[std::size_t(i)]), expected) << p.transpose();
+    ASSERT_EQ(view->isOccupied(p), expected) << p.transpose();
+    grown += expected && !map.isOccupied(p);
+  }
+  EXPECT_EQ(grown, 26);  // the lone cell's 26 neighbours; none around the cell near the kept point
+  EXPECT_FALSE(view->isOccupied(Eigen::Vector3d(1.45, 1.55, 1.55)));
+  EXPECT_FALSE(view->exactGeometry());
+  EXPECT_EQ(map.revision(), before);  // the map itself is unchanged
+  EXPECT_FALSE(map.isOccupied(Eigen::Vector3d(0.45, 0.55, 0.55)));
+  // Two cells: the 5 x 5 x 5 cube holds (ball of radius 2 sqrt(3) cells: at least the cube).
+  const auto wide = map.withOccupiedGrown(2, keep, 0.3);
+  EXPECT_TRUE(wide->isOccupied(Eigen::Vector3d(0.35, 0.35, 0.35)));
+  EXPECT_TRUE(wide->isOccupied(Eigen::Vector3d(0.25, 0.55, 0.55)));   // 3 cells: within the ball
+  EXPECT_FALSE(wide->isOccupied(Eigen::Vector3d(0.15, 0.55, 0.55)));  // 4 cells: beyond it
+}

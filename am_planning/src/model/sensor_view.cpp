@@ -31,4 +31,24 @@ bool SensorView::sees(const Eigen::Vector3d& p_W, const Eigen::Vector3d& positio
   return std::abs(az) <= 0.5 * h_fov_rad && el >= v_min_rad && el <= v_max_rad;
 }
 
+SensorView SensorView::narrowed(double margin) const {
+  SensorView v = *this;
+  if (v.h_fov_rad < 2.0 * M_PI - 1e-9) v.h_fov_rad -= 2.0 * margin;
+  if (v.v_min_rad > -0.5 * M_PI + 1e-9) v.v_min_rad += margin;
+  if (v.v_max_rad < 0.5 * M_PI - 1e-9) v.v_max_rad -= margin;
+  return v;
+}
+
+bool SensorView::turnToSee(const Eigen::Vector3d& p_W, const Eigen::Vector3d& position, double yaw,
+                           double* turn) const {
+  const double step = 5.0 * M_PI / 180.0;
+  for (int k = 0; k <= 36; ++k)
+    for (const double sign : {1.0, -1.0}) {
+      if (!sees(p_W, position, yaw + sign * k * step)) continue;
+      *turn = sign * k * step;
+      return true;
+    }
+  return false;
+}
+
 }  // namespace am_planning

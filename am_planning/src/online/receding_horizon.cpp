@@ -35,6 +35,8 @@ std::string RecedingHorizonConfig::validate() const {
   if (!(look_view_margin_rad >= 0.0 && look_view_margin_rad < 0.25 * view.h_fov_rad &&
         look_view_margin_rad < 0.25 * (view.v_max_rad - view.v_min_rad)))
     why << "look_view_margin_rad must be in [0, a quarter of the view's span) rad (got " << look_view_margin_rad << "); ";
+  if (!(look_back_max_m >= 0.0 && look_back_max_m <= 3.0))
+    why << "look_back_max_m must be in [0, 3] m (got " << look_back_max_m << "); ";
   if (!(arrive_tolerance_m >= 0.0 && arrive_tolerance_m <= 0.1))
     why << "arrive_tolerance_m must be in [0, 0.1] m (got " << arrive_tolerance_m << "); ";
   if (!(arrive_direction_tol_rad >= 0.0 && arrive_direction_tol_rad <= 0.2))
@@ -81,19 +83,37 @@ void RecedingHorizon::start(uint32_t goal_id, const EeGoal& goal, double now) {
   margin_retry_at_s_ = -1.0;
   margin_backoff_s_ = 0.0;
   looks_ = looks_total_ = 0;
-  look_until_s_ = -1.0;
+  look_until_s_ = viewpoint_until_s_ = -1.0;
+  viewed_cells_.clear();
 }
 
-PlanResult RecedingHorizon::planOptimistic(const CoupledPlanner& planner, const PlanRequest& request,
+PlanResult RecedingHorizon::planOptimistic(const CoupledPlanner& planner, double cap_s, const PlanRequest& request,
                                            const am_mapping::OccupancyMap& map) const {
+  // Each attempt gets what the ones before it left of the cap: the replan as a whole keeps to
+  // it (a retry with the whole cap again made late replans); stats.total_time_ms is their sum.
+  double spent_ms = 0.0;
+  auto attempt = [&](const am_mapping::OccupancyMap& m) {
+    PlanResult r = planner.forReplan(std::max(0.01, cap_s - 1e-3 * spent_ms), config_.heading_weight).plan(request, m);
+    spent_ms += r.stats.total_time_ms;
+    r.stats.total_time_ms = spent_ms;
+    return r;
+  };
+  auto timeLeft = [&] { return cap_s - 1e-3 * spent_ms > 0.01; };
   if (config_.near_unknown_radius_m > 0.0) {
     // A view, not a copy: copying the tree was most of a replan's time with a lidar's map.
     const auto near = map.withUnknownOccupiedNear(request.start.position, config_.near_unknown_radius_m,
                                                   request.goal.position, config_.near_keep_goal_m);
-    PlanResult r = planner.plan(request, *near);
-    if (r.ok()) return r;
+    if (config_.plan_keeps_commit_margin) {
+      // Cells grown by the commitment's margin: a plan that grazes an obstacle seen is
+      // committed only up to there (cube growth by the margin = whole cells at the margin).
+      const int cells = int(std::ceil(config_.commit.margin_m / map.resolution() - 1e-9));
+      PlanResult r = attempt(*near->withOccupiedGrown(cells, request.goal.position, config_.near_keep_goal_m));
+      if (r.ok() || !timeLeft()) return r;
+    }
+    PlanResult r = attempt(*near);
+    if (r.ok() || !timeLeft()) return r;
   }
-  return planner.plan(request, map);
+  return attempt(map);
 }
 
 OnlineStep RecedingHorizon::replan(const CoupledPlanner& planner, const StartState& start, double t0,
@@ -102,6 +122,11 @@ OnlineStep RecedingHorizon::replan(const CoupledPlanner& planner, const StartSta
   step.t0 = t0;
   step.map_revision = map.revision();
   ++replans_;
+  if (t0 < viewpoint_until_s_) {  // nothing replaces a move to look: the sensor looks from its end
+    step.planned = false;
+    step.reason = "moving to look";
+    return step;
+  }
   PlanRequest request;
   request.start = start;
   // A stopping tail may end a hair outside a joint limit (it brakes the rate, not the angle):
@@ -114,7 +139,7 @@ OnlineStep RecedingHorizon::replan(const CoupledPlanner& planner, const StartSta
   }
   request.goal = goal_;
   const double cap = atRest(start) ? config_.rest_max_solve_time_s : config_.max_solve_time_s;
-  step.plan = planOptimistic(planner.forReplan(cap, config_.heading_weight), request, map);
+  step.plan = planOptimistic(planner, cap, request, map);
   const double solve_s = step.plan.stats.total_time_ms / 1000.0;
   std::rotate(recent_solve_s_, recent_solve_s_ + 1, recent_solve_s_ + 4);
   recent_solve_s_[3] = solve_s;
@@ -253,39 +278,22 @@ CoupledTrajectory lookTrajectory(const StartState& start, double yaw_to, double 
   return CoupledTrajectory{PiecewisePolynomial(pos), PiecewisePolynomial(yaw), PiecewisePolynomial(jnt)};
 }
 
-namespace {
-/// The view less `margin` (rad) at each edge that is an edge (not all round, not a pole).
-SensorView narrowed(SensorView v, double margin) {
-  if (v.h_fov_rad < 2.0 * M_PI - 1e-9) v.h_fov_rad -= 2.0 * margin;
-  if (v.v_min_rad > -0.5 * M_PI + 1e-9) v.v_min_rad += margin;
-  if (v.v_max_rad < 0.5 * M_PI - 1e-9) v.v_max_rad -= margin;
-  return v;
-}
-}  // namespace
-
 bool RecedingHorizon::contactOutOfView(const StartState& start, const Commitment& c) const {
   if (config_.view.allRound() || c.t_first_contact < 0.0) return false;
-  return !narrowed(config_.view, config_.look_view_margin_rad).sees(c.contact_cell, start.position, start.yaw);
+  return !config_.view.narrowed(config_.look_view_margin_rad).sees(c.contact_cell, start.position, start.yaw);
 }
 
-bool RecedingHorizon::lookTurn(const StartState& start, const Eigen::Vector3d& cell, double* turn) const {
-  const Eigen::Vector2d d = (cell - start.position).head<2>();
+bool RecedingHorizon::lookTurn(const Eigen::Vector3d& position, double yaw, const Eigen::Vector3d& cell,
+                               double* turn) const {
+  const Eigen::Vector2d d = (cell - position).head<2>();
   if (config_.view.allRound()) {  // face it
-    *turn = std::remainder(std::atan2(d.y(), d.x()) - start.yaw, 2.0 * M_PI);
+    *turn = std::remainder(std::atan2(d.y(), d.x()) - yaw, 2.0 * M_PI);
     return true;
   }
-  // The smallest turn (5 deg steps) that brings the cell well into view, else just into view.
-  const double step = 5.0 * M_PI / 180.0;
-  for (const double margin : {config_.look_view_margin_rad, 0.0}) {
-    const SensorView view = narrowed(config_.view, margin);
-    for (int k = 1; k <= 36; ++k)
-      for (const double sign : {1.0, -1.0}) {
-        if (!view.sees(cell, start.position, start.yaw + sign * k * step)) continue;
-        *turn = sign * k * step;
-        return true;
-      }
-  }
-  return false;  // no yaw shows it (below a camera's view, say): a turn would not help
+  // The smallest turn that brings the cell well into view, else just into view; none when no
+  // yaw shows it (below a camera's view, say): a turn would not help.
+  return config_.view.narrowed(config_.look_view_margin_rad).turnToSee(cell, position, yaw, turn) ||
+         config_.view.turnToSee(cell, position, yaw, turn);
 }
 
 void RecedingHorizon::considerArrival(OnlineStep* step) const {
@@ -310,30 +318,46 @@ void RecedingHorizon::considerArrival(OnlineStep* step) const {
 }
 
 void RecedingHorizon::considerLook(const StartState& start, const am_mapping::OccupancyMap& map,
-                                   const DynamicLimits& limits, OnlineStep* step) const {
+                                   const DynamicLimits& limits, OnlineStep* step) {
   if (config_.look_turns == 0 || step->outcome == OnlineOutcome::kCommittedToGoal) return;
   // A move is taken over a look (and replaces a turn flown now), unless it heads for a cell the
   // sensor cannot see from here: it would stop there, unseen, and the turn is what shows it.
   const CoupledTrajectory& c = step->commitment.trajectory;
   const bool moves = step->commit && (c.position.evaluate(c.duration()) - start.position).norm() > config_.progress_m;
-  const bool blind = contactOutOfView(start, step->commitment) && (atRest(start) || step->t0 < look_until_s_);
+  const bool out_of_view = contactOutOfView(start, step->commitment);
+  const bool blind = out_of_view && (atRest(start) || step->t0 < look_until_s_);
   if (moves && !blind) return;
   if (step->t0 < look_until_s_) {  // a turn is flown now: keep it (it is what shows the cell)
     step->commit = false;
     step->reason = "turning to look; " + step->reason;
     return;
   }
-  if (looks_ >= config_.look_turns || !atRest(start) || step->commitment.t_first_contact < 0.0) return;
+  if (looks_ >= config_.look_turns || step->commitment.t_first_contact < 0.0) return;
   const Eigen::Vector3d cell = step->commitment.contact_cell;
-  const Eigen::Vector2d d = (cell - start.position).head<2>();
-  // A cell straight above or below is not brought into view by a turn; nor is an obstacle.
-  if (d.norm() < 0.3 || map.isOccupied(cell)) return;
+  if (map.isOccupied(cell)) return;  // an obstacle seen: nothing to look at
+  if (!atRest(start)) {
+    // Creeping towards a cell it cannot see (each commit an inch further): let the robot come
+    // to rest at the end of what it flies, where it can turn or move to look.
+    if (!moves && out_of_view && config_.look_back_max_m > 0.0) {
+      step->commit = false;
+      step->reason = "coming to rest to look; " + step->reason;
+    }
+    return;
+  }
+  if (turnToLook(start, map, limits, cell, step) || !out_of_view) return;
+  considerViewpoint(start, map, limits, step);
+}
+
+bool RecedingHorizon::turnToLook(const StartState& start, const am_mapping::OccupancyMap& map,
+                                 const DynamicLimits& limits, const Eigen::Vector3d& cell, OnlineStep* step) const {
+  // A cell straight above or below is not brought into view by a turn.
+  if ((cell - start.position).head<2>().norm() < 0.3) return false;
   double turn = 0.0;
-  if (!lookTurn(start, cell, &turn) || std::abs(turn) < config_.look_min_turn_rad) return;
+  if (!lookTurn(start.position, start.yaw, cell, &turn) || std::abs(turn) < config_.look_min_turn_rad) return false;
   for (const double part : {1.0, 0.5, 0.25}) {
     if (std::abs(part * turn) < config_.look_min_turn_rad) break;
     const CoupledTrajectory look = lookTrajectory(start, start.yaw + part * turn, limits.yaw_rate_max);
-    Commitment turned = commitToKnownFree(robot_, look, *map.blockedGrid(), limits, config_.commit);
+    Commitment turned = commitWhole(robot_, look, *map.blockedGrid(), config_.commit);
     if (!turned.whole_plan) continue;
     std::ostringstream why;
     why << "turning " << part * turn << " rad in place to look at unknown cell (" << cell.transpose()
@@ -343,8 +367,9 @@ void RecedingHorizon::considerLook(const StartState& start, const am_mapping::Oc
     step->commitment = std::move(turned);
     step->commit = step->look = true;
     step->reason = why.str();
-    return;
+    return true;
   }
+  return false;
 }
 
 void RecedingHorizon::recordLatency(double seconds) {
@@ -360,6 +385,10 @@ void RecedingHorizon::accept(const OnlineStep& step) {
     ++looks_;
     ++looks_total_;
     look_until_s_ = step.t0 + committed_.duration();
+    if (step.look_from_elsewhere) {
+      viewpoint_until_s_ = look_until_s_;
+      viewed_cells_.push_back(step.commitment.contact_cell);
+    }
     stall_clock_s_ = std::max(stall_clock_s_, look_until_s_);
     approach_clock_s_ += committed_.duration();  // nor is it wandering: that clock stops meanwhile
     return;

@@ -18,9 +18,7 @@ MapCollision firstBlockedContact(const RobotConfig& robot, const CoupledTrajecto
                                  const am_mapping::VoxelGrid& grid, double dt, double margin) {
   // The cells beyond the grid are the map bounds (the geofence), not surfaces that a cell seen
   // free may hide part of: the hull may come as near them as the known-map planner lets it.
-  return firstContact(
-      robot, traj, t_from, t_to, grid.resolution, [&grid](const Eigen::Vector3d& c) { return grid.blockedAt(c); }, dt,
-      margin, [&grid](const Eigen::Vector3d& c) { return !grid.inside(grid.cellAt(c)); });
+  return firstGridContact(robot, traj, t_from, t_to, grid, dt, margin);
 }
 
 namespace {
@@ -35,9 +33,8 @@ MapCollision tailContact(const RobotConfig& robot, const CoupledTrajectory& plan
 
 }  // namespace
 
-Commitment commitToKnownFree(const RobotConfig& robot, const CoupledTrajectory& plan,
-                             const am_mapping::VoxelGrid& blocked, const DynamicLimits& limits,
-                             const CommitConfig& config) {
+Commitment commitWhole(const RobotConfig& robot, const CoupledTrajectory& plan, const am_mapping::VoxelGrid& blocked,
+                       const CommitConfig& config) {
   Commitment out;
   if (plan.empty()) {
     out.reason = "empty plan";
@@ -54,6 +51,17 @@ Commitment commitToKnownFree(const RobotConfig& robot, const CoupledTrajectory& 
   }
   out.t_first_contact = first.t;
   out.contact_cell = first.voxel;
+  out.reason = "the plan meets space not known free at " + std::to_string(first.t) + " s";
+  return out;
+}
+
+Commitment commitToKnownFree(const RobotConfig& robot, const CoupledTrajectory& plan,
+                             const am_mapping::VoxelGrid& blocked, const DynamicLimits& limits,
+                             const CommitConfig& config) {
+  Commitment out = commitWhole(robot, plan, blocked, config);
+  if (out.whole_plan || plan.empty()) return out;
+  const double T = plan.duration();
+  const MapCollision first{true, out.t_first_contact, out.contact_cell};
   // The hull at first.t - dt was clear; commit times from there back to the start.
   const double latest = std::max(0.0, first.t - config.dt_s);
   MapCollision stop_hit;

@@ -41,34 +41,65 @@ MapCollision firstHit(const RobotConfig& robot, const CoupledTrajectory& traj, d
 
 }  // namespace
 
+namespace {
+/// True (and *where) when `hull` meets a cell of edge `res` among those its bounding box grown by
+/// `margin` overlaps, for which cell(global index, &grow) says blocked; *grow: the margin it gets.
+template <typename Cell>
+bool hitsCell(const std::vector<Eigen::Vector3d>& hull, double res, double margin, const Cell& cell,
+              Eigen::Vector3d* where) {
+  Eigen::Vector3d lo = hull.front(), hi = hull.front();
+  for (const auto& p : hull) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  lo.array() -= margin;
+  hi.array() += margin;
+  const Eigen::Vector3i a = (lo / res).array().floor().cast<int>(), b = (hi / res).array().floor().cast<int>();
+  for (int x = a.x(); x <= b.x(); ++x)
+    for (int y = a.y(); y <= b.y(); ++y)
+      for (int z = a.z(); z <= b.z(); ++z) {
+        const Eigen::Vector3i k(x, y, z);
+        const Eigen::Vector3d c = (k.cast<double>().array() + 0.5) * res;
+        double grow = margin;
+        if (!cell(k, c, &grow)) continue;
+        am_mapping::BoxObstacle box;
+        box.min = c.array() - (0.5 * res + grow);
+        box.max = c.array() + (0.5 * res + grow);
+        if (hullIntersectsBox(hull, box)) {
+          *where = c;
+          return true;
+        }
+      }
+  return false;
+}
+}  // namespace
+
 MapCollision firstContact(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
                           double resolution, const std::function<bool(const Eigen::Vector3d&)>& blocked, double dt,
                           double margin, const std::function<bool(const Eigen::Vector3d&)>& unmargined) {
-  const double res = resolution;
+  auto cell = [&](const Eigen::Vector3i&, const Eigen::Vector3d& c, double* grow) {
+    if (!blocked(c)) return false;
+    if (unmargined && unmargined(c)) *grow = 0.0;
+    return true;
+  };
   return firstHit(robot, traj, t_from, t_to, dt, [&](const std::vector<Eigen::Vector3d>& hull, Eigen::Vector3d* where) {
-    Eigen::Vector3d lo = hull.front(), hi = hull.front();
-    for (const auto& p : hull) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
+    return hitsCell(hull, resolution, margin, cell, where);
+  });
+}
+
+MapCollision firstGridContact(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
+                              const am_mapping::VoxelGrid& grid, double dt, double margin) {
+  // The cells read straight from the grid (no predicate calls, no division per cell).
+  auto cell = [&grid](const Eigen::Vector3i& k, const Eigen::Vector3d&, double* grow) {
+    const Eigen::Vector3i local = k - grid.offset;
+    if (!grid.inside(local)) {
+      *grow = 0.0;  // beyond the grid: blocked, not grown
+      return true;
     }
-    lo.array() -= margin;
-    hi.array() += margin;
-    const Eigen::Vector3i a = (lo / res).array().floor().cast<int>(), b = (hi / res).array().floor().cast<int>();
-    for (int x = a.x(); x <= b.x(); ++x)
-      for (int y = a.y(); y <= b.y(); ++y)
-        for (int z = a.z(); z <= b.z(); ++z) {
-          const Eigen::Vector3d c = (Eigen::Vector3d(x, y, z).array() + 0.5) * res;
-          if (!blocked(c)) continue;
-          const double grow = unmargined && unmargined(c) ? 0.0 : margin;
-          am_mapping::BoxObstacle box;
-          box.min = c.array() - (0.5 * res + grow);
-          box.max = c.array() + (0.5 * res + grow);
-          if (hullIntersectsBox(hull, box)) {
-            *where = c;
-            return true;
-          }
-        }
-    return false;
+    return grid.cells[std::size_t(grid.index(local))] != 0;
+  };
+  return firstHit(robot, traj, t_from, t_to, dt, [&](const std::vector<Eigen::Vector3d>& hull, Eigen::Vector3d* where) {
+    return hitsCell(hull, grid.resolution, margin, cell, where);
   });
 }
 

@@ -161,6 +161,8 @@ FlightConfig loadFlightConfig(const Options& o) {
   opt(on, "keep_route", &c.horizon.keep_route_m);
   opt(on, "look_min_turn", &c.horizon.look_min_turn_rad);
   opt(on, "look_view_margin", &c.horizon.look_view_margin_rad);
+  opt(on, "look_back_max", &c.horizon.look_back_max_m);
+  opt(on, "plan_keeps_commit_margin", &c.horizon.plan_keeps_commit_margin);
   opt(on, "arrive_tolerance", &c.horizon.arrive_tolerance_m);
   opt(on, "arrive_direction_tolerance", &c.horizon.arrive_direction_tol_rad);  // the view: per sensor (online_run.h)
   opt(on, "goal_occupied_confirmations", &c.horizon.goal_occupied_confirmations);

@@ -96,6 +96,7 @@ struct FlightRecord {
   double ee_error_m{NAN};         ///< after settling
   int replans{0}, late{0}, refused{0}, no_commit{0};
   std::vector<double> replan_ms, insert_ms, sensor_ms;
+  std::vector<double> replan_in_flight_ms;  ///< of the replans from a moving reference (a deadline: t0)
   double heading_deg{0.0};  ///< start yaw vs the horizontal direction to the goal, [0, 180]
   double sim_s{0.0};
   std::vector<Snapshot> snapshots;  ///< only when asked for

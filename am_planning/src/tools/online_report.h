@@ -59,7 +59,7 @@ inline std::string sensorSummary(const std::vector<Flown>& flights) {
   Rates all;
   std::map<std::string, Rates> by_family, by_heading;
   std::map<std::string, int> outcomes;
-  std::vector<double> replan_ms, insert_ms, sensor_ms, replans;
+  std::vector<double> replan_ms, insert_ms, sensor_ms, replans, in_flight_ms;
   int contacts = 0, contact_samples = 0, known_contacts = 0, into_unknown = 0, committed = 0, late = 0, refused = 0,
       no_commit = 0;
   double min_sep = TrajectoryAudit::kSeparationCap;
@@ -70,6 +70,7 @@ inline std::string sensorSummary(const std::vector<Flown>& flights) {
     by_heading[r.heading_deg <= 45.0 ? "within_45deg" : "beyond_45deg"].add(f);
     ++outcomes[r.outcome];
     replan_ms.insert(replan_ms.end(), r.replan_ms.begin(), r.replan_ms.end());
+    in_flight_ms.insert(in_flight_ms.end(), r.replan_in_flight_ms.begin(), r.replan_in_flight_ms.end());
     insert_ms.insert(insert_ms.end(), r.insert_ms.begin(), r.insert_ms.end());
     sensor_ms.insert(sensor_ms.end(), r.sensor_ms.begin(), r.sensor_ms.end());
     replans.push_back(r.replans);
@@ -90,6 +91,8 @@ inline std::string sensorSummary(const std::vector<Flown>& flights) {
     << ", \"contacts\": " << contacts << ", \"committed_into_unknown\": " << into_unknown
     << ", \"t_ratio_median\": " << jnum(median(all.t_ratio)) << ", \"replans_per_flight\": " << jnum(mean_replans)
     << ", \"replan_ms_p50\": " << jnum(quantile(replan_ms, 0.5)) << ", \"replan_ms_p95\": " << jnum(quantile(replan_ms, 0.95))
+    << ", \"replan_in_flight_ms_p95\": " << jnum(quantile(in_flight_ms, 0.95))
+    << ", \"replans_in_flight\": " << in_flight_ms.size()
     << ", \"insert_ms_p95\": " << jnum(quantile(insert_ms, 0.95)) << ", \"sensor_ms_p95\": " << jnum(quantile(sensor_ms, 0.95))
     << ", \"known_solved\": " << all.known_solved << ", \"succeeded\": " << all.succeeded
     << ", \"contact_samples\": " << contact_samples << ", \"known_map_contacts\": " << known_contacts

@@ -190,9 +190,11 @@ class OnlineRun {
     const auto wall = std::chrono::steady_clock::now();
     OnlineStep step = horizon_.replan(planner_, start.start, t0, map_);
     const double ms = wallMs(wall);
+    if (!step.planned) return;  // a move to look is flown: nothing was planned
     horizon_.recordLatency(ms / 1000.0);  // planning_online.cpp: the whole replan's latency
     ++rec_.replans;
     rec_.replan_ms.push_back(ms);
+    if (start.in_motion) rec_.replan_in_flight_ms.push_back(ms);
     if (cfg_.verbose && rec_.replans == 1)
       std::fprintf(stderr, "%s: start (%.2f %.2f %.2f) goal (%.2f %.2f %.2f)\n", world_.name.c_str(),
                    world_.request.start.position.x(), world_.request.start.position.y(), world_.request.start.position.z(),

@@ -9,78 +9,12 @@
 
 #include "am_planning/online/receding_horizon.h"
 #include "am_planning/safety/commitment.h"
+#include "online_fixtures.h"
 #include "test_trajectories.h"
 
 using namespace am_planning;
 
-namespace {
-
-/// A map of [-2, 7] x [-3, 3] x [0, 3] at 0.1 m whose space x < x_free is observed free (rays
-/// along +x from x = -1.95 that end beyond max range, so they clear free space only).
-am_mapping::OccupancyMap observedUpTo(double x_free) {
-  am_mapping::OccupancyMap map(Eigen::Vector3d(-2, -3, 0), Eigen::Vector3d(7, 3, 3), 0.1);
-  am_mapping::CloudInsertConfig insert;
-  insert.max_range = x_free + 0.1 + 1.95;  // a ray clears every cell it crosses but its last
-  for (double y = -2.95; y < 3.0; y += 0.1)
-    for (double z = 0.05; z < 3.0; z += 0.1) {
-      const Eigen::Vector3d origin(-1.95, y, z);
-      map.insertCloud({origin + Eigen::Vector3d(50.0, 0.0, 0.0)}, origin, insert);
-    }
-  return map;
-}
-
-/// The lowest x (m) of a cell not known free along the line y = 0, z = 1.5.
-double unknownEdge(const am_mapping::OccupancyMap& map) {
-  const auto blocked = map.blockedGrid();
-  for (double x = -1.95; x < 7.0; x += 0.1)
-    if (blocked->blockedAt(Eigen::Vector3d(x, 0.0, 1.5))) return std::round((x - 0.05) * 10.0) / 10.0;
-  return 7.0;
-}
-
-double hullFront(const RobotConfig& robot, const CoupledState& s) {
-  double x = -1e9;
-  for (const auto& p : robotHullWorld(robot, s)) x = std::max(x, p.x());
-  return x;
-}
-
-/// A planner and a receding horizon that never stop on the wall clock (reproducible on a
-/// loaded machine), the horizon stalling after 3 s.
-CoupledPlanner generousPlanner(const RobotConfig& robot) {
-  PlannerConfig cfg;
-  cfg.max_solve_time_s = 60.0;
-  cfg.corridor.jps_time_limit_s = 10.0;
-  return CoupledPlanner(robot, cfg);
-}
-
-/// A D435-class camera at the front of the body, level (config/sensor.yaml's camera).
-SensorView forwardCamera() {
-  SensorView v;
-  v.T_B_S.translation() = Eigen::Vector3d(0.12, 0.0, 0.02);
-  v.rectilinear = true;
-  v.h_fov_rad = 87.0 * M_PI / 180.0;
-  v.v_min_rad = -29.0 * M_PI / 180.0;
-  v.v_max_rad = 29.0 * M_PI / 180.0;
-  v.min_range_m = 0.3;
-  v.max_range_m = 5.0;
-  return v;
-}
-
-/// The first replan of goal `goal` from `start` with `config`.
-OnlineStep firstReplan(const RobotConfig& robot, const RecedingHorizonConfig& config, const CoupledPlanner& planner,
-                       const EeGoal& goal, const StartState& start, const am_mapping::OccupancyMap& map) {
-  RecedingHorizon online(robot, config);
-  online.start(1, goal, 0.0);
-  return online.replan(planner, start, 0.25, map);
-}
-
-RecedingHorizonConfig generousHorizon() {
-  RecedingHorizonConfig config;
-  config.stall_timeout_s = 3.0;
-  config.max_solve_time_s = config.rest_max_solve_time_s = 60.0;
-  return config;
-}
-
-}  // namespace
+using namespace am_planning::test_online;
 
 TEST(Commitment, BlockedGridHoldsEveryCellNotObservedFree) {
   const am_mapping::OccupancyMap map = observedUpTo(2.0);
@@ -301,89 +235,6 @@ TEST(RecedingHorizon, AFailedReplanKeepsTheRouteFlownAndCommitsFurtherOnTheGrown
   }
 }
 
-TEST(RecedingHorizon, LookTrajectoryTurnsInPlaceRestToRestWithinTheYawRate) {
-  const RobotConfig robot;
-  StartState start;
-  start.position = Eigen::Vector3d(1.0, 2.0, 1.5);
-  start.yaw = 0.3;
-  // A long turn holds the rate between two ramps: |turn| / rate + the ramp time (a quintic
-  // would take 1.875 |turn| / rate); a small one is a quintic of at least 0.2 s.
-  for (const double to : {-1.2, 2.9, 0.35, 0.38}) {
-    const CoupledTrajectory look = lookTrajectory(start, to, 0.1);
-    const double T = look.duration(), turn = std::abs(to - start.yaw);
-    if (turn > 0.2)
-      EXPECT_NEAR(T, turn / 0.1 + kLookRampS, 0.01 * turn) << "to " << to;
-    else
-      EXPECT_NEAR(T, std::max(0.2, 1.875 * turn / 0.1), 0.01) << "to " << to;
-    double peak = 0.0, jump = 0.0, last_yaw = start.yaw, last_rate = 0.0;
-    for (double t = 0.0; t <= T; t += 0.005) {
-      const CoupledState s = look.sample(robot, t);
-      EXPECT_LT((s.position - start.position).norm(), 1e-12);
-      EXPECT_LT(s.velocity.norm(), 1e-12);
-      EXPECT_LT((s.joints - start.joints).norm(), 1e-12);
-      peak = std::max(peak, std::abs(s.yaw_rate));
-      // Continuous yaw and rate (no step at the joins of the ramps).
-      jump = std::max({jump, std::abs(s.yaw - last_yaw) - 0.1 * 0.005, std::abs(s.yaw_rate - last_rate) - 0.4 * 0.005});
-      last_yaw = s.yaw;
-      last_rate = s.yaw_rate;
-      // rad/s^2: 1.5 rate / ramp for a long turn; 5.8 turn / T^2 for a small quintic
-      EXPECT_LE(std::abs(look.yaw.evaluate(t, 2)(0)), turn > 0.2 ? 1.5 * 0.1 / kLookRampS + 1e-3 : 5.78 * turn / (T * T))
-          << "t " << t;
-    }
-    EXPECT_LE(peak, 0.1 + 1e-9) << "to " << to;
-    if (turn > 0.2) {
-      EXPECT_GT(peak, 0.099) << "to " << to;
-    }
-    EXPECT_LE(jump, 1e-9) << "to " << to;
-    const CoupledState end = look.sample(robot, T);
-    EXPECT_NEAR(end.yaw, to, 1e-9);
-    EXPECT_NEAR(end.yaw_rate, 0.0, 1e-9);
-    EXPECT_NEAR(look.yaw.evaluate(0.0, 2)(0), 0.0, 1e-12);
-    EXPECT_NEAR(look.yaw.evaluate(T, 2)(0), 0.0, 1e-9);
-  }
-  // Any number of joints is held.
-  start.joints = jointVector({0.1, 0.2, 0.3});
-  const CoupledTrajectory look3 = lookTrajectory(start, 1.3, 0.1);
-  EXPECT_EQ(look3.joints.dimension(), 3);
-  EXPECT_LT((look3.joints.evaluate(0.5 * look3.duration()) - Eigen::Vector3d(0.1, 0.2, 0.3)).norm(), 1e-12);
-}
-
-TEST(RecedingHorizon, WithAForwardSensorAtRestItTurnsToFaceUnseenSpaceItsPlanHeadsFor) {
-  // Observed up to x = 2, the robot at rest facing +y and the goal far along +x: the plan can
-  // move the robot towards x = 2, where it would stop with that edge beside it, unseen by a
-  // forward camera. With the camera's view it turns to face the edge first; with a sensor that
-  // sees all round (the default) it moves.
-  const RobotConfig robot;
-  const CoupledPlanner planner = generousPlanner(robot);
-  const am_mapping::OccupancyMap map = observedUpTo(2.0);
-  EeGoal goal;
-  goal.position = Eigen::Vector3d(5.0, 0.0, 1.2);
-  StartState start;
-  start.position = Eigen::Vector3d(0.0, 0.0, 1.5);
-  start.yaw = M_PI / 2;
-  RecedingHorizonConfig all_round = generousHorizon();
-  const OnlineStep moves = firstReplan(robot, all_round, planner, goal, start, map);
-  ASSERT_TRUE(moves.commit) << moves.reason;
-  EXPECT_FALSE(moves.look) << moves.reason;
-  const CoupledTrajectory& m = moves.commitment.trajectory;
-  EXPECT_GT((m.position.evaluate(m.duration()) - start.position).norm(), 0.3);
-  RecedingHorizonConfig camera = all_round;
-  camera.view = forwardCamera();
-  const OnlineStep turns = firstReplan(robot, camera, planner, goal, start, map);
-  ASSERT_TRUE(turns.commit) << turns.reason;
-  ASSERT_TRUE(turns.look) << turns.reason;
-  const CoupledTrajectory& look = turns.commitment.trajectory;
-  EXPECT_LT(look.sample(robot, look.duration()).yaw, M_PI / 2 - 0.5);  // towards +x
-  EXPECT_LT((look.position.evaluate(look.duration()) - start.position).norm(), 1e-9);
-  EXPECT_FALSE(firstBlockedContact(robot, look, 0.0, look.duration(), *map.blockedGrid(), 0.01, 0.0).collides);
-  // Facing the edge, the same camera moves.
-  StartState facing = start;
-  facing.yaw = 0.0;
-  const OnlineStep forward = firstReplan(robot, camera, planner, goal, facing, map);
-  ASSERT_TRUE(forward.commit) << forward.reason;
-  EXPECT_FALSE(forward.look) << forward.reason;
-}
-
 TEST(RecedingHorizon, ACommitWhoseStopIsAtTheGoalWithinTheToleranceEndsTheReplans) {
   // Observed up to x = 2, the end-effector goal just at that edge: the last centimetres of the
   // plan meet unknown space, so only a stop short of the goal commits; a stop within
@@ -420,33 +271,6 @@ TEST(RecedingHorizon, ACommitWhoseStopIsAtTheGoalWithinTheToleranceEndsTheReplan
   EXPECT_GT(short_of, 0);
 }
 
-TEST(SensorView, ACameraSeesAheadWithinItsFieldAndALidarAllRoundWithinItsBeams) {
-  const SensorView camera = forwardCamera();
-  const Eigen::Vector3d at(1.0, 2.0, 1.5);
-  EXPECT_TRUE(SensorView().allRound());
-  EXPECT_FALSE(camera.allRound());
-  EXPECT_TRUE(camera.sees(at + Eigen::Vector3d(2.0, 0.0, 0.0), at, 0.0));
-  EXPECT_TRUE(camera.sees(at + Eigen::Vector3d(2.0, 1.7, 0.0), at, 0.0));    // 40 deg left
-  EXPECT_FALSE(camera.sees(at + Eigen::Vector3d(2.0, 2.2, 0.0), at, 0.0));   // 48 deg left
-  EXPECT_FALSE(camera.sees(at + Eigen::Vector3d(1.0, 0.0, -0.7), at, 0.0));  // 35 deg below
-  EXPECT_FALSE(camera.sees(at + Eigen::Vector3d(-2.0, 0.0, 0.0), at, 0.0));  // behind
-  EXPECT_FALSE(camera.sees(at + Eigen::Vector3d(0.3, 0.0, 0.0), at, 0.0));   // nearer than 0.3 m
-  EXPECT_FALSE(camera.sees(at + Eigen::Vector3d(5.5, 0.0, 0.0), at, 0.0));   // beyond 5 m
-  EXPECT_TRUE(camera.sees(at + Eigen::Vector3d(0.0, 2.0, 0.0), at, M_PI / 2));  // yawed to face +y
-  // A lidar tilted 0.5 rad forward (sensor.yaml): beams -7..52 deg in its frame, so ahead it sees
-  // 30 deg below the horizon, behind it nothing below 20 deg above it.
-  SensorView lidar;
-  lidar.T_B_S.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  lidar.v_min_rad = -7.0 * M_PI / 180.0;
-  lidar.v_max_rad = 52.0 * M_PI / 180.0;
-  lidar.max_range_m = 10.0;
-  const Eigen::Vector3d below(std::cos(0.52), 0.0, -std::sin(0.52));
-  EXPECT_TRUE(lidar.sees(at + 2.0 * below, at, 0.0));
-  EXPECT_FALSE(lidar.sees(at + 2.0 * Eigen::Vector3d(-below.x(), 0.0, below.z()), at, 0.0));
-  EXPECT_TRUE(lidar.sees(at + 2.0 * Eigen::Vector3d(-below.x(), 0.0, below.z()), at, M_PI));  // turned round
-  EXPECT_TRUE(lidar.sees(at + Eigen::Vector3d(0.0, 3.0, 0.5), at, 0.0));  // beside, above the horizon
-}
-
 TEST(RecedingHorizon, ConfigRefusesABadViewOrArrivalTolerance) {
   RecedingHorizonConfig c;
   EXPECT_EQ(c.validate(), "");
@@ -464,57 +288,11 @@ TEST(RecedingHorizon, ConfigRefusesABadViewOrArrivalTolerance) {
   c = RecedingHorizonConfig();
   c.arrive_direction_tol_rad = -0.1;
   EXPECT_NE(c.validate().find("arrive_direction_tol_rad"), std::string::npos);
-}
-
-TEST(RecedingHorizon, AtRestBlockedByUnseenSpaceItTurnsToLookInObservedFreeSpace) {
-  // Facing +y at rest near the edge of what was observed, the goal far along +x: where the
-  // plan cannot move the robot, it turns in place to face the unknown cell the plan meets.
-  const RobotConfig robot;
-  const CoupledPlanner planner = generousPlanner(robot);
-  const am_mapping::OccupancyMap map = observedUpTo(2.0);
-  const RecedingHorizonConfig config = generousHorizon();
-  EeGoal goal;
-  goal.position = Eigen::Vector3d(5.0, 0.0, 1.2);
-  int looks = 0;
-  for (double x = 0.8; x < 1.95; x += 0.1) {
-    RecedingHorizon online(robot, config);
-    online.start(1, goal, 0.0);
-    StartState start;
-    start.position = Eigen::Vector3d(x, 0.0, 1.5);
-    start.yaw = M_PI / 2;
-    const OnlineStep step = online.replan(planner, start, 0.25, map);
-    if (!step.look) continue;
-    ++looks;
-    ASSERT_TRUE(step.commit);
-    EXPECT_FALSE(step.commitment.whole_plan);
-    EXPECT_NE(step.reason.find("turning"), std::string::npos) << step.reason;
-    const CoupledTrajectory& look = step.commitment.trajectory;
-    const CoupledState end = look.sample(robot, look.duration());
-    const Eigen::Vector3d d = step.commitment.contact_cell - start.position;
-    const double bearing = std::atan2(d.y(), d.x());
-    EXPECT_LT(std::abs(std::remainder(end.yaw - bearing, 2 * M_PI)), 0.5 * std::abs(bearing - M_PI / 2) + 1e-6);
-    EXPECT_LT((end.position - start.position).norm(), 1e-9);
-    // Its whole swept hull is observed free.
-    const MapCollision hit = firstBlockedContact(robot, look, 0.0, look.duration(), *map.blockedGrid(), 0.01, 0.0);
-    EXPECT_FALSE(hit.collides) << "x " << x;
-    online.accept(step);
-    std::string why;
-    // Turning is progress until the turn ends; a second replan meanwhile keeps the turn.
-    EXPECT_EQ(online.check(0.25 + look.duration() + 2.9, &why), OnlineOutcome::kActive) << why;
-    const OnlineStep during = online.replan(planner, start, 1.25, map);
-    EXPECT_FALSE(during.look);  // the turn flown now is kept, not restarted
-    // Nor is a turn wandering: the approach clock stops while it is flown (a half turn at the
-    // paper's 0.1 rad/s takes about 59 s, longer than approach_timeout_s).
-    RecedingHorizonConfig patient = config;
-    patient.stall_timeout_s = 1e3;
-    RecedingHorizon slow(robot, patient);
-    slow.start(1, goal, 0.0);
-    slow.accept(step);
-    const double approach_end = patient.approach_timeout_s + look.duration();
-    EXPECT_EQ(slow.check(approach_end - 0.1, &why), OnlineOutcome::kActive) << why;
-    EXPECT_EQ(slow.check(approach_end + 0.1, &why), OnlineOutcome::kNoProgress);
+  for (const double bad : {-0.1, 3.5, std::nan("")}) {
+    c = RecedingHorizonConfig();
+    c.look_back_max_m = bad;
+    EXPECT_NE(c.validate().find("look_back_max_m"), std::string::npos) << bad;
   }
-  EXPECT_GT(looks, 0);
 }
 
 TEST(RecedingHorizon, APlanGrazingAnObstacleSeenIsPlannedAgainWithTheMargin) {
@@ -562,4 +340,31 @@ TEST(RecedingHorizon, ConfigRefusesABadPlanMargin) {
   EXPECT_NE(config.validate().find("plan_margin_m"), std::string::npos);
   config.plan_margin_m = 0.11;
   EXPECT_EQ(config.validate(), "");
+}
+
+TEST(Commitment, TheGridSweepFindsTheContactsOfThePredicateSweep) {
+  // firstGridContact reads the cells; firstContact asks a predicate: the same first contact
+  // (time and cell), the cells beyond the grid blocked and not grown.
+  const RobotConfig robot;
+  const am_mapping::OccupancyMap map = observedUpTo(2.0);
+  const am_mapping::VoxelGrid& grid = *map.blockedGrid();
+  StartState start;
+  start.position = Eigen::Vector3d(0.0, 0.0, 1.5);
+  int hits = 0, clear = 0;
+  for (const Eigen::Vector3d& to : {Eigen::Vector3d(3.0, 0.5, 1.2), Eigen::Vector3d(-1.0, -2.9, 1.0),
+                                   Eigen::Vector3d(1.0, 0.0, 2.6), Eigen::Vector3d(1.5, 1.0, 1.5)}) {
+    const CoupledTrajectory move = moveToLookTrajectory(start, to, 0.4, DynamicLimits{});
+    for (const double margin : {0.0, 0.1}) {
+      const MapCollision a = firstGridContact(robot, move, 0.0, move.duration(), grid, 0.02, margin);
+      const MapCollision b = firstContact(
+          robot, move, 0.0, move.duration(), grid.resolution, [&grid](const Eigen::Vector3d& c) { return grid.blockedAt(c); },
+          0.02, margin, [&grid](const Eigen::Vector3d& c) { return !grid.inside(grid.cellAt(c)); });
+      ASSERT_EQ(a.collides, b.collides) << to.transpose() << " margin " << margin;
+      EXPECT_EQ(a.t, b.t);
+      EXPECT_LT((a.voxel - b.voxel).norm(), 1e-12);
+      (a.collides ? hits : clear) += 1;
+    }
+  }
+  EXPECT_GT(hits, 0);
+  EXPECT_GT(clear, 0);
 }

@@ -26,6 +26,11 @@ struct SensorView {
   bool allRound() const { return !rectilinear && h_fov_rad >= 2.0 * M_PI - 1e-9 && v_min_rad <= -0.5 * M_PI + 1e-9 &&
                                  v_max_rad >= 0.5 * M_PI - 1e-9 && min_range_m <= 0.0; }
   std::string validate() const;  ///< empty when valid, else the reason naming the field
+  /// This view less `margin` (rad) at each edge that is an edge (not all round, not a pole).
+  SensorView narrowed(double margin) const;
+  /// The smallest turn (rad; 0, then 5 deg steps either way up to half a turn) from `yaw` that
+  /// brings p_W into view from `position`; false when no yaw does (below a camera's view, say).
+  bool turnToSee(const Eigen::Vector3d& p_W, const Eigen::Vector3d& position, double yaw, double* turn) const;
 };
 
 }  // namespace am_planning

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "am_mapping/occupancy_map.h"
 #include "am_planning/model/sensor_view.h"
@@ -34,6 +35,11 @@ struct RecedingHorizonConfig {
   /// retried with unknown space free everywhere. 0: unknown space free everywhere.
   double near_unknown_radius_m{0.0};
   double near_keep_goal_m{1.0};  ///< m, see near_unknown_radius_m
+  /// With near_unknown_radius_m: the optimistic plan is made first on the map with every
+  /// blocked cell near the start and every occupied cell grown by commit.margin_m (except
+  /// within near_keep_goal_m of the goal), the margin the commitment demands, so that a plan
+  /// does not graze an obstacle seen where its commitment would be cut; failing that, as above.
+  bool plan_keeps_commit_margin{false};
   /// s, wall-clock cap of each planner call of a replan (the planner's own max_solve_time_s is
   /// for plans from rest): a replan that cannot finish in time is better skipped, the robot
   /// flying its committed trajectory meanwhile, than waited for.
@@ -61,6 +67,11 @@ struct RecedingHorizonConfig {
   /// camera's view) gets no turn.
   SensorView view;
   double look_view_margin_rad{0.17};  ///< rad, see view
+  /// m; at rest, when no turn shows the unknown cell the plan first meets (below a camera's
+  /// view, say: the arm hangs below the body), the robot moves up to this far (rest to rest, a
+  /// straight line, the whole swept hull known free) to a pose from which the sensor sees it,
+  /// at most once per cell; it counts as a turn to look (look_turns). 0: never.
+  double look_back_max_m{0.0};
   /// m; a commit whose stop leaves the end-effector this near the goal (and its approach
   /// direction within arrive_direction_tol_rad of a fixed direction, or inside a range) ends
   /// the replans as committed to the goal: flying it reaches the goal within the action's
@@ -102,10 +113,15 @@ struct OnlineStep {
   PlanResult plan;           ///< the optimistic plan (unknown = free); trajectory valid when plan.ok()
   Commitment commitment;     ///< of plan.trajectory against the map's blockedGrid()
   uint64_t map_revision{0};  ///< the map revision planned and committed on
+  /// False when nothing was planned: a move to look is flown (look_back_max_m), and nothing
+  /// replaces it before its end, where the sensor looks.
+  bool planned{true};
   /// True when commitment.trajectory should be flown from t0 (replacing the committed one).
   bool commit{false};
   /// commitment.trajectory is a turn in place to look (see look_turns) at commitment.contact_cell
   bool look{false};
+  /// ... or a move to a pose from which the sensor sees it (look_back_max_m); look is set too
+  bool look_from_elsewhere{false};
   /// plan.trajectory is the rest of the previous route, kept (keep_route_m) over the new plan
   /// (whose status and stats `plan` still holds) or in place of a failed one
   bool kept_route{false};
@@ -149,9 +165,10 @@ class RecedingHorizon {
   int looks() const { return looks_total_; }  ///< turns to look committed for this goal
 
  private:
-  /// The plan on `map` with unknown space near the start occupied (near_unknown_radius_m),
-  /// else with unknown space free.
-  PlanResult planOptimistic(const CoupledPlanner& planner, const PlanRequest& request,
+  /// The plan on `map` with occupied cells grown (plan_keeps_commit_margin) and unknown space
+  /// near the start occupied (near_unknown_radius_m), else without the growth, else with
+  /// unknown space free; all the attempts within `cap_s` (s) of solve time together.
+  PlanResult planOptimistic(const CoupledPlanner& planner, double cap_s, const PlanRequest& request,
                             const am_mapping::OccupancyMap& map) const;
 
   /// Replaces the step's plan and commitment by a plan with plan_margin_m when the step's plan
@@ -163,15 +180,23 @@ class RecedingHorizon {
   /// valid from `start` and not clearly worse (keep_route_m).
   void considerKeepingRoute(const StartState& start, const am_mapping::OccupancyMap& map, const DynamicLimits& limits,
                             OnlineStep* step) const;
-  /// Replaces a step that does not move the robot by a turn to look, or keeps the turn flown now.
+  /// Replaces a step that does not move the robot by a turn or a move to look, or keeps the
+  /// look flown now.
   void considerLook(const StartState& start, const am_mapping::OccupancyMap& map, const DynamicLimits& limits,
-                    OnlineStep* step) const;
+                    OnlineStep* step);
+  /// Makes the step a turn in place that shows `cell`, when one does and its hull is known free.
+  bool turnToLook(const StartState& start, const am_mapping::OccupancyMap& map, const DynamicLimits& limits,
+                  const Eigen::Vector3d& cell, OnlineStep* step) const;
+  /// Makes the step a move to a nearby pose that shows the step's contact cell
+  /// (look_back_max_m), when one's hull is known free and the cell was not looked at so before.
+  void considerViewpoint(const StartState& start, const am_mapping::OccupancyMap& map, const DynamicLimits& limits,
+                         OnlineStep* step) const;
   /// True when the plan first meets unknown space at a cell the sensor's view (less
   /// look_view_margin_rad) does not hold from `start`.
   bool contactOutOfView(const StartState& start, const Commitment& c) const;
-  /// The turn (rad) from start.yaw that shows `cell` (the view's; facing it when all round);
-  /// false when no yaw does.
-  bool lookTurn(const StartState& start, const Eigen::Vector3d& cell, double* turn) const;
+  /// The turn (rad) from `yaw` at `position` that shows `cell` (the view's, with
+  /// look_view_margin_rad to spare if it can; facing it when all round); false when no yaw does.
+  bool lookTurn(const Eigen::Vector3d& position, double yaw, const Eigen::Vector3d& cell, double* turn) const;
   /// Marks a committed step whose stop is at the goal within arrive_tolerance_m as committed to it.
   void considerArrival(OnlineStep* step) const;
 
@@ -197,6 +222,8 @@ class RecedingHorizon {
   int looks_{0};            ///< turns to look since the last commit that moved the robot
   int looks_total_{0};
   double look_until_s_{-1.0};  ///< s, end of the turn to look flown now
+  double viewpoint_until_s_{-1.0};  ///< s, end of the move to look flown now (look_back_max_m)
+  std::vector<Eigen::Vector3d> viewed_cells_;  ///< m, cells moved to look at (once each)
   double margin_retry_at_s_{-1.0};  ///< s, no margin plan (plan_margin_m) before this replan start
   double margin_backoff_s_{0.0};    ///< s, the back-off after the last margin plan that did not help
 };
@@ -207,6 +234,12 @@ class RecedingHorizon {
 /// that a long turn takes |turn| / yaw_rate_max + kLookRampS (a quintic would take 1.875 x
 /// as long: its rate peaks at mid-turn only).
 CoupledTrajectory lookTrajectory(const StartState& start, double yaw_to, double yaw_rate_max);
+/// A straight move from `start` (at rest) to `position` (m) and yaw `yaw_to` (rad), joints held:
+/// position and yaw quintics of one duration, rest to rest (rate and acceleration 0 at both
+/// ends), the shortest at which speed, acceleration (the smallest axis limits, along the line)
+/// and yaw rate keep within `limits`.
+CoupledTrajectory moveToLookTrajectory(const StartState& start, const Eigen::Vector3d& position, double yaw_to,
+                                       const DynamicLimits& limits);
 constexpr double kLookRampS = 1.0;  ///< s, ramp of the yaw rate at each end of a long turn to look
 
 }  // namespace am_planning

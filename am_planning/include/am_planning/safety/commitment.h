@@ -46,6 +46,13 @@ Commitment commitToKnownFree(const RobotConfig& robot, const CoupledTrajectory& 
                              const am_mapping::VoxelGrid& blocked, const DynamicLimits& limits,
                              const CommitConfig& config);
 
+/// The whole of `plan` when its swept hull meets no blocked cell grown by margin_m (the first
+/// check of commitToKnownFree), else nothing (ok false; t_first_contact and contact_cell set),
+/// no stopping tail tried: for trajectories that end at rest and are flown whole or not at all
+/// (turns and moves to look).
+Commitment commitWhole(const RobotConfig& robot, const CoupledTrajectory& plan, const am_mapping::VoxelGrid& blocked,
+                       const CommitConfig& config);
+
 /// The first contact of the swept hull of `traj` on [t_from, t_to] with a blocked cell of
 /// `grid` grown by `margin` m, or with a cell outside the grid (the map bounds: not grown);
 /// see firstContact().

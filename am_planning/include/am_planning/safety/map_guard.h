@@ -36,6 +36,11 @@ MapCollision firstContact(const RobotConfig& robot, const CoupledTrajectory& tra
                           double dt = 0.02, double margin = 0.03,
                           const std::function<bool(const Eigen::Vector3d&)>& unmargined = nullptr);
 
+/// firstContact() on a dense grid: its blocked cells grown by `margin`, the cells beyond it
+/// blocked and not grown; the same result, read straight from the cells (no predicate calls).
+MapCollision firstGridContact(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
+                              const am_mapping::VoxelGrid& grid, double dt, double margin);
+
 /// A trajectory from state `s` (position, velocity, acceleration, yaw, yaw rate, joints,
 /// joint rates; its t is ignored) to rest: each velocity and rate goes to zero along a cubic
 /// with zero end slope (position, yaw and joints quartic), continuous in position, velocity

@@ -145,6 +145,8 @@ void loadOnline(ParamLoader& p, const ros::NodeHandle& nh, OnlineConfig& o) {
   p.required("online/look_min_turn", h.look_min_turn_rad);
   loadSensorView(p, nh, h.view);
   p.required("online/look_view_margin", h.look_view_margin_rad);
+  p.required("online/look_back_max", h.look_back_max_m);
+  p.required("online/plan_keeps_commit_margin", h.plan_keeps_commit_margin);
   p.required("online/arrive_tolerance", h.arrive_tolerance_m);
   p.required("online/arrive_direction_tolerance", h.arrive_direction_tol_rad);
   p.required("online/commit_dt", h.commit.dt_s);

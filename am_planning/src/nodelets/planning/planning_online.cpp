@@ -114,6 +114,7 @@ void OnlineFlight::replan(const std::string& why) {
       return;
     }
   }
+  if (!step.planned) return;  // a move to look is flown: nothing replaces it
   horizon_.recordLatency((ros::Time::now() - begin).toSec());
   hooks_.publish_corridor(step.plan.corridor, ros::Time::now());
   if (step.outcome == OnlineOutcome::kGoalOccupied)
