@@ -73,6 +73,9 @@ online:
   commit_dt: 0.02                  # s, swept-hull samples of the commitment check
   commit_margin: 0.10              # m, every not-known-free voxel grown by this: one voxel, because a cell observed
                                    # free can still hold a surface in the part no ray crossed (>= v_max commit_dt / 2)
+  commit_escape: 2.0               # s; a start nearer than commit_margin to a cell not known free (taken off or stopped
+                                   # beside an obstacle) may take this long to get the margin back, never a quarter of
+                                   # the margin nearer than it starts (it must keep half of it); 0: such a start never moves
   commit_step: 0.1                 # s, commit times tried back from the first contact with unknown space
   sensor_status_topic: /mapping/sensor_status   # am_msgs/SensorStatus; TIMEOUT ends the goal (SENSOR_TIMEOUT)
 

@@ -89,11 +89,14 @@ void RecedingHorizon::start(uint32_t goal_id, const EeGoal& goal, double now) {
 
 PlanResult RecedingHorizon::planOptimistic(const CoupledPlanner& planner, double cap_s, const PlanRequest& request,
                                            const am_mapping::OccupancyMap& map) const {
-  // Each attempt gets what the ones before it left of the cap: the replan as a whole keeps to
-  // it (a retry with the whole cap again made late replans); stats.total_time_ms is their sum.
+  // The attempts share the cap: the replan as a whole keeps to it (a retry with the whole cap
+  // again made late replans), each taking an equal part of what the ones before it left (a
+  // first that takes it all leaves its fallbacks nothing); stats.total_time_ms is their sum.
   double spent_ms = 0.0;
+  int attempts_left = 1 + (config_.near_unknown_radius_m > 0.0 ? 1 + int(config_.plan_keeps_commit_margin) : 0);
   auto attempt = [&](const am_mapping::OccupancyMap& m) {
-    PlanResult r = planner.forReplan(std::max(0.01, cap_s - 1e-3 * spent_ms), config_.heading_weight).plan(request, m);
+    const double share_s = (cap_s - 1e-3 * spent_ms) / std::max(1, attempts_left--);
+    PlanResult r = planner.forReplan(std::max(0.01, share_s), config_.heading_weight).plan(request, m);
     spent_ms += r.stats.total_time_ms;
     r.stats.total_time_ms = spent_ms;
     return r;

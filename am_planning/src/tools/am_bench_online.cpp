@@ -168,6 +168,7 @@ FlightConfig loadFlightConfig(const Options& o) {
   opt(on, "goal_occupied_confirmations", &c.horizon.goal_occupied_confirmations);
   opt(on, "commit_dt", &c.horizon.commit.dt_s);
   opt(on, "commit_margin", &c.horizon.commit.margin_m);
+  opt(on, "commit_escape", &c.horizon.commit.escape_s);
   opt(on, "commit_step", &c.horizon.commit.step_s);
   opt(plan, "reference_tolerance", &c.reference_tolerance_m);
   opt(on, "plan_margin", &c.horizon.plan_margin_m);

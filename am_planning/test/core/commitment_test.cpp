@@ -106,11 +106,46 @@ TEST(Commitment, TheMapBoundsAreAGeofenceThatTheMarginDoesNotGrow) {
   }
 }
 
+TEST(Commitment, AStartNearerThanTheMarginEscapesOnlyByMovingAwayWithinTheEscapeTime) {
+  // At rest with the hull's front 5 cm from unknown space (x >= 2), within the 0.1 m margin:
+  // without an escape nothing commits; with one, a move back commits whole (its samples keep
+  // the start's 5 cm less a quarter of the margin until they keep the margin), a move along the
+  // edge or into it does not.
+  const RobotConfig robot;
+  const am_mapping::OccupancyMap map = observedUpTo(2.0);
+  const DynamicLimits limits;
+  StartState start;
+  start.position = Eigen::Vector3d(0.0, 0.0, 1.5);
+  start.position.x() += unknownEdge(map) - 0.05 - hullFront(robot, moveToLookTrajectory(start, start.position, 0.0, limits).sample(robot, 0.0));
+  CommitConfig config;
+  config.margin_m = 0.1;
+  auto commit = [&](const Eigen::Vector3d& delta) {
+    return commitToKnownFree(robot, moveToLookTrajectory(start, start.position + delta, 0.0, limits),
+                             *map.blockedGrid(), limits, config);
+  };
+  const Eigen::Vector3d back(-1.0, 0.0, 0.0), along(0.0, 1.5, 0.0), into(0.3, 0.0, 0.0);
+  EXPECT_FALSE(commit(back).ok) << commit(back).reason;
+  config.escape_s = 2.0;
+  const Commitment away = commit(back);
+  ASSERT_TRUE(away.whole_plan) << away.reason;
+  EXPECT_NE(away.reason.find("leave a start 0.025 m"), std::string::npos) << away.reason;
+  const CoupledTrajectory& t = away.trajectory;
+  EXPECT_FALSE(firstBlockedContact(robot, t, 0.0, t.duration(), *map.blockedGrid(), 0.005, 0.01).collides);
+  EXPECT_FALSE(commit(along).ok) << commit(along).reason;
+  EXPECT_FALSE(commit(into).ok) << commit(into).reason;
+  // Nearer than two quarters of the margin: no escape.
+  start.position.x() += 0.03;
+  EXPECT_FALSE(commit(back).ok) << commit(back).reason;
+}
+
 TEST(Commitment, ConfigRefusesBadValues) {
   CommitConfig c;
   EXPECT_EQ(c.validate(), "");
   c.dt_s = 0.0;
   EXPECT_NE(c.validate().find("dt_s"), std::string::npos);
+  c = CommitConfig();
+  c.escape_s = -1.0;
+  EXPECT_NE(c.validate().find("escape_s"), std::string::npos);
   RecedingHorizonConfig r;
   EXPECT_EQ(r.validate(), "");
   r.replan_period_s = 0.5;  // slower than 5 Hz

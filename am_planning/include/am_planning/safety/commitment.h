@@ -18,6 +18,11 @@ struct CommitConfig {
   double dt_s{0.02};      ///< s, spacing of the swept-hull samples
   double margin_m{0.03};  ///< m, every blocked cell grown by this per side (>= v_max dt_s / 2)
   double step_s{0.1};     ///< s, spacing of the commit times tried back from the first contact
+  /// s; a plan whose start hull is nearer than margin_m to a cell not known free (the robot took
+  /// off or stopped there: the true geometry clears that hull) may take this long to get the
+  /// margin back, each sample till then keeping the start's own clearance (in whole quarters of
+  /// the margin, at least two) less a quarter; 0: such a start commits nothing, the robot stays.
+  double escape_s{0.0};
   /// Empty when valid, else the reason naming the field.
   std::string validate() const;
 };

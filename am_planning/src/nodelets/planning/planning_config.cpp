@@ -151,6 +151,7 @@ void loadOnline(ParamLoader& p, const ros::NodeHandle& nh, OnlineConfig& o) {
   p.required("online/arrive_direction_tolerance", h.arrive_direction_tol_rad);
   p.required("online/commit_dt", h.commit.dt_s);
   p.required("online/commit_margin", h.commit.margin_m);
+  p.required("online/commit_escape", h.commit.escape_s);
   p.required("online/commit_step", h.commit.step_s);
   p.required("online/sensor_status_topic", o.sensor_status_topic);
   const std::string why = h.validate();
