@@ -116,8 +116,12 @@ std::unique_ptr<const OccupancyMap> OccupancyMap::withOccupiedGrown(int cells, c
           if ((overlay->centre(c) - keep_centre).norm() <= keep_free) overlay->cells[i] = occupied->cells[i];
         }
   }
-  view->overlay_ = std::move(overlay);
+  view->overlay_ = overlay;
   view->touch();
+  // The overlay holds every occupied cell (the tree's included): it is the view's occupancy
+  // grid, so the planner need not paint the tree a second time.
+  view->grid_cache_ = std::move(overlay);
+  view->grid_cache_revision_ = view->revision_;
   return view;
 }
 
