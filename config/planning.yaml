@@ -64,13 +64,18 @@ online:
   # camera 5 -> 11 of 37 reached, lidar 19 -> 26)
   look_view_margin: 0.17           # rad; a cell less than this inside the view's edge counts as out of view
   plan_keeps_commit_margin: true   # plan first on the map with occupied cells grown by commit_margin (not near the goal)
+                                   # A map (grown, or unknown near the start occupied) whose plan failed is skipped
+                                   # for 0.4 s, doubling to 3.2 s (the same gap fails at the cap again and again):
+                                   # am_bench_online --worlds 40 --families 0: replan p95 camera 81 -> 43 ms,
+                                   # lidar 88 -> 39 ms (with the sweeps' strides, commit_dt); 25 / 32 of 37 reached
   look_back_max: 1.2               # m; at rest, a cell that no turn shows (below the camera's view: the arm hangs
                                    # 0.59 m below the body) is looked at from a pose up to this far (a straight move,
                                    # its hull known free; once per cell; counts as a look_turns turn); 0: off
   arrive_tolerance: 0.02           # m; a commit whose stop leaves the end-effector this near the goal (and within
   arrive_direction_tolerance: 0.035  # rad of a fixed direction, or inside a range) ends the replans: it reaches the goal
                                    # within the action's tolerances though the plan's last cm lie beyond observed space
-  commit_dt: 0.02                  # s, swept-hull samples of the commitment check
+  commit_dt: 0.02                  # s, swept-hull samples of the commitment check (up to 4 x apart where no hull
+                                   # vertex moves more than commit_margin / 2 between two: turns, slow starts)
   commit_margin: 0.10              # m, every not-known-free voxel grown by this: one voxel, because a cell observed
                                    # free can still hold a surface in the part no ray crossed (>= v_max commit_dt / 2)
   commit_escape: 2.0               # s; a start nearer than commit_margin to a cell not known free (taken off or stopped

@@ -80,20 +80,27 @@ void RecedingHorizon::start(uint32_t goal_id, const EeGoal& goal, double now) {
   occupied_count_ = 0;
   replans_ = 0;
   has_route_ = false;
-  margin_retry_at_s_ = -1.0;
-  margin_backoff_s_ = 0.0;
+  margin_retry_.reset();
+  grown_retry_.reset();
+  near_retry_.reset();
   looks_ = looks_total_ = 0;
   look_until_s_ = viewpoint_until_s_ = -1.0;
   viewed_cells_.clear();
 }
 
-PlanResult RecedingHorizon::planOptimistic(const CoupledPlanner& planner, double cap_s, const PlanRequest& request,
-                                           const am_mapping::OccupancyMap& map) const {
+PlanResult RecedingHorizon::planOptimistic(const CoupledPlanner& planner, double cap_s, double t0,
+                                           const PlanRequest& request, const am_mapping::OccupancyMap& map) {
   // The attempts share the cap: the replan as a whole keeps to it (a retry with the whole cap
   // again made late replans), each taking an equal part of what the ones before it left (a
   // first that takes it all leaves its fallbacks nothing); stats.total_time_ms is their sum.
   double spent_ms = 0.0;
-  int attempts_left = 1 + (config_.near_unknown_radius_m > 0.0 ? 1 + int(config_.plan_keeps_commit_margin) : 0);
+  // A map whose plan failed waits before it is tried again (RetryBackoff): a plan through a gap
+  // narrower than the growth, or out of a start boxed in by unknown space, fails there at its
+  // share of the cap again and again, a third or a half of every replan lost.
+  const bool near_map = config_.near_unknown_radius_m > 0.0;
+  const bool grown = near_map && config_.plan_keeps_commit_margin && grown_retry_.ready(t0);
+  const bool near = near_map && near_retry_.ready(t0);
+  int attempts_left = 1 + int(near) + int(grown);
   auto attempt = [&](const am_mapping::OccupancyMap& m) {
     const double share_s = (cap_s - 1e-3 * spent_ms) / std::max(1, attempts_left--);
     PlanResult r = planner.forReplan(std::max(0.01, share_s), config_.heading_weight).plan(request, m);
@@ -101,20 +108,29 @@ PlanResult RecedingHorizon::planOptimistic(const CoupledPlanner& planner, double
     r.stats.total_time_ms = spent_ms;
     return r;
   };
-  auto timeLeft = [&] { return cap_s - 1e-3 * spent_ms > 0.01; };
-  if (config_.near_unknown_radius_m > 0.0) {
+  auto tryOn = [&](const am_mapping::OccupancyMap& m, RetryBackoff* retry) {
+    PlanResult r = attempt(m);
+    if (r.ok()) retry->helped();
+    else retry->failed(t0);
+    return r;
+  };
+  auto done = [&](const PlanResult& r) { return r.ok() || cap_s - 1e-3 * spent_ms <= 0.01; };
+  if (near || grown) {
     // A view, not a copy: copying the tree was most of a replan's time with a lidar's map.
-    const auto near = map.withUnknownOccupiedNear(request.start.position, config_.near_unknown_radius_m,
-                                                  request.goal.position, config_.near_keep_goal_m);
-    if (config_.plan_keeps_commit_margin) {
+    const auto near_view = map.withUnknownOccupiedNear(request.start.position, config_.near_unknown_radius_m,
+                                                       request.goal.position, config_.near_keep_goal_m);
+    if (grown) {
       // Cells grown by the commitment's margin: a plan that grazes an obstacle seen is
       // committed only up to there (cube growth by the margin = whole cells at the margin).
       const int cells = int(std::ceil(config_.commit.margin_m / map.resolution() - 1e-9));
-      PlanResult r = attempt(*near->withOccupiedGrown(cells, request.goal.position, config_.near_keep_goal_m));
-      if (r.ok() || !timeLeft()) return r;
+      PlanResult r = tryOn(*near_view->withOccupiedGrown(cells, request.goal.position, config_.near_keep_goal_m),
+                           &grown_retry_);
+      if (done(r)) return r;
     }
-    PlanResult r = attempt(*near);
-    if (r.ok() || !timeLeft()) return r;
+    if (near) {
+      PlanResult r = tryOn(*near_view, &near_retry_);
+      if (done(r)) return r;
+    }
   }
   return attempt(map);
 }
@@ -142,7 +158,7 @@ OnlineStep RecedingHorizon::replan(const CoupledPlanner& planner, const StartSta
   }
   request.goal = goal_;
   const double cap = atRest(start) ? config_.rest_max_solve_time_s : config_.max_solve_time_s;
-  step.plan = planOptimistic(planner, cap, request, map);
+  step.plan = planOptimistic(planner, cap, t0, request, map);
   const double solve_s = step.plan.stats.total_time_ms / 1000.0;
   std::rotate(recent_solve_s_, recent_solve_s_ + 1, recent_solve_s_ + 4);
   recent_solve_s_[3] = solve_s;
@@ -180,22 +196,16 @@ void RecedingHorizon::considerMarginPlan(const CoupledPlanner& margin_planner, c
   // at every obstacle it passes, and from rest it would be cut at once, again and again.
   if (config_.plan_margin_m <= 0.0 || c.whole_plan || c.t_first_contact < 0.0 || !map.isOccupied(c.contact_cell))
     return;
-  // A margin plan that did not help is not tried again at once (the same start, the same
-  // obstacle: it would fail again, often at its time cap): back off 0.4 s, doubling to 3.2 s.
-  if (step->t0 < margin_retry_at_s_) return;
-  auto backOff = [this, step] {
-    margin_backoff_s_ = margin_backoff_s_ > 0.0 ? std::min(2.0 * margin_backoff_s_, 3.2) : 0.4;
-    margin_retry_at_s_ = step->t0 + margin_backoff_s_;
-  };
+  if (!margin_retry_.ready(step->t0)) return;  // one that did not help waits (RetryBackoff)
   PlanResult wide = margin_planner.plan(request, map);
   // Both solves are the replan's, whichever plan it keeps.
   const double both_ms = step->plan.stats.total_time_ms + wide.stats.total_time_ms;
   step->plan.stats.total_time_ms = wide.stats.total_time_ms = both_ms;
-  if (!wide.ok()) return backOff();
+  if (!wide.ok()) return margin_retry_.failed(step->t0);
   Commitment wc = commitToKnownFree(robot_, wide.trajectory, *map.blockedGrid(), margin_planner.config().limits,
                                     config_.commit);
-  if (!wc.ok || (c.ok && !wc.whole_plan && wc.t_commit <= c.t_commit)) return backOff();
-  margin_backoff_s_ = 0.0;
+  if (!wc.ok || (c.ok && !wc.whole_plan && wc.t_commit <= c.t_commit)) return margin_retry_.failed(step->t0);
+  margin_retry_.helped();
   step->plan = std::move(wide);
   step->commitment = std::move(wc);
   step->reason = "planned again with margin " + std::to_string(config_.plan_margin_m) + " m (the first plan grazed an "

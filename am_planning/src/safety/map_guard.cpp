@@ -21,23 +21,63 @@ Eigen::Matrix<double, 1, 5> toRest(double x0, double r0, double d0, double T) {
 
 namespace {
 
-/// The first sample of `traj` in [t_from, t_to] (every dt, and t_to) whose world hull `hits`
-/// (it returns true and sets *where).
+using HullHits = std::function<bool(const std::vector<Eigen::Vector3d>&, Eigen::Vector3d*)>;
+
+/// Samples up to this many dt apart where the hull moves slowly (a turn in place at 0.1 rad/s
+/// moves no vertex 2 mm per 0.02 s: 800 samples for a quarter turn): 0.08 s at most, so a vertex
+/// accelerating at 5 m/s^2 leaves the chord between two samples by < 4 mm.
+constexpr int kMaxStride = 4;
+
+double largestVertexMove(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
+  double d2 = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) d2 = std::max(d2, (a[i] - b[i]).squaredNorm());
+  return std::sqrt(d2);
+}
+
+/// The first sample of `traj` in [t_from, t_to] whose world hull `hits` (it returns true and
+/// sets *where): every dt, or up to kMaxStride dt apart while no hull vertex moves more than
+/// max_move_m between two samples (0: every dt). A hit after a stride is looked for again
+/// every dt within it, so the time reported is the first sample every dt would have found
+/// there. The hull's vertices are the same body points at every sample (robotHullWorld).
 MapCollision firstHit(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to, double dt,
-                      const std::function<bool(const std::vector<Eigen::Vector3d>&, Eigen::Vector3d*)>& hits) {
+                      double max_move_m, const HullHits& hits) {
   MapCollision out;
   t_from = std::max(0.0, t_from);
   t_to = std::min(t_to, traj.duration());
-  for (double t = t_from;; t = std::min(t + dt, t_to)) {
-    if (hits(robotHullWorld(robot, traj.sample(robot, t)), &out.voxel)) {
-      out.collides = true;
-      out.t = t;
+  auto hullAt = [&](double t) { return robotHullWorld(robot, traj.sample(robot, t)); };
+  auto hitAt = [&](double t, const std::vector<Eigen::Vector3d>& hull) {
+    if (!hits(hull, &out.voxel)) return false;
+    out.collides = true;
+    out.t = t;
+    return true;
+  };
+  double t = t_from;
+  std::vector<Eigen::Vector3d> hull = hullAt(t);
+  if (hitAt(t, hull)) return out;
+  int stride = 1;
+  while (t < t_to) {
+    std::vector<Eigen::Vector3d> next;
+    double t_next = t;
+    for (stride = max_move_m > 0.0 ? std::min(2 * stride, kMaxStride) : 1;; stride /= 2) {
+      t_next = std::min(t + stride * dt, t_to);
+      next = hullAt(t_next);
+      if (stride == 1 || largestVertexMove(hull, next) <= max_move_m) break;
+    }
+    if (hits(next, &out.voxel)) {
+      for (double t_fine = t + dt; t_fine < t_next - 1e-9; t_fine += dt)
+        if (hitAt(t_fine, hullAt(t_fine))) return out;
+      hitAt(t_next, next);
       return out;
     }
-    if (t >= t_to) break;
+    hull = std::move(next);
+    t = t_next;
   }
   return out;
 }
+
+/// The largest vertex move between two samples of a sweep whose cells are grown by `margin`:
+/// half of it (a contact between two samples lies within the move of a sampled hull).
+double strideMove(double margin) { return 0.5 * margin; }
 
 }  // namespace
 
@@ -82,9 +122,10 @@ MapCollision firstContact(const RobotConfig& robot, const CoupledTrajectory& tra
     if (unmargined && unmargined(c)) *grow = 0.0;
     return true;
   };
-  return firstHit(robot, traj, t_from, t_to, dt, [&](const std::vector<Eigen::Vector3d>& hull, Eigen::Vector3d* where) {
-    return hitsCell(hull, resolution, margin, cell, where);
-  });
+  return firstHit(robot, traj, t_from, t_to, dt, strideMove(margin),
+                  [&](const std::vector<Eigen::Vector3d>& hull, Eigen::Vector3d* where) {
+                    return hitsCell(hull, resolution, margin, cell, where);
+                  });
 }
 
 MapCollision firstGridContact(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
@@ -98,9 +139,10 @@ MapCollision firstGridContact(const RobotConfig& robot, const CoupledTrajectory&
     }
     return grid.cells[std::size_t(grid.index(local))] != 0;
   };
-  return firstHit(robot, traj, t_from, t_to, dt, [&](const std::vector<Eigen::Vector3d>& hull, Eigen::Vector3d* where) {
-    return hitsCell(hull, grid.resolution, margin, cell, where);
-  });
+  return firstHit(robot, traj, t_from, t_to, dt, strideMove(margin),
+                  [&](const std::vector<Eigen::Vector3d>& hull, Eigen::Vector3d* where) {
+                    return hitsCell(hull, grid.resolution, margin, cell, where);
+                  });
 }
 
 MapCollision firstMapCollision(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
@@ -109,7 +151,8 @@ MapCollision firstMapCollision(const RobotConfig& robot, const CoupledTrajectory
     return firstContact(robot, traj, t_from, t_to, map.resolution(),
                         [&map](const Eigen::Vector3d& c) { return map.isOccupied(c); }, dt, margin);
   // Exact geometry (issue 19): the boxes themselves, each grown by the margin.
-  return firstHit(robot, traj, t_from, t_to, dt, [&](const std::vector<Eigen::Vector3d>& hull, Eigen::Vector3d* where) {
+  return firstHit(robot, traj, t_from, t_to, dt, strideMove(margin),
+                  [&](const std::vector<Eigen::Vector3d>& hull, Eigen::Vector3d* where) {
     for (am_mapping::BoxObstacle box : map.boxes()) {
       box.min.array() -= margin;
       box.max.array() += margin;

@@ -403,3 +403,26 @@ TEST(Commitment, TheGridSweepFindsTheContactsOfThePredicateSweep) {
   EXPECT_GT(hits, 0);
   EXPECT_GT(clear, 0);
 }
+
+TEST(RecedingHorizon, APlanThatFailedWaitsBeforeItIsTriedAgainLongerEachTime) {
+  // RetryBackoff (the margin plan, the plans on the grown map and with unknown space near the
+  // start occupied): 0.4 s after a failure, doubling up to 3.2 s; one that helps resets it.
+  RetryBackoff retry;
+  EXPECT_TRUE(retry.ready(0.0));
+  retry.failed(1.0);
+  EXPECT_FALSE(retry.ready(1.39));
+  EXPECT_TRUE(retry.ready(1.4));
+  double t = 1.4;
+  for (const double wait : {0.8, 1.6, 3.2, 3.2}) {
+    retry.failed(t);
+    EXPECT_FALSE(retry.ready(t + wait - 0.01)) << "wait " << wait;
+    EXPECT_TRUE(retry.ready(t + wait)) << "wait " << wait;
+    t += wait;
+  }
+  retry.helped();
+  retry.failed(t);
+  EXPECT_TRUE(retry.ready(t + 0.4));
+  EXPECT_FALSE(retry.ready(t + 0.39));
+  retry.reset();
+  EXPECT_TRUE(retry.ready(t));
+}

@@ -229,3 +229,65 @@ TEST(RecedingHorizon, WhenNoTurnShowsTheUnseenCellBelowItMovesToWhereTheCameraSe
   config.look_back_max_m = 0.0;
   EXPECT_FALSE(firstReplan(robot, config, planner, goal, start, map).look_from_elsewhere);
 }
+
+TEST(Commitment, TheStridedSweepFindsTheFirstContactOfTheSweepEveryDt) {
+  // Where the hull moves slowly (a turn in place, the ends of a move) the sweep samples up to
+  // 4 dt apart, no hull vertex moving more than margin / 2 between two samples. A contact that
+  // lasts (a move towards unknown space) is found at the time a sample every dt finds it; a
+  // brief one it may step over, but never one that samples every dt find with half the margin.
+  const RobotConfig robot;
+  const am_mapping::OccupancyMap map = observedUpTo(2.0);
+  const am_mapping::VoxelGrid& grid = *map.blockedGrid();
+  const double dt = 0.02;
+  auto everyDt = [&](const CoupledTrajectory& traj, double margin) {
+    for (double t = 0.0;; t = std::min(t + dt, traj.duration())) {
+      const MapCollision c = firstGridContact(robot, traj, t, t, grid, dt, margin);
+      if (c.collides || t >= traj.duration()) return c;
+    }
+  };
+  int hits = 0, clear = 0;
+  for (const double x : {0.9, 1.2, 1.4, 1.6}) {  // the turning arm's reach meets x = 2 or not
+    StartState start;
+    start.position = Eigen::Vector3d(x, 0.3, 1.5);
+    start.yaw = M_PI;
+    std::vector<CoupledTrajectory> sweeps;
+    for (const double to : {0.0, M_PI / 2, 2.5}) sweeps.push_back(lookTrajectory(start, to, 0.1));
+    sweeps.push_back(moveToLookTrajectory(start, Eigen::Vector3d(x + 0.8, -0.4, 1.2), 0.5, DynamicLimits{}));
+    for (const CoupledTrajectory& sweep : sweeps)
+      for (const double margin : {0.05, 0.1}) {
+        const MapCollision strided = firstGridContact(robot, sweep, 0.0, sweep.duration(), grid, dt, margin);
+        const MapCollision dense = everyDt(sweep, margin);
+        ASSERT_EQ(strided.collides, dense.collides) << "x " << x << " margin " << margin;
+        EXPECT_NEAR(strided.t, dense.t, 1e-9);
+        EXPECT_LT((strided.voxel - dense.voxel).norm(), 1e-12);
+        (strided.collides ? hits : clear) += 1;
+      }
+  }
+  EXPECT_GT(hits, 4);
+  EXPECT_GT(clear, 4);
+  // A turn whose hull front swings out (x + 0.448 m at yaw 0, x + 0.34 at its ends) touches the
+  // grown cells beyond x = 2.1 briefly when x is just past the tangent: found by bisection for
+  // half the margin, then turns from it out to 1 cm past it.
+  auto turnAt = [](double x) {
+    StartState start;
+    start.position = Eigen::Vector3d(x, 0.3, 1.5);
+    start.yaw = -1.4;
+    return lookTrajectory(start, 1.4, 0.1);
+  };
+  for (const double margin : {0.05, 0.1}) {
+    double lo = 1.4, hi = 1.8;  // no contact at lo, contact at hi (every dt, half the margin)
+    ASSERT_FALSE(everyDt(turnAt(lo), 0.5 * margin).collides);
+    ASSERT_TRUE(everyDt(turnAt(hi), 0.5 * margin).collides);
+    for (int i = 0; i < 30; ++i) (everyDt(turnAt(0.5 * (lo + hi)), 0.5 * margin).collides ? hi : lo) = 0.5 * (lo + hi);
+    for (const double past : {1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2}) {
+      const CoupledTrajectory turn = turnAt(hi + past);
+      const MapCollision half = everyDt(turn, 0.5 * margin);
+      const MapCollision strided = firstGridContact(robot, turn, 0.0, turn.duration(), grid, dt, margin);
+      const MapCollision dense = everyDt(turn, margin);
+      ASSERT_TRUE(half.collides);
+      ASSERT_TRUE(strided.collides) << "margin " << margin << ", " << past << " m past the tangent";
+      EXPECT_LE(strided.t, half.t + 1e-9);
+      EXPECT_GE(strided.t, dense.t - 1e-9);  // never a contact that samples every dt would not find
+    }
+  }
+}

@@ -7,6 +7,7 @@
 // Time is passed in (s, any clock); nothing here reads a clock.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -17,6 +18,25 @@
 #include "am_planning/safety/commitment.h"
 
 namespace am_planning {
+
+/// A plan that did not help is not tried again at once (the same start, the same obstacle: it
+/// would fail again, often at its time cap): not before 0.4 s, doubling to 3.2 s after each one
+/// that fails again; one that helps resets it. Times are replan starts (s).
+class RetryBackoff {
+ public:
+  bool ready(double t) const { return t >= retry_at_s_; }
+  void failed(double t) {
+    backoff_s_ = backoff_s_ > 0.0 ? std::min(2.0 * backoff_s_, kMaxS) : kFirstS;
+    retry_at_s_ = t + backoff_s_;
+  }
+  void helped() { backoff_s_ = 0.0; }
+  void reset() { *this = RetryBackoff(); }
+
+ private:
+  static constexpr double kFirstS = 0.4, kMaxS = 3.2;
+  double retry_at_s_{-1.0};
+  double backoff_s_{0.0};
+};
 
 struct RecedingHorizonConfig {
   double replan_period_s{0.2};  ///< s, at most this long between replans while a goal flies (>= 5 Hz)
@@ -167,9 +187,10 @@ class RecedingHorizon {
  private:
   /// The plan on `map` with occupied cells grown (plan_keeps_commit_margin) and unknown space
   /// near the start occupied (near_unknown_radius_m), else without the growth, else with
-  /// unknown space free; all the attempts within `cap_s` (s) of solve time together.
-  PlanResult planOptimistic(const CoupledPlanner& planner, double cap_s, const PlanRequest& request,
-                            const am_mapping::OccupancyMap& map) const;
+  /// unknown space free; all the attempts within `cap_s` (s) of solve time together. A map
+  /// whose plan failed is left out of the replans that start before its RetryBackoff (t0, s).
+  PlanResult planOptimistic(const CoupledPlanner& planner, double cap_s, double t0, const PlanRequest& request,
+                            const am_mapping::OccupancyMap& map);
 
   /// Replaces the step's plan and commitment by a plan with plan_margin_m when the step's plan
   /// grazes an occupied cell and the new one commits further (with a back-off after one that
@@ -224,8 +245,9 @@ class RecedingHorizon {
   double look_until_s_{-1.0};  ///< s, end of the turn to look flown now
   double viewpoint_until_s_{-1.0};  ///< s, end of the move to look flown now (look_back_max_m)
   std::vector<Eigen::Vector3d> viewed_cells_;  ///< m, cells moved to look at (once each)
-  double margin_retry_at_s_{-1.0};  ///< s, no margin plan (plan_margin_m) before this replan start
-  double margin_backoff_s_{0.0};    ///< s, the back-off after the last margin plan that did not help
+  RetryBackoff margin_retry_;  ///< the margin plan (plan_margin_m) after one that did not help
+  RetryBackoff grown_retry_;   ///< the plan on the grown map (plan_keeps_commit_margin) after one that failed
+  RetryBackoff near_retry_;    ///< the plan with unknown space near the start occupied, likewise
 };
 
 /// A turn in place from `start` (at rest) to yaw `yaw_to` (rad): position and joints held, the

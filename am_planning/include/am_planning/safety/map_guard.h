@@ -21,7 +21,9 @@ struct MapCollision {
 /// The first sample of `traj` in [t_from, t_to] (every dt, and t_to) at which the robot hull
 /// (body vertices, shoulder, elbow, end-effector; full attitude) intersects an occupied voxel
 /// of `map`, each voxel grown by `margin` m per side (covers the motion between samples:
-/// margin >= v_max dt / 2). Exact hull-vs-box test per voxel (hullIntersectsBox). When the
+/// margin >= v_max dt / 2). With margin > 0 the samples may be up to 4 dt apart while no hull
+/// vertex moves more than margin / 2 between two of them (turns in place, slow starts and
+/// stops); a hit is then looked for again every dt, so the time is that of the dt samples. Exact hull-vs-box test per voxel (hullIntersectsBox). When the
 /// map's geometry is exact (OccupancyMap::exactGeometry) against its boxes instead, each grown
 /// by `margin` (`voxel` then gets the grown box's point nearest to the first hull vertex).
 MapCollision firstMapCollision(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
