@@ -41,7 +41,7 @@ online:
                                    # On a view of the map that shares its tree (the copy it once took cost replan p95
                                    # 138 ms); am_bench_online --worlds 40 --families 0: camera 11 -> 16 of 37 reached,
                                    # lidar 26 -> 28; lidar, 20 worlds, idle: replan p95 32 ms (35.6 ms at 0)
-  max_solve_time: 0.1              # s, wall-clock cap of each planner call of a replan (a late one is skipped: the robot
+  max_solve_time: 0.06             # s, wall-clock cap of all the planner calls of a replan in flight (a late one is skipped: the robot
                                    # flies its committed trajectory meanwhile)
   rest_max_solve_time: 1.0         # s, the cap when a replan starts at rest (nothing is lost waiting; a way out of a
                                    # dead end needs a full solve, often over 0.1 s: with that cap the robot stalled)
@@ -51,9 +51,12 @@ online:
                                    # camera worlds, replan p95 100 ms); for a robot that turns faster
   look_turns: 3                    # at rest, the plan blocked by an unknown cell the sensor does not see: turn in place
                                    # (yaw only, hull known free) to face it; at most this many turns between moves (0: off)
-  keep_route: -1.0                 # m; the previous route, still valid, is kept unless a new plan's committed stop is this
-                                   # much nearer the goal (or the old one no longer moves the robot); < 0: off. Off: 0.3
-                                   # and 0 reached the same 3 of 19 camera worlds, with replan p95 71 ms against 45
+  keep_route: 0.3                  # m; the previous route, still valid, is kept unless a new plan's committed stop is this
+                                   # much nearer the goal (or the old one no longer moves the robot); < 0: off.
+                                   # am_bench_online --families 0 --worlds 40, seeds 1 and 41 (with max_solve_time 0.06):
+                                   # reached camera 49 -> 50, lidar 63 -> 63 of 75; replan p95 camera 43 / 50 -> 38 / 42 ms,
+                                   # lidar 39 / 61 -> 46 / 54 ms; --scenario s1.yaml: the camera's plan no longer flips
+                                   # from side to side over the wall every replan (it reached the goal once in three runs)
   plan_margin: 0.11                # m; a plan whose first contact is an occupied cell (the commitment keeps commit_margin
                                    # from it, the planner only its safety_margin) is planned again with this margin
                                    # to the corridor faces, taken when it commits further; 0: off

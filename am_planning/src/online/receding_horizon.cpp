@@ -239,8 +239,12 @@ void RecedingHorizon::considerKeepingRoute(const StartState& start, const am_map
       std::abs(s.yaw - start.yaw) > 1e-3)
     return;
   CoupledTrajectory rest{route_.position.tailFrom(t), route_.yaw.tailFrom(t), route_.joints.tailFrom(t)};
-  if (firstBlockedContact(robot_, rest, 0.0, rest.duration(), *map.occupancyGrid(), config_.commit.dt_s, 0.0).collides)
-    return;  // an obstacle seen since: the new plan it is
+  // An obstacle seen since on the rest of the route: the new plan it is. A choice between
+  // routes, not a safety check (the commitment below is one), so every 0.1 s: the whole rest
+  // every commit_dt was most of a replan's time with the lidar (p95 39 -> 61 ms at 0.3 m).
+  constexpr double kRouteCheckDtS = 0.1;
+  if (firstBlockedContact(robot_, rest, 0.0, rest.duration(), *map.occupancyGrid(), kRouteCheckDtS, 0.0).collides)
+    return;
   Commitment old = commitToKnownFree(robot_, rest, *map.blockedGrid(), limits, config_.commit);
   if (stopMove(old, start) <= config_.progress_m && stopMove(step->commitment, start) > config_.progress_m) return;
   const double d_new = stopDistance(robot_, step->commitment, goal_.position);

@@ -2,7 +2,7 @@
 //   am_bench_online [--config-dir DIR] [--worlds N] [--seed S] [--sensor camera|lidar|both]
 //                   [--families K] [--threads K] [--max-sim S] [--json FILE]
 //                   [--flights-json FILE] [--snapshot WORLD] [--snapshot-json FILE] [--verbose]
-//                   [--lidar-mount x,y,z,roll,pitch,yaw] [--bubble R]
+//                   [--lidar-mount x,y,z,roll,pitch,yaw] [--bubble R] [--scenario FILE]...
 // Per world (N seeded random worlds of am_bench_random_worlds' kind, seeds S.., plus K each of
 // the window, recess and slalom families of am_bench_families): the known-map baseline (one
 // plan on the true map, flown whole) and, per sensor, the online flight of online_flight.h /
@@ -13,7 +13,8 @@
 // line per sensor; --json writes {"camera": SUMMARY, "lidar": SUMMARY, "targets", ...} (keys in
 // tools/bench.d/48-online.sh), --flights-json every flight, --snapshot-json three map
 // snapshots of the flight of world WORLD with the first sensor; --lidar-mount replaces the lidar's
-// mount of sensor.yaml (m, rad), for what-ifs; --verbose prints every replan. Exit 2 on bad arguments.
+// mount of sensor.yaml (m, rad), for what-ifs; --scenario adds a scenario file's map and request
+// (family "scenario"; repeatable); --verbose prints every replan. Exit 2 on bad arguments.
 #include <yaml-cpp/yaml.h>
 
 #include <atomic>
@@ -24,6 +25,7 @@
 #include <thread>
 
 #include "am_planning/io/robot_config_yaml.h"
+#include "am_planning/io/scenario_yaml.h"
 #include "am_planning/scenes/random_world.h"
 #include "am_planning/scenes/scene_families.h"
 #include "online_report.h"
@@ -39,6 +41,7 @@ namespace {
 struct Options {
   std::string config_dir, json, flights_json, snapshot, snapshot_json;
   std::string sensor{"both"};
+  std::vector<std::string> scenarios;  ///< --scenario FILE (repeatable): scenario files flown too, family "scenario"
   std::vector<double> lidar_mount;  ///< --lidar-mount x,y,z,roll,pitch,yaw (m, rad): replaces sensor.yaml's
   int worlds{100}, families{4}, threads{2};
   uint32_t seed{1};
@@ -51,7 +54,7 @@ int usage(const std::string& why) {
   std::cerr << "am_bench_online: " << why
             << "\nusage: am_bench_online [--config-dir DIR] [--worlds N] [--seed S] [--sensor camera|lidar|both] "
                "[--families K] [--threads K] [--max-sim S] [--json FILE] [--flights-json FILE] [--snapshot WORLD] "
-               "[--snapshot-json FILE] [--lidar-mount x,y,z,r,p,y] [--bubble R] [--verbose]\n";
+               "[--snapshot-json FILE] [--lidar-mount x,y,z,r,p,y] [--bubble R] [--scenario FILE]... [--verbose]\n";
   return 2;
 }
 
@@ -95,6 +98,7 @@ bool parse(int argc, char** argv, Options* o, std::string* why) {
     else if (a == "--snapshot") o->snapshot = v;
     else if (a == "--snapshot-json") o->snapshot_json = v;
     else if (a == "--lidar-mount") o->lidar_mount = numbers(v);
+    else if (a == "--scenario") o->scenarios.push_back(v);
     else return *why = "unknown argument '" + a + "'", false;
   }
   if (o->sensor != "camera" && o->sensor != "lidar" && o->sensor != "both") *why = "--sensor must be camera, lidar or both";
@@ -200,7 +204,8 @@ World fromScene(const fam::SceneInstance& s) {
   return w;
 }
 
-/// N valid random worlds from seed S on, then K windows, K recesses and K slaloms.
+/// N valid random worlds from seed S on, then K windows, K recesses and K slaloms, then the
+/// scenario files (their map and request; the robot and limits are config/'s).
 std::vector<World> makeWorlds(const Options& o, const RobotConfig& robot) {
   std::vector<World> worlds;
   for (uint32_t s = o.seed; static_cast<int>(worlds.size()) < o.worlds && s < o.seed + 10u * o.worlds + 10u; ++s) {
@@ -214,6 +219,10 @@ std::vector<World> makeWorlds(const Options& o, const RobotConfig& robot) {
   for (int i = 0; i < k; ++i) worlds.push_back(fromScene(fam::makeWindow(fc, 1000 + i, k > 1 ? double(i) / (k - 1) : 0.0)));
   for (int i = 0; i < k; ++i) worlds.push_back(fromScene(fam::makeRecess(fc, 2000 + i, i % 2 == 1)));
   for (int i = 0; i < k; ++i) worlds.push_back(fromScene(fam::makeSlalom(fc, 3000 + i, 1 + i % 4)));
+  for (const std::string& file : o.scenarios) {
+    const io::Scenario sc = io::loadScenario(file);
+    worlds.push_back({sc.name, "scenario", 0u, sc.map, sc.request});
+  }
   return worlds;
 }
 

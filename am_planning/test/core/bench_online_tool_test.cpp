@@ -48,8 +48,21 @@ TEST(BenchOnlineTool, TwoWorldsBothSensorsWriteTheStageKeys) {
   for (const char* ext : {".json", ".flights.json", ".snap.json"}) std::remove((base + ext).c_str());
 }
 
+TEST(BenchOnlineTool, AScenarioFileIsFlownAsAWorldOfItsOwnFamily) {
+  const std::string base = "/tmp/am_bench_online_scenario_" + std::to_string(getpid());
+  const std::string cmd = std::string(AM_BENCH_ONLINE_EXE) + " --config-dir " + AM_CONFIG_DIR +
+                          " --worlds 0 --families 0 --scenario " + AM_CONFIG_DIR + "/scenarios/s2a.yaml" +
+                          " --sensor lidar --max-sim 3 --threads 1 --flights-json " + base + ".flights.json > /dev/null 2>&1";
+  const int st = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << cmd;
+  const std::string flights = slurp(base + ".flights.json");
+  EXPECT_NE(flights.find("\"world\": \"s2a\", \"family\": \"scenario\""), std::string::npos) << flights.substr(0, 400);
+  std::remove((base + ".flights.json").c_str());
+}
+
 TEST(BenchOnlineTool, BadArgumentsAreRefused) {
   const std::string exe = AM_BENCH_ONLINE_EXE;
+  EXPECT_EQ(WEXITSTATUS(std::system((exe + " --worlds 0 --scenario /nonexistent.yaml > /dev/null 2>&1").c_str())), 2);
   EXPECT_EQ(WEXITSTATUS(std::system((exe + " --sensor sonar > /dev/null 2>&1").c_str())), 2);
   EXPECT_EQ(WEXITSTATUS(std::system((exe + " --worlds > /dev/null 2>&1").c_str())), 2);
 }
