@@ -25,4 +25,11 @@ source "$(dirname "$0")/stage_lib.sh"
   --json "$BENCH_OUT/online.json" --flights-json "$BENCH_DATA/online_flights.json" \
   --snapshot "${AM_BENCH_ONLINE_SNAPSHOT:-slalom_3000}" --snapshot-json "$BENCH_DATA/online_snapshot.json" \
   > "$BENCH_DATA/online.txt"
+# The issue's own scenes (S1, S2-A, a window, a recess, a wall behind a corner) flown the same
+# way, one flight per sensor each (data/online_scenes.json, a table in RESULTS.md).
+scenes=()
+for s in s1 s2a window recess occluded; do scenes+=(--scenario "$repo/config/scenarios/$s.yaml"); done
+"$WS/devel/lib/am_planning/am_bench_online" --config-dir "$repo/config" --sensor both --threads 2 \
+  --worlds 0 --families 0 "${scenes[@]}" --flights-json "$BENCH_DATA/online_scenes.json" \
+  > "$BENCH_DATA/online_scenes.txt"
 progress online

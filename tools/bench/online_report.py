@@ -101,6 +101,23 @@ def _failures(d, data):
     return "\n".join(lines)
 
 
+def _scenes(data):
+    p = Path(data) / "online_scenes.json"
+    if not p.exists():
+        return []
+    rows = ["| scene | sensor | known map: arrival s | online | arrival s | EE error cm | replans | contacts | "
+            "committed into unknown |", "|---|---|---|---|---|---|---|---|---|"]
+    for f in json.load(open(p)):
+        ok = f.get("success")
+        rows.append(f"| {f['world']} | {f['sensor']} | {_num(f.get('known_arrival_s'))} | "
+                    f"{f['outcome'] if ok else '**' + f['outcome'] + '**'} | {_num(f.get('arrival_s')) if ok else '-'} | "
+                    f"{_num(100.0 * f['ee_error_m']) if ok and f.get('ee_error_m') is not None else '-'} | "
+                    f"{f.get('replans')} | {f.get('contact_samples')} | {f.get('committed_into_unknown')} |")
+    return ["The issue's scenes (config/scenarios: S1, S2-A, a window, a recess, a wall behind a corner), one "
+            "flight each per sensor, the same way (`am_bench_online --worlds 0 --families 0 --scenario FILE ...`):",
+            "", "\n".join(rows), ""]
+
+
 def section(d, figs, data):
     text = ["## Online — flights from an empty map with the simulated camera and lidar", "",
             f"Stage `online` (tools/bench.d/48-online.sh, am_bench_online): {d.get('random_worlds')} seeded random "
@@ -114,7 +131,7 @@ def section(d, figs, data):
             _main_table(d), "",
             "By start heading (random worlds start at any yaw; the yaw rate limit is 0.1 rad/s):", "",
             _groups_table(d, "by_heading", "start heading vs goal direction"), "",
-            "By family:", "", _groups_table(d, "by_family", "family"), "",
+            "By family:", "", _groups_table(d, "by_family", "family"), ""] + _scenes(data) + [
             "What failed (of the worlds the known-map planner solves):", "", _failures(d, data)]
     for f in figs:
         text += ["", f"![{f['caption']}](figures/{f['file']})", "", f"*{f['caption']}*"]

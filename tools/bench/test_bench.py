@@ -184,9 +184,18 @@ class RendererTest(unittest.TestCase):
             (bench / "online.json").write_text(json.dumps(online))
             (bench / "data" / "online_snapshot.json").write_text(json.dumps(snap))
             (bench / "data" / "online_flights.json").write_text(json.dumps(flights))
+            scenes = [{"world": "s1", "sensor": "camera", "success": True, "outcome": "success", "arrival_s": 52.4,
+                       "known_arrival_s": 9.1, "ee_error_m": 0.012, "replans": 80, "contact_samples": 0,
+                       "committed_into_unknown": 0},
+                      {"world": "recess", "sensor": "camera", "success": False, "outcome": "NO_PROGRESS",
+                       "arrival_s": None, "known_arrival_s": 7.7, "ee_error_m": None, "replans": 40,
+                       "contact_samples": 0, "committed_into_unknown": 0}]
+            (bench / "data" / "online_scenes.json").write_text(json.dumps(scenes))
             out = render.render(bench, Path(tmp) / "docs", 1, str(HERE.parent.parent))
             md = (Path(tmp) / "docs" / "RESULTS.md").read_text()
             self.assertIn("## Online", md)
+            self.assertIn("| s1 | camera | 9.1 | success | 52.4 | 1.2 | 80 | 0 | 0 |", md)
+            self.assertIn("| recess | camera | 7.7 | **NO_PROGRESS** | - | - | 40 | 0 | 0 |", md)
             self.assertIn("| replan ms p95 | 40 | 60 | <= 50 | met | **not met** |", md)
             self.assertIn("| success (% of those) | 50 | 50 | >= 95 % | **not met** | **not met** |", md)
             self.assertIn("| camera | within_45deg | 2 | 2 | 1 | 50 | 1.2 |", md)
