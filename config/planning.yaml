@@ -41,8 +41,8 @@ online:
                                    # On a view of the map that shares its tree (the copy it once took cost replan p95
                                    # 138 ms); am_bench_online --worlds 40 --families 0: camera 11 -> 16 of 37 reached,
                                    # lidar 26 -> 28; lidar, 20 worlds, idle: replan p95 32 ms (35.6 ms at 0)
-  max_solve_time: 0.06             # s, wall-clock cap of all the planner calls of a replan in flight (a late one is skipped: the robot
-                                   # flies its committed trajectory meanwhile)
+  max_solve_time: 0.06             # s, wall-clock cap of all the planner calls of a replan in flight together (a late
+                                   # one is skipped: the robot flies its committed trajectory meanwhile)
   rest_max_solve_time: 1.0         # s, the cap when a replan starts at rest (nothing is lost waiting; a way out of a
                                    # dead end needs a full solve, often over 0.1 s: with that cap the robot stalled)
   heading_weight: 0.0              # draws the optimistic plan's yaw to its direction of travel (the camera sees where it

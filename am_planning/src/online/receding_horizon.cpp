@@ -240,8 +240,8 @@ void RecedingHorizon::considerKeepingRoute(const StartState& start, const am_map
     return;
   CoupledTrajectory rest{route_.position.tailFrom(t), route_.yaw.tailFrom(t), route_.joints.tailFrom(t)};
   // An obstacle seen since on the rest of the route: the new plan it is. A choice between
-  // routes, not a safety check (the commitment below is one), so every 0.1 s: the whole rest
-  // every commit_dt was most of a replan's time with the lidar (p95 39 -> 61 ms at 0.3 m).
+  // routes, not a safety check (the commitment below is one), so every 0.1 s, not every
+  // commit_dt along the whole rest of the route (several seconds of it).
   constexpr double kRouteCheckDtS = 0.1;
   if (firstBlockedContact(robot_, rest, 0.0, rest.duration(), *map.occupancyGrid(), kRouteCheckDtS, 0.0).collides)
     return;

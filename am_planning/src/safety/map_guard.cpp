@@ -35,12 +35,15 @@ double largestVertexMove(const std::vector<Eigen::Vector3d>& a, const std::vecto
 }
 
 /// The first sample of `traj` in [t_from, t_to] whose world hull `hits` (it returns true and
-/// sets *where): every dt, or up to kMaxStride dt apart while no hull vertex moves more than
-/// max_move_m between two samples (0: every dt). A hit after a stride is looked for again
-/// every dt within it, so the time reported is the first sample every dt would have found
-/// there. The hull's vertices are the same body points at every sample (robotHullWorld).
+/// sets *where), the cells or boxes it tests grown by `margin`: every dt, or up to kMaxStride dt
+/// apart while no hull vertex moves more than margin / 2 between two samples (a contact between
+/// two samples lies within that move of a sampled hull; margin 0: every dt). A hit after a
+/// stride is looked for again every dt within it, so the time reported is the first sample
+/// every dt would have found there. The hull's vertices are the same body points at every
+/// sample (robotHullWorld).
 MapCollision firstHit(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to, double dt,
-                      double max_move_m, const HullHits& hits) {
+                      double margin, const HullHits& hits) {
+  const double max_move_m = 0.5 * margin;
   MapCollision out;
   t_from = std::max(0.0, t_from);
   t_to = std::min(t_to, traj.duration());
@@ -74,10 +77,6 @@ MapCollision firstHit(const RobotConfig& robot, const CoupledTrajectory& traj, d
   }
   return out;
 }
-
-/// The largest vertex move between two samples of a sweep whose cells are grown by `margin`:
-/// half of it (a contact between two samples lies within the move of a sampled hull).
-double strideMove(double margin) { return 0.5 * margin; }
 
 }  // namespace
 
@@ -122,7 +121,7 @@ MapCollision firstContact(const RobotConfig& robot, const CoupledTrajectory& tra
     if (unmargined && unmargined(c)) *grow = 0.0;
     return true;
   };
-  return firstHit(robot, traj, t_from, t_to, dt, strideMove(margin),
+  return firstHit(robot, traj, t_from, t_to, dt, margin,
                   [&](const std::vector<Eigen::Vector3d>& hull, Eigen::Vector3d* where) {
                     return hitsCell(hull, resolution, margin, cell, where);
                   });
@@ -139,7 +138,7 @@ MapCollision firstGridContact(const RobotConfig& robot, const CoupledTrajectory&
     }
     return grid.cells[std::size_t(grid.index(local))] != 0;
   };
-  return firstHit(robot, traj, t_from, t_to, dt, strideMove(margin),
+  return firstHit(robot, traj, t_from, t_to, dt, margin,
                   [&](const std::vector<Eigen::Vector3d>& hull, Eigen::Vector3d* where) {
                     return hitsCell(hull, grid.resolution, margin, cell, where);
                   });
@@ -151,7 +150,7 @@ MapCollision firstMapCollision(const RobotConfig& robot, const CoupledTrajectory
     return firstContact(robot, traj, t_from, t_to, map.resolution(),
                         [&map](const Eigen::Vector3d& c) { return map.isOccupied(c); }, dt, margin);
   // Exact geometry (issue 19): the boxes themselves, each grown by the margin.
-  return firstHit(robot, traj, t_from, t_to, dt, strideMove(margin),
+  return firstHit(robot, traj, t_from, t_to, dt, margin,
                   [&](const std::vector<Eigen::Vector3d>& hull, Eigen::Vector3d* where) {
     for (am_mapping::BoxObstacle box : map.boxes()) {
       box.min.array() -= margin;

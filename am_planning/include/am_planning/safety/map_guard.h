@@ -23,8 +23,8 @@ struct MapCollision {
 /// of `map`, each voxel grown by `margin` m per side (covers the motion between samples:
 /// margin >= v_max dt / 2). With margin > 0 the samples may be up to 4 dt apart while no hull
 /// vertex moves more than margin / 2 between two of them (turns in place, slow starts and
-/// stops); a hit is then looked for again every dt, so the time is that of the dt samples. Exact hull-vs-box test per voxel (hullIntersectsBox). When the
-/// map's geometry is exact (OccupancyMap::exactGeometry) against its boxes instead, each grown
+/// stops); a hit is then looked for again every dt, so the time is that of the dt samples.
+/// Exact hull-vs-box test per voxel (hullIntersectsBox). When the map's geometry is exact (OccupancyMap::exactGeometry) against its boxes instead, each grown
 /// by `margin` (`voxel` then gets the grown box's point nearest to the first hull vertex).
 MapCollision firstMapCollision(const RobotConfig& robot, const CoupledTrajectory& traj, double t_from, double t_to,
                                const am_mapping::OccupancyMap& map, double dt = 0.02, double margin = 0.03);
